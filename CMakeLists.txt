@@ -1,0 +1,30 @@
+cmake_minimum_required(VERSION 3.25)
+project(crater VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+# Warnings on and clean for our own code (third-party headers are included as SYSTEM).
+set(CRATER_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+find_package(Eigen3 3.3 REQUIRED CONFIG)
+find_package(Protobuf REQUIRED)
+find_package(MPI REQUIRED COMPONENTS C CXX)
+set(HDF5_PREFER_PARALLEL TRUE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+if(NOT HDF5_IS_PARALLEL)
+  message(FATAL_ERROR "crater needs the parallel (Open MPI) HDF5 build: install libhdf5-openmpi-dev")
+endif()
+
+enable_testing()
+
+add_subdirectory(proto)
+add_subdirectory(solver)
+add_subdirectory(server)
+add_subdirectory(client)
+add_subdirectory(tests)

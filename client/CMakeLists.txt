@@ -1,0 +1,1 @@
+# client: see README.md (later issues)

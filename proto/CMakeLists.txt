@@ -1,0 +1,9 @@
+# Generated protobuf code lives in its own target (as in gRPC's route_guide).
+file(GLOB CRATER_PROTOS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crater/v1/*.proto)
+add_library(crater_proto STATIC ${CRATER_PROTOS})
+target_link_libraries(crater_proto PUBLIC protobuf::libprotobuf)
+protobuf_generate(TARGET crater_proto LANGUAGE cpp
+  IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
+  PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
+target_include_directories(crater_proto SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+set_target_properties(crater_proto PROPERTIES POSITION_INDEPENDENT_CODE ON)

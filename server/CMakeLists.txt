@@ -1,0 +1,1 @@
+# server: see README.md (later issues)

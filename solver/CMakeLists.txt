@@ -1,0 +1,38 @@
+# The DEM engine as small libraries on plain C++ types, the spec adapter, and the executables.
+add_library(crater_core INTERFACE)
+target_include_directories(crater_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(crater_core INTERFACE Eigen3::Eigen)
+target_compile_definitions(crater_core INTERFACE CRATER_VERSION="${PROJECT_VERSION}")
+
+# Scene admission rules, shared by the engine, the spec adapter and the server.
+add_library(crater_validation STATIC crater/scene_validation.cpp)
+target_link_libraries(crater_validation PUBLIC crater_core)
+target_compile_options(crater_validation PRIVATE ${CRATER_WARNINGS})
+
+# Physics, neighbour search, integration, bed preparation, impact, diagnostics.
+file(GLOB_RECURSE CRATER_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crater/*.cpp)
+list(FILTER CRATER_ENGINE_SOURCES EXCLUDE REGEX "/crater/(spec/|io/|scene_validation\\.cpp$)")
+add_library(crater_engine STATIC ${CRATER_ENGINE_SOURCES})
+target_link_libraries(crater_engine PUBLIC crater_core crater_validation)
+target_compile_options(crater_engine PRIVATE ${CRATER_WARNINGS})
+
+# HDF5 results (H5MD + XDMF) and prepared-bed files.
+file(GLOB CRATER_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crater/io/*.cpp)
+add_library(crater_io STATIC ${CRATER_IO_SOURCES})
+target_link_libraries(crater_io PUBLIC crater_core HDF5::HDF5 MPI::MPI_C)
+target_compile_options(crater_io PRIVATE ${CRATER_WARNINGS})
+
+# The one adapter between the protobuf spec and the solver's plain types.
+file(GLOB CRATER_SPEC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crater/spec/*.cpp)
+add_library(crater_spec STATIC ${CRATER_SPEC_SOURCES})
+target_link_libraries(crater_spec PUBLIC crater_core crater_proto crater_validation)
+target_compile_options(crater_spec PRIVATE ${CRATER_WARNINGS})
+
+foreach(app crater-solve crater-bench)
+  string(REPLACE "-" "_" app_source ${app})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/${app_source}.cpp)
+    add_executable(${app} apps/${app_source}.cpp)
+    target_link_libraries(${app} PRIVATE crater_engine crater_io crater_spec)
+    target_compile_options(${app} PRIVATE ${CRATER_WARNINGS})
+  endif()
+endforeach()

@@ -1,0 +1,184 @@
+#include "crater/bed_preparation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "crater/diagnostics/height_map.hpp"
+#include "crater/diagnostics/solid_fraction.hpp"
+#include "crater/random_insertion.hpp"
+#include "crater/time_step.hpp"
+
+namespace crater {
+
+namespace {
+
+struct GrainScales {
+  double d_min = INFINITY, d_max = 0.0, d_mean = 0.0, m_mean = 0.0;
+};
+
+GrainScales grain_scales(const Particles& g) {
+  GrainScales s;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const double d = 2.0 * g.radius[i];
+    s.d_min = std::min(s.d_min, d);
+    s.d_max = std::max(s.d_max, d);
+    s.d_mean += d;
+    s.m_mean += g.mass[i];
+  }
+  s.d_mean /= static_cast<double>(g.size());
+  s.m_mean /= static_cast<double>(g.size());
+  return s;
+}
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Runs until the mean kinetic energy per grain drops below ratio × m̄ g d̄ (checked every
+// millisecond of simulated time, not before min_time) or max_time passes. Returns whether it did.
+bool run_until_calm(Simulation& sim, const std::string& phase, double min_time, double max_time,
+                    double ratio, const ProgressCallback& progress, Clock::time_point t0) {
+  const GrainScales s = grain_scales(sim.grains());
+  const double threshold = ratio * s.m_mean * (-sim.settings().gravity.y()) * s.d_mean *
+                           static_cast<double>(sim.grains().size());
+  const auto check_every = std::max<std::int64_t>(1, std::llround(1e-3 / sim.time_step()));
+  const double start = sim.time();
+  while (sim.time() - start < max_time) {
+    sim.run(check_every);
+    const double elapsed = sim.time() - start;
+    const double ke = sim.grain_kinetic_energy();
+    if (progress && sim.step_count() % (50 * check_every) == 0) {
+      std::ostringstream m;
+      m << "kinetic energy " << ke << " J (calm below " << threshold << " J)";
+      progress({phase, sim.step_count(), elapsed, seconds_since(t0), elapsed / max_time, m.str()});
+    }
+    if (elapsed >= min_time && ke < threshold) return true;
+  }
+  return false;
+}
+
+// The lowest top of the grain columns that cover the bed away from the wall: above it the
+// surface is not flat, so grains with centres above it are deleted.
+double lowest_flat_height(const Particles& grains, double container_radius, double cell,
+                          double wall_margin) {
+  const Grid2D grid = column_grid(container_radius, cell);
+  const std::vector<double> tops = surface_height_map(grains, grid, container_radius - wall_margin);
+  double lowest = std::numeric_limits<double>::infinity();
+  for (double t : tops) {
+    if (!std::isnan(t)) lowest = std::min(lowest, t);
+  }
+  return lowest;
+}
+
+}  // namespace
+
+SimulationSettings simulation_settings(const SceneConfig& scene, double time_step) {
+  double d_max = 0.0;
+  for (const auto& c : scene.size_distribution) d_max = std::max(d_max, c.diameter);
+  SimulationSettings s;
+  s.time_step = time_step;
+  s.gravity = Vec3(0.0, -scene.numerics.gravity, 0.0);
+  s.skin = scene.numerics.skin_fraction * d_max;
+  s.max_overlap_fraction = scene.numerics.max_overlap_fraction;
+  return s;
+}
+
+BedLevels measure_bed_levels(const Particles& grains, double bottom, double container_radius,
+                             double top_guess) {
+  const GrainScales s = grain_scales(grains);
+  const double region = 0.5 * container_radius;
+  const SolidFractionProfile profile =
+      solid_fraction_profile(grains, region, bottom, top_guess + s.d_max, 0.1 * s.d_min);
+  // Bulk: away from the bottom and from the rough top by two large grains each.
+  const double bulk_low = bottom + 2.0 * s.d_max;
+  const double bulk_guess = mean_solid_fraction(profile, bulk_low, top_guess - 2.0 * s.d_max);
+  BedLevels levels;
+  levels.surface = half_bulk_surface(profile, bulk_guess, bulk_low);
+  levels.packing_fraction = mean_solid_fraction(profile, bulk_low, levels.surface - 2.0 * s.d_max);
+  return levels;
+}
+
+PreparedBed prepare_bed(const SceneConfig& scene, const ProgressCallback& progress,
+                        BedPreparationReport* report) {
+  const auto t0 = Clock::now();
+  BedPreparationReport local;
+  BedPreparationReport& rep = report ? *report : local;
+  const double g = scene.numerics.gravity;
+  const double impact_speed = scene.projectile.impact_speed > 0.0
+                                  ? scene.projectile.impact_speed
+                                  : std::sqrt(2.0 * g * scene.projectile.drop_height);
+  const TimeStepChoice dt = choose_time_step(scene, impact_speed);
+  rep.warnings = dt.warnings;
+
+  if (progress) progress({"insert", 0, 0.0, 0.0, -1.0, "random insertion"});
+  Particles grains = insert_random_grains(scene);
+  const auto inserted = static_cast<std::int64_t>(grains.size());
+  const double column = insertion_height(scene);
+  const double radius = 0.5 * scene.container.diameter;
+  ContainerWalls walls{0.0, radius, std::nullopt};
+  ContactModel model = ContactModel::from_scene(scene);
+  model.grain_grain.friction = scene.bed.settling_friction;
+  Simulation sim(std::move(grains), walls, model, simulation_settings(scene, dt.time_step));
+
+  // 1. Fall and settle with the settling friction (it sets φ).
+  const double fall_time = std::sqrt(2.0 * column / g);
+  rep.settled = run_until_calm(sim, "settle", fall_time, scene.bed.max_settle_time,
+                               scene.bed.settle_energy_ratio, progress, t0);
+  rep.settle_time = sim.time();
+  if (!rep.settled) {
+    rep.warnings.push_back("bed did not reach the settle criterion within bed.max_settle_time");
+  }
+  // 2. Restore the true friction and relax.
+  sim.model().grain_grain.friction = scene.grain_grain.friction;
+  if (progress) progress({"relax", sim.step_count(), sim.time(), seconds_since(t0), -1.0, "friction restored"});
+  sim.run(std::llround(scene.bed.relax_time / dt.time_step));
+
+  // 3. Trim above the lowest flat height, then relax again.
+  const GrainScales s = grain_scales(sim.grains());
+  if (scene.bed.trim) {
+    rep.trim_height = lowest_flat_height(sim.grains(), radius, 2.0 * s.d_mean, s.d_max);
+    std::vector<bool> keep(sim.grains().size());
+    for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = sim.grains().position[i].y() <= rep.trim_height;
+    rep.trimmed_grains = static_cast<std::int64_t>(std::count(keep.begin(), keep.end(), false));
+    sim.keep_grains(keep);
+    if (progress) {
+      std::ostringstream m;
+      m << "trimmed " << rep.trimmed_grains << " grains above y = " << rep.trim_height << " m";
+      progress({"trim", sim.step_count(), sim.time(), seconds_since(t0), -1.0, m.str()});
+    }
+    sim.run(std::llround(scene.bed.relax_time / dt.time_step));
+  }
+
+  // 4. Measure the surface and φ; put the surface at y = 0.
+  double top = -INFINITY;
+  for (std::size_t i = 0; i < sim.grains().size(); ++i) {
+    top = std::max(top, sim.grains().position[i].y() + sim.grains().radius[i]);
+  }
+  const BedLevels levels = measure_bed_levels(sim.grains(), 0.0, radius, top);
+  sim.shift_vertically(-levels.surface);
+  if (scene.bed.target_packing_fraction > 0.0 &&
+      std::abs(levels.packing_fraction - scene.bed.target_packing_fraction) > 0.01) {
+    std::ostringstream w;
+    w << "packing fraction " << levels.packing_fraction << " misses bed.target_packing_fraction "
+      << scene.bed.target_packing_fraction << " (adjust bed.settling_friction)";
+    rep.warnings.push_back(w.str());
+  }
+
+  PreparedBed bed;
+  bed.contacts = sim.active_contacts();
+  bed.grains = sim.grains();
+  bed.container = scene.container;
+  bed.bottom_height = sim.walls().bottom;
+  bed.packing_fraction = levels.packing_fraction;
+  bed.settled_time = sim.time();
+  bed.inserted_grains = inserted;
+  rep.steps = sim.step_count();
+  rep.wall_seconds = seconds_since(t0);
+  return bed;
+}
+
+}  // namespace crater

@@ -1,0 +1,38 @@
+// Bed preparation as in the paper: random insertion, settling under gravity with the settling
+// friction until the kinetic energy is low, the true friction restored and a relaxation,
+// trimming above the lowest flat height, a final relaxation, and φ measured in a central region.
+// The returned bed has its free surface (half-bulk solid fraction) at y = 0.
+#pragma once
+
+#include "crater/prepared_bed.hpp"
+#include "crater/progress.hpp"
+#include "crater/scene_config.hpp"
+#include "crater/simulation.hpp"
+
+namespace crater {
+
+struct BedPreparationReport {
+  double settle_time = 0.0;          // simulated s until the settle criterion held
+  bool settled = false;              // false if max_settle_time ran out first
+  double trim_height = 0.0;          // y (before the shift) above which grains were deleted
+  std::int64_t trimmed_grains = 0;
+  std::int64_t steps = 0;
+  double wall_seconds = 0.0;
+  std::vector<std::string> warnings;
+};
+
+PreparedBed prepare_bed(const SceneConfig& scene, const ProgressCallback& progress,
+                        BedPreparationReport* report = nullptr);
+
+// Settings of the simulation shared by preparation and impact (time step, skin, gravity).
+SimulationSettings simulation_settings(const SceneConfig& scene, double time_step);
+
+// Surface level and φ of a bed whose bottom is at `bottom` (central region: half the radius).
+struct BedLevels {
+  double surface = 0.0;
+  double packing_fraction = 0.0;
+};
+BedLevels measure_bed_levels(const Particles& grains, double bottom, double container_radius,
+                             double top_guess);
+
+}  // namespace crater

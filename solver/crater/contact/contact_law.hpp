@@ -1,0 +1,64 @@
+// The full contact law of one pair: normal Hertz + tangential Mindlin/Coulomb + rolling
+// resistance, for sphere–sphere and sphere–wall alike (a wall is body j with zero velocity,
+// zero lever arm, infinite mass and radius, so r_c = r_i and m_c = m_i).
+// This is the arithmetic only; the loops that find pairs and keep histories live elsewhere.
+#pragma once
+
+#include "crater/contact/contact_history.hpp"
+#include "crater/contact/hertz_normal.hpp"
+#include "crater/contact/mindlin_tangential.hpp"
+#include "crater/contact/rolling_resistance.hpp"
+#include "crater/vec3.hpp"
+
+namespace crater {
+
+struct ContactGeometry {
+  Vec3 normal;      // unit vector from body j towards body i
+  double overlap;   // δ_n > 0
+  double r_c;       // effective radius
+  double m_c;       // effective mass
+  double lever_i;   // distance from i's centre to the contact point (its radius)
+  double lever_j;   // same for j (0 for a wall)
+};
+
+struct BodyMotion {
+  Vec3 velocity;
+  Vec3 angular_velocity;
+};
+
+struct ContactOutcome {
+  Vec3 force_on_i;   // body j receives −force_on_i
+  Vec3 torque_on_i;
+  Vec3 torque_on_j;
+  double normal_force;
+};
+
+inline ContactOutcome evaluate_contact(const ContactGeometry& g, const BodyMotion& i,
+                                       const BodyMotion& j, const ContactParameters& p,
+                                       ContactHistory& history, double dt) {
+  const Vec3& n = g.normal;
+  // Velocity of i's surface relative to j's at the contact point.
+  const Vec3 relative_velocity =
+      i.velocity - j.velocity - (g.lever_i * i.angular_velocity + g.lever_j * j.angular_velocity).cross(n);
+  const double normal_speed = relative_velocity.dot(n);  // > 0 when separating
+  const NormalForce fn = hertz_normal_force(g.overlap, -normal_speed, g.r_c, g.m_c, p);
+
+  const Vec3 tangential_velocity = relative_velocity - normal_speed * n;
+  const Vec3 ft = mindlin_tangential_force(history.shear, n, tangential_velocity, fn.contact_length,
+                                           g.m_c, fn.magnitude, p, dt);
+  const Vec3 rolling =
+      rolling_resistance_torque(history.rolling, n, i.angular_velocity - j.angular_velocity,
+                                fn.stiffness, g.r_c, fn.magnitude, p, dt);
+
+  // The tangential force acts at −lever_i n from i and, reversed, at +lever_j n from j:
+  // both torques are −lever n × F_t.
+  const Vec3 n_cross_ft = n.cross(ft);
+  ContactOutcome out;
+  out.force_on_i = fn.magnitude * n + ft;
+  out.torque_on_i = -g.lever_i * n_cross_ft + rolling;
+  out.torque_on_j = -g.lever_j * n_cross_ft - rolling;
+  out.normal_force = fn.magnitude;
+  return out;
+}
+
+}  // namespace crater

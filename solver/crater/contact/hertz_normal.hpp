@@ -1,0 +1,35 @@
+// Hertz normal force with viscoelastic damping (paper's Appendix):
+//   F_n = κ_n δ_n + γ_n dδ_n/dt,  κ_n = (4/3) E_c √(r_c δ_n),
+//   γ_n = −2√(5/6) β √(2 E_c √(r_c δ_n) m_c).
+// The damping opposes the normal relative motion (it adds repulsion while the overlap grows).
+#pragma once
+
+#include <cmath>
+
+#include "crater/contact/contact_parameters.hpp"
+
+namespace crater {
+
+struct NormalForce {
+  double magnitude = 0.0;       // along the normal, positive repulsive (N)
+  double stiffness = 0.0;       // κ_n (N/m), the secant stiffness F_elastic / δ_n
+  double contact_length = 0.0;  // √(r_c δ_n), shared by the tangential and rolling laws
+};
+
+inline NormalForce hertz_normal_force(double overlap, double overlap_rate, double r_c, double m_c,
+                                      const ContactParameters& p) {
+  NormalForce out;
+  out.contact_length = std::sqrt(r_c * overlap);
+  out.stiffness = (4.0 / 3.0) * p.effective_youngs * out.contact_length;
+  const double damping =
+      p.damping_factor * std::sqrt(2.0 * p.effective_youngs * out.contact_length * m_c);
+  out.magnitude = out.stiffness * overlap + damping * overlap_rate;
+  return out;
+}
+
+// Elastic energy stored by the Hertz spring: ∫ (4/3) E_c √r_c δ^{3/2} dδ = (8/15) E_c √r_c δ^{5/2}.
+inline double hertz_elastic_energy(double overlap, double r_c, const ContactParameters& p) {
+  return (8.0 / 15.0) * p.effective_youngs * std::sqrt(r_c) * std::pow(overlap, 2.5);
+}
+
+}  // namespace crater

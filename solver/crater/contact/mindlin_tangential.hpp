@@ -1,0 +1,43 @@
+// Mindlin tangential spring–dashpot with a Coulomb cap (paper's Appendix):
+//   F_t = −κ_t δ_t − γ_t v_t,  κ_t = 8 G_c √(r_c δ_n),  γ_t = −2√(5/6) β √(κ_t m_c),
+//   |F_t| ≤ μ F_n; on sliding δ_t is truncated so that the spring alone carries the cap.
+// δ_t is the contact's history; it is first rotated into the current tangent plane (keeping its
+// length), as LIGGGHTS and LAMMPS do, so that a rolling pair does not build spurious normal shear.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include "crater/contact/contact_parameters.hpp"
+#include "crater/vec3.hpp"
+
+namespace crater {
+
+// Projects a history vector onto the plane normal to n without changing its length.
+inline void rotate_into_tangent_plane(Vec3& history, const Vec3& normal) {
+  const double length_sq = history.squaredNorm();
+  if (length_sq == 0.0) return;
+  history -= normal * normal.dot(history);
+  const double projected_sq = history.squaredNorm();
+  if (projected_sq > 0.0) history *= std::sqrt(length_sq / projected_sq);
+}
+
+// Returns the tangential force on body i; `shear` is updated in place.
+inline Vec3 mindlin_tangential_force(Vec3& shear, const Vec3& normal, const Vec3& tangential_velocity,
+                                     double contact_length, double m_c, double normal_force,
+                                     const ContactParameters& p, double dt) {
+  rotate_into_tangent_plane(shear, normal);
+  shear += tangential_velocity * dt;
+  const double stiffness = 8.0 * p.effective_shear * contact_length;
+  const double damping = p.damping_factor * std::sqrt(stiffness * m_c);
+  Vec3 force = -stiffness * shear - damping * tangential_velocity;
+  const double limit = p.friction * std::max(normal_force, 0.0);
+  const double force_sq = force.squaredNorm();
+  if (force_sq > limit * limit) {
+    force *= force_sq > 0.0 ? limit / std::sqrt(force_sq) : 0.0;
+    shear = -(force + damping * tangential_velocity) / stiffness;  // truncated history
+  }
+  return force;
+}
+
+}  // namespace crater

@@ -1,0 +1,63 @@
+#include "crater/diagnostics/height_map.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace crater {
+
+Grid2D column_grid(double container_radius, double cell) {
+  Grid2D g;
+  g.cell = cell;
+  g.nx = g.ny = static_cast<int>(std::ceil(2.0 * container_radius / cell));
+  g.origin_u = g.origin_v = -0.5 * cell * g.nx;
+  return g;
+}
+
+std::vector<double> surface_height_map(const Particles& grains, const Grid2D& g, double max_radius) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> top(static_cast<std::size_t>(g.nx) * g.ny, nan);
+  for (std::size_t i = 0; i < grains.size(); ++i) {
+    const Vec3& x = grains.position[i];
+    const int cx = static_cast<int>(std::floor((x.x() - g.origin_u) / g.cell));
+    const int cz = static_cast<int>(std::floor((x.z() - g.origin_v) / g.cell));
+    if (cx < 0 || cz < 0 || cx >= g.nx || cz >= g.ny) continue;
+    double& t = top[static_cast<std::size_t>(cz) * g.nx + cx];
+    const double y = x.y() + grains.radius[i];
+    if (std::isnan(t) || y > t) t = y;
+  }
+  for (int cz = 0; cz < g.ny; ++cz) {
+    for (int cx = 0; cx < g.nx; ++cx) {
+      const double u = g.origin_u + (cx + 0.5) * g.cell, v = g.origin_v + (cz + 0.5) * g.cell;
+      if (u * u + v * v > max_radius * max_radius) top[static_cast<std::size_t>(cz) * g.nx + cx] = nan;
+    }
+  }
+  return top;
+}
+
+CraterProfile azimuthal_profile(const HeightMaps& maps, double cx, double cz, double max_radius) {
+  const Grid2D& g = maps.grid;
+  const auto rings = static_cast<std::size_t>(std::ceil(max_radius / g.cell));
+  std::vector<double> sum(rings, 0.0);
+  std::vector<int> count(rings, 0);
+  for (int j = 0; j < g.ny; ++j) {
+    for (int i = 0; i < g.nx; ++i) {
+      const std::size_t k = static_cast<std::size_t>(j) * g.nx + i;
+      if (std::isnan(maps.initial[k]) || std::isnan(maps.final[k])) continue;
+      const double du = g.origin_u + (i + 0.5) * g.cell - cx;
+      const double dv = g.origin_v + (j + 0.5) * g.cell - cz;
+      const auto ring = static_cast<std::size_t>(std::sqrt(du * du + dv * dv) / g.cell);
+      if (ring >= rings) continue;
+      sum[ring] += maps.final[k] - maps.initial[k];
+      ++count[ring];
+    }
+  }
+  CraterProfile p;
+  for (std::size_t r = 0; r < rings; ++r) {
+    if (count[r] == 0) continue;
+    p.radius.push_back((static_cast<double>(r) + 0.5) * g.cell);
+    p.height_change.push_back(sum[r] / count[r]);
+  }
+  return p;
+}
+
+}  // namespace crater

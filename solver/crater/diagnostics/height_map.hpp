@@ -1,0 +1,22 @@
+// The free surface seen from above: in each vertical column of a square grid over the
+// container, the top of the highest grain whose centre lies in the column.
+#pragma once
+
+#include <vector>
+
+#include "crater/particles.hpp"
+#include "crater/run_result.hpp"
+
+namespace crater {
+
+// A square grid of columns covering a disc of the given radius about the y axis.
+Grid2D column_grid(double container_radius, double cell);
+
+// Top height per column (NaN for empty columns and for columns whose centre is outside
+// max_radius); values are row-major over (x, z).
+std::vector<double> surface_height_map(const Particles& grains, const Grid2D& grid, double max_radius);
+
+// Azimuthal average of (final − initial) about (cx, cz), in rings one cell wide.
+CraterProfile azimuthal_profile(const HeightMaps& maps, double cx, double cz, double max_radius);
+
+}  // namespace crater

@@ -1,0 +1,49 @@
+// Observer of the projectile: a full-resolution record of its vertical motion (for δ, t_c,
+// a_y,peak, rebound) and vector samples at the output interval (for the results file).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "crater/projectile.hpp"
+#include "crater/run_result.hpp"
+
+namespace crater {
+
+class ProjectileProbe {
+ public:
+  ProjectileProbe(double sample_interval, const Vec3& gravity)
+      : sample_interval_(sample_interval), gravity_(gravity) {}
+
+  // Called after every step; t is the time since first touch.
+  void observe(const ProjectileState& p, double t, std::int64_t step);
+
+  const KinematicsSeries& samples() const { return samples_; }
+  const std::vector<double>& time() const { return time_; }
+  const std::vector<double>& bottom_height() const { return bottom_; }      // y_p − R_p
+  const std::vector<double>& vertical_velocity() const { return vy_; }
+  const std::vector<double>& vertical_acceleration() const { return ay_; } // F_p,y / m_p
+  const std::vector<double>& speed() const { return speed_; }
+  const Vec3& revolution_angle() const { return angle_; }
+  double revolution_angle_total() const { return angle_total_; }
+
+ private:
+  double sample_interval_;
+  Vec3 gravity_;
+  double next_sample_ = 0.0;
+  double last_time_ = 0.0;
+  KinematicsSeries samples_;
+  std::vector<double> time_, bottom_, vy_, ay_, speed_;
+  Vec3 angle_ = Vec3::Zero();
+  double angle_total_ = 0.0;
+};
+
+// δ, t_c (and robust companions), rebound and a_y,peak from the record (PHYSICS.md definitions).
+ImpactObservables projectile_observables(const ProjectileProbe& probe, double impact_speed,
+                                         double gravity, double acceleration_window);
+
+// D_c (rim-to-rim: twice the radius of the highest ring outside the zero crossing) and D_0 (twice
+// the radius where the height change first crosses zero outwards) from the azimuthal profile.
+void crater_diameters(const CraterProfile& profile, double max_radius, ImpactObservables& out);
+
+}  // namespace crater

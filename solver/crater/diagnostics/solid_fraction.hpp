@@ -1,0 +1,30 @@
+// Horizontally averaged solid fraction φ(y) of the grains whose centres lie within a central
+// radius, computed exactly from sphere–plane sections: a sphere of radius r at height y_i cuts
+// the plane y in a disc of area π (r² − (y − y_i)²). Integrating φ(y) over y gives the volume
+// fraction, so the same profile yields the bed surface and the packing fraction φ.
+#pragma once
+
+#include <vector>
+
+#include "crater/particles.hpp"
+
+namespace crater {
+
+struct SolidFractionProfile {
+  double y0 = 0.0;  // height of the first layer
+  double dy = 0.0;  // layer spacing
+  std::vector<double> fraction;
+  double height(std::size_t k) const { return y0 + dy * static_cast<double>(k); }
+};
+
+SolidFractionProfile solid_fraction_profile(const Particles& grains, double region_radius,
+                                            double y_low, double y_high, double dy);
+
+// Mean of the profile over [y_low, y_high].
+double mean_solid_fraction(const SolidFractionProfile& p, double y_low, double y_high);
+
+// The bed surface: the lowest height above y_bulk_top where φ(y) falls below half of bulk_fraction
+// (PHYSICS.md's "half its bulk value" definition; robust to the grain-scale roughness).
+double half_bulk_surface(const SolidFractionProfile& p, double bulk_fraction, double y_bulk_top);
+
+}  // namespace crater

@@ -1,0 +1,129 @@
+#include "crater/forces/contact_forces.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "crater/contact/contact_law.hpp"
+
+namespace crater {
+
+void add_grain_grain_forces(Particles& grains, NeighborList& list, const ContactParameters& p,
+                            double dt, ContactStatistics& stats) {
+  const std::size_t n = grains.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 xi = grains.position[i];
+    const double ri = grains.radius[i];
+    const BodyMotion mi{grains.velocity[i], grains.angular_velocity[i]};
+    Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
+    for (std::size_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+      const std::uint32_t j = list.partner[k];
+      const Vec3 d = xi - grains.position[j];
+      const double reach = ri + grains.radius[j];
+      const double dist_sq = d.squaredNorm();
+      if (dist_sq >= reach * reach) {
+        if (list.touching[k]) {  // the contact ended: its springs are released
+          list.history[k].reset();
+          list.touching[k] = 0;
+        }
+        continue;
+      }
+      list.touching[k] = 1;
+      const double dist = std::sqrt(dist_sq);
+      const double rj = grains.radius[j];
+      const double overlap = reach - dist;
+      const double mj = grains.mass[j];
+      const ContactGeometry g{d / dist, overlap, ri * rj / reach,
+                              grains.mass[i] * mj / (grains.mass[i] + mj), ri, rj};
+      const BodyMotion mj_motion{grains.velocity[j], grains.angular_velocity[j]};
+      const ContactOutcome out = evaluate_contact(g, mi, mj_motion, p, list.history[k], dt);
+      fi += out.force_on_i;
+      ti += out.torque_on_i;
+      grains.force[j] -= out.force_on_i;
+      grains.torque[j] += out.torque_on_j;
+      stats.record(overlap, std::min(ri, rj));
+    }
+    grains.force[i] += fi;
+    grains.torque[i] += ti;
+  }
+}
+
+namespace {
+
+// One grain against one wall: the wall is body j, at rest.
+inline void apply_wall(Particles& grains, std::size_t i, const std::optional<ContactGeometry>& g,
+                       ContactHistory& history, const ContactParameters& p, double dt,
+                       ContactStatistics& stats) {
+  if (!g) {
+    if (history.is_active()) history.reset();
+    return;
+  }
+  static const BodyMotion kWall{Vec3::Zero(), Vec3::Zero()};
+  const ContactOutcome out =
+      evaluate_contact(*g, {grains.velocity[i], grains.angular_velocity[i]}, kWall, p, history, dt);
+  grains.force[i] += out.force_on_i;
+  grains.torque[i] += out.torque_on_i;
+  stats.record(g->overlap, grains.radius[i]);
+}
+
+}  // namespace
+
+void add_wall_forces(Particles& grains, const ContainerWalls& walls, const ContactParameters& p,
+                     double dt, ContactStatistics& stats) {
+  for (std::size_t i = 0; i < grains.size(); ++i) {
+    const Vec3& x = grains.position[i];
+    const double r = grains.radius[i], m = grains.mass[i];
+    apply_wall(grains, i, walls.bottom_contact(x, r, m), grains.bottom_history[i], p, dt, stats);
+    apply_wall(grains, i, walls.side_contact(x, r, m), grains.side_history[i], p, dt, stats);
+    // The lid only closes test boxes; its history shares the bottom's slot (a grain cannot
+    // touch both in a box taller than a grain).
+    if (walls.lid) {
+      apply_wall(grains, i, walls.lid_contact(x, r, m), grains.bottom_history[i], p, dt, stats);
+    }
+  }
+}
+
+void ProjectileNeighbors::rebuild(const Particles& g, ProjectileState& projectile, double skin) {
+  grains.clear();
+  reference_position = projectile.position;
+  if (!projectile.active) return;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const double reach = projectile.radius + g.radius[i] + skin;
+    if ((g.position[i] - projectile.position).squaredNorm() < reach * reach) {
+      grains.push_back(static_cast<std::uint32_t>(i));
+    }
+  }
+}
+
+void add_projectile_forces(Particles& grains, ProjectileState& projectile,
+                           const ProjectileNeighbors& near, const ContactParameters& p, double dt,
+                           ContactStatistics& stats) {
+  projectile.contact_force.setZero();
+  projectile.contact_torque.setZero();
+  if (!projectile.active) return;
+  const BodyMotion mp{projectile.velocity, projectile.angular_velocity};
+  for (const std::uint32_t i : near.grains) {
+    ContactHistory& history = grains.projectile_history[i];
+    const Vec3 d = grains.position[i] - projectile.position;  // grain is body i
+    const double ri = grains.radius[i];
+    const double reach = ri + projectile.radius;
+    const double dist_sq = d.squaredNorm();
+    if (dist_sq >= reach * reach) {
+      if (history.is_active()) history.reset();
+      continue;
+    }
+    const double dist = std::sqrt(dist_sq);
+    const double overlap = reach - dist;
+    const double mi = grains.mass[i];
+    const ContactGeometry g{d / dist, overlap, ri * projectile.radius / reach,
+                            mi * projectile.mass / (mi + projectile.mass), ri, projectile.radius};
+    const ContactOutcome out =
+        evaluate_contact(g, {grains.velocity[i], grains.angular_velocity[i]}, mp, p, history, dt);
+    grains.force[i] += out.force_on_i;
+    grains.torque[i] += out.torque_on_i;
+    projectile.contact_force -= out.force_on_i;
+    projectile.contact_torque += out.torque_on_j;
+    stats.record(overlap, ri);
+  }
+}
+
+}  // namespace crater

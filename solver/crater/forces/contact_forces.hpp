@@ -1,0 +1,46 @@
+// The loops that find touching pairs and apply the contact law to them: bookkeeping only
+// (which pairs, whose history, Newton's third law); the physics is in contact/contact_law.hpp.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "crater/container_walls.hpp"
+#include "crater/contact/contact_parameters.hpp"
+#include "crater/neighbor/neighbor_list.hpp"
+#include "crater/particles.hpp"
+#include "crater/projectile.hpp"
+
+namespace crater {
+
+// What the force loops saw this step, for numerical-safety checks.
+struct ContactStatistics {
+  double max_overlap_ratio = 0.0;  // largest δ_n / (smaller radius)
+  std::int64_t contacts = 0;
+
+  void record(double overlap, double smaller_radius) {
+    ++contacts;
+    const double ratio = overlap / smaller_radius;
+    if (ratio > max_overlap_ratio) max_overlap_ratio = ratio;
+  }
+};
+
+// Grains within r_p + r_i + skin of the projectile at the last list build.
+struct ProjectileNeighbors {
+  std::vector<std::uint32_t> grains;
+  Vec3 reference_position = Vec3::Zero();
+
+  void rebuild(const Particles& grains, ProjectileState& projectile, double skin);
+};
+
+void add_grain_grain_forces(Particles& grains, NeighborList& list, const ContactParameters& p,
+                            double dt, ContactStatistics& stats);
+
+void add_wall_forces(Particles& grains, const ContainerWalls& walls, const ContactParameters& p,
+                     double dt, ContactStatistics& stats);
+
+void add_projectile_forces(Particles& grains, ProjectileState& projectile,
+                           const ProjectileNeighbors& near, const ContactParameters& p, double dt,
+                           ContactStatistics& stats);
+
+}  // namespace crater

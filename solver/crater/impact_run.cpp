@@ -1,0 +1,174 @@
+#include "crater/impact_run.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "crater/bed_preparation.hpp"
+#include "crater/diagnostics/granular_temperature.hpp"
+#include "crater/diagnostics/height_map.hpp"
+#include "crater/diagnostics/projectile_probe.hpp"
+#include "crater/simulation.hpp"
+#include "crater/time_step.hpp"
+
+namespace crater {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double mean_diameter(const Particles& g) {
+  double sum = 0.0;
+  for (double r : g.radius) sum += 2.0 * r;
+  return sum / static_cast<double>(g.size());
+}
+
+double max_diameter(const Particles& g) {
+  double d = 0.0;
+  for (double r : g.radius) d = std::max(d, 2.0 * r);
+  return d;
+}
+
+// Height of the projectile centre at which it first touches a grain when lowered along the axis.
+double touch_height(const Particles& g, double projectile_radius) {
+  double touch = -INFINITY;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const Vec3& x = g.position[i];
+    const double reach = projectile_radius + g.radius[i];
+    const double axial_sq = x.x() * x.x() + x.z() * x.z();
+    if (axial_sq >= reach * reach) continue;
+    touch = std::max(touch, x.y() + std::sqrt(reach * reach - axial_sq));
+  }
+  return touch;
+}
+
+ParticleSnapshot snapshot(const Particles& g, std::int64_t step, double t) {
+  return ParticleSnapshot{step, t, g.id, g.position, g.velocity, g.radius};
+}
+
+Grid2D temperature_grid(const SceneConfig& s, const PreparedBed& bed, double cell) {
+  Grid2D grid;
+  grid.cell = cell;
+  const double radius = 0.5 * s.container.diameter;
+  grid.nx = static_cast<int>(std::ceil(2.0 * radius / cell));
+  grid.origin_u = -0.5 * cell * grid.nx;
+  grid.origin_v = bed.bottom_height;
+  // From the bottom to two projectile diameters above the surface (ejecta).
+  grid.ny = static_cast<int>(std::ceil((2.0 * s.projectile.diameter - bed.bottom_height) / cell));
+  return grid;
+}
+
+struct StopCheck {
+  double rest_speed, rest_duration, bed_energy_limit, max_time;
+  double below_since = -1.0;
+
+  // Returns a reason to stop, or an empty string.
+  std::string operator()(const Simulation& sim, double t) {
+    if (t >= max_time) return "time limit (stop.max_time)";
+    if (sim.projectile().velocity.norm() >= rest_speed) {
+      below_since = -1.0;
+      return "";
+    }
+    if (below_since < 0.0) below_since = t;
+    if (t - below_since < rest_duration) return "";
+    if (sim.grain_kinetic_energy() > bed_energy_limit) return "";
+    return "projectile at rest and bed calm";
+  }
+};
+
+}  // namespace
+
+double impact_speed_of(const SceneConfig& s) {
+  return s.projectile.impact_speed > 0.0 ? s.projectile.impact_speed
+                                         : std::sqrt(2.0 * s.numerics.gravity * s.projectile.drop_height);
+}
+
+RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed,
+                     const ProgressCallback& progress) {
+  const auto t0 = Clock::now();
+  const double v_p = impact_speed_of(scene);
+  const TimeStepChoice dt = choose_time_step(scene, v_p);
+  ContainerWalls walls{bed.bottom_height, 0.5 * scene.container.diameter, std::nullopt};
+  Simulation sim(bed.grains, walls, ContactModel::from_scene(scene), simulation_settings(scene, dt.time_step));
+  sim.restore_contacts(bed.contacts);
+
+  ProjectileState p = ProjectileState::make(scene.projectile.diameter, scene.projectile.material.density);
+  p.position = Vec3(0.0, touch_height(bed.grains, p.radius), 0.0);
+  p.velocity = Vec3(0.0, -v_p, 0.0);
+  p.angular_velocity = scene.projectile.spin;
+  sim.set_projectile(p);
+
+  RunResult result;
+  result.engine_version = CRATER_VERSION;
+  result.spec_json = scene.spec_json;
+  result.warnings = dt.warnings;
+  result.packing_fraction = bed.packing_fraction;
+  result.bed_height = -bed.bottom_height;
+  result.container_diameter = scene.container.diameter;
+  result.projectile_diameter = scene.projectile.diameter;
+  result.projectile_mass = p.mass;
+
+  const double d_mean = mean_diameter(bed.grains);
+  const double radius = 0.5 * scene.container.diameter;
+  const double map_cell = scene.outputs.height_map_cell_size > 0 ? scene.outputs.height_map_cell_size : 2.0 * d_mean;
+  const double field_cell = scene.outputs.field_cell_size > 0 ? scene.outputs.field_cell_size : 3.0 * d_mean;
+  const double map_radius = radius - max_diameter(bed.grains);
+  result.height_maps.grid = column_grid(radius, map_cell);
+  result.height_maps.initial = surface_height_map(sim.grains(), result.height_maps.grid, map_radius);
+  result.temperature.grid = temperature_grid(scene, bed, field_cell);
+  result.snapshots.push_back(snapshot(sim.grains(), 0, 0.0));
+
+  ProjectileProbe probe(scene.outputs.kinematics_interval, sim.settings().gravity);
+  const double k_v = 0.5 * p.mass * v_p * v_p;
+  StopCheck stop{scene.stop.rest_speed > 0 ? scene.stop.rest_speed : 0.01 * v_p,
+                 scene.stop.rest_duration, scene.stop.bed_energy_ratio * k_v, scene.stop.max_time};
+  double next_field = 0.0, next_progress = scene.outputs.progress_interval;
+  std::string reason;
+  while (reason.empty()) {
+    const double t = sim.time();
+    if (t + 1e-12 >= next_field) {
+      const TemperatureFrame f = granular_temperature_slice(sim.grains(), result.temperature.grid,
+                                                            sim.projectile().position.z());
+      result.temperature.step.push_back(sim.step_count());
+      result.temperature.time.push_back(t);
+      result.temperature.theta.push_back(f.theta);
+      result.temperature.grain_count.push_back(f.grain_count);
+      next_field += scene.outputs.field_interval;
+    }
+    sim.step();
+    probe.observe(sim.projectile(), sim.time(), sim.step_count());
+    if (progress && sim.time() >= next_progress) {
+      std::ostringstream m;
+      m << "depth " << -(sim.projectile().position.y() - p.radius) << " m, V_y "
+        << sim.projectile().velocity.y() << " m/s";
+      progress({"impact", sim.step_count(), sim.time(),
+                std::chrono::duration<double>(Clock::now() - t0).count(),
+                sim.time() / scene.stop.max_time, m.str()});
+      next_progress += scene.outputs.progress_interval;
+    }
+    reason = stop(sim, sim.time());
+  }
+  result.temperature.plane_z = sim.projectile().position.z();
+  result.height_maps.final = surface_height_map(sim.grains(), result.height_maps.grid, map_radius);
+  result.snapshots.push_back(snapshot(sim.grains(), sim.step_count(), sim.time()));
+  result.kinematics = probe.samples();
+  result.observables = projectile_observables(probe, v_p, scene.numerics.gravity, scene.outputs.acceleration_window);
+  result.observables.came_to_rest = reason != "time limit (stop.max_time)";
+  result.crater_profile = azimuthal_profile(result.height_maps, sim.projectile().position.x(),
+                                            sim.projectile().position.z(), map_radius);
+  crater_diameters(result.crater_profile, map_radius, result.observables);
+
+  RunStatistics& st = result.statistics;
+  st.grains = static_cast<std::int64_t>(sim.grains().size());
+  st.steps = sim.step_count();
+  st.time_step = sim.time_step();
+  st.simulated_time = sim.time();
+  st.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  st.particle_steps_per_second = static_cast<double>(st.grains) * static_cast<double>(st.steps) / st.wall_seconds;
+  st.neighbor_rebuilds = sim.list_rebuilds();
+  st.stop_reason = reason;
+  return result;
+}
+
+}  // namespace crater

@@ -1,0 +1,66 @@
+// Verlet list of grain pairs closer than r_i + r_j + skin (a half list: each pair once), built
+// from a cell grid or, for testing, by brute force. Each entry carries its contact history,
+// which is handed over by the grains' global ids when the list is rebuilt, so it survives
+// rebuilds, re-sorting of the grains and (later) their migration between domains.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "crater/contact/contact_history.hpp"
+#include "crater/neighbor/cell_grid.hpp"
+#include "crater/particles.hpp"
+#include "crater/prepared_bed.hpp"
+
+namespace crater {
+
+enum class PairSearch { kCellList, kBruteForce };
+
+class NeighborList {
+ public:
+  explicit NeighborList(double skin = 0.0, PairSearch search = PairSearch::kCellList)
+      : skin_(skin), search_(search) {}
+
+  double skin() const { return skin_; }
+
+  // Rebuilds the pairs of grains [0, n) and keeps every active history.
+  void rebuild(const Particles& grains);
+
+  // True once some grain may have moved far enough to make a pair the list lacks touch:
+  // 2 × (largest displacement since the last build) > skin.
+  bool needs_rebuild(const Particles& grains) const;
+  double max_displacement(const Particles& grains) const;
+
+  // Histories of touching pairs, keyed by global ids (for saving a bed or migrating grains).
+  std::vector<PairContactRecord> active_contacts(const Particles& grains) const;
+  // Puts saved histories onto the matching pairs of the current list.
+  void restore_contacts(const Particles& grains, const std::vector<PairContactRecord>& records);
+
+  // Pair storage (compressed rows): partners of grain i are partner[offset[i] .. offset[i+1]).
+  std::vector<std::size_t> offset;
+  std::vector<std::uint32_t> partner;
+  std::vector<ContactHistory> history;
+  std::vector<std::uint8_t> touching;  // pair overlapped at the last force evaluation
+
+  std::size_t pair_count() const { return partner.size(); }
+  std::int64_t builds() const { return builds_; }
+
+ private:
+  void build_cell_list(const Particles& grains);
+  void build_brute_force(const Particles& grains);
+
+  double skin_;
+  PairSearch search_;
+  CellGrid grid_;
+  std::vector<Vec3> reference_position_;
+  std::int64_t builds_ = 0;
+};
+
+// Key of an unordered grain pair by global ids.
+inline std::uint64_t pair_key(std::int64_t a, std::int64_t b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(a) << 32) ^ static_cast<std::uint64_t>(b);
+}
+
+}  // namespace crater

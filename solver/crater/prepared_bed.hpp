@@ -1,0 +1,34 @@
+// A settled, trimmed bed ready for impacts: grains with all their contact histories.
+// Saved by io/bed_file.hpp so impacts that share a bed spec reuse it.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "crater/contact/contact_history.hpp"
+#include "crater/particles.hpp"
+#include "crater/scene_config.hpp"
+
+namespace crater {
+
+// One grain–grain contact's history, keyed by the grains' global ids (id_a < id_b), so it
+// does not depend on storage order, neighbour lists or rank count.
+struct PairContactRecord {
+  std::int64_t id_a = 0;
+  std::int64_t id_b = 0;
+  ContactHistory history;
+};
+
+struct PreparedBed {
+  Particles grains;                         // positions relative to the surface centre
+  std::vector<PairContactRecord> contacts;  // active grain–grain histories
+  Container container;
+  double bottom_height = 0.0;      // y of the container bottom (negative: below the surface)
+  double packing_fraction = 0.0;   // φ measured in the central region
+  double settled_time = 0.0;       // simulated time spent preparing (s)
+  std::int64_t inserted_grains = 0;  // before trimming
+  std::string bed_spec_json;       // the part of the spec that defines the bed
+};
+
+}  // namespace crater

@@ -1,0 +1,20 @@
+// Random non-overlapping insertion of the size distribution into the cylinder (the paper's
+// "randomly arranged in space"): random sequential addition, largest grains first, into a
+// column whose height gives the requested insertion packing fraction.
+#pragma once
+
+#include <cstdint>
+
+#include "crater/particles.hpp"
+#include "crater/scene_config.hpp"
+
+namespace crater {
+
+// Grains at rest with ids 0..N−1, above a bottom at y = 0, inside radius container/2.
+// Throws std::runtime_error if they cannot be placed below the container's height.
+Particles insert_random_grains(const SceneConfig& scene);
+
+// Height of the insertion column for the requested packing fraction.
+double insertion_height(const SceneConfig& scene);
+
+}  // namespace crater

@@ -1,0 +1,99 @@
+// Plain C++ description of one impact scene. The solver works only on these types; the
+// protobuf spec (proto/crater/v1/scene.proto) is converted by spec/spec_adapter.hpp.
+// SI units throughout; frame of PHYSICS.md (y up, origin at the centre of the bed surface).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "crater/vec3.hpp"
+
+namespace crater {
+
+struct Material {
+  double youngs_modulus = 0.0;  // E (Pa)
+  double poisson_ratio = 0.0;   // ν
+  double density = 0.0;         // ρ (kg/m³)
+};
+
+// Coefficients of one kind of contact (paper's Table III).
+struct PairCoefficients {
+  double restitution = 0.6;       // ε in (0, 1]
+  double friction = 0.5;          // μ (Coulomb)
+  double rolling_friction = 0.0;  // μ_r
+};
+
+// One diameter class of the polydisperse bed (paper's Table I).
+struct SizeClass {
+  double diameter = 0.0;  // m
+  std::int64_t count = 0;  // grains inserted before trimming
+};
+
+struct Container {
+  double diameter = 0.125;  // inner diameter of the steel cylinder (m)
+  double height = 0.2;      // wall height; grains are inserted below it (m)
+};
+
+struct BedPreparation {
+  std::uint64_t seed = 1;
+  double insertion_packing_fraction = 0.3;  // solid fraction of the random cloud before it falls
+  double settling_friction = 0.52;          // μ_gg while settling: sets φ (lower → denser)
+  // Settled when the mean kinetic energy per grain falls below this fraction of m̄ g d̄.
+  double settle_energy_ratio = 1e-4;
+  double max_settle_time = 2.0;  // s of simulated time before settling gives up
+  double relax_time = 0.01;      // s of relaxation with the true friction restored
+  bool trim = true;              // delete grains above the lowest flat height
+  double target_packing_fraction = 0.0;  // 0: none; else a warning when missed by > 0.01
+};
+
+struct Projectile {
+  double diameter = 0.015;
+  Material material;
+  double drop_height = 0.1;   // h: free fall of the projectile's bottom to the surface (m)
+  double impact_speed = 0.0;  // V_p (m/s); when > 0 it overrides drop_height
+  Vec3 spin = Vec3::Zero();   // initial angular velocity (rad/s)
+};
+
+struct Numerics {
+  double time_step = 0.0;           // s; 0: use rayleigh_fraction
+  double rayleigh_fraction = 0.1;   // dt = fraction × Rayleigh time of the smallest grain
+  double skin_fraction = 0.1;       // Verlet skin as a fraction of the largest grain diameter
+  double gravity = 9.81;            // m/s², along −y
+  double max_overlap_fraction = 0.2;  // blow-up when any overlap exceeds this × smaller radius
+};
+
+struct Outputs {
+  double kinematics_interval = 1e-5;   // s between stored projectile samples
+  double field_interval = 1e-3;        // s between granular-temperature slices
+  double field_cell_size = 0.0;        // m; 0: 3 mean grain diameters
+  double height_map_cell_size = 0.0;   // m; 0: 2 mean grain diameters
+  double acceleration_window = 5e-5;   // s; boxcar window for a_y,peak
+  double progress_interval = 5e-3;     // s of simulated time between progress lines
+};
+
+struct StopCriteria {
+  double max_time = 0.2;         // s after first touch
+  double rest_speed = 0.0;       // m/s; 0: 1 % of V_p
+  double rest_duration = 2e-3;   // s the projectile must stay below rest_speed
+  double bed_energy_ratio = 1e-3;  // and bed KE below this × K_v of the projectile
+};
+
+struct SceneConfig {
+  std::string name = "scene";
+  Material grain_material{1e8, 0.3, 2600.0};
+  Material wall_material{2e11, 0.3, 7865.0};
+  PairCoefficients grain_grain{0.6, 0.52, 0.3};
+  PairCoefficients grain_projectile{0.6, 0.5, 0.05};
+  PairCoefficients grain_wall{0.6, 0.5, 0.05};
+  std::vector<SizeClass> size_distribution;
+  Container container;
+  BedPreparation bed;
+  Projectile projectile;
+  Numerics numerics;
+  Outputs outputs;
+  StopCriteria stop;
+  std::string spec_json;  // the submitted spec, stored verbatim in results
+};
+
+}  // namespace crater

@@ -1,0 +1,217 @@
+#include "crater/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+#include "crater/velocity_verlet.hpp"
+
+namespace crater {
+
+Simulation::Simulation(Particles grains, ContainerWalls walls, ContactModel model,
+                       SimulationSettings settings)
+    : grains_(std::move(grains)),
+      walls_(walls),
+      model_(model),
+      settings_(settings),
+      neighbors_(settings.skin, settings.search) {}
+
+void Simulation::step() {
+  if (!ready_) prepare();
+  const double dt = settings_.time_step;
+  kick_and_drift(grains_, dt);
+  kick_and_drift(projectile_, settings_.gravity, dt);
+  if (lists_are_stale()) rebuild_lists();
+  compute_forces();
+  kick(grains_, dt);
+  kick(projectile_, settings_.gravity, dt);
+  time_ += dt;
+  ++step_count_;
+  check_overlaps();
+  if (step_count_ % settings_.health_check_interval == 0) check_health();
+}
+
+void Simulation::run(std::int64_t steps) {
+  for (std::int64_t s = 0; s < steps; ++s) step();
+}
+
+// Forces at the current state, needed by the first half kick (velocity Verlet's set-up).
+void Simulation::prepare() {
+  rebuild_lists();
+  compute_forces();
+  energy_reference_ = energy().total();
+  ready_ = true;
+}
+
+bool Simulation::lists_are_stale() const {
+  const double grain_move = neighbors_.max_displacement(grains_);
+  if (2.0 * grain_move > settings_.skin) return true;
+  if (!projectile_.active) return false;
+  const double projectile_move = (projectile_.position - projectile_neighbors_.reference_position).norm();
+  return grain_move + projectile_move > settings_.skin;
+}
+
+void Simulation::rebuild_lists() {
+  ++list_rebuilds_;
+  const bool sort_now = settings_.sort_every_rebuilds > 0 &&
+                        rebuilds_since_sort_++ % settings_.sort_every_rebuilds == 0;
+  if (sort_now && grains_.size() > 1) {
+    // Spatial sort (cell order) keeps neighbours close in memory; histories follow by id.
+    const std::vector<PairContactRecord> kept = neighbors_.active_contacts(grains_);
+    CellGrid grid;
+    double r_max = 0.0;
+    for (double r : grains_.radius) r_max = std::max(r_max, r);
+    grid.build(grains_.position, grains_.size(), 2.0 * r_max + settings_.skin);
+    const auto& sorted = grid.sorted_points();
+    grains_.permute(std::vector<std::size_t>(sorted.begin(), sorted.end()));
+    neighbors_ = NeighborList(settings_.skin, settings_.search);
+    neighbors_.rebuild(grains_);
+    neighbors_.restore_contacts(grains_, kept);
+  } else {
+    neighbors_.rebuild(grains_);
+  }
+  projectile_neighbors_.rebuild(grains_, projectile_, settings_.skin);
+  // Grains out of the projectile's reach cannot touch it: release any stale history.
+  std::vector<bool> near(grains_.size(), false);
+  for (std::uint32_t i : projectile_neighbors_.grains) near[i] = true;
+  for (std::size_t i = 0; i < grains_.size(); ++i) {
+    if (!near[i]) grains_.projectile_history[i].reset();
+  }
+}
+
+void Simulation::compute_forces() {
+  for (std::size_t i = 0; i < grains_.size(); ++i) {
+    grains_.force[i] = grains_.mass[i] * settings_.gravity;
+    grains_.torque[i].setZero();
+  }
+  stats_ = ContactStatistics{};
+  const double dt = settings_.time_step;
+  add_grain_grain_forces(grains_, neighbors_, model_.grain_grain, dt, stats_);
+  add_wall_forces(grains_, walls_, model_.grain_wall, dt, stats_);
+  add_projectile_forces(grains_, projectile_, projectile_neighbors_, model_.grain_projectile, dt,
+                        stats_);
+}
+
+void Simulation::check_overlaps() const {
+  if (stats_.max_overlap_ratio <= settings_.max_overlap_fraction) return;
+  std::ostringstream msg;
+  msg << "numerical blow-up at step " << step_count_ << " (t = " << time_
+      << " s): a contact overlap reached " << 100.0 * stats_.max_overlap_ratio
+      << " % of a grain radius (limit " << 100.0 * settings_.max_overlap_fraction
+      << " %); the time step " << settings_.time_step
+      << " s is too large for this stiffness and speed";
+  throw NumericalInstability(msg.str());
+}
+
+void Simulation::check_health() {
+  auto finite = [](const Vec3& v) { return v.allFinite(); };
+  const bool grains_finite =
+      std::all_of(grains_.position.begin(), grains_.position.end(), finite) &&
+      std::all_of(grains_.velocity.begin(), grains_.velocity.end(), finite);
+  const bool projectile_finite = finite(projectile_.position) && finite(projectile_.velocity);
+  if (!grains_finite || !projectile_finite) {
+    std::ostringstream msg;
+    msg << "numerical blow-up at step " << step_count_ << " (t = " << time_
+        << " s): non-finite positions or velocities";
+    throw NumericalInstability(msg.str());
+  }
+  // Contacts only dissipate and the walls do no work: mechanical energy cannot grow.
+  const double e = energy().total();
+  if (e > energy_reference_ * (1.0 + settings_.energy_growth_tolerance)) {
+    std::ostringstream msg;
+    msg << "numerical blow-up at step " << step_count_ << " (t = " << time_
+        << " s): mechanical energy grew from " << energy_reference_ << " J to " << e
+        << " J; reduce the time step";
+    throw NumericalInstability(msg.str());
+  }
+}
+
+void Simulation::set_projectile(const ProjectileState& p) {
+  projectile_ = p;
+  ready_ = false;
+}
+
+void Simulation::keep_grains(const std::vector<bool>& keep) {
+  const std::vector<PairContactRecord> kept = neighbors_.active_contacts(grains_);
+  grains_.keep_if(keep);
+  neighbors_ = NeighborList(settings_.skin, settings_.search);
+  neighbors_.rebuild(grains_);
+  neighbors_.restore_contacts(grains_, kept);
+  ready_ = false;
+}
+
+void Simulation::shift_vertically(double dy) {
+  for (auto& x : grains_.position) x.y() += dy;
+  walls_.bottom += dy;
+  if (walls_.lid) *walls_.lid += dy;
+  if (projectile_.active) projectile_.position.y() += dy;
+  ready_ = false;
+  // Positions moved rigidly: a rebuild is forced by prepare(), histories are kept by id.
+}
+
+void Simulation::freeze_grains() {
+  for (auto& v : grains_.velocity) v.setZero();
+  for (auto& w : grains_.angular_velocity) w.setZero();
+  ready_ = false;
+}
+
+void Simulation::restore_contacts(const std::vector<PairContactRecord>& records) {
+  neighbors_.rebuild(grains_);
+  neighbors_.restore_contacts(grains_, records);
+}
+
+double Simulation::grain_kinetic_energy() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < grains_.size(); ++i) {
+    e += 0.5 * grains_.mass[i] * grains_.velocity[i].squaredNorm() +
+         0.5 * grains_.angular_velocity[i].squaredNorm() / grains_.inverse_inertia[i];
+  }
+  return e;
+}
+
+EnergyBreakdown Simulation::energy() const {
+  EnergyBreakdown e;
+  e.kinetic = grain_kinetic_energy();
+  const double g = -settings_.gravity.y();
+  for (std::size_t i = 0; i < grains_.size(); ++i) {
+    e.potential += grains_.mass[i] * g * (grains_.position[i].y() - walls_.bottom);
+  }
+  if (projectile_.active) {
+    e.kinetic += 0.5 * projectile_.mass * projectile_.velocity.squaredNorm() +
+                 0.5 * projectile_.inertia * projectile_.angular_velocity.squaredNorm();
+    e.potential += projectile_.mass * g * (projectile_.position.y() - walls_.bottom);
+  }
+  // Normal springs of grain pairs and walls (tangential springs hold far less, ignored).
+  const auto& nl = neighbors_;
+  for (std::size_t i = 0; i < grains_.size() && nl.offset.size() == grains_.size() + 1; ++i) {
+    for (std::size_t k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
+      const std::uint32_t j = nl.partner[k];
+      const double reach = grains_.radius[i] + grains_.radius[j];
+      const double overlap = reach - (grains_.position[i] - grains_.position[j]).norm();
+      if (overlap > 0.0) {
+        e.elastic += hertz_elastic_energy(overlap, grains_.radius[i] * grains_.radius[j] / reach,
+                                          model_.grain_grain);
+      }
+    }
+  }
+  for (std::size_t i = 0; i < grains_.size(); ++i) {
+    const Vec3& x = grains_.position[i];
+    const double r = grains_.radius[i], m = grains_.mass[i];
+    for (const auto& g_wall : {walls_.bottom_contact(x, r, m), walls_.side_contact(x, r, m),
+                               walls_.lid_contact(x, r, m)}) {
+      if (g_wall) e.elastic += hertz_elastic_energy(g_wall->overlap, r, model_.grain_wall);
+    }
+    if (projectile_.active) {
+      const double reach = r + projectile_.radius;
+      const double overlap = reach - (x - projectile_.position).norm();
+      if (overlap > 0.0) {
+        e.elastic += hertz_elastic_energy(overlap, r * projectile_.radius / reach,
+                                          model_.grain_projectile);
+      }
+    }
+  }
+  return e;
+}
+
+}  // namespace crater

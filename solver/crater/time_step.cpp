@@ -1,0 +1,65 @@
+#include "crater/time_step.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "crater/contact/contact_parameters.hpp"
+
+namespace crater {
+
+double rayleigh_time(double radius, const Material& m) {
+  const double shear_modulus = m.youngs_modulus / (2.0 * (1.0 + m.poisson_ratio));
+  return M_PI * radius * std::sqrt(m.density / shear_modulus) / (0.1631 * m.poisson_ratio + 0.8766);
+}
+
+double hertz_contact_time(double m_c, double r_c, double e_c, double speed) {
+  return 2.87 * std::pow(m_c * m_c / (r_c * e_c * e_c * speed), 0.2);
+}
+
+TimeStepChoice choose_time_step(const SceneConfig& s, double impact_speed) {
+  double d_min = s.size_distribution.front().diameter;
+  for (const auto& c : s.size_distribution) d_min = std::min(d_min, c.diameter);
+  const double r = 0.5 * d_min;
+  const double m = s.grain_material.density * (4.0 / 3.0) * M_PI * r * r * r;
+  const double rp = 0.5 * s.projectile.diameter;
+  const double mp = s.projectile.material.density * (4.0 / 3.0) * M_PI * rp * rp * rp;
+
+  TimeStepChoice c;
+  c.rayleigh_time = rayleigh_time(r, s.grain_material);
+  const double speed = std::max(impact_speed, 1e-3);
+  const auto gp = make_contact_parameters(s.grain_material, s.projectile.material, s.grain_projectile);
+  const auto gg = make_contact_parameters(s.grain_material, s.grain_material, s.grain_grain);
+  c.hertz_time_impact = hertz_contact_time(m * mp / (m + mp), r * rp / (r + rp), gp.effective_youngs, speed);
+  c.hertz_time_grains = hertz_contact_time(0.5 * m, 0.5 * r, gg.effective_youngs, speed);
+  c.time_step = s.numerics.time_step > 0.0 ? s.numerics.time_step
+                                           : s.numerics.rayleigh_fraction * c.rayleigh_time;
+
+  const double hertz = std::min(c.hertz_time_impact, c.hertz_time_grains);
+  const double fraction = c.time_step / c.rayleigh_time;
+  const double steps_per_collision = hertz / c.time_step;
+  std::ostringstream why;
+  if (fraction > kMaxRayleighFraction || steps_per_collision < kMinStepsPerCollision) {
+    why << "numerics.time_step: " << c.time_step << " s is beyond the stable limit: it is "
+        << fraction << " of the Rayleigh time " << c.rayleigh_time << " s (limit "
+        << kMaxRayleighFraction << ") and resolves a collision at the impact speed in "
+        << steps_per_collision << " steps (need at least " << kMinStepsPerCollision
+        << "); use at most " << std::min(kMaxRayleighFraction * c.rayleigh_time, hertz / kMinStepsPerCollision)
+        << " s";
+    throw UnstableTimeStep(why.str());
+  }
+  if (fraction > kWarnRayleighFraction) {
+    why << "time step is " << fraction << " of the Rayleigh time (recommended <= "
+        << kWarnRayleighFraction << ")";
+    c.warnings.push_back(why.str());
+  }
+  if (steps_per_collision < kWarnStepsPerCollision) {
+    std::ostringstream w;
+    w << "a collision at the impact speed lasts only " << steps_per_collision
+      << " time steps (recommended >= " << kWarnStepsPerCollision << ")";
+    c.warnings.push_back(w.str());
+  }
+  return c;
+}
+
+}  // namespace crater

@@ -1,0 +1,40 @@
+# GoogleTest executables, each linked to the libraries it exercises; Python read-back tests
+# use Debian's h5py through /usr/bin/python3.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(crater_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
+  target_compile_options(${name} PRIVATE ${CRATER_WARNINGS})
+  target_compile_definitions(${name} PRIVATE
+    CRATER_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CRATER_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endfunction()
+
+function(crater_py_test name)
+  add_test(NAME ${name} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/${name}.py
+    --source-dir ${PROJECT_SOURCE_DIR} --binary-dir ${PROJECT_BINARY_DIR})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 900 ${ARGN})
+endfunction()
+
+# Spec parsing and validation.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_spec.cpp)
+  crater_test(test_scene_spec crater_spec)
+endif()
+# HDF5 results and prepared-bed files.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_h5md_io.cpp)
+  crater_test(test_h5md_io crater_io)
+endif()
+# Engine tests (contact physics, neighbour lists, integration, bed, impact).
+file(GLOB CRATER_ENGINE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_engine_*.cpp)
+foreach(source ${CRATER_ENGINE_TESTS})
+  get_filename_component(name ${source} NAME_WE)
+  crater_test(${name} crater_engine crater_io crater_spec)
+endforeach()
+# Python end-to-end tests.
+file(GLOB CRATER_PY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/py_*.py)
+foreach(script ${CRATER_PY_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  crater_py_test(${name})
+endforeach()
