@@ -91,7 +91,7 @@ RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed,
   const TimeStepChoice dt = choose_time_step(scene, v_p);
   ContainerWalls walls{bed.bottom_height, 0.5 * scene.container.diameter, std::nullopt};
   Simulation sim(bed.grains, walls, ContactModel::from_scene(scene), simulation_settings(scene, dt.time_step));
-  sim.restore_contacts(bed.contacts);
+  sim.resume(bed.contacts);
 
   ProjectileState p = ProjectileState::make(scene.projectile.diameter, scene.projectile.material.density);
   p.position = Vec3(0.0, touch_height(bed.grains, p.radius), 0.0);

@@ -49,7 +49,7 @@ struct BedPreparation {
 
 struct Projectile {
   double diameter = 0.015;
-  Material material;
+  Material material{2e10, 0.3, 7865.0};  // the paper's steel, E reduced 10×
   double drop_height = 0.1;   // h: free fall of the projectile's bottom to the surface (m)
   double impact_speed = 0.0;  // V_p (m/s); when > 0 it overrides drop_height
   Vec3 spin = Vec3::Zero();   // initial angular velocity (rad/s)

@@ -23,7 +23,7 @@ void Simulation::step() {
   kick_and_drift(grains_, dt);
   kick_and_drift(projectile_, settings_.gravity, dt);
   if (lists_are_stale()) rebuild_lists();
-  compute_forces();
+  compute_forces(dt);
   kick(grains_, dt);
   kick(projectile_, settings_.gravity, dt);
   time_ += dt;
@@ -36,15 +36,20 @@ void Simulation::run(std::int64_t steps) {
   for (std::int64_t s = 0; s < steps; ++s) step();
 }
 
-// Forces at the current state, needed by the first half kick (velocity Verlet's set-up).
+// Velocity Verlet's set-up: lists, and the forces at the current state for the first half kick.
+// The springs are evaluated without advancing their histories, which already belong to the
+// state. A resumed state keeps its stored forces instead (they were computed with the half-step
+// velocities, which are gone), so it continues exactly.
 void Simulation::prepare() {
   rebuild_lists();
-  compute_forces();
+  if (!forces_current_) compute_forces(0.0);
+  forces_current_ = true;
   energy_reference_ = energy().total();
   ready_ = true;
 }
 
 bool Simulation::lists_are_stale() const {
+  if (settings_.rebuild_every_step) return true;
   const double grain_move = neighbors_.max_displacement(grains_);
   if (2.0 * grain_move > settings_.skin) return true;
   if (!projectile_.active) return false;
@@ -80,13 +85,13 @@ void Simulation::rebuild_lists() {
   }
 }
 
-void Simulation::compute_forces() {
+void Simulation::compute_forces(double history_dt) {
   for (std::size_t i = 0; i < grains_.size(); ++i) {
     grains_.force[i] = grains_.mass[i] * settings_.gravity;
     grains_.torque[i].setZero();
   }
   stats_ = ContactStatistics{};
-  const double dt = settings_.time_step;
+  const double dt = history_dt;
   add_grain_grain_forces(grains_, neighbors_, model_.grain_grain, dt, stats_);
   add_wall_forces(grains_, walls_, model_.grain_wall, dt, stats_);
   add_projectile_forces(grains_, projectile_, projectile_neighbors_, model_.grain_projectile, dt,
@@ -132,6 +137,12 @@ void Simulation::set_projectile(const ProjectileState& p) {
   ready_ = false;
 }
 
+void Simulation::resume(const std::vector<PairContactRecord>& records) {
+  restore_contacts(records);
+  forces_current_ = true;
+  ready_ = false;
+}
+
 void Simulation::keep_grains(const std::vector<bool>& keep) {
   const std::vector<PairContactRecord> kept = neighbors_.active_contacts(grains_);
   grains_.keep_if(keep);
@@ -139,6 +150,7 @@ void Simulation::keep_grains(const std::vector<bool>& keep) {
   neighbors_.rebuild(grains_);
   neighbors_.restore_contacts(grains_, kept);
   ready_ = false;
+  forces_current_ = false;
 }
 
 void Simulation::shift_vertically(double dy) {
@@ -147,6 +159,7 @@ void Simulation::shift_vertically(double dy) {
   if (walls_.lid) *walls_.lid += dy;
   if (projectile_.active) projectile_.position.y() += dy;
   ready_ = false;
+  forces_current_ = false;
   // Positions moved rigidly: a rebuild is forced by prepare(), histories are kept by id.
 }
 
@@ -154,11 +167,22 @@ void Simulation::freeze_grains() {
   for (auto& v : grains_.velocity) v.setZero();
   for (auto& w : grains_.angular_velocity) w.setZero();
   ready_ = false;
+  forces_current_ = false;
 }
 
 void Simulation::restore_contacts(const std::vector<PairContactRecord>& records) {
   neighbors_.rebuild(grains_);
   neighbors_.restore_contacts(grains_, records);
+}
+
+void Simulation::clear_contact_histories() {
+  neighbors_ = NeighborList(settings_.skin, settings_.search);
+  neighbors_.rebuild(grains_);
+  for (std::size_t i = 0; i < grains_.size(); ++i) {
+    grains_.bottom_history[i].reset();
+    grains_.side_history[i].reset();
+    grains_.projectile_history[i].reset();
+  }
 }
 
 double Simulation::grain_kinetic_energy() const {

@@ -28,6 +28,7 @@ struct SimulationSettings {
   double skin = 1e-4;
   PairSearch search = PairSearch::kCellList;
   int sort_every_rebuilds = 20;      // spatial re-sort of the grains (0: never)
+  bool rebuild_every_step = false;   // for tests: lists rebuilt each step (same physics)
   double max_overlap_fraction = 0.2; // blow-up when an overlap exceeds this × smaller radius
   int health_check_interval = 200;   // steps between NaN and energy checks
   double energy_growth_tolerance = 0.05;  // relative growth of mechanical energy that is a blow-up
@@ -59,6 +60,7 @@ class Simulation {
   const ProjectileState& projectile() const { return projectile_; }
   const ContainerWalls& walls() const { return walls_; }
   ContactModel& model() { return model_; }
+  const ContactModel& model() const { return model_; }
   const SimulationSettings& settings() const { return settings_; }
   const NeighborList& neighbors() const { return neighbors_; }
   const ContactStatistics& last_contacts() const { return stats_; }
@@ -81,6 +83,11 @@ class Simulation {
   EnergyBreakdown energy() const;
   std::vector<PairContactRecord> active_contacts() const { return neighbors_.active_contacts(grains_); }
   void restore_contacts(const std::vector<PairContactRecord>& records);
+  // Continues a saved state exactly: its histories are restored and its stored forces (those
+  // of its last step) start the next half kick, as if the run had never stopped.
+  void resume(const std::vector<PairContactRecord>& records);
+  // Releases every spring (pairs, walls, projectile); tests use it to show history matters.
+  void clear_contact_histories();
 
   // Forces the next step to rebuild lists and recompute forces first (after outside edits).
   void invalidate() { ready_ = false; }
@@ -89,7 +96,7 @@ class Simulation {
   void prepare();
   bool lists_are_stale() const;
   void rebuild_lists();
-  void compute_forces();
+  void compute_forces(double history_dt);
   void check_overlaps() const;
   void check_health();
 
@@ -105,7 +112,8 @@ class Simulation {
   std::int64_t step_count_ = 0;
   std::int64_t rebuilds_since_sort_ = 0;
   std::int64_t list_rebuilds_ = 0;
-  bool ready_ = false;
+  bool ready_ = false;           // lists built for the current state
+  bool forces_current_ = false;  // grain forces belong to the current state
   double energy_reference_ = 0.0;
 };
 

@@ -1,0 +1,258 @@
+#include "crater/scene_validation.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <string_view>
+
+namespace crater {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kMaxSpeed = 1000.0;         // m/s, impact speed and rest speed
+constexpr double kMaxSpin = 1e5;             // rad/s
+constexpr double kMaxSimulatedTime = 100.0;  // s; caps runaway settings (1e8 steps at 1 µs)
+constexpr std::size_t kMaxNameLength = 200;
+
+// An interval with open or closed ends, printed in the usual notation: "(0, 1]".
+struct Interval {
+  double lo;
+  double hi;
+  bool lo_closed;
+  bool hi_closed;
+
+  static constexpr Interval open(double lo, double hi) { return {lo, hi, false, false}; }
+  static constexpr Interval closed(double lo, double hi) { return {lo, hi, true, true}; }
+  static constexpr Interval left_open(double lo, double hi) { return {lo, hi, false, true}; }
+  static constexpr Interval right_open(double lo, double hi) { return {lo, hi, true, false}; }
+
+  // NaN fails every comparison; infinities are refused even when a bound is derived and huge.
+  bool contains(double x) const {
+    const bool lo_ok = lo_closed ? x >= lo : x > lo;
+    const bool hi_ok = hi_closed ? x <= hi : x < hi;
+    return lo_ok && hi_ok && std::isfinite(x);
+  }
+};
+
+// Bounds are often derived (a needed height, a Rayleigh time): six digits read better there.
+std::string format_bound(double value) {
+  char buffer[32];
+  const auto result =
+      std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, 6);
+  return std::string(buffer, result.ptr);
+}
+
+// Appends rather than `"literal" + std::string`, which trips GCC 12's false -Wrestrict.
+std::string describe(const Interval& range, std::string_view unit) {
+  std::string text("in ");
+  text.append(range.lo_closed ? "[" : "(").append(format_bound(range.lo));
+  text.append(", ").append(format_bound(range.hi)).append(range.hi_closed ? "]" : ")");
+  if (!unit.empty()) text.append(" ").append(unit);
+  return text;
+}
+
+[[noreturn]] void fail(std::string_view field, std::string_view problem) {
+  std::string name(field);
+  throw SpecError(name, name + ": " + std::string(problem));
+}
+
+void check(std::string_view field, double value, const Interval& range, std::string_view unit,
+           std::string_view note = {}) {
+  if (range.contains(value)) return;
+  std::string problem = "must be " + describe(range, unit);
+  if (!note.empty()) problem += " (" + std::string(note) + ")";
+  fail(field, problem + ", got " + format_spec_number(value));
+}
+
+void check_count(std::string_view field, std::int64_t value, std::int64_t lo, std::int64_t hi) {
+  if (value >= lo && value <= hi) return;
+  fail(field, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                  std::to_string(value));
+}
+
+void validate_name(const std::string& name) {
+  if (name.empty()) fail("name", "must not be empty");
+  if (name.size() > kMaxNameLength) {
+    fail("name", "must be at most " + std::to_string(kMaxNameLength) + " bytes, got " +
+                     std::to_string(name.size()));
+  }
+  // Names end up in logs, job listings and file attributes: keep them on one line.
+  for (const char c : name) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      fail("name", "must not contain control characters (newline, tab, ...)");
+    }
+  }
+}
+
+void validate_material(const std::string& prefix, const Material& m) {
+  check(prefix + ".youngs_modulus", m.youngs_modulus, Interval::left_open(0, 1e13), "Pa");
+  check(prefix + ".poisson_ratio", m.poisson_ratio, Interval::open(-1, 0.5), "");
+  check(prefix + ".density", m.density, Interval::left_open(0, 1e5), "kg/m^3");
+}
+
+// SceneConfig gives the projectile no default material: say that rather than "E must be > 0".
+void validate_projectile_material(const Material& m) {
+  if (m.youngs_modulus == 0.0 && m.poisson_ratio == 0.0 && m.density == 0.0) {
+    fail("materials.projectile",
+         "missing: the projectile has no default material (the paper's steel: youngs_modulus "
+         "2e10, poisson_ratio 0.3, density 7865)");
+  }
+  validate_material("materials.projectile", m);
+}
+
+void validate_coefficients(const std::string& prefix, const PairCoefficients& c) {
+  check(prefix + ".restitution", c.restitution, Interval::left_open(0, 1), "");
+  check(prefix + ".friction", c.friction, Interval::closed(0, 10), "");
+  check(prefix + ".rolling_friction", c.rolling_friction, Interval::closed(0, 1), "");
+}
+
+void validate_container(const Container& c) {
+  check("container.diameter", c.diameter, Interval::left_open(0, 100), "m");
+  check("container.height", c.height, Interval::left_open(0, 100), "m");
+}
+
+void validate_size_distribution(const SceneConfig& config) {
+  const auto& classes = config.size_distribution;
+  if (classes.empty()) fail("size_distribution", "must list at least one size class");
+  const double max_diameter = config.container.diameter / 4.0;
+  std::int64_t total = 0;
+  for (std::size_t i = 0; i < classes.size(); ++i) {
+    const std::string prefix = "size_distribution[" + std::to_string(i) + "]";
+    check(prefix + ".diameter", classes[i].diameter, Interval::left_open(0, max_diameter), "m",
+          "at most container.diameter / 4");
+    check_count(prefix + ".count", classes[i].count, 1, kMaxSceneGrains);
+    total += classes[i].count;  // cannot overflow: each term is at most kMaxSceneGrains
+  }
+  if (total > kMaxSceneGrains) {
+    fail("size_distribution", "must hold at most " + std::to_string(kMaxSceneGrains) +
+                                  " grains in total, got " + std::to_string(total));
+  }
+}
+
+void validate_bed(const BedPreparation& bed) {
+  check("bed.insertion_packing_fraction", bed.insertion_packing_fraction,
+        Interval::left_open(0, 0.45), "", "a loose random cloud");
+  check("bed.settling_friction", bed.settling_friction, Interval::closed(0, 10), "");
+  check("bed.settle_energy_ratio", bed.settle_energy_ratio, Interval::open(0, 1), "");
+  check("bed.max_settle_time", bed.max_settle_time, Interval::left_open(0, kMaxSimulatedTime), "s");
+  check("bed.relax_time", bed.relax_time, Interval::closed(0, kMaxSimulatedTime), "s",
+        "0: no relaxation");
+  // 0.74 ≈ π/√18, the densest packing of equal spheres.
+  check("bed.target_packing_fraction", bed.target_packing_fraction, Interval::closed(0, 0.74), "",
+        "0: none");
+}
+
+// The random insertion cloud (grain volume / insertion_packing_fraction) must fit below the
+// container's rim, else the bed cannot even be built.
+void validate_fit(const SceneConfig& config) {
+  double grain_volume = 0.0;
+  for (const SizeClass& c : config.size_distribution) {
+    grain_volume += static_cast<double>(c.count) * std::numbers::pi * std::pow(c.diameter, 3) / 6.0;
+  }
+  const double area = std::numbers::pi * config.container.diameter * config.container.diameter / 4;
+  const double needed = grain_volume / config.bed.insertion_packing_fraction / area;
+  if (config.container.height >= needed) return;
+  fail("container.height",
+       "must be >= " + format_bound(needed) + " m to hold the insertion cloud (grain volume " +
+           format_bound(grain_volume) + " m^3 / bed.insertion_packing_fraction " +
+           format_spec_number(config.bed.insertion_packing_fraction) +
+           " over the container's cross-section), got " +
+           format_spec_number(config.container.height));
+}
+
+double rayleigh_time(const Material& material, double diameter) {
+  const double shear_modulus = material.youngs_modulus / (2.0 * (1.0 + material.poisson_ratio));
+  return std::numbers::pi * (diameter / 2.0) * std::sqrt(material.density / shear_modulus) /
+         (0.1631 * material.poisson_ratio + 0.8766);
+}
+
+void validate_numerics(const SceneConfig& config) {
+  const Numerics& n = config.numerics;
+  check("numerics.gravity", n.gravity, Interval::left_open(0, 1000), "m/s^2");
+  check("numerics.rayleigh_fraction", n.rayleigh_fraction, Interval::left_open(0, 1), "");
+  check("numerics.skin_fraction", n.skin_fraction, Interval::left_open(0, 1), "");
+  check("numerics.max_overlap_fraction", n.max_overlap_fraction, Interval::open(0, 1), "");
+  // A step as long as the Rayleigh time of the smallest grain is unstable for certain.
+  double smallest = kInf;
+  for (const SizeClass& c : config.size_distribution) smallest = std::min(smallest, c.diameter);
+  const double rayleigh = rayleigh_time(config.grain_material, smallest);
+  check("numerics.time_step", n.time_step, Interval::right_open(0, rayleigh), "s",
+        "0: derived; below the Rayleigh time of the smallest grain, " + format_bound(rayleigh) +
+            " s");
+}
+
+void validate_projectile(const SceneConfig& config) {
+  const Projectile& p = config.projectile;
+  check("projectile.diameter", p.diameter, Interval::open(0, config.container.diameter), "m",
+        "smaller than container.diameter");
+  const double max_drop = kMaxSpeed * kMaxSpeed / (2.0 * config.numerics.gravity);
+  check("projectile.drop_height", p.drop_height, Interval::closed(0, max_drop), "m",
+        "V_p = sqrt(2 g h) at most 1000 m/s");
+  check("projectile.impact_speed", p.impact_speed, Interval::closed(0, kMaxSpeed), "m/s",
+        "0: from drop_height");
+  if (p.drop_height == 0.0 && p.impact_speed == 0.0) {
+    fail("projectile.drop_height",
+         "must be > 0 m when projectile.impact_speed is 0 (the impact needs V_p > 0), got 0");
+  }
+  const char* axes[] = {"x", "y", "z"};
+  for (int i = 0; i < 3; ++i) {
+    check(std::string("projectile.spin.") + axes[i], p.spin[i],
+          Interval::closed(-kMaxSpin, kMaxSpin), "rad/s");
+  }
+  if (p.spin.norm() > kMaxSpin) {
+    fail("projectile.spin", "|spin| must be at most " + format_bound(kMaxSpin) + " rad/s, got " +
+                                format_spec_number(p.spin.norm()));
+  }
+}
+
+void validate_outputs(const SceneConfig& config) {
+  const Outputs& o = config.outputs;
+  const Interval interval = Interval::left_open(0, kMaxSimulatedTime);
+  check("outputs.kinematics_interval", o.kinematics_interval, interval, "s");
+  check("outputs.field_interval", o.field_interval, interval, "s");
+  check("outputs.acceleration_window", o.acceleration_window, interval, "s");
+  check("outputs.progress_interval", o.progress_interval, interval, "s");
+  const Interval cell = Interval::closed(0, config.container.diameter);
+  const char* note = "0: derived from the mean grain diameter; at most container.diameter";
+  check("outputs.field_cell_size", o.field_cell_size, cell, "m", note);
+  check("outputs.height_map_cell_size", o.height_map_cell_size, cell, "m", note);
+}
+
+void validate_stop(const StopCriteria& s) {
+  check("stop.max_time", s.max_time, Interval::left_open(0, kMaxSimulatedTime), "s");
+  check("stop.rest_speed", s.rest_speed, Interval::closed(0, kMaxSpeed), "m/s", "0: 1 % of V_p");
+  check("stop.rest_duration", s.rest_duration, Interval::left_open(0, s.max_time), "s",
+        "at most stop.max_time");
+  check("stop.bed_energy_ratio", s.bed_energy_ratio, Interval::left_open(0, 1), "");
+}
+
+}  // namespace
+
+std::string format_spec_number(double value) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
+void validate_scene(const SceneConfig& config) {
+  validate_name(config.name);
+  validate_material("materials.grain", config.grain_material);
+  validate_projectile_material(config.projectile.material);
+  validate_material("materials.wall", config.wall_material);
+  validate_coefficients("coefficients.grain_grain", config.grain_grain);
+  validate_coefficients("coefficients.grain_projectile", config.grain_projectile);
+  validate_coefficients("coefficients.grain_wall", config.grain_wall);
+  // Later checks use the container, the grains and gravity as bounds, so those come first.
+  validate_container(config.container);
+  validate_size_distribution(config);
+  validate_bed(config.bed);
+  validate_fit(config);
+  validate_numerics(config);
+  validate_projectile(config);
+  validate_outputs(config);
+  validate_stop(config.stop);
+}
+
+}  // namespace crater

@@ -1,0 +1,137 @@
+// Neighbour search and contact history: the cell list finds exactly the pairs an O(N²) search
+// finds, and histories survive rebuilds and re-sorting (the same trajectory either way).
+#include <gtest/gtest.h>
+
+#include <random>
+#include <set>
+#include <utility>
+
+#include "crater/neighbor/neighbor_list.hpp"
+#include "crater/time_step.hpp"
+#include "engine_test_support.hpp"
+
+namespace crater {
+namespace {
+
+using testing::kSand;
+
+// A polydisperse cloud (diameters 0.6–1.4 mm, overlaps allowed) in a 1 cm box.
+Particles random_polydisperse_cloud(int n, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> pos(0.0, 0.01), diameter(6e-4, 1.4e-3);
+  Particles g;
+  for (int i = 0; i < n; ++i) g.add(i, Vec3(pos(rng), pos(rng), pos(rng)), 0.5 * diameter(rng), 2600);
+  return g;
+}
+
+std::set<std::pair<std::int64_t, std::int64_t>> pairs_of(const NeighborList& list, const Particles& g) {
+  std::set<std::pair<std::int64_t, std::int64_t>> pairs;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    for (std::size_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+      const auto a = g.id[i], b = g.id[list.partner[k]];
+      EXPECT_TRUE(pairs.emplace(std::min(a, b), std::max(a, b)).second) << "pair listed twice";
+    }
+  }
+  return pairs;
+}
+
+TEST(NeighborList, CellListFindsExactlyTheBruteForcePairs) {
+  for (unsigned seed : {1u, 2u, 3u}) {
+    const Particles g = random_polydisperse_cloud(3000, seed);
+    for (double skin : {0.0, 1e-4, 3e-4}) {
+      NeighborList cells(skin, PairSearch::kCellList), brute(skin, PairSearch::kBruteForce);
+      cells.rebuild(g);
+      brute.rebuild(g);
+      const auto found = pairs_of(cells, g), expected = pairs_of(brute, g);
+      EXPECT_GT(expected.size(), 1000u);
+      EXPECT_EQ(found, expected) << "seed " << seed << ", skin " << skin;
+    }
+  }
+}
+
+// A small polydisperse heap poured into a container with friction and rolling resistance, so
+// that many contacts carry tangential and rolling history across rebuilds.
+Simulation pour(PairSearch search, bool rebuild_every_step, int sort_every) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Particles g;
+  // A loose lattice (spacing 1.6 mm > largest diameter) inside the cylinder, random velocities.
+  for (int layer = 0; static_cast<int>(g.size()) < 400; ++layer) {
+    for (int a = -3; a <= 3; ++a) {
+      for (int c = -3; c <= 3; ++c) {
+        const Vec3 x(1.6e-3 * a, 1e-3 + 1.6e-3 * layer, 1.6e-3 * c);
+        if (x.x() * x.x() + x.z() * x.z() > 5e-3 * 5e-3 || g.size() >= 400) continue;
+        g.add(static_cast<std::int64_t>(g.size()), x, 0.5e-3 * (0.6 + 0.8 * unit(rng)), 2600);
+        g.velocity.back() = Vec3(unit(rng) - 0.5, -unit(rng), unit(rng) - 0.5) * 0.2;
+      }
+    }
+  }
+  // Strong gravity packs the heap within a few thousand steps.
+  SimulationSettings s = testing::settings(0.1 * rayleigh_time(0.3e-3, kSand), 500.0, 1e-4);
+  s.search = search;
+  s.rebuild_every_step = rebuild_every_step;
+  s.sort_every_rebuilds = sort_every;
+  const ContactModel model = testing::uniform_model(kSand, testing::kSteel, {0.6, 0.5, 0.3});
+  return Simulation(g, ContainerWalls{0.0, 6e-3, std::nullopt}, model, s);
+}
+
+std::vector<Vec3> positions_by_id(const Particles& g) {
+  std::vector<Vec3> x(g.size());
+  for (std::size_t i = 0; i < g.size(); ++i) x[static_cast<std::size_t>(g.id[i])] = g.position[i];
+  return x;
+}
+
+// The packed heap continued under other list settings, from its saved state and histories.
+Simulation continue_with(const Simulation& packed, PairSearch search, bool rebuild_every_step,
+                         int sort_every) {
+  SimulationSettings s = packed.settings();
+  s.search = search;
+  s.rebuild_every_step = rebuild_every_step;
+  s.sort_every_rebuilds = sort_every;
+  Simulation sim(packed.grains(), packed.walls(), packed.model(), s);
+  sim.resume(packed.active_contacts());
+  return sim;
+}
+
+double largest_difference(const Particles& a, const Particles& b) {
+  const auto xa = positions_by_id(a), xb = positions_by_id(b);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < xa.size(); ++i) worst = std::max(worst, (xa[i] - xb[i]).norm());
+  return worst;
+}
+
+TEST(ContactHistory, SurvivesRebuildsAndResorting) {
+  Simulation packed = pour(PairSearch::kCellList, false, 20);
+  packed.run(10000);
+  ASSERT_GT(packed.active_contacts().size(), 200u);  // history really is in play
+  Simulation by_skin = continue_with(packed, PairSearch::kCellList, false, 20);
+  Simulation every_step = continue_with(packed, PairSearch::kCellList, true, 0);
+  Simulation brute = continue_with(packed, PairSearch::kBruteForce, false, 3);
+  const int steps = 400;
+  packed.run(steps);
+  by_skin.run(steps);
+  every_step.run(steps);
+  brute.run(steps);
+  ASSERT_EQ(every_step.list_rebuilds(), steps + 1);
+  ASSERT_GT(brute.list_rebuilds(), 2);
+  // Only the order of summation differs, so all agree to rounding: 1e-12 of a grain radius
+  // (the grains move about 1e-5 of a radius per step here).
+  const double tolerance = 1e-12 * 5e-4;
+  EXPECT_LT(largest_difference(packed.grains(), by_skin.grains()), tolerance);
+  EXPECT_LT(largest_difference(packed.grains(), every_step.grains()), tolerance);
+  EXPECT_LT(largest_difference(packed.grains(), brute.grains()), tolerance);
+}
+
+// Dropping the histories changes the trajectory by far more: the comparison above can fail.
+TEST(ContactHistory, LosingHistoryIsDetectable) {
+  Simulation packed = pour(PairSearch::kCellList, false, 20);
+  packed.run(10000);
+  Simulation lost = continue_with(packed, PairSearch::kCellList, false, 20);
+  lost.clear_contact_histories();
+  packed.run(400);
+  lost.run(400);
+  EXPECT_GT(largest_difference(packed.grains(), lost.grains()), 1e-3 * 5e-4);
+}
+
+}  // namespace
+}  // namespace crater
