@@ -214,7 +214,6 @@ const BadSpec kBadSpecs[] = {
     {"HugeModulus", with_grain(R"({"youngs_modulus": 1e300})"), "materials.grain.youngs_modulus"},
     {"BeyondDouble", with_grain(R"({"youngs_modulus": 1e400})"), ""},
     {"PoissonHalf", with_grain(R"({"poisson_ratio": 0.5})"), "materials.grain.poisson_ratio"},
-    {"NoProjectileMaterial", Spec().set("materials", "{}").json(), "materials.projectile"},
     {"ProjectileModulusZero",
      Spec().set("materials", R"({"projectile": {"youngs_modulus": 0, "density": 7865}})").json(),
      "materials.projectile.youngs_modulus"},

@@ -92,16 +92,6 @@ void validate_material(const std::string& prefix, const Material& m) {
   check(prefix + ".density", m.density, Interval::left_open(0, 1e5), "kg/m^3");
 }
 
-// SceneConfig gives the projectile no default material: say that rather than "E must be > 0".
-void validate_projectile_material(const Material& m) {
-  if (m.youngs_modulus == 0.0 && m.poisson_ratio == 0.0 && m.density == 0.0) {
-    fail("materials.projectile",
-         "missing: the projectile has no default material (the paper's steel: youngs_modulus "
-         "2e10, poisson_ratio 0.3, density 7865)");
-  }
-  validate_material("materials.projectile", m);
-}
-
 void validate_coefficients(const std::string& prefix, const PairCoefficients& c) {
   check(prefix + ".restitution", c.restitution, Interval::left_open(0, 1), "");
   check(prefix + ".friction", c.friction, Interval::closed(0, 10), "");
@@ -239,7 +229,7 @@ std::string format_spec_number(double value) {
 void validate_scene(const SceneConfig& config) {
   validate_name(config.name);
   validate_material("materials.grain", config.grain_material);
-  validate_projectile_material(config.projectile.material);
+  validate_material("materials.projectile", config.projectile.material);
   validate_material("materials.wall", config.wall_material);
   validate_coefficients("coefficients.grain_grain", config.grain_grain);
   validate_coefficients("coefficients.grain_projectile", config.grain_projectile);

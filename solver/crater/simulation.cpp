@@ -185,6 +185,23 @@ void Simulation::clear_contact_histories() {
   }
 }
 
+namespace {
+template <class T>
+std::size_t bytes_of(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
+}  // namespace
+
+std::size_t Simulation::memory_bytes() const {
+  const Particles& g = grains_;
+  return bytes_of(g.id) + bytes_of(g.position) + bytes_of(g.velocity) + bytes_of(g.angular_velocity) +
+         bytes_of(g.force) + bytes_of(g.torque) + bytes_of(g.radius) + bytes_of(g.mass) +
+         bytes_of(g.inverse_mass) + bytes_of(g.inverse_inertia) + bytes_of(g.bottom_history) +
+         bytes_of(g.side_history) + bytes_of(g.projectile_history) + bytes_of(neighbors_.offset) +
+         bytes_of(neighbors_.partner) + bytes_of(neighbors_.history) + bytes_of(neighbors_.touching) +
+         neighbors_.reference_bytes() + bytes_of(projectile_neighbors_.grains);
+}
+
 double Simulation::grain_kinetic_energy() const {
   double e = 0.0;
   for (std::size_t i = 0; i < grains_.size(); ++i) {

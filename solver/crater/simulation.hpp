@@ -80,6 +80,8 @@ class Simulation {
   void freeze_grains();
 
   double grain_kinetic_energy() const;
+  // Bytes held by the grain arrays and the neighbour lists (the engine's own footprint).
+  std::size_t memory_bytes() const;
   EnergyBreakdown energy() const;
   std::vector<PairContactRecord> active_contacts() const { return neighbors_.active_contacts(grains_); }
   void restore_contacts(const std::vector<PairContactRecord>& records);

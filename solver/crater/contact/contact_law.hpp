@@ -33,7 +33,8 @@ struct ContactOutcome {
   double normal_force;
 };
 
-inline ContactOutcome evaluate_contact(const ContactGeometry& g, const BodyMotion& i,
+// Inlined into the pair loops: it is the innermost, hottest code of the engine.
+[[gnu::always_inline]] inline ContactOutcome evaluate_contact(const ContactGeometry& g, const BodyMotion& i,
                                        const BodyMotion& j, const ContactParameters& p,
                                        ContactHistory& history, double dt) {
   const Vec3& n = g.normal;
@@ -45,7 +46,7 @@ inline ContactOutcome evaluate_contact(const ContactGeometry& g, const BodyMotio
 
   const Vec3 tangential_velocity = relative_velocity - normal_speed * n;
   const Vec3 ft = mindlin_tangential_force(history.shear, n, tangential_velocity, fn.contact_length,
-                                           g.m_c, fn.magnitude, p, dt);
+                                           fn.damping_root, fn.magnitude, p, dt);
   const Vec3 rolling =
       rolling_resistance_torque(history.rolling, n, i.angular_velocity - j.angular_velocity,
                                 fn.stiffness, g.r_c, fn.magnitude, p, dt);

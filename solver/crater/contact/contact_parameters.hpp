@@ -14,6 +14,10 @@ struct ContactParameters {
   double damping_factor = 0.0;    // −2√(5/6) β ≥ 0, with β = ln ε / √(ln² ε + π²)
   double friction = 0.0;          // μ
   double rolling_friction = 0.0;  // μ_r
+  // Derived once so that the damping coefficients cost one square root per contact:
+  // γ_n = damping_factor √(2 E_c) √(a m_c) and γ_t = damping_factor √(8 G_c) √(a m_c), a = √(r_c δ_n).
+  double normal_damping_scale = 0.0;      // damping_factor √(2 E_c)
+  double tangential_damping_scale = 0.0;  // damping_factor √(8 G_c)
 };
 
 inline double damping_ratio_beta(double restitution) {
@@ -35,6 +39,8 @@ inline ContactParameters make_contact_parameters(const Material& a, const Materi
   p.damping_factor = -2.0 * std::sqrt(5.0 / 6.0) * damping_ratio_beta(coefficients.restitution);
   p.friction = coefficients.friction;
   p.rolling_friction = coefficients.rolling_friction;
+  p.normal_damping_scale = p.damping_factor * std::sqrt(2.0 * p.effective_youngs);
+  p.tangential_damping_scale = p.damping_factor * std::sqrt(8.0 * p.effective_shear);
   return p;
 }
 

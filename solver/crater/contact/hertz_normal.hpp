@@ -13,7 +13,8 @@ namespace crater {
 struct NormalForce {
   double magnitude = 0.0;       // along the normal, positive repulsive (N)
   double stiffness = 0.0;       // κ_n (N/m), the secant stiffness F_elastic / δ_n
-  double contact_length = 0.0;  // √(r_c δ_n), shared by the tangential and rolling laws
+  double contact_length = 0.0;  // a = √(r_c δ_n), shared by the tangential and rolling laws
+  double damping_root = 0.0;    // √(a m_c), shared with the tangential damping
 };
 
 inline NormalForce hertz_normal_force(double overlap, double overlap_rate, double r_c, double m_c,
@@ -21,8 +22,8 @@ inline NormalForce hertz_normal_force(double overlap, double overlap_rate, doubl
   NormalForce out;
   out.contact_length = std::sqrt(r_c * overlap);
   out.stiffness = (4.0 / 3.0) * p.effective_youngs * out.contact_length;
-  const double damping =
-      p.damping_factor * std::sqrt(2.0 * p.effective_youngs * out.contact_length * m_c);
+  out.damping_root = std::sqrt(out.contact_length * m_c);
+  const double damping = p.normal_damping_scale * out.damping_root;  // γ_n
   out.magnitude = out.stiffness * overlap + damping * overlap_rate;
   return out;
 }

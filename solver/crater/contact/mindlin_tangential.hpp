@@ -23,13 +23,14 @@ inline void rotate_into_tangent_plane(Vec3& history, const Vec3& normal) {
 }
 
 // Returns the tangential force on body i; `shear` is updated in place.
+// contact_length is a = √(r_c δ_n) and damping_root √(a m_c), both from the normal law.
 inline Vec3 mindlin_tangential_force(Vec3& shear, const Vec3& normal, const Vec3& tangential_velocity,
-                                     double contact_length, double m_c, double normal_force,
+                                     double contact_length, double damping_root, double normal_force,
                                      const ContactParameters& p, double dt) {
   rotate_into_tangent_plane(shear, normal);
   shear += tangential_velocity * dt;
-  const double stiffness = 8.0 * p.effective_shear * contact_length;
-  const double damping = p.damping_factor * std::sqrt(stiffness * m_c);
+  const double stiffness = 8.0 * p.effective_shear * contact_length;  // κ_t
+  const double damping = p.tangential_damping_scale * damping_root;   // γ_t = −2√(5/6)β√(κ_t m_c)
   Vec3 force = -stiffness * shear - damping * tangential_velocity;
   const double limit = p.friction * std::max(normal_force, 0.0);
   const double force_sq = force.squaredNorm();

@@ -45,6 +45,7 @@ class NeighborList {
 
   std::size_t pair_count() const { return partner.size(); }
   std::int64_t builds() const { return builds_; }
+  std::size_t reference_bytes() const { return reference_position_.capacity() * sizeof(Vec3); }
 
  private:
   void build_cell_list(const Particles& grains);

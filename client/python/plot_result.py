@@ -1,0 +1,114 @@
+"""Plots of one impact result (the pictures the paper shows), written as PNG files:
+  kinematics.png   a_y/g and V_y against t (t = 0 at first touch)
+  temperature.png  granular temperature θ on the vertical slice through the projectile axis
+  crater.png       surface height change seen from above, and its azimuthal profile with D_c, D_0
+
+usage: plot_result.py RESULT.h5 [--out DIR]
+"""
+import argparse
+import json
+import pathlib
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+G = 9.81
+
+
+def summary_of(f):
+    return {k: f["observables/summary"][k][()] for k in f["observables/summary"]}
+
+
+def plot_kinematics(f, out):
+    t = f["observables/projectile/velocity/time"][:]
+    v = f["observables/projectile/velocity/value"][:]
+    a = f["observables/projectile/acceleration/value"][:]
+    s = summary_of(f)
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    ax1.plot(1e3 * t, a[:, 1] / G, lw=0.8, color="tab:red")
+    ax1.axhline(0, color="0.6", lw=0.5)
+    ax1.set_ylabel(r"$a_y / g$")
+    ax1.set_title(f"projectile: $V_p$ = {s['impact_speed']:.2f} m/s, "
+                  f"$\\delta$ = {1e3 * s['penetration_depth']:.1f} mm, "
+                  f"$t_c$ = {1e3 * s['stopping_time']:.1f} ms")
+    ax2.plot(1e3 * t, v[:, 1], lw=1.0, color="tab:blue")
+    ax2.axhline(0, color="0.6", lw=0.5)
+    ax2.axvline(1e3 * s["stopping_time"], color="k", ls="--", lw=0.8, label="$t_c$")
+    ax2.set_ylabel(r"$V_y$ (m/s)")
+    ax2.set_xlabel("t (ms)")
+    ax2.legend()
+    fig.tight_layout()
+    fig.savefig(out / "kinematics.png", dpi=120)
+    plt.close(fig)
+
+
+def plot_temperature(f, out, frames=4):
+    g = f["observables/granular_temperature_slice"]
+    theta, times = g["value"], g["time"][:]
+    origin, cell = g.attrs["origin"], float(g.attrs["cell_size"])
+    ny, nx = theta.shape[1], theta.shape[2]
+    extent = 1e3 * np.array([origin[0], origin[0] + nx * cell, origin[1], origin[1] + ny * cell])
+    picks = np.unique(np.linspace(1, len(times) - 1, frames).astype(int)) if len(times) > 1 else [0]
+    vmax = max(float(np.max(theta[k])) for k in picks) or 1.0
+    fig, axes = plt.subplots(1, len(picks), figsize=(3.2 * len(picks) + 1, 3.4), squeeze=False)
+    for ax, k in zip(axes[0], picks):
+        im = ax.imshow(theta[k], origin="lower", extent=extent, cmap="inferno", vmin=0, vmax=vmax)
+        ax.set_title(f"t = {1e3 * times[k]:.1f} ms")
+        ax.set_xlabel("x (mm)")
+    axes[0][0].set_ylabel("y (mm)")
+    fig.colorbar(im, ax=axes[0].tolist(), label=r"$\theta$ (m$^2$/s$^2$)")
+    fig.savefig(out / "temperature.png", dpi=120, bbox_inches="tight")
+    plt.close(fig)
+
+
+def plot_crater(f, out):
+    hm = f["observables/height_map"]
+    change = hm["final"][:] - hm["initial"][:]
+    origin, cell = hm.attrs["origin"], float(hm.attrs["cell_size"])
+    nz, nx = change.shape
+    extent = 1e3 * np.array([origin[0], origin[0] + nx * cell, origin[1], origin[1] + nz * cell])
+    r = f["observables/crater_profile/radius"][:]
+    dh = f["observables/crater_profile/height_change"][:]
+    s = summary_of(f)
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
+    lim = np.nanmax(np.abs(change)) or 1.0
+    im = ax1.imshow(1e3 * change, origin="lower", extent=extent, cmap="RdBu_r",
+                    vmin=-1e3 * lim, vmax=1e3 * lim)
+    ax1.set_xlabel("x (mm)")
+    ax1.set_ylabel("z (mm)")
+    ax1.set_title("surface height change (top view)")
+    fig.colorbar(im, ax=ax1, label="height change (mm)")
+    ax2.plot(1e3 * r, 1e3 * dh, "o-", ms=3)
+    ax2.axhline(0, color="0.6", lw=0.5)
+    ax2.axvline(0.5e3 * s["crater_diameter"], color="tab:red", ls="--",
+                label=f"$D_c/2$ (rim), $D_c$ = {1e3 * s['crater_diameter']:.1f} mm")
+    ax2.axvline(0.5e3 * s["crater_diameter_zero"], color="tab:green", ls=":",
+                label=f"$D_0/2$, $D_0$ = {1e3 * s['crater_diameter_zero']:.1f} mm")
+    ax2.set_xlabel("distance from the projectile axis (mm)")
+    ax2.set_ylabel("azimuthal mean height change (mm)")
+    ax2.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "crater.png", dpi=120)
+    plt.close(fig)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("result")
+    parser.add_argument("--out", default=None)
+    args = parser.parse_args()
+    out = pathlib.Path(args.out or pathlib.Path(args.result).parent)
+    out.mkdir(parents=True, exist_ok=True)
+    with h5py.File(args.result, "r") as f:
+        plot_kinematics(f, out)
+        plot_temperature(f, out)
+        plot_crater(f, out)
+    print(json.dumps({"plots": [str(out / n) for n in ("kinematics.png", "temperature.png", "crater.png")]}))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,288 @@
+#include "crater/io/bed_file.hpp"
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "crater/io/atomic_output.hpp"
+#include "crater/io/hdf5_error.hpp"
+#include "crater/io/hdf5_file.hpp"
+#include "crater/io/hdf5_read.hpp"
+#include "crater/io/hdf5_write.hpp"
+
+namespace crater::io {
+namespace {
+
+constexpr const char* kFormatName = "crater prepared bed";
+
+// The three per-grain histories of contacts with the bottom, side wall and projectile.
+struct HistoryField {
+  const char* group;
+  std::vector<ContactHistory> Particles::*member;
+};
+constexpr HistoryField kHistories[] = {{"bottom_history", &Particles::bottom_history},
+                                       {"side_history", &Particles::side_history},
+                                       {"projectile_history", &Particles::projectile_history}};
+
+struct VectorField {
+  const char* name;
+  std::vector<Vec3> Particles::*member;
+  const char* unit;
+};
+constexpr VectorField kVectorFields[] = {
+    {"position", &Particles::position, "m"},
+    {"velocity", &Particles::velocity, "m s-1"},
+    {"angular_velocity", &Particles::angular_velocity, "rad s-1"},
+    {"force", &Particles::force, "N"},
+    {"torque", &Particles::torque, "N m"}};
+
+struct ScalarField {
+  const char* name;
+  std::vector<double> Particles::*member;
+  const char* unit;
+};
+constexpr ScalarField kScalarFields[] = {
+    {"radius", &Particles::radius, "m"},
+    {"mass", &Particles::mass, "kg"},
+    {"inverse_mass", &Particles::inverse_mass, "kg-1"},
+    {"inverse_inertia", &Particles::inverse_inertia, "kg-1 m-2"}};
+
+// ---- saving -------------------------------------------------------------------------------
+
+void require_length(std::size_t actual, std::size_t expected, const std::string& what) {
+  if (actual != expected) {
+    throw std::runtime_error(what + " has " + std::to_string(actual) + " entries, expected " +
+                             std::to_string(expected) + " (one per grain)");
+  }
+}
+
+void check_lengths(const Particles& g) {
+  const std::size_t n = g.id.size();
+  for (const VectorField& f : kVectorFields) require_length((g.*f.member).size(), n, f.name);
+  for (const ScalarField& f : kScalarFields) require_length((g.*f.member).size(), n, f.name);
+  for (const HistoryField& h : kHistories) require_length((g.*h.member).size(), n, h.group);
+}
+
+void write_vectors(hid_t group, const char* name, const std::vector<Vec3>& vectors,
+                   const char* unit) {
+  set_unit(write_vec3_array(group, name, vectors).get(), unit);
+}
+
+template <class Record>
+void write_histories(hid_t group, const std::vector<Record>& records, auto history_of) {
+  std::vector<Vec3> shear;
+  std::vector<Vec3> rolling;
+  shear.reserve(records.size());
+  rolling.reserve(records.size());
+  for (const Record& record : records) {
+    shear.push_back(history_of(record).shear);
+    rolling.push_back(history_of(record).rolling);
+  }
+  write_vectors(group, "shear", shear, "m");
+  write_vectors(group, "rolling", rolling, "rad");
+}
+
+void write_grains(hid_t file, const Particles& g) {
+  Hdf5Handle grains = create_group(file, "grains");
+  write_vector(grains.get(), "id", g.id);
+  for (const VectorField& f : kVectorFields)
+    write_vectors(grains.get(), f.name, g.*f.member, f.unit);
+  for (const ScalarField& f : kScalarFields) {
+    set_unit(write_vector(grains.get(), f.name, g.*f.member).get(), f.unit);
+  }
+  for (const HistoryField& h : kHistories) {
+    Hdf5Handle group = create_group(grains.get(), h.group);
+    write_histories(group.get(), g.*h.member, [](const ContactHistory& c) { return c; });
+  }
+}
+
+void write_contacts(hid_t file, const std::vector<PairContactRecord>& contacts) {
+  Hdf5Handle group = create_group(file, "contacts");
+  std::vector<std::int64_t> id_a;
+  std::vector<std::int64_t> id_b;
+  for (const PairContactRecord& c : contacts) {
+    id_a.push_back(c.id_a);
+    id_b.push_back(c.id_b);
+  }
+  write_vector(group.get(), "id_a", id_a);
+  write_vector(group.get(), "id_b", id_b);
+  write_histories(group.get(), contacts,
+                  [](const PairContactRecord& c) -> const ContactHistory& { return c.history; });
+}
+
+void write_bed_file(const std::filesystem::path& path, const PreparedBed& bed) {
+  Hdf5Handle file = create_file(path);
+  const hid_t f = file.get();
+  write_fixed_string_attribute(f, "format", kFormatName);
+  write_attribute(f, "format_version", kPreparedBedFormatVersion);
+  write_grains(f, bed.grains);
+  write_contacts(f, bed.contacts);
+  Hdf5Handle container = create_group(f, "container");
+  set_unit(write_scalar(container.get(), "diameter", bed.container.diameter).get(), "m");
+  set_unit(write_scalar(container.get(), "height", bed.container.height).get(), "m");
+  set_unit(write_scalar(f, "bottom_height", bed.bottom_height).get(), "m");
+  write_scalar(f, "packing_fraction", bed.packing_fraction);
+  set_unit(write_scalar(f, "settled_time", bed.settled_time).get(), "s");
+  write_scalar(f, "inserted_grains", bed.inserted_grains);
+  write_string(f, "bed_spec_json", bed.bed_spec_json);
+  check_status(file.close(), "cannot close (flush) '" + path.string() + "'");
+}
+
+// ---- loading ------------------------------------------------------------------------------
+
+void require_finite(const std::vector<double>& values, const std::string& path) {
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (!std::isfinite(values[i])) {
+      throw std::runtime_error("dataset '" + path + "' holds a non-finite value at index " +
+                               std::to_string(i));
+    }
+  }
+}
+
+void require_dims(const Dims& actual, const Dims& expected, const std::string& path) {
+  if (actual == expected) return;
+  auto text = [](const Dims& dims) {
+    std::string s;
+    for (hsize_t d : dims) s += "[" + std::to_string(d) + "]";
+    return s.empty() ? std::string("[] (scalar)") : s;
+  };
+  throw std::runtime_error("dataset '" + path + "' has shape " + text(actual) + ", expected " +
+                           text(expected));
+}
+
+std::vector<double> read_doubles(hid_t file, const std::string& path, const Dims& dims) {
+  Hdf5Array<double> array = read_array<double>(file, path);
+  require_dims(array.dims, dims, path);
+  require_finite(array.values, path);
+  return std::move(array.values);
+}
+
+std::vector<Vec3> read_vectors(hid_t file, const std::string& path, std::size_t n) {
+  const std::vector<double> flat = read_doubles(file, path, {n, 3});
+  std::vector<Vec3> vectors(n);
+  for (std::size_t i = 0; i < n; ++i)
+    vectors[i] = Vec3(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
+  return vectors;
+}
+
+std::vector<ContactHistory> read_histories(hid_t file, const std::string& group, std::size_t n) {
+  const std::vector<Vec3> shear = read_vectors(file, group + "/shear", n);
+  const std::vector<Vec3> rolling = read_vectors(file, group + "/rolling", n);
+  std::vector<ContactHistory> histories(n);
+  for (std::size_t i = 0; i < n; ++i) histories[i] = ContactHistory{shear[i], rolling[i]};
+  return histories;
+}
+
+std::vector<std::int64_t> read_ids(hid_t file, const std::string& path) {
+  Hdf5Array<std::int64_t> ids = read_array<std::int64_t>(file, path);
+  if (ids.dims.size() != 1) require_dims(ids.dims, {ids.values.size()}, path);
+  return std::move(ids.values);
+}
+
+void require_positive(const std::vector<double>& values, const std::string& path) {
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (!(values[i] > 0.0)) {
+      throw std::runtime_error("dataset '" + path + "' holds a non-positive value at index " +
+                               std::to_string(i));
+    }
+  }
+}
+
+void check_format(hid_t file) {
+  if (H5Aexists(file, "format") <= 0) {
+    throw std::runtime_error("no 'format' attribute on '/': not a prepared-bed file");
+  }
+  const std::string format = read_string_attribute(file, "format");
+  if (format != kFormatName) {
+    throw std::runtime_error("attribute 'format' is '" + format + "', expected '" + kFormatName +
+                             "': not a prepared-bed file");
+  }
+  const int version = read_scalar_attribute<int>(file, "format_version");
+  if (version != kPreparedBedFormatVersion) {
+    throw std::runtime_error("format_version " + std::to_string(version) +
+                             " is not supported (this build reads version " +
+                             std::to_string(kPreparedBedFormatVersion) + ")");
+  }
+}
+
+Particles read_grains(hid_t file) {
+  Particles g;
+  g.id = read_ids(file, "/grains/id");
+  const std::size_t n = g.id.size();
+  for (const VectorField& f : kVectorFields) {
+    g.*f.member = read_vectors(file, std::string("/grains/") + f.name, n);
+  }
+  for (const ScalarField& f : kScalarFields) {
+    g.*f.member = read_doubles(file, std::string("/grains/") + f.name, {n});
+  }
+  require_positive(g.radius, "/grains/radius");
+  require_positive(g.mass, "/grains/mass");
+  for (const HistoryField& h : kHistories) {
+    g.*h.member = read_histories(file, std::string("/grains/") + h.group, n);
+  }
+  return g;
+}
+
+std::vector<PairContactRecord> read_contacts(hid_t file) {
+  const std::vector<std::int64_t> id_a = read_ids(file, "/contacts/id_a");
+  const std::size_t m = id_a.size();
+  const std::vector<std::int64_t> id_b = read_ids(file, "/contacts/id_b");
+  if (id_b.size() != m) require_dims({id_b.size()}, {m}, "/contacts/id_b");
+  const std::vector<ContactHistory> histories = read_histories(file, "/contacts", m);
+  std::vector<PairContactRecord> contacts(m);
+  for (std::size_t i = 0; i < m; ++i)
+    contacts[i] = PairContactRecord{id_a[i], id_b[i], histories[i]};
+  return contacts;
+}
+
+double read_finite(hid_t file, const std::string& path) {
+  const double value = read_scalar<double>(file, path);
+  require_finite({value}, path);
+  return value;
+}
+
+PreparedBed read_bed_file(const std::filesystem::path& path) {
+  Hdf5Handle file = open_file_read_only(path);
+  const hid_t f = file.get();
+  check_format(f);
+  PreparedBed bed;
+  bed.grains = read_grains(f);
+  bed.contacts = read_contacts(f);
+  bed.container.diameter = read_finite(f, "/container/diameter");
+  bed.container.height = read_finite(f, "/container/height");
+  bed.bottom_height = read_finite(f, "/bottom_height");
+  bed.packing_fraction = read_finite(f, "/packing_fraction");
+  bed.settled_time = read_finite(f, "/settled_time");
+  bed.inserted_grains = read_scalar<std::int64_t>(f, "/inserted_grains");
+  bed.bed_spec_json = read_string(f, "/bed_spec_json");
+  return bed;
+}
+
+}  // namespace
+
+void save_prepared_bed(const std::filesystem::path& path, const crater::PreparedBed& bed) {
+  try {
+    check_lengths(bed.grains);
+    AtomicOutput output(path);
+    Hdf5ErrorSilencer silence;
+    write_bed_file(output.temporary_path(), bed);
+    output.commit();
+  } catch (const std::exception& error) {
+    throw std::runtime_error("cannot save prepared bed '" + path.string() + "': " + error.what());
+  }
+}
+
+crater::PreparedBed load_prepared_bed(const std::filesystem::path& path) {
+  try {
+    Hdf5ErrorSilencer silence;
+    return read_bed_file(path);
+  } catch (const std::exception& error) {
+    throw std::runtime_error("cannot load prepared bed '" + path.string() + "': " + error.what());
+  }
+}
+
+}  // namespace crater::io
