@@ -8,6 +8,13 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+# Tuning for the build machine's CPU: about 10 % faster here, but the binaries then run only on
+# CPUs with the same instruction set, so it is off by default (turn it on when building on the
+# cluster nodes that run the solver).
+option(CRATER_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
+if(CRATER_NATIVE)
+  add_compile_options(-march=native)
+endif()
 
 # Warnings on and clean for our own code (third-party headers are included as SYSTEM).
 set(CRATER_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 
 #include "crater/bed_preparation.hpp"
 #include "crater/diagnostics/granular_temperature.hpp"
@@ -137,6 +139,11 @@ RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed,
       next_field += scene.outputs.field_interval;
     }
     sim.step();
+    if (sim.projectile().position.y() - p.radius < bed.bottom_height) {
+      throw std::runtime_error("the projectile reached the container bottom: the bed (" +
+                               std::to_string(-bed.bottom_height) +
+                               " m) is too shallow for this impact; raise the grain counts");
+    }
     probe.observe(sim.projectile(), sim.time(), sim.step_count());
     if (progress && sim.time() >= next_progress) {
       std::ostringstream m;

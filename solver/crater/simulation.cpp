@@ -22,7 +22,12 @@ void Simulation::step() {
   const double dt = settings_.time_step;
   kick_and_drift(grains_, dt);
   kick_and_drift(projectile_, settings_.gravity, dt);
-  if (lists_are_stale()) rebuild_lists();
+  const double grain_move = neighbors_.max_displacement(grains_);
+  if (lists_are_stale(grain_move)) {
+    rebuild_lists();
+  } else if (projectile_list_is_stale(grain_move)) {
+    projectile_neighbors_.rebuild(grains_, projectile_, projectile_skin());
+  }
   compute_forces(dt);
   kick(grains_, dt);
   kick(projectile_, settings_.gravity, dt);
@@ -48,13 +53,22 @@ void Simulation::prepare() {
   ready_ = true;
 }
 
-bool Simulation::lists_are_stale() const {
-  if (settings_.rebuild_every_step) return true;
-  const double grain_move = neighbors_.max_displacement(grains_);
-  if (2.0 * grain_move > settings_.skin) return true;
+// A pair the list lacks can touch only after two grains closed a skin between them.
+bool Simulation::lists_are_stale(double grain_move) const {
+  return settings_.rebuild_every_step || 2.0 * grain_move > settings_.skin;
+}
+
+// The projectile's own list has a thicker skin (it is cheap: a few hundred grains), so that a
+// fast projectile does not force rebuilds of the whole grain list. The grains' displacement
+// since the last grain-list build bounds their displacement since the projectile list's build.
+bool Simulation::projectile_list_is_stale(double grain_move) const {
   if (!projectile_.active) return false;
   const double projectile_move = (projectile_.position - projectile_neighbors_.reference_position).norm();
-  return grain_move + projectile_move > settings_.skin;
+  return projectile_move + grain_move > projectile_neighbors_.skin;
+}
+
+double Simulation::projectile_skin() const {
+  return std::max(settings_.skin, 0.25 * projectile_.radius);
 }
 
 void Simulation::rebuild_lists() {
@@ -76,13 +90,8 @@ void Simulation::rebuild_lists() {
   } else {
     neighbors_.rebuild(grains_);
   }
-  projectile_neighbors_.rebuild(grains_, projectile_, settings_.skin);
-  // Grains out of the projectile's reach cannot touch it: release any stale history.
-  std::vector<bool> near(grains_.size(), false);
-  for (std::uint32_t i : projectile_neighbors_.grains) near[i] = true;
-  for (std::size_t i = 0; i < grains_.size(); ++i) {
-    if (!near[i]) grains_.projectile_history[i].reset();
-  }
+  projectile_neighbors_.rebuild(grains_, projectile_, projectile_skin());
+  wall_neighbors_.rebuild(grains_, walls_, settings_.skin);
 }
 
 void Simulation::compute_forces(double history_dt) {
@@ -93,7 +102,7 @@ void Simulation::compute_forces(double history_dt) {
   stats_ = ContactStatistics{};
   const double dt = history_dt;
   add_grain_grain_forces(grains_, neighbors_, model_.grain_grain, dt, stats_);
-  add_wall_forces(grains_, walls_, model_.grain_wall, dt, stats_);
+  add_wall_forces(grains_, walls_, wall_neighbors_, model_.grain_wall, dt, stats_);
   add_projectile_forces(grains_, projectile_, projectile_neighbors_, model_.grain_projectile, dt,
                         stats_);
 }
@@ -199,7 +208,8 @@ std::size_t Simulation::memory_bytes() const {
          bytes_of(g.inverse_mass) + bytes_of(g.inverse_inertia) + bytes_of(g.bottom_history) +
          bytes_of(g.side_history) + bytes_of(g.projectile_history) + bytes_of(neighbors_.offset) +
          bytes_of(neighbors_.partner) + bytes_of(neighbors_.history) + bytes_of(neighbors_.touching) +
-         neighbors_.reference_bytes() + bytes_of(projectile_neighbors_.grains);
+         neighbors_.reference_bytes() + bytes_of(projectile_neighbors_.grains) +
+         bytes_of(wall_neighbors_.grains);
 }
 
 double Simulation::grain_kinetic_energy() const {

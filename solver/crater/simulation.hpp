@@ -96,8 +96,10 @@ class Simulation {
 
  private:
   void prepare();
-  bool lists_are_stale() const;
+  bool lists_are_stale(double grain_move) const;
+  bool projectile_list_is_stale(double grain_move) const;
   void rebuild_lists();
+  double projectile_skin() const;
   void compute_forces(double history_dt);
   void check_overlaps() const;
   void check_health();
@@ -108,6 +110,7 @@ class Simulation {
   SimulationSettings settings_;
   NeighborList neighbors_;
   ProjectileNeighbors projectile_neighbors_;
+  WallNeighbors wall_neighbors_;
   ProjectileState projectile_;
   ContactStatistics stats_;
   double time_ = 0.0;

@@ -32,7 +32,7 @@ void add_grain_grain_forces(Particles& grains, NeighborList& list, const Contact
       const double rj = grains.radius[j];
       const double overlap = reach - dist;
       const double mj = grains.mass[j];
-      const ContactGeometry g{d / dist, overlap, ri * rj / reach,
+      const ContactGeometry g{d * (1.0 / dist), overlap, ri * rj / reach,
                               grains.mass[i] * mj / (grains.mass[i] + mj), ri, rj};
       const BodyMotion mj_motion{grains.velocity[j], grains.angular_velocity[j]};
       const ContactOutcome out = evaluate_contact(g, mi, mj_motion, p, list.history[k], dt);
@@ -67,9 +67,26 @@ inline void apply_wall(Particles& grains, std::size_t i, const std::optional<Con
 
 }  // namespace
 
-void add_wall_forces(Particles& grains, const ContainerWalls& walls, const ContactParameters& p,
-                     double dt, ContactStatistics& stats) {
-  for (std::size_t i = 0; i < grains.size(); ++i) {
+void WallNeighbors::rebuild(Particles& g, const ContainerWalls& walls, double skin) {
+  grains.clear();
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const Vec3& x = g.position[i];
+    const double reach = g.radius[i] + skin;
+    const double axial = std::sqrt(x.x() * x.x() + x.z() * x.z());
+    const bool near = x.y() - walls.bottom < reach || walls.radius - axial < reach ||
+                      (walls.lid && *walls.lid - x.y() < reach);
+    if (near) {
+      grains.push_back(static_cast<std::uint32_t>(i));
+    } else {
+      g.bottom_history[i].reset();
+      g.side_history[i].reset();
+    }
+  }
+}
+
+void add_wall_forces(Particles& grains, const ContainerWalls& walls, const WallNeighbors& near,
+                     const ContactParameters& p, double dt, ContactStatistics& stats) {
+  for (const std::uint32_t i : near.grains) {
     const Vec3& x = grains.position[i];
     const double r = grains.radius[i], m = grains.mass[i];
     apply_wall(grains, i, walls.bottom_contact(x, r, m), grains.bottom_history[i], p, dt, stats);
@@ -82,14 +99,16 @@ void add_wall_forces(Particles& grains, const ContainerWalls& walls, const Conta
   }
 }
 
-void ProjectileNeighbors::rebuild(const Particles& g, ProjectileState& projectile, double skin) {
+void ProjectileNeighbors::rebuild(Particles& g, const ProjectileState& projectile, double new_skin) {
   grains.clear();
   reference_position = projectile.position;
-  if (!projectile.active) return;
+  skin = new_skin;
   for (std::size_t i = 0; i < g.size(); ++i) {
     const double reach = projectile.radius + g.radius[i] + skin;
-    if ((g.position[i] - projectile.position).squaredNorm() < reach * reach) {
+    if (projectile.active && (g.position[i] - projectile.position).squaredNorm() < reach * reach) {
       grains.push_back(static_cast<std::uint32_t>(i));
+    } else {
+      g.projectile_history[i].reset();
     }
   }
 }

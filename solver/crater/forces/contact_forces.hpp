@@ -25,19 +25,29 @@ struct ContactStatistics {
   }
 };
 
-// Grains within r_p + r_i + skin of the projectile at the last list build.
+// Grains within r_p + r_i + skin of the projectile at the last build. Grains left out cannot
+// touch it before the next build, so their projectile histories are released.
 struct ProjectileNeighbors {
   std::vector<std::uint32_t> grains;
   Vec3 reference_position = Vec3::Zero();
+  double skin = 0.0;
 
-  void rebuild(const Particles& grains, ProjectileState& projectile, double skin);
+  void rebuild(Particles& grains, const ProjectileState& projectile, double skin);
+};
+
+// Grains within skin of the bottom, the side wall or the lid at the last build; the others'
+// wall histories are released.
+struct WallNeighbors {
+  std::vector<std::uint32_t> grains;
+
+  void rebuild(Particles& grains, const ContainerWalls& walls, double skin);
 };
 
 void add_grain_grain_forces(Particles& grains, NeighborList& list, const ContactParameters& p,
                             double dt, ContactStatistics& stats);
 
-void add_wall_forces(Particles& grains, const ContainerWalls& walls, const ContactParameters& p,
-                     double dt, ContactStatistics& stats);
+void add_wall_forces(Particles& grains, const ContainerWalls& walls, const WallNeighbors& near,
+                     const ContactParameters& p, double dt, ContactStatistics& stats);
 
 void add_projectile_forces(Particles& grains, ProjectileState& projectile,
                            const ProjectileNeighbors& near, const ContactParameters& p, double dt,

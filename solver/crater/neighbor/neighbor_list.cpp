@@ -23,7 +23,16 @@ ContactHistory as_seen_from(bool smaller_id_is_i, const ContactHistory& h) {
 }  // namespace
 
 void NeighborList::rebuild(const Particles& grains) {
-  const std::vector<PairContactRecord> kept = active_contacts(grains);
+  const bool same_order = built_ids_ == grains.id;
+  std::vector<PairContactRecord> kept;
+  if (!same_order) kept = active_contacts(grains);
+  NeighborList old(skin_, search_);
+  if (same_order) {
+    old.offset.swap(offset);
+    old.partner.swap(partner);
+    old.history.swap(history);
+    old.touching.swap(touching);
+  }
   if (search_ == PairSearch::kCellList) {
     build_cell_list(grains);
   } else {
@@ -31,9 +40,31 @@ void NeighborList::rebuild(const Particles& grains) {
   }
   history.assign(partner.size(), ContactHistory{});
   touching.assign(partner.size(), 0);
-  restore_contacts(grains, kept);
+  if (same_order) {
+    carry_over_histories(old);
+  } else {
+    restore_contacts(grains, kept);
+  }
   reference_position_.assign(grains.position.begin(), grains.position.end());
+  built_ids_ = grains.id;
   ++builds_;
+}
+
+// Both lists hold each row's partners in increasing index order, so one forward walk per row
+// pairs every surviving entry with its old history.
+void NeighborList::carry_over_histories(const NeighborList& old) {
+  if (old.offset.size() != offset.size()) return;
+  for (std::size_t i = 0; i + 1 < offset.size(); ++i) {
+    std::size_t o = old.offset[i];
+    const std::size_t o_end = old.offset[i + 1];
+    for (std::size_t k = offset[i]; k < offset[i + 1] && o < o_end; ++k) {
+      while (o < o_end && old.partner[o] < partner[k]) ++o;
+      if (o < o_end && old.partner[o] == partner[k]) {
+        history[k] = old.history[o];
+        touching[k] = old.touching[o];
+      }
+    }
+  }
 }
 
 void NeighborList::build_cell_list(const Particles& grains) {

@@ -24,7 +24,8 @@ class NeighborList {
 
   double skin() const { return skin_; }
 
-  // Rebuilds the pairs of grains [0, n) and keeps every active history.
+  // Rebuilds the pairs of grains [0, n) and keeps every active history: by a merge of the old
+  // and new (sorted) partner rows when the grains kept their order, by global ids otherwise.
   void rebuild(const Particles& grains);
 
   // True once some grain may have moved far enough to make a pair the list lacks touch:
@@ -45,16 +46,20 @@ class NeighborList {
 
   std::size_t pair_count() const { return partner.size(); }
   std::int64_t builds() const { return builds_; }
-  std::size_t reference_bytes() const { return reference_position_.capacity() * sizeof(Vec3); }
+  std::size_t reference_bytes() const {
+    return reference_position_.capacity() * sizeof(Vec3) + built_ids_.capacity() * sizeof(std::int64_t);
+  }
 
  private:
   void build_cell_list(const Particles& grains);
   void build_brute_force(const Particles& grains);
+  void carry_over_histories(const NeighborList& old);
 
   double skin_;
   PairSearch search_;
   CellGrid grid_;
   std::vector<Vec3> reference_position_;
+  std::vector<std::int64_t> built_ids_;  // grain order at the last build
   std::int64_t builds_ = 0;
 };
 
