@@ -11,10 +11,15 @@ target_compile_options(crater_validation PRIVATE ${CRATER_WARNINGS})
 
 # Physics, neighbour search, integration, bed preparation, impact, diagnostics.
 file(GLOB_RECURSE CRATER_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crater/*.cpp)
-list(FILTER CRATER_ENGINE_SOURCES EXCLUDE REGEX "/crater/(spec/|io/|scene_validation\\.cpp$)")
+list(FILTER CRATER_ENGINE_SOURCES EXCLUDE REGEX "/crater/(spec/|io/|scene_validation\\.cpp$|parallel/mpi_)")
 add_library(crater_engine STATIC ${CRATER_ENGINE_SOURCES})
 target_link_libraries(crater_engine PUBLIC crater_core crater_validation)
 target_compile_options(crater_engine PRIVATE ${CRATER_WARNINGS})
+
+# The Open MPI communicator; the engine itself sees only crater/parallel/communicator.hpp.
+add_library(crater_mpi STATIC ${CMAKE_CURRENT_SOURCE_DIR}/crater/parallel/mpi_communicator.cpp)
+target_link_libraries(crater_mpi PUBLIC crater_core MPI::MPI_CXX)
+target_compile_options(crater_mpi PRIVATE ${CRATER_WARNINGS})
 
 # HDF5 results (H5MD + XDMF) and prepared-bed files.
 file(GLOB CRATER_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crater/io/*.cpp)
@@ -32,7 +37,7 @@ foreach(app crater-solve crater-bench)
   string(REPLACE "-" "_" app_source ${app})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/${app_source}.cpp)
     add_executable(${app} apps/${app_source}.cpp)
-    target_link_libraries(${app} PRIVATE crater_engine crater_io crater_spec)
+    target_link_libraries(${app} PRIVATE crater_engine crater_io crater_spec crater_mpi)
     target_compile_options(${app} PRIVATE ${CRATER_WARNINGS})
   endif()
 endforeach()

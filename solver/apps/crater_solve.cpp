@@ -1,5 +1,5 @@
-// crater-solve: runs one impact scene.
-//   crater-solve --spec SCENE.json --out DIR [--bed BED.h5] [--bed-cache DIR]
+// crater-solve: runs one impact scene, on one rank or under mpirun / srun on several.
+//   [mpirun -n K] crater-solve --spec SCENE.json --out DIR [--bed BED.h5] [--bed-cache DIR]
 // Prepares the bed (or loads a saved one), runs the impact, and writes DIR/result.h5 (H5MD),
 // DIR/result.xmf (ParaView) and DIR/summary.json. A bed it prepares is saved as DIR/bed.h5,
 // or as <bed-cache>/<bed hash>.h5 so that impacts sharing a bed spec reuse it.
@@ -18,6 +18,8 @@
 #include "crater/io/atomic_output.hpp"
 #include "crater/io/bed_file.hpp"
 #include "crater/io/h5md_writer.hpp"
+#include "crater/parallel/bed_distribution.hpp"
+#include "crater/parallel/mpi_communicator.hpp"
 #include "crater/scene_validation.hpp"
 #include "crater/simulation.hpp"
 #include "crater/spec/spec_adapter.hpp"
@@ -61,7 +63,11 @@ std::optional<Arguments> parse_arguments(int argc, char** argv) {
   return a;
 }
 
+const crater::Communicator* g_comm = nullptr;  // for the progress printer
+
+// Rank 0 speaks for the run.
 void print_progress(const crater::Progress& p) {
+  if (!g_comm->is_root()) return;
   std::printf("[%-6s] step %9lld  t = %8.5f s  wall %7.1f s", p.phase.c_str(),
               static_cast<long long>(p.step), p.simulated_time, p.wall_seconds);
   if (p.fraction_done >= 0.0) std::printf("  %5.1f %%", 100.0 * p.fraction_done);
@@ -69,29 +75,39 @@ void print_progress(const crater::Progress& p) {
   std::fflush(stdout);
 }
 
-crater::PreparedBed obtain_bed(const Arguments& args, const crater::SceneConfig& scene) {
-  if (args.bed) {
-    std::printf("loading bed %s\n", args.bed->string().c_str());
-    return crater::io::load_prepared_bed(*args.bed);
-  }
+crater::PreparedBed load_bed_part(const fs::path& path, const crater::SceneConfig& scene,
+                                  const crater::Communicator& comm) {
+  if (comm.is_root()) std::printf("loading bed %s\n", path.string().c_str());
+  return crater::select_owned(crater::io::load_prepared_bed(path),
+                              crater::scene_decomposition(scene, comm));
+}
+
+// This rank's part of the bed: loaded (every rank reads the file and keeps its grains) or
+// prepared (then gathered on rank 0 and saved, so any number of ranks can load it later).
+crater::PreparedBed obtain_bed(const Arguments& args, const crater::SceneConfig& scene,
+                               const crater::Communicator& comm) {
+  if (args.bed) return load_bed_part(*args.bed, scene, comm);
   const fs::path cached = args.bed_cache ? *args.bed_cache / (crater::bed_spec_hash(scene) + ".h5")
                                          : args.out / "bed.h5";
   if (args.bed_cache && fs::exists(cached)) {
-    std::printf("reusing prepared bed %s\n", cached.string().c_str());
-    return crater::io::load_prepared_bed(cached);
+    if (comm.is_root()) std::printf("reusing the prepared bed %s\n", cached.string().c_str());
+    return load_bed_part(cached, scene, comm);
   }
   crater::BedPreparationReport report;
-  crater::PreparedBed bed = crater::prepare_bed(scene, print_progress, &report);
-  bed.bed_spec_json = crater::bed_spec_key(scene);
-  std::printf("bed prepared: %zu grains (%lld inserted, %lld trimmed), phi = %.4f, height %.4f m, "
-              "%.1f s wall\n",
-              bed.grains.size(), static_cast<long long>(bed.inserted_grains),
-              static_cast<long long>(report.trimmed_grains), bed.packing_fraction,
-              -bed.bottom_height, report.wall_seconds);
-  for (const auto& w : report.warnings) std::printf("warning: %s\n", w.c_str());
-  fs::create_directories(cached.parent_path());
-  crater::io::save_prepared_bed(cached, bed);
-  return bed;
+  crater::PreparedBed part = crater::prepare_bed(scene, print_progress, &report, comm);
+  part.bed_spec_json = crater::bed_spec_key(scene);
+  const crater::PreparedBed whole = crater::gather_bed(comm, part);
+  if (comm.is_root()) {
+    std::printf("bed prepared: %zu grains (%lld inserted, %lld trimmed), phi = %.4f, height %.4f m, "
+                "%.1f s wall\n",
+                whole.grains.size(), static_cast<long long>(whole.inserted_grains),
+                static_cast<long long>(report.trimmed_grains), whole.packing_fraction,
+                -whole.bottom_height, report.wall_seconds);
+    for (const auto& w : report.warnings) std::printf("warning: %s\n", w.c_str());
+    fs::create_directories(cached.parent_path());
+    crater::io::save_prepared_bed(cached, whole);
+  }
+  return part;
 }
 
 void write_summary(const fs::path& path, const crater::RunResult& result) {
@@ -104,15 +120,16 @@ void write_summary(const fs::path& path, const crater::RunResult& result) {
   out.commit();
 }
 
-int run(const Arguments& args) {
+int run(const Arguments& args, const crater::Communicator& comm) {
   const crater::SceneConfig scene = crater::load_scene_file(args.spec);
-  fs::create_directories(args.out);
+  if (comm.is_root()) fs::create_directories(args.out);
   const auto wall_start = std::chrono::steady_clock::now();
-  crater::PreparedBed bed = obtain_bed(args, scene);
+  const crater::PreparedBed bed = obtain_bed(args, scene, comm);
   const double preparation_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
-  crater::RunResult result = crater::run_impact(scene, bed, print_progress);
+  crater::RunResult result = crater::run_impact(scene, bed, print_progress, comm);
+  if (!comm.is_root()) return 0;
   result.statistics.preparation_wall_seconds = args.bed ? 0.0 : preparation_seconds;
   crater::io::write_result_h5md(args.out / "result.h5", result);
   write_summary(args.out / "summary.json", result);
@@ -122,42 +139,49 @@ int run(const Arguments& args) {
               "rebound = %.6f m, a_y,peak = %.2f g\n",
               result.statistics.stop_reason.c_str(), o.penetration_depth, o.crater_diameter,
               o.crater_diameter_zero, o.stopping_time, o.rebound, o.peak_acceleration_g);
-  std::printf("%lld grains x %lld steps in %.2f s: %.3g particle-steps/s\n",
+  std::printf("%lld grains x %lld steps on %d rank(s) in %.2f s: %.3g particle-steps/s\n",
               static_cast<long long>(result.statistics.grains),
-              static_cast<long long>(result.statistics.steps), result.statistics.wall_seconds,
-              result.statistics.particle_steps_per_second);
+              static_cast<long long>(result.statistics.steps), comm.size(),
+              result.statistics.wall_seconds, result.statistics.particle_steps_per_second);
   for (const auto& w : result.warnings) std::printf("warning: %s\n", w.c_str());
   std::printf("results in %s\n", args.out.string().c_str());
   return 0;
 }
 
+// Errors that every rank meets alike (the spec) are reported once; any other error on one
+// rank ends the whole job, since the others would wait for it forever.
+int fail(const crater::Communicator& comm, bool same_on_all_ranks, int code, const std::string& what) {
+  if (!same_on_all_ranks || comm.is_root()) std::fprintf(stderr, "crater-solve: %s\n", what.c_str());
+  std::fflush(stderr);
+  if (!same_on_all_ranks && comm.size() > 1) MPI_Abort(MPI_COMM_WORLD, code);
+  return code;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  crater::MpiSession mpi(&argc, &argv);
+  const crater::MpiCommunicator comm;
+  g_comm = &comm;
   std::optional<Arguments> args;
   try {
     args = parse_arguments(argc, argv);
     if (!args) {
-      std::fputs(kUsage, stdout);
+      if (comm.is_root()) std::fputs(kUsage, stdout);
       return 0;
     }
   } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "crater-solve: %s\n%s", e.what(), kUsage);
-    return 2;
+    return fail(comm, true, 2, std::string(e.what()) + "\n" + kUsage);
   }
   try {
-    return run(*args);
+    return run(*args, comm);
   } catch (const crater::SpecError& e) {
-    std::fprintf(stderr, "crater-solve: invalid spec: %s\n", e.what());
-    return 2;
+    return fail(comm, true, 2, std::string("invalid spec: ") + e.what());
   } catch (const crater::UnstableTimeStep& e) {
-    std::fprintf(stderr, "crater-solve: invalid spec: %s\n", e.what());
-    return 2;
+    return fail(comm, true, 2, std::string("invalid spec: ") + e.what());
   } catch (const crater::NumericalInstability& e) {
-    std::fprintf(stderr, "crater-solve: %s\n", e.what());
-    return 3;
+    return fail(comm, true, 3, e.what());
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "crater-solve: %s\n", e.what());
-    return 1;
+    return fail(comm, false, 1, e.what());
   }
 }

@@ -15,24 +15,6 @@ namespace crater {
 
 namespace {
 
-struct GrainScales {
-  double d_min = INFINITY, d_max = 0.0, d_mean = 0.0, m_mean = 0.0;
-};
-
-GrainScales grain_scales(const Particles& g) {
-  GrainScales s;
-  for (std::size_t i = 0; i < g.size(); ++i) {
-    const double d = 2.0 * g.radius[i];
-    s.d_min = std::min(s.d_min, d);
-    s.d_max = std::max(s.d_max, d);
-    s.d_mean += d;
-    s.m_mean += g.mass[i];
-  }
-  s.d_mean /= static_cast<double>(g.size());
-  s.m_mean /= static_cast<double>(g.size());
-  return s;
-}
-
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -42,9 +24,9 @@ double seconds_since(Clock::time_point t0) {
 // millisecond of simulated time, not before min_time) or max_time passes. Returns whether it did.
 bool run_until_calm(Simulation& sim, const std::string& phase, double min_time, double max_time,
                     double ratio, const ProgressCallback& progress, Clock::time_point t0) {
-  const GrainScales s = grain_scales(sim.grains());
+  const GrainStatistics s = sim.grain_statistics();
   const double threshold = ratio * s.m_mean * (-sim.settings().gravity.y()) * s.d_mean *
-                           static_cast<double>(sim.grains().size());
+                           static_cast<double>(s.count);
   const auto check_every = std::max<std::int64_t>(1, std::llround(1e-3 / sim.time_step()));
   const double start = sim.time();
   while (sim.time() - start < max_time) {
@@ -63,10 +45,11 @@ bool run_until_calm(Simulation& sim, const std::string& phase, double min_time, 
 
 // The lowest top of the grain columns that cover the bed away from the wall: above it the
 // surface is not flat, so grains with centres above it are deleted.
-double lowest_flat_height(const Particles& grains, double container_radius, double cell,
+double lowest_flat_height(const Simulation& sim, double container_radius, double cell,
                           double wall_margin) {
   const Grid2D grid = column_grid(container_radius, cell);
-  const std::vector<double> tops = surface_height_map(grains, grid, container_radius - wall_margin);
+  const std::vector<double> tops =
+      surface_height_map(sim.grains(), grid, container_radius - wall_margin, sim.comm());
   double lowest = std::numeric_limits<double>::infinity();
   for (double t : tops) {
     if (!std::isnan(t)) lowest = std::min(lowest, t);
@@ -88,11 +71,10 @@ SimulationSettings simulation_settings(const SceneConfig& scene, double time_ste
 }
 
 BedLevels measure_bed_levels(const Particles& grains, double bottom, double container_radius,
-                             double top_guess) {
-  const GrainScales s = grain_scales(grains);
+                             double top_guess, const GrainStatistics& s, const Communicator& comm) {
   const double region = 0.5 * container_radius;
   const SolidFractionProfile profile =
-      solid_fraction_profile(grains, region, bottom, top_guess + s.d_max, 0.1 * s.d_min);
+      solid_fraction_profile(grains, region, bottom, top_guess + s.d_max, 0.1 * s.d_min, comm);
   // Bulk: away from the bottom and from the rough top by two large grains each.
   const double bulk_low = bottom + 2.0 * s.d_max;
   const double bulk_guess = mean_solid_fraction(profile, bulk_low, top_guess - 2.0 * s.d_max);
@@ -102,8 +84,12 @@ BedLevels measure_bed_levels(const Particles& grains, double bottom, double cont
   return levels;
 }
 
+DomainDecomposition scene_decomposition(const SceneConfig& scene, const Communicator& comm) {
+  return DomainDecomposition::grid(comm.size(), comm.rank(), 0.5 * scene.container.diameter);
+}
+
 PreparedBed prepare_bed(const SceneConfig& scene, const ProgressCallback& progress,
-                        BedPreparationReport* report) {
+                        BedPreparationReport* report, const Communicator& comm) {
   const auto t0 = Clock::now();
   BedPreparationReport local;
   BedPreparationReport& rep = report ? *report : local;
@@ -115,14 +101,20 @@ PreparedBed prepare_bed(const SceneConfig& scene, const ProgressCallback& progre
   rep.warnings = dt.warnings;
 
   if (progress) progress({"insert", 0, 0.0, 0.0, -1.0, "random insertion"});
-  Particles grains = insert_random_grains(scene);
-  const auto inserted = static_cast<std::int64_t>(grains.size());
+  // Every rank draws the same random bed and keeps its own part of it.
+  const DomainDecomposition domain = scene_decomposition(scene, comm);
+  const Particles all = insert_random_grains(scene);
+  const auto inserted = static_cast<std::int64_t>(all.size());
+  Particles grains;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (domain.owns(all.position[i])) grains.append_from(all, i);
+  }
   const double column = insertion_height(scene);
   const double radius = 0.5 * scene.container.diameter;
   ContainerWalls walls{0.0, radius, std::nullopt};
   ContactModel model = ContactModel::from_scene(scene);
   model.grain_grain.friction = scene.bed.settling_friction;
-  Simulation sim(std::move(grains), walls, model, simulation_settings(scene, dt.time_step));
+  Simulation sim(std::move(grains), walls, model, simulation_settings(scene, dt.time_step), comm, domain);
 
   // 1. Fall and settle with the settling friction (it sets φ).
   const double fall_time = std::sqrt(2.0 * column / g);
@@ -138,12 +130,12 @@ PreparedBed prepare_bed(const SceneConfig& scene, const ProgressCallback& progre
   sim.run(std::llround(scene.bed.relax_time / dt.time_step));
 
   // 3. Trim above the lowest flat height, then relax again.
-  const GrainScales s = grain_scales(sim.grains());
+  const GrainStatistics s = sim.grain_statistics();
   if (scene.bed.trim) {
-    rep.trim_height = lowest_flat_height(sim.grains(), radius, 2.0 * s.d_mean, s.d_max);
-    std::vector<bool> keep(sim.grains().size());
+    rep.trim_height = lowest_flat_height(sim, radius, 2.0 * s.d_mean, s.d_max);
+    std::vector<bool> keep(sim.grains().owned());
     for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = sim.grains().position[i].y() <= rep.trim_height;
-    rep.trimmed_grains = static_cast<std::int64_t>(std::count(keep.begin(), keep.end(), false));
+    rep.trimmed_grains = comm.sum(static_cast<std::int64_t>(std::count(keep.begin(), keep.end(), false)));
     sim.keep_grains(keep);
     if (progress) {
       std::ostringstream m;
@@ -155,10 +147,11 @@ PreparedBed prepare_bed(const SceneConfig& scene, const ProgressCallback& progre
 
   // 4. Measure the surface and φ; put the surface at y = 0.
   double top = -INFINITY;
-  for (std::size_t i = 0; i < sim.grains().size(); ++i) {
+  for (std::size_t i = 0; i < sim.grains().owned(); ++i) {
     top = std::max(top, sim.grains().position[i].y() + sim.grains().radius[i]);
   }
-  const BedLevels levels = measure_bed_levels(sim.grains(), 0.0, radius, top);
+  const BedLevels levels =
+      measure_bed_levels(sim.grains(), 0.0, radius, comm.max(top), sim.grain_statistics(), comm);
   sim.shift_vertically(-levels.surface);
   if (scene.bed.target_packing_fraction > 0.0 &&
       std::abs(levels.packing_fraction - scene.bed.target_packing_fraction) > 0.01) {
@@ -171,6 +164,7 @@ PreparedBed prepare_bed(const SceneConfig& scene, const ProgressCallback& progre
   PreparedBed bed;
   bed.contacts = sim.active_contacts();
   bed.grains = sim.grains();
+  bed.grains.drop_ghosts();
   bed.container = scene.container;
   bed.bottom_height = sim.walls().bottom;
   bed.packing_fraction = levels.packing_fraction;

@@ -21,8 +21,13 @@ struct BedPreparationReport {
   std::vector<std::string> warnings;
 };
 
+// Returns this rank's part of the bed (select_owned / gather_bed convert to and from the whole).
 PreparedBed prepare_bed(const SceneConfig& scene, const ProgressCallback& progress,
-                        BedPreparationReport* report = nullptr);
+                        BedPreparationReport* report = nullptr,
+                        const Communicator& comm = serial_communicator());
+
+// The decomposition every phase of a scene uses on `comm`.
+DomainDecomposition scene_decomposition(const SceneConfig& scene, const Communicator& comm);
 
 // Settings of the simulation shared by preparation and impact (time step, skin, gravity).
 SimulationSettings simulation_settings(const SceneConfig& scene, double time_step);
@@ -33,6 +38,7 @@ struct BedLevels {
   double packing_fraction = 0.0;
 };
 BedLevels measure_bed_levels(const Particles& grains, double bottom, double container_radius,
-                             double top_guess);
+                             double top_guess, const GrainStatistics& sizes,
+                             const Communicator& comm = serial_communicator());
 
 }  // namespace crater

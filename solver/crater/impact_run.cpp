@@ -11,6 +11,7 @@
 #include "crater/diagnostics/granular_temperature.hpp"
 #include "crater/diagnostics/height_map.hpp"
 #include "crater/diagnostics/projectile_probe.hpp"
+#include "crater/parallel/bed_distribution.hpp"
 #include "crater/simulation.hpp"
 #include "crater/time_step.hpp"
 
@@ -20,33 +21,17 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double mean_diameter(const Particles& g) {
-  double sum = 0.0;
-  for (double r : g.radius) sum += 2.0 * r;
-  return sum / static_cast<double>(g.size());
-}
-
-double max_diameter(const Particles& g) {
-  double d = 0.0;
-  for (double r : g.radius) d = std::max(d, 2.0 * r);
-  return d;
-}
-
 // Height of the projectile centre at which it first touches a grain when lowered along the axis.
-double touch_height(const Particles& g, double projectile_radius) {
+double touch_height(const Particles& g, double projectile_radius, const Communicator& comm) {
   double touch = -INFINITY;
-  for (std::size_t i = 0; i < g.size(); ++i) {
+  for (std::size_t i = 0; i < g.owned(); ++i) {
     const Vec3& x = g.position[i];
     const double reach = projectile_radius + g.radius[i];
     const double axial_sq = x.x() * x.x() + x.z() * x.z();
     if (axial_sq >= reach * reach) continue;
     touch = std::max(touch, x.y() + std::sqrt(reach * reach - axial_sq));
   }
-  return touch;
-}
-
-ParticleSnapshot snapshot(const Particles& g, std::int64_t step, double t) {
-  return ParticleSnapshot{step, t, g.id, g.position, g.velocity, g.radius};
+  return comm.max(touch);
 }
 
 Grid2D temperature_grid(const SceneConfig& s, const PreparedBed& bed, double cell) {
@@ -87,16 +72,17 @@ double impact_speed_of(const SceneConfig& s) {
 }
 
 RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed,
-                     const ProgressCallback& progress) {
+                     const ProgressCallback& progress, const Communicator& comm) {
   const auto t0 = Clock::now();
   const double v_p = impact_speed_of(scene);
   const TimeStepChoice dt = choose_time_step(scene, v_p);
   ContainerWalls walls{bed.bottom_height, 0.5 * scene.container.diameter, std::nullopt};
-  Simulation sim(bed.grains, walls, ContactModel::from_scene(scene), simulation_settings(scene, dt.time_step));
+  Simulation sim(bed.grains, walls, ContactModel::from_scene(scene),
+                 simulation_settings(scene, dt.time_step), comm, scene_decomposition(scene, comm));
   sim.resume(bed.contacts);
 
   ProjectileState p = ProjectileState::make(scene.projectile.diameter, scene.projectile.material.density);
-  p.position = Vec3(0.0, touch_height(bed.grains, p.radius), 0.0);
+  p.position = Vec3(0.0, touch_height(bed.grains, p.radius, comm), 0.0);
   p.velocity = Vec3(0.0, -v_p, 0.0);
   p.angular_velocity = scene.projectile.spin;
   sim.set_projectile(p);
@@ -111,15 +97,16 @@ RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed,
   result.projectile_diameter = scene.projectile.diameter;
   result.projectile_mass = p.mass;
 
-  const double d_mean = mean_diameter(bed.grains);
+  const GrainStatistics sizes = sim.grain_statistics();
+  const double d_mean = sizes.d_mean;
   const double radius = 0.5 * scene.container.diameter;
   const double map_cell = scene.outputs.height_map_cell_size > 0 ? scene.outputs.height_map_cell_size : 2.0 * d_mean;
   const double field_cell = scene.outputs.field_cell_size > 0 ? scene.outputs.field_cell_size : 3.0 * d_mean;
-  const double map_radius = radius - max_diameter(bed.grains);
+  const double map_radius = radius - sizes.d_max;
   result.height_maps.grid = column_grid(radius, map_cell);
-  result.height_maps.initial = surface_height_map(sim.grains(), result.height_maps.grid, map_radius);
+  result.height_maps.initial = surface_height_map(sim.grains(), result.height_maps.grid, map_radius, comm);
   result.temperature.grid = temperature_grid(scene, bed, field_cell);
-  result.snapshots.push_back(snapshot(sim.grains(), 0, 0.0));
+  result.snapshots.push_back(gather_snapshot(comm, sim.grains(), 0, 0.0));
 
   ProjectileProbe probe(scene.outputs.kinematics_interval, sim.settings().gravity);
   const double k_v = 0.5 * p.mass * v_p * v_p;
@@ -130,8 +117,8 @@ RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed,
   while (reason.empty()) {
     const double t = sim.time();
     if (t + 1e-12 >= next_field) {
-      const TemperatureFrame f = granular_temperature_slice(sim.grains(), result.temperature.grid,
-                                                            sim.projectile().position.z());
+      const TemperatureFrame f = granular_temperature_slice(
+          sim.grains(), result.temperature.grid, sim.projectile().position.z(), comm);
       result.temperature.step.push_back(sim.step_count());
       result.temperature.time.push_back(t);
       result.temperature.theta.push_back(f.theta);
@@ -157,8 +144,8 @@ RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed,
     reason = stop(sim, sim.time());
   }
   result.temperature.plane_z = sim.projectile().position.z();
-  result.height_maps.final = surface_height_map(sim.grains(), result.height_maps.grid, map_radius);
-  result.snapshots.push_back(snapshot(sim.grains(), sim.step_count(), sim.time()));
+  result.height_maps.final = surface_height_map(sim.grains(), result.height_maps.grid, map_radius, comm);
+  result.snapshots.push_back(gather_snapshot(comm, sim.grains(), sim.step_count(), sim.time()));
   result.kinematics = probe.samples();
   result.observables = projectile_observables(probe, v_p, scene.numerics.gravity, scene.outputs.acceleration_window);
   result.observables.came_to_rest = reason != "time limit (stop.max_time)";
@@ -167,7 +154,7 @@ RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed,
   crater_diameters(result.crater_profile, map_radius, result.observables);
 
   RunStatistics& st = result.statistics;
-  st.grains = static_cast<std::int64_t>(sim.grains().size());
+  st.grains = sizes.count;
   st.steps = sim.step_count();
   st.time_step = sim.time_step();
   st.simulated_time = sim.time();

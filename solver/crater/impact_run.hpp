@@ -4,6 +4,7 @@
 // surface height maps; the result holds everything io/ writes.
 #pragma once
 
+#include "crater/parallel/communicator.hpp"
 #include "crater/prepared_bed.hpp"
 #include "crater/progress.hpp"
 #include "crater/run_result.hpp"
@@ -13,7 +14,10 @@ namespace crater {
 
 double impact_speed_of(const SceneConfig& scene);
 
+// `bed` is this rank's part (see parallel/bed_distribution.hpp); the result is complete on
+// rank 0 (snapshots are gathered there), the other ranks hold the same observables.
 RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed,
-                     const ProgressCallback& progress);
+                     const ProgressCallback& progress,
+                     const Communicator& comm = serial_communicator());
 
 }  // namespace crater

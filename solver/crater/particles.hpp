@@ -14,6 +14,9 @@
 namespace crater {
 
 struct Particles {
+  // Entries [0, owned()) are this domain's grains; the last ghost_count entries are copies of
+  // neighbouring domains' grains near the boundary (positions and velocities only matter).
+  std::size_t ghost_count = 0;
   std::vector<std::int64_t> id;  // global id, stable for a grain's whole life
   std::vector<Vec3> position;
   std::vector<Vec3> velocity;
@@ -29,6 +32,11 @@ struct Particles {
   std::vector<ContactHistory> projectile_history;
 
   std::size_t size() const { return id.size(); }
+  std::size_t owned() const { return id.size() - ghost_count; }
+  void drop_ghosts() {
+    resize(owned());
+    ghost_count = 0;
+  }
 
   void add(std::int64_t global_id, const Vec3& x, double r, double density) {
     const double m = density * (4.0 / 3.0) * 3.14159265358979323846 * r * r * r;
@@ -48,6 +56,7 @@ struct Particles {
   }
 
   // Keeps the grains whose flag is true, in order (used by trimming and migration).
+  // Ghosts must have been dropped first.
   void keep_if(const std::vector<bool>& keep) {
     std::size_t out = 0;
     for (std::size_t i = 0; i < size(); ++i) {
@@ -59,11 +68,18 @@ struct Particles {
   }
 
   // Reorders grains so that new index k holds old index order[k] (spatial sorting).
+  // Ghosts must have been dropped first.
   void permute(const std::vector<std::size_t>& order) {
     Particles sorted;
     sorted.resize(order.size());
     for (std::size_t k = 0; k < order.size(); ++k) sorted.copy_entry_from(*this, order[k], k);
     *this = std::move(sorted);
+  }
+
+  // Appends grain `from` of `src` (an owned grain, or a ghost when called for ghosts).
+  void append_from(const Particles& src, std::size_t from) {
+    resize(size() + 1);
+    copy_entry_from(src, from, size() - 1);
   }
 
  private:

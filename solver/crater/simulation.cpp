@@ -10,8 +10,11 @@
 namespace crater {
 
 Simulation::Simulation(Particles grains, ContainerWalls walls, ContactModel model,
-                       SimulationSettings settings)
-    : grains_(std::move(grains)),
+                       SimulationSettings settings, const Communicator& comm,
+                       DomainDecomposition domain)
+    : comm_(comm),
+      exchange_(comm, std::move(domain)),
+      grains_(std::move(grains)),
       walls_(walls),
       model_(model),
       settings_(settings),
@@ -22,11 +25,14 @@ void Simulation::step() {
   const double dt = settings_.time_step;
   kick_and_drift(grains_, dt);
   kick_and_drift(projectile_, settings_.gravity, dt);
-  const double grain_move = neighbors_.max_displacement(grains_);
+  const double grain_move = comm_.max(neighbors_.max_displacement(grains_));
   if (lists_are_stale(grain_move)) {
     rebuild_lists();
-  } else if (projectile_list_is_stale(grain_move)) {
-    projectile_neighbors_.rebuild(grains_, projectile_, projectile_skin());
+  } else {
+    exchange_.update_ghosts(grains_);
+    if (projectile_list_is_stale(grain_move)) {
+      projectile_neighbors_.rebuild(grains_, projectile_, projectile_skin());
+    }
   }
   compute_forces(dt);
   kick(grains_, dt);
@@ -71,22 +77,26 @@ double Simulation::projectile_skin() const {
   return std::max(settings_.skin, 0.25 * projectile_.radius);
 }
 
+// Lists are rebuilt together with the parallel layout: grains that left this rank's domain
+// migrate (carrying their histories), owned grains are re-sorted now and then, ghosts are
+// rebuilt, and the pair list takes the histories over.
 void Simulation::rebuild_lists() {
   ++list_rebuilds_;
   const bool sort_now = settings_.sort_every_rebuilds > 0 &&
                         rebuilds_since_sort_++ % settings_.sort_every_rebuilds == 0;
-  if (sort_now && grains_.size() > 1) {
-    // Spatial sort (cell order) keeps neighbours close in memory; histories follow by id.
-    const std::vector<PairContactRecord> kept = neighbors_.active_contacts(grains_);
-    CellGrid grid;
-    double r_max = 0.0;
-    for (double r : grains_.radius) r_max = std::max(r_max, r);
-    grid.build(grains_.position, grains_.size(), 2.0 * r_max + settings_.skin);
-    const auto& sorted = grid.sorted_points();
-    grains_.permute(std::vector<std::size_t>(sorted.begin(), sorted.end()));
-    neighbors_ = NeighborList(settings_.skin, settings_.search);
-    neighbors_.rebuild(grains_);
-    neighbors_.restore_contacts(grains_, kept);
+  const bool order_changes = sort_now || comm_.size() > 1 || !handed_over_.empty();
+  std::vector<PairContactRecord> records = std::move(handed_over_);
+  handed_over_.clear();
+  if (order_changes) {
+    const auto current = neighbors_.active_contacts(grains_);
+    records.insert(records.end(), current.begin(), current.end());
+  }
+  grains_.drop_ghosts();
+  exchange_.migrate(grains_, records);
+  if (sort_now) sort_owned_grains();
+  exchange_.build_ghosts(grains_, ghost_cutoff());
+  if (order_changes) {
+    neighbors_.rebuild(grains_, &records);
   } else {
     neighbors_.rebuild(grains_);
   }
@@ -94,8 +104,26 @@ void Simulation::rebuild_lists() {
   wall_neighbors_.rebuild(grains_, walls_, settings_.skin);
 }
 
+// Cell order keeps neighbours close in memory.
+void Simulation::sort_owned_grains() {
+  if (grains_.size() < 2) return;
+  double r_max = 0.0;
+  for (double r : grains_.radius) r_max = std::max(r_max, r);
+  CellGrid grid;
+  grid.build(grains_.position, grains_.size(), 2.0 * r_max + settings_.skin);
+  const auto& sorted = grid.sorted_points();
+  grains_.permute(std::vector<std::size_t>(sorted.begin(), sorted.end()));
+}
+
+// Ghosts are needed out to the longest pair reach, 2 r_max + skin, over all ranks' grains.
+double Simulation::ghost_cutoff() const {
+  double r_max = 0.0;
+  for (std::size_t i = 0; i < grains_.owned(); ++i) r_max = std::max(r_max, grains_.radius[i]);
+  return 2.0 * comm_.max(r_max) + settings_.skin;
+}
+
 void Simulation::compute_forces(double history_dt) {
-  for (std::size_t i = 0; i < grains_.size(); ++i) {
+  for (std::size_t i = 0; i < grains_.owned(); ++i) {
     grains_.force[i] = grains_.mass[i] * settings_.gravity;
     grains_.torque[i].setZero();
   }
@@ -105,13 +133,23 @@ void Simulation::compute_forces(double history_dt) {
   add_wall_forces(grains_, walls_, wall_neighbors_, model_.grain_wall, dt, stats_);
   add_projectile_forces(grains_, projectile_, projectile_neighbors_, model_.grain_projectile, dt,
                         stats_);
+  if (projectile_.active && comm_.size() > 1) {
+    // One small all-reduce: every rank then advances the same projectile.
+    double ft[6] = {projectile_.contact_force.x(),  projectile_.contact_force.y(),
+                    projectile_.contact_force.z(),  projectile_.contact_torque.x(),
+                    projectile_.contact_torque.y(), projectile_.contact_torque.z()};
+    comm_.sum(ft, 6);
+    projectile_.contact_force = Vec3(ft[0], ft[1], ft[2]);
+    projectile_.contact_torque = Vec3(ft[3], ft[4], ft[5]);
+  }
 }
 
 void Simulation::check_overlaps() const {
-  if (stats_.max_overlap_ratio <= settings_.max_overlap_fraction) return;
+  const double worst = comm_.max(stats_.max_overlap_ratio);
+  if (worst <= settings_.max_overlap_fraction) return;
   std::ostringstream msg;
   msg << "numerical blow-up at step " << step_count_ << " (t = " << time_
-      << " s): a contact overlap reached " << 100.0 * stats_.max_overlap_ratio
+      << " s): a contact overlap reached " << 100.0 * worst
       << " % of a grain radius (limit " << 100.0 * settings_.max_overlap_fraction
       << " %); the time step " << settings_.time_step
       << " s is too large for this stiffness and speed";
@@ -124,7 +162,8 @@ void Simulation::check_health() {
       std::all_of(grains_.position.begin(), grains_.position.end(), finite) &&
       std::all_of(grains_.velocity.begin(), grains_.velocity.end(), finite);
   const bool projectile_finite = finite(projectile_.position) && finite(projectile_.velocity);
-  if (!grains_finite || !projectile_finite) {
+  const std::int64_t broken = comm_.sum(std::int64_t{grains_finite && projectile_finite ? 0 : 1});
+  if (broken > 0) {
     std::ostringstream msg;
     msg << "numerical blow-up at step " << step_count_ << " (t = " << time_
         << " s): non-finite positions or velocities";
@@ -147,17 +186,16 @@ void Simulation::set_projectile(const ProjectileState& p) {
 }
 
 void Simulation::resume(const std::vector<PairContactRecord>& records) {
-  restore_contacts(records);
+  handed_over_ = records;
   forces_current_ = true;
   ready_ = false;
 }
 
 void Simulation::keep_grains(const std::vector<bool>& keep) {
-  const std::vector<PairContactRecord> kept = neighbors_.active_contacts(grains_);
+  handed_over_ = neighbors_.active_contacts(grains_);
+  grains_.drop_ghosts();
   grains_.keep_if(keep);
   neighbors_ = NeighborList(settings_.skin, settings_.search);
-  neighbors_.rebuild(grains_);
-  neighbors_.restore_contacts(grains_, kept);
   ready_ = false;
   forces_current_ = false;
 }
@@ -172,21 +210,9 @@ void Simulation::shift_vertically(double dy) {
   // Positions moved rigidly: a rebuild is forced by prepare(), histories are kept by id.
 }
 
-void Simulation::freeze_grains() {
-  for (auto& v : grains_.velocity) v.setZero();
-  for (auto& w : grains_.angular_velocity) w.setZero();
-  ready_ = false;
-  forces_current_ = false;
-}
-
-void Simulation::restore_contacts(const std::vector<PairContactRecord>& records) {
-  neighbors_.rebuild(grains_);
-  neighbors_.restore_contacts(grains_, records);
-}
-
 void Simulation::clear_contact_histories() {
-  neighbors_ = NeighborList(settings_.skin, settings_.search);
-  neighbors_.rebuild(grains_);
+  for (auto& h : neighbors_.history) h.reset();
+  std::fill(neighbors_.touching.begin(), neighbors_.touching.end(), 0);
   for (std::size_t i = 0; i < grains_.size(); ++i) {
     grains_.bottom_history[i].reset();
     grains_.side_history[i].reset();
@@ -214,53 +240,83 @@ std::size_t Simulation::memory_bytes() const {
 
 double Simulation::grain_kinetic_energy() const {
   double e = 0.0;
-  for (std::size_t i = 0; i < grains_.size(); ++i) {
+  for (std::size_t i = 0; i < grains_.owned(); ++i) {
     e += 0.5 * grains_.mass[i] * grains_.velocity[i].squaredNorm() +
          0.5 * grains_.angular_velocity[i].squaredNorm() / grains_.inverse_inertia[i];
   }
-  return e;
+  return comm_.sum(e);
 }
 
-EnergyBreakdown Simulation::energy() const {
-  EnergyBreakdown e;
-  e.kinetic = grain_kinetic_energy();
-  const double g = -settings_.gravity.y();
-  for (std::size_t i = 0; i < grains_.size(); ++i) {
-    e.potential += grains_.mass[i] * g * (grains_.position[i].y() - walls_.bottom);
+GrainStatistics Simulation::grain_statistics() const {
+  double sums[3] = {0.0, 0.0, 0.0};         // count, Σd, Σm
+  double extremes[2] = {-INFINITY, -INFINITY};  // −d_min, d_max
+  for (std::size_t i = 0; i < grains_.owned(); ++i) {
+    const double d = 2.0 * grains_.radius[i];
+    sums[0] += 1.0;
+    sums[1] += d;
+    sums[2] += grains_.mass[i];
+    extremes[0] = std::max(extremes[0], -d);
+    extremes[1] = std::max(extremes[1], d);
   }
-  if (projectile_.active) {
-    e.kinetic += 0.5 * projectile_.mass * projectile_.velocity.squaredNorm() +
-                 0.5 * projectile_.inertia * projectile_.angular_velocity.squaredNorm();
-    e.potential += projectile_.mass * g * (projectile_.position.y() - walls_.bottom);
-  }
-  // Normal springs of grain pairs and walls (tangential springs hold far less, ignored).
+  comm_.sum(sums, 3);
+  comm_.max(extremes, 2);
+  GrainStatistics st;
+  st.count = std::llround(sums[0]);
+  st.d_mean = sums[1] / sums[0];
+  st.m_mean = sums[2] / sums[0];
+  st.d_min = -extremes[0];
+  st.d_max = extremes[1];
+  return st;
+}
+
+// Hertz energy of the normal springs this rank evaluates: owned pairs fully, pairs with a
+// ghost by half (the ghost's owner holds the other half), walls and projectile.
+double Simulation::local_elastic_energy() const {
+  double elastic = 0.0;
   const auto& nl = neighbors_;
-  for (std::size_t i = 0; i < grains_.size() && nl.offset.size() == grains_.size() + 1; ++i) {
+  const std::size_t n = grains_.owned();
+  for (std::size_t i = 0; i < n && nl.offset.size() == n + 1; ++i) {
     for (std::size_t k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
       const std::uint32_t j = nl.partner[k];
       const double reach = grains_.radius[i] + grains_.radius[j];
       const double overlap = reach - (grains_.position[i] - grains_.position[j]).norm();
-      if (overlap > 0.0) {
-        e.elastic += hertz_elastic_energy(overlap, grains_.radius[i] * grains_.radius[j] / reach,
-                                          model_.grain_grain);
-      }
+      if (overlap <= 0.0) continue;
+      const double share = j < n ? 1.0 : 0.5;
+      elastic += share * hertz_elastic_energy(overlap, grains_.radius[i] * grains_.radius[j] / reach,
+                                              model_.grain_grain);
     }
   }
-  for (std::size_t i = 0; i < grains_.size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     const Vec3& x = grains_.position[i];
     const double r = grains_.radius[i], m = grains_.mass[i];
-    for (const auto& g_wall : {walls_.bottom_contact(x, r, m), walls_.side_contact(x, r, m),
-                               walls_.lid_contact(x, r, m)}) {
-      if (g_wall) e.elastic += hertz_elastic_energy(g_wall->overlap, r, model_.grain_wall);
+    for (const auto& wall : {walls_.bottom_contact(x, r, m), walls_.side_contact(x, r, m),
+                             walls_.lid_contact(x, r, m)}) {
+      if (wall) elastic += hertz_elastic_energy(wall->overlap, r, model_.grain_wall);
     }
-    if (projectile_.active) {
-      const double reach = r + projectile_.radius;
-      const double overlap = reach - (x - projectile_.position).norm();
-      if (overlap > 0.0) {
-        e.elastic += hertz_elastic_energy(overlap, r * projectile_.radius / reach,
-                                          model_.grain_projectile);
-      }
+    if (!projectile_.active) continue;
+    const double reach = r + projectile_.radius;
+    const double overlap = reach - (x - projectile_.position).norm();
+    if (overlap > 0.0) {
+      elastic += hertz_elastic_energy(overlap, r * projectile_.radius / reach, model_.grain_projectile);
     }
+  }
+  return elastic;
+}
+
+EnergyBreakdown Simulation::energy() const {
+  const double g = -settings_.gravity.y();
+  double parts[3] = {0.0, 0.0, local_elastic_energy()};  // kinetic, potential, elastic
+  for (std::size_t i = 0; i < grains_.owned(); ++i) {
+    parts[0] += 0.5 * grains_.mass[i] * grains_.velocity[i].squaredNorm() +
+                0.5 * grains_.angular_velocity[i].squaredNorm() / grains_.inverse_inertia[i];
+    parts[1] += grains_.mass[i] * g * (grains_.position[i].y() - walls_.bottom);
+  }
+  comm_.sum(parts, 3);
+  EnergyBreakdown e{parts[0], parts[1], parts[2]};
+  if (projectile_.active) {  // the same on every rank: counted once
+    e.kinetic += 0.5 * projectile_.mass * projectile_.velocity.squaredNorm() +
+                 0.5 * projectile_.inertia * projectile_.angular_velocity.squaredNorm();
+    e.potential += projectile_.mass * g * (projectile_.position.y() - walls_.bottom);
   }
   return e;
 }

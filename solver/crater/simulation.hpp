@@ -11,6 +11,8 @@
 #include "crater/forces/contact_forces.hpp"
 #include "crater/forces/contact_model.hpp"
 #include "crater/neighbor/neighbor_list.hpp"
+#include "crater/parallel/communicator.hpp"
+#include "crater/parallel/domain_exchange.hpp"
 #include "crater/particles.hpp"
 #include "crater/projectile.hpp"
 
@@ -41,14 +43,26 @@ struct EnergyBreakdown {
   double total() const { return kinetic + potential + elastic; }
 };
 
+// Sizes of the grains of all ranks.
+struct GrainStatistics {
+  std::int64_t count = 0;
+  double d_min = 0.0, d_max = 0.0, d_mean = 0.0, m_mean = 0.0;
+};
+
+// One rank's part of the system: the grains it owns (plus ghosts of its neighbours'), the
+// walls, and the same projectile as every other rank. With the default serial communicator
+// and decomposition it is the whole system.
 class Simulation {
  public:
-  Simulation(Particles grains, ContainerWalls walls, ContactModel model, SimulationSettings settings);
+  Simulation(Particles grains, ContainerWalls walls, ContactModel model, SimulationSettings settings,
+             const Communicator& comm = serial_communicator(), DomainDecomposition domain = {});
 
   // One time step; the phases in order:
   //   1. half kick + drift      (v(t+dt/2), x(t+dt))
-  //   2. neighbour lists        (rebuilt when a grain may have moved half a skin)
-  //   3. forces                 (contacts with grains, walls, projectile; gravity)
+  //   2. neighbour lists        (rebuilt when a grain may have moved half a skin, with
+  //                              migration between ranks; else ghosts refreshed)
+  //   3. forces                 (contacts with grains, walls, projectile; gravity;
+  //                              the projectile's force summed over ranks)
   //   4. half kick              (v(t+dt))
   //   5. numerical health       (overlaps every step; NaN and energy every few steps)
   void step();
@@ -64,6 +78,8 @@ class Simulation {
   const SimulationSettings& settings() const { return settings_; }
   const NeighborList& neighbors() const { return neighbors_; }
   const ContactStatistics& last_contacts() const { return stats_; }
+  const Communicator& comm() const { return comm_; }
+  const DomainDecomposition& domain() const { return exchange_.domain(); }
   std::int64_t list_rebuilds() const { return list_rebuilds_; }
 
   double time() const { return time_; }
@@ -72,27 +88,25 @@ class Simulation {
 
   // Places the projectile; forces and the energy reference are recomputed.
   void set_projectile(const ProjectileState& p);
-  // Removes the grains whose flag is false, keeping the others' contact histories.
+  // Removes the owned grains whose flag is false (flags for owned grains only), keeping the
+  // others' contact histories.
   void keep_grains(const std::vector<bool>& keep);
   // Moves everything by a rigid vertical offset (to put the bed surface at y = 0).
   void shift_vertically(double dy);
-  // Sets the grain velocities and spins to zero (used after settling).
-  void freeze_grains();
-
+  // Kinetic energy of all ranks' grains, and their sizes.
   double grain_kinetic_energy() const;
-  // Bytes held by the grain arrays and the neighbour lists (the engine's own footprint).
+  GrainStatistics grain_statistics() const;
+  // Bytes held by this rank's grain arrays and lists (the engine's own footprint).
   std::size_t memory_bytes() const;
-  EnergyBreakdown energy() const;
+  EnergyBreakdown energy() const;  // of the whole system
+  // This rank's touching pairs (owned–owned and owned–ghost), keyed by global ids.
   std::vector<PairContactRecord> active_contacts() const { return neighbors_.active_contacts(grains_); }
-  void restore_contacts(const std::vector<PairContactRecord>& records);
-  // Continues a saved state exactly: its histories are restored and its stored forces (those
-  // of its last step) start the next half kick, as if the run had never stopped.
+  // Continues a saved state exactly: its histories (records of this rank's grains, by ids) are
+  // restored at the next list build and its stored forces (those of its last step) start the
+  // next half kick, as if the run had never stopped.
   void resume(const std::vector<PairContactRecord>& records);
   // Releases every spring (pairs, walls, projectile); tests use it to show history matters.
   void clear_contact_histories();
-
-  // Forces the next step to rebuild lists and recompute forces first (after outside edits).
-  void invalidate() { ready_ = false; }
 
  private:
   void prepare();
@@ -102,8 +116,13 @@ class Simulation {
   double projectile_skin() const;
   void compute_forces(double history_dt);
   void check_overlaps() const;
+  void sort_owned_grains();
+  double ghost_cutoff() const;
+  double local_elastic_energy() const;
   void check_health();
 
+  const Communicator& comm_;
+  DomainExchange exchange_;
   Particles grains_;
   ContainerWalls walls_;
   ContactModel model_;
@@ -120,6 +139,7 @@ class Simulation {
   bool ready_ = false;           // lists built for the current state
   bool forces_current_ = false;  // grain forces belong to the current state
   double energy_reference_ = 0.0;
+  std::vector<PairContactRecord> handed_over_;  // histories waiting for the next list build
 };
 
 }  // namespace crater

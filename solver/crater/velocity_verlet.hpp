@@ -1,6 +1,7 @@
 // Velocity Verlet (symplectic, second order) for translation and rotation of spheres, split as
 // LAMMPS does: a half kick and a drift before the forces, a half kick after. With velocity-
 // dependent forces (damping) the second half kick uses forces evaluated at v(t + dt/2).
+// Only owned grains are integrated; ghosts are refreshed from their owners.
 #pragma once
 
 #include "crater/particles.hpp"
@@ -11,7 +12,7 @@ namespace crater {
 
 inline void kick_and_drift(Particles& g, double dt) {
   const double half = 0.5 * dt;
-  for (std::size_t i = 0; i < g.size(); ++i) {
+  for (std::size_t i = 0; i < g.owned(); ++i) {
     g.velocity[i] += half * (g.force[i] * g.inverse_mass[i]);
     g.angular_velocity[i] += half * (g.torque[i] * g.inverse_inertia[i]);
     g.position[i] += dt * g.velocity[i];
@@ -20,7 +21,7 @@ inline void kick_and_drift(Particles& g, double dt) {
 
 inline void kick(Particles& g, double dt) {
   const double half = 0.5 * dt;
-  for (std::size_t i = 0; i < g.size(); ++i) {
+  for (std::size_t i = 0; i < g.owned(); ++i) {
     g.velocity[i] += half * (g.force[i] * g.inverse_mass[i]);
     g.angular_velocity[i] += half * (g.torque[i] * g.inverse_inertia[i]);
   }

@@ -5,6 +5,7 @@
 
 #include <vector>
 
+#include "crater/parallel/communicator.hpp"
 #include "crater/particles.hpp"
 #include "crater/run_result.hpp"
 
@@ -15,8 +16,9 @@ struct TemperatureFrame {
   std::vector<int> grain_count;
 };
 
-// grid: first axis x, second axis y.
+// grid: first axis x, second axis y; over the owned grains of all ranks.
 TemperatureFrame granular_temperature_slice(const Particles& grains, const Grid2D& grid,
-                                            double plane_z);
+                                            double plane_z,
+                                            const Communicator& comm = serial_communicator());
 
 }  // namespace crater

@@ -1,5 +1,6 @@
 #include "crater/diagnostics/height_map.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -13,22 +14,24 @@ Grid2D column_grid(double container_radius, double cell) {
   return g;
 }
 
-std::vector<double> surface_height_map(const Particles& grains, const Grid2D& g, double max_radius) {
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> top(static_cast<std::size_t>(g.nx) * g.ny, nan);
-  for (std::size_t i = 0; i < grains.size(); ++i) {
+std::vector<double> surface_height_map(const Particles& grains, const Grid2D& g, double max_radius,
+                                       const Communicator& comm) {
+  std::vector<double> top(static_cast<std::size_t>(g.nx) * g.ny, -INFINITY);
+  for (std::size_t i = 0; i < grains.owned(); ++i) {
     const Vec3& x = grains.position[i];
     const int cx = static_cast<int>(std::floor((x.x() - g.origin_u) / g.cell));
     const int cz = static_cast<int>(std::floor((x.z() - g.origin_v) / g.cell));
     if (cx < 0 || cz < 0 || cx >= g.nx || cz >= g.ny) continue;
     double& t = top[static_cast<std::size_t>(cz) * g.nx + cx];
-    const double y = x.y() + grains.radius[i];
-    if (std::isnan(t) || y > t) t = y;
+    t = std::max(t, x.y() + grains.radius[i]);
   }
+  comm.max(top.data(), top.size());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
   for (int cz = 0; cz < g.ny; ++cz) {
     for (int cx = 0; cx < g.nx; ++cx) {
       const double u = g.origin_u + (cx + 0.5) * g.cell, v = g.origin_v + (cz + 0.5) * g.cell;
-      if (u * u + v * v > max_radius * max_radius) top[static_cast<std::size_t>(cz) * g.nx + cx] = nan;
+      double& t = top[static_cast<std::size_t>(cz) * g.nx + cx];
+      if (std::isinf(t) || u * u + v * v > max_radius * max_radius) t = nan;
     }
   }
   return top;

@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "crater/parallel/communicator.hpp"
 #include "crater/particles.hpp"
 #include "crater/run_result.hpp"
 
@@ -12,9 +13,10 @@ namespace crater {
 // A square grid of columns covering a disc of the given radius about the y axis.
 Grid2D column_grid(double container_radius, double cell);
 
-// Top height per column (NaN for empty columns and for columns whose centre is outside
-// max_radius); values are row-major over (x, z).
-std::vector<double> surface_height_map(const Particles& grains, const Grid2D& grid, double max_radius);
+// Top height per column over the owned grains of all ranks (NaN for empty columns and for
+// columns whose centre is outside max_radius); values are row-major over (x, z).
+std::vector<double> surface_height_map(const Particles& grains, const Grid2D& grid, double max_radius,
+                                       const Communicator& comm = serial_communicator());
 
 // Azimuthal average of (final − initial) about (cx, cz), in rings one cell wide.
 CraterProfile azimuthal_profile(const HeightMaps& maps, double cx, double cz, double max_radius);

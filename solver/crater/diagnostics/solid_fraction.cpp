@@ -6,14 +6,15 @@
 namespace crater {
 
 SolidFractionProfile solid_fraction_profile(const Particles& grains, double region_radius,
-                                            double y_low, double y_high, double dy) {
+                                            double y_low, double y_high, double dy,
+                                            const Communicator& comm) {
   SolidFractionProfile p;
   p.y0 = y_low;
   p.dy = dy;
   const auto layers = static_cast<std::size_t>(std::max(1.0, std::ceil((y_high - y_low) / dy)) + 1);
   p.fraction.assign(layers, 0.0);
   const double region_area = M_PI * region_radius * region_radius;
-  for (std::size_t i = 0; i < grains.size(); ++i) {
+  for (std::size_t i = 0; i < grains.owned(); ++i) {
     const Vec3& x = grains.position[i];
     if (x.x() * x.x() + x.z() * x.z() > region_radius * region_radius) continue;
     const double r = grains.radius[i];
@@ -24,6 +25,7 @@ SolidFractionProfile solid_fraction_profile(const Particles& grains, double regi
       p.fraction[static_cast<std::size_t>(k)] += M_PI * (r * r - h * h) / region_area;
     }
   }
+  comm.sum(p.fraction.data(), p.fraction.size());
   return p;
 }
 

@@ -6,6 +6,7 @@
 
 #include <vector>
 
+#include "crater/parallel/communicator.hpp"
 #include "crater/particles.hpp"
 
 namespace crater {
@@ -17,8 +18,10 @@ struct SolidFractionProfile {
   double height(std::size_t k) const { return y0 + dy * static_cast<double>(k); }
 };
 
+// Over the owned grains of all ranks.
 SolidFractionProfile solid_fraction_profile(const Particles& grains, double region_radius,
-                                            double y_low, double y_high, double dy);
+                                            double y_low, double y_high, double dy,
+                                            const Communicator& comm = serial_communicator());
 
 // Mean of the profile over [y_low, y_high].
 double mean_solid_fraction(const SolidFractionProfile& p, double y_low, double y_high);

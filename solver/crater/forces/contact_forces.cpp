@@ -7,9 +7,11 @@
 
 namespace crater {
 
+// Rows are the owned grains. A ghost partner's owner computes the same pair from its side (with
+// exactly negated arithmetic), so the reaction is applied only to owned partners.
 void add_grain_grain_forces(Particles& grains, NeighborList& list, const ContactParameters& p,
                             double dt, ContactStatistics& stats) {
-  const std::size_t n = grains.size();
+  const std::size_t n = grains.owned();
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 xi = grains.position[i];
     const double ri = grains.radius[i];
@@ -38,8 +40,10 @@ void add_grain_grain_forces(Particles& grains, NeighborList& list, const Contact
       const ContactOutcome out = evaluate_contact(g, mi, mj_motion, p, list.history[k], dt);
       fi += out.force_on_i;
       ti += out.torque_on_i;
-      grains.force[j] -= out.force_on_i;
-      grains.torque[j] += out.torque_on_j;
+      if (j < n) {
+        grains.force[j] -= out.force_on_i;
+        grains.torque[j] += out.torque_on_j;
+      }
       stats.record(overlap, std::min(ri, rj));
     }
     grains.force[i] += fi;
@@ -69,7 +73,7 @@ inline void apply_wall(Particles& grains, std::size_t i, const std::optional<Con
 
 void WallNeighbors::rebuild(Particles& g, const ContainerWalls& walls, double skin) {
   grains.clear();
-  for (std::size_t i = 0; i < g.size(); ++i) {
+  for (std::size_t i = 0; i < g.owned(); ++i) {
     const Vec3& x = g.position[i];
     const double reach = g.radius[i] + skin;
     const double axial = std::sqrt(x.x() * x.x() + x.z() * x.z());
@@ -103,7 +107,7 @@ void ProjectileNeighbors::rebuild(Particles& g, const ProjectileState& projectil
   grains.clear();
   reference_position = projectile.position;
   skin = new_skin;
-  for (std::size_t i = 0; i < g.size(); ++i) {
+  for (std::size_t i = 0; i < g.owned(); ++i) {
     const double reach = projectile.radius + g.radius[i] + skin;
     if (projectile.active && (g.position[i] - projectile.position).squaredNorm() < reach * reach) {
       grains.push_back(static_cast<std::uint32_t>(i));

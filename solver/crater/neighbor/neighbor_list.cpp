@@ -1,6 +1,7 @@
 #include "crater/neighbor/neighbor_list.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 #include <unordered_map>
 
 namespace crater {
@@ -22,12 +23,14 @@ ContactHistory as_seen_from(bool smaller_id_is_i, const ContactHistory& h) {
 
 }  // namespace
 
-void NeighborList::rebuild(const Particles& grains) {
-  const bool same_order = built_ids_ == grains.id;
-  std::vector<PairContactRecord> kept;
-  if (!same_order) kept = active_contacts(grains);
+void NeighborList::rebuild(const Particles& grains, const std::vector<PairContactRecord>* handed_over) {
+  const bool carry_rows = handed_over == nullptr && same_owned_order(grains);
+  if (handed_over == nullptr && !carry_rows &&
+      std::any_of(touching.begin(), touching.end(), [](std::uint8_t t) { return t != 0; })) {
+    throw std::logic_error("neighbour list: grains were reordered; hand their histories over");
+  }
   NeighborList old(skin_, search_);
-  if (same_order) {
+  if (carry_rows) {
     old.offset.swap(offset);
     old.partner.swap(partner);
     old.history.swap(history);
@@ -40,36 +43,44 @@ void NeighborList::rebuild(const Particles& grains) {
   }
   history.assign(partner.size(), ContactHistory{});
   touching.assign(partner.size(), 0);
-  if (same_order) {
-    carry_over_histories(old);
-  } else {
-    restore_contacts(grains, kept);
-  }
-  reference_position_.assign(grains.position.begin(), grains.position.end());
+  if (carry_rows) carry_over_histories(old, built_ids_, grains);
+  if (handed_over != nullptr) restore_contacts(grains, *handed_over);
+  reference_position_.assign(grains.position.begin(),
+                             grains.position.begin() + static_cast<std::ptrdiff_t>(grains.owned()));
   built_ids_ = grains.id;
+  built_owned_ = grains.owned();
   ++builds_;
 }
 
-// Both lists hold each row's partners in increasing index order, so one forward walk per row
-// pairs every surviving entry with its old history.
-void NeighborList::carry_over_histories(const NeighborList& old) {
-  if (old.offset.size() != offset.size()) return;
+bool NeighborList::same_owned_order(const Particles& grains) const {
+  return built_owned_ == grains.owned() && offset.size() == grains.owned() + 1 &&
+         std::equal(grains.id.begin(), grains.id.begin() + static_cast<std::ptrdiff_t>(grains.owned()),
+                    built_ids_.begin());
+}
+
+// Row i holds the same grain before and after; its partners are matched by global id (ghosts
+// may come back in another order). Rows are short, so a linear search per entry is cheapest.
+void NeighborList::carry_over_histories(const NeighborList& old, const std::vector<std::int64_t>& old_ids,
+                                        const Particles& grains) {
   for (std::size_t i = 0; i + 1 < offset.size(); ++i) {
-    std::size_t o = old.offset[i];
-    const std::size_t o_end = old.offset[i + 1];
-    for (std::size_t k = offset[i]; k < offset[i + 1] && o < o_end; ++k) {
-      while (o < o_end && old.partner[o] < partner[k]) ++o;
-      if (o < o_end && old.partner[o] == partner[k]) {
+    for (std::size_t o = old.offset[i]; o < old.offset[i + 1]; ++o) {
+      if (!old.touching[o] && !old.history[o].is_active()) continue;
+      const std::int64_t partner_id = old_ids[old.partner[o]];
+      for (std::size_t k = offset[i]; k < offset[i + 1]; ++k) {
+        if (grains.id[partner[k]] != partner_id) continue;
         history[k] = old.history[o];
         touching[k] = old.touching[o];
+        break;
       }
     }
   }
 }
 
+// Rows exist for owned grains only. Ghosts come after the owned grains, so "j > i" takes every
+// owned pair once and every owned–ghost pair once (its reaction is applied by the ghost's owner).
 void NeighborList::build_cell_list(const Particles& grains) {
-  const std::size_t n = grains.size();
-  grid_.build(grains.position, n, 2.0 * largest_radius(grains) + skin_);
+  const std::size_t n = grains.owned();
+  grid_.build(grains.position, grains.size(), 2.0 * largest_radius(grains) + skin_);
   offset.assign(n + 1, 0);
   partner.clear();
   for (std::size_t i = 0; i < n; ++i) {
@@ -87,11 +98,11 @@ void NeighborList::build_cell_list(const Particles& grains) {
 }
 
 void NeighborList::build_brute_force(const Particles& grains) {
-  const std::size_t n = grains.size();
+  const std::size_t n = grains.owned();
   offset.assign(n + 1, 0);
   partner.clear();
   for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = i + 1; j < n; ++j) {
+    for (std::size_t j = i + 1; j < grains.size(); ++j) {
       const double reach = grains.radius[i] + grains.radius[j] + skin_;
       if ((grains.position[i] - grains.position[j]).squaredNorm() < reach * reach) {
         partner.push_back(static_cast<std::uint32_t>(j));
@@ -102,22 +113,18 @@ void NeighborList::build_brute_force(const Particles& grains) {
 }
 
 double NeighborList::max_displacement(const Particles& grains) const {
-  if (reference_position_.size() != grains.size()) return skin_ + 1.0;  // never built
+  if (reference_position_.size() != grains.owned()) return skin_ + 1.0;  // never built
   double max_sq = 0.0;
-  for (std::size_t i = 0; i < grains.size(); ++i) {
+  for (std::size_t i = 0; i < grains.owned(); ++i) {
     max_sq = std::max(max_sq, (grains.position[i] - reference_position_[i]).squaredNorm());
   }
   return std::sqrt(max_sq);
 }
 
-bool NeighborList::needs_rebuild(const Particles& grains) const {
-  return 2.0 * max_displacement(grains) > skin_;
-}
-
 std::vector<PairContactRecord> NeighborList::active_contacts(const Particles& grains) const {
   std::vector<PairContactRecord> records;
-  if (offset.size() != grains.size() + 1) return records;
-  for (std::size_t i = 0; i < grains.size(); ++i) {
+  if (offset.size() != grains.owned() + 1) return records;
+  for (std::size_t i = 0; i < grains.owned(); ++i) {
     for (std::size_t k = offset[i]; k < offset[i + 1]; ++k) {
       if (!touching[k] && !history[k].is_active()) continue;
       const std::int64_t a = grains.id[i], b = grains.id[partner[k]];
@@ -133,7 +140,7 @@ void NeighborList::restore_contacts(const Particles& grains,
   std::unordered_map<std::uint64_t, const PairContactRecord*> by_pair;
   by_pair.reserve(records.size() * 2);
   for (const auto& r : records) by_pair.emplace(pair_key(r.id_a, r.id_b), &r);
-  for (std::size_t i = 0; i < grains.size(); ++i) {
+  for (std::size_t i = 0; i + 1 < offset.size(); ++i) {
     for (std::size_t k = offset[i]; k < offset[i + 1]; ++k) {
       const auto found = by_pair.find(pair_key(grains.id[i], grains.id[partner[k]]));
       if (found == by_pair.end()) continue;

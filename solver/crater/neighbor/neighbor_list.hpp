@@ -1,7 +1,7 @@
 // Verlet list of grain pairs closer than r_i + r_j + skin (a half list: each pair once), built
 // from a cell grid or, for testing, by brute force. Each entry carries its contact history,
 // which is handed over by the grains' global ids when the list is rebuilt, so it survives
-// rebuilds, re-sorting of the grains and (later) their migration between domains.
+// rebuilds, re-sorting of the grains and their migration between domains.
 #pragma once
 
 #include <cstddef>
@@ -24,13 +24,13 @@ class NeighborList {
 
   double skin() const { return skin_; }
 
-  // Rebuilds the pairs of grains [0, n) and keeps every active history: by a merge of the old
-  // and new (sorted) partner rows when the grains kept their order, by global ids otherwise.
-  void rebuild(const Particles& grains);
+  // Rebuilds the pairs of the owned grains (with each other and with ghosts). Histories are
+  // carried over row by row when the owned grains kept their order; after a reordering they
+  // must be handed over as records (keyed by global ids) taken before the grains moved.
+  void rebuild(const Particles& grains, const std::vector<PairContactRecord>* handed_over = nullptr);
 
-  // True once some grain may have moved far enough to make a pair the list lacks touch:
-  // 2 × (largest displacement since the last build) > skin.
-  bool needs_rebuild(const Particles& grains) const;
+  // Largest displacement of an owned grain since the last build. A pair the list lacks can
+  // touch once twice this exceeds the skin.
   double max_displacement(const Particles& grains) const;
 
   // Histories of touching pairs, keyed by global ids (for saving a bed or migrating grains).
@@ -53,13 +53,16 @@ class NeighborList {
  private:
   void build_cell_list(const Particles& grains);
   void build_brute_force(const Particles& grains);
-  void carry_over_histories(const NeighborList& old);
+  void carry_over_histories(const NeighborList& old, const std::vector<std::int64_t>& old_ids,
+                            const Particles& grains);
+  bool same_owned_order(const Particles& grains) const;
 
   double skin_;
   PairSearch search_;
   CellGrid grid_;
   std::vector<Vec3> reference_position_;
-  std::vector<std::int64_t> built_ids_;  // grain order at the last build
+  std::vector<std::int64_t> built_ids_;  // ids of owned grains and ghosts at the last build
+  std::size_t built_owned_ = 0;
   std::int64_t builds_ = 0;
 };
 

@@ -1,0 +1,149 @@
+#include "crater/parallel/domain_exchange.hpp"
+
+#include <array>
+#include <unordered_map>
+
+#include "crater/parallel/byte_buffer.hpp"
+#include "crater/parallel/grain_packing.hpp"
+
+namespace crater {
+
+namespace {
+
+// The two stages of every exchange: along x (axis 0), then along z (axis 2).
+constexpr std::array<int, 2> kAxes{0, 2};
+
+int neighbor_along(const DomainDecomposition& d, int axis, int direction) {
+  return axis == 0 ? d.neighbor(direction, 0) : d.neighbor(0, direction);
+}
+double lower_bound(const DomainDecomposition& d, int axis) { return axis == 0 ? d.lo_x() : d.lo_z(); }
+double upper_bound(const DomainDecomposition& d, int axis) { return axis == 0 ? d.hi_x() : d.hi_z(); }
+
+// A migration message: the leaving grains, then the pair records that involve them.
+std::vector<char> pack_migrants(const Particles& g, const std::vector<std::size_t>& leaving,
+                                const std::vector<PairContactRecord>& records,
+                                const std::unordered_multimap<std::int64_t, std::size_t>& records_of) {
+  ByteWriter w;
+  w.put(static_cast<std::uint64_t>(leaving.size()));
+  for (std::size_t i : leaving) pack_grain(w, g, i);
+  std::vector<std::size_t> carried;
+  for (std::size_t i : leaving) {
+    const auto range = records_of.equal_range(g.id[i]);
+    for (auto it = range.first; it != range.second; ++it) carried.push_back(it->second);
+  }
+  w.put(static_cast<std::uint64_t>(carried.size()));
+  for (std::size_t k : carried) pack_record(w, records[k]);
+  return std::move(w.bytes());
+}
+
+void unpack_migrants(const std::vector<char>& bytes, Particles& g, std::vector<PairContactRecord>& records) {
+  if (bytes.empty()) return;
+  ByteReader r(bytes);
+  const auto grains = r.get<std::uint64_t>();
+  for (std::uint64_t k = 0; k < grains; ++k) unpack_grain(r, g);
+  const auto count = r.get<std::uint64_t>();
+  for (std::uint64_t k = 0; k < count; ++k) records.push_back(unpack_record(r));
+}
+
+}  // namespace
+
+void DomainExchange::migrate(Particles& grains, std::vector<PairContactRecord>& records) const {
+  if (domain_.ranks() == 1) return;
+  for (int axis : kAxes) {
+    const int lower = neighbor_along(domain_, axis, -1), upper = neighbor_along(domain_, axis, +1);
+    if (lower < 0 && upper < 0) continue;
+    std::unordered_multimap<std::int64_t, std::size_t> records_of;
+    for (std::size_t k = 0; k < records.size(); ++k) {
+      records_of.emplace(records[k].id_a, k);
+      records_of.emplace(records[k].id_b, k);
+    }
+    std::vector<std::size_t> to_lower, to_upper;
+    std::vector<bool> keep(grains.owned(), true);
+    for (std::size_t i = 0; i < grains.owned(); ++i) {
+      const double c = grains.position[i][axis];
+      if (lower >= 0 && c < lower_bound(domain_, axis)) {
+        to_lower.push_back(i);
+        keep[i] = false;
+      } else if (upper >= 0 && c >= upper_bound(domain_, axis)) {
+        to_upper.push_back(i);
+        keep[i] = false;
+      }
+    }
+    const std::vector<char> down = pack_migrants(grains, to_lower, records, records_of);
+    const std::vector<char> up = pack_migrants(grains, to_upper, records, records_of);
+    grains.keep_if(keep);
+    const std::vector<char> from_upper = comm_.send_receive(down, lower, upper);
+    const std::vector<char> from_lower = comm_.send_receive(up, upper, lower);
+    unpack_migrants(from_upper, grains, records);
+    unpack_migrants(from_lower, grains, records);
+  }
+}
+
+void DomainExchange::build_ghosts(Particles& grains, double cutoff) {
+  grains.drop_ghosts();
+  legs_.clear();
+  if (domain_.ranks() == 1) return;
+  for (int axis : kAxes) {
+    // Entries present before this stage: owned grains, plus the ghosts of the x stage.
+    const std::size_t stage_entries = grains.size();
+    for (int direction : {-1, +1}) {
+      Leg leg;
+      leg.to = neighbor_along(domain_, axis, direction);
+      leg.from = neighbor_along(domain_, axis, -direction);
+      if (leg.to < 0 && leg.from < 0) continue;
+      ByteWriter w;
+      if (leg.to >= 0) {
+        for (std::size_t i = 0; i < stage_entries; ++i) {
+          const double c = grains.position[i][axis];
+          const bool near = direction < 0 ? c < lower_bound(domain_, axis) + cutoff
+                                          : c >= upper_bound(domain_, axis) - cutoff;
+          if (near) leg.send.push_back(static_cast<std::uint32_t>(i));
+        }
+      }
+      for (std::uint32_t i : leg.send) {
+        w.put(grains.id[i]);
+        put_vec(w, grains.position[i]);
+        put_vec(w, grains.velocity[i]);
+        put_vec(w, grains.angular_velocity[i]);
+        w.put(grains.radius[i]);
+        w.put(grains.mass[i]);
+      }
+      const std::vector<char> received = comm_.send_receive(w.bytes(), leg.to, leg.from);
+      leg.receive_begin = grains.size();
+      ByteReader r(received);
+      while (!r.done()) {
+        const auto id = r.get<std::int64_t>();
+        const Vec3 x = get_vec(r), v = get_vec(r), om = get_vec(r);
+        const double radius = r.get<double>(), mass = r.get<double>();
+        grains.add(id, x, radius, 1.0);
+        grains.velocity.back() = v;
+        grains.angular_velocity.back() = om;
+        grains.mass.back() = mass;
+        ++grains.ghost_count;
+      }
+      leg.receive_count = grains.size() - leg.receive_begin;
+      legs_.push_back(std::move(leg));
+    }
+  }
+}
+
+void DomainExchange::update_ghosts(Particles& grains) const {
+  for (const Leg& leg : legs_) {
+    ByteWriter w;
+    for (std::uint32_t i : leg.send) {
+      put_vec(w, grains.position[i]);
+      put_vec(w, grains.velocity[i]);
+      put_vec(w, grains.angular_velocity[i]);
+    }
+    const std::vector<char> received = comm_.send_receive(w.bytes(), leg.to, leg.from);
+    ByteReader r(received);
+    for (std::size_t k = 0; k < leg.receive_count; ++k) {
+      const std::size_t i = leg.receive_begin + k;
+      grains.position[i] = get_vec(r);
+      grains.velocity[i] = get_vec(r);
+      grains.angular_velocity[i] = get_vec(r);
+    }
+  }
+}
+
+}  // namespace crater

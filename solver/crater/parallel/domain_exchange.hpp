@@ -1,0 +1,49 @@
+// Moving grains between the ranks of a DomainDecomposition: migration of owned grains (with
+// every contact history they carry) when lists are rebuilt, and ghost copies of the grains near
+// each boundary, refreshed every step. Both go in two stages, along x then along z, the second
+// forwarding what the first received, so diagonal neighbours are reached with four messages.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "crater/parallel/communicator.hpp"
+#include "crater/parallel/domain_decomposition.hpp"
+#include "crater/particles.hpp"
+#include "crater/prepared_bed.hpp"
+
+namespace crater {
+
+class DomainExchange {
+ public:
+  DomainExchange(const Communicator& comm, const DomainDecomposition& domain)
+      : comm_(comm), domain_(domain) {}
+
+  // Sends the owned grains that left this domain to their new owners together with the pair
+  // records involving them, and takes in the grains and records that arrive. No ghosts allowed.
+  void migrate(Particles& grains, std::vector<PairContactRecord>& records) const;
+
+  // Appends ghost copies of the neighbours' grains within `cutoff` of this domain and remembers
+  // the plan for update_ghosts(). Replaces any previous ghosts.
+  void build_ghosts(Particles& grains, double cutoff);
+
+  // Refreshes the ghosts' positions, velocities and spins from their owners.
+  void update_ghosts(Particles& grains) const;
+
+  const DomainDecomposition& domain() const { return domain_; }
+
+ private:
+  // One message of the ghost plan: which local entries go to `to`, and where the entries
+  // received from `from` are stored.
+  struct Leg {
+    int to = -1, from = -1;
+    std::vector<std::uint32_t> send;
+    std::size_t receive_begin = 0, receive_count = 0;
+  };
+
+  const Communicator& comm_;
+  DomainDecomposition domain_;
+  std::vector<Leg> legs_;
+};
+
+}  // namespace crater
