@@ -32,6 +32,19 @@ foreach(source ${CRATER_ENGINE_TESTS})
   get_filename_component(name ${source} NAME_WE)
   crater_test(${name} crater_engine crater_io crater_spec)
 endforeach()
+# MPI tests: one test body on 1, 2 and 4 ranks (4 oversubscribed on 2 cores), each compared
+# with the serial engine in the same process.
+add_executable(test_mpi_engine test_mpi_engine.cpp)
+target_link_libraries(test_mpi_engine PRIVATE crater_engine crater_io crater_mpi GTest::gtest)
+target_compile_options(test_mpi_engine PRIVATE ${CRATER_WARNINGS})
+target_compile_definitions(test_mpi_engine PRIVATE CRATER_BINARY_DIR="${PROJECT_BINARY_DIR}")
+foreach(ranks 1 2 4)
+  add_test(NAME mpi_engine_${ranks}_ranks
+           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} $<TARGET_FILE:test_mpi_engine>)
+  set_tests_properties(mpi_engine_${ranks}_ranks PROPERTIES TIMEOUT 900 PROCESSORS 2
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+endforeach()
+
 # Python end-to-end tests.
 file(GLOB CRATER_PY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/py_*.py)
 foreach(script ${CRATER_PY_TESTS})

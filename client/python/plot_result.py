@@ -52,11 +52,15 @@ def plot_temperature(f, out, frames=4):
     origin, cell = g.attrs["origin"], float(g.attrs["cell_size"])
     ny, nx = theta.shape[1], theta.shape[2]
     extent = 1e3 * np.array([origin[0], origin[0] + nx * cell, origin[1], origin[1] + ny * cell])
-    picks = np.unique(np.linspace(1, len(times) - 1, frames).astype(int)) if len(times) > 1 else [0]
+    # Frames spread over the penetration (first touch to t_c), where the bed is agitated.
+    t_c = float(f["observables/summary/stopping_time"][()])
+    last = max(1, int(np.searchsorted(times, t_c)))
+    picks = np.unique(np.linspace(1, min(last, len(times) - 1), frames).astype(int)) if len(times) > 1 else [0]
     vmax = max(float(np.max(theta[k])) for k in picks) or 1.0
+    norm = matplotlib.colors.PowerNorm(gamma=0.5, vmin=0, vmax=vmax)  # shows the weaker late agitation
     fig, axes = plt.subplots(1, len(picks), figsize=(3.2 * len(picks) + 1, 3.4), squeeze=False)
     for ax, k in zip(axes[0], picks):
-        im = ax.imshow(theta[k], origin="lower", extent=extent, cmap="inferno", vmin=0, vmax=vmax)
+        im = ax.imshow(theta[k], origin="lower", extent=extent, cmap="inferno", norm=norm)
         ax.set_title(f"t = {1e3 * times[k]:.1f} ms")
         ax.set_xlabel("x (mm)")
     axes[0][0].set_ylabel("y (mm)")

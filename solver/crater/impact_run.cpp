@@ -21,6 +21,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Overlaps beyond this fraction of a radius make the Hertz law (small strain) questionable.
+constexpr double kSoftGrainOverlap = 0.1;
+
 // Height of the projectile centre at which it first touches a grain when lowered along the axis.
 double touch_height(const Particles& g, double projectile_radius, const Communicator& comm) {
   double touch = -INFINITY;
@@ -162,6 +165,14 @@ RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed,
   st.particle_steps_per_second = static_cast<double>(st.grains) * static_cast<double>(st.steps) / st.wall_seconds;
   st.neighbor_rebuilds = sim.list_rebuilds();
   st.stop_reason = reason;
+  st.max_overlap_ratio = sim.largest_overlap_ratio();
+  if (st.max_overlap_ratio > kSoftGrainOverlap) {
+    std::ostringstream w;
+    w << "the largest contact overlap reached " << 100.0 * st.max_overlap_ratio
+      << " % of a grain radius: Hertz contacts assume small overlaps, so the grains are too soft "
+         "for this impact speed (raise materials.grain.youngs_modulus or lower the speed)";
+    result.warnings.push_back(w.str());
+  }
   return result;
 }
 

@@ -78,6 +78,7 @@ struct RunStatistics {
   double particle_steps_per_second = 0.0;
   double preparation_wall_seconds = 0.0;  // 0 when the bed was loaded
   std::int64_t neighbor_rebuilds = 0;
+  double max_overlap_ratio = 0.0;    // largest δ_n / (smaller radius) during the impact
   std::string stop_reason;
 };
 

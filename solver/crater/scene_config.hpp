@@ -60,7 +60,9 @@ struct Numerics {
   double rayleigh_fraction = 0.1;   // dt = fraction × Rayleigh time of the smallest grain
   double skin_fraction = 0.1;       // Verlet skin as a fraction of the largest grain diameter
   double gravity = 9.81;            // m/s², along −y
-  double max_overlap_fraction = 0.2;  // blow-up when any overlap exceeds this × smaller radius
+  // Blow-up when any overlap exceeds this × smaller radius. Soft (E-reduced) grains struck at
+  // metres per second legitimately reach 15–20 %; unstable steps pass 100 % within a few steps.
+  double max_overlap_fraction = 0.4;
 };
 
 struct Outputs {

@@ -144,8 +144,9 @@ void Simulation::compute_forces(double history_dt) {
   }
 }
 
-void Simulation::check_overlaps() const {
+void Simulation::check_overlaps() {
   const double worst = comm_.max(stats_.max_overlap_ratio);
+  largest_overlap_ratio_ = std::max(largest_overlap_ratio_, worst);
   if (worst <= settings_.max_overlap_fraction) return;
   std::ostringstream msg;
   msg << "numerical blow-up at step " << step_count_ << " (t = " << time_

@@ -31,7 +31,7 @@ struct SimulationSettings {
   PairSearch search = PairSearch::kCellList;
   int sort_every_rebuilds = 20;      // spatial re-sort of the grains (0: never)
   bool rebuild_every_step = false;   // for tests: lists rebuilt each step (same physics)
-  double max_overlap_fraction = 0.2; // blow-up when an overlap exceeds this × smaller radius
+  double max_overlap_fraction = 0.4; // blow-up when an overlap exceeds this × smaller radius
   int health_check_interval = 200;   // steps between NaN and energy checks
   double energy_growth_tolerance = 0.05;  // relative growth of mechanical energy that is a blow-up
 };
@@ -81,6 +81,8 @@ class Simulation {
   const Communicator& comm() const { return comm_; }
   const DomainDecomposition& domain() const { return exchange_.domain(); }
   std::int64_t list_rebuilds() const { return list_rebuilds_; }
+  // Largest δ_n / (smaller radius) seen on any rank since the simulation started.
+  double largest_overlap_ratio() const { return largest_overlap_ratio_; }
 
   double time() const { return time_; }
   std::int64_t step_count() const { return step_count_; }
@@ -115,7 +117,7 @@ class Simulation {
   void rebuild_lists();
   double projectile_skin() const;
   void compute_forces(double history_dt);
-  void check_overlaps() const;
+  void check_overlaps();
   void sort_owned_grains();
   double ghost_cutoff() const;
   double local_elastic_energy() const;
@@ -139,6 +141,7 @@ class Simulation {
   bool ready_ = false;           // lists built for the current state
   bool forces_current_ = false;  // grain forces belong to the current state
   double energy_reference_ = 0.0;
+  double largest_overlap_ratio_ = 0.0;
   std::vector<PairContactRecord> handed_over_;  // histories waiting for the next list build
 };
 

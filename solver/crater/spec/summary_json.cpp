@@ -32,6 +32,7 @@ void fill_statistics(const RunStatistics& in, v1::RunSummary& out) {
   out.set_preparation_wall_seconds(in.preparation_wall_seconds);
   out.set_particle_steps_per_second(in.particle_steps_per_second);
   out.set_neighbor_rebuilds(static_cast<std::int32_t>(in.neighbor_rebuilds));
+  out.set_max_overlap_ratio(in.max_overlap_ratio);
   out.set_stop_reason(in.stop_reason);
 }
 

@@ -1,0 +1,250 @@
+// The parallel engine against the serial one, in the same process: every rank also runs the
+// serial reference, so one test body compares 1 rank with the 1, 2 or 4 ranks it is launched on
+// (CTest runs it under mpirun -n 1, 2 and 4). Only the order of summation may differ.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+#include <random>
+
+#include "crater/io/bed_file.hpp"
+#include "crater/parallel/bed_distribution.hpp"
+#include "crater/parallel/mpi_communicator.hpp"
+#include "crater/time_step.hpp"
+#include "engine_test_support.hpp"
+
+namespace crater {
+namespace {
+
+const Communicator* g_comm = nullptr;
+constexpr double kContainerRadius = 6e-3;
+
+DomainDecomposition decomposition() {
+  return DomainDecomposition::grid(g_comm->size(), g_comm->rank(), kContainerRadius);
+}
+
+SimulationSettings heap_settings() {
+  SimulationSettings s = testing::settings(0.1 * rayleigh_time(0.3e-3, testing::kSand), 500.0, 1e-4);
+  s.sort_every_rebuilds = 20;
+  return s;
+}
+
+ContactModel heap_model() { return testing::uniform_model(testing::kSand, testing::kSteel, {0.6, 0.5, 0.3}); }
+ContainerWalls heap_walls() { return ContainerWalls{0.0, kContainerRadius, std::nullopt}; }
+
+// A packed polydisperse heap with contact histories, the same on every rank: 400 grains
+// poured under strong gravity (serially, deterministically) for 15000 steps.
+const PreparedBed& packed_heap() {
+  static const PreparedBed bed = [] {
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    Particles g;
+    for (int layer = 0; static_cast<int>(g.size()) < 400; ++layer) {
+      for (int a = -3; a <= 3; ++a) {
+        for (int c = -3; c <= 3; ++c) {
+          const Vec3 x(1.6e-3 * a, 1e-3 + 1.6e-3 * layer, 1.6e-3 * c);
+          if (x.x() * x.x() + x.z() * x.z() > 5e-3 * 5e-3 || g.size() >= 400) continue;
+          g.add(static_cast<std::int64_t>(g.size()), x, 0.5e-3 * (0.6 + 0.8 * unit(rng)), 2600);
+          g.velocity.back() = Vec3(unit(rng) - 0.5, -unit(rng), unit(rng) - 0.5) * 0.2;
+        }
+      }
+    }
+    Simulation sim(g, heap_walls(), heap_model(), heap_settings());
+    sim.run(15000);
+    PreparedBed b;
+    b.container = Container{2 * kContainerRadius, 0.05};
+    b.contacts = sim.active_contacts();
+    b.grains = sim.grains();
+    b.grains.drop_ghosts();
+    return b;
+  }();
+  return bed;
+}
+
+// Starts just above the first grain below it so that it strikes within a few dozen steps.
+ProjectileState falling_projectile() {
+  ProjectileState p = ProjectileState::make(4e-3, 7865);
+  const Vec3 axis(0.3e-3, 0.0, -0.2e-3);
+  double touch = 0.0;
+  const Particles& g = packed_heap().grains;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const double reach = p.radius + g.radius[i];
+    const Vec3 d = g.position[i] - axis;
+    const double horizontal_sq = d.x() * d.x() + d.z() * d.z();
+    if (horizontal_sq < reach * reach) {
+      touch = std::max(touch, g.position[i].y() + std::sqrt(reach * reach - horizontal_sq));
+    }
+  }
+  p.position = axis + Vec3(0.0, touch + 0.01e-3, 0.0);
+  p.velocity = Vec3(0.0, -0.8, 0.0);
+  p.angular_velocity = Vec3(0.0, 300.0, 100.0);
+  return p;
+}
+
+Simulation serial_run(const PreparedBed& bed, bool with_projectile) {
+  Simulation sim(bed.grains, heap_walls(), heap_model(), heap_settings());
+  sim.resume(bed.contacts);
+  if (with_projectile) sim.set_projectile(falling_projectile());
+  return sim;
+}
+
+Simulation parallel_run(const PreparedBed& whole, bool with_projectile) {
+  const DomainDecomposition domain = decomposition();
+  const PreparedBed part = select_owned(whole, domain);
+  Simulation sim(part.grains, heap_walls(), heap_model(), heap_settings(), *g_comm, domain);
+  sim.resume(part.contacts);
+  if (with_projectile) sim.set_projectile(falling_projectile());
+  return sim;
+}
+
+// The whole state of a simulation on rank 0 (of its communicator), grains in id order.
+PreparedBed gathered(const Simulation& sim) {
+  PreparedBed part;
+  part.container = Container{2 * kContainerRadius, 0.05};
+  part.grains = sim.grains();
+  part.grains.drop_ghosts();
+  part.contacts = sim.active_contacts();
+  return gather_bed(sim.comm(), part);
+}
+
+std::map<std::uint64_t, ContactHistory> by_pair(const std::vector<PairContactRecord>& records) {
+  std::map<std::uint64_t, ContactHistory> m;
+  for (const auto& r : records) m.emplace(pair_key(r.id_a, r.id_b), r.history);
+  return m;
+}
+
+double largest_position_difference(const Particles& a, const Particles& b) {
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, (a.position[i] - b.position[i]).norm());
+  return worst;
+}
+
+TEST(ParallelEngine, SameContactsAndForcesAtTheStartAndSameTrajectories) {
+  const PreparedBed& heap = packed_heap();
+  Simulation serial = serial_run(heap, true);
+  Simulation parallel = parallel_run(heap, true);
+  serial.step();
+  parallel.step();
+  const PreparedBed reference = gathered(serial), state = gathered(parallel);
+  if (g_comm->is_root()) {
+    ASSERT_EQ(state.grains.size(), reference.grains.size());
+    ASSERT_EQ(state.grains.id, reference.grains.id);
+    const auto contacts = by_pair(state.contacts), expected = by_pair(reference.contacts);
+    ASSERT_GT(expected.size(), 200u);
+    ASSERT_EQ(contacts.size(), expected.size());
+    for (const auto& [key, h] : expected) {
+      ASSERT_TRUE(contacts.count(key)) << "pair " << key << " missing on " << g_comm->size() << " ranks";
+      EXPECT_LT((contacts.at(key).shear - h.shear).norm(), 1e-12 * (h.shear.norm() + 1e-12));
+    }
+    double force_scale = 0.0, worst = 0.0;
+    for (std::size_t i = 0; i < reference.grains.size(); ++i) {
+      force_scale = std::max(force_scale, reference.grains.force[i].norm());
+      worst = std::max(worst, (state.grains.force[i] - reference.grains.force[i]).norm());
+    }
+    EXPECT_LT(worst, 1e-12 * force_scale) << "forces differ beyond rounding";
+  }
+  EXPECT_LT((parallel.projectile().contact_force - serial.projectile().contact_force).norm(),
+            1e-12 * (serial.projectile().contact_force.norm() + 1e-30));
+
+  // A few hundred steps of the projectile ploughing into the heap: the same trajectory.
+  double strongest = 0.0;
+  for (int k = 0; k < 400; ++k) {
+    serial.step();
+    parallel.step();
+    strongest = std::max(strongest, serial.projectile().contact_force.norm());
+  }
+  ASSERT_GT(strongest, 0.0);  // it did strike
+  const Vec3 dx = parallel.projectile().position - serial.projectile().position;
+  EXPECT_LT(dx.norm(), 1e-9 * serial.projectile().position.norm());
+  const PreparedBed a = gathered(serial), b = gathered(parallel);
+  if (g_comm->is_root()) {
+    EXPECT_LT(largest_position_difference(a.grains, b.grains), 1e-9 * 5e-4);
+  }
+}
+
+// Three grains, one resting in the gap between two others on the floor, slide in +z and settle;
+// the front one (id 1) crosses the z = 0 boundary of the 2- and 4-rank decompositions (after
+// about 1500 steps) while it touches the upper one (id 2), which stays behind. The new owner
+// had neither grain before, so the pair's tangential and rolling history must travel with the
+// migrating grain, neither dropped nor doubled: the history after the crossing and the grains'
+// later motion match the serial run.
+TEST(ParallelEngine, HistoryCrossesRankBoundariesWithItsGrains) {
+  PreparedBed trio;
+  const double r = 0.5e-3, z0 = -0.65e-3;
+  const double half_gap = 1.1 * r;  // the lower grains do not touch each other
+  const double lift = std::sqrt((2 * r - 1e-8) * (2 * r - 1e-8) - half_gap * half_gap);
+  trio.grains.add(0, Vec3(0.2e-3, r, z0 - half_gap), r, 2600);
+  trio.grains.add(1, Vec3(0.2e-3, r, z0 + half_gap), r, 2600);
+  trio.grains.add(2, Vec3(0.2e-3, r + lift, z0), r, 2600);
+  for (std::size_t i = 0; i < 3; ++i) trio.grains.velocity[i] = Vec3(0.0, 0.0, 0.05);
+  const SimulationSettings s = testing::settings(0.1 * rayleigh_time(r, testing::kSand), 9.81, 1e-4);
+  auto start = [&](const Communicator& comm, const DomainDecomposition& domain) {
+    const PreparedBed part = select_owned(trio, domain);
+    Simulation sim(part.grains, heap_walls(), heap_model(), s, comm, domain);
+    sim.resume({});
+    return sim;
+  };
+  Simulation serial = start(serial_communicator(), DomainDecomposition());
+  Simulation parallel = start(*g_comm, decomposition());
+
+  serial.run(3500);
+  parallel.run(3500);
+  const PreparedBed a = gathered(serial), b = gathered(parallel);
+  if (g_comm->is_root()) {
+    ASSERT_GT(a.grains.position[1].z(), 0.0) << "the front grain has not crossed z = 0 yet";
+    ASSERT_LT(a.grains.position[2].z(), 0.0) << "the upper grain crossed too: no cross-boundary pair";
+    const auto expected = by_pair(a.contacts), found = by_pair(b.contacts);
+    const std::uint64_t crossing = pair_key(1, 2);
+    ASSERT_TRUE(expected.count(crossing)) << "grains 1 and 2 no longer touch";
+    ASSERT_TRUE(found.count(crossing)) << "the history of the crossing pair was dropped";
+    ASSERT_EQ(found.size(), expected.size());
+    const ContactHistory& h = expected.at(crossing);
+    ASSERT_GT(h.shear.norm(), 0.0);
+    ASSERT_GT(h.rolling.norm(), 0.0);
+    EXPECT_LT((found.at(crossing).shear - h.shear).norm(), 1e-9 * h.shear.norm());
+    EXPECT_LT((found.at(crossing).rolling - h.rolling).norm(), 1e-9 * h.rolling.norm());
+  }
+  serial.run(8500);
+  parallel.run(8500);
+  const PreparedBed a_end = gathered(serial), b_end = gathered(parallel);
+  if (g_comm->is_root()) {
+    EXPECT_LT(largest_position_difference(a_end.grains, b_end.grains), 1e-9 * r);
+  }
+}
+
+// A state saved from K ranks (through the bed file) is continued on 1 rank and matches the
+// run that was never interrupted, to rounding.
+TEST(ParallelEngine, RestartOnAnotherRankCountContinuesTheSameRun) {
+  const PreparedBed& heap = packed_heap();
+  Simulation parallel = parallel_run(heap, true);
+  parallel.run(200);
+  const PreparedBed saved = gathered(parallel);
+  const auto path = std::filesystem::path(CRATER_BINARY_DIR) / "tests" /
+                    ("restart-" + std::to_string(g_comm->size()) + "-ranks.h5");
+  if (g_comm->is_root()) io::save_prepared_bed(path, saved);
+  ProjectileState projectile = parallel.projectile();
+  parallel.run(200);
+  const PreparedBed uninterrupted = gathered(parallel);
+  if (!g_comm->is_root()) return;
+  const PreparedBed loaded = io::load_prepared_bed(path);
+  Simulation resumed(loaded.grains, heap_walls(), heap_model(), heap_settings());
+  resumed.resume(loaded.contacts);
+  resumed.set_projectile(projectile);
+  resumed.run(200);
+  EXPECT_LT((resumed.projectile().position - parallel.projectile().position).norm(),
+            1e-9 * parallel.projectile().position.norm());
+  const PreparedBed continued = gathered(resumed);
+  EXPECT_LT(largest_position_difference(continued.grains, uninterrupted.grains), 1e-9 * 5e-4);
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace crater
+
+int main(int argc, char** argv) {
+  crater::MpiSession mpi(&argc, &argv);
+  const crater::MpiCommunicator comm;
+  crater::g_comm = &comm;
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
