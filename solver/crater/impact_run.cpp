@@ -139,6 +139,14 @@ RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed,
       std::ostringstream m;
       m << "depth " << -(sim.projectile().position.y() - p.radius) << " m, V_y "
         << sim.projectile().velocity.y() << " m/s";
+      if (comm.size() > 1) {
+        // Collective: every rank reaches this branch at the same step.
+        double grains[2] = {static_cast<double>(sim.grains().owned()), static_cast<double>(sim.grains().owned())};
+        comm.max(&grains[0], 1);
+        comm.sum(&grains[1], 1);
+        m << ", " << comm.size() << " ranks, grains per rank max " << grains[0] << " / mean "
+          << grains[1] / comm.size();
+      }
       progress({"impact", sim.step_count(), sim.time(),
                 std::chrono::duration<double>(Clock::now() - t0).count(),
                 sim.time() / scene.stop.max_time, m.str()});
@@ -166,6 +174,14 @@ RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed,
   st.neighbor_rebuilds = sim.list_rebuilds();
   st.stop_reason = reason;
   st.max_overlap_ratio = sim.largest_overlap_ratio();
+  st.ranks = comm.size();
+  const double work = sim.step_times().forces + sim.step_times().lists;
+  double balance[4] = {static_cast<double>(sim.grains().owned()), work,
+                       static_cast<double>(sim.grains().owned()), work};
+  comm.max(balance, 2);
+  comm.sum(balance + 2, 2);
+  st.grain_imbalance = balance[0] / (balance[2] / comm.size());
+  st.compute_imbalance = balance[3] > 0.0 ? balance[1] / (balance[3] / comm.size()) : 1.0;
   if (st.max_overlap_ratio > kSoftGrainOverlap) {
     std::ostringstream w;
     w << "the largest contact overlap reached " << 100.0 * st.max_overlap_ratio

@@ -79,6 +79,9 @@ struct RunStatistics {
   double preparation_wall_seconds = 0.0;  // 0 when the bed was loaded
   std::int64_t neighbor_rebuilds = 0;
   double max_overlap_ratio = 0.0;    // largest δ_n / (smaller radius) during the impact
+  int ranks = 1;
+  double grain_imbalance = 1.0;      // largest rank's grain count over the mean, at the end
+  double compute_imbalance = 1.0;    // largest rank's force + list time over the mean
   std::string stop_reason;
 };
 

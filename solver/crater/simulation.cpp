@@ -1,6 +1,7 @@
 #include "crater/simulation.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numeric>
 #include <sstream>
@@ -20,26 +21,58 @@ Simulation::Simulation(Particles grains, ContainerWalls walls, ContactModel mode
       settings_(settings),
       neighbors_(settings.skin, settings.search) {}
 
+namespace {
+
+// Adds the seconds of its scope to a counter.
+class PhaseTimer {
+ public:
+  explicit PhaseTimer(double& total) : total_(total), start_(std::chrono::steady_clock::now()) {}
+  ~PhaseTimer() { total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+  PhaseTimer(const PhaseTimer&) = delete;
+  PhaseTimer& operator=(const PhaseTimer&) = delete;
+
+ private:
+  double& total_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace
+
 void Simulation::step() {
   if (!ready_) prepare();
   const double dt = settings_.time_step;
-  kick_and_drift(grains_, dt);
-  kick_and_drift(projectile_, settings_.gravity, dt);
-  const double grain_move = comm_.max(neighbors_.max_displacement(grains_));
+  {
+    PhaseTimer t(times_.integrate);
+    kick_and_drift(grains_, dt);
+    kick_and_drift(projectile_, settings_.gravity, dt);
+  }
+  double grain_move = neighbors_.max_displacement(grains_);
+  {
+    PhaseTimer t(times_.reductions);
+    grain_move = comm_.max(grain_move);
+  }
   if (lists_are_stale(grain_move)) {
+    PhaseTimer t(times_.lists);
     rebuild_lists();
   } else {
+    PhaseTimer t(times_.ghosts);
     exchange_.update_ghosts(grains_);
     if (projectile_list_is_stale(grain_move)) {
       projectile_neighbors_.rebuild(grains_, projectile_, projectile_skin());
     }
   }
   compute_forces(dt);
-  kick(grains_, dt);
-  kick(projectile_, settings_.gravity, dt);
+  {
+    PhaseTimer t(times_.integrate);
+    kick(grains_, dt);
+    kick(projectile_, settings_.gravity, dt);
+  }
   time_ += dt;
   ++step_count_;
-  check_overlaps();
+  {
+    PhaseTimer t(times_.reductions);
+    check_overlaps();
+  }
   if (step_count_ % settings_.health_check_interval == 0) check_health();
 }
 
@@ -123,18 +156,21 @@ double Simulation::ghost_cutoff() const {
 }
 
 void Simulation::compute_forces(double history_dt) {
-  for (std::size_t i = 0; i < grains_.owned(); ++i) {
-    grains_.force[i] = grains_.mass[i] * settings_.gravity;
-    grains_.torque[i].setZero();
+  {
+    PhaseTimer timer(times_.forces);
+    for (std::size_t i = 0; i < grains_.owned(); ++i) {
+      grains_.force[i] = grains_.mass[i] * settings_.gravity;
+      grains_.torque[i].setZero();
+    }
+    stats_ = ContactStatistics{};
+    add_grain_grain_forces(grains_, neighbors_, model_.grain_grain, history_dt, stats_);
+    add_wall_forces(grains_, walls_, wall_neighbors_, model_.grain_wall, history_dt, stats_);
+    add_projectile_forces(grains_, projectile_, projectile_neighbors_, model_.grain_projectile,
+                          history_dt, stats_);
   }
-  stats_ = ContactStatistics{};
-  const double dt = history_dt;
-  add_grain_grain_forces(grains_, neighbors_, model_.grain_grain, dt, stats_);
-  add_wall_forces(grains_, walls_, wall_neighbors_, model_.grain_wall, dt, stats_);
-  add_projectile_forces(grains_, projectile_, projectile_neighbors_, model_.grain_projectile, dt,
-                        stats_);
   if (projectile_.active && comm_.size() > 1) {
     // One small all-reduce: every rank then advances the same projectile.
+    PhaseTimer timer(times_.reductions);
     double ft[6] = {projectile_.contact_force.x(),  projectile_.contact_force.y(),
                     projectile_.contact_force.z(),  projectile_.contact_torque.x(),
                     projectile_.contact_torque.y(), projectile_.contact_torque.z()};

@@ -36,6 +36,17 @@ struct SimulationSettings {
   double energy_growth_tolerance = 0.05;  // relative growth of mechanical energy that is a blow-up
 };
 
+// Wall seconds this rank spent in each phase of its steps (for load balance and scaling models;
+// a reduction's time includes waiting for the slowest rank).
+struct StepTimes {
+  double integrate = 0.0;   // kicks and drift
+  double lists = 0.0;       // list rebuilds, with migration and ghost rebuilds
+  double ghosts = 0.0;      // ghost refreshes between rebuilds
+  double forces = 0.0;      // contact and gravity forces of the owned grains
+  double reductions = 0.0;  // all-reduces (displacement, projectile force, overlap)
+  double total() const { return integrate + lists + ghosts + forces + reductions; }
+};
+
 struct EnergyBreakdown {
   double kinetic = 0.0;    // translational + rotational, grains and projectile
   double potential = 0.0;  // gravity, from the container bottom
@@ -81,6 +92,7 @@ class Simulation {
   const Communicator& comm() const { return comm_; }
   const DomainDecomposition& domain() const { return exchange_.domain(); }
   std::int64_t list_rebuilds() const { return list_rebuilds_; }
+  const StepTimes& step_times() const { return times_; }
   // Largest δ_n / (smaller radius) seen on any rank since the simulation started.
   double largest_overlap_ratio() const { return largest_overlap_ratio_; }
 
@@ -142,6 +154,7 @@ class Simulation {
   bool forces_current_ = false;  // grain forces belong to the current state
   double energy_reference_ = 0.0;
   double largest_overlap_ratio_ = 0.0;
+  StepTimes times_;
   std::vector<PairContactRecord> handed_over_;  // histories waiting for the next list build
 };
 

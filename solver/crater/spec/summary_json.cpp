@@ -33,6 +33,9 @@ void fill_statistics(const RunStatistics& in, v1::RunSummary& out) {
   out.set_particle_steps_per_second(in.particle_steps_per_second);
   out.set_neighbor_rebuilds(static_cast<std::int32_t>(in.neighbor_rebuilds));
   out.set_max_overlap_ratio(in.max_overlap_ratio);
+  out.set_ranks(in.ranks);
+  out.set_grain_imbalance(in.grain_imbalance);
+  out.set_compute_imbalance(in.compute_imbalance);
   out.set_stop_reason(in.stop_reason);
 }
 
