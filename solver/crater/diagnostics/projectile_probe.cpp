@@ -111,7 +111,18 @@ void crater_diameters(const CraterProfile& p, double max_radius, ImpactObservabl
   for (std::size_t k = zero; k < p.radius.size() && p.radius[k] <= max_radius; ++k) {
     if (p.height_change[k] > p.height_change[rim]) rim = k;
   }
-  out.crater_diameter = 2.0 * p.radius[rim];
+  // The rings are a cell wide: place the crest between them by a parabola through the highest
+  // ring and its neighbours, so that D_c is not quantised to two cells.
+  double crest = p.radius[rim];
+  if (rim > 0 && rim + 1 < p.radius.size()) {
+    const double h0 = p.height_change[rim - 1], h1 = p.height_change[rim], h2 = p.height_change[rim + 1];
+    const double curvature = h0 - 2.0 * h1 + h2;
+    if (curvature < 0.0) {
+      const double shift = std::clamp(0.5 * (h0 - h2) / curvature, -0.5, 0.5);
+      crest += shift * (p.radius[rim + 1] - p.radius[rim - 1]) / 2.0;
+    }
+  }
+  out.crater_diameter = 2.0 * crest;
 }
 
 }  // namespace crater
