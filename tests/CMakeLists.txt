@@ -22,6 +22,8 @@ endfunction()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_spec.cpp)
   crater_test(test_scene_spec crater_spec)
 endif()
+# The job event log.
+crater_test(test_event_log crater_spec)
 # HDF5 results and prepared-bed files.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_h5md_io.cpp)
   crater_test(test_h5md_io crater_io)

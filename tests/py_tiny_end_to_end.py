@@ -20,6 +20,30 @@ def run_solver(binary_dir, spec, out_dir, *extra):
                           capture_output=True, text=True, timeout=900)
 
 
+def load_event_module(source_dir, out_dir):
+    """Python classes for proto/crater/v1/events.proto, generated with the system protoc."""
+    proto = pathlib.Path(source_dir) / "proto"
+    pathlib.Path(out_dir).mkdir(parents=True, exist_ok=True)
+    subprocess.run(["protoc", f"-I{proto}", f"--python_out={out_dir}", "crater/v1/events.proto",
+                    "crater/v1/summary.proto"], check=True)
+    sys.path.insert(0, str(out_dir))
+    from crater.v1 import events_pb2  # noqa: E402
+    return events_pb2
+
+
+def read_event_log(path, events_pb2):
+    """JobEvents of a length-delimited log (varint length, then the message)."""
+    from google.protobuf.internal.decoder import _DecodeVarint32
+    data, pos, events = pathlib.Path(path).read_bytes(), 0, []
+    while pos < len(data):
+        size, pos = _DecodeVarint32(data, pos)
+        event = events_pb2.JobEvent()
+        event.ParseFromString(data[pos:pos + size])
+        pos += size
+        events.append(event)
+    return events
+
+
 def check(condition, message):
     if not condition:
         raise AssertionError(message)
@@ -36,7 +60,7 @@ def main():
 
     with tempfile.TemporaryDirectory() as tmp:
         out = pathlib.Path(tmp) / "run"
-        proc = run_solver(args.binary_dir, spec_path, out)
+        proc = run_solver(args.binary_dir, spec_path, out, "--events", str(pathlib.Path(tmp) / "events.log"))
         print(proc.stdout[-3000:])
         check(proc.returncode == 0, f"crater-solve exit code 0 (got {proc.returncode}: {proc.stderr})")
         summary = json.loads((out / "summary.json").read_text())
@@ -74,7 +98,7 @@ def main():
             y_bottom = pos[:, 1] - d_p / 2
             check(abs(-y_bottom[-1] - summary["penetration_depth_m"]) < 1e-3 * d_p,
                   "final projectile depth in the kinematics matches delta")
-            theta = f["observables/granular_temperature_slice/value"]
+            theta = f["observables/granular_temperature_slice/value"][:]
             check(theta.ndim == 3 and theta.shape[0] >= 5, f"theta slices {theta.shape}")
             check(np.max(theta[1]) > 0, "the bed is agitated right after impact")
             bed_pos = f["particles/bed/position/value"]
@@ -102,14 +126,40 @@ def main():
             check(np.allclose(ya, yb, rtol=0, atol=1e-9 * d_p),
                   "an impact from the saved bed repeats the first samples")
 
+        # The event log streams the run: contiguous seqs, live fields before the summary.
+        events_pb2 = load_event_module(args.source_dir, pathlib.Path(tmp) / "py")
+        events = read_event_log(pathlib.Path(tmp) / "events.log", events_pb2)
+        kinds = [e.WhichOneof("kind") for e in events]
+        check([e.seq for e in events] == list(range(1, len(events) + 1)), f"{len(events)} events, seqs 1..N")
+        check(events[0].state.state == events_pb2.RUNNING, "the log starts with RUNNING")
+        check(kinds[-2:] == ["summary", "state"] and events[-1].state.state == events_pb2.SUCCEEDED,
+              "it ends with the summary, then SUCCEEDED")
+        first_summary = kinds.index("summary")
+        check(kinds.index("kinematics") < first_summary and kinds.index("temperature") < first_summary,
+              "kinematics and temperature events arrive before the summary")
+        samples = sum(len(e.kinematics.time_s) for e in events if e.kinematics.time_s)
+        check(samples == t.shape[0], f"the kinematics batches carry all {samples} stored samples")
+        slices = [e.temperature for e in events if e.WhichOneof("kind") == "temperature"]
+        check(len(slices) == theta.shape[0] and len(slices[1].theta_m2_s2) == slices[1].nx * slices[1].ny,
+              f"{len(slices)} temperature slices with their grids")
+        check(abs(events[first_summary].summary.penetration_depth_m - summary["penetration_depth_m"]) == 0,
+              "the summary event equals summary.json")
+        check(any(e.progress.eta_seconds > 0 for e in events if e.WhichOneof("kind") == "progress"),
+              "progress events carry an ETA")
+
         # A bad spec is refused with the field named and nothing written.
         bad = dict(spec)
         bad["projectile"] = dict(spec["projectile"], diameter=-0.01)
         bad_path = pathlib.Path(tmp) / "bad.json"
         bad_path.write_text(json.dumps(bad))
-        proc = run_solver(args.binary_dir, bad_path, pathlib.Path(tmp) / "bad")
+        bad_log = pathlib.Path(tmp) / "bad-events.log"
+        proc = run_solver(args.binary_dir, bad_path, pathlib.Path(tmp) / "bad", "--events", str(bad_log))
         check(proc.returncode == 2 and "projectile.diameter" in proc.stderr,
               f"bad spec refused naming the field: {proc.stderr.strip()}")
+        bad_events = read_event_log(bad_log, events_pb2)
+        check(bad_events[-1].state.state == events_pb2.FAILED and
+              "projectile.diameter" in bad_events[-1].state.reason,
+              f"the event log ends FAILED with the reason: {bad_events[-1].state.reason}")
         check(not (pathlib.Path(tmp) / "bad" / "result.h5").exists(), "no result for a bad spec")
     print("1 passed, 0 failed")
 

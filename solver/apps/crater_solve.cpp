@@ -1,8 +1,11 @@
 // crater-solve: runs one impact scene, on one rank or under mpirun / srun on several.
 //   [mpirun -n K] crater-solve --spec SCENE.json --out DIR [--bed BED.h5] [--bed-cache DIR]
+//                              [--events LOG]
 // Prepares the bed (or loads a saved one), runs the impact, and writes DIR/result.h5 (H5MD),
 // DIR/result.xmf (ParaView) and DIR/summary.json. A bed it prepares is saved as DIR/bed.h5,
-// or as <bed-cache>/<bed hash>.h5 so that impacts sharing a bed spec reuse it.
+// or as <bed-cache>/<bed hash>.h5 so that impacts sharing a bed spec reuse it. With --events,
+// rank 0 appends the run's events (state, progress, kinematics, θ slices, summary) to LOG in
+// the format of proto/crater/v1/events.proto, for the server to stream.
 // Exit codes: 0 done, 2 bad arguments or spec, 3 numerical instability, 1 other failure.
 #include <chrono>
 #include <cstdio>
@@ -10,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -23,6 +27,7 @@
 #include "crater/scene_validation.hpp"
 #include "crater/simulation.hpp"
 #include "crater/spec/spec_adapter.hpp"
+#include "crater/spec/event_log.hpp"
 #include "crater/spec/summary_json.hpp"
 #include "crater/time_step.hpp"
 
@@ -35,10 +40,11 @@ struct Arguments {
   fs::path out;
   std::optional<fs::path> bed;
   std::optional<fs::path> bed_cache;
+  std::optional<fs::path> events;
 };
 
 constexpr const char* kUsage =
-    "usage: crater-solve --spec SCENE.json --out DIR [--bed BED.h5] [--bed-cache DIR]\n";
+    "usage: crater-solve --spec SCENE.json --out DIR [--bed BED.h5] [--bed-cache DIR] [--events LOG]\n";
 
 std::optional<Arguments> parse_arguments(int argc, char** argv) {
   Arguments a;
@@ -55,6 +61,8 @@ std::optional<Arguments> parse_arguments(int argc, char** argv) {
       a.bed = value;
     } else if (flag == "--bed-cache") {
       a.bed_cache = value;
+    } else if (flag == "--events") {
+      a.events = value;
     } else {
       throw std::invalid_argument("unknown option " + flag);
     }
@@ -63,11 +71,13 @@ std::optional<Arguments> parse_arguments(int argc, char** argv) {
   return a;
 }
 
-const crater::Communicator* g_comm = nullptr;  // for the progress printer
+const crater::Communicator* g_comm = nullptr;       // for the progress printer
+std::unique_ptr<crater::EventLogWriter> g_events;  // rank 0, with --events
 
 // Rank 0 speaks for the run.
 void print_progress(const crater::Progress& p) {
   if (!g_comm->is_root()) return;
+  if (g_events) g_events->progress(p);
   std::printf("[%-6s] step %9lld  t = %8.5f s  wall %7.1f s", p.phase.c_str(),
               static_cast<long long>(p.step), p.simulated_time, p.wall_seconds);
   if (p.fraction_done >= 0.0) std::printf("  %5.1f %%", 100.0 * p.fraction_done);
@@ -120,7 +130,26 @@ void write_summary(const fs::path& path, const crater::RunResult& result) {
   out.commit();
 }
 
+// Streams θ slices and projectile samples to the event log while the impact runs.
+crater::ImpactListener impact_listener(const crater::Communicator& comm) {
+  crater::ImpactListener listener;
+  listener.progress = print_progress;
+  if (comm.is_root() && g_events) {
+    listener.kinematics = [](const crater::KinematicsSeries& s, std::size_t first) {
+      g_events->kinematics(s, first);
+    };
+    listener.temperature = [](const crater::TemperatureSlices& s, std::size_t frame) {
+      g_events->temperature(s, frame);
+    };
+  }
+  return listener;
+}
+
 int run(const Arguments& args, const crater::Communicator& comm) {
+  if (comm.is_root() && args.events) {
+    g_events = std::make_unique<crater::EventLogWriter>(*args.events);
+    g_events->state(crater::v1::RUNNING, "", "bed");
+  }
   const crater::SceneConfig scene = crater::load_scene_file(args.spec);
   if (comm.is_root()) fs::create_directories(args.out);
   const auto wall_start = std::chrono::steady_clock::now();
@@ -128,11 +157,16 @@ int run(const Arguments& args, const crater::Communicator& comm) {
   const double preparation_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
-  crater::RunResult result = crater::run_impact(scene, bed, print_progress, comm);
+  if (g_events) g_events->state(crater::v1::RUNNING, "", "impact");
+  crater::RunResult result = crater::run_impact(scene, bed, impact_listener(comm), comm);
   if (!comm.is_root()) return 0;
   result.statistics.preparation_wall_seconds = args.bed ? 0.0 : preparation_seconds;
   crater::io::write_result_h5md(args.out / "result.h5", result);
   write_summary(args.out / "summary.json", result);
+  if (g_events) {  // the results are in place before the job is declared done
+    g_events->summary(result);
+    g_events->state(crater::v1::SUCCEEDED);
+  }
 
   const auto& o = result.observables;
   std::printf("impact done (%s): delta = %.5f m, D_c = %.5f m, D_0 = %.5f m, t_c = %.5f s, "
@@ -153,6 +187,12 @@ int run(const Arguments& args, const crater::Communicator& comm) {
 int fail(const crater::Communicator& comm, bool same_on_all_ranks, int code, const std::string& what) {
   if (!same_on_all_ranks || comm.is_root()) std::fprintf(stderr, "crater-solve: %s\n", what.c_str());
   std::fflush(stderr);
+  if (g_events) {
+    try {
+      g_events->state(crater::v1::FAILED, what);
+    } catch (const std::exception&) {  // the log itself failed: stderr has the reason
+    }
+  }
   if (!same_on_all_ranks && comm.size() > 1) MPI_Abort(MPI_COMM_WORLD, code);
   return code;
 }

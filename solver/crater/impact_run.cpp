@@ -67,6 +67,32 @@ struct StopCheck {
   }
 };
 
+// A progress report and the projectile samples gathered since the last one.
+void report(const Simulation& sim, const ImpactListener& listener, const ProjectileProbe& probe,
+            std::size_t& reported_samples, Clock::time_point t0, double max_time, double radius) {
+  if (listener.kinematics) {
+    listener.kinematics(probe.samples(), reported_samples);
+    reported_samples = probe.samples().time.size();
+  }
+  if (!listener.progress) return;
+  std::ostringstream m;
+  m << "depth " << -(sim.projectile().position.y() - radius) << " m, V_y "
+    << sim.projectile().velocity.y() << " m/s";
+  const Communicator& comm = sim.comm();
+  if (comm.size() > 1) {
+    // Collective: every rank reaches this report at the same step.
+    const auto owned = static_cast<double>(sim.grains().owned());
+    double grains[2] = {owned, owned};
+    comm.max(&grains[0], 1);
+    comm.sum(&grains[1], 1);
+    m << ", " << comm.size() << " ranks, grains per rank max " << grains[0] << " / mean "
+      << grains[1] / comm.size();
+  }
+  listener.progress({"impact", sim.step_count(), sim.time(),
+                     std::chrono::duration<double>(Clock::now() - t0).count(),
+                     sim.time() / max_time, m.str()});
+}
+
 }  // namespace
 
 double impact_speed_of(const SceneConfig& s) {
@@ -75,7 +101,7 @@ double impact_speed_of(const SceneConfig& s) {
 }
 
 RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed,
-                     const ProgressCallback& progress, const Communicator& comm) {
+                     const ImpactListener& listener, const Communicator& comm) {
   const auto t0 = Clock::now();
   const double v_p = impact_speed_of(scene);
   const TimeStepChoice dt = choose_time_step(scene, v_p);
@@ -117,6 +143,7 @@ RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed,
                  scene.stop.rest_duration, scene.stop.bed_energy_ratio * k_v, scene.stop.max_time};
   double next_field = 0.0, next_progress = scene.outputs.progress_interval;
   std::string reason;
+  std::size_t reported_samples = 0;
   while (reason.empty()) {
     const double t = sim.time();
     if (t + 1e-12 >= next_field) {
@@ -127,6 +154,8 @@ RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed,
       result.temperature.theta.push_back(f.theta);
       result.temperature.grain_count.push_back(f.grain_count);
       next_field += scene.outputs.field_interval;
+      result.temperature.plane_z = sim.projectile().position.z();
+      if (listener.temperature) listener.temperature(result.temperature, result.temperature.time.size() - 1);
     }
     sim.step();
     if (sim.projectile().position.y() - p.radius < bed.bottom_height) {
@@ -135,21 +164,8 @@ RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed,
                                " m) is too shallow for this impact; raise the grain counts");
     }
     probe.observe(sim.projectile(), sim.time(), sim.step_count());
-    if (progress && sim.time() >= next_progress) {
-      std::ostringstream m;
-      m << "depth " << -(sim.projectile().position.y() - p.radius) << " m, V_y "
-        << sim.projectile().velocity.y() << " m/s";
-      if (comm.size() > 1) {
-        // Collective: every rank reaches this branch at the same step.
-        double grains[2] = {static_cast<double>(sim.grains().owned()), static_cast<double>(sim.grains().owned())};
-        comm.max(&grains[0], 1);
-        comm.sum(&grains[1], 1);
-        m << ", " << comm.size() << " ranks, grains per rank max " << grains[0] << " / mean "
-          << grains[1] / comm.size();
-      }
-      progress({"impact", sim.step_count(), sim.time(),
-                std::chrono::duration<double>(Clock::now() - t0).count(),
-                sim.time() / scene.stop.max_time, m.str()});
+    if (sim.time() >= next_progress) {
+      report(sim, listener, probe, reported_samples, t0, scene.stop.max_time, p.radius);
       next_progress += scene.outputs.progress_interval;
     }
     reason = stop(sim, sim.time());
@@ -158,6 +174,7 @@ RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed,
   result.height_maps.final = surface_height_map(sim.grains(), result.height_maps.grid, map_radius, comm);
   result.snapshots.push_back(gather_snapshot(comm, sim.grains(), sim.step_count(), sim.time()));
   result.kinematics = probe.samples();
+  if (listener.kinematics) listener.kinematics(result.kinematics, reported_samples);
   result.observables = projectile_observables(probe, v_p, scene.numerics.gravity, scene.outputs.acceleration_window);
   result.observables.came_to_rest = reason != "time limit (stop.max_time)";
   result.crater_profile = azimuthal_profile(result.height_maps, sim.projectile().position.x(),

@@ -4,6 +4,9 @@
 // surface height maps; the result holds everything io/ writes.
 #pragma once
 
+#include <cstddef>
+#include <functional>
+
 #include "crater/parallel/communicator.hpp"
 #include "crater/prepared_bed.hpp"
 #include "crater/progress.hpp"
@@ -14,10 +17,19 @@ namespace crater {
 
 double impact_speed_of(const SceneConfig& scene);
 
+// Observers of a running impact, called on every rank (the callers decide who reports).
+struct ImpactListener {
+  ProgressCallback progress;
+  // New projectile samples: series entries [first, size).
+  std::function<void(const KinematicsSeries& series, std::size_t first)> kinematics;
+  // A new θ slice: frame `frame` of the slices.
+  std::function<void(const TemperatureSlices& slices, std::size_t frame)> temperature;
+};
+
 // `bed` is this rank's part (see parallel/bed_distribution.hpp); the result is complete on
 // rank 0 (snapshots are gathered there), the other ranks hold the same observables.
 RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed,
-                     const ProgressCallback& progress,
+                     const ImpactListener& listener,
                      const Communicator& comm = serial_communicator());
 
 }  // namespace crater

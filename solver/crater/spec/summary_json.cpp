@@ -41,7 +41,7 @@ void fill_statistics(const RunStatistics& in, v1::RunSummary& out) {
 
 }  // namespace
 
-std::string summary_json(const RunResult& result) {
+v1::RunSummary summary_message(const RunResult& result) {
   v1::RunSummary summary;
   fill_observables(result.observables, summary);
   fill_statistics(result.statistics, summary);
@@ -52,6 +52,11 @@ std::string summary_json(const RunResult& result) {
   summary.set_container_diameter_m(result.container_diameter);
   summary.set_projectile_diameter_m(result.projectile_diameter);
   summary.set_projectile_mass_kg(result.projectile_mass);
+  return summary;
+}
+
+std::string summary_json(const RunResult& result) {
+  const v1::RunSummary summary = summary_message(result);
 
   google::protobuf::util::JsonPrintOptions options;
   options.add_whitespace = true;

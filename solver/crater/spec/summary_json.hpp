@@ -5,11 +5,15 @@
 #include <string>
 
 #include "crater/run_result.hpp"
+#include "crater/v1/summary.pb.h"
 
 namespace crater {
 
 // Pretty-printed, every field present (zeros included), snake_case keys with units in their
-// names ("penetration_depth_m"). int64 counts are JSON strings, as protobuf's mapping has it.
+// names ("penetration_depth_m").
 std::string summary_json(const RunResult& result);
+
+// The same numbers as a message (the event log's final summary event).
+v1::RunSummary summary_message(const RunResult& result);
 
 }  // namespace crater

@@ -1,0 +1,66 @@
+// The event log: contiguous sequence numbers across writers, and a reader that skips a record
+// still being written (the server tails the log while the solver appends).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "crater/spec/event_log.hpp"
+
+namespace crater {
+namespace {
+
+std::filesystem::path fresh_log(const std::string& name) {
+  const auto dir = std::filesystem::path(CRATER_BINARY_DIR) / "tests" / "event_log";
+  std::filesystem::create_directories(dir);
+  const auto path = dir / name;
+  std::filesystem::remove(path);
+  return path;
+}
+
+TEST(EventLog, SequenceContinuesAcrossWriters) {
+  const auto path = fresh_log("continues.log");
+  {
+    EventLogWriter daemon(path);
+    daemon.state(v1::QUEUED);
+  }
+  {
+    EventLogWriter solver(path);
+    solver.state(v1::RUNNING, "", "bed");
+    solver.progress(Progress{"settle", 100, 0.01, 2.0, 0.25, "calm soon"});
+    EXPECT_EQ(solver.last_seq(), 3u);
+  }
+  const auto events = read_event_log(path);
+  ASSERT_EQ(events.size(), 3u);
+  for (std::size_t k = 0; k < events.size(); ++k) EXPECT_EQ(events[k].seq(), k + 1);
+  EXPECT_EQ(events[0].state().state(), v1::QUEUED);
+  EXPECT_EQ(events[2].progress().phase(), "settle");
+  EXPECT_DOUBLE_EQ(events[2].progress().eta_seconds(), 6.0);  // 2 s for a quarter: 6 s to go
+}
+
+TEST(EventLog, ATruncatedLastRecordIsLeftForLater) {
+  const auto path = fresh_log("truncated.log");
+  {
+    EventLogWriter w(path);
+    w.state(v1::RUNNING);
+    w.state(v1::SUCCEEDED);
+  }
+  const auto whole_size = std::filesystem::file_size(path);
+  const auto events = read_event_log(path);
+  ASSERT_EQ(events.size(), 2u);
+  // Cut the last record short at every possible byte: only the first event is complete.
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t first_size = bytes.size() - (events[1].ByteSizeLong() + 1);
+  for (std::size_t cut = first_size + 1; cut < whole_size; ++cut) {
+    const auto partial = fresh_log("partial.log");
+    std::ofstream(partial, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(cut));
+    const auto seen = read_event_log(partial);
+    ASSERT_EQ(seen.size(), 1u) << "cut at byte " << cut;
+    EXPECT_EQ(seen[0].seq(), 1u);
+  }
+  EXPECT_TRUE(read_event_log(fresh_log("missing.log")).empty());
+}
+
+}  // namespace
+}  // namespace crater
