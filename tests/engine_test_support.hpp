@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <optional>
+#include <random>
 
 #include "crater/forces/contact_model.hpp"
 #include "crater/simulation.hpp"
@@ -28,6 +29,25 @@ inline SimulationSettings settings(double dt, double gravity = 0.0, double skin 
   s.skin = skin;
   s.max_overlap_fraction = 0.9;
   return s;
+}
+
+// 400 polydisperse sand grains (0.6–1.4 mm) on a loose lattice (spacing 1.6 mm, more than the
+// largest diameter) inside a 5 mm radius, with random velocities: the start of a small pour.
+inline Particles loose_lattice_heap(unsigned seed = 11) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Particles g;
+  for (int layer = 0; g.size() < 400; ++layer) {
+    for (int a = -3; a <= 3; ++a) {
+      for (int c = -3; c <= 3; ++c) {
+        const Vec3 x(1.6e-3 * a, 1e-3 + 1.6e-3 * layer, 1.6e-3 * c);
+        if (x.x() * x.x() + x.z() * x.z() > 5e-3 * 5e-3 || g.size() >= 400) continue;
+        g.add(static_cast<std::int64_t>(g.size()), x, 0.5e-3 * (0.6 + 0.8 * unit(rng)), 2600);
+        g.velocity.back() = Vec3(unit(rng) - 0.5, -unit(rng), unit(rng) - 0.5) * 0.2;
+      }
+    }
+  }
+  return g;
 }
 
 // Hertz duration of a head-on collision of two equal spheres (radius r, material m) at speed v.

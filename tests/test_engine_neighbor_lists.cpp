@@ -52,20 +52,7 @@ TEST(NeighborList, CellListFindsExactlyTheBruteForcePairs) {
 // A small polydisperse heap poured into a container with friction and rolling resistance, so
 // that many contacts carry tangential and rolling history across rebuilds.
 Simulation pour(PairSearch search, bool rebuild_every_step, int sort_every) {
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  Particles g;
-  // A loose lattice (spacing 1.6 mm > largest diameter) inside the cylinder, random velocities.
-  for (int layer = 0; static_cast<int>(g.size()) < 400; ++layer) {
-    for (int a = -3; a <= 3; ++a) {
-      for (int c = -3; c <= 3; ++c) {
-        const Vec3 x(1.6e-3 * a, 1e-3 + 1.6e-3 * layer, 1.6e-3 * c);
-        if (x.x() * x.x() + x.z() * x.z() > 5e-3 * 5e-3 || g.size() >= 400) continue;
-        g.add(static_cast<std::int64_t>(g.size()), x, 0.5e-3 * (0.6 + 0.8 * unit(rng)), 2600);
-        g.velocity.back() = Vec3(unit(rng) - 0.5, -unit(rng), unit(rng) - 0.5) * 0.2;
-      }
-    }
-  }
+  const Particles g = testing::loose_lattice_heap();
   // Strong gravity packs the heap within a few thousand steps.
   SimulationSettings s = testing::settings(0.1 * rayleigh_time(0.3e-3, kSand), 500.0, 1e-4);
   s.search = search;

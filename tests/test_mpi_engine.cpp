@@ -36,20 +36,7 @@ ContainerWalls heap_walls() { return ContainerWalls{0.0, kContainerRadius, std::
 // poured under strong gravity (serially, deterministically) for 15000 steps.
 const PreparedBed& packed_heap() {
   static const PreparedBed bed = [] {
-    std::mt19937_64 rng(11);
-    std::uniform_real_distribution<double> unit(0.0, 1.0);
-    Particles g;
-    for (int layer = 0; static_cast<int>(g.size()) < 400; ++layer) {
-      for (int a = -3; a <= 3; ++a) {
-        for (int c = -3; c <= 3; ++c) {
-          const Vec3 x(1.6e-3 * a, 1e-3 + 1.6e-3 * layer, 1.6e-3 * c);
-          if (x.x() * x.x() + x.z() * x.z() > 5e-3 * 5e-3 || g.size() >= 400) continue;
-          g.add(static_cast<std::int64_t>(g.size()), x, 0.5e-3 * (0.6 + 0.8 * unit(rng)), 2600);
-          g.velocity.back() = Vec3(unit(rng) - 0.5, -unit(rng), unit(rng) - 0.5) * 0.2;
-        }
-      }
-    }
-    Simulation sim(g, heap_walls(), heap_model(), heap_settings());
+    Simulation sim(testing::loose_lattice_heap(), heap_walls(), heap_model(), heap_settings());
     sim.run(15000);
     PreparedBed b;
     b.container = Container{2 * kContainerRadius, 0.05};
