@@ -1,7 +1,7 @@
 #include "crater/parallel/domain_exchange.hpp"
 
 #include <array>
-#include <unordered_map>
+#include <unordered_set>
 
 #include "crater/parallel/byte_buffer.hpp"
 #include "crater/parallel/grain_packing.hpp"
@@ -20,16 +20,20 @@ double lower_bound(const DomainDecomposition& d, int axis) { return axis == 0 ? 
 double upper_bound(const DomainDecomposition& d, int axis) { return axis == 0 ? d.hi_x() : d.hi_z(); }
 
 // A migration message: the leaving grains, then the pair records that involve them.
+// Few grains leave at a time, so the records are scanned once against the leavers' ids rather
+// than indexed by every id.
 std::vector<char> pack_migrants(const Particles& g, const std::vector<std::size_t>& leaving,
-                                const std::vector<PairContactRecord>& records,
-                                const std::unordered_multimap<std::int64_t, std::size_t>& records_of) {
+                                const std::vector<PairContactRecord>& records) {
   ByteWriter w;
   w.put(static_cast<std::uint64_t>(leaving.size()));
   for (std::size_t i : leaving) pack_grain(w, g, i);
+  std::unordered_set<std::int64_t> ids;
+  for (std::size_t i : leaving) ids.insert(g.id[i]);
   std::vector<std::size_t> carried;
-  for (std::size_t i : leaving) {
-    const auto range = records_of.equal_range(g.id[i]);
-    for (auto it = range.first; it != range.second; ++it) carried.push_back(it->second);
+  if (!ids.empty()) {
+    for (std::size_t k = 0; k < records.size(); ++k) {
+      if (ids.count(records[k].id_a) || ids.count(records[k].id_b)) carried.push_back(k);
+    }
   }
   w.put(static_cast<std::uint64_t>(carried.size()));
   for (std::size_t k : carried) pack_record(w, records[k]);
@@ -52,11 +56,6 @@ void DomainExchange::migrate(Particles& grains, std::vector<PairContactRecord>& 
   for (int axis : kAxes) {
     const int lower = neighbor_along(domain_, axis, -1), upper = neighbor_along(domain_, axis, +1);
     if (lower < 0 && upper < 0) continue;
-    std::unordered_multimap<std::int64_t, std::size_t> records_of;
-    for (std::size_t k = 0; k < records.size(); ++k) {
-      records_of.emplace(records[k].id_a, k);
-      records_of.emplace(records[k].id_b, k);
-    }
     std::vector<std::size_t> to_lower, to_upper;
     std::vector<bool> keep(grains.owned(), true);
     for (std::size_t i = 0; i < grains.owned(); ++i) {
@@ -69,8 +68,8 @@ void DomainExchange::migrate(Particles& grains, std::vector<PairContactRecord>& 
         keep[i] = false;
       }
     }
-    const std::vector<char> down = pack_migrants(grains, to_lower, records, records_of);
-    const std::vector<char> up = pack_migrants(grains, to_upper, records, records_of);
+    const std::vector<char> down = pack_migrants(grains, to_lower, records);
+    const std::vector<char> up = pack_migrants(grains, to_upper, records);
     grains.keep_if(keep);
     const std::vector<char> from_upper = comm_.send_receive(down, lower, upper);
     const std::vector<char> from_lower = comm_.send_receive(up, upper, lower);
