@@ -126,6 +126,14 @@ def main():
             check(np.allclose(ya, yb, rtol=0, atol=1e-9 * d_p),
                   "an impact from the saved bed repeats the first samples")
 
+        # A saved bed is refused for a spec with another container, naming the field.
+        wide = dict(spec, container=dict(spec["container"], diameter=spec["container"]["diameter"] * 1.2))
+        wide_path = pathlib.Path(tmp) / "wide.json"
+        wide_path.write_text(json.dumps(wide))
+        proc = run_solver(args.binary_dir, wide_path, pathlib.Path(tmp) / "wide", "--bed", str(out / "bed.h5"))
+        check(proc.returncode == 2 and "container.diameter" in proc.stderr,
+              f"a bed from another container is refused: {proc.stderr.strip()}")
+
         # The event log streams the run: contiguous seqs, live fields before the summary.
         events_pb2 = load_event_module(args.source_dir, pathlib.Path(tmp) / "py")
         events = read_event_log(pathlib.Path(tmp) / "events.log", events_pb2)

@@ -8,6 +8,7 @@
 // the format of proto/crater/v1/events.proto, for the server to stream.
 // Exit codes: 0 done, 2 bad arguments or spec, 3 numerical instability, 1 other failure.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -85,11 +86,30 @@ void print_progress(const crater::Progress& p) {
   std::fflush(stdout);
 }
 
+// A bed must sit in the spec's container; a bed made from other bed settings is used as given,
+// with a warning (a sweep may reuse one bed on purpose).
+void check_bed_matches(const fs::path& path, const crater::PreparedBed& bed,
+                       const crater::SceneConfig& scene, const crater::Communicator& comm) {
+  const double d = scene.container.diameter;
+  if (std::abs(bed.container.diameter - d) > 1e-9 * d) {
+    throw crater::SpecError("container.diameter",
+                            "container.diameter: the bed " + path.string() + " was prepared in a " +
+                                std::to_string(bed.container.diameter) + " m container, the spec has " +
+                                std::to_string(d) + " m");
+  }
+  if (comm.is_root() && !bed.bed_spec_json.empty() && bed.bed_spec_json != crater::bed_spec_key(scene)) {
+    std::printf("warning: the bed %s was prepared from other bed settings than this spec's; using it "
+                "as it is\n",
+                path.string().c_str());
+  }
+}
+
 crater::PreparedBed load_bed_part(const fs::path& path, const crater::SceneConfig& scene,
                                   const crater::Communicator& comm) {
   if (comm.is_root()) std::printf("loading bed %s\n", path.string().c_str());
-  return crater::select_owned(crater::io::load_prepared_bed(path),
-                              crater::scene_decomposition(scene, comm));
+  const crater::PreparedBed whole = crater::io::load_prepared_bed(path);
+  check_bed_matches(path, whole, scene, comm);
+  return crater::select_owned(whole, crater::scene_decomposition(scene, comm));
 }
 
 // This rank's part of the bed: loaded (every rank reads the file and keeps its grains) or
