@@ -8,7 +8,7 @@ scene="${1:-small}"
 echo "== installing dependencies"
 bash deploy/setup.sh
 echo "== building"
-bash deploy/build.sh
+bash deploy/build.sh crater-solve
 out="out/${scene}"
 echo "== running deploy/scenes/${scene}.json (bed preparation, then the impact)"
 ./build/solver/crater-solve --spec "deploy/scenes/${scene}.json" --out "${out}" --bed-cache out/beds
