@@ -1,1 +1,27 @@
-# server: see README.md (later issues)
+# craterd: the gRPC impact service. It never links HDF5 (the parallel build is not
+# thread-safe); result files are streamed as bytes.
+find_package(gRPC CONFIG REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(OpenSSL REQUIRED)
+
+# The daemon's own config message (not part of the public crater.v1 API).
+add_library(craterd_config_proto STATIC ${CMAKE_CURRENT_SOURCE_DIR}/craterd_config.proto)
+target_link_libraries(craterd_config_proto PUBLIC protobuf::libprotobuf)
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/generated/server)
+# Generated into generated/server/ so that sources include "server/craterd_config.pb.h".
+protobuf_generate(TARGET craterd_config_proto LANGUAGE cpp
+  PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated/server)
+target_include_directories(craterd_config_proto SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
+add_library(craterd_core STATIC
+  auth.cpp config.cpp daemon.cpp event_relay.cpp impact_service.cpp job_id.cpp
+  job_outcome.cpp job_store.cpp local_launcher.cpp request_validation.cpp scheduler.cpp sha256.cpp)
+target_include_directories(craterd_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(craterd_core PUBLIC
+  crater_grpc_proto craterd_config_proto crater_spec gRPC::grpc++ gRPC::grpc++_reflection
+  SQLite::SQLite3 OpenSSL::Crypto)
+target_compile_options(craterd_core PRIVATE ${CRATER_WARNINGS})
+
+add_executable(craterd craterd_main.cpp)
+target_link_libraries(craterd PRIVATE craterd_core)
+target_compile_options(craterd PRIVATE ${CRATER_WARNINGS})

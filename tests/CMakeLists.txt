@@ -53,3 +53,11 @@ foreach(script ${CRATER_PY_TESTS})
   get_filename_component(name ${script} NAME_WE)
   crater_py_test(${name})
 endforeach()
+
+# craterd over a loopback port with real crater-solve runs (issue 4).
+file(GLOB CRATER_SERVICE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_service_*.cpp)
+foreach(source ${CRATER_SERVICE_TESTS})
+  get_filename_component(name ${source} NAME_WE)
+  crater_test(${name} craterd_core)
+  add_dependencies(${name} crater-solve)
+endforeach()

@@ -1,11 +1,15 @@
 #include "crater/spec/event_log.hpp"
 
+#include <fcntl.h>
 #include <google/protobuf/io/coded_stream.h>
 #include <google/protobuf/io/zero_copy_stream_impl_lite.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
+#include <fstream>
 #include <iterator>
-#include <stdexcept>
 
 #include "crater/spec/summary_json.hpp"
 
@@ -13,8 +17,52 @@ namespace crater {
 
 namespace {
 
+namespace fs = std::filesystem;
+using v1::JobEvent;
+
+// A record longer than this is corruption, not an event (a θ slice is at most a few MB).
+constexpr std::uint32_t kMaxRecordBytes = 64u << 20;
+
+std::string read_from(const fs::path& path, std::uint64_t offset) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) return {};
+  file.seekg(static_cast<std::streamoff>(offset));
+  return std::string((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+}
+
+// Parses the complete records at the start of bytes; returns the bytes they span.
+std::size_t parse_records(const std::string& bytes, std::vector<JobEvent>& out) {
+  const auto* data = reinterpret_cast<const std::uint8_t*>(bytes.data());
+  std::size_t consumed = 0;
+  while (consumed < bytes.size()) {
+    google::protobuf::io::CodedInputStream in(data + consumed, static_cast<int>(bytes.size() - consumed));
+    std::uint32_t size = 0;
+    if (!in.ReadVarint32(&size)) break;  // the length itself is still being written
+    if (size > kMaxRecordBytes) throw EventLogError("event record of " + std::to_string(size) + " bytes");
+    const auto header = static_cast<std::size_t>(in.CurrentPosition());
+    if (bytes.size() - consumed - header < size) break;  // the body is still being written
+    JobEvent event;
+    if (!event.ParseFromArray(data + consumed + header, static_cast<int>(size))) {
+      throw EventLogError("unreadable event record at byte " + std::to_string(consumed));
+    }
+    out.push_back(std::move(event));
+    consumed += header + size;
+  }
+  return consumed;
+}
+
 double unix_now() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+void write_all(int fd, const std::string& bytes, const fs::path& path) {
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw EventLogError("cannot append to " + path.string() + ": " + std::strerror(errno));
+    done += static_cast<std::size_t>(n);
+  }
 }
 
 void add_vectors(const std::vector<Vec3>& v, std::size_t first,
@@ -28,59 +76,73 @@ void add_vectors(const std::vector<Vec3>& v, std::size_t first,
 
 }  // namespace
 
-std::vector<v1::JobEvent> read_event_log(const std::filesystem::path& path) {
-  std::vector<v1::JobEvent> events;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return events;
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  google::protobuf::io::ArrayInputStream array(bytes.data(), static_cast<int>(bytes.size()));
-  google::protobuf::io::CodedInputStream input(&array);
-  while (true) {
-    std::uint32_t size = 0;
-    if (!input.ReadVarint32(&size)) break;  // end of the log (or a cut-off length)
-    const auto limit = input.PushLimit(static_cast<int>(size));
-    v1::JobEvent event;
-    const bool complete = input.BytesUntilLimit() == static_cast<int>(size) &&
-                          event.ParseFromCodedStream(&input) && input.BytesUntilLimit() == 0;
-    input.PopLimit(limit);
-    if (!complete) break;  // a record still being written
-    events.push_back(std::move(event));
-  }
+std::vector<JobEvent> EventLogReader::read_new() {
+  std::vector<JobEvent> events;
+  offset_ += parse_records(read_from(path_, offset_), events);
   return events;
 }
 
-EventLogWriter::EventLogWriter(const std::filesystem::path& path) : path_(path) {
-  const std::vector<v1::JobEvent> existing = read_event_log(path);
-  if (!existing.empty()) seq_ = existing.back().seq();
-  out_.open(path, std::ios::binary | std::ios::app);
-  if (!out_) throw std::runtime_error("cannot append to the event log " + path.string());
+std::vector<JobEvent> read_event_log(const fs::path& path) { return EventLogReader(path).read_new(); }
+
+std::optional<JobEvent> last_event(const fs::path& path) {
+  auto events = read_event_log(path);
+  if (events.empty()) return std::nullopt;
+  return std::move(events.back());
 }
 
-void EventLogWriter::append(v1::JobEvent& event) {
-  event.set_seq(++seq_);
+bool is_terminal(const JobEvent& event) {
+  if (!event.has_state()) return false;
+  const auto s = event.state().state();
+  return s == v1::SUCCEEDED || s == v1::FAILED || s == v1::CANCELLED;
+}
+
+JobEvent state_event(v1::JobState state, const std::string& reason, const std::string& phase) {
+  JobEvent event;
+  event.mutable_state()->set_state(state);
+  event.mutable_state()->set_reason(reason);
+  event.mutable_state()->set_phase(phase);
+  return event;
+}
+
+EventLogWriter::EventLogWriter(const fs::path& path) : path_(path) {
+  EventLogReader reader(path);
+  const auto existing = reader.read_new();
+  if (!existing.empty()) seq_ = existing.back().seq();
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw EventLogError("cannot open " + path.string() + ": " + std::strerror(errno));
+  const auto end = static_cast<off_t>(reader.offset());
+  if (::ftruncate(fd_, end) != 0 || ::lseek(fd_, end, SEEK_SET) != end) {
+    ::close(fd_);
+    throw EventLogError("cannot truncate " + path.string() + ": " + std::strerror(errno));
+  }
+}
+
+EventLogWriter::~EventLogWriter() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+std::uint64_t EventLogWriter::append(JobEvent event) {
+  event.set_seq(seq_ + 1);
   event.set_unix_time_s(unix_now());
   std::string record;
   {
-    google::protobuf::io::StringOutputStream stream(&record);
-    google::protobuf::io::CodedOutputStream coded(&stream);
-    coded.WriteVarint32(static_cast<std::uint32_t>(event.ByteSizeLong()));
-    event.SerializeWithCachedSizes(&coded);
+    google::protobuf::io::StringOutputStream raw(&record);
+    google::protobuf::io::CodedOutputStream out(&raw);
+    out.WriteVarint32(static_cast<std::uint32_t>(event.ByteSizeLong()));
+    event.SerializeWithCachedSizes(&out);
   }
-  out_.write(record.data(), static_cast<std::streamsize>(record.size()));
-  out_.flush();  // a watcher sees each event as soon as it is written
-  if (!out_) throw std::runtime_error("cannot append to the event log " + path_.string());
+  // One write: a reader sees all of the record or a prefix it leaves for later.
+  write_all(fd_, record, path_);
+  ::fdatasync(fd_);
+  return ++seq_;
 }
 
 void EventLogWriter::state(v1::JobState state, const std::string& reason, const std::string& phase) {
-  v1::JobEvent e;
-  e.mutable_state()->set_state(state);
-  e.mutable_state()->set_reason(reason);
-  e.mutable_state()->set_phase(phase);
-  append(e);
+  append(state_event(state, reason, phase));
 }
 
 void EventLogWriter::progress(const Progress& p) {
-  v1::JobEvent e;
+  JobEvent e;
   v1::Progress* out = e.mutable_progress();
   out->set_phase(p.phase);
   out->set_step(p.step);
@@ -91,12 +153,12 @@ void EventLogWriter::progress(const Progress& p) {
   out->set_eta_seconds(known ? p.wall_seconds * (1.0 - p.fraction_done) / p.fraction_done : -1.0);
   out->set_steps_per_second(p.wall_seconds > 0.0 ? static_cast<double>(p.step) / p.wall_seconds : 0.0);
   out->set_message(p.message);
-  append(e);
+  append(std::move(e));
 }
 
 void EventLogWriter::kinematics(const KinematicsSeries& s, std::size_t first) {
   if (first >= s.time.size()) return;
-  v1::JobEvent e;
+  JobEvent e;
   v1::KinematicsBatch* out = e.mutable_kinematics();
   for (std::size_t k = first; k < s.time.size(); ++k) {
     out->add_step(s.step[k]);
@@ -107,11 +169,11 @@ void EventLogWriter::kinematics(const KinematicsSeries& s, std::size_t first) {
   add_vectors(s.acceleration, first, out->mutable_acceleration_m_s2());
   add_vectors(s.angular_velocity, first, out->mutable_angular_velocity_rad_s());
   add_vectors(s.contact_force, first, out->mutable_contact_force_n());
-  append(e);
+  append(std::move(e));
 }
 
 void EventLogWriter::temperature(const TemperatureSlices& slices, std::size_t frame) {
-  v1::JobEvent e;
+  JobEvent e;
   v1::TemperatureSlice* out = e.mutable_temperature();
   out->set_step(slices.step[frame]);
   out->set_time_s(slices.time[frame]);
@@ -123,13 +185,13 @@ void EventLogWriter::temperature(const TemperatureSlices& slices, std::size_t fr
   out->set_plane_z_m(slices.plane_z);
   out->mutable_theta_m2_s2()->Add(slices.theta[frame].begin(), slices.theta[frame].end());
   out->mutable_grain_count()->Add(slices.grain_count[frame].begin(), slices.grain_count[frame].end());
-  append(e);
+  append(std::move(e));
 }
 
 void EventLogWriter::summary(const RunResult& result) {
-  v1::JobEvent e;
+  JobEvent e;
   *e.mutable_summary() = summary_message(result);
-  append(e);
+  append(std::move(e));
 }
 
 }  // namespace crater

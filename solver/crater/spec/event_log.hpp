@@ -1,10 +1,12 @@
-// The job's event log (proto/crater/v1/events.proto): length-delimited JobEvent messages with
-// contiguous sequence numbers, appended by one writer at a time and tailed by the server.
+// The job's event log (proto/crater/v1/events.proto): varint-length-delimited JobEvent
+// messages with contiguous sequence numbers. One process appends at a time (the daemon before
+// and after the solver, the solver's rank 0 while it runs); readers follow the file as it grows.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -14,14 +16,51 @@
 
 namespace crater {
 
-// Every complete event of a log, in order; a truncated last record (a writer still appending
-// it) is left out. A missing file is an empty log.
-std::vector<v1::JobEvent> read_event_log(const std::filesystem::path& path);
+class EventLogError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
+// Follows one log from the start. Each reader keeps its own position, so readers are
+// independent: a slow one only falls behind in the file (the file is the buffer).
+class EventLogReader {
+ public:
+  explicit EventLogReader(std::filesystem::path path) : path_(std::move(path)) {}
+
+  // The complete events written since the previous call (none while the file does not exist).
+  // A truncated last record is left for the next call: its writer is still appending it.
+  // Throws EventLogError on a record that cannot be parsed.
+  std::vector<v1::JobEvent> read_new();
+
+  // Byte offset just past the last complete record read.
+  std::uint64_t offset() const { return offset_; }
+
+ private:
+  std::filesystem::path path_;
+  std::uint64_t offset_ = 0;
+};
+
+// Every complete event of a log (a missing file is an empty log), and the last one.
+std::vector<v1::JobEvent> read_event_log(const std::filesystem::path& path);
+std::optional<v1::JobEvent> last_event(const std::filesystem::path& path);
+
+// True for the state changes that end a job (SUCCEEDED, FAILED, CANCELLED).
+bool is_terminal(const v1::JobEvent& event);
+
+v1::JobEvent state_event(v1::JobState state, const std::string& reason = "",
+                         const std::string& phase = "");
+
+// Appends to a log, continuing its sequence numbers. Opening it first cuts off a truncated
+// record that a crashed writer left behind (it would otherwise hide every later event).
 class EventLogWriter {
  public:
-  // Appends to `path`, continuing the sequence numbers of the events already there.
   explicit EventLogWriter(const std::filesystem::path& path);
+  ~EventLogWriter();
+  EventLogWriter(const EventLogWriter&) = delete;
+  EventLogWriter& operator=(const EventLogWriter&) = delete;
+
+  // Sets seq and the wall time, writes the record in one write; returns its seq.
+  std::uint64_t append(v1::JobEvent event);
 
   void state(v1::JobState state, const std::string& reason = "", const std::string& phase = "");
   void progress(const Progress& p);
@@ -33,11 +72,14 @@ class EventLogWriter {
   std::uint64_t last_seq() const { return seq_; }
 
  private:
-  void append(v1::JobEvent& event);
-
   std::filesystem::path path_;
-  std::ofstream out_;
+  int fd_ = -1;
   std::uint64_t seq_ = 0;
 };
+
+// One event appended by a short-lived writer (the daemon's QUEUED, CANCELLED, FAILED).
+inline std::uint64_t append_event(const std::filesystem::path& path, v1::JobEvent event) {
+  return EventLogWriter(path).append(std::move(event));
+}
 
 }  // namespace crater

@@ -1,0 +1,88 @@
+#include "server/daemon.hpp"
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/health_check_service_interface.h>
+#include <grpcpp/security/server_credentials.h>
+#include <grpcpp/server_builder.h>
+
+namespace craterd {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Creates the data directory before the store opens its file inside it.
+const crater::server::Config& WithDataDir(const crater::server::Config& config) {
+  fs::create_directories(fs::path(config.data_dir()) / "jobs");
+  fs::create_directories(config.bed_cache_dir());
+  return config;
+}
+
+LocalLauncherOptions LauncherOptions(const crater::server::Config& c) {
+  LocalLauncherOptions o;
+  o.solver_path = c.solver_path();
+  o.mpirun_path = c.mpirun_path();
+  o.ranks = c.ranks_per_job();
+  o.environment.insert(c.solver_environment().begin(), c.solver_environment().end());
+  return o;
+}
+
+SchedulerOptions SchedulerOptionsFor(const crater::server::Config& c) {
+  SchedulerOptions o;
+  o.max_concurrent_jobs = c.max_concurrent_jobs();
+  o.cancel_grace = std::chrono::milliseconds(static_cast<std::int64_t>(c.cancel_grace_seconds() * 1000.0));
+  o.bed_cache = c.bed_cache_dir();
+  return o;
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream file(path);
+  if (!file) throw std::runtime_error("cannot read " + path);
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+std::shared_ptr<grpc::ServerCredentials> Credentials(const crater::server::Config& c) {
+  if (!c.has_tls()) return grpc::InsecureServerCredentials();
+  grpc::SslServerCredentialsOptions options;
+  options.pem_key_cert_pairs.push_back({ReadFile(c.tls().key_file()), ReadFile(c.tls().cert_file())});
+  return grpc::SslServerCredentials(options);
+}
+
+}  // namespace
+
+Daemon::Daemon(crater::server::Config config)
+    : config_(std::move(config)),
+      layout_(WithDataDir(config_).data_dir()),
+      store_(layout_.store()),
+      launcher_(LauncherOptions(config_)),
+      scheduler_(SchedulerOptionsFor(config_), store_, launcher_, relay_, layout_),
+      service_(config_, store_, scheduler_, relay_, layout_) {}
+
+Daemon::~Daemon() { Shutdown(); }
+
+void Daemon::Start() {
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort(config_.listen_address(), Credentials(config_), &port_);
+  builder.RegisterService(&service_);
+  server_ = builder.BuildAndStart();
+  if (!server_ || port_ == 0) throw std::runtime_error("cannot listen on " + config_.listen_address());
+  scheduler_.Start();
+}
+
+void Daemon::Shutdown(std::chrono::milliseconds grace) {
+  relay_.Shutdown();  // first, so that open watch streams return instead of holding shutdown up
+  if (server_) {
+    server_->Shutdown(std::chrono::system_clock::now() + grace);
+    server_.reset();
+  }
+  scheduler_.Stop();
+}
+
+}  // namespace craterd

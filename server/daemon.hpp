@@ -1,0 +1,47 @@
+// craterd assembled: job store, launcher, event relay, scheduler and the gRPC server (with the
+// health and reflection services). craterd_main.cpp and the service tests both run this.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+
+#include <grpcpp/server.h>
+
+#include "server/craterd_config.pb.h"
+#include "server/event_relay.hpp"
+#include "server/impact_service.hpp"
+#include "server/job_store.hpp"
+#include "server/local_launcher.hpp"
+#include "server/scheduler.hpp"
+
+namespace craterd {
+
+class Daemon {
+ public:
+  explicit Daemon(crater::server::Config config);
+  ~Daemon();
+  Daemon(const Daemon&) = delete;
+  Daemon& operator=(const Daemon&) = delete;
+
+  // Binds the listen address and starts serving; throws std::runtime_error when it cannot.
+  void Start();
+  // The bound port (the one chosen when the config said port 0).
+  int port() const { return port_; }
+  // Stops accepting calls, ends open watch streams (UNAVAILABLE: clients resume with
+  // after_seq), finishes calls in flight for up to `grace`, and stops scheduling. Running
+  // solvers keep running; the next daemon re-attaches to them.
+  void Shutdown(std::chrono::milliseconds grace = std::chrono::milliseconds(5000));
+
+ private:
+  crater::server::Config config_;
+  JobLayout layout_;
+  JobStore store_;
+  LocalLauncher launcher_;
+  EventRelay relay_;
+  Scheduler scheduler_;
+  ImpactServiceImpl service_;
+  std::unique_ptr<grpc::Server> server_;
+  int port_ = 0;
+};
+
+}  // namespace craterd

@@ -1,0 +1,68 @@
+// Wakes WatchJob streams when a job's event log grows. The relay carries no events itself:
+// each watcher reads the log file with its own crater::EventLogReader at its own pace, so a stalled
+// watcher holds no buffer and no lock that the solver or other watchers could wait on.
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+namespace craterd {
+
+// The change counter of one log; watchers wait for it to move.
+class LogSignal {
+ public:
+  std::uint64_t generation() const;
+  // Waits until the generation differs from seen, the timeout passes or the relay stops;
+  // returns the current generation.
+  std::uint64_t WaitPast(std::uint64_t seen, std::chrono::milliseconds timeout);
+  void Bump();
+  void Close();  // the relay is shutting down: wake everyone for good
+  bool closed() const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::condition_variable changed_;
+  std::uint64_t generation_ = 0;
+  bool closed_ = false;
+};
+
+class EventRelay {
+ public:
+  explicit EventRelay(std::chrono::milliseconds poll_interval = std::chrono::milliseconds(100));
+  ~EventRelay();
+  EventRelay(const EventRelay&) = delete;
+  EventRelay& operator=(const EventRelay&) = delete;
+
+  // The signal of a job's log, polled for growth while anyone holds it.
+  std::shared_ptr<LogSignal> Signal(const std::string& job_id, const std::filesystem::path& log);
+  // Wakes the job's watchers now (after the daemon appended an event itself).
+  void Notify(const std::string& job_id);
+  // Wakes every watcher for good and stops polling.
+  void Shutdown();
+
+ private:
+  struct Watched {
+    std::filesystem::path log;
+    std::uintmax_t size = 0;
+    std::weak_ptr<LogSignal> signal;
+  };
+
+  void Run();
+  void PollOnce();
+
+  std::chrono::milliseconds poll_interval_;
+  std::mutex mutex_;
+  std::condition_variable stop_;
+  bool stopping_ = false;
+  std::map<std::string, Watched> watched_;
+  std::thread thread_;
+};
+
+}  // namespace craterd

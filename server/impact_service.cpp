@@ -1,0 +1,333 @@
+#include "server/impact_service.hpp"
+
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+#include <google/protobuf/util/json_util.h>
+#include <google/protobuf/util/time_util.h>
+
+#include "crater/spec/event_log.hpp"
+#include "server/job_id.hpp"
+#include "server/request_validation.hpp"
+#include "server/sha256.hpp"
+
+namespace craterd {
+namespace {
+
+namespace fs = std::filesystem;
+using crater::server::User;
+using crater::v1::Job;
+using grpc::Status;
+using grpc::StatusCode;
+
+constexpr std::size_t kChunkBytes = 1u << 20;  // 1 MiB, a quarter of gRPC's message limit
+// Watchers check for a cancelled call at least this often while the log is quiet.
+constexpr std::chrono::milliseconds kWatchSlice{250};
+
+bool Ended(crater::v1::JobState s) {
+  return s == crater::v1::SUCCEEDED || s == crater::v1::FAILED || s == crater::v1::CANCELLED;
+}
+
+// Turns any exception of the layers below into INTERNAL, so a store or file error fails the
+// call, not the daemon.
+Status Guarded(const std::function<Status()>& body) {
+  try {
+    return body();
+  } catch (const std::exception& e) {
+    return Status(StatusCode::INTERNAL, e.what());
+  }
+}
+
+Status NotSucceeded(const Job& job) {
+  return Status(StatusCode::FAILED_PRECONDITION,
+                "job " + job.id() + " is " + crater::v1::JobState_Name(job.state()) + ", not SUCCEEDED");
+}
+
+void WriteFile(const fs::path& path, const std::string& text) {
+  std::ofstream file(path, std::ios::binary);
+  file << text;
+  if (!file) throw std::runtime_error("cannot write " + path.string());
+}
+
+std::string HashFile(const fs::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  Sha256 hash;
+  std::string buffer(kChunkBytes, '\0');
+  while (file.read(buffer.data(), static_cast<std::streamsize>(buffer.size())) || file.gcount() > 0) {
+    hash.Update(std::string_view(buffer.data(), static_cast<std::size_t>(file.gcount())));
+  }
+  return hash.HexDigest();
+}
+
+crater::v1::WatchJobResponse HeartbeatFor(std::uint64_t last_seq, crater::v1::JobState state) {
+  crater::v1::WatchJobResponse response;
+  auto* beat = response.mutable_heartbeat();
+  *beat->mutable_time() = google::protobuf::util::TimeUtil::GetCurrentTime();
+  beat->set_last_seq(last_seq);
+  beat->set_state(state);
+  return response;
+}
+
+}  // namespace
+
+ImpactServiceImpl::ImpactServiceImpl(const crater::server::Config& config, JobStore& store,
+                                     Scheduler& scheduler, EventRelay& relay, JobLayout layout)
+    : config_(config),
+      auth_(config),
+      store_(store),
+      scheduler_(scheduler),
+      relay_(relay),
+      layout_(std::move(layout)),
+      heartbeat_(static_cast<std::int64_t>(config.heartbeat_seconds() * 1000.0)) {}
+
+Status ImpactServiceImpl::Caller(const grpc::ServerContext& context, const User** user) const {
+  *user = auth_.Authenticate(context);
+  if (*user) return Status::OK;
+  return Status(StatusCode::UNAUTHENTICATED, "authorization: expected \"Bearer <token>\" of a known user");
+}
+
+Status ImpactServiceImpl::VisibleJob(const grpc::ServerContext& context, const std::string& job_id,
+                                     const User** user, Job* job) {
+  if (Status s = Caller(context, user); !s.ok()) return s;
+  if (Status s = CheckJobId(job_id); !s.ok()) return s;
+  auto found = store_.Get(job_id);
+  if (!found) return Status(StatusCode::NOT_FOUND, "job_id: no job " + job_id);
+  if (!MayAccess(**user, found->owner())) {
+    return Status(StatusCode::PERMISSION_DENIED, "job_id: job " + job_id + " belongs to another user");
+  }
+  *job = std::move(*found);
+  FillFromLog(*job);
+  return Status::OK;
+}
+
+void ImpactServiceImpl::FillFromLog(Job& job) const {
+  if (Ended(job.state())) return;
+  const auto last = crater::last_event(layout_.events(job.id()));
+  job.set_last_seq(last ? last->seq() : 0);
+  // The solver's terminal event is the truth even before the scheduler noticed its exit.
+  if (last && crater::is_terminal(*last)) {
+    job.set_state(last->state().state());
+    job.set_reason(last->state().reason());
+    *job.mutable_finish_time() = google::protobuf::util::TimeUtil::NanosecondsToTimestamp(
+        static_cast<std::int64_t>(last->unix_time_s() * 1e9));
+  }
+}
+
+Status ImpactServiceImpl::SubmitImpact(grpc::ServerContext* context, const crater::v1::SubmitImpactRequest* request,
+                                       Job* job) {
+  return Guarded([&] {
+    const User* user = nullptr;
+    if (Status s = Caller(*context, &user); !s.ok()) return s;
+    if (Status s = CheckRequestId(request->request_id()); !s.ok()) return s;
+    return CreateJob(*user, *request, job);
+  });
+}
+
+// The directory and its QUEUED event exist before the row does, so the scheduler never sees
+// a job without its files; a refused or duplicate submission removes them again.
+Status ImpactServiceImpl::CreateJob(const User& user, const crater::v1::SubmitImpactRequest& request, Job* job) {
+  AdmittedSpec admitted;
+  if (Status s = AdmitSpec(request.spec_json(), user, config_.max_spec_bytes(), &admitted); !s.ok()) return s;
+  Job draft;
+  draft.set_id(NewJobId());
+  draft.set_owner(user.name());
+  draft.set_request_id(request.request_id());
+  draft.set_spec_json(request.spec_json());
+  draft.set_grains(admitted.grains);
+  draft.set_bed_hash(admitted.bed_hash);
+  fs::create_directories(layout_.dir(draft.id()));
+  WriteFile(layout_.spec(draft.id()), draft.spec_json());
+  crater::append_event(layout_.events(draft.id()), crater::state_event(crater::v1::QUEUED, ""));
+
+  CreateResult result = store_.Create(draft, user.max_active_jobs());
+  if (result.outcome != CreateOutcome::kCreated) fs::remove_all(layout_.dir(draft.id()));
+  switch (result.outcome) {
+    case CreateOutcome::kRequestIdConflict:
+      return Status(StatusCode::ALREADY_EXISTS, "request_id: " + request.request_id() +
+                                                    " was used for job " + result.job.id() + " with a different spec");
+    case CreateOutcome::kTooManyActive:
+      return Status(StatusCode::RESOURCE_EXHAUSTED, "user " + user.name() + " already has " +
+                                                        std::to_string(user.max_active_jobs()) +
+                                                        " queued or running jobs");
+    case CreateOutcome::kCreated:
+      scheduler_.Wake();
+      break;
+    case CreateOutcome::kExisting:
+      break;
+  }
+  *job = std::move(result.job);
+  FillFromLog(*job);
+  return Status::OK;
+}
+
+Status ImpactServiceImpl::GetJob(grpc::ServerContext* context, const crater::v1::GetJobRequest* request, Job* job) {
+  return Guarded([&] {
+    const User* user = nullptr;
+    return VisibleJob(*context, request->job_id(), &user, job);
+  });
+}
+
+Status ImpactServiceImpl::ListJobs(grpc::ServerContext* context, const crater::v1::ListJobsRequest* request,
+                                   crater::v1::ListJobsResponse* response) {
+  return Guarded([&] {
+    const User* user = nullptr;
+    if (Status s = Caller(*context, &user); !s.ok()) return s;
+    ListQuery query;
+    if (Status s = CheckPageSize(request->page_size(), &query.page_size); !s.ok()) return s;
+    if (Status s = ParsePageToken(request->page_token(), &query.before); !s.ok()) return s;
+    if (!crater::v1::JobState_IsValid(request->state())) {
+      return Status(StatusCode::INVALID_ARGUMENT, "state: unknown job state");
+    }
+    query.state = request->state();
+    query.owner = request->owner().empty() && !user->admin() ? user->name() : request->owner();
+    if (!MayAccess(*user, query.owner.empty() ? user->name() : query.owner)) {
+      return Status(StatusCode::PERMISSION_DENIED, "owner: only admins list other users' jobs");
+    }
+    ListPage page = store_.List(query);
+    for (auto& job : page.jobs) {
+      FillFromLog(job);
+      *response->add_jobs() = std::move(job);
+    }
+    if (page.next_before > 0) response->set_next_page_token(std::to_string(page.next_before));
+    return Status::OK;
+  });
+}
+
+Status ImpactServiceImpl::WatchJob(grpc::ServerContext* context, const crater::v1::WatchJobRequest* request,
+                                   grpc::ServerWriter<crater::v1::WatchJobResponse>* writer) {
+  return Guarded([&] {
+    const User* user = nullptr;
+    Job job;
+    if (Status s = VisibleJob(*context, request->job_id(), &user, &job); !s.ok()) return s;
+    return StreamEvents(*context, job, request->after_seq(), *writer);
+  });
+}
+
+// Reads the log with this stream's own reader and sends what is new; in between it sleeps on
+// the relay's signal. Nothing here holds a lock while writing to the client.
+Status ImpactServiceImpl::StreamEvents(grpc::ServerContext& context, const Job& job, std::uint64_t after_seq,
+                                       grpc::ServerWriter<crater::v1::WatchJobResponse>& writer) {
+  const auto signal = relay_.Signal(job.id(), layout_.events(job.id()));
+  crater::EventLogReader reader(layout_.events(job.id()));
+  bool ended = Ended(job.state());
+  std::uint64_t last_sent = after_seq;
+  auto next_heartbeat = std::chrono::steady_clock::now() + heartbeat_;
+  for (;;) {
+    const std::uint64_t generation = signal->generation();
+    for (const auto& event : reader.read_new()) {
+      if (event.seq() <= last_sent) continue;
+      crater::v1::WatchJobResponse response;
+      *response.mutable_event() = event;
+      if (!writer.Write(response)) return Status(StatusCode::CANCELLED, "the watcher went away");
+      last_sent = event.seq();
+      next_heartbeat = std::chrono::steady_clock::now() + heartbeat_;
+      if (crater::is_terminal(event)) return Status::OK;
+    }
+    // A job that had ended before the call and has nothing newer than after_seq.
+    if (ended) return Status::OK;
+    if (context.IsCancelled()) return Status(StatusCode::CANCELLED, "the watcher went away");
+    if (signal->closed()) return Status(StatusCode::UNAVAILABLE, "craterd is shutting down; resume with after_seq");
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= next_heartbeat) {
+      const auto current = store_.Get(job.id());
+      const auto state = current ? current->state() : job.state();
+      if (!writer.Write(HeartbeatFor(last_sent, state))) return Status(StatusCode::CANCELLED, "the watcher went away");
+      next_heartbeat = now + heartbeat_;
+      ended = Ended(state);  // read the log once more, then stop
+      continue;
+    }
+    const auto wait = std::chrono::duration_cast<std::chrono::milliseconds>(next_heartbeat - now);
+    signal->WaitPast(generation, std::min(wait, kWatchSlice));
+  }
+}
+
+Status ImpactServiceImpl::CancelJob(grpc::ServerContext* context, const crater::v1::CancelJobRequest* request,
+                                    Job* job) {
+  return Guarded([&] {
+    const User* user = nullptr;
+    if (Status s = VisibleJob(*context, request->job_id(), &user, job); !s.ok()) return s;
+    switch (scheduler_.Cancel(job->id(), user->name())) {
+      case CancelOutcome::kAlreadyEnded:
+        return Status(StatusCode::FAILED_PRECONDITION,
+                      "job " + job->id() + " has already ended (" + crater::v1::JobState_Name(job->state()) + ")");
+      case CancelOutcome::kNotFound:
+        return Status(StatusCode::NOT_FOUND, "job_id: no job " + job->id());
+      case CancelOutcome::kCancelled:
+      case CancelOutcome::kStopping:
+        break;
+    }
+    // RUNNING jobs are still stopping: the caller watches for the CANCELLED event.
+    if (auto current = store_.Get(job->id())) *job = std::move(*current);
+    FillFromLog(*job);
+    return Status::OK;
+  });
+}
+
+Status ImpactServiceImpl::GetResult(grpc::ServerContext* context, const crater::v1::GetResultRequest* request,
+                                    crater::v1::RunSummary* summary) {
+  return Guarded([&] {
+    const User* user = nullptr;
+    Job job;
+    if (Status s = VisibleJob(*context, request->job_id(), &user, &job); !s.ok()) return s;
+    if (job.state() != crater::v1::SUCCEEDED) return NotSucceeded(job);
+    std::ifstream file(layout_.summary(job.id()));
+    std::ostringstream text;
+    text << file.rdbuf();
+    google::protobuf::util::JsonParseOptions options;
+    options.ignore_unknown_fields = true;
+    if (!file || !google::protobuf::util::JsonStringToMessage(text.str(), summary, options).ok()) {
+      return Status(StatusCode::DATA_LOSS, "summary.json of job " + job.id() + " is missing or unreadable");
+    }
+    return Status::OK;
+  });
+}
+
+Status ImpactServiceImpl::DownloadResult(grpc::ServerContext* context,
+                                         const crater::v1::DownloadResultRequest* request,
+                                         grpc::ServerWriter<crater::v1::ResultChunk>* writer) {
+  return Guarded([&] {
+    const User* user = nullptr;
+    Job job;
+    if (Status s = VisibleJob(*context, request->job_id(), &user, &job); !s.ok()) return s;
+    if (!crater::v1::DownloadResultRequest::File_IsValid(request->file())) {
+      return Status(StatusCode::INVALID_ARGUMENT, "file: unknown result file");
+    }
+    if (job.state() != crater::v1::SUCCEEDED) return NotSucceeded(job);
+    const fs::path path = request->file() == crater::v1::DownloadResultRequest::RESULT_XMF
+                              ? layout_.result_xmf(job.id())
+                              : layout_.result_h5(job.id());
+    return StreamFile(*context, path, request->offset(), *writer);
+  });
+}
+
+Status ImpactServiceImpl::StreamFile(grpc::ServerContext& context, const fs::path& path, std::uint64_t offset,
+                                     grpc::ServerWriter<crater::v1::ResultChunk>& writer) {
+  std::error_code error;
+  const std::uint64_t size = fs::file_size(path, error);
+  if (error) return Status(StatusCode::DATA_LOSS, path.filename().string() + " is missing");
+  if (offset > size) {
+    return Status(StatusCode::OUT_OF_RANGE, "offset: " + std::to_string(offset) + " is past the end (" +
+                                                std::to_string(size) + " bytes)");
+  }
+  // The result is complete and never rewritten once the job SUCCEEDED, so hashing first and
+  // streaming second see the same bytes.
+  const std::string digest = HashFile(path);
+  std::ifstream file(path, std::ios::binary);
+  file.seekg(static_cast<std::streamoff>(offset));
+  std::string buffer(kChunkBytes, '\0');
+  do {
+    file.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    const auto n = static_cast<std::uint64_t>(file.gcount());
+    crater::v1::ResultChunk chunk;
+    chunk.set_offset(offset);
+    chunk.set_data(buffer.data(), n);
+    chunk.set_total_size(size);
+    offset += n;
+    if (offset >= size) chunk.set_sha256(digest);
+    if (context.IsCancelled() || !writer.Write(chunk)) return Status(StatusCode::CANCELLED, "download abandoned");
+  } while (offset < size);
+  return Status::OK;
+}
+
+}  // namespace craterd

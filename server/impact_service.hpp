@@ -1,0 +1,63 @@
+// crater.v1.ImpactService over the job store, scheduler and event relay: authentication,
+// access checks and input validation here; no job logic of its own.
+#pragma once
+
+#include <chrono>
+
+#include "crater/v1/service.grpc.pb.h"
+#include "server/auth.hpp"
+#include "server/craterd_config.pb.h"
+#include "server/event_relay.hpp"
+#include "server/job_layout.hpp"
+#include "server/job_store.hpp"
+#include "server/scheduler.hpp"
+
+namespace craterd {
+
+class ImpactServiceImpl final : public crater::v1::ImpactService::Service {
+ public:
+  ImpactServiceImpl(const crater::server::Config& config, JobStore& store, Scheduler& scheduler,
+                    EventRelay& relay, JobLayout layout);
+
+  grpc::Status SubmitImpact(grpc::ServerContext* context, const crater::v1::SubmitImpactRequest* request,
+                            crater::v1::Job* job) override;
+  grpc::Status GetJob(grpc::ServerContext* context, const crater::v1::GetJobRequest* request,
+                      crater::v1::Job* job) override;
+  grpc::Status ListJobs(grpc::ServerContext* context, const crater::v1::ListJobsRequest* request,
+                        crater::v1::ListJobsResponse* response) override;
+  grpc::Status WatchJob(grpc::ServerContext* context, const crater::v1::WatchJobRequest* request,
+                        grpc::ServerWriter<crater::v1::WatchJobResponse>* writer) override;
+  grpc::Status CancelJob(grpc::ServerContext* context, const crater::v1::CancelJobRequest* request,
+                         crater::v1::Job* job) override;
+  grpc::Status GetResult(grpc::ServerContext* context, const crater::v1::GetResultRequest* request,
+                         crater::v1::RunSummary* summary) override;
+  grpc::Status DownloadResult(grpc::ServerContext* context, const crater::v1::DownloadResultRequest* request,
+                              grpc::ServerWriter<crater::v1::ResultChunk>* writer) override;
+
+ private:
+  // The caller, or UNAUTHENTICATED.
+  grpc::Status Caller(const grpc::ServerContext& context, const crater::server::User** user) const;
+  // The job the caller asked for: INVALID_ARGUMENT for a malformed id, NOT_FOUND, or
+  // PERMISSION_DENIED for another user's job.
+  grpc::Status VisibleJob(const grpc::ServerContext& context, const std::string& job_id,
+                          const crater::server::User** user, crater::v1::Job* job);
+  grpc::Status CreateJob(const crater::server::User& user, const crater::v1::SubmitImpactRequest& request,
+                         crater::v1::Job* job);
+  grpc::Status StreamEvents(grpc::ServerContext& context, const crater::v1::Job& job, std::uint64_t after_seq,
+                            grpc::ServerWriter<crater::v1::WatchJobResponse>& writer);
+  grpc::Status StreamFile(grpc::ServerContext& context, const std::filesystem::path& path, std::uint64_t offset,
+                          grpc::ServerWriter<crater::v1::ResultChunk>& writer);
+  // last_seq (and a terminal state the scheduler has not settled yet) of a job still being
+  // written come from its log, not the store.
+  void FillFromLog(crater::v1::Job& job) const;
+
+  const crater::server::Config& config_;
+  Authenticator auth_;
+  JobStore& store_;
+  Scheduler& scheduler_;
+  EventRelay& relay_;
+  JobLayout layout_;
+  std::chrono::milliseconds heartbeat_;
+};
+
+}  // namespace craterd

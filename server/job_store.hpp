@@ -1,0 +1,75 @@
+// The job store: one SQLite row per job, so that jobs survive daemon restarts. One connection
+// behind a mutex; every multi-step change (idempotent create, state transitions) is one
+// statement or one transaction, so concurrent RPCs cannot interleave inside it.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "crater/v1/service.pb.h"
+
+struct sqlite3;
+
+namespace craterd {
+
+class StoreError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ListQuery {
+  std::string owner;  // "" = every owner
+  crater::v1::JobState state = crater::v1::JOB_STATE_UNSPECIFIED;
+  int page_size = 50;
+  std::int64_t before = 0;  // list jobs inserted before this row number; 0 = from the newest
+};
+
+struct ListPage {
+  std::vector<crater::v1::Job> jobs;
+  std::int64_t next_before = 0;  // 0 on the last page
+};
+
+enum class CreateOutcome { kCreated, kExisting, kRequestIdConflict, kTooManyActive };
+
+struct CreateResult {
+  CreateOutcome outcome;
+  crater::v1::Job job;  // the new job, or the existing one with the same request_id
+};
+
+class JobStore {
+ public:
+  explicit JobStore(const std::filesystem::path& path);
+  ~JobStore();
+  JobStore(const JobStore&) = delete;
+  JobStore& operator=(const JobStore&) = delete;
+
+  // Inserts job (QUEUED) unless the owner already has a job with its request_id (then that
+  // job, or kRequestIdConflict when its spec differs) or max_active queued+running jobs.
+  CreateResult Create(const crater::v1::Job& job, int max_active);
+
+  std::optional<crater::v1::Job> Get(const std::string& id);
+  ListPage List(const ListQuery& query);
+  // Oldest first: the scheduler's queue and its recovery list.
+  std::vector<crater::v1::Job> WithState(crater::v1::JobState state);
+
+  // QUEUED → RUNNING with the solver's process group; false when the job is no longer QUEUED.
+  bool MarkRunning(const std::string& id, int process_group);
+  // Ends a job that has not ended yet; false when it already had.
+  bool MarkFinished(const std::string& id, crater::v1::JobState state, const std::string& reason,
+                    std::uint64_t last_seq);
+  // The process group recorded by MarkRunning (0 when none).
+  int ProcessGroup(const std::string& id);
+
+ private:
+  void Execute(const char* sql);
+
+  std::mutex mutex_;
+  sqlite3* db_ = nullptr;
+};
+
+}  // namespace craterd

@@ -1,0 +1,160 @@
+#include "server/local_launcher.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+#include <vector>
+
+extern char** environ;
+
+namespace craterd {
+namespace {
+
+// The process group of one job; its leader (crater-solve or mpirun) is our child.
+class ChildGroup : public SolverProcess {
+ public:
+  explicit ChildGroup(pid_t pid) : pid_(pid) {}
+  int handle() const override { return pid_; }
+
+  std::optional<ExitStatus> Poll() override {
+    if (exit_) return exit_;
+    int status = 0;
+    const pid_t r = ::waitpid(pid_, &status, WNOHANG);
+    if (r == 0 || (r < 0 && errno == EINTR)) return std::nullopt;
+    ExitStatus s;
+    s.known = r == pid_;
+    if (s.known && WIFEXITED(status)) s.exit_code = WEXITSTATUS(status);
+    if (s.known && WIFSIGNALED(status)) s.signal = WTERMSIG(status);
+    // Ranks an exited mpirun left behind are of no use to anyone.
+    ::kill(-pid_, SIGKILL);
+    exit_ = s;
+    return exit_;
+  }
+
+  void Stop(bool force) override {
+    if (!exit_) ::kill(-pid_, force ? SIGKILL : SIGTERM);
+  }
+
+ private:
+  pid_t pid_;
+  std::optional<ExitStatus> exit_;
+};
+
+// A job's process group started by an earlier daemon: we can signal it and see it end, but
+// not collect its exit status (the outcome then comes from its event log).
+class AdoptedGroup : public SolverProcess {
+ public:
+  explicit AdoptedGroup(pid_t pgid) : pgid_(pgid) {}
+  int handle() const override { return pgid_; }
+
+  std::optional<ExitStatus> Poll() override {
+    if (::kill(-pgid_, 0) == 0 || errno != ESRCH) return std::nullopt;
+    return ExitStatus{};
+  }
+
+  void Stop(bool force) override { ::kill(-pgid_, force ? SIGKILL : SIGTERM); }
+
+ private:
+  pid_t pgid_;
+};
+
+std::vector<std::string> Arguments(const LocalLauncherOptions& o, const LaunchRequest& r) {
+  std::vector<std::string> args;
+  if (o.ranks > 1) args = {o.mpirun_path, "-n", std::to_string(o.ranks)};
+  args.insert(args.end(), {o.solver_path, "--spec", r.spec.string(), "--out", r.job_dir.string(),
+                           "--events", r.events.string(), "--bed-cache", r.bed_cache.string()});
+  return args;
+}
+
+std::vector<std::string> Environment(const LocalLauncherOptions& o) {
+  std::vector<std::string> env;
+  for (char** e = environ; *e; ++e) {
+    const std::string entry(*e);
+    const std::string key = entry.substr(0, entry.find('='));
+    if (!o.environment.count(key)) env.push_back(entry);
+  }
+  for (const auto& [key, value] : o.environment) env.push_back(key + "=" + value);
+  return env;
+}
+
+std::vector<char*> Pointers(std::vector<std::string>& strings) {
+  std::vector<char*> p;
+  for (auto& s : strings) p.push_back(s.data());
+  p.push_back(nullptr);
+  return p;
+}
+
+// Owns the posix_spawn attribute objects for one spawn.
+class SpawnSetup {
+ public:
+  explicit SpawnSetup(const LaunchRequest& r) {
+    posix_spawn_file_actions_init(&actions_);
+    posix_spawnattr_init(&attr_);
+    posix_spawn_file_actions_addopen(&actions_, 0, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&actions_, 1, r.stdout_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    posix_spawn_file_actions_addopen(&actions_, 2, r.stderr_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    // The daemon's sockets and SQLite file are none of the solver's business.
+    posix_spawn_file_actions_addclosefrom_np(&actions_, 3);
+    // Own process group (for group-wide signals); clean signal state, since the daemon blocks
+    // SIGTERM/SIGINT for its signal thread and a blocked SIGTERM would make cancel a no-op.
+    sigset_t empty;
+    sigset_t defaults;
+    sigemptyset(&empty);
+    sigemptyset(&defaults);
+    for (const int sig : {SIGTERM, SIGINT, SIGPIPE, SIGHUP}) sigaddset(&defaults, sig);
+    posix_spawnattr_setflags(&attr_, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+    posix_spawnattr_setpgroup(&attr_, 0);
+    posix_spawnattr_setsigmask(&attr_, &empty);
+    posix_spawnattr_setsigdefault(&attr_, &defaults);
+  }
+  ~SpawnSetup() {
+    posix_spawn_file_actions_destroy(&actions_);
+    posix_spawnattr_destroy(&attr_);
+  }
+  SpawnSetup(const SpawnSetup&) = delete;
+  SpawnSetup& operator=(const SpawnSetup&) = delete;
+
+  const posix_spawn_file_actions_t* actions() const { return &actions_; }
+  const posix_spawnattr_t* attr() const { return &attr_; }
+
+ private:
+  posix_spawn_file_actions_t actions_;
+  posix_spawnattr_t attr_;
+};
+
+// /proc/<pid>/cmdline, to tell our solver from an unrelated process that reused its pid.
+std::string CommandLine(pid_t pid) {
+  std::ifstream file("/proc/" + std::to_string(pid) + "/cmdline", std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+}
+
+}  // namespace
+
+std::unique_ptr<SolverProcess> LocalLauncher::Launch(const LaunchRequest& request) {
+  std::vector<std::string> args = Arguments(options_, request);
+  std::vector<std::string> env = Environment(options_);
+  std::vector<char*> argv = Pointers(args);
+  std::vector<char*> envp = Pointers(env);
+  const SpawnSetup setup(request);
+  pid_t pid = 0;
+  // posix_spawnp: mpirun is usually found on PATH; the solver path is absolute.
+  const int rc = ::posix_spawnp(&pid, argv[0], setup.actions(), setup.attr(), argv.data(), envp.data());
+  if (rc != 0) throw std::runtime_error("cannot start " + args[0] + ": " + std::strerror(rc));
+  return std::make_unique<ChildGroup>(pid);
+}
+
+std::unique_ptr<SolverProcess> LocalLauncher::Adopt(const LaunchRequest& request, int handle) {
+  if (handle <= 0) return nullptr;
+  if (CommandLine(handle).find(request.job_dir.string()) == std::string::npos) return nullptr;
+  return std::make_unique<AdoptedGroup>(handle);
+}
+
+}  // namespace craterd

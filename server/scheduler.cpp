@@ -1,0 +1,148 @@
+#include "server/scheduler.hpp"
+
+#include <stdexcept>
+
+#include "crater/spec/event_log.hpp"
+#include "server/job_outcome.hpp"
+
+namespace craterd {
+
+using crater::v1::Job;
+using crater::v1::JobState;
+
+Scheduler::Scheduler(SchedulerOptions options, JobStore& store, Launcher& launcher, EventRelay& relay,
+                     JobLayout layout)
+    : options_(std::move(options)), store_(store), launcher_(launcher), relay_(relay), layout_(std::move(layout)) {}
+
+Scheduler::~Scheduler() { Stop(); }
+
+void Scheduler::Start() {
+  {
+    std::lock_guard lock(mutex_);
+    Recover();
+  }
+  thread_ = std::thread([this] { Run(); });
+}
+
+void Scheduler::Stop() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+void Scheduler::Wake() {
+  {
+    std::lock_guard lock(mutex_);
+    woken_ = true;
+  }
+  wake_.notify_all();
+}
+
+CancelOutcome Scheduler::Cancel(const std::string& job_id, const std::string& by) {
+  std::lock_guard lock(mutex_);
+  if (const auto it = running_.find(job_id); it != running_.end()) {
+    Running& run = it->second;
+    if (run.cancelled_by.empty()) {
+      run.cancelled_by = by;
+      run.kill_at = std::chrono::steady_clock::now() + options_.cancel_grace;
+      run.process->Stop(false);
+    }
+    wake_.notify_all();
+    return CancelOutcome::kStopping;
+  }
+  const auto job = store_.Get(job_id);
+  if (!job) return CancelOutcome::kNotFound;
+  if (job->state() != crater::v1::QUEUED) return CancelOutcome::kAlreadyEnded;
+  End(job_id, crater::v1::CANCELLED, "cancelled by " + by + " while queued");
+  return CancelOutcome::kCancelled;
+}
+
+void Scheduler::Run() {
+  std::unique_lock lock(mutex_);
+  while (!stopping_) {
+    try {
+      ReapEnded();
+      StartQueued();
+    } catch (const std::exception&) {
+      // A store or file error must not kill the scheduler; the next round retries.
+    }
+    wake_.wait_for(lock, options_.poll_interval, [&] { return stopping_ || woken_; });
+    woken_ = false;
+  }
+}
+
+// Jobs the store says are RUNNING belong to solvers a previous daemon started.
+void Scheduler::Recover() {
+  for (const Job& job : store_.WithState(crater::v1::RUNNING)) {
+    const LaunchRequest request = RequestFor(job.id());
+    if (auto process = launcher_.Adopt(request, store_.ProcessGroup(job.id()))) {
+      running_[job.id()] = Running{std::move(process), {}, {}};
+    } else {
+      Settle(job.id(), Running{}, ExitStatus{});
+    }
+  }
+}
+
+void Scheduler::ReapEnded() {
+  const auto now = std::chrono::steady_clock::now();
+  for (auto it = running_.begin(); it != running_.end();) {
+    Running& run = it->second;
+    if (!run.cancelled_by.empty() && now >= run.kill_at) run.process->Stop(true);
+    if (const auto status = run.process->Poll()) {
+      Settle(it->first, run, *status);
+      it = running_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
+void Scheduler::StartQueued() {
+  if (static_cast<int>(running_.size()) >= options_.max_concurrent_jobs) return;
+  for (const Job& job : store_.WithState(crater::v1::QUEUED)) {
+    if (static_cast<int>(running_.size()) >= options_.max_concurrent_jobs) break;
+    StartJob(job);
+  }
+}
+
+void Scheduler::StartJob(const Job& job) {
+  std::unique_ptr<SolverProcess> process;
+  try {
+    process = launcher_.Launch(RequestFor(job.id()));
+  } catch (const std::exception& e) {
+    End(job.id(), crater::v1::FAILED, e.what());
+    return;
+  }
+  store_.MarkRunning(job.id(), process->handle());
+  running_[job.id()] = Running{std::move(process), {}, {}};
+}
+
+void Scheduler::Settle(const std::string& id, const Running& run, const ExitStatus& status) {
+  const Outcome outcome = DecideOutcome(EndedRun{status, run.cancelled_by, layout_.events(id),
+                                                 layout_.summary(id), layout_.solver_stderr(id)});
+  for (const auto& event : outcome.to_append) crater::append_event(layout_.events(id), event);
+  const auto last = crater::last_event(layout_.events(id));
+  store_.MarkFinished(id, outcome.state, outcome.reason, last ? last->seq() : 0);
+  relay_.Notify(id);
+}
+
+void Scheduler::End(const std::string& id, JobState state, const std::string& reason) {
+  const std::uint64_t seq = crater::append_event(layout_.events(id), crater::state_event(state, reason));
+  store_.MarkFinished(id, state, reason, seq);
+  relay_.Notify(id);
+}
+
+LaunchRequest Scheduler::RequestFor(const std::string& id) const {
+  return LaunchRequest{id,
+                       layout_.dir(id),
+                       layout_.spec(id),
+                       layout_.events(id),
+                       options_.bed_cache,
+                       layout_.solver_stdout(id),
+                       layout_.solver_stderr(id)};
+}
+
+}  // namespace craterd

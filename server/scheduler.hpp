@@ -1,0 +1,77 @@
+// Runs queued jobs, up to max_concurrent_jobs at a time, oldest first; notices when a solver
+// ends and settles the job's final state; cancels. On start it re-attaches to the solvers a
+// previous daemon left running (a daemon restart does not kill them) and settles those that
+// ended meanwhile. On stop it leaves running solvers alone for the next daemon.
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "server/event_relay.hpp"
+#include "server/job_layout.hpp"
+#include "server/job_store.hpp"
+#include "server/launcher.hpp"
+
+namespace craterd {
+
+struct SchedulerOptions {
+  int max_concurrent_jobs = 1;
+  std::chrono::milliseconds cancel_grace{10'000};
+  std::chrono::milliseconds poll_interval{200};
+  std::filesystem::path bed_cache;
+};
+
+enum class CancelOutcome { kCancelled, kStopping, kAlreadyEnded, kNotFound };
+
+class Scheduler {
+ public:
+  Scheduler(SchedulerOptions options, JobStore& store, Launcher& launcher, EventRelay& relay,
+            JobLayout layout);
+  ~Scheduler();
+  Scheduler(const Scheduler&) = delete;
+  Scheduler& operator=(const Scheduler&) = delete;
+
+  void Start();
+  void Stop();
+  // A job was queued: start it now if there is room.
+  void Wake();
+  // QUEUED: CANCELLED at once. RUNNING: SIGTERM to its process group, SIGKILL after the grace
+  // period; CANCELLED when it has ended.
+  CancelOutcome Cancel(const std::string& job_id, const std::string& by);
+
+ private:
+  struct Running {
+    std::unique_ptr<SolverProcess> process;
+    std::string cancelled_by;  // non-empty once a cancel was asked for
+    std::chrono::steady_clock::time_point kill_at;
+  };
+
+  void Run();
+  void Recover();
+  void ReapEnded();
+  void StartQueued();
+  void StartJob(const crater::v1::Job& job);
+  void Settle(const std::string& id, const Running& run, const ExitStatus& status);
+  void End(const std::string& id, crater::v1::JobState state, const std::string& reason);
+  LaunchRequest RequestFor(const std::string& id) const;
+
+  SchedulerOptions options_;
+  JobStore& store_;
+  Launcher& launcher_;
+  EventRelay& relay_;
+  JobLayout layout_;
+
+  std::mutex mutex_;  // guards running_, stopping_, and every state transition of a job
+  std::condition_variable wake_;
+  bool stopping_ = false;
+  bool woken_ = false;
+  std::map<std::string, Running> running_;
+  std::thread thread_;
+};
+
+}  // namespace craterd

@@ -1,0 +1,504 @@
+// craterd over a real loopback port: a Daemon on 127.0.0.1:0 with a temporary data directory
+// (real SQLite), real crater-solve runs (one under mpirun), and clients that use only the
+// public gRPC API.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <future>
+#include <sstream>
+#include <thread>
+
+#include <google/protobuf/util/json_util.h>
+#include <grpcpp/create_channel.h>
+#include <grpcpp/generic/generic_stub.h>
+#include <grpcpp/security/credentials.h>
+
+#include "crater/v1/scene.pb.h"
+#include "crater/v1/service.grpc.pb.h"
+#include "server/config.hpp"
+#include "server/daemon.hpp"
+#include "crater/spec/event_log.hpp"
+#include "server/sha256.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using crater::v1::ImpactService;
+using crater::v1::Job;
+using crater::v1::JobEvent;
+using grpc::StatusCode;
+
+constexpr const char* kAlice = "alice-token-0123456789";
+constexpr const char* kBob = "bob-token-0123456789ab";
+constexpr const char* kAdmin = "admin-token-0123456789";
+
+std::string ReadText(const fs::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+// tiny.json with a shorter impact (stop.max_time), so a full run takes ~15 s here; edit()
+// changes more.
+std::string TinySpec(const std::function<void(crater::v1::SceneSpec&)>& edit = {}) {
+  crater::v1::SceneSpec spec;
+  const auto parsed = google::protobuf::util::JsonStringToMessage(
+      ReadText(fs::path(CRATER_SOURCE_DIR) / "deploy/scenes/tiny.json"), &spec);
+  EXPECT_TRUE(parsed.ok()) << parsed.ToString();
+  spec.mutable_stop()->set_max_time(0.03);
+  if (edit) edit(spec);
+  std::string json;
+  google::protobuf::util::JsonPrintOptions options;
+  options.preserve_proto_field_names = true;
+  EXPECT_TRUE(google::protobuf::util::MessageToJsonString(spec, &json, options).ok());
+  return json;
+}
+
+// Processes whose command line names the job's directory (the solver and, with mpirun, its ranks).
+int SolverProcesses(const fs::path& job_dir) {
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::string cmdline = ReadText(entry.path() / "cmdline");
+    for (char& c : cmdline) c = c == '\0' ? ' ' : c;
+    std::ifstream stat(entry.path() / "stat");
+    std::string pid, comm, state;
+    stat >> pid >> comm >> state;
+    if (state != "Z" && cmdline.find(job_dir.string()) != std::string::npos) ++count;
+  }
+  return count;
+}
+
+struct WatchResult {
+  grpc::Status status;
+  std::vector<JobEvent> events;
+  int heartbeats = 0;
+};
+
+class ServiceTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    char pattern[] = "/tmp/craterd-test-XXXXXX";
+    ASSERT_NE(mkdtemp(pattern), nullptr);
+    data_dir_ = pattern;
+  }
+
+  void TearDown() override {
+    daemon_.reset();
+    std::error_code ignored;
+    fs::remove_all(data_dir_, ignored);
+  }
+
+  void StartDaemon(int ranks = 1, int concurrent = 1) {
+    std::ostringstream text;
+    text << "listen_address: \"127.0.0.1:0\"\n"
+         << "data_dir: \"" << data_dir_.string() << "\"\n"
+         << "solver_path: \"" << CRATER_BINARY_DIR << "/solver/crater-solve\"\n"
+         << "ranks_per_job: " << ranks << "\nmax_concurrent_jobs: " << concurrent << "\n"
+         << "heartbeat_seconds: 1\ncancel_grace_seconds: 3\n"
+         << "solver_environment { key: \"OMPI_ALLOW_RUN_AS_ROOT\" value: \"1\" }\n"
+         << "solver_environment { key: \"OMPI_ALLOW_RUN_AS_ROOT_CONFIRM\" value: \"1\" }\n"
+         << "solver_environment { key: \"OMPI_MCA_rmaps_base_oversubscribe\" value: \"1\" }\n"
+         << "users { name: \"alice\" token: \"" << kAlice << "\" }\n"
+         << "users { name: \"bob\" token: \"" << kBob << "\" max_grains_per_job: 100000 }\n"
+         << "users { name: \"admin\" token: \"" << kAdmin << "\" admin: true }\n";
+    daemon_ = std::make_unique<craterd::Daemon>(
+        craterd::ParseConfig(text.str(), data_dir_, fs::path(CRATER_BINARY_DIR) / "server"));
+    daemon_->Start();
+    channel_ = grpc::CreateChannel("127.0.0.1:" + std::to_string(daemon_->port()),
+                                   grpc::InsecureChannelCredentials());
+    stub_ = ImpactService::NewStub(channel_);
+  }
+
+  void StopDaemon() { daemon_.reset(); }
+
+  static std::unique_ptr<grpc::ClientContext> As(const char* token) {
+    auto context = std::make_unique<grpc::ClientContext>();
+    if (token) context->AddMetadata("authorization", std::string("Bearer ") + token);
+    context->set_deadline(std::chrono::system_clock::now() + std::chrono::minutes(3));
+    return context;
+  }
+
+  grpc::Status Submit(const char* token, const std::string& spec, Job* job, const std::string& request_id = "") {
+    crater::v1::SubmitImpactRequest request;
+    request.set_spec_json(spec);
+    request.set_request_id(request_id);
+    return stub_->SubmitImpact(As(token).get(), request, job);
+  }
+
+  grpc::Status GetJob(const char* token, const std::string& id, Job* job) {
+    crater::v1::GetJobRequest request;
+    request.set_job_id(id);
+    return stub_->GetJob(As(token).get(), request, job);
+  }
+
+  grpc::Status Cancel(const char* token, const std::string& id, Job* job) {
+    crater::v1::CancelJobRequest request;
+    request.set_job_id(id);
+    return stub_->CancelJob(As(token).get(), request, job);
+  }
+
+  // Watches until the stream ends, or until stop(event) is true (then the call is cancelled).
+  WatchResult Watch(const char* token, const std::string& id, std::uint64_t after_seq,
+                    const std::function<bool(const JobEvent&)>& stop = {}) {
+    auto context = As(token);
+    crater::v1::WatchJobRequest request;
+    request.set_job_id(id);
+    request.set_after_seq(after_seq);
+    auto reader = stub_->WatchJob(context.get(), request);
+    WatchResult result;
+    crater::v1::WatchJobResponse response;
+    while (reader->Read(&response)) {
+      if (response.has_heartbeat()) {
+        ++result.heartbeats;
+        continue;
+      }
+      result.events.push_back(response.event());
+      if (stop && stop(response.event())) {
+        context->TryCancel();
+        break;
+      }
+    }
+    result.status = reader->Finish();
+    return result;
+  }
+
+  // The health service's answer for the whole server ("" service): SERVING is field 1 = 1.
+  bool Serving() {
+    grpc::GenericStub generic(channel_);
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+    grpc::Slice empty("", 0);
+    grpc::ByteBuffer request(&empty, 1);  // an empty HealthCheckRequest
+    grpc::ByteBuffer response;
+    std::promise<grpc::Status> done;
+    generic.UnaryCall(&context, "/grpc.health.v1.Health/Check", grpc::StubOptions(), &request, &response,
+                      [&](grpc::Status s) { done.set_value(s); });
+    if (!done.get_future().get().ok()) return false;
+    std::vector<grpc::Slice> slices;
+    response.Dump(&slices);
+    std::string bytes;
+    for (const auto& s : slices) bytes.append(reinterpret_cast<const char*>(s.begin()), s.size());
+    return bytes == std::string("\x08\x01", 2);
+  }
+
+  fs::path JobDir(const std::string& id) const { return data_dir_ / "jobs" / id; }
+
+  fs::path data_dir_;
+  std::unique_ptr<craterd::Daemon> daemon_;
+  std::shared_ptr<grpc::Channel> channel_;
+  std::unique_ptr<ImpactService::Stub> stub_;
+};
+
+void ExpectContiguous(const std::vector<JobEvent>& events, std::uint64_t first) {
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    ASSERT_EQ(events[i].seq(), first + i) << "gap or duplicate at event " << i;
+  }
+}
+
+crater::v1::JobState FinalState(const WatchResult& w) {
+  if (w.events.empty() || !w.events.back().has_state()) return crater::v1::JOB_STATE_UNSPECIFIED;
+  return w.events.back().state().state();
+}
+
+// The whole story of one impact under mpirun on 2 ranks: submit, watch live to the end,
+// resume a watch, fetch the summary and the HDF5 file.
+TEST_F(ServiceTest, SubmitWatchToTheEndAndDownload) {
+  StartDaemon(/*ranks=*/2);
+  ASSERT_TRUE(Serving());
+  Job job;
+  ASSERT_TRUE(Submit(kAlice, TinySpec(), &job).ok());
+  EXPECT_EQ(job.state(), crater::v1::QUEUED);
+  EXPECT_EQ(job.owner(), "alice");
+  EXPECT_GT(job.grains(), 4000);
+
+  const auto start = std::chrono::steady_clock::now();
+  const WatchResult watch = Watch(kAlice, job.id(), 0);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_TRUE(watch.status.ok()) << watch.status.error_message();
+  ASSERT_EQ(FinalState(watch), crater::v1::SUCCEEDED) << watch.events.back().DebugString();
+  ExpectContiguous(watch.events, 1);
+  ASSERT_EQ(watch.events.front().state().state(), crater::v1::QUEUED);
+
+  int kinematics = 0, slices = 0, progress = 0, summary_at = -1, running_at = -1;
+  for (std::size_t i = 0; i < watch.events.size(); ++i) {
+    const JobEvent& e = watch.events[i];
+    if (e.has_state() && e.state().state() == crater::v1::RUNNING && running_at < 0) running_at = static_cast<int>(i);
+    if (e.has_kinematics()) kinematics += summary_at < 0 ? 1 : 0;
+    if (e.has_temperature()) slices += summary_at < 0 ? 1 : 0;
+    if (e.has_progress()) ++progress;
+    if (e.has_summary()) summary_at = static_cast<int>(i);
+  }
+  EXPECT_GE(running_at, 1);
+  EXPECT_GT(progress, 0);
+  EXPECT_GT(kinematics, 0) << "kinematics batches before the summary";
+  EXPECT_GT(slices, 0) << "temperature slices before the summary";
+  ASSERT_GE(summary_at, 0);
+  EXPECT_EQ(summary_at, static_cast<int>(watch.events.size()) - 2) << "summary right before SUCCEEDED";
+  EXPECT_GT(watch.events[static_cast<std::size_t>(summary_at)].summary().penetration_depth_m(), 0.0);
+  EXPECT_EQ(watch.events[static_cast<std::size_t>(summary_at)].summary().ranks(), 2);
+  std::printf("watched %zu events (%d kinematics batches, %d θ slices, %d progress, %d heartbeats) in %.1f s\n",
+              watch.events.size(), kinematics, slices, progress, watch.heartbeats, seconds);
+
+  // The job, listed and with its final seq; a resumed watch gets exactly the rest.
+  Job done;
+  ASSERT_TRUE(GetJob(kAlice, job.id(), &done).ok());
+  EXPECT_EQ(done.state(), crater::v1::SUCCEEDED);
+  EXPECT_EQ(done.last_seq(), watch.events.back().seq());
+  EXPECT_TRUE(done.has_start_time() && done.has_finish_time());
+  const std::uint64_t middle = watch.events.size() / 2;
+  const WatchResult rest = Watch(kAlice, job.id(), middle);
+  ASSERT_TRUE(rest.status.ok());
+  ASSERT_EQ(rest.events.size(), watch.events.size() - middle);
+  ExpectContiguous(rest.events, middle + 1);
+  // Resuming after the last event of an ended job returns at once, empty.
+  EXPECT_TRUE(Watch(kAlice, job.id(), done.last_seq()).events.empty());
+
+  crater::v1::GetResultRequest result_request;
+  result_request.set_job_id(job.id());
+  crater::v1::RunSummary summary;
+  ASSERT_TRUE(stub_->GetResult(As(kAlice).get(), result_request, &summary).ok());
+  EXPECT_DOUBLE_EQ(summary.penetration_depth_m(),
+                   watch.events[static_cast<std::size_t>(summary_at)].summary().penetration_depth_m());
+
+  // Download in chunks of at most 1 MiB; byte-identical to the stored file.
+  crater::v1::DownloadResultRequest download;
+  download.set_job_id(job.id());
+  auto context = As(kAlice);
+  auto reader = stub_->DownloadResult(context.get(), download);
+  crater::v1::ResultChunk chunk;
+  std::string bytes, sha;
+  int chunks = 0;
+  while (reader->Read(&chunk)) {
+    EXPECT_EQ(chunk.offset(), bytes.size());
+    EXPECT_LE(chunk.data().size(), 1u << 20);
+    bytes += chunk.data();
+    sha = chunk.sha256();
+    ++chunks;
+  }
+  ASSERT_TRUE(reader->Finish().ok());
+  const std::string stored = ReadText(JobDir(job.id()) / "result.h5");
+  EXPECT_EQ(chunks, static_cast<int>((stored.size() + (1u << 20) - 1) >> 20));
+  EXPECT_EQ(chunk.total_size(), stored.size());
+  EXPECT_TRUE(bytes == stored) << "downloaded " << bytes.size() << " bytes, stored " << stored.size();
+  craterd::Sha256 hash;
+  hash.Update(bytes);
+  EXPECT_EQ(sha, hash.HexDigest());
+  EXPECT_EQ(bytes.substr(0, 8), std::string("\x89HDF\r\n\x1a\n", 8)) << "an HDF5 file";
+  std::printf("downloaded result.h5: %zu bytes in %d chunk(s), sha256 %s\n", bytes.size(), chunks, sha.c_str());
+
+  // A broken download resumes from a byte offset.
+  download.set_offset(stored.size() / 2);
+  auto resume_context = As(kAlice);
+  auto resumed = stub_->DownloadResult(resume_context.get(), download);
+  std::string tail;
+  while (resumed->Read(&chunk)) tail += chunk.data();
+  ASSERT_TRUE(resumed->Finish().ok());
+  EXPECT_TRUE(tail == stored.substr(stored.size() / 2));
+
+  crater::v1::ListJobsRequest list;
+  crater::v1::ListJobsResponse listed;
+  ASSERT_TRUE(stub_->ListJobs(As(kAlice).get(), list, &listed).ok());
+  ASSERT_EQ(listed.jobs_size(), 1);
+  EXPECT_EQ(listed.jobs(0).id(), job.id());
+  EXPECT_TRUE(Serving());
+}
+
+// The same request_id returns the same job; with another spec it is refused.
+TEST_F(ServiceTest, IdempotentSubmit) {
+  StartDaemon();
+  Job first, again, other;
+  ASSERT_TRUE(Submit(kAlice, TinySpec(), &first, "sweep-h-0.05").ok());
+  ASSERT_TRUE(Submit(kAlice, TinySpec(), &again, "sweep-h-0.05").ok());
+  EXPECT_EQ(again.id(), first.id());
+  const auto status = Submit(kAlice, TinySpec([](auto& s) { s.mutable_projectile()->set_drop_height(0.1); }),
+                             &other, "sweep-h-0.05");
+  EXPECT_EQ(status.error_code(), StatusCode::ALREADY_EXISTS);
+  EXPECT_NE(status.error_message().find(first.id()), std::string::npos) << status.error_message();
+  // Another owner's request ids are their own.
+  Job bobs;
+  ASSERT_TRUE(Submit(kBob, TinySpec(), &bobs, "sweep-h-0.05").ok());
+  EXPECT_NE(bobs.id(), first.id());
+  crater::v1::ListJobsRequest list;
+  crater::v1::ListJobsResponse listed;
+  ASSERT_TRUE(stub_->ListJobs(As(kAlice).get(), list, &listed).ok());
+  EXPECT_EQ(listed.jobs_size(), 1);
+  // Clean up: bob's is still queued behind alice's (one job at a time).
+  Job cancelled;
+  ASSERT_TRUE(Cancel(kBob, bobs.id(), &cancelled).ok());
+  EXPECT_EQ(cancelled.state(), crater::v1::CANCELLED);
+  ASSERT_TRUE(Cancel(kAlice, first.id(), &cancelled).ok());
+  EXPECT_EQ(FinalState(Watch(kAlice, first.id(), 0)), crater::v1::CANCELLED);
+}
+
+// Cancelling a running job stops its whole process group and ends it CANCELLED.
+TEST_F(ServiceTest, CancelRunningJob) {
+  StartDaemon();
+  Job job;
+  ASSERT_TRUE(Submit(kAlice, TinySpec(), &job).ok());
+  const WatchResult until_progress = Watch(kAlice, job.id(), 0, [](const JobEvent& e) { return e.has_progress(); });
+  ASSERT_FALSE(until_progress.events.empty());
+  ASSERT_TRUE(until_progress.events.back().has_progress()) << "the solver is running";
+  EXPECT_GT(SolverProcesses(JobDir(job.id())), 0);
+
+  Job cancelling;
+  ASSERT_TRUE(Cancel(kAlice, job.id(), &cancelling).ok());
+  const WatchResult rest = Watch(kAlice, job.id(), until_progress.events.back().seq());
+  ASSERT_TRUE(rest.status.ok());
+  ASSERT_EQ(FinalState(rest), crater::v1::CANCELLED);
+  EXPECT_NE(rest.events.back().state().reason().find("alice"), std::string::npos);
+  ExpectContiguous(rest.events, until_progress.events.back().seq() + 1);
+  EXPECT_EQ(SolverProcesses(JobDir(job.id())), 0) << "the solver is gone";
+  Job ended;
+  ASSERT_TRUE(GetJob(kAlice, job.id(), &ended).ok());
+  EXPECT_EQ(ended.state(), crater::v1::CANCELLED);
+  EXPECT_EQ(Cancel(kAlice, job.id(), &ended).error_code(), StatusCode::FAILED_PRECONDITION);
+  crater::v1::GetResultRequest result_request;
+  result_request.set_job_id(job.id());
+  crater::v1::RunSummary summary;
+  EXPECT_EQ(stub_->GetResult(As(kAlice).get(), result_request, &summary).error_code(),
+            StatusCode::FAILED_PRECONDITION);
+}
+
+// A time step the spec rules accept but the solver's stability check refuses (exit code 2).
+std::string UnstableSpec() {
+  return TinySpec([](auto& s) { s.mutable_numerics()->set_time_step(5e-5); });
+}
+
+TEST_F(ServiceTest, FailingJobEndsFailedWithReason) {
+  StartDaemon();
+  Job job;
+  ASSERT_TRUE(Submit(kAlice, UnstableSpec(), &job).ok());
+  const WatchResult watch = Watch(kAlice, job.id(), 0);
+  ASSERT_TRUE(watch.status.ok());
+  ASSERT_EQ(FinalState(watch), crater::v1::FAILED);
+  ExpectContiguous(watch.events, 1);
+  const std::string reason = watch.events.back().state().reason();
+  EXPECT_NE(reason.find("numerics.time_step"), std::string::npos) << reason;
+  Job failed;
+  ASSERT_TRUE(GetJob(kAlice, job.id(), &failed).ok());
+  EXPECT_EQ(failed.state(), crater::v1::FAILED);
+  EXPECT_EQ(failed.reason(), reason);
+  std::printf("reason: %s\n", reason.c_str());
+  EXPECT_TRUE(Serving());
+}
+
+TEST_F(ServiceTest, BadInputsGetTheRightStatus) {
+  StartDaemon();
+  Job job;
+  auto expect = [](const grpc::Status& s, StatusCode code, const std::string& starts_with) {
+    EXPECT_EQ(s.error_code(), code) << s.error_message();
+    EXPECT_EQ(s.error_message().rfind(starts_with, 0), 0u) << s.error_message();
+  };
+  expect(Submit(kAlice, "{\"projectile\": ", &job), StatusCode::INVALID_ARGUMENT, "spec_json");
+  expect(Submit(kAlice, "", &job), StatusCode::INVALID_ARGUMENT, "spec_json: required");
+  expect(Submit(kAlice, TinySpec([](auto& s) { s.mutable_projectile()->set_diameter(0.2); }), &job),
+         StatusCode::INVALID_ARGUMENT, "spec_json.projectile.diameter");
+  expect(Submit(kAlice, TinySpec([](auto& s) { s.mutable_size_distribution(2)->set_count(60'000'000); }), &job),
+         StatusCode::INVALID_ARGUMENT, "spec_json");
+  // 150 000 grains is within the spec rules but above bob's limit.
+  expect(Submit(kBob, TinySpec([](auto& s) {
+                s.mutable_size_distribution(2)->set_count(150'000);
+                s.mutable_container()->set_height(2.0);  // room for the insertion cloud
+              }),
+                &job),
+         StatusCode::INVALID_ARGUMENT, "spec_json.size_distribution");
+  expect(Submit(kAlice, std::string(300 * 1024, ' '), &job), StatusCode::INVALID_ARGUMENT, "spec_json");
+  expect(Submit(kAlice, TinySpec(), &job, "../etc"), StatusCode::INVALID_ARGUMENT, "request_id");
+  expect(Submit(nullptr, TinySpec(), &job), StatusCode::UNAUTHENTICATED, "authorization");
+  expect(Submit("not-a-known-token-at-all", TinySpec(), &job), StatusCode::UNAUTHENTICATED, "authorization");
+  auto no_scheme = As(nullptr);
+  no_scheme->AddMetadata("authorization", kAlice);
+  crater::v1::GetJobRequest get;
+  get.set_job_id("0123456789abcdef");
+  expect(stub_->GetJob(no_scheme.get(), get, &job), StatusCode::UNAUTHENTICATED, "authorization");
+
+  for (const std::string id : {"../../etc/passwd", "0123456789ABCDEF", "0123456789abcde/", "", "jobs"}) {
+    expect(GetJob(kAlice, id, &job), StatusCode::INVALID_ARGUMENT, "job_id");
+  }
+  expect(GetJob(kAlice, "0123456789abcdef", &job), StatusCode::NOT_FOUND, "job_id");
+
+  // Bob's job (it fails fast): alice may not see or cancel it, the admin may.
+  Job bobs;
+  ASSERT_TRUE(Submit(kBob, UnstableSpec(), &bobs).ok());
+  expect(GetJob(kAlice, bobs.id(), &job), StatusCode::PERMISSION_DENIED, "job_id");
+  expect(Cancel(kAlice, bobs.id(), &job), StatusCode::PERMISSION_DENIED, "job_id");
+  EXPECT_TRUE(GetJob(kAdmin, bobs.id(), &job).ok());
+  crater::v1::ListJobsRequest list;
+  crater::v1::ListJobsResponse listed;
+  list.set_owner("bob");
+  expect(stub_->ListJobs(As(kAlice).get(), list, &listed), StatusCode::PERMISSION_DENIED, "owner");
+  ASSERT_TRUE(stub_->ListJobs(As(kAdmin).get(), list, &listed).ok());
+  EXPECT_EQ(listed.jobs_size(), 1);
+  list.set_owner("");
+  list.set_page_token("abc");
+  expect(stub_->ListJobs(As(kAlice).get(), list, &listed), StatusCode::INVALID_ARGUMENT, "page_token");
+  list.set_page_token("");
+  list.set_page_size(-1);
+  expect(stub_->ListJobs(As(kAlice).get(), list, &listed), StatusCode::INVALID_ARGUMENT, "page_size");
+  crater::v1::WatchJobRequest watch;
+  watch.set_job_id("../" + bobs.id());
+  auto context = As(kBob);
+  auto reader = stub_->WatchJob(context.get(), watch);
+  crater::v1::WatchJobResponse response;
+  EXPECT_FALSE(reader->Read(&response));
+  EXPECT_EQ(reader->Finish().error_code(), StatusCode::INVALID_ARGUMENT);
+  crater::v1::DownloadResultRequest download;
+  download.set_job_id(bobs.id());
+  auto download_context = As(kBob);
+  auto chunks = stub_->DownloadResult(download_context.get(), download);
+  crater::v1::ResultChunk chunk;
+  EXPECT_FALSE(chunks->Read(&chunk));
+  EXPECT_EQ(chunks->Finish().error_code(), StatusCode::FAILED_PRECONDITION);
+
+  EXPECT_EQ(FinalState(Watch(kBob, bobs.id(), 0)), crater::v1::FAILED);
+  EXPECT_TRUE(Serving()) << "the daemon is still healthy";
+}
+
+// Jobs live in SQLite and their directories: a new daemon on the same data directory lists
+// them and replays their event logs.
+TEST_F(ServiceTest, RestartKeepsFinishedJobs) {
+  StartDaemon();
+  Job failed, cancelled;
+  ASSERT_TRUE(Submit(kAlice, UnstableSpec(), &failed, "before-restart").ok());
+  const WatchResult before = Watch(kAlice, failed.id(), 0);
+  ASSERT_EQ(FinalState(before), crater::v1::FAILED);
+  ASSERT_TRUE(Submit(kAlice, UnstableSpec(), &cancelled).ok());
+  Job ignored;
+  Cancel(kAlice, cancelled.id(), &ignored);  // queued or just started
+  ASSERT_EQ(FinalState(Watch(kAlice, cancelled.id(), 0)), crater::v1::CANCELLED);
+  StopDaemon();
+
+  StartDaemon();
+  crater::v1::ListJobsRequest list;
+  list.set_page_size(1);  // and page through them
+  crater::v1::ListJobsResponse first_page, second_page;
+  ASSERT_TRUE(stub_->ListJobs(As(kAlice).get(), list, &first_page).ok());
+  ASSERT_EQ(first_page.jobs_size(), 1);
+  EXPECT_EQ(first_page.jobs(0).id(), cancelled.id());
+  EXPECT_EQ(first_page.jobs(0).state(), crater::v1::CANCELLED);
+  ASSERT_FALSE(first_page.next_page_token().empty());
+  list.set_page_token(first_page.next_page_token());
+  ASSERT_TRUE(stub_->ListJobs(As(kAlice).get(), list, &second_page).ok());
+  ASSERT_EQ(second_page.jobs_size(), 1);
+  EXPECT_EQ(second_page.jobs(0).id(), failed.id());
+  EXPECT_EQ(second_page.jobs(0).state(), crater::v1::FAILED);
+  EXPECT_TRUE(second_page.next_page_token().empty());
+
+  const WatchResult replay = Watch(kAlice, failed.id(), 0);
+  ASSERT_EQ(replay.events.size(), before.events.size());
+  for (std::size_t i = 0; i < replay.events.size(); ++i) {
+    EXPECT_EQ(replay.events[i].SerializeAsString(), before.events[i].SerializeAsString());
+  }
+  Job again;
+  ASSERT_TRUE(Submit(kAlice, UnstableSpec(), &again, "before-restart").ok());
+  EXPECT_EQ(again.id(), failed.id()) << "request ids survive the restart";
+}
+
+}  // namespace
