@@ -6,6 +6,7 @@ import json
 import math
 import pathlib
 import re
+import signal
 import subprocess
 import sys
 import tempfile
@@ -154,6 +155,23 @@ def main():
               "the summary event equals summary.json")
         check(any(e.progress.eta_seconds > 0 for e in events if e.WhichOneof("kind") == "progress"),
               "progress events carry an ETA")
+
+        # SIGTERM (a cancelled job) stops the run cleanly: exit code 4, no result, no FAILED.
+        stopped, stop_log = pathlib.Path(tmp) / "stopped", pathlib.Path(tmp) / "stopped.log"
+        solver = pathlib.Path(args.binary_dir) / "solver" / "crater-solve"
+        proc = subprocess.Popen([str(solver), "--spec", str(spec_path), "--out", str(stopped),
+                                 "--bed", str(out / "bed.h5"), "--events", str(stop_log)],
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        for line in proc.stdout:
+            if line.startswith("[impact]"):
+                proc.send_signal(signal.SIGTERM)
+                break
+        _, err = proc.communicate(timeout=120)
+        check(proc.returncode == 4 and "stopped by a signal" in err, f"SIGTERM stops the run: {err.strip()}")
+        check(not (stopped / "result.h5").exists(), "a stopped run leaves no result")
+        last = read_event_log(stop_log, events_pb2)[-1]
+        check(not (last.HasField("state") and last.state.state in (events_pb2.FAILED, events_pb2.SUCCEEDED)),
+              "a stopped run does not declare itself FAILED or SUCCEEDED (the canceller records the end)")
 
         # A bad spec is refused with the field named and nothing written.
         bad = dict(spec)

@@ -6,7 +6,9 @@
 // or as <bed-cache>/<bed hash>.h5 so that impacts sharing a bed spec reuse it. With --events,
 // rank 0 appends the run's events (state, progress, kinematics, θ slices, summary) to LOG in
 // the format of proto/crater/v1/events.proto, for the server to stream.
-// Exit codes: 0 done, 2 bad arguments or spec, 3 numerical instability, 1 other failure.
+// Exit codes: 0 done, 2 bad arguments or spec, 3 numerical instability, 4 stopped by SIGTERM or
+// SIGINT (a cancelled job: the run ends cleanly at the next poll, writing no result),
+// 1 other failure.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -30,6 +32,7 @@
 #include "crater/spec/spec_adapter.hpp"
 #include "crater/spec/event_log.hpp"
 #include "crater/spec/summary_json.hpp"
+#include "crater/stop_signal.hpp"
 #include "crater/time_step.hpp"
 
 namespace fs = std::filesystem;
@@ -223,6 +226,7 @@ int main(int argc, char** argv) {
   crater::MpiSession mpi(&argc, &argv);
   const crater::MpiCommunicator comm;
   g_comm = &comm;
+  crater::install_stop_signal_handlers();
   std::optional<Arguments> args;
   try {
     args = parse_arguments(argc, argv);
@@ -241,6 +245,10 @@ int main(int argc, char** argv) {
     return fail(comm, true, 2, std::string("invalid spec: ") + e.what());
   } catch (const crater::NumericalInstability& e) {
     return fail(comm, true, 3, e.what());
+  } catch (const crater::RunStopped& e) {
+    // Not a failure: whoever sent the signal (the service cancelling the job) records the end.
+    g_events.reset();
+    return fail(comm, true, 4, e.what());
   } catch (const std::exception& e) {
     return fail(comm, false, 1, e.what());
   }

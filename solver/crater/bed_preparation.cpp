@@ -9,6 +9,7 @@
 #include "crater/diagnostics/height_map.hpp"
 #include "crater/diagnostics/solid_fraction.hpp"
 #include "crater/random_insertion.hpp"
+#include "crater/stop_signal.hpp"
 #include "crater/time_step.hpp"
 
 namespace crater {
@@ -31,6 +32,7 @@ bool run_until_calm(Simulation& sim, const std::string& phase, double min_time, 
   const double start = sim.time();
   while (sim.time() - start < max_time) {
     sim.run(check_every);
+    throw_if_stop_requested(sim.comm(), phase.c_str());
     const double elapsed = sim.time() - start;
     const double ke = sim.grain_kinetic_energy();
     if (progress && sim.step_count() % (50 * check_every) == 0) {
@@ -128,6 +130,7 @@ PreparedBed prepare_bed(const SceneConfig& scene, const ProgressCallback& progre
   sim.model().grain_grain.friction = scene.grain_grain.friction;
   if (progress) progress({"relax", sim.step_count(), sim.time(), seconds_since(t0), -1.0, "friction restored"});
   sim.run(std::llround(scene.bed.relax_time / dt.time_step));
+  throw_if_stop_requested(comm, "relax");
 
   // 3. Trim above the lowest flat height, then relax again.
   const GrainStatistics s = sim.grain_statistics();

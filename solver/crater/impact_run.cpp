@@ -13,6 +13,7 @@
 #include "crater/diagnostics/projectile_probe.hpp"
 #include "crater/parallel/bed_distribution.hpp"
 #include "crater/simulation.hpp"
+#include "crater/stop_signal.hpp"
 #include "crater/time_step.hpp"
 
 namespace crater {
@@ -23,6 +24,8 @@ using Clock = std::chrono::steady_clock;
 
 // Overlaps beyond this fraction of a radius make the Hertz law (small strain) questionable.
 constexpr double kSoftGrainOverlap = 0.1;
+// Steps between polls for a stop signal (each poll is a reduction over the ranks).
+constexpr std::int64_t kStopPollSteps = 100;
 
 // Height of the projectile centre at which it first touches a grain when lowered along the axis.
 double touch_height(const Particles& g, double projectile_radius, const Communicator& comm) {
@@ -158,6 +161,7 @@ RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed,
       if (listener.temperature) listener.temperature(result.temperature, result.temperature.time.size() - 1);
     }
     sim.step();
+    if (sim.step_count() % kStopPollSteps == 0) throw_if_stop_requested(comm, "impact");
     if (sim.projectile().position.y() - p.radius < bed.bottom_height) {
       throw std::runtime_error("the projectile reached the container bottom: the bed (" +
                                std::to_string(-bed.bottom_height) +
