@@ -1,1 +1,25 @@
-# client: see README.md (later issues)
+# The Python client's gRPC stubs, generated from proto/ at build time into
+# client/python/crater_client/_generated (ignored by git), so that the package works from the
+# source tree (PYTHONPATH=client/python) and installs with them (pip install client/python).
+find_program(CRATER_GRPC_PYTHON_PLUGIN grpc_python_plugin REQUIRED)
+set(CRATER_PY_STUBS ${CMAKE_CURRENT_SOURCE_DIR}/python/crater_client/_generated)
+set(CRATER_PY_PROTOS events scene service summary)
+set(CRATER_PY_OUTPUTS)
+set(CRATER_PY_INPUTS)
+foreach(name ${CRATER_PY_PROTOS})
+  list(APPEND CRATER_PY_INPUTS ${PROJECT_SOURCE_DIR}/proto/crater/v1/${name}.proto)
+  list(APPEND CRATER_PY_OUTPUTS ${CRATER_PY_STUBS}/crater/v1/${name}_pb2.py)
+endforeach()
+list(APPEND CRATER_PY_OUTPUTS ${CRATER_PY_STUBS}/crater/v1/service_pb2_grpc.py)
+list(TRANSFORM CRATER_PY_PROTOS PREPEND crater/v1/ OUTPUT_VARIABLE CRATER_PY_PROTO_ARGS)
+list(TRANSFORM CRATER_PY_PROTO_ARGS APPEND .proto)
+add_custom_command(
+  OUTPUT ${CRATER_PY_OUTPUTS}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CRATER_PY_STUBS}
+  COMMAND protobuf::protoc -I ${PROJECT_SOURCE_DIR}/proto
+          --python_out=${CRATER_PY_STUBS} --grpc_python_out=${CRATER_PY_STUBS}
+          --plugin=protoc-gen-grpc_python=${CRATER_GRPC_PYTHON_PLUGIN} ${CRATER_PY_PROTO_ARGS}
+  DEPENDS ${CRATER_PY_INPUTS}
+  COMMENT "Generating the Python client's stubs"
+  VERBATIM)
+add_custom_target(crater_python_client ALL DEPENDS ${CRATER_PY_OUTPUTS})

@@ -1,0 +1,18 @@
+"""Python client of the crater impact service (crater.v1.ImpactService over gRPC).
+
+    from crater_client import Client
+    client = Client("127.0.0.1:50151", token="...")
+    job = client.submit("deploy/scenes/tiny.json")
+    for event in job.watch():          # live; resumes by sequence number after a disconnect
+        if event.kind == "kinematics":
+            print(event.data["time"][-1], event.data["velocity"][-1, 1])
+    print(job.result()["penetration_depth_m"])
+    job.fetch("result.h5")             # then h5py.File("result.h5")
+
+The gRPC stubs are generated from proto/ at build time (the build writes them to
+crater_client/_generated/); Debian's python3-grpcio, python3-protobuf and python3-numpy are
+all it needs.
+"""
+from .client import Client, CraterError, Event, Job
+
+__all__ = ["Client", "CraterError", "Event", "Job"]

@@ -1,0 +1,122 @@
+"""The Python client against a real craterd on a loopback port with real crater-solve runs:
+submit, watch live (numpy arrays, contiguous sequence numbers), resume a watch, wait, result,
+fetch and read the HDF5 file with h5py; the right errors for a wrong token, another user's job
+and a bad spec."""
+import argparse
+import json
+import pathlib
+import subprocess
+import sys
+import tempfile
+import time
+
+import h5py
+import numpy as np
+
+TOKENS = {"alice": "alice-token-0123456789", "bob": "bob-token-0123456789"}
+
+
+def check(condition, message):
+    if not condition:
+        raise AssertionError(message)
+    print("ok:", message)
+
+
+def start_daemon(binary_dir, work):
+    config = work / "craterd.conf"
+    config.write_text("\n".join([
+        'listen_address: "127.0.0.1:0"',
+        'data_dir: "data"',
+        f'solver_path: "{pathlib.Path(binary_dir) / "solver" / "crater-solve"}"',
+        "ranks_per_job: 1",
+        "max_concurrent_jobs: 1",
+        "heartbeat_seconds: 1",
+        *[f'users {{ name: "{name}" token: "{token}" }}' for name, token in TOKENS.items()],
+    ]) + "\n")
+    daemon = subprocess.Popen([str(pathlib.Path(binary_dir) / "server" / "craterd"), "--config", str(config)],
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    for line in daemon.stdout:
+        if "listening on port" in line:
+            return daemon, int(line.rsplit(" ", 1)[1])
+    raise AssertionError(f"craterd did not start: {daemon.stderr.read()}")
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--source-dir", required=True)
+    parser.add_argument("--binary-dir", required=True)
+    args = parser.parse_args()
+    sys.path.insert(0, str(pathlib.Path(args.source_dir) / "client" / "python"))
+    from crater_client import Client, CraterError
+
+    spec = json.loads((pathlib.Path(args.source_dir) / "deploy" / "scenes" / "tiny.json").read_text())
+    spec["stop"]["max_time"] = 0.03  # a short impact keeps the test quick
+    with tempfile.TemporaryDirectory() as tmp:
+        work = pathlib.Path(tmp)
+        daemon, port = start_daemon(args.binary_dir, work)
+        try:
+            address = f"127.0.0.1:{port}"
+            alice = Client(address, TOKENS["alice"])
+            job = alice.submit(spec, request_id="py-client-1")
+            check(alice.submit(spec, request_id="py-client-1").id == job.id, "a retried submit is the same job")
+            events = list(job.watch())
+            seqs = [e.seq for e in events]
+            check(seqs == list(range(1, len(seqs) + 1)), f"{len(seqs)} events, contiguous from 1")
+            kinematics = [e for e in events if e.kind == "kinematics"]
+            check(kinematics and kinematics[0].data["velocity"].shape[1] == 3 and
+                  kinematics[0].data["time"].shape[0] == kinematics[0].data["velocity"].shape[0],
+                  "kinematics batches arrive as numpy arrays")
+            temperature = [e for e in events if e.kind == "temperature"]
+            check(temperature and temperature[-1].data["theta"].ndim == 2 and
+                  temperature[-1].data["theta"].shape == (len(temperature[-1].data["y"]), len(temperature[-1].data["x"])),
+                  "temperature slices arrive as 2D arrays with their cell centres")
+            check(events[-1].kind == "state" and events[-1].data["state"] == "SUCCEEDED", "the watch ends SUCCEEDED")
+            middle = seqs[len(seqs) // 2]
+            check([e.seq for e in job.watch(after_seq=middle)] == seqs[middle:],
+                  f"a watch resumed after seq {middle} gets exactly the rest")
+            check(job.wait().state == "SUCCEEDED", "wait() returns the finished job")
+            result = job.result()
+            check(result["penetration_depth_m"] > 0 and result["grains"] > 1000,
+                  f"result(): delta = {result['penetration_depth_m']:.4g} m, {result['grains']} grains")
+            path = job.fetch(work / "fetched.h5")
+            with h5py.File(path, "r") as f:
+                delta = float(f["observables/summary/penetration_depth"][()])
+                y = f["observables/projectile/position/value"][:, 1]
+            check(delta == result["penetration_depth_m"], "the fetched HDF5 file reads back and matches result()")
+            check(np.all(np.isfinite(y)), "its projectile trajectory is finite")
+
+            try:
+                Client(address, "not-a-valid-token-at-all").job(job.id)
+                check(False, "a wrong token was accepted")
+            except CraterError as e:
+                check(e.code == "UNAUTHENTICATED", f"wrong token: {e}")
+            try:
+                Client(address, TOKENS["bob"]).job(job.id).cancel()
+                check(False, "another user's job was reachable")
+            except CraterError as e:
+                check(e.code == "PERMISSION_DENIED", f"another user's job: {e}")
+            bad = dict(spec, projectile=dict(spec["projectile"], diameter=-1))
+            try:
+                alice.submit(bad)
+                check(False, "a bad spec was accepted")
+            except CraterError as e:
+                check(e.code == "INVALID_ARGUMENT" and "projectile.diameter" in e.details, f"bad spec: {e}")
+            # The job store records the solver's exit shortly after its last event: allow 10 s.
+            deadline = time.monotonic() + 10
+            while not alice.jobs(state="SUCCEEDED") and time.monotonic() < deadline:
+                time.sleep(0.2)
+            check([j.id for j in alice.jobs(state="SUCCEEDED")] == [job.id], "jobs() lists the finished job")
+        finally:
+            daemon.terminate()
+            daemon.wait(timeout=60)
+        check(daemon.returncode == 0, "craterd shut down cleanly on SIGTERM")
+    print("1 passed, 0 failed")
+
+
+if __name__ == "__main__":
+    try:
+        main()
+    except AssertionError as e:
+        print("FAILED:", e)
+        print("0 passed, 1 failed")
+        sys.exit(1)
