@@ -23,3 +23,8 @@ add_custom_command(
   COMMENT "Generating the Python client's stubs"
   VERBATIM)
 add_custom_target(crater_python_client ALL DEPENDS ${CRATER_PY_OUTPUTS})
+
+# The command-line client.
+add_executable(crater cli/crater_cli.cpp)
+target_link_libraries(crater PRIVATE crater_grpc_proto)
+target_compile_options(crater PRIVATE ${CRATER_WARNINGS})

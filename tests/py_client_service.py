@@ -5,7 +5,6 @@ and a bad spec."""
 import argparse
 import json
 import pathlib
-import subprocess
 import sys
 import tempfile
 import time
@@ -13,33 +12,7 @@ import time
 import h5py
 import numpy as np
 
-TOKENS = {"alice": "alice-token-0123456789", "bob": "bob-token-0123456789"}
-
-
-def check(condition, message):
-    if not condition:
-        raise AssertionError(message)
-    print("ok:", message)
-
-
-def start_daemon(binary_dir, work):
-    config = work / "craterd.conf"
-    config.write_text("\n".join([
-        'listen_address: "127.0.0.1:0"',
-        'data_dir: "data"',
-        f'solver_path: "{pathlib.Path(binary_dir) / "solver" / "crater-solve"}"',
-        "ranks_per_job: 1",
-        "max_concurrent_jobs: 1",
-        "heartbeat_seconds: 1",
-        *[f'users {{ name: "{name}" token: "{token}" }}' for name, token in TOKENS.items()],
-    ]) + "\n")
-    daemon = subprocess.Popen([str(pathlib.Path(binary_dir) / "server" / "craterd"), "--config", str(config)],
-                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    for line in daemon.stdout:
-        if "listening on port" in line:
-            return daemon, int(line.rsplit(" ", 1)[1])
-    raise AssertionError(f"craterd did not start: {daemon.stderr.read()}")
-
+from service_fixture import TOKENS, check, start_daemon, stop_daemon
 
 def main():
     parser = argparse.ArgumentParser()
@@ -107,9 +80,7 @@ def main():
                 time.sleep(0.2)
             check([j.id for j in alice.jobs(state="SUCCEEDED")] == [job.id], "jobs() lists the finished job")
         finally:
-            daemon.terminate()
-            daemon.wait(timeout=60)
-        check(daemon.returncode == 0, "craterd shut down cleanly on SIGTERM")
+            stop_daemon(daemon)
     print("1 passed, 0 failed")
 
 

@@ -1,0 +1,76 @@
+"""The crater CLI against a real craterd on loopback: submit --watch to the end, list, get,
+fetch (read back with h5py), and the exit codes scripts rely on for a bad spec, a wrong token
+and a missing job."""
+import argparse
+import json
+import os
+import pathlib
+import subprocess
+import sys
+import tempfile
+
+import h5py
+
+from service_fixture import TOKENS, check, start_daemon, stop_daemon
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--source-dir", required=True)
+    parser.add_argument("--binary-dir", required=True)
+    args = parser.parse_args()
+    cli = str(pathlib.Path(args.binary_dir) / "client" / "crater")
+    spec = json.loads((pathlib.Path(args.source_dir) / "deploy" / "scenes" / "tiny.json").read_text())
+    spec["stop"]["max_time"] = 0.03
+    with tempfile.TemporaryDirectory() as tmp:
+        work = pathlib.Path(tmp)
+        spec_path = work / "short.json"
+        spec_path.write_text(json.dumps(spec))
+        daemon, port = start_daemon(args.binary_dir, work)
+        env = dict(os.environ, CRATER_SERVER=f"127.0.0.1:{port}", CRATER_TOKEN=TOKENS["alice"])
+
+        def crater(*words, token=None):
+            e = dict(env, CRATER_TOKEN=token) if token else env
+            return subprocess.run([cli, *words], capture_output=True, text=True, env=e, timeout=300)
+
+        try:
+            run = crater("submit", str(spec_path), "--watch")
+            check(run.returncode == 0, f"submit --watch exits 0 (got {run.returncode}: {run.stderr})")
+            check("SUCCEEDED" in run.stdout and "delta =" in run.stdout,
+                  "the live view ends with SUCCEEDED and the summary")
+            check("a_y/g" in run.stdout and "ETA" in run.stdout, "the live view shows progress, ETA and a_y/g")
+            job_id = run.stdout.split()[0]
+            listed = crater("list")
+            check(listed.returncode == 0 and job_id in listed.stdout, "list shows the job")
+            got = crater("get", job_id)
+            check(got.returncode == 0 and "delta =" in got.stdout, f"get prints the summary: {got.stdout.strip()}")
+            out = work / "fetched.h5"
+            fetched = crater("fetch", job_id, "-o", str(out))
+            check(fetched.returncode == 0 and out.exists(), "fetch writes the file")
+            with h5py.File(out, "r") as f:
+                check("observables/projectile/position/value" in f, "the fetched file is an H5MD result")
+
+            bad = dict(spec, coefficients=dict(spec["coefficients"], grain_grain=dict(spec["coefficients"]["grain_grain"], restitution=1.5)))
+            bad_path = work / "bad.json"
+            bad_path.write_text(json.dumps(bad))
+            refused = crater("submit", str(bad_path))
+            check(refused.returncode == 3 and "restitution" in refused.stderr,
+                  f"a bad spec exits 3 naming the field: {refused.stderr.strip()}")
+            wrong = crater("list", token="not-a-valid-token-at-all")
+            check(wrong.returncode == 4, f"a wrong token exits 4: {wrong.stderr.strip()}")
+            missing = crater("get", "0123456789abcdef")
+            check(missing.returncode == 5, f"a missing job exits 5: {missing.stderr.strip()}")
+            usage = crater("frobnicate")
+            check(usage.returncode == 2, "an unknown command exits 2")
+        finally:
+            stop_daemon(daemon)
+    print("1 passed, 0 failed")
+
+
+if __name__ == "__main__":
+    try:
+        main()
+    except AssertionError as e:
+        print("FAILED:", e)
+        print("0 passed, 1 failed")
+        sys.exit(1)

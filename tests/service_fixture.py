@@ -1,0 +1,38 @@
+"""A real craterd for the Python tests: a config in a temporary directory (loopback port 0,
+two users), started as its own process; the port is read from its first line."""
+import pathlib
+import subprocess
+
+TOKENS = {"alice": "alice-token-0123456789", "bob": "bob-token-0123456789"}
+
+
+def check(condition, message):
+    if not condition:
+        raise AssertionError(message)
+    print("ok:", message)
+
+
+def start_daemon(binary_dir, work):
+    """Returns (process, port)."""
+    config = pathlib.Path(work) / "craterd.conf"
+    config.write_text("\n".join([
+        'listen_address: "127.0.0.1:0"',
+        'data_dir: "data"',
+        f'solver_path: "{pathlib.Path(binary_dir) / "solver" / "crater-solve"}"',
+        "ranks_per_job: 1",
+        "max_concurrent_jobs: 1",
+        "heartbeat_seconds: 1",
+        *[f'users {{ name: "{name}" token: "{token}" }}' for name, token in TOKENS.items()],
+    ]) + "\n")
+    daemon = subprocess.Popen([str(pathlib.Path(binary_dir) / "server" / "craterd"), "--config", str(config)],
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    for line in daemon.stdout:
+        if "listening on port" in line:
+            return daemon, int(line.rsplit(" ", 1)[1])
+    raise AssertionError(f"craterd did not start: {daemon.stderr.read()}")
+
+
+def stop_daemon(daemon):
+    daemon.terminate()
+    daemon.wait(timeout=60)
+    check(daemon.returncode == 0, "craterd shut down cleanly on SIGTERM")
