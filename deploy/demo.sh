@@ -13,7 +13,7 @@ out="out/${scene}"
 echo "== running deploy/scenes/${scene}.json (bed preparation, then the impact)"
 ./build/solver/crater-solve --spec "deploy/scenes/${scene}.json" --out "${out}" --bed-cache out/beds
 echo "== plotting"
-/usr/bin/python3 client/python/plot_result.py "${out}/result.h5" --out "${out}"
+PYTHONPATH=client/python /usr/bin/python3 -m crater_client.plots "${out}/result.h5" --out "${out}"
 echo "== summary (${out}/summary.json)"
 /usr/bin/python3 - "${out}/summary.json" <<'PY'
 import json, sys

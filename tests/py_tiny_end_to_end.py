@@ -117,6 +117,20 @@ def main():
             missing = [r for r in refs if r not in f]
         check(not missing, f"every dataset the XDMF names exists (missing: {missing[:3]})")
 
+        # The plots (and the θ movie) are written and are real images, not blank canvases.
+        sys.path.insert(0, str(pathlib.Path(args.source_dir) / "client" / "python"))
+        from crater_client.plots import plot_results
+        import matplotlib.image
+        from PIL import Image
+        for path in plot_results([out / "result.h5"], pathlib.Path(tmp) / "plots"):
+            if path.suffix == ".png":
+                pixels = matplotlib.image.imread(path)
+                check(pixels.shape[0] > 300 and pixels.shape[1] > 500 and pixels[..., :3].std() > 0.05,
+                      f"{path.name}: {pixels.shape[1]}x{pixels.shape[0]} px with content")
+            else:
+                with Image.open(path) as movie:
+                    check(movie.n_frames == theta.shape[0], f"{path.name}: {movie.n_frames} frames, one per θ slice")
+
         # The saved bed restarts the impact: same grains, same result to rounding at first.
         again = pathlib.Path(tmp) / "again"
         proc = run_solver(args.binary_dir, spec_path, again, "--bed", str(out / "bed.h5"))

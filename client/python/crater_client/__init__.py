@@ -9,10 +9,18 @@
     print(job.result()["penetration_depth_m"])
     job.fetch("result.h5")             # then h5py.File("result.h5")
 
+    python3 -m crater_client.plots result.h5 --out plots/   # kinematics, θ slices, crater, movie
+
 The gRPC stubs are generated from proto/ at build time (the build writes them to
 crater_client/_generated/); Debian's python3-grpcio, python3-protobuf and python3-numpy are
 all it needs.
 """
-from .client import Client, CraterError, Event, Job
-
 __all__ = ["Client", "CraterError", "Event", "Job"]
+
+
+def __getattr__(name):
+    # Loaded on first use, so that crater_client.plots works without the gRPC stubs.
+    if name in __all__:
+        from . import client
+        return getattr(client, name)
+    raise AttributeError(f"module 'crater_client' has no attribute {name!r}")

@@ -1,9 +1,11 @@
-"""Plots of one impact result (the pictures the paper shows), written as PNG files:
-  kinematics.png   a_y/g and V_y against t (t = 0 at first touch)
+"""Plots of impact results (the pictures the paper shows), written as PNG files:
+  kinematics.png   a_y/g and V_y against t (t = 0 at first touch), several runs overlaid
   temperature.png  granular temperature θ on the vertical slice through the projectile axis
   crater.png       surface height change seen from above, and its azimuthal profile with D_c, D_0
+  temperature.gif  a movie of the θ slices over the impact
 
-usage: plot_result.py RESULT.h5 [--out DIR]
+usage: python3 -m crater_client.plots RESULT.h5 [MORE.h5 ...] [--out DIR] [--no-movie]
+(the first result is drawn in full; the others are overlaid on its kinematics)
 """
 import argparse
 import json
@@ -23,24 +25,27 @@ def summary_of(f):
     return {k: f["observables/summary"][k][()] for k in f["observables/summary"]}
 
 
-def plot_kinematics(f, out):
-    t = f["observables/projectile/velocity/time"][:]
-    v = f["observables/projectile/velocity/value"][:]
-    a = f["observables/projectile/acceleration/value"][:]
-    s = summary_of(f)
+def plot_kinematics(files, out, labels=None):
+    """a_y/g and V_y against t for one or several results (h5py files), overlaid."""
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
-    ax1.plot(1e3 * t, a[:, 1] / G, lw=0.8, color="tab:red")
+    for k, f in enumerate(files):
+        t = f["observables/projectile/velocity/time"][:]
+        v = f["observables/projectile/velocity/value"][:]
+        a = f["observables/projectile/acceleration/value"][:]
+        s = summary_of(f)
+        label = labels[k] if labels else (f"$V_p$ = {s['impact_speed']:.2f} m/s, "
+                                          f"$\\delta$ = {1e3 * s['penetration_depth']:.1f} mm, "
+                                          f"$t_c$ = {1e3 * s['stopping_time']:.1f} ms")
+        line, = ax1.plot(1e3 * t, a[:, 1] / G, lw=0.8, label=label)
+        ax2.plot(1e3 * t, v[:, 1], lw=1.0, color=line.get_color())
+        ax2.axvline(1e3 * s["stopping_time"], color=line.get_color(), ls="--", lw=0.8)
     ax1.axhline(0, color="0.6", lw=0.5)
     ax1.set_ylabel(r"$a_y / g$")
-    ax1.set_title(f"projectile: $V_p$ = {s['impact_speed']:.2f} m/s, "
-                  f"$\\delta$ = {1e3 * s['penetration_depth']:.1f} mm, "
-                  f"$t_c$ = {1e3 * s['stopping_time']:.1f} ms")
-    ax2.plot(1e3 * t, v[:, 1], lw=1.0, color="tab:blue")
+    ax1.set_title("projectile deceleration and velocity (dashed: $t_c$)")
+    ax1.legend(fontsize=8)
     ax2.axhline(0, color="0.6", lw=0.5)
-    ax2.axvline(1e3 * s["stopping_time"], color="k", ls="--", lw=0.8, label="$t_c$")
     ax2.set_ylabel(r"$V_y$ (m/s)")
     ax2.set_xlabel("t (ms)")
-    ax2.legend()
     fig.tight_layout()
     fig.savefig(out / "kinematics.png", dpi=120)
     plt.close(fig)
@@ -100,18 +105,60 @@ def plot_crater(f, out):
     plt.close(fig)
 
 
+def temperature_movie(f, out, fps=8):
+    """temperature.gif: every θ slice of the run, one frame each, on a common colour scale."""
+    from matplotlib.animation import FuncAnimation, PillowWriter
+    g = f["observables/granular_temperature_slice"]
+    theta, times = g["value"][:], g["time"][:]
+    origin, cell = g.attrs["origin"], float(g.attrs["cell_size"])
+    ny, nx = theta.shape[1], theta.shape[2]
+    extent = 1e3 * np.array([origin[0], origin[0] + nx * cell, origin[1], origin[1] + ny * cell])
+    norm = matplotlib.colors.PowerNorm(gamma=0.5, vmin=0, vmax=float(theta.max()) or 1.0)
+    fig, ax = plt.subplots(figsize=(5.5, 3.8))
+    image = ax.imshow(theta[0], origin="lower", extent=extent, cmap="inferno", norm=norm)
+    fig.colorbar(image, ax=ax, label=r"$\theta$ (m$^2$/s$^2$)")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    title = ax.set_title("")
+
+    def frame(k):
+        image.set_data(theta[k])
+        title.set_text(f"granular temperature, t = {1e3 * times[k]:.1f} ms")
+        return image, title
+
+    FuncAnimation(fig, frame, frames=len(times), blit=False).save(out / "temperature.gif", writer=PillowWriter(fps=fps))
+    plt.close(fig)
+
+
+def plot_results(results, out, movie=True):
+    """Writes the plots of the first result (kinematics overlaid for all) into `out`;
+    returns the paths written."""
+    out = pathlib.Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    files = [h5py.File(r, "r") for r in results]
+    try:
+        plot_kinematics(files, out)
+        plot_temperature(files[0], out)
+        plot_crater(files[0], out)
+        names = ["kinematics.png", "temperature.png", "crater.png"]
+        if movie:
+            temperature_movie(files[0], out)
+            names.append("temperature.gif")
+    finally:
+        for f in files:
+            f.close()
+    return [out / n for n in names]
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("result")
+    parser.add_argument("results", nargs="+")
     parser.add_argument("--out", default=None)
+    parser.add_argument("--no-movie", action="store_true")
     args = parser.parse_args()
-    out = pathlib.Path(args.out or pathlib.Path(args.result).parent)
-    out.mkdir(parents=True, exist_ok=True)
-    with h5py.File(args.result, "r") as f:
-        plot_kinematics(f, out)
-        plot_temperature(f, out)
-        plot_crater(f, out)
-    print(json.dumps({"plots": [str(out / n) for n in ("kinematics.png", "temperature.png", "crater.png")]}))
+    out = args.out or pathlib.Path(args.results[0]).parent
+    paths = plot_results(args.results, out, movie=not args.no_movie)
+    print(json.dumps({"plots": [str(p) for p in paths]}))
 
 
 if __name__ == "__main__":
