@@ -28,3 +28,6 @@ add_custom_target(crater_python_client ALL DEPENDS ${CRATER_PY_OUTPUTS})
 add_executable(crater cli/crater_cli.cpp)
 target_link_libraries(crater PRIVATE crater_grpc_proto)
 target_compile_options(crater PRIVATE ${CRATER_WARNINGS})
+
+install(TARGETS crater RUNTIME DESTINATION bin)
+install(DIRECTORY python/crater_client DESTINATION share/crater/python PATTERN "__pycache__" EXCLUDE)

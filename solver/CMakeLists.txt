@@ -41,3 +41,5 @@ foreach(app crater-solve crater-bench)
     target_compile_options(${app} PRIVATE ${CRATER_WARNINGS})
   endif()
 endforeach()
+
+install(TARGETS crater-solve crater-bench RUNTIME DESTINATION bin)
