@@ -25,3 +25,5 @@ target_compile_options(craterd_core PRIVATE ${CRATER_WARNINGS})
 add_executable(craterd craterd_main.cpp)
 target_link_libraries(craterd PRIVATE craterd_core)
 target_compile_options(craterd PRIVATE ${CRATER_WARNINGS})
+
+install(TARGETS craterd RUNTIME DESTINATION bin)
