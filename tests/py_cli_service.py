@@ -38,7 +38,8 @@ def main():
             check(run.returncode == 0, f"submit --watch exits 0 (got {run.returncode}: {run.stderr})")
             check("SUCCEEDED" in run.stdout and "delta =" in run.stdout,
                   "the live view ends with SUCCEEDED and the summary")
-            check("a_y/g" in run.stdout and "ETA" in run.stdout, "the live view shows progress, ETA and a_y/g")
+            check("a_y/g" in run.stdout and "ETA" in run.stdout and "depth" in run.stdout,
+                  "the live view shows progress, ETA, depth and a_y/g")
             job_id = run.stdout.split()[0]
             listed = crater("list")
             check(listed.returncode == 0 and job_id in listed.stdout, "list shows the job")

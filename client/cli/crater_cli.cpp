@@ -19,6 +19,9 @@
 #include <string>
 #include <vector>
 
+#include <google/protobuf/util/json_util.h>
+
+#include "crater/v1/scene.pb.h"
 #include "crater/v1/service.grpc.pb.h"
 
 namespace {
@@ -89,6 +92,8 @@ void print_job(const v1::Job& job) {
 // projectile's depth, velocity and a_y/g), a new line for state changes.
 class LiveView {
  public:
+  explicit LiveView(double projectile_radius) : projectile_radius_(projectile_radius) {}
+
   void show(const v1::JobEvent& e) {
     switch (e.kind_case()) {
       case v1::JobEvent::kState:
@@ -126,22 +131,41 @@ class LiveView {
                 progress_.simulated_time_s(), progress_.steps_per_second(), progress_.eta_seconds());
     const int n = kinematics_.time_s_size();
     if (progress_.phase() == "impact" && n > 0) {
-      const double y = kinematics_.position_m(3 * (n - 1) + 1), vy = kinematics_.velocity_m_s(3 * (n - 1) + 1);
+      // Depth of the projectile's bottom below the bed's surface (y = 0).
+      const double depth = projectile_radius_ - kinematics_.position_m(3 * (n - 1) + 1);
+      const double vy = kinematics_.velocity_m_s(3 * (n - 1) + 1);
       const double ay = kinematics_.acceleration_m_s2(3 * (n - 1) + 1);
-      std::printf("  y = %7.2f mm  V_y = %6.3f m/s  a_y/g = %6.2f", 1e3 * y, vy, ay / 9.81);
+      std::printf("  depth %6.2f mm  V_y %6.3f m/s  a_y/g %6.2f", 1e3 * depth, vy, ay / 9.81);
     }
     std::printf("   ");
     open_ = true;
   }
+  double projectile_radius_;
   v1::Progress progress_;
   v1::KinematicsBatch kinematics_;
   bool open_ = false;
 };
 
+// The projectile's radius from the job's spec (the scene's default diameter when absent).
+double projectile_radius_of(Session& s, const std::string& job_id) {
+  v1::GetJobRequest request;
+  request.set_job_id(job_id);
+  v1::Job job;
+  check(s.stub().GetJob(s.context().get(), request, &job));
+  v1::SceneSpec spec;
+  google::protobuf::util::JsonParseOptions options;
+  options.ignore_unknown_fields = true;
+  if (!google::protobuf::util::JsonStringToMessage(job.spec_json(), &spec, options).ok() ||
+      !spec.projectile().has_diameter()) {
+    return 0.0075;
+  }
+  return 0.5 * spec.projectile().diameter();
+}
+
 int watch(Session& s, const std::string& job_id) {
   v1::WatchJobRequest request;
   request.set_job_id(job_id);
-  LiveView view;
+  LiveView view(projectile_radius_of(s, job_id));
   v1::JobState final_state = v1::JOB_STATE_UNSPECIFIED;
   for (int attempt = 0; attempt < 5; ++attempt) {  // resume from the last seq after a drop
     auto context = s.context();
