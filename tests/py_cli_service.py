@@ -1,24 +1,18 @@
 """The crater CLI against a real craterd on loopback: submit --watch to the end, list, get,
 fetch (read back with h5py), and the exit codes scripts rely on for a bad spec, a wrong token
 and a missing job."""
-import argparse
 import json
 import os
 import pathlib
 import subprocess
-import sys
 import tempfile
 
 import h5py
 
-from service_fixture import TOKENS, check, start_daemon, stop_daemon
+from crater_test_support import TOKENS, check, run_test, start_daemon, stop_daemon
 
 
-def main():
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--source-dir", required=True)
-    parser.add_argument("--binary-dir", required=True)
-    args = parser.parse_args()
+def main(args):
     cli = str(pathlib.Path(args.binary_dir) / "client" / "crater")
     spec = json.loads((pathlib.Path(args.source_dir) / "deploy" / "scenes" / "tiny.json").read_text())
     spec["stop"]["max_time"] = 0.03
@@ -65,13 +59,7 @@ def main():
             check(usage.returncode == 2, "an unknown command exits 2")
         finally:
             stop_daemon(daemon)
-    print("1 passed, 0 failed")
 
 
 if __name__ == "__main__":
-    try:
-        main()
-    except AssertionError as e:
-        print("FAILED:", e)
-        print("0 passed, 1 failed")
-        sys.exit(1)
+    run_test(main)

@@ -2,7 +2,6 @@
 submit, watch live (numpy arrays, contiguous sequence numbers), resume a watch, wait, result,
 fetch and read the HDF5 file with h5py; the right errors for a wrong token, another user's job
 and a bad spec."""
-import argparse
 import json
 import pathlib
 import sys
@@ -12,13 +11,9 @@ import time
 import h5py
 import numpy as np
 
-from service_fixture import TOKENS, check, start_daemon, stop_daemon
+from crater_test_support import TOKENS, check, run_test, start_daemon, stop_daemon
 
-def main():
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--source-dir", required=True)
-    parser.add_argument("--binary-dir", required=True)
-    args = parser.parse_args()
+def main(args):
     sys.path.insert(0, str(pathlib.Path(args.source_dir) / "client" / "python"))
     from crater_client import Client, CraterError
 
@@ -81,13 +76,7 @@ def main():
             check([j.id for j in alice.jobs(state="SUCCEEDED")] == [job.id], "jobs() lists the finished job")
         finally:
             stop_daemon(daemon)
-    print("1 passed, 0 failed")
 
 
 if __name__ == "__main__":
-    try:
-        main()
-    except AssertionError as e:
-        print("FAILED:", e)
-        print("0 passed, 1 failed")
-        sys.exit(1)
+    run_test(main)

@@ -1,7 +1,6 @@
 """tiny.json end to end: crater-solve prepares the bed, runs the impact and writes the results;
 the HDF5 file is read back with h5py and must agree with summary.json and with the physics
 (delta > 0, a_y,peak/g > 1, t_c within a factor of 3 of Goldman & Umbanhowar's t_o)."""
-import argparse
 import json
 import math
 import pathlib
@@ -13,6 +12,8 @@ import tempfile
 
 import h5py
 import numpy as np
+
+from crater_test_support import check, run_test
 
 
 def run_solver(binary_dir, spec, out_dir, *extra):
@@ -45,17 +46,7 @@ def read_event_log(path, events_pb2):
     return events
 
 
-def check(condition, message):
-    if not condition:
-        raise AssertionError(message)
-    print("ok:", message)
-
-
-def main():
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--source-dir", required=True)
-    parser.add_argument("--binary-dir", required=True)
-    args = parser.parse_args()
+def main(args):
     spec_path = pathlib.Path(args.source_dir) / "deploy" / "scenes" / "tiny.json"
     spec = json.loads(spec_path.read_text())
 
@@ -201,13 +192,7 @@ def main():
               "projectile.diameter" in bad_events[-1].state.reason,
               f"the event log ends FAILED with the reason: {bad_events[-1].state.reason}")
         check(not (pathlib.Path(tmp) / "bad" / "result.h5").exists(), "no result for a bad spec")
-    print("1 passed, 0 failed")
 
 
 if __name__ == "__main__":
-    try:
-        main()
-    except AssertionError as e:
-        print("FAILED:", e)
-        print("0 passed, 1 failed")
-        sys.exit(1)
+    run_test(main)

@@ -1,7 +1,11 @@
-"""A real craterd for the Python tests: a config in a temporary directory (loopback port 0,
-two users), started as its own process; the port is read from its first line."""
+"""Shared pieces of the Python tests: the checks and the CTest entry point (arguments, the
+closing "N passed, N failed" line, the exit code), and a real craterd (a config in a temporary
+directory, loopback port 0, two users, started as its own process; the port is read from its
+first line)."""
+import argparse
 import pathlib
 import subprocess
+import sys
 
 TOKENS = {"alice": "alice-token-0123456789", "bob": "bob-token-0123456789"}
 
@@ -10,6 +14,21 @@ def check(condition, message):
     if not condition:
         raise AssertionError(message)
     print("ok:", message)
+
+
+def run_test(body):
+    """Runs body(args) with --source-dir and --binary-dir parsed, as CTest calls the scripts."""
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--source-dir", required=True)
+    parser.add_argument("--binary-dir", required=True)
+    args = parser.parse_args()
+    try:
+        body(args)
+    except AssertionError as e:
+        print("FAILED:", e)
+        print("0 passed, 1 failed")
+        sys.exit(1)
+    print("1 passed, 0 failed")
 
 
 def start_daemon(binary_dir, work):
