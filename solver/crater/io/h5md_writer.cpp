@@ -228,6 +228,10 @@ void write_summary(hid_t observables, const ImpactObservables& o, const RunStati
   write_number(g, "preparation_wall_seconds", s.preparation_wall_seconds, kSecond);
   write_scalar(g, "neighbor_rebuilds", s.neighbor_rebuilds);
   write_string(g, "stop_reason", s.stop_reason);
+  write_number(g, "max_overlap_ratio", s.max_overlap_ratio, nullptr);
+  write_scalar(g, "ranks", static_cast<std::int64_t>(s.ranks));
+  write_number(g, "grain_imbalance", s.grain_imbalance, nullptr);
+  write_number(g, "compute_imbalance", s.compute_imbalance, nullptr);
 }
 
 void write_observables(hid_t file, const RunResult& result, const ResultLayout& layout) {
