@@ -8,8 +8,10 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <stdexcept>
 #include <vector>
 
@@ -56,13 +58,36 @@ class AdoptedGroup : public SolverProcess {
   int handle() const override { return pgid_; }
 
   std::optional<ExitStatus> Poll() override {
-    if (::kill(-pgid_, 0) == 0 || errno != ESRCH) return std::nullopt;
-    return ExitStatus{};
+    if (!GroupAlive(pgid_)) return ExitStatus{};
+    return std::nullopt;
   }
 
   void Stop(bool force) override { ::kill(-pgid_, force ? SIGKILL : SIGTERM); }
 
  private:
+  // kill(-pgid, 0) is not enough: the solver is no longer our child, and an ended one stays a
+  // zombie (still in its group) until its new parent reaps it — which an init that does not
+  // reap, as in some containers, never does. So a group lives while a member is not a zombie.
+  static bool GroupAlive(pid_t pgid) {
+    if (::kill(-pgid, 0) != 0 && errno == ESRCH) return false;
+    std::error_code error;
+    for (std::filesystem::directory_iterator it("/proc", error), end; !error && it != end; it.increment(error)) {
+      const std::string name = it->path().filename().string();
+      if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+      std::ifstream file(it->path() / "stat");
+      std::string stat((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+      // "pid (comm) state ppid pgrp ...": comm may hold spaces and parentheses.
+      const auto close = stat.rfind(')');
+      if (close == std::string::npos) continue;
+      std::istringstream fields(stat.substr(close + 1));
+      std::string state;
+      long ppid = 0;
+      long pgrp = 0;
+      if (fields >> state >> ppid >> pgrp && pgrp == pgid && state != "Z" && state != "X") return true;
+    }
+    return false;
+  }
+
   pid_t pgid_;
 };
 

@@ -1,5 +1,6 @@
 #include "server/scheduler.hpp"
 
+#include <filesystem>
 #include <stdexcept>
 
 #include "crater/spec/event_log.hpp"
@@ -79,7 +80,7 @@ void Scheduler::Recover() {
   for (const Job& job : store_.WithState(crater::v1::RUNNING)) {
     const LaunchRequest request = RequestFor(job.id());
     if (auto process = launcher_.Adopt(request, store_.ProcessGroup(job.id()))) {
-      running_[job.id()] = Running{std::move(process), {}, {}};
+      running_[job.id()] = Running{std::move(process), {}, {}, job.bed_hash()};
     } else {
       Settle(job.id(), Running{}, ExitStatus{});
     }
@@ -104,8 +105,19 @@ void Scheduler::StartQueued() {
   if (static_cast<int>(running_.size()) >= options_.max_concurrent_jobs) return;
   for (const Job& job : store_.WithState(crater::v1::QUEUED)) {
     if (static_cast<int>(running_.size()) >= options_.max_concurrent_jobs) break;
+    if (BedBeingPrepared(job)) continue;  // later jobs may start; this one waits for the bed
     StartJob(job);
   }
+}
+
+bool Scheduler::BedBeingPrepared(const Job& job) const {
+  if (job.bed_hash().empty()) return false;
+  bool shared = false;
+  for (const auto& [id, run] : running_) shared = shared || run.bed_hash == job.bed_hash();
+  // The solver saves the bed atomically (temporary file, then rename): once the file exists it
+  // is complete, and the waiting job loads it.
+  std::error_code error;
+  return shared && !std::filesystem::exists(options_.bed_cache / (job.bed_hash() + ".h5"), error);
 }
 
 void Scheduler::StartJob(const Job& job) {
@@ -117,7 +129,7 @@ void Scheduler::StartJob(const Job& job) {
     return;
   }
   store_.MarkRunning(job.id(), process->handle());
-  running_[job.id()] = Running{std::move(process), {}, {}};
+  running_[job.id()] = Running{std::move(process), {}, {}, job.bed_hash()};
 }
 
 void Scheduler::Settle(const std::string& id, const Running& run, const ExitStatus& status) {

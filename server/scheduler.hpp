@@ -2,6 +2,10 @@
 // ends and settles the job's final state; cancels. On start it re-attaches to the solvers a
 // previous daemon left running (a daemon restart does not kill them) and settles those that
 // ended meanwhile. On stop it leaves running solvers alone for the next daemon.
+//
+// Prepared beds are shared (<bed_cache>/<bed hash>.h5, written by the first solver that needs
+// it): a queued job whose bed a running job is still preparing waits QUEUED until that bed
+// file exists, so that one bed spec is prepared once even with max_concurrent_jobs > 1.
 #pragma once
 
 #include <chrono>
@@ -49,6 +53,7 @@ class Scheduler {
     std::unique_ptr<SolverProcess> process;
     std::string cancelled_by;  // non-empty once a cancel was asked for
     std::chrono::steady_clock::time_point kill_at;
+    std::string bed_hash;  // the prepared bed it uses ("" when unknown)
   };
 
   void Run();
@@ -56,6 +61,8 @@ class Scheduler {
   void ReapEnded();
   void StartQueued();
   void StartJob(const crater::v1::Job& job);
+  // A running job uses job's bed and that bed is not in the cache yet.
+  bool BedBeingPrepared(const crater::v1::Job& job) const;
   void Settle(const std::string& id, const Running& run, const ExitStatus& status);
   void End(const std::string& id, crater::v1::JobState state, const std::string& reason);
   LaunchRequest RequestFor(const std::string& id) const;

@@ -59,5 +59,5 @@ file(GLOB CRATER_SERVICE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tes
 foreach(source ${CRATER_SERVICE_TESTS})
   get_filename_component(name ${source} NAME_WE)
   crater_test(${name} craterd_core)
-  add_dependencies(${name} crater-solve)
+  add_dependencies(${name} crater-solve craterd)
 endforeach()

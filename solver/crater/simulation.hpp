@@ -87,10 +87,8 @@ class Simulation {
   ContactModel& model() { return model_; }
   const ContactModel& model() const { return model_; }
   const SimulationSettings& settings() const { return settings_; }
-  const NeighborList& neighbors() const { return neighbors_; }
   const ContactStatistics& last_contacts() const { return stats_; }
   const Communicator& comm() const { return comm_; }
-  const DomainDecomposition& domain() const { return exchange_.domain(); }
   std::int64_t list_rebuilds() const { return list_rebuilds_; }
   const StepTimes& step_times() const { return times_; }
   // Largest δ_n / (smaller radius) seen on any rank since the simulation started.

@@ -49,7 +49,6 @@ void NeighborList::rebuild(const Particles& grains, const std::vector<PairContac
                              grains.position.begin() + static_cast<std::ptrdiff_t>(grains.owned()));
   built_ids_ = grains.id;
   built_owned_ = grains.owned();
-  ++builds_;
 }
 
 bool NeighborList::same_owned_order(const Particles& grains) const {

@@ -45,7 +45,6 @@ class NeighborList {
   std::vector<std::uint8_t> touching;  // pair overlapped at the last force evaluation
 
   std::size_t pair_count() const { return partner.size(); }
-  std::int64_t builds() const { return builds_; }
   std::size_t reference_bytes() const {
     return reference_position_.capacity() * sizeof(Vec3) + built_ids_.capacity() * sizeof(std::int64_t);
   }
@@ -63,7 +62,6 @@ class NeighborList {
   std::vector<Vec3> reference_position_;
   std::vector<std::int64_t> built_ids_;  // ids of owned grains and ghosts at the last build
   std::size_t built_owned_ = 0;
-  std::int64_t builds_ = 0;
 };
 
 // Key of an unordered grain pair by global ids.
