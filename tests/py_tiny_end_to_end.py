@@ -161,6 +161,24 @@ def main(args):
         check(any(e.progress.eta_seconds > 0 for e in events if e.WhichOneof("kind") == "progress"),
               "progress events carry an ETA")
 
+        # --bed-only prepares the bed into a cache with its description beside it, and stops.
+        cache, bed_log = pathlib.Path(tmp) / "beds", pathlib.Path(tmp) / "bed-events.log"
+        proc = run_solver(args.binary_dir, spec_path, pathlib.Path(tmp) / "bed-only", "--bed-cache", str(cache),
+                          "--bed-only", "--events", str(bed_log))
+        infos = list(cache.glob("*.json"))
+        check(proc.returncode == 0 and len(infos) == 1 and (cache / (infos[0].stem + ".h5")).exists(),
+              "--bed-only leaves <hash>.h5 and <hash>.json in the cache")
+        info = json.loads(infos[0].read_text())
+        check(info["bed_hash"] == infos[0].stem and info["grains"] == summary["grains"] and
+              info["packing_fraction"] == summary["packing_fraction"], "the description matches the bed")
+        check(not (pathlib.Path(tmp) / "bed-only" / "result.h5").exists(), "--bed-only runs no impact")
+        bed_events = read_event_log(bed_log, events_pb2)
+        check(bed_events[-1].state.state == events_pb2.SUCCEEDED and
+              not any(e.WhichOneof("kind") == "summary" for e in bed_events), "its log ends SUCCEEDED, no summary")
+        again = run_solver(args.binary_dir, spec_path, pathlib.Path(tmp) / "bed-only-2", "--bed-cache", str(cache),
+                           "--bed-only")
+        check(again.returncode == 0 and "already prepared" in again.stdout, "a second --bed-only finds it at once")
+
         # SIGTERM (a cancelled job) stops the run cleanly: exit code 4, no result, no FAILED.
         stopped, stop_log = pathlib.Path(tmp) / "stopped", pathlib.Path(tmp) / "stopped.log"
         solver = pathlib.Path(args.binary_dir) / "solver" / "crater-solve"

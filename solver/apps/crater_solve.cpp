@@ -1,14 +1,18 @@
 // crater-solve: runs one impact scene, on one rank or under mpirun / srun on several.
 //   [mpirun -n K] crater-solve --spec SCENE.json --out DIR [--bed BED.h5] [--bed-cache DIR]
-//                              [--events LOG]
+//                              [--events LOG] [--bed-only]
 // Prepares the bed (or loads a saved one), runs the impact, and writes DIR/result.h5 (H5MD),
 // DIR/result.xmf (ParaView) and DIR/summary.json. A bed it prepares is saved as DIR/bed.h5,
-// or as <bed-cache>/<bed hash>.h5 so that impacts sharing a bed spec reuse it. With --events,
+// or as <bed-cache>/<bed hash>.h5 so that impacts sharing a bed spec reuse it, with a
+// <bed hash>.json beside it describing the bed (crater.v1.BedInfo). --bed-only stops once the
+// bed is prepared (or found in the cache). With --events,
 // rank 0 appends the run's events (state, progress, kinematics, θ slices, summary) to LOG in
 // the format of proto/crater/v1/events.proto, for the server to stream.
 // Exit codes: 0 done, 2 bad arguments or spec, 3 numerical instability, 4 stopped by SIGTERM or
 // SIGINT (a cancelled job: the run ends cleanly at the next poll, writing no result),
 // 1 other failure.
+#include <google/protobuf/util/json_util.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -34,6 +38,7 @@
 #include "crater/spec/summary_json.hpp"
 #include "crater/stop_signal.hpp"
 #include "crater/time_step.hpp"
+#include "crater/v1/summary.pb.h"
 
 namespace fs = std::filesystem;
 
@@ -45,16 +50,22 @@ struct Arguments {
   std::optional<fs::path> bed;
   std::optional<fs::path> bed_cache;
   std::optional<fs::path> events;
+  bool bed_only = false;
 };
 
 constexpr const char* kUsage =
-    "usage: crater-solve --spec SCENE.json --out DIR [--bed BED.h5] [--bed-cache DIR] [--events LOG]\n";
+    "usage: crater-solve --spec SCENE.json --out DIR [--bed BED.h5] [--bed-cache DIR] [--events LOG]\n"
+    "                    [--bed-only]\n";
 
 std::optional<Arguments> parse_arguments(int argc, char** argv) {
   Arguments a;
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
     if (flag == "--help" || flag == "-h") return std::nullopt;
+    if (flag == "--bed-only") {
+      a.bed_only = true;
+      continue;
+    }
     if (i + 1 >= argc) throw std::invalid_argument(flag + " needs a value");
     const std::string value = argv[++i];
     if (flag == "--spec") {
@@ -115,6 +126,38 @@ crater::PreparedBed load_bed_part(const fs::path& path, const crater::SceneConfi
   return crater::select_owned(whole, crater::scene_decomposition(scene, comm));
 }
 
+// <bed>.json beside <bed>.h5: what the bed is, for listings that do not read HDF5.
+void write_bed_info(const fs::path& bed_path, const crater::PreparedBed& whole,
+                    const crater::SceneConfig& scene) {
+  crater::v1::BedInfo info;
+  info.set_bed_hash(crater::bed_spec_hash(scene));
+  info.set_grains(static_cast<std::int32_t>(whole.grains.size()));
+  info.set_inserted_grains(static_cast<std::int32_t>(whole.inserted_grains));
+  info.set_packing_fraction(whole.packing_fraction);
+  info.set_bed_height_m(-whole.bottom_height);
+  info.set_container_diameter_m(whole.container.diameter);
+  info.set_prepared_unix_time_s(
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count());
+  info.set_bed_spec(whole.bed_spec_json);
+  google::protobuf::util::JsonPrintOptions options;
+  options.add_whitespace = true;
+  options.always_print_primitive_fields = true;
+  options.preserve_proto_field_names = true;
+  std::string json;
+  if (!google::protobuf::util::MessageToJsonString(info, &json, options).ok()) {
+    throw std::runtime_error("cannot describe the bed " + bed_path.string());
+  }
+  fs::path info_path = bed_path;
+  info_path.replace_extension(".json");
+  crater::io::AtomicOutput out(info_path);
+  {
+    std::ofstream file(out.temporary_path());
+    file << json;
+    if (!file) throw std::runtime_error("cannot write " + out.temporary_path().string());
+  }
+  out.commit();
+}
+
 // This rank's part of the bed: loaded (every rank reads the file and keeps its grains) or
 // prepared (then gathered on rank 0 and saved, so any number of ranks can load it later).
 crater::PreparedBed obtain_bed(const Arguments& args, const crater::SceneConfig& scene,
@@ -139,6 +182,7 @@ crater::PreparedBed obtain_bed(const Arguments& args, const crater::SceneConfig&
     for (const auto& w : report.warnings) std::printf("warning: %s\n", w.c_str());
     fs::create_directories(cached.parent_path());
     crater::io::save_prepared_bed(cached, whole);
+    write_bed_info(cached, whole, scene);  // after the bed itself: a listed bed exists
   }
   return part;
 }
@@ -175,10 +219,21 @@ int run(const Arguments& args, const crater::Communicator& comm) {
   }
   const crater::SceneConfig scene = crater::load_scene_file(args.spec);
   if (comm.is_root()) fs::create_directories(args.out);
+  if (args.bed_only && args.bed_cache &&
+      fs::exists(*args.bed_cache / (crater::bed_spec_hash(scene) + ".h5"))) {
+    if (comm.is_root()) std::printf("the bed is already prepared in %s\n", args.bed_cache->string().c_str());
+    if (g_events) g_events->state(crater::v1::SUCCEEDED);
+    return 0;
+  }
   const auto wall_start = std::chrono::steady_clock::now();
   const crater::PreparedBed bed = obtain_bed(args, scene, comm);
   const double preparation_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  if (args.bed_only) {
+    if (g_events) g_events->state(crater::v1::SUCCEEDED);
+    if (comm.is_root()) std::printf("bed ready (%.1f s)\n", preparation_seconds);
+    return 0;
+  }
 
   if (g_events) g_events->state(crater::v1::RUNNING, "", "impact");
   crater::RunResult result = crater::run_impact(scene, bed, impact_listener(comm), comm);
