@@ -14,7 +14,7 @@ protobuf_generate(TARGET craterd_config_proto LANGUAGE cpp
 target_include_directories(craterd_config_proto SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 add_library(craterd_core STATIC
-  auth.cpp config.cpp daemon.cpp event_relay.cpp impact_service.cpp job_id.cpp
+  auth.cpp bed_catalog.cpp config.cpp daemon.cpp event_relay.cpp impact_service.cpp job_id.cpp
   job_outcome.cpp job_store.cpp local_launcher.cpp request_validation.cpp scheduler.cpp sha256.cpp)
 target_include_directories(craterd_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(craterd_core PUBLIC

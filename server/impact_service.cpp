@@ -8,6 +8,7 @@
 #include <google/protobuf/util/time_util.h>
 
 #include "crater/spec/event_log.hpp"
+#include "server/bed_catalog.hpp"
 #include "server/job_id.hpp"
 #include "server/request_validation.hpp"
 #include "server/sha256.hpp"
@@ -42,6 +43,16 @@ Status Guarded(const std::function<Status()>& body) {
 Status NotSucceeded(const Job& job) {
   return Status(StatusCode::FAILED_PRECONDITION,
                 "job " + job.id() + " is " + crater::v1::JobState_Name(job.state()) + ", not SUCCEEDED");
+}
+
+// Why GetResult/DownloadResult have nothing: only a SUCCEEDED impact has a result.
+Status NoResult(const Job& job) {
+  if (job.kind() == crater::v1::BED) {
+    return Status(StatusCode::FAILED_PRECONDITION,
+                  "job " + job.id() + " is a BED job: it prepares bed " + job.bed_hash() +
+                      " and has no result (see ListBeds)");
+  }
+  return NotSucceeded(job);
 }
 
 void WriteFile(const fs::path& path, const std::string& text) {
@@ -116,24 +127,42 @@ void ImpactServiceImpl::FillFromLog(Job& job) const {
 
 Status ImpactServiceImpl::SubmitImpact(grpc::ServerContext* context, const crater::v1::SubmitImpactRequest* request,
                                        Job* job) {
+  return Guarded(
+      [&] { return CreateJob(*context, crater::v1::IMPACT, request->spec_json(), request->request_id(), job); });
+}
+
+Status ImpactServiceImpl::PrepareBed(grpc::ServerContext* context, const crater::v1::PrepareBedRequest* request,
+                                     Job* job) {
+  return Guarded(
+      [&] { return CreateJob(*context, crater::v1::BED, request->spec_json(), request->request_id(), job); });
+}
+
+Status ImpactServiceImpl::ListBeds(grpc::ServerContext* context, const crater::v1::ListBedsRequest*,
+                                   crater::v1::ListBedsResponse* response) {
   return Guarded([&] {
     const User* user = nullptr;
     if (Status s = Caller(*context, &user); !s.ok()) return s;
-    if (Status s = CheckRequestId(request->request_id()); !s.ok()) return s;
-    return CreateJob(*user, *request, job);
+    for (auto& bed : ListPreparedBeds(config_.bed_cache_dir())) *response->add_beds() = std::move(bed);
+    return Status::OK;
   });
 }
 
 // The directory and its QUEUED event exist before the row does, so the scheduler never sees
 // a job without its files; a refused or duplicate submission removes them again.
-Status ImpactServiceImpl::CreateJob(const User& user, const crater::v1::SubmitImpactRequest& request, Job* job) {
+Status ImpactServiceImpl::CreateJob(grpc::ServerContext& context, crater::v1::JobKind kind,
+                                    const std::string& spec_json, const std::string& request_id, Job* job) {
+  const User* caller = nullptr;
+  if (Status s = Caller(context, &caller); !s.ok()) return s;
+  const User& user = *caller;
+  if (Status s = CheckRequestId(request_id); !s.ok()) return s;
   AdmittedSpec admitted;
-  if (Status s = AdmitSpec(request.spec_json(), user, config_.max_spec_bytes(), &admitted); !s.ok()) return s;
+  if (Status s = AdmitSpec(spec_json, user, config_.max_spec_bytes(), &admitted); !s.ok()) return s;
   Job draft;
   draft.set_id(NewJobId());
   draft.set_owner(user.name());
-  draft.set_request_id(request.request_id());
-  draft.set_spec_json(request.spec_json());
+  draft.set_kind(kind);
+  draft.set_request_id(request_id);
+  draft.set_spec_json(spec_json);
   draft.set_grains(admitted.grains);
   draft.set_bed_hash(admitted.bed_hash);
   fs::create_directories(layout_.dir(draft.id()));
@@ -144,8 +173,8 @@ Status ImpactServiceImpl::CreateJob(const User& user, const crater::v1::SubmitIm
   if (result.outcome != CreateOutcome::kCreated) fs::remove_all(layout_.dir(draft.id()));
   switch (result.outcome) {
     case CreateOutcome::kRequestIdConflict:
-      return Status(StatusCode::ALREADY_EXISTS, "request_id: " + request.request_id() +
-                                                    " was used for job " + result.job.id() + " with a different spec");
+      return Status(StatusCode::ALREADY_EXISTS, "request_id: " + request_id + " was used for job " +
+                                                    result.job.id() + " with a different spec or kind");
     case CreateOutcome::kTooManyActive:
       return Status(StatusCode::RESOURCE_EXHAUSTED, "user " + user.name() + " already has " +
                                                         std::to_string(user.max_active_jobs()) +
@@ -270,7 +299,7 @@ Status ImpactServiceImpl::GetResult(grpc::ServerContext* context, const crater::
     const User* user = nullptr;
     Job job;
     if (Status s = VisibleJob(*context, request->job_id(), &user, &job); !s.ok()) return s;
-    if (job.state() != crater::v1::SUCCEEDED) return NotSucceeded(job);
+    if (job.kind() == crater::v1::BED || job.state() != crater::v1::SUCCEEDED) return NoResult(job);
     std::ifstream file(layout_.summary(job.id()));
     std::ostringstream text;
     text << file.rdbuf();
@@ -293,7 +322,7 @@ Status ImpactServiceImpl::DownloadResult(grpc::ServerContext* context,
     if (!crater::v1::DownloadResultRequest::File_IsValid(request->file())) {
       return Status(StatusCode::INVALID_ARGUMENT, "file: unknown result file");
     }
-    if (job.state() != crater::v1::SUCCEEDED) return NotSucceeded(job);
+    if (job.kind() == crater::v1::BED || job.state() != crater::v1::SUCCEEDED) return NoResult(job);
     const fs::path path = request->file() == crater::v1::DownloadResultRequest::RESULT_XMF
                               ? layout_.result_xmf(job.id())
                               : layout_.result_h5(job.id());

@@ -1,5 +1,5 @@
-// crater.v1.ImpactService over the job store, scheduler and event relay: authentication,
-// access checks and input validation here; no job logic of its own.
+// crater.v1.ImpactService over the job store, scheduler, event relay and bed catalog:
+// authentication, access checks and input validation here; no job logic of its own.
 #pragma once
 
 #include <chrono>
@@ -33,6 +33,10 @@ class ImpactServiceImpl final : public crater::v1::ImpactService::Service {
                          crater::v1::RunSummary* summary) override;
   grpc::Status DownloadResult(grpc::ServerContext* context, const crater::v1::DownloadResultRequest* request,
                               grpc::ServerWriter<crater::v1::ResultChunk>* writer) override;
+  grpc::Status PrepareBed(grpc::ServerContext* context, const crater::v1::PrepareBedRequest* request,
+                          crater::v1::Job* job) override;
+  grpc::Status ListBeds(grpc::ServerContext* context, const crater::v1::ListBedsRequest* request,
+                        crater::v1::ListBedsResponse* response) override;
 
  private:
   // The caller, or UNAUTHENTICATED.
@@ -41,8 +45,9 @@ class ImpactServiceImpl final : public crater::v1::ImpactService::Service {
   // PERMISSION_DENIED for another user's job.
   grpc::Status VisibleJob(const grpc::ServerContext& context, const std::string& job_id,
                           const crater::server::User** user, crater::v1::Job* job);
-  grpc::Status CreateJob(const crater::server::User& user, const crater::v1::SubmitImpactRequest& request,
-                         crater::v1::Job* job);
+  // SubmitImpact and PrepareBed: the same checks, limits and idempotency for both kinds.
+  grpc::Status CreateJob(grpc::ServerContext& context, crater::v1::JobKind kind, const std::string& spec_json,
+                         const std::string& request_id, crater::v1::Job* job);
   grpc::Status StreamEvents(grpc::ServerContext& context, const crater::v1::Job& job, std::uint64_t after_seq,
                             grpc::ServerWriter<crater::v1::WatchJobResponse>& writer);
   grpc::Status StreamFile(grpc::ServerContext& context, const std::filesystem::path& path, std::uint64_t offset,

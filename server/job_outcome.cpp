@@ -80,6 +80,13 @@ Outcome DecideOutcome(const EndedRun& run) {
   if (!run.cancelled_by.empty()) {
     out.state = crater::v1::CANCELLED;
     out.reason = "cancelled by " + run.cancelled_by;
+  } else if (run.status.known && run.status.exit_code == 0 && !run.bed_json.empty()) {
+    std::error_code error;
+    if (std::filesystem::exists(run.bed_json, error)) {
+      out.state = crater::v1::SUCCEEDED;
+    } else {
+      out.reason = "crater-solve exited 0 without writing " + run.bed_json.filename().string();
+    }
   } else if (run.status.known && run.status.exit_code == 0) {
     if (auto summary = ReadSummary(run.summary_json)) {
       out.state = crater::v1::SUCCEEDED;

@@ -1,7 +1,7 @@
 // How a job ended, decided after its solver exited: the solver's own terminal event when it
 // wrote one; otherwise CANCELLED when a cancel was asked for, SUCCEEDED when it exited 0 and
-// left a summary (solvers without an event log), or FAILED with the exit code and the last
-// words on its stderr.
+// left a summary (for a bed preparation: the bed's sidecar; solvers without an event log), or
+// FAILED with the exit code and the last words on its stderr.
 #pragma once
 
 #include <filesystem>
@@ -26,6 +26,7 @@ struct EndedRun {
   std::string cancelled_by;  // "" when nobody cancelled
   std::filesystem::path events;
   std::filesystem::path summary_json;
+  std::filesystem::path bed_json;  // BED jobs: the prepared bed's sidecar; "" for impacts
   std::filesystem::path stderr_path;
 };
 

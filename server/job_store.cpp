@@ -28,7 +28,8 @@ CREATE TABLE IF NOT EXISTS jobs (
   grains INTEGER NOT NULL DEFAULT 0,
   bed_hash TEXT NOT NULL DEFAULT '',
   last_seq INTEGER NOT NULL DEFAULT 0,
-  process_group INTEGER NOT NULL DEFAULT 0
+  process_group INTEGER NOT NULL DEFAULT 0,
+  kind TEXT NOT NULL DEFAULT 'impact'  -- 'impact' or 'bed'
 );
 CREATE UNIQUE INDEX IF NOT EXISTS jobs_request ON jobs(owner, request_id) WHERE request_id <> '';
 CREATE INDEX IF NOT EXISTS jobs_owner ON jobs(owner, num);
@@ -36,7 +37,13 @@ CREATE INDEX IF NOT EXISTS jobs_owner ON jobs(owner, num);
 
 constexpr const char* kColumns =
     "id, owner, state, reason, create_ns, start_ns, finish_ns, request_id, spec_json, grains, "
-    "bed_hash, last_seq, num";
+    "bed_hash, last_seq, num, kind";
+
+// Data directories of daemons from before the kind column (every job an impact).
+constexpr const char* kAddKind = "ALTER TABLE jobs ADD COLUMN kind TEXT NOT NULL DEFAULT 'impact'";
+
+std::string KindName(crater::v1::JobKind kind) { return kind == crater::v1::BED ? "bed" : "impact"; }
+crater::v1::JobKind KindOf(const std::string& name) { return name == "bed" ? crater::v1::BED : crater::v1::IMPACT; }
 
 std::int64_t NowNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -102,6 +109,7 @@ std::int64_t ReadJob(const Statement& s, Job& job) {
   job.set_grains(s.Int(9));
   job.set_bed_hash(s.Text(10));
   job.set_last_seq(static_cast<std::uint64_t>(s.Int(11)));
+  job.set_kind(KindOf(s.Text(13)));
   return s.Int(12);
 }
 
@@ -128,6 +136,13 @@ JobStore::JobStore(const std::filesystem::path& path) {
   // WAL: readers do not block the writer; NORMAL sync is durable across daemon crashes.
   Execute("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
   Execute(kSchema);
+  if (!HasColumn("jobs", "kind")) Execute(kAddKind);
+}
+
+bool JobStore::HasColumn(const std::string& table, const std::string& column) {
+  Statement s(db_, "SELECT COUNT(*) FROM pragma_table_info(?) WHERE name = ?");
+  s.Bind(table).Bind(column);
+  return s.Step() && s.Int(0) > 0;
 }
 
 JobStore::~JobStore() { sqlite3_close(db_); }
@@ -148,8 +163,8 @@ CreateResult JobStore::Create(const Job& job, int max_active) {
     CreateResult result{CreateOutcome::kCreated, job};
     if (!job.request_id().empty()) {
       if (auto existing = FindOne(db_, "owner = ? AND request_id = ?", job.owner(), job.request_id())) {
-        result.outcome = existing->spec_json() == job.spec_json() ? CreateOutcome::kExisting
-                                                                  : CreateOutcome::kRequestIdConflict;
+        const bool same = existing->spec_json() == job.spec_json() && existing->kind() == job.kind();
+        result.outcome = same ? CreateOutcome::kExisting : CreateOutcome::kRequestIdConflict;
         result.job = std::move(*existing);
         Execute("COMMIT");
         return result;
@@ -165,9 +180,10 @@ CreateResult JobStore::Create(const Job& job, int max_active) {
     const std::int64_t now = NowNs();
     Statement insert(db_,
                      "INSERT INTO jobs (id, owner, state, create_ns, request_id, spec_json, grains, "
-                     "bed_hash) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+                     "bed_hash, kind) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
     insert.Bind(job.id()).Bind(job.owner()).Bind(std::int64_t{crater::v1::QUEUED}).Bind(now);
     insert.Bind(job.request_id()).Bind(job.spec_json()).Bind(job.grains()).Bind(job.bed_hash());
+    insert.Bind(KindName(job.kind()));
     insert.Step();
     Execute("COMMIT");
     result.job.set_state(crater::v1::QUEUED);

@@ -1,6 +1,7 @@
-// The job store: one SQLite row per job, so that jobs survive daemon restarts. One connection
-// behind a mutex; every multi-step change (idempotent create, state transitions) is one
-// statement or one transaction, so concurrent RPCs cannot interleave inside it.
+// The job store: one SQLite row per job (an impact or a bed preparation), so that jobs survive
+// daemon restarts. One connection behind a mutex; every multi-step change (idempotent create,
+// state transitions) is one statement or one transaction, so concurrent RPCs cannot interleave
+// inside it.
 #pragma once
 
 #include <cstdint>
@@ -49,7 +50,8 @@ class JobStore {
   JobStore& operator=(const JobStore&) = delete;
 
   // Inserts job (QUEUED) unless the owner already has a job with its request_id (then that
-  // job, or kRequestIdConflict when its spec differs) or max_active queued+running jobs.
+  // job, or kRequestIdConflict when its spec or kind differs) or max_active queued+running
+  // jobs of either kind.
   CreateResult Create(const crater::v1::Job& job, int max_active);
 
   std::optional<crater::v1::Job> Get(const std::string& id);
@@ -67,6 +69,7 @@ class JobStore {
 
  private:
   void Execute(const char* sql);
+  bool HasColumn(const std::string& table, const std::string& column);
 
   std::mutex mutex_;
   sqlite3* db_ = nullptr;

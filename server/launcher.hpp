@@ -17,6 +17,7 @@ struct LaunchRequest {
   std::filesystem::path bed_cache;    // --bed-cache
   std::filesystem::path stdout_path;  // the solver's stdout and stderr go to files, so that a
   std::filesystem::path stderr_path;  // daemon restart never breaks a running solver's pipes
+  bool bed_only = false;              // --bed-only: prepare the bed into the cache, no impact
 };
 
 struct ExitStatus {

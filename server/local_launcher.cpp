@@ -96,6 +96,7 @@ std::vector<std::string> Arguments(const LocalLauncherOptions& o, const LaunchRe
   if (o.ranks > 1) args = {o.mpirun_path, "-n", std::to_string(o.ranks)};
   args.insert(args.end(), {o.solver_path, "--spec", r.spec.string(), "--out", r.job_dir.string(),
                            "--events", r.events.string(), "--bed-cache", r.bed_cache.string()});
+  if (r.bed_only) args.emplace_back("--bed-only");
   return args;
 }
 

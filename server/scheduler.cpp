@@ -78,11 +78,11 @@ void Scheduler::Run() {
 // Jobs the store says are RUNNING belong to solvers a previous daemon started.
 void Scheduler::Recover() {
   for (const Job& job : store_.WithState(crater::v1::RUNNING)) {
-    const LaunchRequest request = RequestFor(job.id());
+    const LaunchRequest request = RequestFor(job);
     if (auto process = launcher_.Adopt(request, store_.ProcessGroup(job.id()))) {
-      running_[job.id()] = Running{std::move(process), {}, {}, job.bed_hash()};
+      running_[job.id()] = RunningFor(job, std::move(process));
     } else {
-      Settle(job.id(), Running{}, ExitStatus{});
+      Settle(job.id(), RunningFor(job, nullptr), ExitStatus{});
     }
   }
 }
@@ -123,18 +123,28 @@ bool Scheduler::BedBeingPrepared(const Job& job) const {
 void Scheduler::StartJob(const Job& job) {
   std::unique_ptr<SolverProcess> process;
   try {
-    process = launcher_.Launch(RequestFor(job.id()));
+    process = launcher_.Launch(RequestFor(job));
   } catch (const std::exception& e) {
     End(job.id(), crater::v1::FAILED, e.what());
     return;
   }
   store_.MarkRunning(job.id(), process->handle());
-  running_[job.id()] = Running{std::move(process), {}, {}, job.bed_hash()};
+  running_[job.id()] = RunningFor(job, std::move(process));
+}
+
+Scheduler::Running Scheduler::RunningFor(const Job& job, std::unique_ptr<SolverProcess> process) const {
+  Running run;
+  run.process = std::move(process);
+  run.bed_hash = job.bed_hash();
+  run.bed_only = job.kind() == crater::v1::BED;
+  return run;
 }
 
 void Scheduler::Settle(const std::string& id, const Running& run, const ExitStatus& status) {
+  const std::filesystem::path bed_json =
+      run.bed_only && !run.bed_hash.empty() ? options_.bed_cache / (run.bed_hash + ".json") : "";
   const Outcome outcome = DecideOutcome(EndedRun{status, run.cancelled_by, layout_.events(id),
-                                                 layout_.summary(id), layout_.solver_stderr(id)});
+                                                 layout_.summary(id), bed_json, layout_.solver_stderr(id)});
   for (const auto& event : outcome.to_append) crater::append_event(layout_.events(id), event);
   const auto last = crater::last_event(layout_.events(id));
   store_.MarkFinished(id, outcome.state, outcome.reason, last ? last->seq() : 0);
@@ -147,14 +157,16 @@ void Scheduler::End(const std::string& id, JobState state, const std::string& re
   relay_.Notify(id);
 }
 
-LaunchRequest Scheduler::RequestFor(const std::string& id) const {
+LaunchRequest Scheduler::RequestFor(const Job& job) const {
+  const std::string& id = job.id();
   return LaunchRequest{id,
                        layout_.dir(id),
                        layout_.spec(id),
                        layout_.events(id),
                        options_.bed_cache,
                        layout_.solver_stdout(id),
-                       layout_.solver_stderr(id)};
+                       layout_.solver_stderr(id),
+                       job.kind() == crater::v1::BED};
 }
 
 }  // namespace craterd

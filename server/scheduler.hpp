@@ -4,8 +4,9 @@
 // ended meanwhile. On stop it leaves running solvers alone for the next daemon.
 //
 // Prepared beds are shared (<bed_cache>/<bed hash>.h5, written by the first solver that needs
-// it): a queued job whose bed a running job is still preparing waits QUEUED until that bed
-// file exists, so that one bed spec is prepared once even with max_concurrent_jobs > 1.
+// it, an impact's or a BED job's): a queued job of either kind whose bed a running job is still
+// preparing waits QUEUED until that bed file exists, so that one bed spec is prepared once even
+// with max_concurrent_jobs > 1.
 #pragma once
 
 #include <chrono>
@@ -53,7 +54,8 @@ class Scheduler {
     std::unique_ptr<SolverProcess> process;
     std::string cancelled_by;  // non-empty once a cancel was asked for
     std::chrono::steady_clock::time_point kill_at;
-    std::string bed_hash;  // the prepared bed it uses ("" when unknown)
+    std::string bed_hash;  // the prepared bed it uses or prepares ("" when unknown)
+    bool bed_only = false;  // a BED job
   };
 
   void Run();
@@ -65,7 +67,8 @@ class Scheduler {
   bool BedBeingPrepared(const crater::v1::Job& job) const;
   void Settle(const std::string& id, const Running& run, const ExitStatus& status);
   void End(const std::string& id, crater::v1::JobState state, const std::string& reason);
-  LaunchRequest RequestFor(const std::string& id) const;
+  LaunchRequest RequestFor(const crater::v1::Job& job) const;
+  Running RunningFor(const crater::v1::Job& job, std::unique_ptr<SolverProcess> process) const;
 
   SchedulerOptions options_;
   JobStore& store_;
