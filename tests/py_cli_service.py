@@ -4,6 +4,7 @@ and a missing job."""
 import json
 import os
 import pathlib
+import re
 import subprocess
 import tempfile
 
@@ -44,6 +45,12 @@ def main(args):
             check(fetched.returncode == 0 and out.exists(), "fetch writes the file")
             with h5py.File(out, "r") as f:
                 check("observables/projectile/position/value" in f, "the fetched file is an H5MD result")
+
+            beds = crater("beds")
+            check(beds.returncode == 0 and re.search(r"^[0-9a-f]{16} +[0-9]+ grains", beds.stdout, re.M),
+                  f"beds lists the bed the impact prepared: {beds.stdout.strip()}")
+            again = crater("prepare-bed", str(spec_path), "--watch")
+            check(again.returncode == 0 and "SUCCEEDED" in again.stdout, "prepare-bed --watch on a cached bed succeeds")
 
             bad = dict(spec, coefficients=dict(spec["coefficients"], grain_grain=dict(spec["coefficients"]["grain_grain"], restitution=1.5)))
             bad_path = work / "bad.json"

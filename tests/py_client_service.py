@@ -74,6 +74,9 @@ def main(args):
             while not alice.jobs(state="SUCCEEDED") and time.monotonic() < deadline:
                 time.sleep(0.2)
             check([j.id for j in alice.jobs(state="SUCCEEDED")] == [job.id], "jobs() lists the finished job")
+            beds = alice.beds()
+            check(len(beds) == 1 and int(beds[0]["grains"]) == result["grains"] and beds[0]["bed_hash"] == job.info.bed_hash,
+                  f"beds() lists the impact's bed: {beds[0]['bed_hash']}")
         finally:
             stop_daemon(daemon)
 

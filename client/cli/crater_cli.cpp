@@ -6,6 +6,8 @@
 //     get JOB                                        a job's state and, when done, its summary
 //     cancel JOB
 //     fetch JOB [-o FILE]                            download result.h5 (default JOB.h5)
+//     prepare-bed SPEC.json [--watch]                prepare (and share) the spec's bed
+//     beds                                           the prepared beds
 // The server and token also come from CRATER_SERVER and CRATER_TOKEN.
 // Exit codes (for scripts): 0 ok, 2 usage, 3 invalid input, 4 not authenticated, 5 no such job,
 // 6 not allowed, 7 server unreachable, 8 the job FAILED, 9 the job was CANCELLED, 1 other.
@@ -251,6 +253,25 @@ int run(const std::vector<std::string>& a, Session& s) {
     print_job(job);
     return flag("--watch") ? watch(s, job.id()) : 0;
   }
+  if (command == "prepare-bed") {
+    v1::PrepareBedRequest request;
+    request.set_spec_json(read_file(arg(1)));
+    request.set_request_id(option("--request-id"));
+    v1::Job job;
+    check(s.stub().PrepareBed(s.context().get(), request, &job));
+    print_job(job);
+    return flag("--watch") ? watch(s, job.id()) : 0;
+  }
+  if (command == "beds") {
+    v1::ListBedsResponse beds;
+    check(s.stub().ListBeds(s.context().get(), v1::ListBedsRequest(), &beds));
+    for (const auto& bed : beds.beds()) {
+      std::printf("%s  %8lld grains  phi %.4f  height %.1f mm  container %.0f mm\n", bed.bed_hash().c_str(),
+                  static_cast<long long>(bed.grains()), bed.packing_fraction(), 1e3 * bed.bed_height_m(),
+                  1e3 * bed.container_diameter_m());
+    }
+    return 0;
+  }
   if (command == "watch") return watch(s, arg(1));
   if (command == "get") return get(s, arg(1));
   if (command == "fetch") return fetch(s, arg(1), option("-o"));
@@ -284,7 +305,7 @@ int run(const std::vector<std::string>& a, Session& s) {
 constexpr const char* kUsage =
     "usage: crater [--server HOST:PORT] [--token TOKEN] COMMAND\n"
     "  submit SPEC.json [--request-id ID] [--watch] | watch JOB | list [--state STATE]\n"
-    "  get JOB | cancel JOB | fetch JOB [-o FILE]\n"
+    "  get JOB | cancel JOB | fetch JOB [-o FILE] | prepare-bed SPEC.json [--watch] | beds\n"
     "server and token also from CRATER_SERVER and CRATER_TOKEN (default server 127.0.0.1:50151)\n";
 
 }  // namespace

@@ -219,11 +219,19 @@ int run(const Arguments& args, const crater::Communicator& comm) {
   }
   const crater::SceneConfig scene = crater::load_scene_file(args.spec);
   if (comm.is_root()) fs::create_directories(args.out);
-  if (args.bed_only && args.bed_cache &&
-      fs::exists(*args.bed_cache / (crater::bed_spec_hash(scene) + ".h5"))) {
-    if (comm.is_root()) std::printf("the bed is already prepared in %s\n", args.bed_cache->string().c_str());
-    if (g_events) g_events->state(crater::v1::SUCCEEDED);
-    return 0;
+  if (args.bed_only && args.bed_cache) {
+    const fs::path cached = *args.bed_cache / (crater::bed_spec_hash(scene) + ".h5");
+    if (fs::exists(cached)) {
+      if (comm.is_root()) {
+        std::printf("the bed is already prepared in %s\n", args.bed_cache->string().c_str());
+        // A bed cached before beds were described gets its description now.
+        if (!fs::exists(fs::path(cached).replace_extension(".json"))) {
+          write_bed_info(cached, crater::io::load_prepared_bed(cached), scene);
+        }
+      }
+      if (g_events) g_events->state(crater::v1::SUCCEEDED);
+      return 0;
+    }
   }
   const auto wall_start = std::chrono::steady_clock::now();
   const crater::PreparedBed bed = obtain_bed(args, scene, comm);

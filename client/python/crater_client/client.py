@@ -68,6 +68,15 @@ def _event_data(e) -> Any:
     return json_format.MessageToDict(getattr(e, kind), preserving_proto_field_name=True)
 
 
+def _spec_text(spec) -> str:
+    """A scene as JSON text, from a dict, a JSON string or the path of a JSON file."""
+    if isinstance(spec, dict):
+        return json.dumps(spec)
+    if isinstance(spec, pathlib.Path) or (isinstance(spec, str) and not spec.lstrip().startswith("{")):
+        return pathlib.Path(spec).read_text()
+    return spec
+
+
 class Job:
     """A submitted impact. `info` is the last crater.v1.Job seen from the server."""
 
@@ -168,14 +177,18 @@ class Client:
 
     def submit(self, spec, request_id: str = "") -> Job:
         """Submits a scene: a dict, a JSON string, or the path of a JSON file."""
-        if isinstance(spec, dict):
-            text = json.dumps(spec)
-        elif isinstance(spec, pathlib.Path) or (isinstance(spec, str) and not spec.lstrip().startswith("{")):
-            text = pathlib.Path(spec).read_text()
-        else:
-            text = spec
-        info = self._rpc("SubmitImpact", service_pb2.SubmitImpactRequest(spec_json=text, request_id=request_id))
+        info = self._rpc("SubmitImpact", service_pb2.SubmitImpactRequest(spec_json=_spec_text(spec), request_id=request_id))
         return Job(self, info)
+
+    def prepare_bed(self, spec, request_id: str = "") -> Job:
+        """Prepares (and shares) the bed of a scene: a job of kind BED; watch or wait on it."""
+        info = self._rpc("PrepareBed", service_pb2.PrepareBedRequest(spec_json=_spec_text(spec), request_id=request_id))
+        return Job(self, info)
+
+    def beds(self) -> list:
+        """The prepared beds, newest first, as dicts (bed_hash, grains, packing_fraction, ...)."""
+        response = self._rpc("ListBeds", service_pb2.ListBedsRequest())
+        return [json_format.MessageToDict(b, preserving_proto_field_name=True) for b in response.beds]
 
     def job(self, job_id: str) -> Job:
         return Job(self, self._rpc("GetJob", service_pb2.GetJobRequest(job_id=job_id)))
