@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev libgtest-dev
   libprotobuf-dev protobuf-compiler libgrpc++-dev protobuf-compiler-grpc
   libopenmpi-dev openmpi-bin libhdf5-openmpi-dev hdf5-tools
-  libsqlite3-dev libssl-dev
+  libsqlite3-dev libssl-dev openssl
   python3-numpy python3-h5py python3-matplotlib python3-grpcio python3-protobuf
 )
 

@@ -31,8 +31,8 @@ def run_test(body):
     print("1 passed, 0 failed")
 
 
-def start_daemon(binary_dir, work):
-    """Returns (process, port)."""
+def start_daemon(binary_dir, work, extra_config=()):
+    """Returns (process, port). extra_config: more lines of the daemon's config."""
     config = pathlib.Path(work) / "craterd.conf"
     config.write_text("\n".join([
         'listen_address: "127.0.0.1:0"',
@@ -42,6 +42,7 @@ def start_daemon(binary_dir, work):
         "max_concurrent_jobs: 1",
         "heartbeat_seconds: 1",
         *[f'users {{ name: "{name}" token: "{token}" }}' for name, token in TOKENS.items()],
+        *extra_config,
     ]) + "\n")
     daemon = subprocess.Popen([str(pathlib.Path(binary_dir) / "server" / "craterd"), "--config", str(config)],
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)

@@ -164,10 +164,17 @@ class Job:
 
 
 class Client:
-    """A connection to craterd. `token` is the user's bearer token from the server's config."""
+    """A connection to craterd. `token` is the user's bearer token from the server's config;
+    `root_certificates` (PEM bytes of the server's certificate or its CA) makes it a TLS
+    connection, as a server with a `tls` section in its config requires."""
 
-    def __init__(self, address: str = "127.0.0.1:50151", token: str = "", timeout: float = 60.0):
-        self._channel = grpc.insecure_channel(address)
+    def __init__(self, address: str = "127.0.0.1:50151", token: str = "", timeout: float = 60.0,
+                 root_certificates: Optional[bytes] = None):
+        if root_certificates is None:
+            self._channel = grpc.insecure_channel(address)
+        else:
+            credentials = grpc.ssl_channel_credentials(root_certificates=root_certificates)
+            self._channel = grpc.secure_channel(address, credentials)
         self._stub = service_pb2_grpc.ImpactServiceStub(self._channel)
         self._metadata = [("authorization", f"Bearer {token}")] if token else []
         self._timeout = timeout
