@@ -15,7 +15,7 @@ target_include_directories(craterd_config_proto SYSTEM PUBLIC ${CMAKE_CURRENT_BI
 
 add_library(craterd_core STATIC
   auth.cpp bed_catalog.cpp config.cpp daemon.cpp event_relay.cpp impact_service.cpp job_id.cpp
-  job_outcome.cpp job_store.cpp local_launcher.cpp request_validation.cpp scheduler.cpp sha256.cpp)
+  job_outcome.cpp job_store.cpp local_launcher.cpp request_validation.cpp scheduler.cpp sha256.cpp submission_rate.cpp)
 target_include_directories(craterd_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(craterd_core PUBLIC
   crater_grpc_proto craterd_config_proto crater_spec gRPC::grpc++ gRPC::grpc++_reflection

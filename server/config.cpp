@@ -50,6 +50,7 @@ void FillDefaults(crater::server::Config& c, const fs::path& base_dir, const fs:
   if (c.max_spec_bytes() == 0) c.set_max_spec_bytes(256 * 1024);
   if (c.default_max_active_jobs() == 0) c.set_default_max_active_jobs(10);
   if (c.default_max_grains_per_job() == 0) c.set_default_max_grains_per_job(2'000'000);
+  if (c.default_max_submissions_per_minute() == 0) c.set_default_max_submissions_per_minute(30);
   if (c.has_tls()) {
     c.mutable_tls()->set_cert_file(Resolve(c.tls().cert_file(), base_dir));
     c.mutable_tls()->set_key_file(Resolve(c.tls().key_file(), base_dir));
@@ -57,6 +58,9 @@ void FillDefaults(crater::server::Config& c, const fs::path& base_dir, const fs:
   for (auto& user : *c.mutable_users()) {
     if (user.max_active_jobs() == 0) user.set_max_active_jobs(c.default_max_active_jobs());
     if (user.max_grains_per_job() == 0) user.set_max_grains_per_job(c.default_max_grains_per_job());
+    if (user.max_submissions_per_minute() == 0) {
+      user.set_max_submissions_per_minute(c.default_max_submissions_per_minute());
+    }
   }
 }
 
@@ -77,6 +81,7 @@ void CheckUsers(const crater::server::Config& c) {
     Require(tokens.insert(u.token()).second, field + ".token", "duplicate token");
     Require(u.max_active_jobs() > 0, field + ".max_active_jobs", "must be positive");
     Require(u.max_grains_per_job() > 0, field + ".max_grains_per_job", "must be positive");
+    Require(u.max_submissions_per_minute() > 0, field + ".max_submissions_per_minute", "must be positive");
   }
   Require(!names.empty(), "users", "at least one user is required");
 }

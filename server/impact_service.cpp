@@ -154,6 +154,11 @@ Status ImpactServiceImpl::CreateJob(grpc::ServerContext& context, crater::v1::Jo
   const User* caller = nullptr;
   if (Status s = Caller(context, &caller); !s.ok()) return s;
   const User& user = *caller;
+  if (!submissions_.Allow(user.name(), user.max_submissions_per_minute())) {
+    return Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                  "submissions: at most " + std::to_string(user.max_submissions_per_minute()) +
+                      " per minute for user " + user.name() + "; retry later");
+  }
   if (Status s = CheckRequestId(request_id); !s.ok()) return s;
   AdmittedSpec admitted;
   if (Status s = AdmitSpec(spec_json, user, config_.max_spec_bytes(), &admitted); !s.ok()) return s;

@@ -2,6 +2,8 @@
 // authentication, access checks and input validation here; no job logic of its own.
 #pragma once
 
+#include "server/submission_rate.hpp"
+
 #include <chrono>
 
 #include "crater/v1/service.grpc.pb.h"
@@ -63,6 +65,7 @@ class ImpactServiceImpl final : public crater::v1::ImpactService::Service {
   EventRelay& relay_;
   JobLayout layout_;
   std::chrono::milliseconds heartbeat_;
+  SubmissionRate submissions_;
 };
 
 }  // namespace craterd
