@@ -137,9 +137,10 @@ TEST_F(ServiceTest, IdempotentSubmit) {
   EXPECT_EQ(FinalState(Watch(kAlice, first.id(), 0)), crater::v1::CANCELLED);
 }
 
-// Cancelling a running job stops its whole process group and ends it CANCELLED.
+// Cancelling a running MPI job (2 ranks under mpirun) stops its whole process group and ends
+// it CANCELLED.
 TEST_F(ServiceTest, CancelRunningJob) {
-  StartDaemon();
+  StartDaemon(/*ranks=*/2);
   Job job;
   ASSERT_TRUE(Submit(kAlice, TinySpec(), &job).ok());
   const WatchResult until_progress = Watch(kAlice, job.id(), 0, [](const JobEvent& e) { return e.has_progress(); });
