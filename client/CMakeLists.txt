@@ -27,6 +27,8 @@ add_custom_target(crater_python_client ALL DEPENDS ${CRATER_PY_OUTPUTS})
 # The command-line client.
 add_executable(crater cli/crater_cli.cpp)
 target_link_libraries(crater PRIVATE crater_grpc_proto)
+# `crater plot` runs the Python plots from the source tree (or, installed, share/crater/python).
+target_compile_definitions(crater PRIVATE CRATER_PYTHON_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python")
 target_compile_options(crater PRIVATE ${CRATER_WARNINGS})
 
 install(TARGETS crater RUNTIME DESTINATION bin)

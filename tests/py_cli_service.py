@@ -46,6 +46,17 @@ def main(args):
             with h5py.File(out, "r") as f:
                 check("observables/projectile/position/value" in f, "the fetched file is an H5MD result")
 
+            plots = crater("plot", job_id, "-o", str(work / "plots"))
+            check(plots.returncode == 0 and all((work / "plots" / n).stat().st_size > 10000
+                                                for n in ("kinematics.png", "temperature.png", "crater.png")),
+                  "plot fetches the result and writes the plots")
+            config = work / "client.json"
+            config.write_text(json.dumps({"server": f"127.0.0.1:{port}", "token": TOKENS["alice"]}))
+            bare = {k: v for k, v in env.items() if k not in ("CRATER_SERVER", "CRATER_TOKEN")}
+            from_file = subprocess.run([cli, "--config", str(config), "list"], capture_output=True, text=True,
+                                       env=bare, timeout=60)
+            check(from_file.returncode == 0 and job_id in from_file.stdout, "server and token from a config file")
+
             beds = crater("beds")
             check(beds.returncode == 0 and re.search(r"^[0-9a-f]{16} +[0-9]+ grains", beds.stdout, re.M),
                   f"beds lists the bed the impact prepared: {beds.stdout.strip()}")

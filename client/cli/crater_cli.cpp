@@ -8,12 +8,16 @@
 //     fetch JOB [-o FILE]                            download result.h5 (default JOB.h5)
 //     prepare-bed SPEC.json [--watch]                prepare (and share) the spec's bed
 //     beds                                           the prepared beds
-// The server and token also come from CRATER_SERVER and CRATER_TOKEN.
+//     plot JOB [-o DIR]                              fetch the result and draw its plots in DIR
+// The server and token come from --server/--token, else CRATER_SERVER/CRATER_TOKEN, else a
+// JSON config file {"server": "...", "token": "..."} (--config FILE, CRATER_CONFIG, or
+// ~/.config/crater/client.json).
 // Exit codes (for scripts): 0 ok, 2 usage, 3 invalid input, 4 not authenticated, 5 no such job,
 // 6 not allowed, 7 server unreachable, 8 the job FAILED, 9 the job was CANCELLED, 1 other.
 #include <grpcpp/grpcpp.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -21,7 +25,9 @@
 #include <string>
 #include <vector>
 
+#include <google/protobuf/struct.pb.h>
 #include <google/protobuf/util/json_util.h>
+#include <unistd.h>
 
 #include "crater/v1/scene.pb.h"
 #include "crater/v1/service.grpc.pb.h"
@@ -230,7 +236,23 @@ int fetch(Session& s, const std::string& job_id, std::string out) {
   return 0;
 }
 
-int run(const std::vector<std::string>& a, Session& s) {
+// Draws the plots with the Python package beside this program: crater_client.plots.
+int plot(Session& s, const std::string& job_id, std::string dir, const char* argv0) {
+  if (dir.empty()) dir = job_id;
+  std::filesystem::create_directories(dir);
+  fetch(s, job_id, (std::filesystem::path(dir) / "result.h5").string());
+  const std::filesystem::path exe = std::filesystem::weakly_canonical(std::filesystem::path(argv0)).parent_path();
+  std::string python_dir = CRATER_PYTHON_DIR;  // the source tree's client/python, set by CMake
+  if (!std::filesystem::exists(python_dir)) python_dir = (exe / ".." / "share" / "crater" / "python").string();
+  ::setenv("PYTHONPATH", python_dir.c_str(), 1);
+  const std::string result = (std::filesystem::path(dir) / "result.h5").string();
+  const std::string command = "/usr/bin/python3 -m crater_client.plots '" + result + "' --out '" + dir + "'";
+  const int status = std::system(command.c_str());
+  if (status != 0) throw CliError{1, "plotting failed: " + command};
+  return 0;
+}
+
+int run(const std::vector<std::string>& a, Session& s, const char* argv0) {
   const std::string& command = a.at(0);
   auto arg = [&](std::size_t k) -> const std::string& {
     if (k >= a.size()) throw CliError{2, command + ": missing argument"};
@@ -275,6 +297,7 @@ int run(const std::vector<std::string>& a, Session& s) {
   if (command == "watch") return watch(s, arg(1));
   if (command == "get") return get(s, arg(1));
   if (command == "fetch") return fetch(s, arg(1), option("-o"));
+  if (command == "plot") return plot(s, arg(1), option("-o"), argv0);
   if (command == "cancel") {
     v1::CancelJobRequest request;
     request.set_job_id(arg(1));
@@ -305,20 +328,38 @@ int run(const std::vector<std::string>& a, Session& s) {
 constexpr const char* kUsage =
     "usage: crater [--server HOST:PORT] [--token TOKEN] COMMAND\n"
     "  submit SPEC.json [--request-id ID] [--watch] | watch JOB | list [--state STATE]\n"
-    "  get JOB | cancel JOB | fetch JOB [-o FILE] | prepare-bed SPEC.json [--watch] | beds\n"
-    "server and token also from CRATER_SERVER and CRATER_TOKEN (default server 127.0.0.1:50151)\n";
+    "  get JOB | cancel JOB | fetch JOB [-o FILE] | plot JOB [-o DIR] | prepare-bed SPEC.json [--watch] | beds\n"
+    "server and token also from CRATER_SERVER and CRATER_TOKEN, or from a JSON config file\n"
+    "{\"server\": ..., \"token\": ...} (--config FILE, CRATER_CONFIG, ~/.config/crater/client.json);\n"
+    "default server 127.0.0.1:50151\n";
+
+// Server and token from a JSON config file (protobuf's JSON parser: no hand-written one).
+void read_config(const std::string& path, bool required, std::string& server, std::string& token) {
+  std::ifstream in(path);
+  if (!in) {
+    if (required) throw CliError{2, "cannot read the config file " + path};
+    return;
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  google::protobuf::Struct config;
+  if (!google::protobuf::util::JsonStringToMessage(text.str(), &config).ok()) {
+    throw CliError{2, path + ": not a JSON object"};
+  }
+  const auto& fields = config.fields();
+  if (fields.count("server")) server = fields.at("server").string_value();
+  if (fields.count("token")) token = fields.at("token").string_value();
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const char* env_server = std::getenv("CRATER_SERVER");
-  const char* env_token = std::getenv("CRATER_TOKEN");
-  std::string server = env_server ? env_server : "127.0.0.1:50151", token = env_token ? env_token : "";
+  std::string flag_server, flag_token, config_path;
   std::vector<std::string> args;
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
-    if ((a == "--server" || a == "--token") && k + 1 < argc) {
-      (a == "--server" ? server : token) = argv[++k];
+    if ((a == "--server" || a == "--token" || a == "--config") && k + 1 < argc) {
+      (a == "--server" ? flag_server : a == "--token" ? flag_token : config_path) = argv[++k];
     } else if (a == "--help" || a == "-h") {
       std::fputs(kUsage, stdout);
       return 0;
@@ -331,8 +372,21 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
+    // Precedence: flags, then the environment, then the config file, then the default.
+    std::string server = "127.0.0.1:50151", token;
+    const char* env_config = std::getenv("CRATER_CONFIG");
+    const char* home = std::getenv("HOME");
+    if (!config_path.empty() || env_config) {
+      read_config(config_path.empty() ? env_config : config_path, true, server, token);
+    } else if (home) {
+      read_config(std::string(home) + "/.config/crater/client.json", false, server, token);
+    }
+    if (const char* e = std::getenv("CRATER_SERVER")) server = e;
+    if (const char* e = std::getenv("CRATER_TOKEN")) token = e;
+    if (!flag_server.empty()) server = flag_server;
+    if (!flag_token.empty()) token = flag_token;
     Session session(server, token);
-    return run(args, session);
+    return run(args, session, argv[0]);
   } catch (const CliError& e) {
     std::fprintf(stderr, "crater: %s\n", e.message.c_str());
     if (e.code == 2) std::fputs(kUsage, stderr);
