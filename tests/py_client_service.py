@@ -74,6 +74,11 @@ def main(args):
             while not alice.jobs(state="SUCCEEDED") and time.monotonic() < deadline:
                 time.sleep(0.2)
             check([j.id for j in alice.jobs(state="SUCCEEDED")] == [job.id], "jobs() lists the finished job")
+            from crater_client.live import watch_and_plot
+            live = watch_and_plot(job, work / "live", interval=0.0)
+            check(sorted(p.name for p in live) == ["live_kinematics.png", "live_temperature.png"] and
+                  all(p.stat().st_size > 10000 for p in live), "the live plots are drawn from the event stream")
+
             beds = alice.beds()
             check(len(beds) == 1 and int(beds[0]["grains"]) == result["grains"] and beds[0]["bed_hash"] == job.info.bed_hash,
                   f"beds() lists the impact's bed: {beds[0]['bed_hash']}")
