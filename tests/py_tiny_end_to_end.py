@@ -121,6 +121,9 @@ def main(args):
             else:
                 with Image.open(path) as movie:
                     check(movie.n_frames == theta.shape[0], f"{path.name}: {movie.n_frames} frames, one per θ slice")
+        chosen = plot_results([out / "result.h5"], pathlib.Path(tmp) / "chosen", movie=False, times_ms=[2, 10, 30])
+        wide = matplotlib.image.imread(chosen[1])
+        check(wide.shape[1] > 900, f"θ slices at chosen times (2, 10, 30 ms): {wide.shape[1]} px wide for 3 panels")
 
         # The saved bed restarts the impact: same grains, same result to rounding at first.
         again = pathlib.Path(tmp) / "again"

@@ -5,6 +5,7 @@
   temperature.gif  a movie of the θ slices over the impact
 
 usage: python3 -m crater_client.plots RESULT.h5 [MORE.h5 ...] [--out DIR] [--no-movie]
+       [--times 2,10,20]   (θ slices at these times in ms; default: spread over the penetration)
 (the first result is drawn in full; the others are overlaid on its kinematics)
 """
 import argparse
@@ -51,7 +52,9 @@ def plot_kinematics(files, out, labels=None):
     plt.close(fig)
 
 
-def plot_temperature(f, out, frames=4):
+def plot_temperature(f, out, frames=4, times_ms=None):
+    """θ slices: at the frames nearest `times_ms` (ms after touch), or `frames` spread over the
+    penetration."""
     g = f["observables/granular_temperature_slice"]
     theta, times = g["value"], g["time"][:]
     origin, cell = g.attrs["origin"], float(g.attrs["cell_size"])
@@ -60,7 +63,12 @@ def plot_temperature(f, out, frames=4):
     # Frames spread over the penetration (first touch to t_c), where the bed is agitated.
     t_c = float(f["observables/summary/stopping_time"][()])
     last = max(1, int(np.searchsorted(times, t_c)))
-    picks = np.unique(np.linspace(1, min(last, len(times) - 1), frames).astype(int)) if len(times) > 1 else [0]
+    if times_ms:
+        picks = np.unique([int(np.argmin(np.abs(1e3 * times - t))) for t in times_ms])
+    elif len(times) > 1:
+        picks = np.unique(np.linspace(1, min(last, len(times) - 1), frames).astype(int))
+    else:
+        picks = [0]
     vmax = max(float(np.max(theta[k])) for k in picks) or 1.0
     norm = matplotlib.colors.PowerNorm(gamma=0.5, vmin=0, vmax=vmax)  # shows the weaker late agitation
     fig, axes = plt.subplots(1, len(picks), figsize=(3.2 * len(picks) + 1, 3.4), squeeze=False)
@@ -130,7 +138,7 @@ def temperature_movie(f, out, fps=8):
     plt.close(fig)
 
 
-def plot_results(results, out, movie=True):
+def plot_results(results, out, movie=True, times_ms=None):
     """Writes the plots of the first result (kinematics overlaid for all) into `out`;
     returns the paths written."""
     out = pathlib.Path(out)
@@ -138,7 +146,7 @@ def plot_results(results, out, movie=True):
     files = [h5py.File(r, "r") for r in results]
     try:
         plot_kinematics(files, out)
-        plot_temperature(files[0], out)
+        plot_temperature(files[0], out, times_ms=times_ms)
         plot_crater(files[0], out)
         names = ["kinematics.png", "temperature.png", "crater.png"]
         if movie:
@@ -155,9 +163,11 @@ def main():
     parser.add_argument("results", nargs="+")
     parser.add_argument("--out", default=None)
     parser.add_argument("--no-movie", action="store_true")
+    parser.add_argument("--times", default="", help="θ slices at these times (ms), e.g. 2,10,20")
     args = parser.parse_args()
     out = args.out or pathlib.Path(args.results[0]).parent
-    paths = plot_results(args.results, out, movie=not args.no_movie)
+    times_ms = [float(t) for t in args.times.split(",") if t.strip()]
+    paths = plot_results(args.results, out, movie=not args.no_movie, times_ms=times_ms or None)
     print(json.dumps({"plots": [str(p) for p in paths]}))
 
 
