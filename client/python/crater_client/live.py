@@ -17,20 +17,15 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from .client import Client  # noqa: E402
-
-G = 9.81
+from .plots import G, label_kinematics_axes, theta_figure  # noqa: E402
 
 
 def _draw_kinematics(t, vy, ay, out, title):
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
     ax1.plot(1e3 * t, ay / G, lw=0.8, color="tab:red")
-    ax1.axhline(0, color="0.6", lw=0.5)
-    ax1.set_ylabel(r"$a_y / g$")
-    ax1.set_title(title)
     ax2.plot(1e3 * t, vy, lw=1.0, color="tab:blue")
-    ax2.axhline(0, color="0.6", lw=0.5)
-    ax2.set_ylabel(r"$V_y$ (m/s)")
-    ax2.set_xlabel("t (ms)")
+    label_kinematics_axes(ax1, ax2)
+    ax1.set_title(title)
     fig.tight_layout()
     fig.savefig(out / "live_kinematics.png", dpi=100)
     plt.close(fig)
@@ -40,13 +35,8 @@ def _draw_temperature(slice_data, out):
     x, y, theta = slice_data["x"], slice_data["y"], slice_data["theta"]
     half = 0.5 * slice_data["cell"]
     extent = 1e3 * np.array([x[0] - half, x[-1] + half, y[0] - half, y[-1] + half])
-    fig, ax = plt.subplots(figsize=(5.5, 3.8))
-    image = ax.imshow(theta, origin="lower", extent=extent, cmap="inferno",
-                      norm=matplotlib.colors.PowerNorm(gamma=0.5, vmin=0, vmax=float(theta.max()) or 1.0))
-    fig.colorbar(image, ax=ax, label=r"$\theta$ (m$^2$/s$^2$)")
-    ax.set_xlabel("x (mm)")
-    ax.set_ylabel("y (mm)")
-    ax.set_title(f"granular temperature, t = {1e3 * slice_data['time']:.1f} ms")
+    fig, _, _, title = theta_figure(theta, extent, float(theta.max()))
+    title.set_text(f"granular temperature, t = {1e3 * slice_data['time']:.1f} ms")
     fig.tight_layout()
     fig.savefig(out / "live_temperature.png", dpi=100)
     plt.close(fig)

@@ -26,6 +26,26 @@ def summary_of(f):
     return {k: f["observables/summary"][k][()] for k in f["observables/summary"]}
 
 
+def label_kinematics_axes(ax1, ax2):
+    """Zero lines and labels of the a_y/g (top) and V_y (bottom) panels."""
+    for ax in (ax1, ax2):
+        ax.axhline(0, color="0.6", lw=0.5)
+    ax1.set_ylabel(r"$a_y / g$")
+    ax2.set_ylabel(r"$V_y$ (m/s)")
+    ax2.set_xlabel("t (ms)")
+
+
+def theta_figure(theta, extent_mm, vmax):
+    """One θ slice as a heat map with its colour bar: (fig, ax, image, title)."""
+    norm = matplotlib.colors.PowerNorm(gamma=0.5, vmin=0, vmax=vmax or 1.0)  # shows weak agitation
+    fig, ax = plt.subplots(figsize=(5.5, 3.8))
+    image = ax.imshow(theta, origin="lower", extent=extent_mm, cmap="inferno", norm=norm)
+    fig.colorbar(image, ax=ax, label=r"$\theta$ (m$^2$/s$^2$)")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    return fig, ax, image, ax.set_title("")
+
+
 def plot_kinematics(files, out, labels=None):
     """a_y/g and V_y against t for one or several results (h5py files), overlaid."""
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
@@ -40,13 +60,9 @@ def plot_kinematics(files, out, labels=None):
         line, = ax1.plot(1e3 * t, a[:, 1] / G, lw=0.8, label=label)
         ax2.plot(1e3 * t, v[:, 1], lw=1.0, color=line.get_color())
         ax2.axvline(1e3 * s["stopping_time"], color=line.get_color(), ls="--", lw=0.8)
-    ax1.axhline(0, color="0.6", lw=0.5)
-    ax1.set_ylabel(r"$a_y / g$")
+    label_kinematics_axes(ax1, ax2)
     ax1.set_title("projectile deceleration and velocity (dashed: $t_c$)")
     ax1.legend(fontsize=8)
-    ax2.axhline(0, color="0.6", lw=0.5)
-    ax2.set_ylabel(r"$V_y$ (m/s)")
-    ax2.set_xlabel("t (ms)")
     fig.tight_layout()
     fig.savefig(out / "kinematics.png", dpi=120)
     plt.close(fig)
@@ -121,13 +137,7 @@ def temperature_movie(f, out, fps=8):
     origin, cell = g.attrs["origin"], float(g.attrs["cell_size"])
     ny, nx = theta.shape[1], theta.shape[2]
     extent = 1e3 * np.array([origin[0], origin[0] + nx * cell, origin[1], origin[1] + ny * cell])
-    norm = matplotlib.colors.PowerNorm(gamma=0.5, vmin=0, vmax=float(theta.max()) or 1.0)
-    fig, ax = plt.subplots(figsize=(5.5, 3.8))
-    image = ax.imshow(theta[0], origin="lower", extent=extent, cmap="inferno", norm=norm)
-    fig.colorbar(image, ax=ax, label=r"$\theta$ (m$^2$/s$^2$)")
-    ax.set_xlabel("x (mm)")
-    ax.set_ylabel("y (mm)")
-    title = ax.set_title("")
+    fig, _, image, title = theta_figure(theta[0], extent, float(theta.max()))
 
     def frame(k):
         image.set_data(theta[k])
