@@ -275,14 +275,16 @@ std::size_t Simulation::memory_bytes() const {
          bytes_of(wall_neighbors_.grains);
 }
 
-double Simulation::grain_kinetic_energy() const {
+double Simulation::local_kinetic_energy() const {
   double e = 0.0;
   for (std::size_t i = 0; i < grains_.owned(); ++i) {
     e += 0.5 * grains_.mass[i] * grains_.velocity[i].squaredNorm() +
          0.5 * grains_.angular_velocity[i].squaredNorm() / grains_.inverse_inertia[i];
   }
-  return comm_.sum(e);
+  return e;
 }
+
+double Simulation::grain_kinetic_energy() const { return comm_.sum(local_kinetic_energy()); }
 
 GrainStatistics Simulation::grain_statistics() const {
   double sums[3] = {0.0, 0.0, 0.0};         // count, Σd, Σm
@@ -342,10 +344,8 @@ double Simulation::local_elastic_energy() const {
 
 EnergyBreakdown Simulation::energy() const {
   const double g = -settings_.gravity.y();
-  double parts[3] = {0.0, 0.0, local_elastic_energy()};  // kinetic, potential, elastic
+  double parts[3] = {local_kinetic_energy(), 0.0, local_elastic_energy()};  // kinetic, potential, elastic
   for (std::size_t i = 0; i < grains_.owned(); ++i) {
-    parts[0] += 0.5 * grains_.mass[i] * grains_.velocity[i].squaredNorm() +
-                0.5 * grains_.angular_velocity[i].squaredNorm() / grains_.inverse_inertia[i];
     parts[1] += grains_.mass[i] * g * (grains_.position[i].y() - walls_.bottom);
   }
   comm_.sum(parts, 3);

@@ -131,6 +131,7 @@ class Simulation {
   void sort_owned_grains();
   double ghost_cutoff() const;
   double local_elastic_energy() const;
+  double local_kinetic_energy() const;  // this rank's owned grains
   void check_health();
 
   const Communicator& comm_;
