@@ -11,7 +11,7 @@ target_compile_options(crater_validation PRIVATE ${CRATER_WARNINGS})
 
 # Physics, neighbour search, integration, bed preparation, impact, diagnostics.
 file(GLOB_RECURSE CRATER_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crater/*.cpp)
-list(FILTER CRATER_ENGINE_SOURCES EXCLUDE REGEX "/crater/(spec/|io/|scene_validation\\.cpp$|parallel/mpi_)")
+list(FILTER CRATER_ENGINE_SOURCES EXCLUDE REGEX "/crater/(spec/|io/|model/|scene_validation\\.cpp$|parallel/mpi_)")
 add_library(crater_engine STATIC ${CRATER_ENGINE_SOURCES})
 target_link_libraries(crater_engine PUBLIC crater_core crater_validation)
 target_compile_options(crater_engine PRIVATE ${CRATER_WARNINGS})
@@ -27,10 +27,22 @@ add_library(crater_io STATIC ${CRATER_IO_SOURCES})
 target_link_libraries(crater_io PUBLIC crater_core HDF5::HDF5 MPI::MPI_C)
 target_compile_options(crater_io PRIVATE ${CRATER_WARNINGS})
 
+# Model reductions applied to a scene before it runs, and the measured catalogue they are chosen
+# from (docs/model/model_catalogue.csv, compiled in so that solver and server agree).
+set(CRATER_MODEL_CATALOGUE ${PROJECT_SOURCE_DIR}/docs/model/model_catalogue.csv)
+file(READ ${CRATER_MODEL_CATALOGUE} CRATER_MODEL_CATALOGUE_CSV)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CRATER_MODEL_CATALOGUE})
+configure_file(crater/model/model_catalogue_data.cpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/model_catalogue_data.cpp @ONLY)
+file(GLOB CRATER_MODEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crater/model/*.cpp)
+add_library(crater_model STATIC ${CRATER_MODEL_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/model_catalogue_data.cpp)
+target_link_libraries(crater_model PUBLIC crater_core)
+target_compile_options(crater_model PRIVATE ${CRATER_WARNINGS})
+
 # The one adapter between the protobuf spec and the solver's plain types.
 file(GLOB CRATER_SPEC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crater/spec/*.cpp)
 add_library(crater_spec STATIC ${CRATER_SPEC_SOURCES})
-target_link_libraries(crater_spec PUBLIC crater_core crater_proto crater_validation)
+target_link_libraries(crater_spec PUBLIC crater_core crater_proto crater_validation crater_model)
 target_compile_options(crater_spec PRIVATE ${CRATER_WARNINGS})
 
 foreach(app crater-solve crater-bench)

@@ -22,6 +22,8 @@ endfunction()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_spec.cpp)
   crater_test(test_scene_spec crater_spec)
 endif()
+# Model reductions: crater correlations, auto-sizing, the measured catalogue.
+crater_test(test_model_reduction crater_spec crater_model)
 # The job event log.
 crater_test(test_event_log crater_spec)
 # HDF5 results and prepared-bed files.

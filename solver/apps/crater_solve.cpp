@@ -121,7 +121,8 @@ void check_bed_matches(const fs::path& path, const crater::PreparedBed& bed,
 crater::PreparedBed load_bed_part(const fs::path& path, const crater::SceneConfig& scene,
                                   const crater::Communicator& comm) {
   if (comm.is_root()) std::printf("loading bed %s\n", path.string().c_str());
-  const crater::PreparedBed whole = crater::io::load_prepared_bed(path);
+  crater::PreparedBed whole = crater::io::load_prepared_bed(path);
+  whole.grain_youngs_modulus = crater::bed_grain_youngs_modulus(whole.bed_spec_json);
   check_bed_matches(path, whole, scene, comm);
   return crater::select_owned(whole, crater::scene_decomposition(scene, comm));
 }
@@ -218,7 +219,10 @@ int run(const Arguments& args, const crater::Communicator& comm) {
     g_events->state(crater::v1::RUNNING, "", "bed");
   }
   const crater::SceneConfig scene = crater::load_scene_file(args.spec);
-  if (comm.is_root()) fs::create_directories(args.out);
+  if (comm.is_root()) {
+    for (const auto& w : scene.model.warnings) std::printf("model: %s\n", w.c_str());
+    fs::create_directories(args.out);
+  }
   if (args.bed_only && args.bed_cache) {
     const fs::path cached = *args.bed_cache / (crater::bed_spec_hash(scene) + ".h5");
     if (fs::exists(cached)) {

@@ -173,6 +173,7 @@ PreparedBed prepare_bed(const SceneConfig& scene, const ProgressCallback& progre
   bed.packing_fraction = levels.packing_fraction;
   bed.settled_time = sim.time();
   bed.inserted_grains = inserted;
+  bed.grain_youngs_modulus = scene.grain_material.youngs_modulus;
   rep.steps = sim.step_count();
   rep.wall_seconds = seconds_since(t0);
   return bed;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -96,6 +97,51 @@ void report(const Simulation& sim, const ImpactListener& listener, const Project
                      sim.time() / max_time, m.str()});
 }
 
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// A bed prepared with other grain moduli is relaxed at the scene's for bed.relax_time (without
+// the projectile), so that its static overlaps belong to the model that strikes it. Its
+// structure (φ, contacts) is set by settling and barely changes.
+PreparedBed relaxed_to_scene(const SceneConfig& scene, const PreparedBed& bed, double dt,
+                             const Communicator& comm) {
+  ContainerWalls walls{bed.bottom_height, 0.5 * scene.container.diameter, std::nullopt};
+  Simulation sim(bed.grains, walls, ContactModel::from_scene(scene), simulation_settings(scene, dt), comm,
+                 scene_decomposition(scene, comm));
+  sim.resume(bed.contacts);
+  sim.run(std::llround(scene.bed.relax_time / dt));
+  PreparedBed relaxed = bed;
+  relaxed.grains = sim.grains();
+  relaxed.grains.drop_ghosts();
+  for (auto& v : relaxed.grains.velocity) v.setZero();
+  for (auto& w : relaxed.grains.angular_velocity) w.setZero();
+  relaxed.contacts = sim.active_contacts();
+  relaxed.grain_youngs_modulus = scene.grain_material.youngs_modulus;
+  return relaxed;
+}
+
+bool moduli_differ(const PreparedBed& bed, const SceneConfig& scene) {
+  const double e = scene.grain_material.youngs_modulus;
+  return bed.grain_youngs_modulus > 0.0 && std::abs(bed.grain_youngs_modulus - e) > 1e-9 * e;
+}
+
+ModelRecord model_record(const SceneConfig& scene, const TimeStepChoice& dt) {
+  ModelRecord m;
+  m.stiffness_scale = scene.model.stiffness_scale;
+  m.grain_youngs_modulus = scene.grain_material.youngs_modulus;
+  m.projectile_youngs_modulus = scene.projectile.material.youngs_modulus;
+  m.rayleigh_fraction = dt.time_step / dt.rayleigh_time;
+  m.quiescence = scene.model.quiescence.enabled;
+  m.auto_sized = scene.model.auto_size.enabled;
+  m.recommended_container_diameter = scene.model.recommended_container_diameter;
+  m.recommended_bed_depth = scene.model.recommended_bed_depth;
+  m.chosen_model = scene.model.chosen_model;
+  return m;
+}
+
 }  // namespace
 
 double impact_speed_of(const SceneConfig& s) {
@@ -103,14 +149,23 @@ double impact_speed_of(const SceneConfig& s) {
                                          : std::sqrt(2.0 * s.numerics.gravity * s.projectile.drop_height);
 }
 
-RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed,
+RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed_in,
                      const ImpactListener& listener, const Communicator& comm) {
   const auto t0 = Clock::now();
   const double v_p = impact_speed_of(scene);
   const TimeStepChoice dt = choose_time_step(scene, v_p);
+  const bool relax_first = moduli_differ(bed_in, scene);
+  const PreparedBed bed = relax_first ? relaxed_to_scene(scene, bed_in, dt.time_step, comm) : bed_in;
+  const double cpu0 = process_cpu_seconds();
   ContainerWalls walls{bed.bottom_height, 0.5 * scene.container.diameter, std::nullopt};
-  Simulation sim(bed.grains, walls, ContactModel::from_scene(scene),
-                 simulation_settings(scene, dt.time_step), comm, scene_decomposition(scene, comm));
+  SimulationSettings settings = simulation_settings(scene, dt.time_step);
+  if (scene.model.quiescence.enabled) {
+    settings.quiescence = {true, scene.model.quiescence.speed_fraction * v_p,
+                           static_cast<std::int32_t>(scene.model.quiescence.quiet_steps),
+                           scene.model.quiescence.force_fraction};
+  }
+  Simulation sim(bed.grains, walls, ContactModel::from_scene(scene), settings, comm,
+                 scene_decomposition(scene, comm));
   sim.resume(bed.contacts);
 
   ProjectileState p = ProjectileState::make(scene.projectile.diameter, scene.projectile.material.density);
@@ -123,6 +178,9 @@ RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed,
   result.engine_version = CRATER_VERSION;
   result.spec_json = scene.spec_json;
   result.warnings = dt.warnings;
+  result.warnings.insert(result.warnings.end(), scene.model.warnings.begin(), scene.model.warnings.end());
+  result.model = model_record(scene, dt);
+  result.model.bed_relaxed_to_model = relax_first;
   result.packing_fraction = bed.packing_fraction;
   result.bed_height = -bed.bottom_height;
   result.container_diameter = scene.container.diameter;
@@ -195,6 +253,8 @@ RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed,
   st.neighbor_rebuilds = sim.list_rebuilds();
   st.stop_reason = reason;
   st.max_overlap_ratio = sim.largest_overlap_ratio();
+  st.cpu_seconds = comm.sum(process_cpu_seconds() - cpu0);
+  result.model.awake_fraction = sim.awake_fraction();
   st.ranks = comm.size();
   const double work = sim.step_times().forces + sim.step_times().lists;
   double balance[4] = {static_cast<double>(sim.grains().owned()), work,

@@ -30,6 +30,14 @@ struct Particles {
   std::vector<ContactHistory> bottom_history;
   std::vector<ContactHistory> side_history;
   std::vector<ContactHistory> projectile_history;
+  // Far-field quiescence (quiescence.hpp): a sleeping grain is held at rest; quiet_steps counts
+  // the steps an awake grain has stayed slow. Ghost and newly arrived entries are awake.
+  std::vector<std::uint8_t> asleep;
+  std::vector<std::int32_t> quiet_steps;
+  // A sleeper's share of the force and torque from its contacts with other sleeping owned
+  // grains, which are not evaluated while both sleep (they cannot change).
+  std::vector<Vec3> frozen_force;
+  std::vector<Vec3> frozen_torque;
 
   std::size_t size() const { return id.size(); }
   std::size_t owned() const { return id.size() - ghost_count; }
@@ -53,6 +61,18 @@ struct Particles {
     bottom_history.emplace_back();
     side_history.emplace_back();
     projectile_history.emplace_back();
+    asleep.push_back(0);
+    quiet_steps.push_back(0);
+    frozen_force.push_back(Vec3::Zero());
+    frozen_torque.push_back(Vec3::Zero());
+  }
+
+  // Every grain awake, with no frozen contacts: for grains read field by field (a bed file).
+  void wake_all() {
+    asleep.assign(size(), 0);
+    quiet_steps.assign(size(), 0);
+    frozen_force.assign(size(), Vec3::Zero());
+    frozen_torque.assign(size(), Vec3::Zero());
   }
 
   // Keeps the grains whose flag is true, in order (used by trimming and migration).
@@ -97,6 +117,10 @@ struct Particles {
     bottom_history.resize(n);
     side_history.resize(n);
     projectile_history.resize(n);
+    asleep.resize(n);
+    quiet_steps.resize(n);
+    frozen_force.resize(n, Vec3::Zero());
+    frozen_torque.resize(n, Vec3::Zero());
   }
   void move_entry(std::size_t from, std::size_t to) { copy_entry_from(*this, from, to); }
   void copy_entry_from(const Particles& src, std::size_t from, std::size_t to) {
@@ -113,6 +137,10 @@ struct Particles {
     bottom_history[to] = src.bottom_history[from];
     side_history[to] = src.side_history[from];
     projectile_history[to] = src.projectile_history[from];
+    asleep[to] = src.asleep[from];
+    quiet_steps[to] = src.quiet_steps[from];
+    frozen_force[to] = src.frozen_force[from];
+    frozen_torque[to] = src.frozen_torque[from];
   }
 };
 

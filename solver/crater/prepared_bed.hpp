@@ -29,6 +29,9 @@ struct PreparedBed {
   double settled_time = 0.0;       // simulated time spent preparing (s)
   std::int64_t inserted_grains = 0;  // before trimming
   std::string bed_spec_json;       // the part of the spec that defines the bed
+  // E of the grains it was prepared with (0: unknown). An impact with other moduli (a reduced
+  // or finer model on a shared bed) relaxes the bed at its own moduli first.
+  double grain_youngs_modulus = 0.0;
 };
 
 }  // namespace crater

@@ -82,7 +82,23 @@ struct RunStatistics {
   int ranks = 1;
   double grain_imbalance = 1.0;      // largest rank's grain count over the mean, at the end
   double compute_imbalance = 1.0;    // largest rank's force + list time over the mean
+  double cpu_seconds = 0.0;          // impact phase, summed over ranks
   std::string stop_reason;
+};
+
+// The model a run used (ModelReduction after it was applied), for the results.
+struct ModelRecord {
+  double stiffness_scale = 1.0;
+  double grain_youngs_modulus = 0.0;
+  double projectile_youngs_modulus = 0.0;
+  double rayleigh_fraction = 0.0;  // the step over the Rayleigh time of the smallest grain
+  bool quiescence = false;
+  double awake_fraction = 1.0;
+  bool auto_sized = false;
+  double recommended_container_diameter = 0.0;
+  double recommended_bed_depth = 0.0;
+  std::string chosen_model;
+  bool bed_relaxed_to_model = false;
 };
 
 struct ParticleSnapshot {
@@ -109,6 +125,7 @@ struct RunResult {
   std::vector<ParticleSnapshot> snapshots;  // at least the first and the last frame
   ImpactObservables observables;
   RunStatistics statistics;
+  ModelRecord model;
   std::vector<std::string> warnings;
 };
 

@@ -81,6 +81,35 @@ struct StopCriteria {
   double bed_energy_ratio = 1e-3;  // and bed KE below this × K_v of the projectile
 };
 
+// Far-field quiescence (docs/model.md): slow, force-balanced grains sleep until a fast
+// neighbour or the projectile wakes them.
+struct Quiescence {
+  bool enabled = false;
+  double speed_fraction = 1e-3;  // sleep/wake speed as a fraction of V_p
+  std::int64_t quiet_steps = 50;  // steps a grain stays slow before it sleeps
+  double force_fraction = 0.1;    // sleep below / wake above this net force over m g
+};
+
+// Container and bed sized from the expected crater (model/auto_sizing.hpp).
+struct AutoSize {
+  bool enabled = false;
+  double diameter_margin = 1.5;  // container diameter over the expected D_c (the paper: 1.76 at h = 1 m)
+  double depth_margin = 1.0;     // bed depth below the expected δ, in projectile diameters
+  double repose_friction = 0.52;  // μ_rep of the correlations
+};
+
+// Model reductions: each is off by default (docs/model.md measures what each costs).
+struct ModelReduction {
+  double stiffness_scale = 1.0;  // applied to the grain and projectile moduli by the adapter
+  Quiescence quiescence;
+  AutoSize auto_size;
+  double error_bound = 0.0;     // > 0: the knobs were chosen from the measured catalogue
+  std::string chosen_model;     // its catalogue name, when error_bound chose
+  double recommended_container_diameter = 0.0;  // filled by auto-sizing (m)
+  double recommended_bed_depth = 0.0;
+  std::vector<std::string> warnings;  // what the reductions found (a container too small, ...)
+};
+
 struct SceneConfig {
   std::string name = "scene";
   Material grain_material{1e8, 0.3, 2600.0};
@@ -95,6 +124,7 @@ struct SceneConfig {
   Numerics numerics;
   Outputs outputs;
   StopCriteria stop;
+  ModelReduction model;
   std::string spec_json;  // the submitted spec, stored verbatim in results
 };
 

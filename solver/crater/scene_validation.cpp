@@ -167,7 +167,10 @@ void validate_numerics(const SceneConfig& config) {
   // A step as long as the Rayleigh time of the smallest grain is unstable for certain.
   double smallest = kInf;
   for (const SizeClass& c : config.size_distribution) smallest = std::min(smallest, c.diameter);
-  const double rayleigh = rayleigh_time(config.grain_material, smallest);
+  // Against the moduli the run will use (model.stiffness_scale, validated before).
+  Material effective = config.grain_material;
+  effective.youngs_modulus *= config.model.stiffness_scale;
+  const double rayleigh = rayleigh_time(effective, smallest);
   check("numerics.time_step", n.time_step, Interval::right_open(0, rayleigh), "s",
         "0: derived; below the Rayleigh time of the smallest grain, " + format_bound(rayleigh) +
             " s");
@@ -218,6 +221,23 @@ void validate_stop(const StopCriteria& s) {
   check("stop.bed_energy_ratio", s.bed_energy_ratio, Interval::left_open(0, 1), "");
 }
 
+void validate_model(const ModelReduction& m) {
+  check("model.stiffness_scale", m.stiffness_scale, Interval::left_open(0, 1), "",
+        "1: the spec's moduli");
+  check("model.quiescence.speed_fraction", m.quiescence.speed_fraction,
+        Interval::left_open(0, 0.1), "", "of V_p");
+  check("model.quiescence.quiet_steps", static_cast<double>(m.quiescence.quiet_steps),
+        Interval::closed(2, 100000), "steps");
+  check("model.quiescence.force_fraction", m.quiescence.force_fraction, Interval::left_open(0, 1), "",
+        "of the grain's weight");
+  check("model.auto_size.diameter_margin", m.auto_size.diameter_margin, Interval::closed(1.2, 10), "",
+        "container diameter over the expected D_c");
+  check("model.auto_size.depth_margin", m.auto_size.depth_margin, Interval::closed(0.5, 20), "",
+        "projectile diameters below the expected depth");
+  check("model.auto_size.repose_friction", m.auto_size.repose_friction, Interval::left_open(0, 2), "");
+  check("model.error_bound", m.error_bound, Interval::right_open(0, 1), "", "0: none");
+}
+
 }  // namespace
 
 std::string format_spec_number(double value) {
@@ -239,6 +259,7 @@ void validate_scene(const SceneConfig& config) {
   validate_size_distribution(config);
   validate_bed(config.bed);
   validate_fit(config);
+  validate_model(config.model);
   validate_numerics(config);
   validate_projectile(config);
   validate_outputs(config);

@@ -19,7 +19,8 @@ Simulation::Simulation(Particles grains, ContainerWalls walls, ContactModel mode
       walls_(walls),
       model_(model),
       settings_(settings),
-      neighbors_(settings.skin, settings.search) {}
+      neighbors_(settings.skin, settings.search),
+      quiescence_(settings.quiescence, -settings.gravity.y()) {}
 
 namespace {
 
@@ -62,10 +63,17 @@ void Simulation::step() {
     }
   }
   compute_forces(dt);
+  const bool quiescent = settings_.quiescence.enabled;
   {
     PhaseTimer t(times_.integrate);
+    if (quiescent) quiescence_.wake_disturbed(grains_, neighbors_, projectile_neighbors_, model_.grain_grain);
     kick(grains_, dt);
     kick(projectile_, settings_.gravity, dt);
+    const std::size_t owned = grains_.owned();
+    grain_steps_ += static_cast<std::int64_t>(owned);
+    awake_grain_steps_ += static_cast<std::int64_t>(
+        quiescent ? quiescence_.sleep_quiet(grains_, neighbors_, projectile_neighbors_, model_.grain_grain)
+                  : owned);
   }
   time_ += dt;
   ++step_count_;
@@ -163,7 +171,8 @@ void Simulation::compute_forces(double history_dt) {
       grains_.torque[i].setZero();
     }
     stats_ = ContactStatistics{};
-    add_grain_grain_forces(grains_, neighbors_, model_.grain_grain, history_dt, stats_);
+    const bool skip_sleepers = settings_.quiescence.enabled;
+    add_grain_grain_forces(grains_, neighbors_, model_.grain_grain, history_dt, stats_, skip_sleepers);
     add_wall_forces(grains_, walls_, wall_neighbors_, model_.grain_wall, history_dt, stats_);
     add_projectile_forces(grains_, projectile_, projectile_neighbors_, model_.grain_projectile,
                           history_dt, stats_);
@@ -269,7 +278,7 @@ std::size_t Simulation::memory_bytes() const {
   return bytes_of(g.id) + bytes_of(g.position) + bytes_of(g.velocity) + bytes_of(g.angular_velocity) +
          bytes_of(g.force) + bytes_of(g.torque) + bytes_of(g.radius) + bytes_of(g.mass) +
          bytes_of(g.inverse_mass) + bytes_of(g.inverse_inertia) + bytes_of(g.bottom_history) +
-         bytes_of(g.side_history) + bytes_of(g.projectile_history) + bytes_of(neighbors_.offset) +
+         bytes_of(g.side_history) + bytes_of(g.projectile_history) + bytes_of(g.asleep) + bytes_of(g.quiet_steps) + bytes_of(neighbors_.offset) +
          bytes_of(neighbors_.partner) + bytes_of(neighbors_.history) + bytes_of(neighbors_.touching) +
          neighbors_.reference_bytes() + bytes_of(projectile_neighbors_.grains) +
          bytes_of(wall_neighbors_.grains);
@@ -282,6 +291,12 @@ double Simulation::local_kinetic_energy() const {
          0.5 * grains_.angular_velocity[i].squaredNorm() / grains_.inverse_inertia[i];
   }
   return e;
+}
+
+double Simulation::awake_fraction() const {
+  double sums[2] = {static_cast<double>(awake_grain_steps_), static_cast<double>(grain_steps_)};
+  comm_.sum(sums, 2);
+  return sums[1] > 0.0 ? sums[0] / sums[1] : 1.0;
 }
 
 double Simulation::grain_kinetic_energy() const { return comm_.sum(local_kinetic_energy()); }

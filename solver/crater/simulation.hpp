@@ -15,6 +15,7 @@
 #include "crater/parallel/domain_exchange.hpp"
 #include "crater/particles.hpp"
 #include "crater/projectile.hpp"
+#include "crater/quiescence.hpp"
 
 namespace crater {
 
@@ -34,6 +35,7 @@ struct SimulationSettings {
   double max_overlap_fraction = 0.4; // blow-up when an overlap exceeds this × smaller radius
   int health_check_interval = 200;   // steps between NaN and energy checks
   double energy_growth_tolerance = 0.05;  // relative growth of mechanical energy that is a blow-up
+  QuiescenceSettings quiescence;     // far-field sleeping (off by default)
 };
 
 // Wall seconds this rank spent in each phase of its steps (for load balance and scaling models;
@@ -93,6 +95,8 @@ class Simulation {
   const StepTimes& step_times() const { return times_; }
   // Largest δ_n / (smaller radius) seen on any rank since the simulation started.
   double largest_overlap_ratio() const { return largest_overlap_ratio_; }
+  // Share of the owned grains' steps that were integrated (1 without quiescence); collective.
+  double awake_fraction() const;
 
   double time() const { return time_; }
   std::int64_t step_count() const { return step_count_; }
@@ -142,6 +146,7 @@ class Simulation {
   SimulationSettings settings_;
   NeighborList neighbors_;
   ProjectileNeighbors projectile_neighbors_;
+  QuiescenceTracker quiescence_;
   WallNeighbors wall_neighbors_;
   ProjectileState projectile_;
   ContactStatistics stats_;
@@ -153,6 +158,8 @@ class Simulation {
   bool forces_current_ = false;  // grain forces belong to the current state
   double energy_reference_ = 0.0;
   double largest_overlap_ratio_ = 0.0;
+  std::int64_t grain_steps_ = 0;        // Σ owned grains over this rank's steps
+  std::int64_t awake_grain_steps_ = 0;  // of which awake
   StepTimes times_;
   std::vector<PairContactRecord> handed_over_;  // histories waiting for the next list build
 };

@@ -7,18 +7,23 @@
 
 namespace crater {
 
+namespace {
+
 // Rows are the owned grains. A ghost partner's owner computes the same pair from its side (with
 // exactly negated arithmetic), so the reaction is applied only to owned partners.
-void add_grain_grain_forces(Particles& grains, NeighborList& list, const ContactParameters& p,
-                            double dt, ContactStatistics& stats) {
+template <bool kSkipSleepers>
+void grain_grain_loop(Particles& grains, NeighborList& list, const ContactParameters& p, double dt,
+                      ContactStatistics& stats) {
   const std::size_t n = grains.owned();
   for (std::size_t i = 0; i < n; ++i) {
+    const bool i_asleep = kSkipSleepers && grains.asleep[i];
     const Vec3 xi = grains.position[i];
     const double ri = grains.radius[i];
     const BodyMotion mi{grains.velocity[i], grains.angular_velocity[i]};
     Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
     for (std::size_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
       const std::uint32_t j = list.partner[k];
+      if (kSkipSleepers && i_asleep && j < n && grains.asleep[j]) continue;
       const Vec3 d = xi - grains.position[j];
       const double reach = ri + grains.radius[j];
       const double dist_sq = d.squaredNorm();
@@ -51,8 +56,6 @@ void add_grain_grain_forces(Particles& grains, NeighborList& list, const Contact
   }
 }
 
-namespace {
-
 // One grain against one wall: the wall is body j, at rest.
 inline void apply_wall(Particles& grains, std::size_t i, const std::optional<ContactGeometry>& g,
                        ContactHistory& history, const ContactParameters& p, double dt,
@@ -70,6 +73,28 @@ inline void apply_wall(Particles& grains, std::size_t i, const std::optional<Con
 }
 
 }  // namespace
+
+void add_grain_grain_forces(Particles& grains, NeighborList& list, const ContactParameters& p,
+                            double dt, ContactStatistics& stats, bool skip_sleepers) {
+  if (skip_sleepers) {
+    grain_grain_loop<true>(grains, list, p, dt, stats);
+  } else {
+    grain_grain_loop<false>(grains, list, p, dt, stats);
+  }
+}
+
+std::optional<ContactOutcome> evaluate_pair_now(const Particles& grains, std::size_t i, std::size_t j,
+                                                const ContactParameters& p, ContactHistory history) {
+  const Vec3 d = grains.position[i] - grains.position[j];
+  const double ri = grains.radius[i], rj = grains.radius[j];
+  const double reach = ri + rj;
+  const double dist = d.norm();
+  if (dist >= reach) return std::nullopt;
+  const double mi = grains.mass[i], mj = grains.mass[j];
+  const ContactGeometry g{d * (1.0 / dist), reach - dist, ri * rj / reach, mi * mj / (mi + mj), ri, rj};
+  return evaluate_contact(g, {grains.velocity[i], grains.angular_velocity[i]},
+                          {grains.velocity[j], grains.angular_velocity[j]}, p, history, 0.0);
+}
 
 void WallNeighbors::rebuild(Particles& g, const ContainerWalls& walls, double skin) {
   grains.clear();

@@ -3,9 +3,11 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "crater/container_walls.hpp"
+#include "crater/contact/contact_law.hpp"
 #include "crater/contact/contact_parameters.hpp"
 #include "crater/neighbor/neighbor_list.hpp"
 #include "crater/particles.hpp"
@@ -43,8 +45,16 @@ struct WallNeighbors {
   void rebuild(Particles& grains, const ContainerWalls& walls, double skin);
 };
 
+// With skip_sleepers, a pair of two sleeping owned grains is skipped: neither moves, so its
+// force is the one frozen into both grains' frozen_force when they fell asleep
+// (quiescence.hpp), and its history cannot change without relative motion.
 void add_grain_grain_forces(Particles& grains, NeighborList& list, const ContactParameters& p,
-                            double dt, ContactStatistics& stats);
+                            double dt, ContactStatistics& stats, bool skip_sleepers = false);
+
+// The contact of grains i and j (j may be a ghost) evaluated without advancing its history,
+// or nothing when they do not touch: for bookkeeping outside the force loop.
+std::optional<ContactOutcome> evaluate_pair_now(const Particles& grains, std::size_t i, std::size_t j,
+                                                const ContactParameters& p, ContactHistory history);
 
 void add_wall_forces(Particles& grains, const ContainerWalls& walls, const WallNeighbors& near,
                      const ContactParameters& p, double dt, ContactStatistics& stats);

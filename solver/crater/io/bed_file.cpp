@@ -224,6 +224,7 @@ Particles read_grains(hid_t file) {
   for (const HistoryField& h : kHistories) {
     g.*h.member = read_histories(file, std::string("/grains/") + h.group, n);
   }
+  g.wake_all();
   return g;
 }
 

@@ -232,6 +232,7 @@ void write_summary(hid_t observables, const ImpactObservables& o, const RunStati
   write_scalar(g, "ranks", static_cast<std::int64_t>(s.ranks));
   write_number(g, "grain_imbalance", s.grain_imbalance, nullptr);
   write_number(g, "compute_imbalance", s.compute_imbalance, nullptr);
+  write_number(g, "cpu_seconds", s.cpu_seconds, kSecond);
 }
 
 void write_observables(hid_t file, const RunResult& result, const ResultLayout& layout) {

@@ -19,6 +19,7 @@ PreparedBed metadata_of(const PreparedBed& bed) {
   meta.settled_time = bed.settled_time;
   meta.inserted_grains = bed.inserted_grains;
   meta.bed_spec_json = bed.bed_spec_json;
+  meta.grain_youngs_modulus = bed.grain_youngs_modulus;
   return meta;
 }
 

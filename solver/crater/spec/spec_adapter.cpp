@@ -13,6 +13,7 @@
 #include <regex>
 #include <vector>
 
+#include "crater/model/model_reduction.hpp"
 #include "crater/v1/scene.pb.h"
 
 namespace crater {
@@ -205,6 +206,28 @@ void read_stop(const v1::StopCriteria& in, StopCriteria& out) {
   take(in.has_bed_energy_ratio(), in.bed_energy_ratio(), out.bed_energy_ratio);
 }
 
+void read_model(const v1::ModelReduction& in, ModelReduction& out) {
+  take(in.has_stiffness_scale(), in.stiffness_scale(), out.stiffness_scale);
+  const v1::Quiescence& q = in.quiescence();
+  take(q.has_enabled(), q.enabled(), out.quiescence.enabled);
+  take(q.has_speed_fraction(), q.speed_fraction(), out.quiescence.speed_fraction);
+  take(q.has_quiet_steps(), q.quiet_steps(), out.quiescence.quiet_steps);
+  take(q.has_force_fraction(), q.force_fraction(), out.quiescence.force_fraction);
+  const v1::AutoSize& a = in.auto_size();
+  take(a.has_enabled(), a.enabled(), out.auto_size.enabled);
+  take(a.has_diameter_margin(), a.diameter_margin(), out.auto_size.diameter_margin);
+  take(a.has_depth_margin(), a.depth_margin(), out.auto_size.depth_margin);
+  take(a.has_repose_friction(), a.repose_friction(), out.auto_size.repose_friction);
+  take(in.has_error_bound(), in.error_bound(), out.error_bound);
+  // A model chosen by its error bound replaces the knobs: both at once would be ambiguous.
+  const bool knobs = in.has_stiffness_scale() || in.has_quiescence() || in.has_auto_size();
+  if (in.error_bound() > 0.0 && knobs) {
+    fail("model.error_bound",
+         "with error_bound > 0 the model is chosen from the measured catalogue; remove "
+         "model.stiffness_scale, model.quiescence and model.auto_size");
+  }
+}
+
 SceneConfig scene_from_spec(const v1::SceneSpec& spec) {
   SceneConfig config;
   take(spec.has_name(), spec.name(), config.name);
@@ -221,6 +244,7 @@ SceneConfig scene_from_spec(const v1::SceneSpec& spec) {
   read_numerics(spec.numerics(), config.numerics);
   read_outputs(spec.outputs(), config.outputs);
   read_stop(spec.stop(), config.stop);
+  read_model(spec.model(), config.model);
   return config;
 }
 
@@ -287,6 +311,7 @@ SceneConfig scene_from_json(const std::string& json) {
   SceneConfig config = scene_from_spec(parse_spec(json));
   config.spec_json = json;
   validate_scene(config);
+  apply_model_reduction(config);
   return config;
 }
 
@@ -312,6 +337,14 @@ std::string bed_spec_key(const SceneConfig& config) {
   // Printing a fully built message cannot fail.
   (void)pb::util::MessageToJsonString(bed_spec(config), &key, options);
   return key;
+}
+
+double bed_grain_youngs_modulus(const std::string& bed_spec_json) {
+  v1::SceneSpec spec;
+  pb::util::JsonParseOptions options;
+  options.ignore_unknown_fields = true;
+  if (!pb::util::JsonStringToMessage(bed_spec_json, &spec, options).ok()) return 0.0;
+  return spec.materials().grain().youngs_modulus();
 }
 
 std::string bed_spec_hash(const SceneConfig& config) {

@@ -24,6 +24,9 @@ SceneConfig load_scene_file(const std::string& path);
 // outputs and stop criteria are not part of it, so a sweep over h or spin shares one bed.
 std::string bed_spec_key(const SceneConfig& config);
 
+// The grain Young's modulus a bed_spec_key JSON names; 0 when it names none or is not JSON.
+double bed_grain_youngs_modulus(const std::string& bed_spec_json);
+
 // FNV-1a 64 of bed_spec_key, as 16 lowercase hex digits: the prepared-bed identifier.
 std::string bed_spec_hash(const SceneConfig& config);
 

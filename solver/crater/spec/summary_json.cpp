@@ -37,6 +37,21 @@ void fill_statistics(const RunStatistics& in, v1::RunSummary& out) {
   out.set_grain_imbalance(in.grain_imbalance);
   out.set_compute_imbalance(in.compute_imbalance);
   out.set_stop_reason(in.stop_reason);
+  out.set_cpu_seconds(in.cpu_seconds);
+}
+
+void fill_model(const ModelRecord& in, v1::ModelUsed& out) {
+  out.set_stiffness_scale(in.stiffness_scale);
+  out.set_grain_youngs_modulus_pa(in.grain_youngs_modulus);
+  out.set_projectile_youngs_modulus_pa(in.projectile_youngs_modulus);
+  out.set_rayleigh_fraction(in.rayleigh_fraction);
+  out.set_quiescence(in.quiescence);
+  out.set_awake_fraction(in.awake_fraction);
+  out.set_auto_sized(in.auto_sized);
+  out.set_recommended_container_diameter_m(in.recommended_container_diameter);
+  out.set_recommended_bed_depth_m(in.recommended_bed_depth);
+  out.set_chosen_by_error_bound(in.chosen_model);
+  out.set_bed_relaxed_to_model(in.bed_relaxed_to_model);
 }
 
 }  // namespace
@@ -45,6 +60,7 @@ v1::RunSummary summary_message(const RunResult& result) {
   v1::RunSummary summary;
   fill_observables(result.observables, summary);
   fill_statistics(result.statistics, summary);
+  fill_model(result.model, *summary.mutable_model());
   summary.set_packing_fraction(result.packing_fraction);
   summary.set_bed_height_m(result.bed_height);
   summary.set_engine_version(result.engine_version);

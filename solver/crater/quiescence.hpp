@@ -1,0 +1,64 @@
+// Far-field quiescence (issue 6, docs/model.md): most of a bed never moves much during an
+// impact, yet a plain DEM step evaluates every one of its contacts. Here an owned grain that has
+// stayed slow and nearly force-balanced for quiet_steps steps falls asleep: it is held at rest,
+// and its contacts with other sleeping owned grains are no longer evaluated. Their force cannot
+// change while neither grain moves, so each sleeper keeps it as `frozen_force` and its net force
+// stays known exactly: evaluated contacts (with awake grains, ghosts, walls) + frozen ones +
+// gravity.
+//
+// Wake-up rule, checked every step after the forces: a sleeper wakes when
+//   - its net force exceeds force_fraction × m g (a force change reached it through a contact:
+//     this is what carries an impact's load through a dense bed, where grains barely move), or
+//   - a grain of its neighbour list (which reaches a skin beyond contact) moves faster than the
+//     wake speed (a grain is about to arrive), or
+//   - it is in the projectile's list.
+// A woken grain takes its frozen force back at once, so its first kick uses its full force.
+// What is neglected is a force imbalance below force_fraction × m g and partner motion below
+// the wake speed; deploy/bench/model_error.py measures what that costs in δ, D_c, t_c, a_y.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "crater/contact/contact_parameters.hpp"
+#include "crater/forces/contact_forces.hpp"
+#include "crater/neighbor/neighbor_list.hpp"
+#include "crater/particles.hpp"
+
+namespace crater {
+
+struct QuiescenceSettings {
+  bool enabled = false;
+  double speed = 0.0;             // sleep and wake speed (m/s)
+  std::int32_t quiet_steps = 50;  // steps a grain must stay quiet before it sleeps
+  double force_fraction = 0.1;    // sleep below, wake above this × m g of net force
+};
+
+class QuiescenceTracker {
+ public:
+  QuiescenceTracker(const QuiescenceSettings& settings, double gravity);
+
+  // After the forces, before the kick: wakes disturbed sleepers (restoring their full force)
+  // and holds the others at rest (no force, so the integrator leaves them in place).
+  void wake_disturbed(Particles& g, NeighborList& list, const ProjectileNeighbors& near_projectile,
+                      const ContactParameters& p);
+
+  // After the kick: counts the awake grains' quiet steps and puts to sleep those that reached
+  // the limit, freezing their contacts with sleepers. Returns the number of owned grains awake.
+  std::size_t sleep_quiet(Particles& g, NeighborList& list, const ProjectileNeighbors& near_projectile,
+                          const ContactParameters& p);
+
+ private:
+  bool fast(const Particles& g, std::size_t i) const;
+  // Moves the force of each owned pair with a changed member and a sleeping partner into (sign
+  // +1) or out of (sign −1) the sleepers' frozen force.
+  void transfer_frozen_pairs(Particles& g, NeighborList& list, const ContactParameters& p,
+                             double sign) const;
+
+  QuiescenceSettings settings_;
+  double speed_sq_;
+  double force_per_mass_;             // force_fraction × g
+  std::vector<std::uint8_t> changed_;  // woke or fell asleep in this call
+};
+
+}  // namespace crater

@@ -1,0 +1,169 @@
+// Model reductions applied to a spec (issue 6): the crater correlations that size a container,
+// the warning for a container too small for its impact, auto-sizing, the stiffness scale, and
+// the choice of a model from the measured catalogue by an error bound.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "crater/model/auto_sizing.hpp"
+#include "crater/model/crater_correlations.hpp"
+#include "crater/model/model_catalogue.hpp"
+#include "crater/scene_validation.hpp"
+#include "crater/spec/spec_adapter.hpp"
+
+namespace crater {
+namespace {
+
+// The worked values of PHYSICS.md (μ_rep = 0.52, ρ_p = 7865, ρ = 2600, D_p = 15 mm) are printed
+// to 0.1 mm, so they are matched to half of that plus the rounding of H they were made with.
+constexpr double kTableTolerance = 0.06e-3;
+
+ImpactCorrelationInput paper_impact(double drop_height) {
+  ImpactCorrelationInput in;
+  in.projectile_diameter = 0.015;
+  in.projectile_density = 7865;
+  in.grain_density = 2600;
+  in.repose_friction = 0.52;
+  in.drop_height = drop_height;
+  in.impact_speed = std::sqrt(2.0 * 9.81 * drop_height);
+  return in;
+}
+
+TEST(LambertW, InvertsWExpW) {
+  for (double x : {-1.0 / std::numbers::e + 1e-9, -0.3, -0.1, 0.0, 0.5, 1.0, 10.0, 1e3, 1e6}) {
+    const double w = lambert_w0(x);
+    EXPECT_NEAR(w * std::exp(w), x, 1e-6 * (1.0 + std::abs(x))) << "x = " << x;
+    EXPECT_GE(w, -1.0);
+  }
+  EXPECT_NEAR(lambert_w0(std::numbers::e), 1.0, 1e-14);
+  EXPECT_THROW(lambert_w0(-0.5), std::domain_error);
+}
+
+TEST(CraterCorrelations, ReproducePhysicsWorkedValues) {
+  struct Row { double h, dc_uehara, depth_uehara, depth_katsuragi; };
+  for (const Row& row : {Row{0.01, 26.8e-3, 7.9e-3, 11.0e-3}, Row{0.1, 41.4e-3, 14.0e-3, 19.1e-3},
+                         Row{1.0, 71.1e-3, 28.8e-3, 33.0e-3}}) {
+    const ExpectedCrater c = expected_crater(paper_impact(row.h));
+    EXPECT_NEAR(c.depth_katsuragi, row.depth_katsuragi, kTableTolerance) << "h = " << row.h;
+    EXPECT_NEAR(c.depth_uehara, row.depth_uehara, kTableTolerance) << "h = " << row.h;
+    EXPECT_NEAR(c.diameter_uehara, row.dc_uehara, kTableTolerance) << "h = " << row.h;
+  }
+}
+
+// A bed of ~2 mm grains under a 15 mm sphere dropped from 10 cm, in a container of the given
+// diameter holding `count` grains.
+std::string scene_json(double container, int count, const std::string& model) {
+  return R"({"materials": {"grain": {"youngs_modulus": 1e8},
+                           "projectile": {"youngs_modulus": 2e10, "poisson_ratio": 0.3, "density": 7865}},
+             "size_distribution": [{"diameter": 0.002, "count": )" +
+         std::to_string(count) + R"(}],
+             "container": {"diameter": )" + std::to_string(container) + R"(, "height": 0.3},
+             "projectile": {"diameter": 0.015, "drop_height": 0.1})" +
+         (model.empty() ? "" : ", \"model\": " + model) + "}";
+}
+
+bool mentions(const std::vector<std::string>& warnings, const std::string& text) {
+  for (const auto& w : warnings) {
+    if (w.find(text) != std::string::npos) return true;
+  }
+  return false;
+}
+
+TEST(AutoSize, WarnsWhenTheContainerIsNarrowerThanTheCrater) {
+  // D_c (Uehara) is 41.4 mm at h = 0.1 m: 1.5 × D_c = 62 mm is the default advice.
+  const SceneConfig narrow = scene_from_json(scene_json(0.05, 30000, ""));
+  EXPECT_TRUE(mentions(narrow.model.warnings, "container.diameter")) << "a 50 mm container";
+  EXPECT_NEAR(narrow.model.recommended_container_diameter, 1.5 * 41.4e-3, 0.1e-3);
+  const SceneConfig wide = scene_from_json(scene_json(0.09, 60000, ""));
+  EXPECT_FALSE(mentions(wide.model.warnings, "container.diameter")) << "a 90 mm container";
+}
+
+TEST(AutoSize, WarnsWhenTheBedIsShallowerThanTheExpectedDepth) {
+  // 20000 grains of 2 mm fill a 90 mm container to ~17 mm at φ = 0.6: less than δ_Katsuragi
+  // (19.1 mm) + 1 D_p.
+  const SceneConfig shallow = scene_from_json(scene_json(0.09, 20000, ""));
+  EXPECT_NEAR(estimated_bed_depth(shallow), 20000 * std::pow(0.002, 3) / 6 / 0.6 / std::pow(0.045, 2) * 1.0,
+              1e-9);
+  EXPECT_TRUE(mentions(shallow.model.warnings, "deep"));
+  const SceneConfig deep = scene_from_json(scene_json(0.09, 80000, ""));
+  EXPECT_FALSE(mentions(deep.model.warnings, "deep"));
+}
+
+TEST(AutoSize, ResizesContainerAndScalesCountsToTheAdvice) {
+  const SceneConfig sized = scene_from_json(scene_json(0.12, 90000, R"({"auto_size": {"enabled": true}})"));
+  EXPECT_NEAR(sized.container.diameter, sized.model.recommended_container_diameter, 1e-12);
+  EXPECT_NEAR(estimated_bed_depth(sized), sized.model.recommended_bed_depth, 1e-3 * sized.model.recommended_bed_depth);
+  EXPECT_TRUE(sized.model.warnings.empty()) << "a sized container needs no warning";
+  EXPECT_LT(sized.size_distribution[0].count, 90000);
+}
+
+TEST(ModelReduction, StiffnessScaleMultipliesGrainAndProjectileModuli) {
+  const SceneConfig s = scene_from_json(scene_json(0.09, 60000, R"({"stiffness_scale": 0.1})"));
+  EXPECT_DOUBLE_EQ(s.grain_material.youngs_modulus, 1e7);
+  EXPECT_DOUBLE_EQ(s.projectile.material.youngs_modulus, 2e9);
+  EXPECT_DOUBLE_EQ(s.wall_material.youngs_modulus, 2e11) << "the steel wall is not scaled";
+}
+
+TEST(ModelReduction, RefusesOutOfRangeKnobsNamingTheField) {
+  auto refused = [](const std::string& model) {
+    try {
+      scene_from_json(scene_json(0.09, 60000, model));
+    } catch (const SpecError& e) {
+      return e.field();
+    }
+    return std::string("<accepted>");
+  };
+  EXPECT_EQ(refused(R"({"stiffness_scale": 0})"), "model.stiffness_scale");
+  EXPECT_EQ(refused(R"({"stiffness_scale": 2})"), "model.stiffness_scale");
+  EXPECT_EQ(refused(R"({"quiescence": {"enabled": true, "speed_fraction": 0.5}})"),
+            "model.quiescence.speed_fraction");
+  EXPECT_EQ(refused(R"({"quiescence": {"quiet_steps": 1}})"), "model.quiescence.quiet_steps");
+  EXPECT_EQ(refused(R"({"auto_size": {"diameter_margin": 1.0}})"), "model.auto_size.diameter_margin");
+  EXPECT_EQ(refused(R"({"error_bound": 1.5})"), "model.error_bound");
+  EXPECT_EQ(refused(R"({"error_bound": 0.05, "stiffness_scale": 0.1})"), "model.error_bound");
+}
+
+const char* kCatalogue =
+    "name,stiffness_scale,rayleigh_fraction,quiescence_speed_fraction,quiescence_force_fraction,"
+    "auto_size,speedup,err_max\n"
+    "finest,1,0.1,0,0,0,1,0\n"
+    "soft,0.1,0.1,0,0,0,3.1,0.03\n"
+    "softer,0.01,0.1,0,0,0,9.5,0.12\n"
+    "soft-fast,0.1,0.2,0.01,1,0,6.2,0.04\n";
+
+TEST(ModelCatalogue, PicksTheFastestModelWithinTheBound) {
+  const auto models = parse_model_catalogue(kCatalogue);
+  ASSERT_EQ(models.size(), 4u);
+  EXPECT_EQ(cheapest_within(models, 0.05).name, "soft-fast");
+  EXPECT_EQ(cheapest_within(models, 0.035).name, "soft");
+  EXPECT_EQ(cheapest_within(models, 0.2).name, "softer");
+  EXPECT_EQ(cheapest_within(models, 0.01).name, "finest") << "nothing within 1 %: no reduction";
+  EXPECT_DOUBLE_EQ(cheapest_within(models, 0.05).quiescence_speed_fraction, 0.01);
+  EXPECT_DOUBLE_EQ(cheapest_within(models, 0.05).quiescence_force_fraction, 1.0);
+}
+
+TEST(ModelCatalogue, RefusesARowWithMissingCells) {
+  EXPECT_THROW(parse_model_catalogue("name,stiffness_scale,rayleigh_fraction,quiescence_speed_fraction,"
+                                     "quiescence_force_fraction,auto_size,speedup,err_max\nbroken,0.1\n"),
+               std::runtime_error);
+}
+
+TEST(ModelCatalogue, CompiledCatalogueHasTheFinestModel) {
+  ASSERT_FALSE(measured_models().empty());
+  EXPECT_EQ(measured_models().front().name, "finest");
+  EXPECT_EQ(measured_models().front().stiffness_scale, 1.0);
+}
+
+TEST(ModelReduction, ErrorBoundChoosesAndSaysWhich) {
+  const SceneConfig s = scene_from_json(scene_json(0.09, 60000, R"({"error_bound": 0.5})"));
+  const CatalogueModel expected = cheapest_within(measured_models(), 0.5);
+  EXPECT_EQ(s.model.chosen_model, expected.name);
+  EXPECT_DOUBLE_EQ(s.grain_material.youngs_modulus, 1e8 * expected.stiffness_scale);
+  EXPECT_DOUBLE_EQ(s.numerics.rayleigh_fraction, expected.rayleigh_fraction);
+  EXPECT_TRUE(mentions(s.model.warnings, "chose '" + expected.name + "'"));
+}
+
+}  // namespace
+}  // namespace crater
