@@ -1,0 +1,145 @@
+// crater-stability-map: where each time step fails, as a CSV (docs/stability.md).
+//   crater-stability-map [--out FILE.csv] [--diameter D] [--quick]
+// Sweeps the time step (as a fraction of the Rayleigh time T_R of the grain) against the grains'
+// Young's modulus and the impact speed, runs the three probes of crater/analysis/stability_probe
+// at every point through the production engine, and writes one row per point with the class
+// (stable, inaccurate, unstable, too_soft) and what choose_time_step says of the same step.
+// Fractions of T_R and of the Hertz time do not depend on the grain size (both scale with r),
+// so one diameter (default the paper's smallest, 0.6 mm) stands for all. --quick: a coarse grid.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "crater/analysis/stability_probe.hpp"
+#include "crater/time_step.hpp"
+
+namespace {
+
+struct Options {
+  std::string out = "stability_map.csv";
+  double diameter = 6e-4;
+  bool quick = false;
+};
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (flag == "--quick") {
+      o.quick = true;
+    } else if (i + 1 < argc && flag == "--out") {
+      o.out = argv[++i];
+    } else if (i + 1 < argc && flag == "--diameter") {
+      o.diameter = std::stod(argv[++i]);
+    } else {
+      throw std::invalid_argument("unknown option " + flag);
+    }
+  }
+  return o;
+}
+
+// n values from a to b, evenly spaced in log.
+std::vector<double> log_spaced(double a, double b, int n) {
+  std::vector<double> v;
+  for (int k = 0; k < n; ++k) v.push_back(a * std::pow(b / a, k / (n - 1.0)));
+  return v;
+}
+
+struct Grid {
+  std::vector<double> youngs, speeds, fractions;
+};
+
+// Sand's E from 10⁶ to 10⁹ Pa (the paper's 10⁸, the demo scenes' 10⁷); speeds from a gentle
+// touch to beyond a 1 m drop (√(2 g · 1 m) = 4.43 m/s); dt from 0.02 T_R to well past the
+// validator's bound of one T_R, so that the unstable edge is on the map.
+Grid sweep_grid(bool quick) {
+  if (quick) return {{1e6, 1e7, 1e8, 1e9}, {0.1, 4.43}, log_spaced(0.02, 3.0, 7)};
+  return {log_spaced(1e6, 1e9, 13), {0.1, 1.0, 4.43, 10.0}, log_spaced(0.02, 3.0, 25)};
+}
+
+// The part of the engine that stopped a probe, from its NumericalInstability message.
+std::string stopped_by(const crater::StabilityReport& r) {
+  for (const std::string* m : {&r.grains.failure, &r.projectile.failure, &r.pack.failure}) {
+    if (m->empty()) continue;
+    if (m->find("overlap") != std::string::npos) return "overlap";
+    if (m->find("energy") != std::string::npos) return "energy";
+    if (m->find("non-finite") != std::string::npos) return "non_finite";
+    return "other";
+  }
+  return "none";
+}
+
+void write_header(std::ostream& out) {
+  out << "E,v,dt,T_R,T_H,dt_over_TR,dt_over_TH,steps_per_collision,omega_dt,"
+         "restitution_grains,restitution_projectile,restitution_error,energy_drift,"
+         "pack_collisions_per_grain,peak_overlap_ratio,predicted_overlap_ratio,class,"
+         "time_step_check,stopped_by\n";
+}
+
+// Restitutions of collisions that never ended are written as nan.
+void write_row(std::ostream& out, const crater::StabilityPoint& p,
+               const crater::StabilityReport& r) {
+  auto restitution = [](const crater::CollisionMeasurement& m) {
+    return m.separated ? m.restitution : NAN;
+  };
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "%.4g,%.4g,%.6g,%.6g,%.6g,%.5g,%.5g,%.5g,%.5g,%.6g,%.6g,%.4g,%.4g,%.3g,%.4g,%.4g,",
+                p.grain.youngs_modulus, p.speed, p.time_step, r.rayleigh_time, r.hertz_time,
+                p.time_step / r.rayleigh_time, p.time_step / r.hertz_time,
+                r.hertz_time / p.time_step, 2.0 * p.time_step / r.critical_time_step,
+                restitution(r.grains), restitution(r.projectile), r.restitution_error,
+                r.pack.energy_drift, r.pack.collisions_per_grain, r.peak_overlap_ratio,
+                r.predicted_overlap_ratio);
+  out << line << crater::to_string(r.cls) << ',' << crater::to_string(r.verdict) << ','
+      << stopped_by(r) << '\n';
+}
+
+void sweep(const Options& o) {
+  std::ofstream out(o.out);
+  if (!out) throw std::runtime_error("cannot write " + o.out);
+  write_header(out);
+  const Grid grid = sweep_grid(o.quick);
+  const auto start = std::chrono::steady_clock::now();
+  for (double v : grid.speeds) {
+    for (double e : grid.youngs) {
+      crater::StabilityPoint p;
+      p.grain.youngs_modulus = e;
+      p.diameter = o.diameter;
+      p.speed = v;
+      const double t_r = crater::rayleigh_time(0.5 * o.diameter, p.grain);
+      int counts[4] = {0, 0, 0, 0};
+      for (double f : grid.fractions) {
+        p.time_step = f * t_r;
+        const crater::StabilityReport r = crater::probe_stability(p);
+        ++counts[static_cast<int>(r.cls)];
+        write_row(out, p, r);
+      }
+      const double s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::printf(
+          "v = %5.2f m/s  E = %8.3g Pa: %2d stable %2d inaccurate %2d unstable %2d too soft"
+          "  (%.1f s)\n",
+          v, e, counts[0], counts[1], counts[2], counts[3], s);
+      std::fflush(stdout);
+    }
+  }
+  std::printf("wrote %s\n", o.out.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    sweep(parse(argc, argv));
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "crater-stability-map: " << e.what() << "\n";
+    return 1;
+  }
+}
