@@ -113,10 +113,11 @@ void sweep(const Options& o) {
       p.diameter = o.diameter;
       p.speed = v;
       const double t_r = crater::rayleigh_time(0.5 * o.diameter, p.grain);
+      const bool soft = crater::too_soft_for_speed(p);
       int counts[4] = {0, 0, 0, 0};
       for (double f : grid.fractions) {
         p.time_step = f * t_r;
-        const crater::StabilityReport r = crater::probe_stability(p);
+        const crater::StabilityReport r = crater::probe_stability(p, soft);
         ++counts[static_cast<int>(r.cls)];
         write_row(out, p, r);
       }

@@ -114,48 +114,16 @@ void add_verdict(const SceneConfig& scene, double speed, StabilityReport& r) {
   }
 }
 
-// Steps per Hertz time of the reference run that tells a soft contact from a bad step.
-constexpr double kReferenceStepsPerCollision = 100.0;
-
-// Whether the probes also pass the engine's overlap limit at a converged step: then the
-// contact law itself leaves its range at this speed (grains too soft), whatever the step.
-bool overlap_limited_at_converged_step(const SceneConfig& scene, const StabilityPoint& p,
-                                       const StabilityReport& r) {
-  const double limit = scene.numerics.max_overlap_fraction;
-  const double dt = r.hertz_time / kReferenceStepsPerCollision;
-  if (dt >= p.time_step) return true;  // the point's own step is already converged
-  SceneConfig fine = scene;
-  fine.numerics.time_step = dt;
-  for (CollisionTarget t : {CollisionTarget::kGrain, CollisionTarget::kProjectile}) {
-    if (head_on_collision(fine, t, p.speed, dt, kPhases[0]).peak_overlap_ratio > limit) return true;
-  }
-  return p.run_pack &&
-         elastic_pack_energy(fine, p.speed, dt, kPackHertzTimes).peak_overlap_ratio > limit;
-}
-
-bool too_soft(const SceneConfig& scene, const StabilityPoint& p, StabilityReport& r,
-              std::ostringstream& why) {
-  const double limit = scene.numerics.max_overlap_fraction;
-  if (r.predicted_overlap_ratio > limit) {
-    why << "Hertz peak overlap " << r.predicted_overlap_ratio << " r > limit " << limit << " r";
-    return true;
-  }
-  if (r.peak_overlap_ratio > limit && overlap_limited_at_converged_step(scene, p, r)) {
-    why << "overlap limit " << limit << " r reached also at " << kReferenceStepsPerCollision
-        << " steps per collision (several grains load one)";
-    return true;
-  }
-  return false;
-}
-
 // The first rule that applies, in the order of the header's list.
-void classify(const SceneConfig& scene, const StabilityPoint& p, StabilityReport& r) {
+void classify(const SceneConfig& scene, const StabilityPoint& p, bool soft, StabilityReport& r) {
   const double growth = simulation_settings(scene, p.time_step).energy_growth_tolerance;
   const double rebound = std::max(r.grains.restitution, r.projectile.restitution);
   std::ostringstream why;
   r.cls = StabilityClass::kUnstable;
-  if (too_soft(scene, p, r, why)) {
+  if (soft) {
     r.cls = StabilityClass::kTooSoft;
+    why << "grains too soft for " << p.speed << " m/s: overlaps pass "
+        << scene.numerics.max_overlap_fraction << " r at any time step";
   } else if (!r.grains.failure.empty() || !r.projectile.failure.empty() ||
              !r.pack.failure.empty()) {
     why << (!r.grains.failure.empty()       ? r.grains.failure
@@ -179,7 +147,25 @@ void classify(const SceneConfig& scene, const StabilityPoint& p, StabilityReport
 
 }  // namespace
 
-StabilityReport probe_stability(const StabilityPoint& p) {
+bool too_soft_for_speed(const StabilityPoint& point) {
+  StabilityReport scales;
+  add_time_scales(probe_scene(point), point, scales);
+  const double limit = Numerics{}.max_overlap_fraction;
+  if (scales.predicted_overlap_ratio > limit) return true;
+  StabilityPoint fine = point;
+  fine.time_step = scales.hertz_time / kReferenceStepsPerCollision;
+  const SceneConfig scene = probe_scene(fine);
+  for (CollisionTarget t : {CollisionTarget::kGrain, CollisionTarget::kProjectile}) {
+    if (head_on_collision(scene, t, fine.speed, fine.time_step, kPhases[0]).peak_overlap_ratio >
+        limit) {
+      return true;
+    }
+  }
+  return point.run_pack && elastic_pack_energy(scene, fine.speed, fine.time_step, kPackHertzTimes)
+                                   .peak_overlap_ratio > limit;
+}
+
+StabilityReport probe_stability(const StabilityPoint& p, std::optional<bool> too_soft) {
   const SceneConfig scene = probe_scene(p);
   StabilityReport r;
   add_time_scales(scene, p, r);
@@ -191,7 +177,7 @@ StabilityReport probe_stability(const StabilityPoint& p) {
                                  restitution_error(r.projectile, p.restitution));
   r.peak_overlap_ratio = std::max(
       {r.grains.peak_overlap_ratio, r.projectile.peak_overlap_ratio, r.pack.peak_overlap_ratio});
-  classify(scene, p, r);
+  classify(scene, p, too_soft ? *too_soft : too_soft_for_speed(p), r);
   return r;
 }
 

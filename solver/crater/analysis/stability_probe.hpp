@@ -5,9 +5,9 @@
 //   (c) an elastic, frictionless agitated pack for the integrator's energy drift.
 // Classes, in the order they are decided:
 //   too soft    the analytic Hertz peak overlap at this speed is beyond the engine's overlap
-//               limit, or a probe reaches that limit and does so again at a converged step
-//               (100 per Hertz time; in the pack several grains load one): the engine stops such
-//               contacts at any time step (the grains are too soft for the speed);
+//               limit, or the probes pass that limit at a converged step (100 per Hertz time;
+//               in the pack several grains load one): the engine stops such contacts at any
+//               time step, so this is a property of the material and speed, not of the step;
 //   unstable    the engine's blow-up detection stopped a probe, a collision never ended, a
 //               dissipative collision created energy (ε_measured > 1), or the pack's energy grew
 //               by more than the engine's own growth tolerance;
@@ -16,6 +16,7 @@
 //   stable      otherwise.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "crater/analysis/collision_probe.hpp"
@@ -75,6 +76,15 @@ struct StabilityReport {
 // and coefficients (ε for every contact), numerics.time_step = dt, impact speed v.
 SceneConfig probe_scene(const StabilityPoint& point);
 
-StabilityReport probe_stability(const StabilityPoint& point);
+// Steps per Hertz time of the converged reference run of too_soft_for_speed.
+inline constexpr double kReferenceStepsPerCollision = 100.0;
+
+// Whether the grains are too soft for the point's speed (the point's time step is not used).
+bool too_soft_for_speed(const StabilityPoint& point);
+
+// `too_soft`: too_soft_for_speed(point) when the caller has it (a sweep computes it once per
+// stiffness and speed); computed here otherwise.
+StabilityReport probe_stability(const StabilityPoint& point,
+                                std::optional<bool> too_soft = std::nullopt);
 
 }  // namespace crater
