@@ -83,7 +83,12 @@ def solve(solver, spec, out, bed=None, bed_only=False):
     if bed_only:
         cmd += ["--bed-only"]
     with open(out / "log.txt", "w") as log:
-        subprocess.run(cmd, check=True, stdout=log, stderr=subprocess.STDOUT, env=dict(os.environ, **OMPI))
+        done = subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT, env=dict(os.environ, **OMPI))
+    if done.returncode != 0:  # a model can fail (too soft for the speed): recorded, not fatal
+        reason = [line for line in (out / "log.txt").read_text().splitlines() if "crater-solve:" in line]
+        (out / "failed.txt").write_text(reason[-1] if reason else f"exit code {done.returncode}")
+        if bed_only:
+            raise RuntimeError(f"bed preparation failed in {out}")
 
 
 def smoothed_acceleration(result_h5):
@@ -124,12 +129,12 @@ def run_all(args, root, base):
         f.result()
     print(f"beds ready in {out}", flush=True)
     tasks = {}
-    # The costliest first, so that the pool ends together.
-    order = sorted(args.models, key=lambda n: MODELS[n][0] * MODELS[n][1])
+    # The costliest first (steps ∝ √stiffness / rayleigh_fraction), so that the pool ends together.
+    order = sorted(args.models, key=lambda n: -MODELS[n][0] ** 0.5 / MODELS[n][1])
     for name in order:
         for seed in args.seeds:
             run_dir = out / name / f"seed{seed}"
-            if (run_dir / "summary.json").exists():
+            if (run_dir / "summary.json").exists() or (run_dir / "failed.txt").exists():
                 continue
             bed = out / f"bed-seed{seed}{'-auto-size' if MODELS[name][3] else ''}" / "bed.h5"
             tasks[(name, seed)] = pool.submit(solve, solver, model_spec(base, seed, name), run_dir, bed)
@@ -140,14 +145,18 @@ def run_all(args, root, base):
 
 
 def collect(args):
+    """Runs by (model, seed), and the models that failed on some bed with the reason."""
     out = pathlib.Path(args.out)
-    runs = {}
+    runs, failed = {}, {}
     for name in args.models:
         for seed in args.seeds:
             d = out / name / f"seed{seed}"
+            if (d / "failed.txt").exists():
+                failed[name] = (d / "failed.txt").read_text().strip()
+                continue
             s = json.loads((d / "summary.json").read_text())
             runs[(name, seed)] = (s, smoothed_acceleration(d / "result.h5"))
-    return runs
+    return runs, failed
 
 
 def model_rows(args, runs):
@@ -227,7 +236,7 @@ def plot(rows, path, scene_name, seeds):
     fig.savefig(path, dpi=130)
 
 
-def write_outputs(args, rows, base):
+def write_outputs(args, rows, base, failed):
     docs = pathlib.Path(args.docs)
     docs.mkdir(parents=True, exist_ok=True)
     columns = list(rows[0].keys())
@@ -248,6 +257,9 @@ def write_outputs(args, rows, base):
             if r["name"] == "finest":
                 cells.update(speedup=1.0, err_max=0.0)
             w.writerow([f"{cells[k]:.4g}" if isinstance(cells[k], float) else cells[k] for k in catalogue])
+    with open(docs / "model_failures.txt", "w") as f:
+        for name, reason in failed.items():
+            f.write(f"{name}: {reason}\n")
     plot(rows, docs / "pareto.png", base.get("name", "scene").split(":")[0], args.seeds)
 
 
@@ -283,9 +295,15 @@ def main():
     base = json.loads(pathlib.Path(args.scene).read_text())
     if not args.report_only:
         run_all(args, root, base)
-    rows = model_rows(args, collect(args))
+    runs, failed = collect(args)
+    if "finest" in failed:
+        sys.exit(f"the finest model failed: {failed['finest']}")
+    args.models = [m for m in args.models if m not in failed]
+    rows = model_rows(args, runs)
     report(rows)
-    write_outputs(args, rows, base)
+    for name, reason in failed.items():
+        print(f"{name}: FAILED: {reason}")
+    write_outputs(args, rows, base, failed)
 
 
 if __name__ == "__main__":

@@ -12,20 +12,60 @@ bool QuiescenceTracker::fast(const Particles& g, std::size_t i) const {
          g.angular_velocity[i].squaredNorm() * g.radius[i] * g.radius[i] > speed_sq_;
 }
 
-// A pair (i, j) of owned grains where one changed state and the other sleeps (after the change)
-// is evaluated as it stands; both are at rest, so there is no damping and no history increment.
-void QuiescenceTracker::transfer_frozen_pairs(Particles& g, NeighborList& list, const ContactParameters& p,
-                                       double sign) const {
-  const std::size_t n = g.owned();
-  for (std::size_t i = 0; i < n; ++i) {
+void QuiescenceTracker::index(const NeighborList& list, std::size_t owned) {
+  incoming_offset_.assign(owned + 1, 0);
+  ghost_slot_.clear();
+  ghost_row_.clear();
+  if (list.offset.size() != owned + 1) return;
+  for (std::size_t i = 0; i < owned; ++i) {
     for (std::size_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
       const std::uint32_t j = list.partner[k];
-      if (j >= n || !(changed_[i] || changed_[j])) continue;
-      const bool i_counts = g.asleep[i] && (sign > 0 ? g.asleep[j] : changed_[j] && !changed_[i]);
-      const bool j_counts = g.asleep[j] && (sign > 0 ? g.asleep[i] : changed_[i] && !changed_[j]);
-      if (!i_counts && !j_counts) continue;
+      if (j < owned) {
+        ++incoming_offset_[j + 1];
+      } else {
+        ghost_slot_.push_back(k);
+        ghost_row_.push_back(static_cast<std::uint32_t>(i));
+      }
+    }
+  }
+  for (std::size_t j = 0; j < owned; ++j) incoming_offset_[j + 1] += incoming_offset_[j];
+  incoming_slot_.resize(incoming_offset_[owned]);
+  incoming_row_.resize(incoming_offset_[owned]);
+  std::vector<std::size_t> fill(incoming_offset_.begin(), incoming_offset_.end() - 1);
+  for (std::size_t i = 0; i < owned; ++i) {
+    for (std::size_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+      const std::uint32_t j = list.partner[k];
+      if (j >= owned) continue;
+      incoming_slot_[fill[j]] = k;
+      incoming_row_[fill[j]++] = static_cast<std::uint32_t>(i);
+    }
+  }
+}
+
+template <class Visit>
+void QuiescenceTracker::for_each_owned_pair_of(std::size_t c, const NeighborList& list, Visit&& visit) const {
+  const std::size_t n = incoming_offset_.size() - 1;
+  for (std::size_t k = list.offset[c]; k < list.offset[c + 1]; ++k) {
+    if (list.partner[k] < n) visit(c, list.partner[k], k);
+  }
+  for (std::size_t m = incoming_offset_[c]; m < incoming_offset_[c + 1]; ++m) {
+    visit(incoming_row_[m], c, incoming_slot_[m]);
+  }
+}
+
+// A pair (i, j) of owned grains where one changed state and the other sleeps (after the change)
+// is evaluated as it stands; both are at rest, so there is no damping and no history increment.
+// A pair whose grains both changed is handled once, from its row grain.
+void QuiescenceTracker::transfer_frozen_pairs(Particles& g, NeighborList& list, const ContactParameters& p,
+                                              double sign) const {
+  for (const std::size_t c : changed_list_) {
+    for_each_owned_pair_of(c, list, [&](std::size_t i, std::size_t j, std::size_t k) {
+      if (changed_[i] && changed_[j] && c != i) return;
+      const bool i_counts = g.asleep[i] && (sign > 0 ? g.asleep[j] != 0 : changed_[j] && !changed_[i]);
+      const bool j_counts = g.asleep[j] && (sign > 0 ? g.asleep[i] != 0 : changed_[i] && !changed_[j]);
+      if (!i_counts && !j_counts) return;
       const auto out = evaluate_pair_now(g, i, j, p, list.history[k]);
-      if (!out) continue;
+      if (!out) return;
       if (i_counts) {
         g.frozen_force[i] += sign * out->force_on_i;
         g.frozen_torque[i] += sign * out->torque_on_i;
@@ -34,12 +74,29 @@ void QuiescenceTracker::transfer_frozen_pairs(Particles& g, NeighborList& list, 
         g.frozen_force[j] -= sign * out->force_on_i;
         g.frozen_torque[j] += sign * out->torque_on_j;
       }
-    }
+    });
+  }
+}
+
+// Sleepers are at rest, so only awake grains can be fast: their owned sleeping partners wake,
+// and so do sleepers with a fast ghost partner.
+void QuiescenceTracker::mark_near_fast_grains(const Particles& g, const NeighborList& list) {
+  const std::size_t n = g.owned();
+  for (std::size_t c = 0; c < n; ++c) {
+    if (g.asleep[c] || !fast(g, c)) continue;
+    for_each_owned_pair_of(c, list, [&](std::size_t i, std::size_t j, std::size_t) {
+      const std::size_t other = i == c ? j : i;
+      if (g.asleep[other]) changed_[other] = 1;
+    });
+  }
+  for (std::size_t m = 0; m < ghost_slot_.size(); ++m) {
+    const std::uint32_t i = ghost_row_[m];
+    if (g.asleep[i] && fast(g, list.partner[ghost_slot_[m]])) changed_[i] = 1;
   }
 }
 
 void QuiescenceTracker::wake_disturbed(Particles& g, NeighborList& list, const ProjectileNeighbors& near_projectile,
-                                const ContactParameters& p) {
+                                       const ContactParameters& p) {
   const std::size_t n = g.owned();
   changed_.assign(n, 0);
   for (const std::uint32_t i : near_projectile.grains) changed_[i] = g.asleep[i];
@@ -48,19 +105,11 @@ void QuiescenceTracker::wake_disturbed(Particles& g, NeighborList& list, const P
     const double limit = force_per_mass_ * g.mass[i];
     if ((g.force[i] + g.frozen_force[i]).squaredNorm() > limit * limit) changed_[i] = 1;
   }
-  // Sleepers are at rest, so a pair with a fast member has at most one sleeper to wake.
-  for (std::size_t i = 0; i < n; ++i) {
-    const bool i_fast = !g.asleep[i] && fast(g, i);
-    for (std::size_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
-      const std::uint32_t j = list.partner[k];
-      if (g.asleep[i] && fast(g, j)) changed_[i] = 1;
-      if (i_fast && j < n && g.asleep[j]) changed_[j] = 1;
-    }
-  }
-  bool any = false;
+  mark_near_fast_grains(g, list);
+  changed_list_.clear();
   for (std::size_t i = 0; i < n; ++i) {
     if (!changed_[i]) continue;
-    any = true;
+    changed_list_.push_back(i);
     g.asleep[i] = 0;
     g.quiet_steps[i] = 0;
     g.force[i] += g.frozen_force[i];
@@ -69,7 +118,7 @@ void QuiescenceTracker::wake_disturbed(Particles& g, NeighborList& list, const P
     g.frozen_torque[i].setZero();
   }
   // A woken grain's contacts with sleepers are evaluated from the next step on.
-  if (any) transfer_frozen_pairs(g, list, p, -1.0);
+  transfer_frozen_pairs(g, list, p, -1.0);
   for (std::size_t i = 0; i < n; ++i) {
     if (!g.asleep[i]) continue;
     g.force[i].setZero();
@@ -78,12 +127,12 @@ void QuiescenceTracker::wake_disturbed(Particles& g, NeighborList& list, const P
 }
 
 std::size_t QuiescenceTracker::sleep_quiet(Particles& g, NeighborList& list, const ProjectileNeighbors& near_projectile,
-                                    const ContactParameters& p) {
+                                           const ContactParameters& p) {
   const std::size_t n = g.owned();
   changed_.assign(n, 0);
+  changed_list_.clear();
   for (const std::uint32_t i : near_projectile.grains) g.quiet_steps[i] = -1;  // never quiet
   std::size_t awake = 0;
-  bool any = false;
   for (std::size_t i = 0; i < n; ++i) {
     if (g.asleep[i]) continue;
     const double limit = force_per_mass_ * g.mass[i];
@@ -93,8 +142,8 @@ std::size_t QuiescenceTracker::sleep_quiet(Particles& g, NeighborList& list, con
       ++awake;
       continue;
     }
-    any = true;
     changed_[i] = 1;
+    changed_list_.push_back(i);
     g.asleep[i] = 1;
     g.velocity[i].setZero();
     g.angular_velocity[i].setZero();
@@ -102,7 +151,7 @@ std::size_t QuiescenceTracker::sleep_quiet(Particles& g, NeighborList& list, con
     g.torque[i].setZero();
   }
   // Its contacts with sleepers (old or new) are frozen from the next step on.
-  if (any) transfer_frozen_pairs(g, list, p, +1.0);
+  transfer_frozen_pairs(g, list, p, +1.0);
   return awake;
 }
 

@@ -38,6 +38,10 @@ class QuiescenceTracker {
  public:
   QuiescenceTracker(const QuiescenceSettings& settings, double gravity);
 
+  // Indexes the list after each rebuild, so that a grain's pairs are found from either side
+  // (the list stores each pair once) and each step touches only moving or changing grains.
+  void index(const NeighborList& list, std::size_t owned);
+
   // After the forces, before the kick: wakes disturbed sleepers (restoring their full force)
   // and holds the others at rest (no force, so the integrator leaves them in place).
   void wake_disturbed(Particles& g, NeighborList& list, const ProjectileNeighbors& near_projectile,
@@ -50,15 +54,27 @@ class QuiescenceTracker {
 
  private:
   bool fast(const Particles& g, std::size_t i) const;
+  // Calls visit(i, j, k) for every owned pair (slot k of row i) that has grain c in it.
+  template <class Visit>
+  void for_each_owned_pair_of(std::size_t c, const NeighborList& list, Visit&& visit) const;
   // Moves the force of each owned pair with a changed member and a sleeping partner into (sign
   // +1) or out of (sign −1) the sleepers' frozen force.
   void transfer_frozen_pairs(Particles& g, NeighborList& list, const ContactParameters& p,
                              double sign) const;
+  void mark_near_fast_grains(const Particles& g, const NeighborList& list);
 
   QuiescenceSettings settings_;
   double speed_sq_;
-  double force_per_mass_;             // force_fraction × g
+  double force_per_mass_;              // force_fraction × g
   std::vector<std::uint8_t> changed_;  // woke or fell asleep in this call
+  std::vector<std::size_t> changed_list_;
+  // The list seen from the partner's side: slots whose partner is j are
+  // incoming_slot[incoming_offset[j] .. incoming_offset[j+1]), with their rows.
+  std::vector<std::size_t> incoming_offset_;
+  std::vector<std::size_t> incoming_slot_;
+  std::vector<std::uint32_t> incoming_row_;
+  std::vector<std::size_t> ghost_slot_;   // slots whose partner is a ghost
+  std::vector<std::uint32_t> ghost_row_;
 };
 
 }  // namespace crater

@@ -143,6 +143,7 @@ void Simulation::rebuild_lists() {
   }
   projectile_neighbors_.rebuild(grains_, projectile_, projectile_skin());
   wall_neighbors_.rebuild(grains_, walls_, settings_.skin);
+  if (settings_.quiescence.enabled) quiescence_.index(neighbors_, grains_.owned());
 }
 
 // Cell order keeps neighbours close in memory.
