@@ -127,11 +127,11 @@ TEST(ModelReduction, RefusesOutOfRangeKnobsNamingTheField) {
 
 const char* kCatalogue =
     "name,stiffness_scale,rayleigh_fraction,quiescence_speed_fraction,quiescence_force_fraction,"
-    "auto_size,speedup,err_max\n"
-    "finest,1,0.1,0,0,0,1,0\n"
-    "soft,0.1,0.1,0,0,0,3.1,0.03\n"
-    "softer,0.01,0.1,0,0,0,9.5,0.12\n"
-    "soft-fast,0.1,0.2,0.01,1,0,6.2,0.04\n";
+    "auto_size,bed_energy_ratio,speedup,err_max\n"
+    "finest,1,0.1,0,0,0,0,1,0\n"
+    "soft,0.1,0.1,0,0,0,0,3.1,0.03\n"
+    "softer,0.01,0.1,0,0,0,0,9.5,0.12\n"
+    "soft-fast,0.1,0.2,0.01,1,0,0.01,6.2,0.04\n";
 
 TEST(ModelCatalogue, PicksTheFastestModelWithinTheBound) {
   const auto models = parse_model_catalogue(kCatalogue);
@@ -142,11 +142,13 @@ TEST(ModelCatalogue, PicksTheFastestModelWithinTheBound) {
   EXPECT_EQ(cheapest_within(models, 0.01).name, "finest") << "nothing within 1 %: no reduction";
   EXPECT_DOUBLE_EQ(cheapest_within(models, 0.05).quiescence_speed_fraction, 0.01);
   EXPECT_DOUBLE_EQ(cheapest_within(models, 0.05).quiescence_force_fraction, 1.0);
+  EXPECT_DOUBLE_EQ(cheapest_within(models, 0.05).bed_energy_ratio, 0.01);
 }
 
 TEST(ModelCatalogue, RefusesARowWithMissingCells) {
   EXPECT_THROW(parse_model_catalogue("name,stiffness_scale,rayleigh_fraction,quiescence_speed_fraction,"
-                                     "quiescence_force_fraction,auto_size,speedup,err_max\nbroken,0.1\n"),
+                                     "quiescence_force_fraction,auto_size,bed_energy_ratio,speedup,err_max\n"
+                                     "broken,0.1\n"),
                std::runtime_error);
 }
 

@@ -30,7 +30,9 @@ import sys
 
 import numpy as np
 
-# name → (stiffness_scale, rayleigh_fraction, quiescence (None, "default" or "loose"), auto_size)
+# name → (stiffness_scale, rayleigh_fraction, quiescence (None, "default" or "loose"), auto_size);
+# a name ending in "+early-stop" also stops when the bed's kinetic energy is below EARLY_STOP × K_v
+# (the scene's stop.bed_energy_ratio is 1e-3) once the projectile rests.
 MODELS = {
     "finest": (1.0, 0.1, None, False),
     "dt-0.2": (1.0, 0.2, None, False),
@@ -44,7 +46,12 @@ MODELS = {
     "stiffness-0.1+dt-0.2": (0.1, 0.2, None, False),
     "stiffness-0.03": (0.03, 0.1, None, False),
     "stiffness-0.01": (0.01, 0.1, None, False),
+    "early-stop": (1.0, 0.1, None, False),
+    "stiffness-0.3+dt-0.2+early-stop": (0.3, 0.2, None, False),
+    "stiffness-0.1+dt-0.2+early-stop": (0.1, 0.2, None, False),
+    "stiffness-0.1+dt-0.2+quiescence-loose+early-stop": (0.1, 0.2, "loose", False),
 }
+EARLY_STOP = 1e-2
 QUIESCENCE = {"default": {"enabled": True},
               "loose": {"enabled": True, "speed_fraction": 1e-2, "force_fraction": 1.0}}
 # (summary key, label, scale to the printed unit)
@@ -71,6 +78,8 @@ def model_spec(base, seed, name):
     if auto_size:
         model["auto_size"] = {"enabled": True}
     spec["model"] = model
+    if name.endswith("+early-stop") or name == "early-stop":
+        spec.setdefault("stop", {})["bed_energy_ratio"] = EARLY_STOP
     return spec
 
 
@@ -246,14 +255,16 @@ def write_outputs(args, rows, base, failed):
         for r in rows:
             w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
     catalogue = ["name", "stiffness_scale", "rayleigh_fraction", "quiescence_speed_fraction",
-                 "quiescence_force_fraction", "auto_size", "speedup", "err_max", "err_delta_mm", "err_D_c_mm",
+                 "quiescence_force_fraction", "auto_size", "bed_energy_ratio", "speedup", "err_max", "err_delta_mm", "err_D_c_mm",
                  "err_a_peak_g", "err_curve"]
     with open(docs / "model_catalogue.csv", "w", newline="") as f:
         w = csv.writer(f, lineterminator="\n")
         w.writerow(catalogue)
         for r in sorted(rows, key=lambda r: r["name"] != "finest"):
             q = {0: (0.0, 0.0), 1: (1e-3, 0.1), 2: (1e-2, 1.0)}[r["quiescence"]]  # QUIESCENCE's values
-            cells = dict(r, quiescence_speed_fraction=q[0], quiescence_force_fraction=q[1])
+            early = r["name"] == "early-stop" or r["name"].endswith("+early-stop")
+            cells = dict(r, quiescence_speed_fraction=q[0], quiescence_force_fraction=q[1],
+                         bed_energy_ratio=EARLY_STOP if early else 0.0)
             if r["name"] == "finest":
                 cells.update(speedup=1.0, err_max=0.0)
             w.writerow([f"{cells[k]:.4g}" if isinstance(cells[k], float) else cells[k] for k in catalogue])

@@ -28,7 +28,8 @@ std::vector<CatalogueModel> parse_model_catalogue(const std::string& csv) {
   const std::vector<std::string> header = split(line);
   for (std::size_t k = 0; k < header.size(); ++k) column[header[k]] = k;
   for (const char* needed : {"name", "stiffness_scale", "rayleigh_fraction", "quiescence_speed_fraction",
-                             "quiescence_force_fraction", "auto_size", "speedup", "err_max"}) {
+                             "quiescence_force_fraction", "auto_size", "bed_energy_ratio", "speedup",
+                             "err_max"}) {
     if (!column.count(needed)) throw std::runtime_error(std::string("model catalogue: no column ") + needed);
   }
   std::vector<CatalogueModel> models;
@@ -48,6 +49,7 @@ std::vector<CatalogueModel> parse_model_catalogue(const std::string& csv) {
     m.quiescence_speed_fraction = std::stod(at("quiescence_speed_fraction"));
     m.quiescence_force_fraction = std::stod(at("quiescence_force_fraction"));
     m.auto_size = at("auto_size") == "1";
+    m.bed_energy_ratio = std::stod(at("bed_energy_ratio"));
     m.speedup = std::stod(at("speedup"));
     m.error = std::stod(at("err_max"));
     models.push_back(m);

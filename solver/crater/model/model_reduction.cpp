@@ -21,6 +21,7 @@ void choose_from_catalogue(SceneConfig& scene) {
   }
   m.auto_size.enabled = pick.auto_size;
   scene.numerics.rayleigh_fraction = pick.rayleigh_fraction;
+  if (pick.bed_energy_ratio > 0.0) scene.stop.bed_energy_ratio = pick.bed_energy_ratio;
   std::ostringstream note;
   note << "model.error_bound " << m.error_bound << ": chose '" << pick.name << "' (stiffness × "
        << pick.stiffness_scale << ", dt = " << pick.rayleigh_fraction << " T_R, quiescence "
