@@ -80,6 +80,9 @@ Outcome DecideOutcome(const EndedRun& run) {
   if (!run.cancelled_by.empty()) {
     out.state = crater::v1::CANCELLED;
     out.reason = "cancelled by " + run.cancelled_by;
+  } else if (run.status.ended_by_batch_system != crater::v1::JOB_STATE_UNSPECIFIED) {
+    out.state = run.status.ended_by_batch_system;
+    out.reason = run.status.batch_reason;
   } else if (run.status.known && run.status.exit_code == 0 && !run.bed_json.empty()) {
     std::error_code error;
     if (std::filesystem::exists(run.bed_json, error)) {

@@ -1,7 +1,8 @@
 // How a job ended, decided after its solver exited: the solver's own terminal event when it
-// wrote one; otherwise CANCELLED when a cancel was asked for, SUCCEEDED when it exited 0 and
-// left a summary (for a bed preparation: the bed's sidecar; solvers without an event log), or
-// FAILED with the exit code and the last words on its stderr.
+// wrote one; otherwise CANCELLED when a cancel was asked for; the batch system's verdict when
+// it ended the job (a time limit, a node failure, an scancel outside craterd); SUCCEEDED when
+// it exited 0 and left a summary (for a bed preparation: the bed's sidecar; solvers without an
+// event log), or FAILED with the exit code and the last words on its stderr.
 #pragma once
 
 #include <filesystem>

@@ -28,8 +28,8 @@ CREATE TABLE IF NOT EXISTS jobs (
   grains INTEGER NOT NULL DEFAULT 0,
   bed_hash TEXT NOT NULL DEFAULT '',
   last_seq INTEGER NOT NULL DEFAULT 0,
-  process_group INTEGER NOT NULL DEFAULT 0,
-  kind TEXT NOT NULL DEFAULT 'impact'  -- 'impact' or 'bed'
+  kind TEXT NOT NULL DEFAULT 'impact',  -- 'impact' or 'bed'
+  handle TEXT NOT NULL DEFAULT ''  -- the launcher's id of its solver (process group, Slurm job)
 );
 CREATE UNIQUE INDEX IF NOT EXISTS jobs_request ON jobs(owner, request_id) WHERE request_id <> '';
 CREATE INDEX IF NOT EXISTS jobs_owner ON jobs(owner, num);
@@ -41,6 +41,12 @@ constexpr const char* kColumns =
 
 // Data directories of daemons from before the kind column (every job an impact).
 constexpr const char* kAddKind = "ALTER TABLE jobs ADD COLUMN kind TEXT NOT NULL DEFAULT 'impact'";
+
+// Data directories from before the handle column kept a process group number instead (the
+// local launcher's handle, which is that number in decimal).
+constexpr const char* kAddHandle = "ALTER TABLE jobs ADD COLUMN handle TEXT NOT NULL DEFAULT ''";
+constexpr const char* kHandleFromProcessGroup =
+    "UPDATE jobs SET handle = CAST(process_group AS TEXT) WHERE process_group <> 0";
 
 std::string KindName(crater::v1::JobKind kind) { return kind == crater::v1::BED ? "bed" : "impact"; }
 crater::v1::JobKind KindOf(const std::string& name) { return name == "bed" ? crater::v1::BED : crater::v1::IMPACT; }
@@ -137,6 +143,12 @@ JobStore::JobStore(const std::filesystem::path& path) {
   Execute("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
   Execute(kSchema);
   if (!HasColumn("jobs", "kind")) Execute(kAddKind);
+  if (!HasColumn("jobs", "handle")) {
+    Execute("BEGIN IMMEDIATE");
+    Execute(kAddHandle);
+    if (HasColumn("jobs", "process_group")) Execute(kHandleFromProcessGroup);
+    Execute("COMMIT");
+  }
 }
 
 bool JobStore::HasColumn(const std::string& table, const std::string& column) {
@@ -232,10 +244,18 @@ std::vector<Job> JobStore::WithState(JobState state) {
   return jobs;
 }
 
-bool JobStore::MarkRunning(const std::string& id, int process_group) {
+bool JobStore::MarkLaunched(const std::string& id, const std::string& handle) {
   std::lock_guard lock(mutex_);
-  Statement s(db_, "UPDATE jobs SET state = ?, start_ns = ?, process_group = ? WHERE id = ? AND state = ?");
-  s.Bind(std::int64_t{crater::v1::RUNNING}).Bind(NowNs()).Bind(std::int64_t{process_group});
+  Statement s(db_, "UPDATE jobs SET handle = ? WHERE id = ? AND state = ?");
+  s.Bind(handle).Bind(id).Bind(std::int64_t{crater::v1::QUEUED});
+  s.Step();
+  return s.Changes() == 1;
+}
+
+bool JobStore::MarkRunning(const std::string& id, const std::string& handle) {
+  std::lock_guard lock(mutex_);
+  Statement s(db_, "UPDATE jobs SET state = ?, start_ns = ?, handle = ? WHERE id = ? AND state = ?");
+  s.Bind(std::int64_t{crater::v1::RUNNING}).Bind(NowNs()).Bind(handle);
   s.Bind(id).Bind(std::int64_t{crater::v1::QUEUED});
   s.Step();
   return s.Changes() == 1;
@@ -253,11 +273,11 @@ bool JobStore::MarkFinished(const std::string& id, JobState state, const std::st
   return s.Changes() == 1;
 }
 
-int JobStore::ProcessGroup(const std::string& id) {
+std::string JobStore::Handle(const std::string& id) {
   std::lock_guard lock(mutex_);
-  Statement s(db_, "SELECT process_group FROM jobs WHERE id = ?");
+  Statement s(db_, "SELECT handle FROM jobs WHERE id = ?");
   s.Bind(id);
-  return s.Step() ? static_cast<int>(s.Int(0)) : 0;
+  return s.Step() ? s.Text(0) : "";
 }
 
 }  // namespace craterd

@@ -59,13 +59,16 @@ class JobStore {
   // Oldest first: the scheduler's queue and its recovery list.
   std::vector<crater::v1::Job> WithState(crater::v1::JobState state);
 
-  // QUEUED → RUNNING with the solver's process group; false when the job is no longer QUEUED.
-  bool MarkRunning(const std::string& id, int process_group);
+  // A QUEUED job was handed to its launcher, which keeps it waiting (a batch queue): records
+  // the launcher's handle, the job stays QUEUED; false when the job is no longer QUEUED.
+  bool MarkLaunched(const std::string& id, const std::string& handle);
+  // QUEUED → RUNNING with the launcher's handle; false when the job is no longer QUEUED.
+  bool MarkRunning(const std::string& id, const std::string& handle);
   // Ends a job that has not ended yet; false when it already had.
   bool MarkFinished(const std::string& id, crater::v1::JobState state, const std::string& reason,
                     std::uint64_t last_seq);
-  // The process group recorded by MarkRunning (0 when none).
-  int ProcessGroup(const std::string& id);
+  // The handle recorded by MarkLaunched or MarkRunning ("" when none).
+  std::string Handle(const std::string& id);
 
  private:
   void Execute(const char* sql);

@@ -1,11 +1,15 @@
-// How a job's solver is started and stopped. The scheduler sees only this interface, so a
-// batch-scheduler backend (Slurm: sbatch/scancel/squeue) can replace the local one.
+// How a job's solver is started and stopped. The scheduler sees only this interface: the local
+// backend (local_launcher.hpp) runs the solver on this machine, the Slurm one
+// (slurm_launcher.hpp) submits it to a batch queue.
 #pragma once
 
 #include <filesystem>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
+
+#include "crater/v1/events.pb.h"
 
 namespace craterd {
 
@@ -18,21 +22,31 @@ struct LaunchRequest {
   std::filesystem::path stdout_path;  // the solver's stdout and stderr go to files, so that a
   std::filesystem::path stderr_path;  // daemon restart never breaks a running solver's pipes
   bool bed_only = false;              // --bed-only: prepare the bed into the cache, no impact
+  std::string bed_hash;               // its bed, which may already be in the cache ("" unknown)
+  std::int64_t grains = 0;            // its size (an estimate of its run time needs it)
 };
 
 struct ExitStatus {
   bool known = false;  // false for a solver adopted after a daemon restart (not our child)
   int exit_code = -1;  // when it exited
   int signal = 0;      // when a signal ended it
+  // Set when the batch system rather than the solver ended the job: FAILED at a time limit or
+  // a node failure, CANCELLED by someone outside craterd; with why.
+  crater::v1::JobState ended_by_batch_system = crater::v1::JOB_STATE_UNSPECIFIED;
+  std::string batch_reason;
 };
 
 // One running solver (the whole MPI job).
 class SolverProcess {
  public:
   virtual ~SolverProcess() = default;
-  // Id the store keeps to re-attach after a daemon restart (a process group locally).
-  virtual int handle() const = 0;
-  // The exit status once it ended; nullopt while it runs. Never blocks.
+  // Id the store keeps to re-attach after a daemon restart: a process group locally,
+  // "slurm:<job id>" for Slurm.
+  virtual std::string handle() const = 0;
+  // False while a batch queue keeps the job waiting for resources (the job stays QUEUED); a
+  // local solver starts at once. Never blocks.
+  virtual bool Started() = 0;
+  // The exit status once it ended; nullopt while it waits or runs. Never blocks.
   virtual std::optional<ExitStatus> Poll() = 0;
   // Asks every process of the job to stop (SIGTERM), or forces it (SIGKILL).
   virtual void Stop(bool force) = 0;
@@ -43,8 +57,9 @@ class Launcher {
   virtual ~Launcher() = default;
   // Throws std::runtime_error when the solver cannot be started.
   virtual std::unique_ptr<SolverProcess> Launch(const LaunchRequest& request) = 0;
-  // Re-attaches to a solver a previous daemon started; nullptr when it is gone.
-  virtual std::unique_ptr<SolverProcess> Adopt(const LaunchRequest& request, int handle) = 0;
+  // Re-attaches to a solver a previous daemon started; nullptr when it is gone or the handle
+  // is not this backend's.
+  virtual std::unique_ptr<SolverProcess> Adopt(const LaunchRequest& request, const std::string& handle) = 0;
 };
 
 }  // namespace craterd

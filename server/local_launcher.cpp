@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -24,7 +25,8 @@ namespace {
 class ChildGroup : public SolverProcess {
  public:
   explicit ChildGroup(pid_t pid) : pid_(pid) {}
-  int handle() const override { return pid_; }
+  std::string handle() const override { return std::to_string(pid_); }
+  bool Started() override { return true; }
 
   std::optional<ExitStatus> Poll() override {
     if (exit_) return exit_;
@@ -55,7 +57,8 @@ class ChildGroup : public SolverProcess {
 class AdoptedGroup : public SolverProcess {
  public:
   explicit AdoptedGroup(pid_t pgid) : pgid_(pgid) {}
-  int handle() const override { return pgid_; }
+  std::string handle() const override { return std::to_string(pgid_); }
+  bool Started() override { return true; }
 
   std::optional<ExitStatus> Poll() override {
     if (!GroupAlive(pgid_)) return ExitStatus{};
@@ -177,10 +180,13 @@ std::unique_ptr<SolverProcess> LocalLauncher::Launch(const LaunchRequest& reques
   return std::make_unique<ChildGroup>(pid);
 }
 
-std::unique_ptr<SolverProcess> LocalLauncher::Adopt(const LaunchRequest& request, int handle) {
-  if (handle <= 0) return nullptr;
-  if (CommandLine(handle).find(request.job_dir.string()) == std::string::npos) return nullptr;
-  return std::make_unique<AdoptedGroup>(handle);
+std::unique_ptr<SolverProcess> LocalLauncher::Adopt(const LaunchRequest& request, const std::string& handle) {
+  // Our handles are plain process group numbers; anything else is another backend's.
+  pid_t pgid = 0;
+  const auto [end, error] = std::from_chars(handle.data(), handle.data() + handle.size(), pgid);
+  if (error != std::errc() || end != handle.data() + handle.size() || pgid <= 0) return nullptr;
+  if (CommandLine(pgid).find(request.job_dir.string()) == std::string::npos) return nullptr;
+  return std::make_unique<AdoptedGroup>(pgid);
 }
 
 }  // namespace craterd

@@ -21,7 +21,7 @@ class LocalLauncher : public Launcher {
   explicit LocalLauncher(LocalLauncherOptions options) : options_(std::move(options)) {}
 
   std::unique_ptr<SolverProcess> Launch(const LaunchRequest& request) override;
-  std::unique_ptr<SolverProcess> Adopt(const LaunchRequest& request, int handle) override;
+  std::unique_ptr<SolverProcess> Adopt(const LaunchRequest& request, const std::string& handle) override;
 
  private:
   LocalLauncherOptions options_;

@@ -75,14 +75,20 @@ void Scheduler::Run() {
   }
 }
 
-// Jobs the store says are RUNNING belong to solvers a previous daemon started.
+// Jobs the store says are RUNNING, and QUEUED ones a launcher already holds (waiting in a batch
+// queue), belong to solvers a previous daemon started.
 void Scheduler::Recover() {
-  for (const Job& job : store_.WithState(crater::v1::RUNNING)) {
-    const LaunchRequest request = RequestFor(job);
-    if (auto process = launcher_.Adopt(request, store_.ProcessGroup(job.id()))) {
-      running_[job.id()] = RunningFor(job, std::move(process));
-    } else {
-      Settle(job.id(), RunningFor(job, nullptr), ExitStatus{});
+  for (const JobState state : {crater::v1::RUNNING, crater::v1::QUEUED}) {
+    for (const Job& job : store_.WithState(state)) {
+      const std::string handle = store_.Handle(job.id());
+      if (handle.empty()) continue;  // a QUEUED job not handed to a launcher yet
+      auto process = launcher_.Adopt(RequestFor(job), handle);
+      if (process) {
+        running_[job.id()] = RunningFor(job, std::move(process));
+        running_[job.id()].started = state == crater::v1::RUNNING;
+      } else {
+        Settle(job.id(), RunningFor(job, nullptr), ExitStatus{});
+      }
     }
   }
 }
@@ -92,6 +98,10 @@ void Scheduler::ReapEnded() {
   for (auto it = running_.begin(); it != running_.end();) {
     Running& run = it->second;
     if (!run.cancelled_by.empty() && now >= run.kill_at) run.process->Stop(true);
+    if (!run.started && run.process->Started()) {
+      store_.MarkRunning(it->first, run.process->handle());
+      run.started = true;
+    }
     if (const auto status = run.process->Poll()) {
       Settle(it->first, run, *status);
       it = running_.erase(it);
@@ -105,6 +115,7 @@ void Scheduler::StartQueued() {
   if (static_cast<int>(running_.size()) >= options_.max_concurrent_jobs) return;
   for (const Job& job : store_.WithState(crater::v1::QUEUED)) {
     if (static_cast<int>(running_.size()) >= options_.max_concurrent_jobs) break;
+    if (running_.count(job.id())) continue;  // launched, waiting in a batch queue
     if (BedBeingPrepared(job)) continue;  // later jobs may start; this one waits for the bed
     StartJob(job);
   }
@@ -128,8 +139,14 @@ void Scheduler::StartJob(const Job& job) {
     End(job.id(), crater::v1::FAILED, e.what());
     return;
   }
-  store_.MarkRunning(job.id(), process->handle());
-  running_[job.id()] = RunningFor(job, std::move(process));
+  Running run = RunningFor(job, std::move(process));
+  run.started = run.process->Started();
+  if (run.started) {
+    store_.MarkRunning(job.id(), run.process->handle());
+  } else {
+    store_.MarkLaunched(job.id(), run.process->handle());
+  }
+  running_[job.id()] = std::move(run);
 }
 
 Scheduler::Running Scheduler::RunningFor(const Job& job, std::unique_ptr<SolverProcess> process) const {
@@ -166,7 +183,9 @@ LaunchRequest Scheduler::RequestFor(const Job& job) const {
                        options_.bed_cache,
                        layout_.solver_stdout(id),
                        layout_.solver_stderr(id),
-                       job.kind() == crater::v1::BED};
+                       job.kind() == crater::v1::BED,
+                       job.bed_hash(),
+                       job.grains()};
 }
 
 }  // namespace craterd

@@ -1,4 +1,5 @@
-// Runs queued jobs, up to max_concurrent_jobs at a time, oldest first; notices when a solver
+// Runs queued jobs, up to max_concurrent_jobs launched at a time (running, or submitted to a
+// batch queue and waiting there), oldest first; notices when a solver
 // ends and settles the job's final state; cancels. On start it re-attaches to the solvers a
 // previous daemon left running (a daemon restart does not kill them) and settles those that
 // ended meanwhile. On stop it leaves running solvers alone for the next daemon.
@@ -45,8 +46,9 @@ class Scheduler {
   void Stop();
   // A job was queued: start it now if there is room.
   void Wake();
-  // QUEUED: CANCELLED at once. RUNNING: SIGTERM to its process group, SIGKILL after the grace
-  // period; CANCELLED when it has ended.
+  // QUEUED and not launched: CANCELLED at once. Launched (running, or waiting in a batch
+  // queue): the launcher stops it (SIGTERM to its process group, or scancel), forced after the
+  // grace period; CANCELLED when it has ended.
   CancelOutcome Cancel(const std::string& job_id, const std::string& by);
 
  private:
@@ -56,6 +58,7 @@ class Scheduler {
     std::chrono::steady_clock::time_point kill_at;
     std::string bed_hash;  // the prepared bed it uses or prepares ("" when unknown)
     bool bed_only = false;  // a BED job
+    bool started = false;   // RUNNING in the store (false while it waits in a batch queue)
   };
 
   void Run();

@@ -211,8 +211,10 @@ TEST_F(ServiceBedTest, BadBedRequestsGetTheRightStatus) {
   EXPECT_TRUE(Serving());
 }
 
-// A data directory written by a daemon from before job kinds: its jobs table has no kind
-// column. The store adds it, and the old jobs read back as impacts.
+// A data directory written by a daemon from before job kinds and launcher handles: its jobs
+// table has no kind column and a process_group number instead of a handle. The store adds
+// both, the old jobs read back as impacts, and a process group becomes the local launcher's
+// handle.
 TEST_F(ServiceBedTest, OldStoreWithoutKindsStillOpens) {
   {
     sqlite3* db = nullptr;
@@ -225,8 +227,8 @@ CREATE TABLE jobs (
   request_id TEXT NOT NULL DEFAULT '', spec_json TEXT NOT NULL, grains INTEGER NOT NULL DEFAULT 0,
   bed_hash TEXT NOT NULL DEFAULT '', last_seq INTEGER NOT NULL DEFAULT 0,
   process_group INTEGER NOT NULL DEFAULT 0);
-INSERT INTO jobs (id, owner, state, reason, create_ns, finish_ns, spec_json, grains, last_seq)
-  VALUES ('00000000000000aa', 'alice', 4, 'an old failure', 1700000000000000000, 1700000001000000000, '{}', 5, 2);
+INSERT INTO jobs (id, owner, state, reason, create_ns, finish_ns, spec_json, grains, last_seq, process_group)
+  VALUES ('00000000000000aa', 'alice', 4, 'an old failure', 1700000000000000000, 1700000001000000000, '{}', 5, 2, 4242);
 )sql";
     char* error = nullptr;
     EXPECT_EQ(sqlite3_exec(db, sql, nullptr, nullptr, &error), SQLITE_OK) << (error ? error : "");
@@ -239,6 +241,17 @@ INSERT INTO jobs (id, owner, state, reason, create_ns, finish_ns, spec_json, gra
   EXPECT_EQ(old.kind(), crater::v1::IMPACT);
   EXPECT_EQ(old.state(), crater::v1::FAILED);
   EXPECT_EQ(old.reason(), "an old failure");
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((data_dir_ / "jobs.sqlite").c_str(), &db), SQLITE_OK);
+    sqlite3_stmt* select = nullptr;
+    ASSERT_EQ(sqlite3_prepare_v2(db, "SELECT handle FROM jobs WHERE id = '00000000000000aa'", -1, &select, nullptr),
+              SQLITE_OK);
+    ASSERT_EQ(sqlite3_step(select), SQLITE_ROW);
+    EXPECT_STREQ(reinterpret_cast<const char*>(sqlite3_column_text(select, 0)), "4242");
+    sqlite3_finalize(select);
+    sqlite3_close(db);
+  }
   // New jobs of both kinds go into the upgraded table.
   Job bed_job;
   ASSERT_TRUE(Prepare(kAlice, TinySpec(), &bed_job).ok());
