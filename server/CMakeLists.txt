@@ -1,5 +1,6 @@
 # craterd: the gRPC impact service. It never links HDF5 (the parallel build is not
-# thread-safe); result files are streamed as bytes.
+# thread-safe); result files are streamed as bytes. The engine library (no HDF5, no MPI) gives
+# it the solver's own time-step choice for the Slurm backend's time limits.
 find_package(gRPC CONFIG REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(OpenSSL REQUIRED)
@@ -14,11 +15,12 @@ protobuf_generate(TARGET craterd_config_proto LANGUAGE cpp
 target_include_directories(craterd_config_proto SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 add_library(craterd_core STATIC
-  auth.cpp bed_catalog.cpp config.cpp daemon.cpp event_relay.cpp impact_service.cpp job_id.cpp
-  job_outcome.cpp job_store.cpp local_launcher.cpp request_validation.cpp scheduler.cpp sha256.cpp submission_rate.cpp)
+  auth.cpp bed_catalog.cpp config.cpp daemon.cpp event_relay.cpp impact_service.cpp job_cost.cpp
+  job_id.cpp job_outcome.cpp job_store.cpp local_launcher.cpp request_validation.cpp scheduler.cpp
+  sha256.cpp slurm_commands.cpp slurm_launcher.cpp submission_rate.cpp)
 target_include_directories(craterd_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(craterd_core PUBLIC
-  crater_grpc_proto craterd_config_proto crater_spec gRPC::grpc++ gRPC::grpc++_reflection
+  crater_grpc_proto craterd_config_proto crater_spec crater_engine gRPC::grpc++ gRPC::grpc++_reflection
   SQLite::SQLite3 OpenSSL::Crypto)
 target_compile_options(craterd_core PRIVATE ${CRATER_WARNINGS})
 

@@ -31,6 +31,16 @@ std::string Resolve(const std::string& path, const fs::path& base_dir) {
   return (p.is_absolute() ? p : base_dir / p).lexically_normal().string();
 }
 
+void FillSlurmDefaults(crater::server::Config& c, const fs::path& base_dir) {
+  if (c.launcher().empty()) c.set_launcher("local");
+  auto& s = *c.mutable_slurm();
+  if (s.time_limit_minutes() == 0) s.set_time_limit_minutes(60);
+  if (s.max_time_limit_minutes() == 0) s.set_max_time_limit_minutes(24 * 60);
+  if (s.srun_options().empty()) s.add_srun_options("--mpi=pmix");
+  if (s.poll_seconds() == 0) s.set_poll_seconds(1);
+  s.set_bin_dir(Resolve(s.bin_dir(), base_dir));
+}
+
 void FillDefaults(crater::server::Config& c, const fs::path& base_dir, const fs::path& exe_dir) {
   if (c.listen_address().empty()) c.set_listen_address("127.0.0.1:50151");
   if (c.data_dir().empty()) throw ConfigError("data_dir: required");
@@ -51,6 +61,7 @@ void FillDefaults(crater::server::Config& c, const fs::path& base_dir, const fs:
   if (c.default_max_active_jobs() == 0) c.set_default_max_active_jobs(10);
   if (c.default_max_grains_per_job() == 0) c.set_default_max_grains_per_job(2'000'000);
   if (c.default_max_submissions_per_minute() == 0) c.set_default_max_submissions_per_minute(30);
+  FillSlurmDefaults(c, base_dir);
   if (c.has_tls()) {
     c.mutable_tls()->set_cert_file(Resolve(c.tls().cert_file(), base_dir));
     c.mutable_tls()->set_key_file(Resolve(c.tls().key_file(), base_dir));
@@ -92,6 +103,13 @@ void Check(const crater::server::Config& c) {
   Require(c.heartbeat_seconds() > 0, "heartbeat_seconds", "must be positive");
   Require(c.cancel_grace_seconds() > 0, "cancel_grace_seconds", "must be positive");
   Require(c.max_spec_bytes() > 0, "max_spec_bytes", "must be positive");
+  Require(c.launcher() == "local" || c.launcher() == "slurm", "launcher", "must be \"local\" or \"slurm\"");
+  const auto& s = c.slurm();
+  Require(s.time_limit_minutes() > 0, "slurm.time_limit_minutes", "must be positive");
+  Require(s.max_time_limit_minutes() >= s.time_limit_minutes(), "slurm.max_time_limit_minutes",
+          "must be at least slurm.time_limit_minutes");
+  Require(s.particle_steps_per_second() >= 0, "slurm.particle_steps_per_second", "must not be negative");
+  Require(s.poll_seconds() > 0, "slurm.poll_seconds", "must be positive");
   if (c.has_tls()) {
     Require(!c.tls().cert_file().empty(), "tls.cert_file", "required with tls");
     Require(!c.tls().key_file().empty(), "tls.key_file", "required with tls");

@@ -9,6 +9,9 @@
 #include <grpcpp/security/server_credentials.h>
 #include <grpcpp/server_builder.h>
 
+#include "server/local_launcher.hpp"
+#include "server/slurm_launcher.hpp"
+
 namespace craterd {
 namespace {
 
@@ -21,13 +24,33 @@ const crater::server::Config& WithDataDir(const crater::server::Config& config) 
   return config;
 }
 
-LocalLauncherOptions LauncherOptions(const crater::server::Config& c) {
+std::unique_ptr<Launcher> LocalLauncherFor(const crater::server::Config& c) {
   LocalLauncherOptions o;
   o.solver_path = c.solver_path();
   o.mpirun_path = c.mpirun_path();
   o.ranks = c.ranks_per_job();
   o.environment.insert(c.solver_environment().begin(), c.solver_environment().end());
-  return o;
+  return std::make_unique<LocalLauncher>(std::move(o));
+}
+
+std::unique_ptr<Launcher> SlurmLauncherFor(const crater::server::Config& c) {
+  const auto& s = c.slurm();
+  SlurmLauncherOptions o;
+  o.solver_path = c.solver_path();
+  o.ranks = c.ranks_per_job();
+  o.partition = s.partition();
+  o.account = s.account();
+  o.sbatch_options.assign(s.sbatch_options().begin(), s.sbatch_options().end());
+  o.srun_options.assign(s.srun_options().begin(), s.srun_options().end());
+  o.time_limit = TimeLimitPolicy{s.time_limit_minutes(), s.max_time_limit_minutes(), s.particle_steps_per_second()};
+  o.environment.insert(c.solver_environment().begin(), c.solver_environment().end());
+  o.bin_dir = s.bin_dir();
+  o.poll_interval = std::chrono::milliseconds(static_cast<std::int64_t>(s.poll_seconds() * 1000.0));
+  return std::make_unique<SlurmLauncher>(std::move(o));
+}
+
+std::unique_ptr<Launcher> LauncherFor(const crater::server::Config& c) {
+  return c.launcher() == "slurm" ? SlurmLauncherFor(c) : LocalLauncherFor(c);
 }
 
 SchedulerOptions SchedulerOptionsFor(const crater::server::Config& c) {
@@ -59,8 +82,8 @@ Daemon::Daemon(crater::server::Config config)
     : config_(std::move(config)),
       layout_(WithDataDir(config_).data_dir()),
       store_(layout_.store()),
-      launcher_(LauncherOptions(config_)),
-      scheduler_(SchedulerOptionsFor(config_), store_, launcher_, relay_, layout_),
+      launcher_(LauncherFor(config_)),
+      scheduler_(SchedulerOptionsFor(config_), store_, *launcher_, relay_, layout_),
       service_(config_, store_, scheduler_, relay_, layout_) {}
 
 Daemon::~Daemon() { Shutdown(); }

@@ -1,4 +1,4 @@
-// craterd assembled: job store, launcher, event relay, scheduler and the gRPC server (with the
+// craterd assembled: job store, launcher (local or Slurm), event relay, scheduler and the gRPC server (with the
 // health and reflection services). craterd_main.cpp and the service tests both run this.
 #pragma once
 
@@ -11,7 +11,7 @@
 #include "server/event_relay.hpp"
 #include "server/impact_service.hpp"
 #include "server/job_store.hpp"
-#include "server/local_launcher.hpp"
+#include "server/launcher.hpp"
 #include "server/scheduler.hpp"
 
 namespace craterd {
@@ -36,7 +36,7 @@ class Daemon {
   crater::server::Config config_;
   JobLayout layout_;
   JobStore store_;
-  LocalLauncher launcher_;
+  std::unique_ptr<Launcher> launcher_;  // local or Slurm, as the config says
   EventRelay relay_;
   Scheduler scheduler_;
   ImpactServiceImpl service_;
