@@ -3,12 +3,16 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-function(crater_test name)
+function(crater_test_executable name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
   target_compile_options(${name} PRIVATE ${CRATER_WARNINGS})
   target_compile_definitions(${name} PRIVATE
     CRATER_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CRATER_BINARY_DIR="${PROJECT_BINARY_DIR}")
+endfunction()
+
+function(crater_test name)
+  crater_test_executable(${name} ${ARGN})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endfunction()
 
@@ -54,10 +58,19 @@ foreach(script ${CRATER_PY_TESTS})
   crater_py_test(${name})
 endforeach()
 
-# craterd over a loopback port with real crater-solve runs (issue 4).
+# The Slurm backend's parsers, command runner and time limits (no cluster needed).
+crater_test(test_slurm_commands craterd_core)
+
+# craterd over a loopback port with real crater-solve runs (issue 4). Tests with the Slurm
+# launcher (named */slurm) need the cluster of deploy/slurm/start_cluster.sh: they take its
+# lock, one at a time (a 2-rank job fills this 2-core node), and carry the label "slurm".
 file(GLOB CRATER_SERVICE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_service_*.cpp)
 foreach(source ${CRATER_SERVICE_TESTS})
   get_filename_component(name ${source} NAME_WE)
-  crater_test(${name} craterd_core)
+  crater_test_executable(${name} craterd_core)
   add_dependencies(${name} crater-solve craterd)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-*/slurm"
+    PROPERTIES TIMEOUT 900)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "*/slurm"
+    PROPERTIES TIMEOUT 900 RESOURCE_LOCK slurm_cluster LABELS slurm)
 endforeach()

@@ -1,6 +1,9 @@
 // Shared fixture of the craterd service tests: a temporary data directory (real SQLite), a
 // Daemon on 127.0.0.1:0 with real crater-solve runs, and clients that use only the public
-// gRPC API. Included by every tests/test_service_*.cpp.
+// gRPC API. Included by every tests/test_service_*.cpp. LauncherTest runs one test body with
+// each launcher (WithLauncher): "local", and "slurm" against the cluster SLURM_CONF names
+// (deploy/slurm/start_cluster.sh); without one those skip, unless CRATER_REQUIRE_SLURM=1 (CI)
+// makes them fail.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -25,6 +28,7 @@
 #include "server/daemon.hpp"
 #include "crater/spec/event_log.hpp"
 #include "server/sha256.hpp"
+#include "server/slurm_commands.hpp"
 
 namespace service_test {
 
@@ -97,9 +101,11 @@ class ServiceTest : public ::testing::Test {
     fs::remove_all(data_dir_, ignored);
   }
 
-  // The daemon's config: loopback port 0, this test's data directory, the built crater-solve.
+  // The daemon's config: loopback port 0, this test's data directory, the built crater-solve,
+  // this test's launcher (slurm_config: the fields of its slurm block).
   std::string ConfigText(int ranks = 1, int concurrent = 1) const {
     std::ostringstream text;
+    if (launcher_ == "slurm") text << "launcher: \"slurm\"\nslurm { " << slurm_config_ << " }\n";
     text << "listen_address: \"127.0.0.1:0\"\n"
          << "data_dir: \"" << data_dir_.string() << "\"\n"
          << "solver_path: \"" << CRATER_BINARY_DIR << "/solver/crater-solve\"\n"
@@ -201,6 +207,26 @@ class ServiceTest : public ::testing::Test {
 
   fs::path JobDir(const std::string& id) const { return data_dir_ / "jobs" / id; }
 
+  // Waits until the store (which ListJobs filters on) has the job in this state: the scheduler
+  // saw its solver end, which may be a moment after the solver's own terminal event.
+  bool WaitUntilStored(const std::string& id, crater::v1::JobState state,
+                       std::chrono::seconds timeout = std::chrono::seconds(30)) {
+    const auto give_up = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < give_up) {
+      crater::v1::ListJobsRequest list;
+      list.set_state(state);
+      crater::v1::ListJobsResponse listed;
+      if (!stub_->ListJobs(As(kAdmin).get(), list, &listed).ok()) return false;
+      for (const auto& job : listed.jobs()) {
+        if (job.id() == id) return true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    return false;
+  }
+
+  std::string launcher_ = "local";
+  std::string slurm_config_ = "time_limit_minutes: 10";
   fs::path data_dir_;
   std::unique_ptr<craterd::Daemon> daemon_;
   std::shared_ptr<grpc::Channel> channel_;
@@ -217,6 +243,70 @@ inline crater::v1::JobState FinalState(const WatchResult& w) {
   if (w.events.empty() || !w.events.back().has_state()) return crater::v1::JOB_STATE_UNSPECIFIED;
   return w.events.back().state().state();
 }
+
+// Whether a Slurm controller answers (scontrol ping), and why not.
+inline bool SlurmReachable(std::string* why) {
+  const auto r = craterd::RunCommand({"scontrol", "ping"}, std::chrono::seconds(20));
+  if (r.exit_code == 0 && r.out.find("UP") != std::string::npos) return true;
+  *why = r.error.empty() ? r.out + r.err : r.error;
+  return false;
+}
+
+// One Slurm job as squeue shows it (state, and its Slurm id), found by the name craterd gives
+// it; empty when Slurm does not list it (never submitted, or forgotten after MinJobAge).
+struct SlurmJobView {
+  std::string slurm_id;
+  std::string state;
+};
+inline SlurmJobView SlurmJobOf(const std::string& job_id) {
+  const auto r = craterd::RunCommand({"squeue", "--me", "-h", "-t", "all", "-n", "crater-" + job_id, "-o", "%i|%T"},
+                                     std::chrono::seconds(20));
+  const std::string line = r.out.substr(0, r.out.find('\n'));
+  const auto bar = line.find('|');
+  if (r.exit_code != 0 || bar == std::string::npos) return {};
+  return {line.substr(0, bar), line.substr(bar + 1)};
+}
+
+// A value-parameterised service test on top of a fixture (ServiceTest or one derived from it):
+// GetParam() is the launcher.
+template <class Fixture>
+class WithLauncher : public Fixture, public ::testing::WithParamInterface<std::string> {
+ protected:
+  void SetUp() override {
+    Fixture::SetUp();
+    this->launcher_ = GetParam();
+    if (this->launcher_ != "slurm") return;
+    std::string why;
+    if (SlurmReachable(&why)) return;
+    const char* required = std::getenv("CRATER_REQUIRE_SLURM");
+    if (required && std::string(required) == "1") {
+      FAIL() << "CRATER_REQUIRE_SLURM=1 but no Slurm cluster answers: " << why;
+    }
+    GTEST_SKIP() << "no Slurm cluster reachable (scontrol ping: " << why
+                 << "); deploy/slurm/start_cluster.sh starts one, then export SLURM_CONF";
+  }
+
+  void TearDown() override {
+    if (this->launcher_ == "slurm") CancelSlurmJobs();
+    Fixture::TearDown();
+  }
+
+  // Nothing a failed Slurm test submitted may outlive it: its jobs run in this test's data
+  // directory.
+  void CancelSlurmJobs() const {
+    const auto r = craterd::RunCommand({"squeue", "--me", "-h", "-o", "%i|%Z"}, std::chrono::seconds(20));
+    std::istringstream lines(r.out);
+    for (std::string line; std::getline(lines, line);) {
+      const auto bar = line.find('|');
+      if (bar != std::string::npos && line.find(this->data_dir_.string(), bar) != std::string::npos) {
+        craterd::RunCommand({"scancel", "--signal=KILL", "--full", line.substr(0, bar)}, std::chrono::seconds(20));
+      }
+    }
+  }
+};
+
+// "local" and "slurm", named so (a CTest filter puts the Slurm ones on the cluster's lock).
+inline std::string LauncherName(const ::testing::TestParamInfo<std::string>& info) { return info.param; }
 
 
 }  // namespace service_test

@@ -1,15 +1,19 @@
 // craterd over a real loopback port: a Daemon on 127.0.0.1:0 with a temporary data directory
-// (real SQLite), real crater-solve runs (one under mpirun), and clients that use only the
-// public gRPC API.
+// (real SQLite), real crater-solve runs (on 2 ranks under mpirun, or srun in a Slurm job), and
+// clients that use only the public gRPC API.
 #include "service_test_support.hpp"
 
 namespace {
 
 using namespace service_test;
 
-// The whole story of one impact under mpirun on 2 ranks: submit, watch live to the end,
-// resume a watch, fetch the summary and the HDF5 file.
-TEST_F(ServiceTest, SubmitWatchToTheEndAndDownload) {
+// Each test body runs with both launchers.
+using LauncherServiceTest = WithLauncher<ServiceTest>;
+INSTANTIATE_TEST_SUITE_P(Launchers, LauncherServiceTest, ::testing::Values("local", "slurm"), LauncherName);
+
+// The whole story of one impact on 2 ranks (mpirun, or srun in a Slurm job): submit, watch
+// live to the end, resume a watch, fetch the summary and the HDF5 file.
+TEST_P(LauncherServiceTest, SubmitWatchToTheEndAndDownload) {
   StartDaemon(/*ranks=*/2);
   ASSERT_TRUE(Serving());
   Job job;
@@ -108,6 +112,13 @@ TEST_F(ServiceTest, SubmitWatchToTheEndAndDownload) {
   ASSERT_EQ(listed.jobs_size(), 1);
   EXPECT_EQ(listed.jobs(0).id(), job.id());
   EXPECT_TRUE(Serving());
+  if (launcher_ == "slurm") {  // Slurm agrees, and the batch script left the exit code
+    ASSERT_TRUE(WaitUntilStored(job.id(), crater::v1::SUCCEEDED)) << "craterd saw the Slurm job end";
+    const SlurmJobView slurm = SlurmJobOf(job.id());
+    EXPECT_EQ(slurm.state, "COMPLETED") << "Slurm job " << slurm.slurm_id;
+    EXPECT_EQ(ReadText(JobDir(job.id()) / "exit_code"), "0\n");
+    std::printf("Slurm job %s: %s\n", slurm.slurm_id.c_str(), slurm.state.c_str());
+  }
 }
 
 // The same request_id returns the same job; with another spec it is refused.
@@ -137,9 +148,9 @@ TEST_F(ServiceTest, IdempotentSubmit) {
   EXPECT_EQ(FinalState(Watch(kAlice, first.id(), 0)), crater::v1::CANCELLED);
 }
 
-// Cancelling a running MPI job (2 ranks under mpirun) stops its whole process group and ends
-// it CANCELLED.
-TEST_F(ServiceTest, CancelRunningJob) {
+// Cancelling a running MPI job on 2 ranks stops all of it (mpirun's process group, or the
+// Slurm job by scancel) and ends it CANCELLED.
+TEST_P(LauncherServiceTest, CancelRunningJob) {
   StartDaemon(/*ranks=*/2);
   Job job;
   ASSERT_TRUE(Submit(kAlice, TinySpec(), &job).ok());
@@ -156,6 +167,10 @@ TEST_F(ServiceTest, CancelRunningJob) {
   EXPECT_NE(rest.events.back().state().reason().find("alice"), std::string::npos);
   ExpectContiguous(rest.events, until_progress.events.back().seq() + 1);
   EXPECT_EQ(SolverProcesses(JobDir(job.id())), 0) << "the solver is gone";
+  if (launcher_ == "slurm") {
+    const SlurmJobView slurm = SlurmJobOf(job.id());
+    EXPECT_EQ(slurm.state, "CANCELLED") << "Slurm job " << slurm.slurm_id;
+  }
   Job ended;
   ASSERT_TRUE(GetJob(kAlice, job.id(), &ended).ok());
   EXPECT_EQ(ended.state(), crater::v1::CANCELLED);

@@ -130,10 +130,14 @@ std::vector<std::uint64_t> Seqs(const std::vector<JobEvent>& events) {
   return seqs;
 }
 
-// kill -9 of craterd while its solver runs: the solver (own process group) survives, a new
-// craterd on the same data directory re-attaches to it, the job finishes SUCCEEDED, and a
-// watcher resuming from its last seq gets every later event exactly once.
-TEST_F(ServiceFaultTest, SigkilledDaemonRestartsAndReattaches) {
+using LauncherFaultTest = WithLauncher<ServiceFaultTest>;
+INSTANTIATE_TEST_SUITE_P(Launchers, LauncherFaultTest, ::testing::Values("local", "slurm"), LauncherName);
+
+// kill -9 of craterd while its solver runs: the solver (own process group, or a Slurm job)
+// survives, a new craterd on the same data directory re-attaches to it (by process group, or
+// by Slurm job id), the job finishes SUCCEEDED, and a watcher resuming from its last seq gets
+// every later event exactly once.
+TEST_P(LauncherFaultTest, SigkilledDaemonRestartsAndReattaches) {
   const fs::path config = data_dir_ / "craterd.conf";
   {
     std::ofstream file(config);
@@ -157,6 +161,9 @@ TEST_F(ServiceFaultTest, SigkilledDaemonRestartsAndReattaches) {
   EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
   first.reset();
   EXPECT_GT(SolverProcesses(JobDir(job.id())), 0) << "the solver outlives its daemon";
+  if (launcher_ == "slurm") {
+    EXPECT_EQ(SlurmJobOf(job.id()).state, "RUNNING");
+  }
   const auto killed_at = std::chrono::steady_clock::now();
 
   DaemonProcess second(config, data_dir_ / "craterd-2.out");
@@ -206,6 +213,9 @@ TEST_F(ServiceFaultTest, SigkilledDaemonRestartsAndReattaches) {
   EXPECT_EQ(done.state(), crater::v1::SUCCEEDED);
   EXPECT_EQ(done.last_seq(), all.back().seq());
   EXPECT_EQ(SolverProcesses(JobDir(job.id())), 0);
+  if (launcher_ == "slurm") {
+    EXPECT_EQ(SlurmJobOf(job.id()).state, "COMPLETED");
+  }
   crater::v1::RunSummary summary;
   ASSERT_TRUE(Result(job.id(), &summary).ok());
   EXPECT_GT(summary.penetration_depth_m(), 0.0);
