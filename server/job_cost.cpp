@@ -9,18 +9,21 @@
 
 namespace craterd {
 
-std::optional<double> MaxParticleSteps(const std::string& spec_json, bool prepares_bed, bool bed_only) {
+std::optional<double> MaxParticleSteps(const std::string& spec_json, bool prepares_bed,
+                                       bool bed_only) {
   try {
     const crater::SceneConfig scene = crater::scene_from_json(spec_json);
-    const double speed = scene.projectile.impact_speed > 0.0
-                             ? scene.projectile.impact_speed
-                             : std::sqrt(2.0 * scene.numerics.gravity * scene.projectile.drop_height);
+    const double speed =
+        scene.projectile.impact_speed > 0.0
+            ? scene.projectile.impact_speed
+            : std::sqrt(2.0 * scene.numerics.gravity * scene.projectile.drop_height);
     // The solver's own choice, so that the estimate follows any change to it.
     const double dt = crater::choose_time_step(scene, speed).time_step;
     double simulated = bed_only ? 0.0 : scene.stop.max_time;
     if (prepares_bed) simulated += scene.bed.max_settle_time + 2.0 * scene.bed.relax_time;
     double grains = 0;
-    for (const auto& size_class : scene.size_distribution) grains += static_cast<double>(size_class.count);
+    for (const auto& size_class : scene.size_distribution)
+      grains += static_cast<double>(size_class.count);
     if (!(dt > 0.0)) return std::nullopt;
     return grains * simulated / dt;
   } catch (const std::exception&) {  // the solver will report the spec's problem itself

@@ -17,7 +17,8 @@ struct TimeLimitPolicy {
 // Grain-steps the solver runs at most: (max_settle_time + 2 relax_time when it prepares the
 // bed) + stop.max_time, over the time step it will choose, times the grains inserted. nullopt
 // when the spec cannot be read.
-std::optional<double> MaxParticleSteps(const std::string& spec_json, bool prepares_bed, bool bed_only);
+std::optional<double> MaxParticleSteps(const std::string& spec_json, bool prepares_bed,
+                                       bool bed_only);
 
 // default_minutes + the estimate in minutes (rounded up), or default_minutes alone without a
 // throughput or an estimate; at most max_minutes.

@@ -44,7 +44,8 @@ bool Drain(int out_fd, int err_fd, Clock::time_point deadline, CommandResult& re
   int open = 2;
   char buffer[4096];
   while (open > 0) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
     if (left <= 0) return false;
     const int ready = ::poll(fds.data(), fds.size(), static_cast<int>(left));
     if (ready < 0 && errno != EINTR) return false;
@@ -81,8 +82,8 @@ struct Pipe {
   }
 };
 
-pid_t Spawn(std::vector<std::string> args, std::vector<std::string> env, const Pipe& out, const Pipe& err,
-            int* spawn_error) {
+pid_t Spawn(std::vector<std::string> args, std::vector<std::string> env, const Pipe& out,
+            const Pipe& err, int* spawn_error) {
   posix_spawn_file_actions_t actions;
   posix_spawnattr_t attr;
   posix_spawn_file_actions_init(&actions);
@@ -135,7 +136,8 @@ CommandResult RunCommand(const std::vector<std::string>& argv, std::chrono::mill
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
   if (!finished) {
-    result.error = argv.front() + " did not finish within " + std::to_string(timeout.count()) + " ms";
+    result.error =
+        argv.front() + " did not finish within " + std::to_string(timeout.count()) + " ms";
   } else if (WIFEXITED(status)) {
     result.exit_code = WEXITSTATUS(status);
   } else {
@@ -166,8 +168,8 @@ std::map<std::string, QueueEntry> ParseSqueue(const std::string& out) {
       from = b + 1;
     }
     if (!complete) continue;  // not one of our lines (a warning, say)
-    QueueEntry entry{line.substr(bar[0] + 1, bar[1] - bar[0] - 1), line.substr(bar[1] + 1, bar[2] - bar[1] - 1),
-                     line.substr(bar[2] + 1)};
+    QueueEntry entry{line.substr(bar[0] + 1, bar[1] - bar[0] - 1),
+                     line.substr(bar[1] + 1, bar[2] - bar[1] - 1), line.substr(bar[2] + 1)};
     jobs[Trim(line.substr(0, bar[0]))] = std::move(entry);
   }
   return jobs;
@@ -179,9 +181,12 @@ std::map<std::string, std::string> ParseScontrolJob(const std::string& out) {
   std::map<std::string, std::string> fields;
   std::string key;
   std::string::size_type value_begin = 0;
-  for (auto it = std::sregex_iterator(line.begin(), line.end(), kKey); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(line.begin(), line.end(), kKey); it != std::sregex_iterator();
+       ++it) {
     const auto& m = *it;
-    if (!key.empty()) fields[key] = Trim(line.substr(value_begin, static_cast<std::size_t>(m.position(0)) - value_begin));
+    if (!key.empty())
+      fields[key] =
+          Trim(line.substr(value_begin, static_cast<std::size_t>(m.position(0)) - value_begin));
     key = m.str(2);
     value_begin = static_cast<std::size_t>(m.position(0) + m.length(0));
   }
@@ -192,10 +197,11 @@ std::map<std::string, std::string> ParseScontrolJob(const std::string& out) {
 SlurmPhase PhaseOf(const std::string& state) {
   // The first word: squeue and scontrol print "CANCELLED", other tools "CANCELLED by 0".
   const std::string s = state.substr(0, state.find(' '));
-  static const char* const kWaiting[] = {"PENDING", "REQUEUED", "REQUEUE_HOLD", "REQUEUE_FED", "RESV_DEL_HOLD",
-                                         "SPECIAL_EXIT"};
-  static const char* const kEnded[] = {"COMPLETED", "FAILED",    "CANCELLED", "TIMEOUT", "NODE_FAIL",
-                                       "OUT_OF_MEMORY", "BOOT_FAIL", "DEADLINE",  "PREEMPTED", "REVOKED"};
+  static const char* const kWaiting[] = {"PENDING",     "REQUEUED",      "REQUEUE_HOLD",
+                                         "REQUEUE_FED", "RESV_DEL_HOLD", "SPECIAL_EXIT"};
+  static const char* const kEnded[] = {"COMPLETED", "FAILED",        "CANCELLED", "TIMEOUT",
+                                       "NODE_FAIL", "OUT_OF_MEMORY", "BOOT_FAIL", "DEADLINE",
+                                       "PREEMPTED", "REVOKED"};
   for (const char* w : kWaiting) {
     if (s == w) return SlurmPhase::kWaiting;
   }
@@ -207,7 +213,8 @@ SlurmPhase PhaseOf(const std::string& state) {
   return SlurmPhase::kRunning;
 }
 
-ExitStatus EndOf(const std::string& state, const std::string& exit_code, const std::string& time_limit) {
+ExitStatus EndOf(const std::string& state, const std::string& exit_code,
+                 const std::string& time_limit) {
   const std::string s = state.substr(0, state.find(' '));
   ExitStatus end;
   const auto colon = exit_code.find(':');
@@ -225,7 +232,8 @@ ExitStatus EndOf(const std::string& state, const std::string& exit_code, const s
   }
   end.ended_by_batch_system = crater::v1::FAILED;
   if (s == "TIMEOUT") {
-    end.batch_reason = "time limit" + (time_limit.empty() ? "" : " of " + time_limit) + " reached (Slurm TIMEOUT)";
+    end.batch_reason =
+        "time limit" + (time_limit.empty() ? "" : " of " + time_limit) + " reached (Slurm TIMEOUT)";
   } else if (s == "NODE_FAIL") {
     end.batch_reason = "a node of the job failed (Slurm NODE_FAIL)";
   } else if (s == "OUT_OF_MEMORY") {

@@ -51,6 +51,7 @@ SlurmPhase PhaseOf(const std::string& state);
 // limit ("HH:MM:SS" as scontrol shows it), mapped to ours: COMPLETED/FAILED by the exit code
 // (job_outcome decides), TIMEOUT → FAILED "time limit", NODE_FAIL / OUT_OF_MEMORY / BOOT_FAIL /
 // DEADLINE / PREEMPTED → FAILED with the reason, CANCELLED → CANCELLED.
-ExitStatus EndOf(const std::string& state, const std::string& exit_code, const std::string& time_limit);
+ExitStatus EndOf(const std::string& state, const std::string& exit_code,
+                 const std::string& time_limit);
 
 }  // namespace craterd

@@ -34,8 +34,11 @@ class SlurmQueue {
   };
 
   SlurmQueue(const SlurmLauncherOptions& o, std::string squeue, std::string scontrol)
-      : interval_(o.poll_interval), timeout_(o.command_timeout), squeue_(std::move(squeue)),
-        scontrol_(std::move(scontrol)), thread_([this] { Run(); }) {}
+      : interval_(o.poll_interval),
+        timeout_(o.command_timeout),
+        squeue_(std::move(squeue)),
+        scontrol_(std::move(scontrol)),
+        thread_([this] { Run(); }) {}
   ~SlurmQueue() { Shutdown(); }
   SlurmQueue(const SlurmQueue&) = delete;
   SlurmQueue& operator=(const SlurmQueue&) = delete;
@@ -93,7 +96,8 @@ class SlurmQueue {
 
   void Refresh(std::map<std::string, Job>& watched) const {
     const auto taken_at = Clock::now();
-    const CommandResult r = RunCommand({squeue_, "--me", "-h", "-t", "all", "-o", kSqueueFormat}, timeout_);
+    const CommandResult r =
+        RunCommand({squeue_, "--me", "-h", "-t", "all", "-o", kSqueueFormat}, timeout_);
     if (r.exit_code != 0) return;  // slurmctld busy or restarting: the next round asks again
     const auto queue = ParseSqueue(r.out);
     for (auto& [id, job] : watched) {
@@ -135,7 +139,8 @@ class SlurmQueue {
     }
     ExitStatus unseen;
     unseen.ended_by_batch_system = crater::v1::FAILED;
-    unseen.batch_reason = "the Slurm job ended unseen: Slurm no longer knows it and it left no exit code";
+    unseen.batch_reason =
+        "the Slurm job ended unseen: Slurm no longer knows it and it left no exit code";
     job.view.end = WithExitCodeFile(job.dir, unseen);
     job.view.started = true;
   }
@@ -145,7 +150,8 @@ class SlurmQueue {
   std::optional<std::map<std::string, std::string>> ShowJob(const std::string& id) const {
     const CommandResult r = RunCommand({scontrol_, "-o", "show", "job", id}, timeout_);
     if (r.exit_code == 0) return ParseScontrolJob(r.out);
-    if (r.err.find("Invalid job id") != std::string::npos) return std::map<std::string, std::string>{};
+    if (r.err.find("Invalid job id") != std::string::npos)
+      return std::map<std::string, std::string>{};
     return std::nullopt;
   }
 
@@ -178,7 +184,10 @@ class SlurmJob : public SolverProcess {
  public:
   SlurmJob(std::shared_ptr<SlurmQueue> queue, std::string slurm_id, std::string scancel,
            std::chrono::milliseconds timeout)
-      : queue_(std::move(queue)), id_(std::move(slurm_id)), scancel_(std::move(scancel)), timeout_(timeout) {}
+      : queue_(std::move(queue)),
+        id_(std::move(slurm_id)),
+        scancel_(std::move(scancel)),
+        timeout_(timeout) {}
   ~SlurmJob() override { queue_->Forget(id_); }
   SlurmJob(const SlurmJob&) = delete;
   SlurmJob& operator=(const SlurmJob&) = delete;
@@ -236,25 +245,27 @@ std::string SlurmLauncher::Tool(const std::string& name) const {
   return options_.bin_dir.empty() ? name : (fs::path(options_.bin_dir) / name).string();
 }
 
-std::vector<std::string> SlurmLauncher::SbatchArguments(const LaunchRequest& r, int time_limit_minutes) const {
+std::vector<std::string> SlurmLauncher::SbatchArguments(const LaunchRequest& r,
+                                                        int time_limit_minutes) const {
   const SlurmLauncherOptions& o = options_;
-  std::vector<std::string> args{Tool("sbatch"),
-                                "--parsable",
-                                "--job-name=" + JobName(r),
-                                "--chdir=" + r.job_dir.string(),
-                                "--ntasks=" + std::to_string(o.ranks),
-                                "--time=" + std::to_string(time_limit_minutes),
-                                "--no-requeue",  // a rerun would append a second run to the event log
-                                "--open-mode=append",
-                                "--output=" + r.stdout_path.string(),
-                                "--error=" + r.stderr_path.string()};
+  std::vector<std::string> args{
+      Tool("sbatch"),
+      "--parsable",
+      "--job-name=" + JobName(r),
+      "--chdir=" + r.job_dir.string(),
+      "--ntasks=" + std::to_string(o.ranks),
+      "--time=" + std::to_string(time_limit_minutes),
+      "--no-requeue",  // a rerun would append a second run to the event log
+      "--open-mode=append",
+      "--output=" + r.stdout_path.string(),
+      "--error=" + r.stderr_path.string()};
   if (!o.partition.empty()) args.push_back("--partition=" + o.partition);
   if (!o.account.empty()) args.push_back("--account=" + o.account);
   args.insert(args.end(), o.sbatch_options.begin(), o.sbatch_options.end());
   args.push_back((r.job_dir / kBatchScript).string());
   args.insert(args.end(), o.srun_options.begin(), o.srun_options.end());
-  args.insert(args.end(), {o.solver_path, "--spec", r.spec.string(), "--out", r.job_dir.string(), "--events",
-                           r.events.string(), "--bed-cache", r.bed_cache.string()});
+  args.insert(args.end(), {o.solver_path, "--spec", r.spec.string(), "--out", r.job_dir.string(),
+                           "--events", r.events.string(), "--bed-cache", r.bed_cache.string()});
   if (r.bed_only) args.emplace_back("--bed-only");
   return args;
 }
@@ -263,10 +274,12 @@ std::unique_ptr<SolverProcess> SlurmLauncher::Launch(const LaunchRequest& r) {
   WriteScript(r.job_dir / kBatchScript);
   std::error_code ignored;
   fs::remove(r.job_dir / kExitCodeFile, ignored);
-  const bool prepares_bed = r.bed_hash.empty() || !fs::exists(r.bed_cache / (r.bed_hash + ".h5"), ignored);
-  const int minutes =
-      TimeLimitMinutes(options_.time_limit, MaxParticleSteps(ReadText(r.spec), prepares_bed, r.bed_only));
-  const CommandResult result = RunCommand(SbatchArguments(r, minutes), options_.command_timeout, options_.environment);
+  const bool prepares_bed =
+      r.bed_hash.empty() || !fs::exists(r.bed_cache / (r.bed_hash + ".h5"), ignored);
+  const int minutes = TimeLimitMinutes(
+      options_.time_limit, MaxParticleSteps(ReadText(r.spec), prepares_bed, r.bed_only));
+  const CommandResult result =
+      RunCommand(SbatchArguments(r, minutes), options_.command_timeout, options_.environment);
   if (result.exit_code != 0) {
     throw std::runtime_error("sbatch refused the job: " +
                              (result.error.empty() ? FirstLine(result.err) : result.error));
@@ -277,7 +290,8 @@ std::unique_ptr<SolverProcess> SlurmLauncher::Launch(const LaunchRequest& r) {
   return std::make_unique<SlurmJob>(queue_, *id, Tool("scancel"), options_.command_timeout);
 }
 
-std::unique_ptr<SolverProcess> SlurmLauncher::Adopt(const LaunchRequest& r, const std::string& handle) {
+std::unique_ptr<SolverProcess> SlurmLauncher::Adopt(const LaunchRequest& r,
+                                                    const std::string& handle) {
   const std::string prefix = "slurm:";
   if (handle.rfind(prefix, 0) != 0) return nullptr;
   const std::string id = handle.substr(prefix.size());

@@ -32,7 +32,7 @@ struct SlurmLauncherOptions {
   std::vector<std::string> srun_options{"--mpi=pmix"};
   TimeLimitPolicy time_limit;
   std::map<std::string, std::string> environment;  // for sbatch, which passes it to the job
-  std::string bin_dir;  // of sbatch & co; "" = on PATH
+  std::string bin_dir;                             // of sbatch & co; "" = on PATH
   std::chrono::milliseconds poll_interval{1000};
   std::chrono::milliseconds command_timeout{30'000};
 };
@@ -53,10 +53,12 @@ class SlurmLauncher : public Launcher {
   // Submits with sbatch; throws std::runtime_error with sbatch's message when it refuses.
   std::unique_ptr<SolverProcess> Launch(const LaunchRequest& request) override;
   // Handles are "slurm:<job id>".
-  std::unique_ptr<SolverProcess> Adopt(const LaunchRequest& request, const std::string& handle) override;
+  std::unique_ptr<SolverProcess> Adopt(const LaunchRequest& request,
+                                       const std::string& handle) override;
 
   // The sbatch arguments of a job (tested; Launch runs them).
-  std::vector<std::string> SbatchArguments(const LaunchRequest& request, int time_limit_minutes) const;
+  std::vector<std::string> SbatchArguments(const LaunchRequest& request,
+                                           int time_limit_minutes) const;
 
  private:
   std::string Tool(const std::string& name) const;

@@ -26,7 +26,8 @@ TEST_P(SlurmServiceTest, JobOverItsTimeLimitFailsWithTheReason) {
   ASSERT_TRUE(Submit(kAlice, EndlessSpec(), &job).ok());
   const auto start = std::chrono::steady_clock::now();
   const WatchResult watch = Watch(kAlice, job.id(), 0);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_TRUE(watch.status.ok()) << watch.status.error_message();
   ASSERT_EQ(FinalState(watch), crater::v1::FAILED) << watch.events.back().DebugString();
   const std::string reason = watch.events.back().state().reason();
@@ -46,9 +47,10 @@ TEST_P(SlurmServiceTest, JobOverItsTimeLimitFailsWithTheReason) {
   crater::v1::GetResultRequest request;
   request.set_job_id(job.id());
   crater::v1::RunSummary summary;
-  EXPECT_EQ(stub_->GetResult(As(kAlice).get(), request, &summary).error_code(), StatusCode::FAILED_PRECONDITION);
-  std::printf("Slurm job %s: %s after %.1f s; craterd: FAILED \"%s\"\n", slurm.slurm_id.c_str(), slurm.state.c_str(),
-              seconds, reason.c_str());
+  EXPECT_EQ(stub_->GetResult(As(kAlice).get(), request, &summary).error_code(),
+            StatusCode::FAILED_PRECONDITION);
+  std::printf("Slurm job %s: %s after %.1f s; craterd: FAILED \"%s\"\n", slurm.slurm_id.c_str(),
+              slurm.state.c_str(), seconds, reason.c_str());
 }
 
 // While Slurm keeps a job PENDING (the node is taken by another job) craterd says QUEUED;
@@ -57,8 +59,8 @@ TEST_P(SlurmServiceTest, JobWaitingInSlurmIsQueuedAndCancels) {
   StartDaemon(/*ranks=*/2);
   // Every CPU of the cluster's partition, held by a job outside craterd.
   const auto blocker = craterd::RunCommand(
-      {"sbatch", "--parsable", "--job-name=crater-test-blocker", "--exclusive", "--chdir=" + data_dir_.string(),
-       "--output=/dev/null", "--wrap=sleep 120"},
+      {"sbatch", "--parsable", "--job-name=crater-test-blocker", "--exclusive",
+       "--chdir=" + data_dir_.string(), "--output=/dev/null", "--wrap=sleep 120"},
       std::chrono::seconds(20));
   ASSERT_EQ(blocker.exit_code, 0) << blocker.err << blocker.error;
   const std::string blocker_id = *craterd::ParseSbatchJobId(blocker.out);
@@ -82,7 +84,8 @@ TEST_P(SlurmServiceTest, JobWaitingInSlurmIsQueuedAndCancels) {
   ASSERT_EQ(FinalState(watch), crater::v1::CANCELLED);
   EXPECT_NE(watch.events.back().state().reason().find("alice"), std::string::npos);
   for (const auto& e : watch.events) {
-    EXPECT_FALSE(e.has_state() && e.state().state() == crater::v1::RUNNING) << "the solver never started";
+    EXPECT_FALSE(e.has_state() && e.state().state() == crater::v1::RUNNING)
+        << "the solver never started";
   }
   EXPECT_EQ(SlurmJobOf(job.id()).state, "CANCELLED");
   Job ended;

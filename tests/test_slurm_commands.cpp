@@ -28,13 +28,17 @@ constexpr const char* kSqueue = R"(1|FAILED|NonZeroExitCode|crater-t1
 )";
 
 // scontrol -o show job ID of a job whose tasks exited 3 (its Command holds spaces, ';' and '$').
-constexpr const char* kFailed = R"(JobId=1 JobName=crater-t1 UserId=root(0) GroupId=root(0) MCS_label=N/A Priority=4294901759 Nice=0 Account=(null) QOS=(null) JobState=FAILED Reason=NonZeroExitCode Dependency=(null) Requeue=0 Restarts=0 BatchFlag=1 Reboot=0 ExitCode=3:0 RunTime=00:00:01 TimeLimit=00:01:00 TimeMin=N/A SubmitTime=2026-12-12T13:42:33 EligibleTime=2026-12-12T13:42:33 AccrueTime=2026-12-12T13:42:33 StartTime=2026-12-12T13:42:33 EndTime=2026-12-12T13:42:34 Deadline=N/A SuspendTime=None SecsPreSuspend=0 LastSchedEval=2026-12-12T13:42:33 Scheduler=Main Partition=crater AllocNode:Sid=localhost:14654 ReqNodeList=(null) ExcNodeList=(null) NodeList=vm BatchHost=vm NumNodes=1 NumCPUs=2 NumTasks=2 CPUs/Task=1 ReqB:S:C:T=0:0:*:* TRES=cpu=2,node=1,billing=2 Socks/Node=* NtasksPerN:B:S:C=0:0:*:* CoreSpec=* MinCPUsNode=1 MinMemoryNode=0 MinTmpDiskNode=0 Features=(null) DelayBoot=00:00:00 OverSubscribe=OK Contiguous=0 Licenses=(null) Network=(null) Command=/tmp/sl-try/s.sh -- sh -c echo hi $SLURM_PROCID; exit 3 WorkDir=/tmp/sl-try StdErr=/tmp/sl-try/err StdIn=/dev/null StdOut=/tmp/sl-try/out Power= 
+constexpr const char* kFailed =
+    R"(JobId=1 JobName=crater-t1 UserId=root(0) GroupId=root(0) MCS_label=N/A Priority=4294901759 Nice=0 Account=(null) QOS=(null) JobState=FAILED Reason=NonZeroExitCode Dependency=(null) Requeue=0 Restarts=0 BatchFlag=1 Reboot=0 ExitCode=3:0 RunTime=00:00:01 TimeLimit=00:01:00 TimeMin=N/A SubmitTime=2026-12-12T13:42:33 EligibleTime=2026-12-12T13:42:33 AccrueTime=2026-12-12T13:42:33 StartTime=2026-12-12T13:42:33 EndTime=2026-12-12T13:42:34 Deadline=N/A SuspendTime=None SecsPreSuspend=0 LastSchedEval=2026-12-12T13:42:33 Scheduler=Main Partition=crater AllocNode:Sid=localhost:14654 ReqNodeList=(null) ExcNodeList=(null) NodeList=vm BatchHost=vm NumNodes=1 NumCPUs=2 NumTasks=2 CPUs/Task=1 ReqB:S:C:T=0:0:*:* TRES=cpu=2,node=1,billing=2 Socks/Node=* NtasksPerN:B:S:C=0:0:*:* CoreSpec=* MinCPUsNode=1 MinMemoryNode=0 MinTmpDiskNode=0 Features=(null) DelayBoot=00:00:00 OverSubscribe=OK Contiguous=0 Licenses=(null) Network=(null) Command=/tmp/sl-try/s.sh -- sh -c echo hi $SLURM_PROCID; exit 3 WorkDir=/tmp/sl-try StdErr=/tmp/sl-try/err StdIn=/dev/null StdOut=/tmp/sl-try/out Power= 
 )";
-constexpr const char* kPending = R"(JobId=3 JobName=crater-t3 UserId=root(0) GroupId=root(0) MCS_label=N/A Priority=4294901757 Nice=0 Account=(null) QOS=(null) JobState=PENDING Reason=Resources Dependency=(null) Requeue=1 Restarts=0 BatchFlag=1 Reboot=0 ExitCode=0:0 RunTime=00:00:00 TimeLimit=00:01:00 TimeMin=N/A SubmitTime=2026-12-12T13:42:41 EligibleTime=2026-12-12T13:42:41 AccrueTime=2026-12-12T13:42:41 StartTime=Unknown EndTime=Unknown Deadline=N/A SuspendTime=None SecsPreSuspend=0 LastSchedEval=2026-12-12T13:42:41 Scheduler=Main Partition=crater AllocNode:Sid=localhost:14654 ReqNodeList=(null) ExcNodeList=(null) NodeList= NumNodes=1 NumCPUs=2 NumTasks=2 CPUs/Task=1 ReqB:S:C:T=0:0:*:* TRES=cpu=2,mem=21694M,node=1,billing=2 Socks/Node=* NtasksPerN:B:S:C=0:0:*:* CoreSpec=* MinCPUsNode=1 MinMemoryNode=0 MinTmpDiskNode=0 Features=(null) DelayBoot=00:00:00 OverSubscribe=OK Contiguous=0 Licenses=(null) Network=(null) Command=/tmp/sl-try/s.sh sleep 1 WorkDir=/tmp/sl-try StdErr=/tmp/sl-try/out3 StdIn=/dev/null StdOut=/tmp/sl-try/out3 Power= 
+constexpr const char* kPending =
+    R"(JobId=3 JobName=crater-t3 UserId=root(0) GroupId=root(0) MCS_label=N/A Priority=4294901757 Nice=0 Account=(null) QOS=(null) JobState=PENDING Reason=Resources Dependency=(null) Requeue=1 Restarts=0 BatchFlag=1 Reboot=0 ExitCode=0:0 RunTime=00:00:00 TimeLimit=00:01:00 TimeMin=N/A SubmitTime=2026-12-12T13:42:41 EligibleTime=2026-12-12T13:42:41 AccrueTime=2026-12-12T13:42:41 StartTime=Unknown EndTime=Unknown Deadline=N/A SuspendTime=None SecsPreSuspend=0 LastSchedEval=2026-12-12T13:42:41 Scheduler=Main Partition=crater AllocNode:Sid=localhost:14654 ReqNodeList=(null) ExcNodeList=(null) NodeList= NumNodes=1 NumCPUs=2 NumTasks=2 CPUs/Task=1 ReqB:S:C:T=0:0:*:* TRES=cpu=2,mem=21694M,node=1,billing=2 Socks/Node=* NtasksPerN:B:S:C=0:0:*:* CoreSpec=* MinCPUsNode=1 MinMemoryNode=0 MinTmpDiskNode=0 Features=(null) DelayBoot=00:00:00 OverSubscribe=OK Contiguous=0 Licenses=(null) Network=(null) Command=/tmp/sl-try/s.sh sleep 1 WorkDir=/tmp/sl-try StdErr=/tmp/sl-try/out3 StdIn=/dev/null StdOut=/tmp/sl-try/out3 Power= 
 )";
-constexpr const char* kTimeout = R"(JobId=5 JobName=crater-t5 UserId=root(0) GroupId=root(0) MCS_label=N/A Priority=4294901755 Nice=0 Account=(null) QOS=(null) JobState=TIMEOUT Reason=TimeLimit Dependency=(null) Requeue=1 Restarts=0 BatchFlag=1 Reboot=0 ExitCode=0:15 RunTime=00:01:05 TimeLimit=00:01:00 TimeMin=N/A SubmitTime=2026-12-12T13:47:24 EligibleTime=2026-12-12T13:47:24 AccrueTime=2026-12-12T13:47:24 StartTime=2026-12-12T13:47:24 EndTime=2026-12-12T13:48:29 Deadline=N/A SuspendTime=None SecsPreSuspend=0 LastSchedEval=2026-12-12T13:47:24 Scheduler=Backfill Partition=crater AllocNode:Sid=localhost:14654 ReqNodeList=(null) ExcNodeList=(null) NodeList=vm BatchHost=vm NumNodes=1 NumCPUs=1 NumTasks=1 CPUs/Task=1 ReqB:S:C:T=0:0:*:* TRES=cpu=1,node=1,billing=1 Socks/Node=* NtasksPerN:B:S:C=0:0:*:* CoreSpec=* MinCPUsNode=1 MinMemoryNode=0 MinTmpDiskNode=0 Features=(null) DelayBoot=00:00:00 OverSubscribe=OK Contiguous=0 Licenses=(null) Network=(null) Command=/tmp/sl-try/s.sh sleep 300 WorkDir=/tmp/sl-try StdErr=/tmp/sl-try/out5 StdIn=/dev/null StdOut=/tmp/sl-try/out5 Power= 
+constexpr const char* kTimeout =
+    R"(JobId=5 JobName=crater-t5 UserId=root(0) GroupId=root(0) MCS_label=N/A Priority=4294901755 Nice=0 Account=(null) QOS=(null) JobState=TIMEOUT Reason=TimeLimit Dependency=(null) Requeue=1 Restarts=0 BatchFlag=1 Reboot=0 ExitCode=0:15 RunTime=00:01:05 TimeLimit=00:01:00 TimeMin=N/A SubmitTime=2026-12-12T13:47:24 EligibleTime=2026-12-12T13:47:24 AccrueTime=2026-12-12T13:47:24 StartTime=2026-12-12T13:47:24 EndTime=2026-12-12T13:48:29 Deadline=N/A SuspendTime=None SecsPreSuspend=0 LastSchedEval=2026-12-12T13:47:24 Scheduler=Backfill Partition=crater AllocNode:Sid=localhost:14654 ReqNodeList=(null) ExcNodeList=(null) NodeList=vm BatchHost=vm NumNodes=1 NumCPUs=1 NumTasks=1 CPUs/Task=1 ReqB:S:C:T=0:0:*:* TRES=cpu=1,node=1,billing=1 Socks/Node=* NtasksPerN:B:S:C=0:0:*:* CoreSpec=* MinCPUsNode=1 MinMemoryNode=0 MinTmpDiskNode=0 Features=(null) DelayBoot=00:00:00 OverSubscribe=OK Contiguous=0 Licenses=(null) Network=(null) Command=/tmp/sl-try/s.sh sleep 300 WorkDir=/tmp/sl-try StdErr=/tmp/sl-try/out5 StdIn=/dev/null StdOut=/tmp/sl-try/out5 Power= 
 )";
-constexpr const char* kCancelled = R"(JobId=2 JobName=crater-t2 UserId=root(0) GroupId=root(0) MCS_label=N/A Priority=4294901758 Nice=0 Account=(null) QOS=(null) JobState=CANCELLED Reason=None Dependency=(null) Requeue=1 Restarts=0 BatchFlag=1 Reboot=0 ExitCode=0:15 RunTime=00:00:01 TimeLimit=00:01:00 TimeMin=N/A SubmitTime=2026-12-12T13:42:40 EligibleTime=2026-12-12T13:42:40 AccrueTime=2026-12-12T13:42:40 StartTime=2026-12-12T13:42:41 EndTime=2026-12-12T13:42:42 Deadline=N/A SuspendTime=None SecsPreSuspend=0 LastSchedEval=2026-12-12T13:42:41 Scheduler=Main Partition=crater AllocNode:Sid=localhost:14654 ReqNodeList=(null) ExcNodeList=(null) NodeList=vm BatchHost=vm NumNodes=1 NumCPUs=2 NumTasks=2 CPUs/Task=1 ReqB:S:C:T=0:0:*:* TRES=cpu=2,node=1,billing=2 Socks/Node=* NtasksPerN:B:S:C=0:0:*:* CoreSpec=* MinCPUsNode=1 MinMemoryNode=0 MinTmpDiskNode=0 Features=(null) DelayBoot=00:00:00 OverSubscribe=OK Contiguous=0 Licenses=(null) Network=(null) Command=/tmp/sl-try/s.sh sleep 100 WorkDir=/tmp/sl-try StdErr=/tmp/sl-try/out2 StdIn=/dev/null StdOut=/tmp/sl-try/out2 Power= 
+constexpr const char* kCancelled =
+    R"(JobId=2 JobName=crater-t2 UserId=root(0) GroupId=root(0) MCS_label=N/A Priority=4294901758 Nice=0 Account=(null) QOS=(null) JobState=CANCELLED Reason=None Dependency=(null) Requeue=1 Restarts=0 BatchFlag=1 Reboot=0 ExitCode=0:15 RunTime=00:00:01 TimeLimit=00:01:00 TimeMin=N/A SubmitTime=2026-12-12T13:42:40 EligibleTime=2026-12-12T13:42:40 AccrueTime=2026-12-12T13:42:40 StartTime=2026-12-12T13:42:41 EndTime=2026-12-12T13:42:42 Deadline=N/A SuspendTime=None SecsPreSuspend=0 LastSchedEval=2026-12-12T13:42:41 Scheduler=Main Partition=crater AllocNode:Sid=localhost:14654 ReqNodeList=(null) ExcNodeList=(null) NodeList=vm BatchHost=vm NumNodes=1 NumCPUs=2 NumTasks=2 CPUs/Task=1 ReqB:S:C:T=0:0:*:* TRES=cpu=2,node=1,billing=2 Socks/Node=* NtasksPerN:B:S:C=0:0:*:* CoreSpec=* MinCPUsNode=1 MinMemoryNode=0 MinTmpDiskNode=0 Features=(null) DelayBoot=00:00:00 OverSubscribe=OK Contiguous=0 Licenses=(null) Network=(null) Command=/tmp/sl-try/s.sh sleep 100 WorkDir=/tmp/sl-try StdErr=/tmp/sl-try/out2 StdIn=/dev/null StdOut=/tmp/sl-try/out2 Power= 
 )";
 
 std::string Field(const std::map<std::string, std::string>& fields, const std::string& key) {
@@ -90,8 +94,8 @@ TEST(SlurmStates, PhaseOfEachState) {
   for (const char* s : {"RUNNING", "CONFIGURING", "COMPLETING", "SUSPENDED"}) {
     EXPECT_EQ(PhaseOf(s), SlurmPhase::kRunning) << s;
   }
-  for (const char* s : {"COMPLETED", "FAILED", "CANCELLED", "CANCELLED by 0", "TIMEOUT", "NODE_FAIL",
-                        "OUT_OF_MEMORY", "PREEMPTED", "BOOT_FAIL", "DEADLINE"}) {
+  for (const char* s : {"COMPLETED", "FAILED", "CANCELLED", "CANCELLED by 0", "TIMEOUT",
+                        "NODE_FAIL", "OUT_OF_MEMORY", "PREEMPTED", "BOOT_FAIL", "DEADLINE"}) {
     EXPECT_EQ(PhaseOf(s), SlurmPhase::kEnded) << s;
   }
 }
@@ -100,7 +104,8 @@ TEST(SlurmStates, EndsMapToOurs) {
   const ExitStatus completed = EndOf("COMPLETED", "0:0", "00:10:00");
   EXPECT_TRUE(completed.known);
   EXPECT_EQ(completed.exit_code, 0);
-  EXPECT_EQ(completed.ended_by_batch_system, crater::v1::JOB_STATE_UNSPECIFIED) << "the exit code decides";
+  EXPECT_EQ(completed.ended_by_batch_system, crater::v1::JOB_STATE_UNSPECIFIED)
+      << "the exit code decides";
   const ExitStatus failed = EndOf("FAILED", "3:0", "00:01:00");
   EXPECT_EQ(failed.exit_code, 3);
   EXPECT_EQ(failed.ended_by_batch_system, crater::v1::JOB_STATE_UNSPECIFIED);
@@ -110,20 +115,23 @@ TEST(SlurmStates, EndsMapToOurs) {
   EXPECT_EQ(timeout.batch_reason, "time limit of 00:01:00 reached (Slurm TIMEOUT)");
   EXPECT_EQ(timeout.signal, 15);
   const auto c = ParseScontrolJob(kCancelled);
-  EXPECT_EQ(EndOf(c.at("JobState"), c.at("ExitCode"), "").ended_by_batch_system, crater::v1::CANCELLED);
+  EXPECT_EQ(EndOf(c.at("JobState"), c.at("ExitCode"), "").ended_by_batch_system,
+            crater::v1::CANCELLED);
   EXPECT_NE(EndOf("NODE_FAIL", "0:0", "").batch_reason.find("node"), std::string::npos);
-  EXPECT_NE(EndOf("OUT_OF_MEMORY", "0:125", "").batch_reason.find("out of memory"), std::string::npos);
+  EXPECT_NE(EndOf("OUT_OF_MEMORY", "0:125", "").batch_reason.find("out of memory"),
+            std::string::npos);
   EXPECT_EQ(EndOf("OUT_OF_MEMORY", "0:125", "").ended_by_batch_system, crater::v1::FAILED);
   EXPECT_FALSE(EndOf("FAILED", "", "").known) << "no ExitCode: unknown";
 }
 
 TEST(RunCommand, ArgumentsGoStraightToTheProgram) {
   // No shell: the argument reaches printf as it is, ';' and '$' included.
-  const CommandResult r = RunCommand({"printf", "%s|", "a b; echo $HOME"}, std::chrono::seconds(10));
+  const CommandResult r =
+      RunCommand({"printf", "%s|", "a b; echo $HOME"}, std::chrono::seconds(10));
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_EQ(r.out, "a b; echo $HOME|");
-  const CommandResult env = RunCommand({"sh", "-c", "echo \"$CRATER_X\" >&2; exit 7"}, std::chrono::seconds(10),
-                                       {{"CRATER_X", "given"}});
+  const CommandResult env = RunCommand({"sh", "-c", "echo \"$CRATER_X\" >&2; exit 7"},
+                                       std::chrono::seconds(10), {{"CRATER_X", "given"}});
   EXPECT_EQ(env.exit_code, 7);
   EXPECT_EQ(env.err, "given\n");
   const CommandResult missing = RunCommand({"crater-no-such-program"}, std::chrono::seconds(10));
@@ -175,21 +183,41 @@ TEST(SlurmLauncher, SbatchArgumentsAreOneVector) {
   o.account = "granular";
   o.sbatch_options = {"--qos=normal"};
   SlurmLauncher launcher(o);
-  LaunchRequest r{"00000000000000ab", "/data/jobs/00000000000000ab", "/data/jobs/00000000000000ab/spec.json",
-                  "/data/jobs/00000000000000ab/events.log", "/data/beds", "/data/jobs/00000000000000ab/solver.log",
-                  "/data/jobs/00000000000000ab/solver.err", false, "", 0};
+  LaunchRequest r{"00000000000000ab",
+                  "/data/jobs/00000000000000ab",
+                  "/data/jobs/00000000000000ab/spec.json",
+                  "/data/jobs/00000000000000ab/events.log",
+                  "/data/beds",
+                  "/data/jobs/00000000000000ab/solver.log",
+                  "/data/jobs/00000000000000ab/solver.err",
+                  false,
+                  "",
+                  0};
   const std::vector<std::string> args = launcher.SbatchArguments(r, 45);
-  const std::vector<std::string> expected{"sbatch", "--parsable", "--job-name=crater-00000000000000ab",
-                                          "--chdir=/data/jobs/00000000000000ab", "--ntasks=2", "--time=45",
-                                          "--no-requeue", "--open-mode=append",
+  const std::vector<std::string> expected{"sbatch",
+                                          "--parsable",
+                                          "--job-name=crater-00000000000000ab",
+                                          "--chdir=/data/jobs/00000000000000ab",
+                                          "--ntasks=2",
+                                          "--time=45",
+                                          "--no-requeue",
+                                          "--open-mode=append",
                                           "--output=/data/jobs/00000000000000ab/solver.log",
-                                          "--error=/data/jobs/00000000000000ab/solver.err", "--partition=short",
-                                          "--account=granular", "--qos=normal",
-                                          "/data/jobs/00000000000000ab/slurm-job.sh", "--mpi=pmix",
-                                          "/opt/crater/bin/crater-solve", "--spec",
-                                          "/data/jobs/00000000000000ab/spec.json", "--out",
-                                          "/data/jobs/00000000000000ab", "--events",
-                                          "/data/jobs/00000000000000ab/events.log", "--bed-cache", "/data/beds"};
+                                          "--error=/data/jobs/00000000000000ab/solver.err",
+                                          "--partition=short",
+                                          "--account=granular",
+                                          "--qos=normal",
+                                          "/data/jobs/00000000000000ab/slurm-job.sh",
+                                          "--mpi=pmix",
+                                          "/opt/crater/bin/crater-solve",
+                                          "--spec",
+                                          "/data/jobs/00000000000000ab/spec.json",
+                                          "--out",
+                                          "/data/jobs/00000000000000ab",
+                                          "--events",
+                                          "/data/jobs/00000000000000ab/events.log",
+                                          "--bed-cache",
+                                          "/data/beds"};
   EXPECT_EQ(args, expected);
   EXPECT_EQ(launcher.Adopt(r, "12345"), nullptr) << "a local handle is not Slurm's";
   EXPECT_EQ(launcher.Adopt(r, "slurm:"), nullptr);
@@ -201,7 +229,11 @@ TEST(SlurmLauncher, SbatchArgumentsAreOneVector) {
 TEST(JobOutcome, BatchSystemVerdicts) {
   const fs::path dir = fs::temp_directory_path() / ("crater-outcome-" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  EndedRun run{EndOf("TIMEOUT", "0:15", "00:01:00"), "", dir / "events.log", dir / "summary.json", "",
+  EndedRun run{EndOf("TIMEOUT", "0:15", "00:01:00"),
+               "",
+               dir / "events.log",
+               dir / "summary.json",
+               "",
                dir / "solver.err"};
   Outcome out = DecideOutcome(run);
   EXPECT_EQ(out.state, crater::v1::FAILED);
@@ -212,7 +244,8 @@ TEST(JobOutcome, BatchSystemVerdicts) {
   run.status = EndOf("CANCELLED", "0:15", "");
   EXPECT_EQ(DecideOutcome(run).state, crater::v1::CANCELLED);
   crater::append_event(run.events, crater::state_event(crater::v1::SUCCEEDED, ""));
-  EXPECT_EQ(DecideOutcome(run).state, crater::v1::SUCCEEDED) << "the solver finished before the limit";
+  EXPECT_EQ(DecideOutcome(run).state, crater::v1::SUCCEEDED)
+      << "the solver finished before the limit";
   fs::remove_all(dir);
 }
 
