@@ -1,6 +1,5 @@
 #include "server/slurm_launcher.hpp"
 
-#include <charconv>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -54,8 +53,7 @@ class SlurmQueue {
 
   void Track(const std::string& id, const fs::path& dir, const std::string& name) {
     std::lock_guard lock(mutex_);
-    jobs_[id] = Job{dir, name, Clock::now(), {}};
-    wake_.notify_all();
+    jobs_[id] = Job{dir, name, Clock::now(), {}};  // the next round (within interval_) asks
   }
   void Forget(const std::string& id) {
     std::lock_guard lock(mutex_);

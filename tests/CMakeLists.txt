@@ -63,7 +63,8 @@ crater_test(test_slurm_commands craterd_core)
 
 # craterd over a loopback port with real crater-solve runs (issue 4). Tests with the Slurm
 # launcher (named */slurm) need the cluster of deploy/slurm/start_cluster.sh: they take its
-# lock, one at a time (a 2-rank job fills this 2-core node), and carry the label "slurm".
+# lock and carry the label "slurm"; their 2-rank jobs fill the node's 2 cores, which CTest
+# then gives to nothing else (PROCESSORS 2).
 file(GLOB CRATER_SERVICE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_service_*.cpp)
 foreach(source ${CRATER_SERVICE_TESTS})
   get_filename_component(name ${source} NAME_WE)
@@ -72,5 +73,5 @@ foreach(source ${CRATER_SERVICE_TESTS})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-*/slurm"
     PROPERTIES TIMEOUT 900)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "*/slurm"
-    PROPERTIES TIMEOUT 900 RESOURCE_LOCK slurm_cluster LABELS slurm)
+    PROPERTIES TIMEOUT 900 RESOURCE_LOCK slurm_cluster LABELS slurm PROCESSORS 2)
 endforeach()

@@ -67,9 +67,11 @@ SlurmdPort=$((port + 1))
 SlurmUser=root
 AuthType=auth/munge
 CredType=cred/munge
-# No cgroups: processes are tracked by /proc, tasks are not bound.
+# No cgroups: processes are tracked by /proc. Tasks are bound to cores, as mpirun binds its
+# ranks: unbound, two busy-polling ranks sharing a core while another program holds the other
+# one make a 2-rank run several times slower.
 ProctrackType=proctrack/linuxproc
-TaskPlugin=task/none
+TaskPlugin=task/affinity
 SelectType=select/cons_tres
 SelectTypeParameters=CR_Core
 MpiDefault=pmix
