@@ -139,14 +139,15 @@ void Scheduler::StartJob(const Job& job) {
     End(job.id(), crater::v1::FAILED, e.what());
     return;
   }
-  Running run = RunningFor(job, std::move(process));
+  // Tracked before the store is told, so that a store error cannot make the next round start a
+  // second solver for the same job.
+  Running& run = running_[job.id()] = RunningFor(job, std::move(process));
   run.started = run.process->Started();
   if (run.started) {
     store_.MarkRunning(job.id(), run.process->handle());
   } else {
     store_.MarkLaunched(job.id(), run.process->handle());
   }
-  running_[job.id()] = std::move(run);
 }
 
 Scheduler::Running Scheduler::RunningFor(const Job& job, std::unique_ptr<SolverProcess> process) const {
