@@ -50,6 +50,11 @@ MODELS = {
     "stiffness-0.3+dt-0.2+early-stop": (0.3, 0.2, None, False),
     "stiffness-0.1+dt-0.2+early-stop": (0.1, 0.2, None, False),
     "stiffness-0.1+dt-0.2+quiescence-loose+early-stop": (0.1, 0.2, "loose", False),
+    "dt-0.2+quiescence-loose": (1.0, 0.2, "loose", False),
+    "dt-0.3+quiescence-loose": (1.0, 0.3, "loose", False),
+    "dt-0.3+quiescence-loose+early-stop": (1.0, 0.3, "loose", False),
+    "stiffness-0.5+dt-0.3+quiescence-loose+early-stop": (0.5, 0.3, "loose", False),
+    "stiffness-0.3+dt-0.3+quiescence-loose+early-stop": (0.3, 0.3, "loose", False),
 }
 EARLY_STOP = 1e-2
 QUIESCENCE = {"default": {"enabled": True},
@@ -239,7 +244,7 @@ def plot(rows, path, scene_name, seeds):
     ax.set_xlabel("error against the finest model: max of δ, D_c, a_y,peak (relative, mean over beds)")
     ax.set_ylabel("CPU time of the impact (s, one core)")
     ax.set_title(f"{scene_name}: cost against error, {len(seeds)} beds per model")
-    ax.legend(fontsize=8, loc="upper right")
+    ax.legend(fontsize=8, loc="lower left")
     ax.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=130)
