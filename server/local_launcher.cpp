@@ -16,7 +16,7 @@
 #include <stdexcept>
 #include <vector>
 
-extern char** environ;
+#include "server/spawn_arguments.hpp"
 
 namespace craterd {
 namespace {
@@ -103,24 +103,6 @@ std::vector<std::string> Arguments(const LocalLauncherOptions& o, const LaunchRe
   return args;
 }
 
-std::vector<std::string> Environment(const LocalLauncherOptions& o) {
-  std::vector<std::string> env;
-  for (char** e = environ; *e; ++e) {
-    const std::string entry(*e);
-    const std::string key = entry.substr(0, entry.find('='));
-    if (!o.environment.count(key)) env.push_back(entry);
-  }
-  for (const auto& [key, value] : o.environment) env.push_back(key + "=" + value);
-  return env;
-}
-
-std::vector<char*> Pointers(std::vector<std::string>& strings) {
-  std::vector<char*> p;
-  for (auto& s : strings) p.push_back(s.data());
-  p.push_back(nullptr);
-  return p;
-}
-
 // Owns the posix_spawn attribute objects for one spawn.
 class SpawnSetup {
  public:
@@ -169,7 +151,7 @@ std::string CommandLine(pid_t pid) {
 
 std::unique_ptr<SolverProcess> LocalLauncher::Launch(const LaunchRequest& request) {
   std::vector<std::string> args = Arguments(options_, request);
-  std::vector<std::string> env = Environment(options_);
+  std::vector<std::string> env = EnvironmentWith(options_.environment);
   std::vector<char*> argv = Pointers(args);
   std::vector<char*> envp = Pointers(env);
   const SpawnSetup setup(request);

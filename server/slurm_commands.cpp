@@ -13,29 +13,12 @@
 #include <regex>
 #include <sstream>
 
-extern char** environ;
+#include "server/spawn_arguments.hpp"
 
 namespace craterd {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-std::vector<std::string> EnvironmentWith(const std::map<std::string, std::string>& extra) {
-  std::vector<std::string> env;
-  for (char** e = environ; *e; ++e) {
-    const std::string entry(*e);
-    if (!extra.count(entry.substr(0, entry.find('=')))) env.push_back(entry);
-  }
-  for (const auto& [key, value] : extra) env.push_back(key + "=" + value);
-  return env;
-}
-
-std::vector<char*> Pointers(std::vector<std::string>& strings) {
-  std::vector<char*> p;
-  for (auto& s : strings) p.push_back(s.data());
-  p.push_back(nullptr);
-  return p;
-}
 
 // Reads both pipes until they close or the deadline passes; false on the deadline.
 bool Drain(int out_fd, int err_fd, Clock::time_point deadline, CommandResult& result) {

@@ -73,6 +73,17 @@ def main(args):
         check(0.5 < summary["packing_fraction"] < 0.7, f"phi = {summary['packing_fraction']:.4f}")
         check(summary["crater_diameter_m"] > d_p, f"D_c = {summary['crater_diameter_m']:.4g} m > D_p")
 
+        # The model the run used is recorded: tiny scales the spec's moduli by 0.1.
+        model = summary["model"]
+        scale = spec["model"]["stiffness_scale"]
+        check(model["stiffness_scale"] == scale, f"model.stiffness_scale {model['stiffness_scale']} recorded")
+        check(model["grain_youngs_modulus_pa"] == scale * spec["materials"]["grain"]["youngs_modulus"],
+              f"effective grain E {model['grain_youngs_modulus_pa']:.3g} Pa recorded")
+        check(abs(model["rayleigh_fraction"] - spec["numerics"]["rayleigh_fraction"]) < 1e-9,
+              f"dt / T_R = {model['rayleigh_fraction']:.4g} recorded")
+        check(not model["quiescence"] and model["awake_fraction"] == 1.0, "no quiescence: every grain integrated")
+        check(summary["cpu_seconds"] > 0, f"impact CPU time {summary['cpu_seconds']:.3g} s recorded")
+
         with h5py.File(out / "result.h5", "r") as f:
             check(list(f["h5md"].attrs["version"]) == [1, 1], "H5MD version 1.1")
             s = f["observables/summary"]

@@ -41,7 +41,8 @@ Simulation resting_bed_simulation() {
   const PreparedBed& bed = shared_bed();
   SimulationSettings settings = simulation_settings(scene, choose_time_step(scene, 1.0).time_step);
   settings.quiescence = {true, 1e-3, 50, 0.5};
-  Simulation sim(bed.grains, ContainerWalls{bed.bottom_height, 0.5 * scene.container.diameter, std::nullopt},
+  Simulation sim(bed.grains,
+                 ContainerWalls{bed.bottom_height, 0.5 * scene.container.diameter, std::nullopt},
                  ContactModel::from_scene(scene), settings);
   sim.resume(bed.contacts);
   sim.run(1000);
@@ -86,7 +87,9 @@ TEST(Quiescence, AMovingGrainWakesItsListPartnersAndSleepersStayPut) {
   // The sleeper nearest the top centre is woken and pushed down at 0.1 m/s (100 × wake speed).
   std::size_t k = g.owned();
   for (std::size_t i = 0; i < g.owned(); ++i) {
-    const auto score = [&](std::size_t j) { return g.position[j].y() - std::abs(g.position[j].x()); };
+    const auto score = [&](std::size_t j) {
+      return g.position[j].y() - std::abs(g.position[j].x());
+    };
     if (g.asleep[i] && (k == g.owned() || score(i) > score(k))) k = i;
   }
   ASSERT_LT(k, g.owned());
@@ -112,19 +115,25 @@ TEST(Quiescence, AMovingGrainWakesItsListPartnersAndSleepersStayPut) {
   std::printf("one moving grain woke %zu of %zu sleepers\n", woken, sleepers(before));
 }
 
-// The tolerance is the spread between random beds measured on tiny.json (5 beds: δ ± 5.6 %, D_0 ± 7.7 %): a reduction must
-// not be visible next to the randomness of the bed.
+// The tolerance is the spread between random beds measured on tiny.json (5 beds: δ ± 5.6 %, D_0
+// ± 7.7 %): a reduction must not be visible next to the randomness of the bed.
 constexpr double kDepthSpread = 0.056;
 constexpr double kCraterSpread = 0.077;
 
 void expect_within_bed_spread(const RunResult& full, const RunResult& reduced, const char* label) {
   const ImpactObservables& a = full.observables;
   const ImpactObservables& b = reduced.observables;
-  std::printf("%s: delta %.5g m (full %.5g), D_0 %.4g m (full %.4g), a_peak %.4g g (full %.4g), awake %.3f\n",
-              label, b.penetration_depth, a.penetration_depth, b.crater_diameter_zero, a.crater_diameter_zero,
-              b.peak_acceleration_g, a.peak_acceleration_g, reduced.model.awake_fraction);
-  EXPECT_NEAR(b.penetration_depth, a.penetration_depth, kDepthSpread * a.penetration_depth) << label;
-  EXPECT_NEAR(b.crater_diameter_zero, a.crater_diameter_zero, kCraterSpread * a.crater_diameter_zero) << label;
+  std::printf(
+      "%s: delta %.5g m (full %.5g), D_0 %.4g m (full %.4g), a_peak %.4g g (full %.4g), awake "
+      "%.3f\n",
+      label, b.penetration_depth, a.penetration_depth, b.crater_diameter_zero,
+      a.crater_diameter_zero, b.peak_acceleration_g, a.peak_acceleration_g,
+      reduced.model.awake_fraction);
+  EXPECT_NEAR(b.penetration_depth, a.penetration_depth, kDepthSpread * a.penetration_depth)
+      << label;
+  EXPECT_NEAR(b.crater_diameter_zero, a.crater_diameter_zero,
+              kCraterSpread * a.crater_diameter_zero)
+      << label;
 }
 
 TEST(Quiescence, ImpactMatchesTheFullModelWithinTheBedSpreadWhileIntegratingFewerGrains) {

@@ -42,7 +42,9 @@ TEST(LambertW, InvertsWExpW) {
 }
 
 TEST(CraterCorrelations, ReproducePhysicsWorkedValues) {
-  struct Row { double h, dc_uehara, depth_uehara, depth_katsuragi; };
+  struct Row {
+    double h, dc_uehara, depth_uehara, depth_katsuragi;
+  };
   for (const Row& row : {Row{0.01, 26.8e-3, 7.9e-3, 11.0e-3}, Row{0.1, 41.4e-3, 14.0e-3, 19.1e-3},
                          Row{1.0, 71.1e-3, 28.8e-3, 33.0e-3}}) {
     const ExpectedCrater c = expected_crater(paper_impact(row.h));
@@ -59,7 +61,8 @@ std::string scene_json(double container, int count, const std::string& model) {
                            "projectile": {"youngs_modulus": 2e10, "poisson_ratio": 0.3, "density": 7865}},
              "size_distribution": [{"diameter": 0.002, "count": )" +
          std::to_string(count) + R"(}],
-             "container": {"diameter": )" + std::to_string(container) + R"(, "height": 0.3},
+             "container": {"diameter": )" +
+         std::to_string(container) + R"(, "height": 0.3},
              "projectile": {"diameter": 0.015, "drop_height": 0.1})" +
          (model.empty() ? "" : ", \"model\": " + model) + "}";
 }
@@ -84,17 +87,19 @@ TEST(AutoSize, WarnsWhenTheBedIsShallowerThanTheExpectedDepth) {
   // 20000 grains of 2 mm fill a 90 mm container to ~17 mm at φ = 0.6: less than δ_Katsuragi
   // (19.1 mm) + 1 D_p.
   const SceneConfig shallow = scene_from_json(scene_json(0.09, 20000, ""));
-  EXPECT_NEAR(estimated_bed_depth(shallow), 20000 * std::pow(0.002, 3) / 6 / 0.6 / std::pow(0.045, 2) * 1.0,
-              1e-9);
+  EXPECT_NEAR(estimated_bed_depth(shallow),
+              20000 * std::pow(0.002, 3) / 6 / 0.6 / std::pow(0.045, 2) * 1.0, 1e-9);
   EXPECT_TRUE(mentions(shallow.model.warnings, "deep"));
   const SceneConfig deep = scene_from_json(scene_json(0.09, 80000, ""));
   EXPECT_FALSE(mentions(deep.model.warnings, "deep"));
 }
 
 TEST(AutoSize, ResizesContainerAndScalesCountsToTheAdvice) {
-  const SceneConfig sized = scene_from_json(scene_json(0.12, 90000, R"({"auto_size": {"enabled": true}})"));
+  const SceneConfig sized =
+      scene_from_json(scene_json(0.12, 90000, R"({"auto_size": {"enabled": true}})"));
   EXPECT_NEAR(sized.container.diameter, sized.model.recommended_container_diameter, 1e-12);
-  EXPECT_NEAR(estimated_bed_depth(sized), sized.model.recommended_bed_depth, 1e-3 * sized.model.recommended_bed_depth);
+  EXPECT_NEAR(estimated_bed_depth(sized), sized.model.recommended_bed_depth,
+              1e-3 * sized.model.recommended_bed_depth);
   EXPECT_TRUE(sized.model.warnings.empty()) << "a sized container needs no warning";
   EXPECT_LT(sized.size_distribution[0].count, 90000);
 }
@@ -120,7 +125,8 @@ TEST(ModelReduction, RefusesOutOfRangeKnobsNamingTheField) {
   EXPECT_EQ(refused(R"({"quiescence": {"enabled": true, "speed_fraction": 0.5}})"),
             "model.quiescence.speed_fraction");
   EXPECT_EQ(refused(R"({"quiescence": {"quiet_steps": 1}})"), "model.quiescence.quiet_steps");
-  EXPECT_EQ(refused(R"({"auto_size": {"diameter_margin": 1.0}})"), "model.auto_size.diameter_margin");
+  EXPECT_EQ(refused(R"({"auto_size": {"diameter_margin": 1.0}})"),
+            "model.auto_size.diameter_margin");
   EXPECT_EQ(refused(R"({"error_bound": 1.5})"), "model.error_bound");
   EXPECT_EQ(refused(R"({"error_bound": 0.05, "stiffness_scale": 0.1})"), "model.error_bound");
 }
@@ -146,10 +152,11 @@ TEST(ModelCatalogue, PicksTheFastestModelWithinTheBound) {
 }
 
 TEST(ModelCatalogue, RefusesARowWithMissingCells) {
-  EXPECT_THROW(parse_model_catalogue("name,stiffness_scale,rayleigh_fraction,quiescence_speed_fraction,"
-                                     "quiescence_force_fraction,auto_size,bed_energy_ratio,speedup,err_max\n"
-                                     "broken,0.1\n"),
-               std::runtime_error);
+  EXPECT_THROW(
+      parse_model_catalogue("name,stiffness_scale,rayleigh_fraction,quiescence_speed_fraction,"
+                            "quiescence_force_fraction,auto_size,bed_energy_ratio,speedup,err_max\n"
+                            "broken,0.1\n"),
+      std::runtime_error);
 }
 
 TEST(ModelCatalogue, CompiledCatalogueHasTheFinestModel) {

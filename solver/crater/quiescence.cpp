@@ -43,7 +43,8 @@ void QuiescenceTracker::index(const NeighborList& list, std::size_t owned) {
 }
 
 template <class Visit>
-void QuiescenceTracker::for_each_owned_pair_of(std::size_t c, const NeighborList& list, Visit&& visit) const {
+void QuiescenceTracker::for_each_owned_pair_of(std::size_t c, const NeighborList& list,
+                                               Visit&& visit) const {
   const std::size_t n = incoming_offset_.size() - 1;
   for (std::size_t k = list.offset[c]; k < list.offset[c + 1]; ++k) {
     if (list.partner[k] < n) visit(c, list.partner[k], k);
@@ -56,13 +57,15 @@ void QuiescenceTracker::for_each_owned_pair_of(std::size_t c, const NeighborList
 // A pair (i, j) of owned grains where one changed state and the other sleeps (after the change)
 // is evaluated as it stands; both are at rest, so there is no damping and no history increment.
 // A pair whose grains both changed is handled once, from its row grain.
-void QuiescenceTracker::transfer_frozen_pairs(Particles& g, NeighborList& list, const ContactParameters& p,
-                                              double sign) const {
+void QuiescenceTracker::transfer_frozen_pairs(Particles& g, NeighborList& list,
+                                              const ContactParameters& p, double sign) const {
   for (const std::size_t c : changed_list_) {
     for_each_owned_pair_of(c, list, [&](std::size_t i, std::size_t j, std::size_t k) {
       if (changed_[i] && changed_[j] && c != i) return;
-      const bool i_counts = g.asleep[i] && (sign > 0 ? g.asleep[j] != 0 : changed_[j] && !changed_[i]);
-      const bool j_counts = g.asleep[j] && (sign > 0 ? g.asleep[i] != 0 : changed_[i] && !changed_[j]);
+      const bool i_counts =
+          g.asleep[i] && (sign > 0 ? g.asleep[j] != 0 : changed_[j] && !changed_[i]);
+      const bool j_counts =
+          g.asleep[j] && (sign > 0 ? g.asleep[i] != 0 : changed_[i] && !changed_[j]);
       if (!i_counts && !j_counts) return;
       const auto out = evaluate_pair_now(g, i, j, p, list.history[k]);
       if (!out) return;
@@ -95,7 +98,8 @@ void QuiescenceTracker::mark_near_fast_grains(const Particles& g, const Neighbor
   }
 }
 
-void QuiescenceTracker::wake_disturbed(Particles& g, NeighborList& list, const ProjectileNeighbors& near_projectile,
+void QuiescenceTracker::wake_disturbed(Particles& g, NeighborList& list,
+                                       const ProjectileNeighbors& near_projectile,
                                        const ContactParameters& p) {
   const std::size_t n = g.owned();
   changed_.assign(n, 0);
@@ -126,7 +130,8 @@ void QuiescenceTracker::wake_disturbed(Particles& g, NeighborList& list, const P
   }
 }
 
-std::size_t QuiescenceTracker::sleep_quiet(Particles& g, NeighborList& list, const ProjectileNeighbors& near_projectile,
+std::size_t QuiescenceTracker::sleep_quiet(Particles& g, NeighborList& list,
+                                           const ProjectileNeighbors& near_projectile,
                                            const ContactParameters& p) {
   const std::size_t n = g.owned();
   changed_.assign(n, 0);

@@ -49,8 +49,8 @@ class QuiescenceTracker {
 
   // After the kick: counts the awake grains' quiet steps and puts to sleep those that reached
   // the limit, freezing their contacts with sleepers. Returns the number of owned grains awake.
-  std::size_t sleep_quiet(Particles& g, NeighborList& list, const ProjectileNeighbors& near_projectile,
-                          const ContactParameters& p);
+  std::size_t sleep_quiet(Particles& g, NeighborList& list,
+                          const ProjectileNeighbors& near_projectile, const ContactParameters& p);
 
  private:
   bool fast(const Particles& g, std::size_t i) const;
@@ -73,7 +73,7 @@ class QuiescenceTracker {
   std::vector<std::size_t> incoming_offset_;
   std::vector<std::size_t> incoming_slot_;
   std::vector<std::uint32_t> incoming_row_;
-  std::vector<std::size_t> ghost_slot_;   // slots whose partner is a ghost
+  std::vector<std::size_t> ghost_slot_;  // slots whose partner is a ghost
   std::vector<std::uint32_t> ghost_row_;
 };
 

@@ -25,8 +25,9 @@ double settled_fraction(const SceneConfig& scene) {
 }
 
 double impact_speed(const SceneConfig& s) {
-  return s.projectile.impact_speed > 0.0 ? s.projectile.impact_speed
-                                         : std::sqrt(2.0 * s.numerics.gravity * s.projectile.drop_height);
+  return s.projectile.impact_speed > 0.0
+             ? s.projectile.impact_speed
+             : std::sqrt(2.0 * s.numerics.gravity * s.projectile.drop_height);
 }
 
 std::string mm(double metres) {
@@ -58,17 +59,19 @@ SizingAdvice advise_container(const SceneConfig& scene) {
   advice.bed_depth = advice.crater.depth() + a.depth_margin * scene.projectile.diameter;
   advice.estimated_bed_depth = estimated_bed_depth(scene);
   if (scene.container.diameter < advice.container_diameter) {
-    advice.warnings.push_back(
-        "container.diameter " + mm(scene.container.diameter) + " is narrower than " +
-        mm(advice.container_diameter) + " (model.auto_size.diameter_margin × the expected crater diameter " +
-        mm(advice.crater.diameter_uehara) + ", Uehara): the wall may shape the crater");
+    advice.warnings.push_back("container.diameter " + mm(scene.container.diameter) +
+                              " is narrower than " + mm(advice.container_diameter) +
+                              " (model.auto_size.diameter_margin × the expected crater diameter " +
+                              mm(advice.crater.diameter_uehara) +
+                              ", Uehara): the wall may shape the crater");
   }
   if (advice.estimated_bed_depth < advice.bed_depth) {
-    advice.warnings.push_back(
-        "the bed will be about " + mm(advice.estimated_bed_depth) + " deep, less than " +
-        mm(advice.bed_depth) + " (the expected depth " + mm(advice.crater.depth()) +
-        " + model.auto_size.depth_margin projectile diameters): the bottom may stop the projectile; "
-        "add grains (size_distribution counts) or enable model.auto_size");
+    advice.warnings.push_back("the bed will be about " + mm(advice.estimated_bed_depth) +
+                              " deep, less than " + mm(advice.bed_depth) + " (the expected depth " +
+                              mm(advice.crater.depth()) +
+                              " + model.auto_size.depth_margin projectile diameters): the bottom "
+                              "may stop the projectile; "
+                              "add grains (size_distribution counts) or enable model.auto_size");
   }
   return advice;
 }

@@ -15,9 +15,9 @@ inline constexpr double kAssumedSettledFraction = 0.6;
 
 struct SizingAdvice {
   ExpectedCrater crater;
-  double container_diameter = 0.0;  // recommended: diameter_margin × D_c
-  double bed_depth = 0.0;           // recommended: δ + depth_margin × D_p
-  double estimated_bed_depth = 0.0;  // of the scene as given (its grains at φ = 0.6)
+  double container_diameter = 0.0;    // recommended: diameter_margin × D_c
+  double bed_depth = 0.0;             // recommended: δ + depth_margin × D_p
+  double estimated_bed_depth = 0.0;   // of the scene as given (its grains at φ = 0.6)
   std::vector<std::string> warnings;  // the container is narrower or shallower than advised
 };
 

@@ -32,11 +32,13 @@ double lambert_w0(double x) {
 ExpectedCrater expected_crater(const ImpactCorrelationInput& in) {
   const double mu = in.repose_friction;
   const double density_ratio = in.projectile_density / in.grain_density;
-  const double mass = in.projectile_density * std::numbers::pi * std::pow(in.projectile_diameter, 3) / 6.0;
+  const double mass =
+      in.projectile_density * std::numbers::pi * std::pow(in.projectile_diameter, 3) / 6.0;
   // Katsuragi & Durian with the paper's μ-scaled constants: d₁/D_p = (0.25/μ)(ρ_p/ρ) and
   // κ D_p/(m_p g) = 12 μ (ρ/ρ_p)^{1/2}.
   const double d1 = in.projectile_diameter * 0.25 / mu * density_ratio;
-  const double kappa = 12.0 * mu / std::sqrt(density_ratio) * mass * in.gravity / in.projectile_diameter;
+  const double kappa =
+      12.0 * mu / std::sqrt(density_ratio) * mass * in.gravity / in.projectile_diameter;
   const double a = 2.0 * mass * in.gravity / (kappa * d1);
   const double v2 = in.impact_speed * in.impact_speed;
   const double arg = (2.0 * mass * v2 - 2.0 * mass * in.gravity * d1 - kappa * d1 * d1) /

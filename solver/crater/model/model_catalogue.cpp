@@ -27,10 +27,11 @@ std::vector<CatalogueModel> parse_model_catalogue(const std::string& csv) {
   std::map<std::string, std::size_t> column;
   const std::vector<std::string> header = split(line);
   for (std::size_t k = 0; k < header.size(); ++k) column[header[k]] = k;
-  for (const char* needed : {"name", "stiffness_scale", "rayleigh_fraction", "quiescence_speed_fraction",
-                             "quiescence_force_fraction", "auto_size", "bed_energy_ratio", "speedup",
-                             "err_max"}) {
-    if (!column.count(needed)) throw std::runtime_error(std::string("model catalogue: no column ") + needed);
+  for (const char* needed :
+       {"name", "stiffness_scale", "rayleigh_fraction", "quiescence_speed_fraction",
+        "quiescence_force_fraction", "auto_size", "bed_energy_ratio", "speedup", "err_max"}) {
+    if (!column.count(needed))
+      throw std::runtime_error(std::string("model catalogue: no column ") + needed);
   }
   std::vector<CatalogueModel> models;
   for (int number = 2; std::getline(in, line); ++number) {

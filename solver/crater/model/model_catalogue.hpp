@@ -17,8 +17,8 @@ struct CatalogueModel {
   double quiescence_force_fraction = 0.0;
   bool auto_size = false;
   double bed_energy_ratio = 0.0;  // > 0: stop.bed_energy_ratio of the model (an earlier stop)
-  double speedup = 1.0;        // CPU time of the finest model over this one's
-  double error = 0.0;          // largest relative error of δ, D_c and a_y,peak (mean over beds)
+  double speedup = 1.0;           // CPU time of the finest model over this one's
+  double error = 0.0;             // largest relative error of δ, D_c and a_y,peak (mean over beds)
 };
 
 // Parses the catalogue CSV (header row, then one model per row). Throws std::runtime_error

@@ -26,8 +26,9 @@ void choose_from_catalogue(SceneConfig& scene) {
   note << "model.error_bound " << m.error_bound << ": chose '" << pick.name << "' (stiffness × "
        << pick.stiffness_scale << ", dt = " << pick.rayleigh_fraction << " T_R, quiescence "
        << (m.quiescence.enabled ? "on" : "off") << ", auto-size " << (pick.auto_size ? "on" : "off")
-       << ", stop.bed_energy_ratio " << scene.stop.bed_energy_ratio << "), measured " << pick.speedup << "x faster than the finest model with error "
-       << pick.error << " on the small scene (docs/model.md)";
+       << ", stop.bed_energy_ratio " << scene.stop.bed_energy_ratio << "), measured "
+       << pick.speedup << "x faster than the finest model with error " << pick.error
+       << " on the small scene (docs/model.md)";
   m.warnings.push_back(note.str());
 }
 
