@@ -11,10 +11,14 @@ using namespace service_test;
 using SlurmServiceTest = WithLauncher<ServiceTest>;
 INSTANTIATE_TEST_SUITE_P(Slurm, SlurmServiceTest, ::testing::Values("slurm"), LauncherName);
 
-// A bed that never settles runs its full max_settle_time (1 s of simulated time, minutes of
-// wall time here), well past a 1-minute limit.
+// A bed that never settles runs its full max_settle_time: 10 s of simulated time, about 1.5
+// million steps, many minutes of wall time even on an idle machine (tiny's own 1 s took 46 s on
+// 2 ranks of an idle one, inside the limit), so it is always well past a 1-minute limit.
 std::string EndlessSpec() {
-  return TinySpec([](auto& s) { s.mutable_bed()->set_settle_energy_ratio(1e-12); });
+  return TinySpec([](auto& s) {
+    s.mutable_bed()->set_settle_energy_ratio(1e-12);
+    s.mutable_bed()->set_max_settle_time(10.0);
+  });
 }
 
 // Slurm checks limits about every 30 s: the job ends 60–90 s after it started, SIGTERM first
