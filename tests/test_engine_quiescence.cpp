@@ -35,12 +35,16 @@ const PreparedBed& shared_bed() {
   return bed;
 }
 
-// The bed at rest, without a projectile, with quiescence (wake at 1 mm/s or half the weight).
-Simulation resting_bed_simulation() {
+// The bed at rest, without a projectile, with quiescence (wake at 1 mm/s or at this fraction of
+// the weight). `shuffle` rebuilds the lists every step and re-sorts the grains at every
+// rebuild, so that the bookkeeping must survive both.
+Simulation resting_bed_simulation(double force_fraction = 0.5, bool shuffle = false) {
   const SceneConfig scene = impact_scene();
   const PreparedBed& bed = shared_bed();
   SimulationSettings settings = simulation_settings(scene, choose_time_step(scene, 1.0).time_step);
-  settings.quiescence = {true, 1e-3, 50, 0.5};
+  settings.quiescence = {true, 1e-3, 50, force_fraction};
+  settings.rebuild_every_step = shuffle;
+  if (shuffle) settings.sort_every_rebuilds = 1;
   Simulation sim(bed.grains,
                  ContainerWalls{bed.bottom_height, 0.5 * scene.container.diameter, std::nullopt},
                  ContactModel::from_scene(scene), settings);
@@ -53,8 +57,7 @@ std::size_t sleepers(const Particles& g) {
   return static_cast<std::size_t>(std::count(g.asleep.begin(), g.asleep.begin() + g.owned(), 1));
 }
 
-TEST(Quiescence, SleepersKeepTheExactForceOfTheirFrozenContacts) {
-  Simulation sim = resting_bed_simulation();
+void expect_exact_frozen_forces(const Simulation& sim) {
   const Particles& g = sim.grains();
   ASSERT_GT(sleepers(g), g.owned() * 8 / 10) << "a relaxed bed mostly sleeps";
   std::map<std::pair<std::int64_t, std::int64_t>, ContactHistory> history;
@@ -80,8 +83,21 @@ TEST(Quiescence, SleepersKeepTheExactForceOfTheirFrozenContacts) {
   EXPECT_LT(worst, 1e-9) << "frozen force error, in units of the grain's weight";
 }
 
-TEST(Quiescence, AMovingGrainWakesItsListPartnersAndSleepersStayPut) {
-  Simulation sim = resting_bed_simulation();
+TEST(Quiescence, SleepersKeepTheExactForceOfTheirFrozenContacts) {
+  expect_exact_frozen_forces(resting_bed_simulation());
+}
+
+TEST(Quiescence, FrozenForcesSurviveListRebuildsAndResorting) {
+  expect_exact_frozen_forces(resting_bed_simulation(0.5, /*shuffle=*/true));
+}
+
+TEST(Quiescence, AMovingGrainWakesExactlyItsListPartners) {
+  // No wake on force here (a threshold of 10⁶ weights): only the fast-partner rule can act. A
+  // twin, stepped without the push, tells the mover's doing from the bed's own stirring.
+  Simulation sim = resting_bed_simulation(1e6);
+  Simulation twin = resting_bed_simulation(1e6);
+  twin.step();
+  const Particles& control = twin.grains();
   Particles& g = sim.grains();
   const Particles before = g;
   // The sleeper nearest the top centre is woken and pushed down at 0.1 m/s (100 × wake speed).
@@ -94,16 +110,23 @@ TEST(Quiescence, AMovingGrainWakesItsListPartnersAndSleepersStayPut) {
   }
   ASSERT_LT(k, g.owned());
   g.asleep[k] = 0;
+  g.frozen_force[k].setZero();
+  g.frozen_torque[k].setZero();
   g.velocity[k] = Vec3(0.0, -0.1, 0.0);
   sim.step();
   const double skin = sim.settings().skin;
   std::size_t woken = 0;
   for (std::size_t i = 0; i < g.owned(); ++i) {
     if (i == k || !before.asleep[i]) continue;
-    const double distance = (before.position[i] - before.position[k]).norm();
-    // The list holds pairs within reach + skin at its last build; the mover is 1e-7 m further.
-    if (distance < before.radius[i] + before.radius[k] + 0.5 * skin) {
-      EXPECT_EQ(g.asleep[i], 0) << "grain " << i << " near the mover still sleeps";
+    const double gap =
+        (before.position[i] - before.position[k]).norm() - before.radius[i] - before.radius[k];
+    // The list holds the pairs within reach + skin of its last build (the bed was at rest since).
+    if (gap < 0.9 * skin) {
+      EXPECT_EQ(g.asleep[i], 0) << "grain " << i << " in the mover's list still sleeps";
+    }
+    if (gap > 1.1 * skin) {
+      EXPECT_EQ(g.asleep[i], control.asleep[i])
+          << "grain " << i << " beyond the mover's list changed";
     }
     if (g.asleep[i]) {
       EXPECT_EQ(g.position[i], before.position[i]) << "a sleeper moved";

@@ -34,7 +34,7 @@ ImpactCorrelationInput paper_impact(double drop_height) {
 TEST(LambertW, InvertsWExpW) {
   for (double x : {-1.0 / std::numbers::e + 1e-9, -0.3, -0.1, 0.0, 0.5, 1.0, 10.0, 1e3, 1e6}) {
     const double w = lambert_w0(x);
-    EXPECT_NEAR(w * std::exp(w), x, 1e-6 * (1.0 + std::abs(x))) << "x = " << x;
+    EXPECT_NEAR(w * std::exp(w), x, 1e-12 * (1.0 + std::abs(x))) << "x = " << x;
     EXPECT_GE(w, -1.0);
   }
   EXPECT_NEAR(lambert_w0(std::numbers::e), 1.0, 1e-14);
@@ -171,7 +171,45 @@ TEST(ModelReduction, ErrorBoundChoosesAndSaysWhich) {
   EXPECT_EQ(s.model.chosen_model, expected.name);
   EXPECT_DOUBLE_EQ(s.grain_material.youngs_modulus, 1e8 * expected.stiffness_scale);
   EXPECT_DOUBLE_EQ(s.numerics.rayleigh_fraction, expected.rayleigh_fraction);
+  EXPECT_EQ(s.model.quiescence.enabled, expected.quiescence_speed_fraction > 0.0);
+  if (expected.quiescence_speed_fraction > 0.0) {
+    EXPECT_DOUBLE_EQ(s.model.quiescence.speed_fraction, expected.quiescence_speed_fraction);
+    EXPECT_DOUBLE_EQ(s.model.quiescence.force_fraction, expected.quiescence_force_fraction);
+  }
+  if (expected.bed_energy_ratio > 0.0) {
+    EXPECT_DOUBLE_EQ(s.stop.bed_energy_ratio, expected.bed_energy_ratio);
+  }
   EXPECT_TRUE(mentions(s.model.warnings, "chose '" + expected.name + "'"));
+  EXPECT_NE(expected.name, "finest") << "a 50 % bound admits a reduced model of the catalogue";
+}
+
+TEST(ModelReduction, ATinyBoundKeepsTheFinestModelAndTheSpecsTimeStep) {
+  const SceneConfig s = scene_from_json(scene_json(0.09, 60000, R"({"error_bound": 1e-6})"));
+  EXPECT_EQ(s.model.chosen_model, "finest");
+  EXPECT_DOUBLE_EQ(s.grain_material.youngs_modulus, 1e8);
+  EXPECT_DOUBLE_EQ(s.numerics.rayleigh_fraction, 0.1);
+  EXPECT_FALSE(s.model.quiescence.enabled);
+}
+
+TEST(ModelReduction, AReducedSceneIsValidatedToo) {
+  // An admissible bed in a narrow container, auto-sized to 10 D_c at h = 1 m (0.71 m across):
+  // scaled to that volume its grain count passes the admission limit, so it is refused after
+  // the reduction.
+  auto refused = [](const std::string& json) {
+    try {
+      scene_from_json(json);
+    } catch (const SpecError& e) {
+      return e.field();
+    }
+    return std::string("<accepted>");
+  };
+  const std::string deep =
+      R"({"materials": {"projectile": {"youngs_modulus": 2e10, "poisson_ratio": 0.3,
+      "density": 7865}}, "size_distribution": [{"diameter": 0.0005, "count": 3000000}],
+      "container": {"diameter": 0.03, "height": 2.0},
+      "projectile": {"diameter": 0.015, "drop_height": 1.0}, "model": {"auto_size": {"enabled": true,
+      "diameter_margin": 10}}})";
+  EXPECT_NE(refused(deep), "<accepted>") << "a 0.7 m container of 0.5 mm grains is too many grains";
 }
 
 }  // namespace

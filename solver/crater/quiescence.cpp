@@ -150,6 +150,8 @@ std::size_t QuiescenceTracker::sleep_quiet(Particles& g, NeighborList& list,
     changed_[i] = 1;
     changed_list_.push_back(i);
     g.asleep[i] = 1;
+    g.frozen_force[i].setZero();  // filled with its sleeping pairs below
+    g.frozen_torque[i].setZero();
     g.velocity[i].setZero();
     g.angular_velocity[i].setZero();
     g.force[i].setZero();

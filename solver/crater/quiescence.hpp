@@ -39,7 +39,8 @@ class QuiescenceTracker {
   QuiescenceTracker(const QuiescenceSettings& settings, double gravity);
 
   // Indexes the list after each rebuild, so that a grain's pairs are found from either side
-  // (the list stores each pair once) and each step touches only moving or changing grains.
+  // (the list stores each pair once): each step then evaluates contacts only of fast or changing
+  // grains, besides a few O(n) flag passes.
   void index(const NeighborList& list, std::size_t owned);
 
   // After the forces, before the kick: wakes disturbed sleepers (restoring their full force)

@@ -242,6 +242,7 @@ void Simulation::keep_grains(const std::vector<bool>& keep) {
   handed_over_ = neighbors_.active_contacts(grains_);
   grains_.drop_ghosts();
   grains_.keep_if(keep);
+  grains_.wake_all();  // forces are recomputed from scratch: no frozen shares
   neighbors_ = NeighborList(settings_.skin, settings_.search);
   ready_ = false;
   forces_current_ = false;
@@ -249,6 +250,7 @@ void Simulation::keep_grains(const std::vector<bool>& keep) {
 
 void Simulation::shift_vertically(double dy) {
   for (auto& x : grains_.position) x.y() += dy;
+  grains_.wake_all();  // forces are recomputed from scratch: no frozen shares
   walls_.bottom += dy;
   if (walls_.lid) *walls_.lid += dy;
   if (projectile_.active) projectile_.position.y() += dy;
@@ -258,6 +260,7 @@ void Simulation::shift_vertically(double dy) {
 }
 
 void Simulation::clear_contact_histories() {
+  grains_.wake_all();  // the frozen shares belonged to the released springs
   for (auto& h : neighbors_.history) h.reset();
   std::fill(neighbors_.touching.begin(), neighbors_.touching.end(), 0);
   for (std::size_t i = 0; i < grains_.size(); ++i) {
@@ -279,7 +282,7 @@ std::size_t Simulation::memory_bytes() const {
   return bytes_of(g.id) + bytes_of(g.position) + bytes_of(g.velocity) + bytes_of(g.angular_velocity) +
          bytes_of(g.force) + bytes_of(g.torque) + bytes_of(g.radius) + bytes_of(g.mass) +
          bytes_of(g.inverse_mass) + bytes_of(g.inverse_inertia) + bytes_of(g.bottom_history) +
-         bytes_of(g.side_history) + bytes_of(g.projectile_history) + bytes_of(g.asleep) + bytes_of(g.quiet_steps) + bytes_of(neighbors_.offset) +
+         bytes_of(g.side_history) + bytes_of(g.projectile_history) + bytes_of(g.asleep) + bytes_of(g.quiet_steps) + bytes_of(g.frozen_force) + bytes_of(g.frozen_torque) + bytes_of(neighbors_.offset) +
          bytes_of(neighbors_.partner) + bytes_of(neighbors_.history) + bytes_of(neighbors_.touching) +
          neighbors_.reference_bytes() + bytes_of(projectile_neighbors_.grains) +
          bytes_of(wall_neighbors_.grains);

@@ -64,8 +64,11 @@ const std::vector<CatalogueModel>& measured_models() {
 }
 
 CatalogueModel cheapest_within(const std::vector<CatalogueModel>& models, double error_bound) {
-  CatalogueModel best;  // the finest model: no reduction
+  CatalogueModel best;  // the finest model: no reduction (the catalogue's own row when it has one)
   best.name = "finest";
+  for (const CatalogueModel& m : models) {
+    if (m.name == "finest") best = m;
+  }
   for (const CatalogueModel& m : models) {
     if (m.error <= error_bound && m.speedup > best.speedup) best = m;
   }

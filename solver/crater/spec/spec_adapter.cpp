@@ -312,6 +312,12 @@ SceneConfig scene_from_json(const std::string& json) {
   config.spec_json = json;
   validate_scene(config);
   apply_model_reduction(config);
+  // The reduced scene must be admissible too (auto-sizing changes counts and the container, a
+  // catalogue choice the time step). Its moduli are already scaled: check them at scale 1.
+  SceneConfig reduced = config;
+  reduced.model.stiffness_scale = 1.0;
+  reduced.model.error_bound = 0.0;
+  validate_scene(reduced);
   return config;
 }
 
