@@ -13,12 +13,8 @@ std::optional<double> MaxParticleSteps(const std::string& spec_json, bool prepar
                                        bool bed_only) {
   try {
     const crater::SceneConfig scene = crater::scene_from_json(spec_json);
-    const double speed =
-        scene.projectile.impact_speed > 0.0
-            ? scene.projectile.impact_speed
-            : std::sqrt(2.0 * scene.numerics.gravity * scene.projectile.drop_height);
     // The solver's own choice, so that the estimate follows any change to it.
-    const double dt = crater::choose_time_step(scene, speed).time_step;
+    const double dt = crater::choose_time_step(scene, crater::impact_speed_of(scene)).time_step;
     double simulated = bed_only ? 0.0 : scene.stop.max_time;
     if (prepares_bed) simulated += scene.bed.max_settle_time + 2.0 * scene.bed.relax_time;
     double grains = 0;

@@ -96,10 +96,7 @@ PreparedBed prepare_bed(const SceneConfig& scene, const ProgressCallback& progre
   BedPreparationReport local;
   BedPreparationReport& rep = report ? *report : local;
   const double g = scene.numerics.gravity;
-  const double impact_speed = scene.projectile.impact_speed > 0.0
-                                  ? scene.projectile.impact_speed
-                                  : std::sqrt(2.0 * g * scene.projectile.drop_height);
-  const TimeStepChoice dt = choose_time_step(scene, impact_speed);
+  const TimeStepChoice dt = choose_time_step(scene, impact_speed_of(scene));
   rep.warnings = dt.warnings;
 
   if (progress) progress({"insert", 0, 0.0, 0.0, -1.0, "random insertion"});

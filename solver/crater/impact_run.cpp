@@ -144,11 +144,6 @@ ModelRecord model_record(const SceneConfig& scene, const TimeStepChoice& dt) {
 
 }  // namespace
 
-double impact_speed_of(const SceneConfig& s) {
-  return s.projectile.impact_speed > 0.0 ? s.projectile.impact_speed
-                                         : std::sqrt(2.0 * s.numerics.gravity * s.projectile.drop_height);
-}
-
 RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed_in,
                      const ImpactListener& listener, const Communicator& comm) {
   const auto t0 = Clock::now();

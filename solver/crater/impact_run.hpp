@@ -15,8 +15,6 @@
 
 namespace crater {
 
-double impact_speed_of(const SceneConfig& scene);
-
 // Observers of a running impact, called on every rank (the callers decide who reports).
 struct ImpactListener {
   ProgressCallback progress;

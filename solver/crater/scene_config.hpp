@@ -3,6 +3,7 @@
 // SI units throughout; frame of PHYSICS.md (y up, origin at the centre of the bed surface).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -127,5 +128,11 @@ struct SceneConfig {
   ModelReduction model;
   std::string spec_json;  // the submitted spec, stored verbatim in results
 };
+
+// V_p: projectile.impact_speed when given, else the free-fall speed from drop_height.
+inline double impact_speed_of(const SceneConfig& s) {
+  return s.projectile.impact_speed > 0.0 ? s.projectile.impact_speed
+                                         : std::sqrt(2.0 * s.numerics.gravity * s.projectile.drop_height);
+}
 
 }  // namespace crater

@@ -9,6 +9,13 @@ namespace crater {
 
 namespace {
 
+// Grains i and j touching at distance dist < reach = r_i + r_j, d = x_i − x_j.
+inline ContactGeometry pair_geometry(const Particles& g, std::size_t i, std::size_t j, const Vec3& d,
+                                     double dist, double reach) {
+  const double ri = g.radius[i], rj = g.radius[j], mi = g.mass[i], mj = g.mass[j];
+  return {d * (1.0 / dist), reach - dist, ri * rj / reach, mi * mj / (mi + mj), ri, rj};
+}
+
 // Rows are the owned grains. A ghost partner's owner computes the same pair from its side (with
 // exactly negated arithmetic), so the reaction is applied only to owned partners.
 template <bool kSkipSleepers>
@@ -35,12 +42,7 @@ void grain_grain_loop(Particles& grains, NeighborList& list, const ContactParame
         continue;
       }
       list.touching[k] = 1;
-      const double dist = std::sqrt(dist_sq);
-      const double rj = grains.radius[j];
-      const double overlap = reach - dist;
-      const double mj = grains.mass[j];
-      const ContactGeometry g{d * (1.0 / dist), overlap, ri * rj / reach,
-                              grains.mass[i] * mj / (grains.mass[i] + mj), ri, rj};
+      const ContactGeometry g = pair_geometry(grains, i, j, d, std::sqrt(dist_sq), reach);
       const BodyMotion mj_motion{grains.velocity[j], grains.angular_velocity[j]};
       const ContactOutcome out = evaluate_contact(g, mi, mj_motion, p, list.history[k], dt);
       fi += out.force_on_i;
@@ -49,7 +51,7 @@ void grain_grain_loop(Particles& grains, NeighborList& list, const ContactParame
         grains.force[j] -= out.force_on_i;
         grains.torque[j] += out.torque_on_j;
       }
-      stats.record(overlap, std::min(ri, rj));
+      stats.record(g.overlap, std::min(ri, grains.radius[j]));
     }
     grains.force[i] += fi;
     grains.torque[i] += ti;
@@ -86,13 +88,10 @@ void add_grain_grain_forces(Particles& grains, NeighborList& list, const Contact
 std::optional<ContactOutcome> evaluate_pair_now(const Particles& grains, std::size_t i, std::size_t j,
                                                 const ContactParameters& p, ContactHistory history) {
   const Vec3 d = grains.position[i] - grains.position[j];
-  const double ri = grains.radius[i], rj = grains.radius[j];
-  const double reach = ri + rj;
+  const double reach = grains.radius[i] + grains.radius[j];
   const double dist = d.norm();
   if (dist >= reach) return std::nullopt;
-  const double mi = grains.mass[i], mj = grains.mass[j];
-  const ContactGeometry g{d * (1.0 / dist), reach - dist, ri * rj / reach, mi * mj / (mi + mj), ri, rj};
-  return evaluate_contact(g, {grains.velocity[i], grains.angular_velocity[i]},
+  return evaluate_contact(pair_geometry(grains, i, j, d, dist, reach), {grains.velocity[i], grains.angular_velocity[i]},
                           {grains.velocity[j], grains.angular_velocity[j]}, p, history, 0.0);
 }
 

@@ -24,12 +24,6 @@ double settled_fraction(const SceneConfig& scene) {
                                                  : kAssumedSettledFraction;
 }
 
-double impact_speed(const SceneConfig& s) {
-  return s.projectile.impact_speed > 0.0
-             ? s.projectile.impact_speed
-             : std::sqrt(2.0 * s.numerics.gravity * s.projectile.drop_height);
-}
-
 std::string mm(double metres) {
   std::ostringstream o;
   o.precision(4);
@@ -50,7 +44,7 @@ SizingAdvice advise_container(const SceneConfig& scene) {
   in.projectile_density = scene.projectile.material.density;
   in.grain_density = scene.grain_material.density;
   in.repose_friction = a.repose_friction;
-  in.impact_speed = impact_speed(scene);
+  in.impact_speed = impact_speed_of(scene);
   in.drop_height = in.impact_speed * in.impact_speed / (2.0 * scene.numerics.gravity);
   in.gravity = scene.numerics.gravity;
   SizingAdvice advice;
