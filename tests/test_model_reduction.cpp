@@ -12,6 +12,7 @@
 #include "crater/model/model_catalogue.hpp"
 #include "crater/scene_validation.hpp"
 #include "crater/spec/spec_adapter.hpp"
+#include "crater/time_step.hpp"
 
 namespace crater {
 namespace {
@@ -181,6 +182,36 @@ TEST(ModelReduction, ErrorBoundChoosesAndSaysWhich) {
   }
   EXPECT_TRUE(mentions(s.model.warnings, "chose '" + expected.name + "'"));
   EXPECT_NE(expected.name, "finest") << "a 50 % bound admits a reduced model of the catalogue";
+}
+
+// The catalogue was measured at a 0.1 m drop. At 2 m (6.3 m/s) a collision is 26 % shorter
+// (T_H ∝ v^{-1/5}), so its coarsest time steps fall under the collision floor: the choice must
+// pass over them for a model this scene can run, and say so.
+TEST(ModelReduction, ErrorBoundPassesOverModelsTooCoarseForTheScene) {
+  std::string fast = scene_json(0.09, 60000, R"({"error_bound": 0.5})");
+  const std::string low = "\"drop_height\": 0.1";
+  fast.replace(fast.find(low), low.size(), "\"drop_height\": 2.0");
+  const SceneConfig s = scene_from_json(fast);
+  EXPECT_NO_THROW(choose_time_step(s, impact_speed_of(s))) << s.model.chosen_model;
+
+  SceneConfig cheapest = scene_from_json(fast.substr(0, fast.find(", \"model\"")) + "}");
+  const CatalogueModel unchecked = cheapest_within(measured_models(), 0.5);
+  cheapest.numerics.rayleigh_fraction = unchecked.rayleigh_fraction;
+  cheapest.grain_material.youngs_modulus *= unchecked.stiffness_scale;
+  cheapest.projectile.material.youngs_modulus *= unchecked.stiffness_scale;
+  bool refused = false;
+  try {
+    choose_time_step(cheapest, impact_speed_of(cheapest));
+  } catch (const UnstableTimeStep&) {
+    refused = true;
+  }
+  if (refused) {
+    EXPECT_NE(s.model.chosen_model, unchecked.name);
+    EXPECT_TRUE(mentions(s.model.warnings, "passed over")) << "the note names what was skipped";
+    EXPECT_TRUE(mentions(s.model.warnings, "'" + unchecked.name + "'"));
+  } else {
+    EXPECT_EQ(s.model.chosen_model, unchecked.name);
+  }
 }
 
 TEST(ModelReduction, ATinyBoundKeepsTheFinestModelAndTheSpecsTimeStep) {

@@ -14,7 +14,7 @@ Writes, in --docs:
   model_catalogue.csv  the rows crater-solve chooses from (model.error_bound), compiled in
   pareto.png           CPU time against error, one point per model, the Pareto front marked
 
-usage: deploy/bench/model_error.py [--scene deploy/scenes/small.json] [--seeds 7 8 9]
+usage: deploy/bench/model_error.py [--scene deploy/scenes/small.json] [--seeds 7 8 9 10 11 12]
                                    [--jobs 2] [--models NAME ...] [--out out/model_error]
                                    [--docs docs/model]
 """
@@ -55,6 +55,16 @@ MODELS = {
     "dt-0.3+quiescence-loose+early-stop": (1.0, 0.3, "loose", False),
     "stiffness-0.5+dt-0.3+quiescence-loose+early-stop": (0.5, 0.3, "loose", False),
     "stiffness-0.3+dt-0.3+quiescence-loose+early-stop": (0.3, 0.3, "loose", False),
+    # Session 3: steps up to the Rayleigh refusal (0.5 T_R) since the collision floor is 5 steps.
+    "dt-0.4": (1.0, 0.4, None, False),
+    "dt-0.48": (1.0, 0.48, None, False),
+    "dt-0.48+early-stop": (1.0, 0.48, None, False),
+    "dt-0.48+quiescence-loose": (1.0, 0.48, "loose", False),
+    "dt-0.48+quiescence-loose+early-stop": (1.0, 0.48, "loose", False),
+    "stiffness-0.5+dt-0.45": (0.5, 0.45, None, False),
+    "stiffness-0.5+dt-0.45+early-stop": (0.5, 0.45, None, False),
+    "stiffness-0.3+dt-0.27+early-stop": (0.3, 0.27, None, False),
+    "stiffness-0.3+dt-0.4+early-stop": (0.3, 0.4, None, False),
 }
 EARLY_STOP = 1e-2
 QUIESCENCE = {"default": {"enabled": True},
@@ -125,7 +135,7 @@ def curve_error(reference, other):
 
 
 def run_all(args, root, base):
-    solver = root / "build/solver/crater-solve"
+    solver = pathlib.Path(args.solver) if args.solver else root / "build/solver/crater-solve"
     out = pathlib.Path(args.out)
     pool = concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs)
     beds = {}
@@ -196,6 +206,12 @@ def model_rows(args, runs):
             row[label] = statistics.mean(values)
             row["err_" + label] = statistics.mean(paired) / abs(ref_mean[label])
             row["bias_" + label] = (row[label] - ref_mean[label]) / abs(ref_mean[label])
+            # The bias's own uncertainty: standard error of the paired differences. Runs that
+            # differ only in round-off already differ by a few % (chaos), so a bias below this
+            # is not resolved by the beds run.
+            signed = [scale * runs[(name, s)][0][key] - scale * ref[s][0][key] for s in args.seeds]
+            row["bias_se_" + label] = (statistics.stdev(signed) / len(signed) ** 0.5 / abs(ref_mean[label])
+                                       if name != "finest" else 0.0)
             ref_values = [scale * ref[s][0][key] for s in args.seeds]
             row["spread_" + label] = statistics.stdev(ref_values) / abs(ref_mean[label])
         row["err_curve"] = statistics.mean(curve_error(ref[s][1], runs[(name, s)][1]) for s in args.seeds)
@@ -281,12 +297,13 @@ def write_outputs(args, rows, base, failed):
 
 def report(rows):
     print("model | speed-up | CPU s | awake | " + " | ".join(f"err {k}" for k in CATALOGUE_KEYS) +
-          " | err D_0 | err t_90 | err curve | within spread (δ, D_c)")
+          " | err D_0 | err t_90 | err curve | bias δ | bias D_c | within spread (δ, D_c)")
     for r in rows:
+        bias = " | ".join(f"{100 * r['bias_' + k]:+.1f} ± {100 * r['bias_se_' + k]:.1f} %" for k in ("delta_mm", "D_c_mm"))
         print(f"{r['name']} | {r['speedup']:.2f} | {r['cpu_seconds']:.1f} | {r['awake_fraction']:.2f} | " +
               " | ".join(f"{100 * r['err_' + k]:.1f} %" for k in CATALOGUE_KEYS) +
               f" | {100 * r['err_D_0_mm']:.1f} % | {100 * r['err_t_90_ms']:.1f} % | {100 * r['err_curve']:.1f} %"
-              f" | {'yes' if r['within_spread'] else 'no'}")
+              f" | {bias} | {'yes' if r['within_spread'] else 'no'}")
     r = rows[0]
     print("noise floor (finest model, stdev between beds / mean): " +
           ", ".join(f"{k} {100 * r['spread_' + k]:.1f} %" for _, k, _ in OBSERVABLES) +
@@ -296,11 +313,12 @@ def report(rows):
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--scene", default="deploy/scenes/small.json")
-    p.add_argument("--seeds", type=int, nargs="+", default=[7, 8, 9])
+    p.add_argument("--seeds", type=int, nargs="+", default=[7, 8, 9, 10, 11, 12])
     p.add_argument("--jobs", type=int, default=2)
     p.add_argument("--models", nargs="+", default=list(MODELS))
     p.add_argument("--out", default="out/model_error")
     p.add_argument("--docs", default="docs/model")
+    p.add_argument("--solver", help="crater-solve to run (default: build/solver/crater-solve)")
     p.add_argument("--report-only", action="store_true", help="tabulate runs already in --out")
     args = p.parse_args()
     unknown = [m for m in args.models if m not in MODELS]

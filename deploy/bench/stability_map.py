@@ -27,7 +27,7 @@ LABELS = ["stable", "inaccurate (ε error > 1 % or energy drift > 1e-3)",
           "unstable (blow-up)", "too soft (overlap limit at any dt)"]
 # choose_time_step's limits (solver/crater/time_step.hpp).
 WARN_TR, REFUSE_TR = 0.2, 0.5
-WARN_STEPS, REFUSE_STEPS = 25.0, 8.0
+WARN_STEPS, REFUSE_STEPS = 25.0, 5.0  # time_step.hpp
 BOUND = 0.01  # kRestitutionErrorBound
 
 
@@ -90,7 +90,7 @@ def plot_map(rows, path):
         plt.Line2D([], [], color="k", ls="--", lw=1.6,
                    label="choose_time_step warns right of this (0.2 T_R or 25 steps/collision)"),
         plt.Line2D([], [], color="k", ls="-", lw=2.0,
-                   label="choose_time_step refuses right of this (0.5 T_R or 8 steps/collision)"),
+                   label=f"choose_time_step refuses right of this (0.5 T_R or {REFUSE_STEPS:g} steps/collision)"),
         plt.Line2D([], [], color="#1a237e", ls=":", lw=2.2,
                    label="analytic Verlet limit ω·dt = 2 at the Hertz peak stiffness"),
         plt.Line2D([], [], color="#37474f", ls="-.", lw=1.0,
@@ -134,7 +134,7 @@ def plot_collapse(rows, path):
     b.set_ylabel("grain Young's modulus E (Pa)")
     b.set_title("classes of all speeds (markers as left) fall into bands of T_H / dt")
     b.legend(handles=[Patch(color=c, label=lab) for c, lab in zip(COLOURS[:3], CLASSES[:3])]
-             + [plt.Line2D([], [], color="k", lw=2.0, label="refuse: 8 steps"),
+             + [plt.Line2D([], [], color="k", lw=2.0, label=f"refuse: {REFUSE_STEPS:g} steps"),
                 plt.Line2D([], [], color="k", ls="--", lw=1.6, label="warn: 25 steps"),
                 plt.Line2D([], [], color="#1a237e", ls=":", lw=2.2, label="ω·dt = 2")],
              loc="upper center", bbox_to_anchor=(0.5, -0.13), fontsize=8, ncol=6, frameon=False)

@@ -14,18 +14,11 @@ bool QuiescenceTracker::fast(const Particles& g, std::size_t i) const {
 
 void QuiescenceTracker::index(const NeighborList& list, std::size_t owned) {
   incoming_offset_.assign(owned + 1, 0);
-  ghost_slot_.clear();
-  ghost_row_.clear();
   if (list.offset.size() != owned + 1) return;
   for (std::size_t i = 0; i < owned; ++i) {
     for (std::size_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
       const std::uint32_t j = list.partner[k];
-      if (j < owned) {
-        ++incoming_offset_[j + 1];
-      } else {
-        ghost_slot_.push_back(k);
-        ghost_row_.push_back(static_cast<std::uint32_t>(i));
-      }
+      if (j < owned) ++incoming_offset_[j + 1];
     }
   }
   for (std::size_t j = 0; j < owned; ++j) incoming_offset_[j + 1] += incoming_offset_[j];
@@ -81,38 +74,32 @@ void QuiescenceTracker::transfer_frozen_pairs(Particles& g, NeighborList& list,
   }
 }
 
-// Sleepers are at rest, so only awake grains can be fast: their owned sleeping partners wake,
-// and so do sleepers with a fast ghost partner.
-void QuiescenceTracker::mark_near_fast_grains(const Particles& g, const NeighborList& list) {
-  const std::size_t n = g.owned();
-  for (std::size_t c = 0; c < n; ++c) {
-    if (g.asleep[c] || !fast(g, c)) continue;
-    for_each_owned_pair_of(c, list, [&](std::size_t i, std::size_t j, std::size_t) {
-      const std::size_t other = i == c ? j : i;
-      if (g.asleep[other]) changed_[other] = 1;
-    });
-  }
-  for (std::size_t m = 0; m < ghost_slot_.size(); ++m) {
-    const std::uint32_t i = ghost_row_[m];
-    if (g.asleep[i] && fast(g, list.partner[ghost_slot_[m]])) changed_[i] = 1;
-  }
+SleeperWake QuiescenceTracker::pair_loop_view(const Particles& g) {
+  fast_.resize(g.size());
+  for (std::size_t i = 0; i < g.size(); ++i) fast_[i] = fast(g, i);
+  changed_.assign(g.owned(), 0);
+  return {fast_, changed_};
 }
 
+// One pass over the sleepers: those marked by the pair loop or the projectile's list, or with a
+// net force above the limit, wake with their frozen force restored; the others are held.
 void QuiescenceTracker::wake_disturbed(Particles& g, NeighborList& list,
                                        const ProjectileNeighbors& near_projectile,
                                        const ContactParameters& p) {
   const std::size_t n = g.owned();
-  changed_.assign(n, 0);
-  for (const std::uint32_t i : near_projectile.grains) changed_[i] = g.asleep[i];
+  // The pair loop of this step's forces (pair_loop_view) left its marks in changed_.
+  if (changed_.size() != n) changed_.assign(n, 0);
+  for (const std::uint32_t i : near_projectile.grains) changed_[i] |= g.asleep[i];
+  changed_list_.clear();
   for (std::size_t i = 0; i < n; ++i) {
     if (!g.asleep[i]) continue;
     const double limit = force_per_mass_ * g.mass[i];
-    if ((g.force[i] + g.frozen_force[i]).squaredNorm() > limit * limit) changed_[i] = 1;
-  }
-  mark_near_fast_grains(g, list);
-  changed_list_.clear();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!changed_[i]) continue;
+    if (!changed_[i] && (g.force[i] + g.frozen_force[i]).squaredNorm() <= limit * limit) {
+      g.force[i].setZero();
+      g.torque[i].setZero();
+      continue;
+    }
+    changed_[i] = 1;
     changed_list_.push_back(i);
     g.asleep[i] = 0;
     g.quiet_steps[i] = 0;
@@ -123,11 +110,6 @@ void QuiescenceTracker::wake_disturbed(Particles& g, NeighborList& list,
   }
   // A woken grain's contacts with sleepers are evaluated from the next step on.
   transfer_frozen_pairs(g, list, p, -1.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!g.asleep[i]) continue;
-    g.force[i].setZero();
-    g.torque[i].setZero();
-  }
 }
 
 std::size_t QuiescenceTracker::sleep_quiet(Particles& g, NeighborList& list,

@@ -10,7 +10,8 @@
 //   - its net force exceeds force_fraction × m g (a force change reached it through a contact:
 //     this is what carries an impact's load through a dense bed, where grains barely move), or
 //   - a grain of its neighbour list (which reaches a skin beyond contact) moves faster than the
-//     wake speed (a grain is about to arrive), or
+//     wake speed (a grain is about to arrive; marked by the pair loop, which visits every pair
+//     with an awake member anyway), or
 //   - it is in the projectile's list.
 // A woken grain takes its frozen force back at once, so its first kick uses its full force.
 // What is neglected is a force imbalance below force_fraction × m g and partner motion below
@@ -43,6 +44,10 @@ class QuiescenceTracker {
   // grains, besides a few O(n) flag passes.
   void index(const NeighborList& list, std::size_t owned);
 
+  // Before the pair loop (ghosts updated): flags the fast grains, ghosts included, and clears
+  // the wake marks that the loop sets for sleepers with a fast list partner.
+  SleeperWake pair_loop_view(const Particles& g);
+
   // After the forces, before the kick: wakes disturbed sleepers (restoring their full force)
   // and holds the others at rest (no force, so the integrator leaves them in place).
   void wake_disturbed(Particles& g, NeighborList& list, const ProjectileNeighbors& near_projectile,
@@ -62,11 +67,11 @@ class QuiescenceTracker {
   // +1) or out of (sign −1) the sleepers' frozen force.
   void transfer_frozen_pairs(Particles& g, NeighborList& list, const ContactParameters& p,
                              double sign) const;
-  void mark_near_fast_grains(const Particles& g, const NeighborList& list);
 
   QuiescenceSettings settings_;
   double speed_sq_;
   double force_per_mass_;              // force_fraction × g
+  std::vector<std::uint8_t> fast_;     // per grain, ghosts included, for the pair loop
   std::vector<std::uint8_t> changed_;  // woke or fell asleep in this call
   std::vector<std::size_t> changed_list_;
   // The list seen from the partner's side: slots whose partner is j are
@@ -74,8 +79,6 @@ class QuiescenceTracker {
   std::vector<std::size_t> incoming_offset_;
   std::vector<std::size_t> incoming_slot_;
   std::vector<std::uint32_t> incoming_row_;
-  std::vector<std::size_t> ghost_slot_;  // slots whose partner is a ghost
-  std::vector<std::uint32_t> ghost_row_;
 };
 
 }  // namespace crater

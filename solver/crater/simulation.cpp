@@ -172,8 +172,12 @@ void Simulation::compute_forces(double history_dt) {
       grains_.torque[i].setZero();
     }
     stats_ = ContactStatistics{};
-    const bool skip_sleepers = settings_.quiescence.enabled;
-    add_grain_grain_forces(grains_, neighbors_, model_.grain_grain, history_dt, stats_, skip_sleepers);
+    if (settings_.quiescence.enabled) {
+      SleeperWake sleepers = quiescence_.pair_loop_view(grains_);
+      add_grain_grain_forces(grains_, neighbors_, model_.grain_grain, history_dt, stats_, &sleepers);
+    } else {
+      add_grain_grain_forces(grains_, neighbors_, model_.grain_grain, history_dt, stats_);
+    }
     add_wall_forces(grains_, walls_, wall_neighbors_, model_.grain_wall, history_dt, stats_);
     add_projectile_forces(grains_, projectile_, projectile_neighbors_, model_.grain_projectile,
                           history_dt, stats_);

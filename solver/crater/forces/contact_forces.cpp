@@ -18,19 +18,27 @@ inline ContactGeometry pair_geometry(const Particles& g, std::size_t i, std::siz
 
 // Rows are the owned grains. A ghost partner's owner computes the same pair from its side (with
 // exactly negated arithmetic), so the reaction is applied only to owned partners.
+// With kSkipSleepers, sleepers is not null (add_grain_grain_forces).
 template <bool kSkipSleepers>
 void grain_grain_loop(Particles& grains, NeighborList& list, const ContactParameters& p, double dt,
-                      ContactStatistics& stats) {
+                      ContactStatistics& stats, SleeperWake* sleepers) {
   const std::size_t n = grains.owned();
   for (std::size_t i = 0; i < n; ++i) {
     const bool i_asleep = kSkipSleepers && grains.asleep[i];
+    const bool i_fast = kSkipSleepers && sleepers->fast[i];
     const Vec3 xi = grains.position[i];
     const double ri = grains.radius[i];
     const BodyMotion mi{grains.velocity[i], grains.angular_velocity[i]};
     Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
     for (std::size_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
       const std::uint32_t j = list.partner[k];
-      if (kSkipSleepers && i_asleep && j < n && grains.asleep[j]) continue;
+      if constexpr (kSkipSleepers) {
+        const bool j_asleep = j < n && grains.asleep[j];
+        if (i_asleep && j_asleep) continue;
+        // A sleeper is at rest, so at most the other member of the pair is fast.
+        if (i_asleep && sleepers->fast[j]) sleepers->wake[i] = 1;
+        if (j_asleep && i_fast) sleepers->wake[j] = 1;
+      }
       const Vec3 d = xi - grains.position[j];
       const double reach = ri + grains.radius[j];
       const double dist_sq = d.squaredNorm();
@@ -77,11 +85,11 @@ inline void apply_wall(Particles& grains, std::size_t i, const std::optional<Con
 }  // namespace
 
 void add_grain_grain_forces(Particles& grains, NeighborList& list, const ContactParameters& p,
-                            double dt, ContactStatistics& stats, bool skip_sleepers) {
-  if (skip_sleepers) {
-    grain_grain_loop<true>(grains, list, p, dt, stats);
+                            double dt, ContactStatistics& stats, SleeperWake* sleepers) {
+  if (sleepers) {
+    grain_grain_loop<true>(grains, list, p, dt, stats, sleepers);
   } else {
-    grain_grain_loop<false>(grains, list, p, dt, stats);
+    grain_grain_loop<false>(grains, list, p, dt, stats, nullptr);
   }
 }
 

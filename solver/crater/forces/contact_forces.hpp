@@ -45,11 +45,19 @@ struct WallNeighbors {
   void rebuild(Particles& grains, const ContainerWalls& walls, double skin);
 };
 
-// With skip_sleepers, a pair of two sleeping owned grains is skipped: neither moves, so its
-// force is the one frozen into both grains' frozen_force when they fell asleep
-// (quiescence.hpp), and its history cannot change without relative motion.
+// Far-field quiescence's share of the pair loop (quiescence.hpp). A pair of two sleeping owned
+// grains is skipped: neither moves, so its force is the one frozen into both grains'
+// frozen_force when they fell asleep, and its history cannot change without relative motion.
+// Every other pair is visited anyway, so the loop also marks each sleeper that has a fast list
+// partner (fast: flagged per grain, ghosts included, before the loop) in wake (owned grains).
+struct SleeperWake {
+  const std::vector<std::uint8_t>& fast;
+  std::vector<std::uint8_t>& wake;
+};
+
+// sleepers: null without quiescence.
 void add_grain_grain_forces(Particles& grains, NeighborList& list, const ContactParameters& p,
-                            double dt, ContactStatistics& stats, bool skip_sleepers = false);
+                            double dt, ContactStatistics& stats, SleeperWake* sleepers = nullptr);
 
 // The contact of grains i and j (j may be a ghost) evaluated without advancing its history,
 // or nothing when they do not touch: for bookkeeping outside the force loop.

@@ -1,17 +1,19 @@
 #include "crater/model/model_reduction.hpp"
 
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "crater/model/auto_sizing.hpp"
 #include "crater/model/model_catalogue.hpp"
+#include "crater/time_step.hpp"
 
 namespace crater {
 
 namespace {
 
-void choose_from_catalogue(SceneConfig& scene) {
+void apply_catalogue_model(SceneConfig& scene, const CatalogueModel& pick) {
   ModelReduction& m = scene.model;
-  const CatalogueModel pick = cheapest_within(measured_models(), m.error_bound);
   m.chosen_model = pick.name;
   m.stiffness_scale = pick.stiffness_scale;
   m.quiescence.enabled = pick.quiescence_speed_fraction > 0.0;
@@ -22,6 +24,33 @@ void choose_from_catalogue(SceneConfig& scene) {
   m.auto_size.enabled = pick.auto_size;
   scene.numerics.rayleigh_fraction = pick.rayleigh_fraction;
   if (pick.bed_energy_ratio > 0.0) scene.stop.bed_energy_ratio = pick.bed_energy_ratio;
+}
+
+// The catalogue was measured on one scene; a model whose time step another scene's impact
+// speed or moduli make too coarse (time_step.hpp) is passed over for the next cheapest.
+bool time_step_accepted(SceneConfig scene, const CatalogueModel& pick) {
+  apply_catalogue_model(scene, pick);
+  scene.grain_material.youngs_modulus *= pick.stiffness_scale;
+  scene.projectile.material.youngs_modulus *= pick.stiffness_scale;
+  try {
+    choose_time_step(scene, impact_speed_of(scene));
+    return true;
+  } catch (const UnstableTimeStep&) {
+    return false;
+  }
+}
+
+void choose_from_catalogue(SceneConfig& scene) {
+  ModelReduction& m = scene.model;
+  std::vector<CatalogueModel> candidates = measured_models();
+  std::vector<std::string> passed_over;
+  CatalogueModel pick = cheapest_within(candidates, m.error_bound);
+  while (pick.name != "finest" && !time_step_accepted(scene, pick)) {
+    passed_over.push_back(pick.name);
+    std::erase_if(candidates, [&](const CatalogueModel& c) { return c.name == pick.name; });
+    pick = cheapest_within(candidates, m.error_bound);
+  }
+  apply_catalogue_model(scene, pick);
   std::ostringstream note;
   note << "model.error_bound " << m.error_bound << ": chose '" << pick.name << "' (stiffness × "
        << pick.stiffness_scale << ", dt = " << pick.rayleigh_fraction << " T_R, quiescence "
@@ -29,6 +58,10 @@ void choose_from_catalogue(SceneConfig& scene) {
        << ", stop.bed_energy_ratio " << scene.stop.bed_energy_ratio << "), measured "
        << pick.speedup << "x faster than the finest model with error " << pick.error
        << " on the small scene (docs/model.md)";
+  if (!passed_over.empty()) {
+    note << "; passed over, as their time step is too coarse for this scene:";
+    for (const std::string& name : passed_over) note << " '" << name << "'";
+  }
   m.warnings.push_back(note.str());
 }
 
