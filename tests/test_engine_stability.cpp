@@ -4,6 +4,7 @@
 // classes with choose_time_step over a coarse sweep.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -104,6 +105,25 @@ TEST(StabilityMap, BelowTheVerletLimitCollisionsStayBounded) {
   EXPECT_LT(std::max(r.grains.restitution, r.projectile.restitution), 1.0);
   EXPECT_TRUE(r.pack.failure.empty()) << r.pack.failure;
   EXPECT_EQ(r.verdict, StepVerdict::kRefuse);
+}
+
+// The collision floor of choose_time_step (kMinStepsPerCollision) sits a factor 2 in dt inside
+// the unstable edge (2.55 steps): just above it the probes stay bounded and the step is run with
+// a warning; just below it the step is refused.
+TEST(StabilityMap, AtTheCollisionFloorCollisionsStayBoundedAndTheStepIsWarned) {
+  StabilityPoint p = sand(1e8, 1.4);  // small.json's sand and impact speed
+  const HertzContact c = grain_projectile(p);
+  const double t_h = hertz_contact_time(c.m_c, c.r_c, c.e_c, p.speed);
+  p.time_step = t_h / (1.05 * kMinStepsPerCollision);
+  ASSERT_LT(p.time_step, kMaxRayleighFraction * grain_rayleigh_time(p));
+  const StabilityReport above = probe_stability(p);
+  EXPECT_NE(above.cls, StabilityClass::kUnstable) << above.reason;
+  EXPECT_TRUE(above.grains.separated && above.projectile.separated);
+  EXPECT_LT(std::max(above.grains.restitution, above.projectile.restitution), 1.0);
+  EXPECT_EQ(above.verdict, StepVerdict::kWarn) << above.verdict_message;
+
+  p.time_step = t_h / (0.95 * kMinStepsPerCollision);
+  EXPECT_EQ(probe_stability(p).verdict, StepVerdict::kRefuse);
 }
 
 // (iii) A 1 m drop (4.43 m/s) on E = 10⁷ Pa sand at dt = 0.4 T_R: below the Rayleigh refusal

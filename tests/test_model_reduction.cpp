@@ -134,11 +134,11 @@ TEST(ModelReduction, RefusesOutOfRangeKnobsNamingTheField) {
 
 const char* kCatalogue =
     "name,stiffness_scale,rayleigh_fraction,quiescence_speed_fraction,quiescence_force_fraction,"
-    "auto_size,bed_energy_ratio,speedup,err_max\n"
-    "finest,1,0.1,0,0,0,0,1,0\n"
-    "soft,0.1,0.1,0,0,0,0,3.1,0.03\n"
-    "softer,0.01,0.1,0,0,0,0,9.5,0.12\n"
-    "soft-fast,0.1,0.2,0.01,1,0,0.01,6.2,0.04\n";
+    "quiescence_quiet_steps,auto_size,bed_energy_ratio,speedup,err_max\n"
+    "finest,1,0.1,0,0,50,0,0,1,0\n"
+    "soft,0.1,0.1,0,0,50,0,0,3.1,0.03\n"
+    "softer,0.01,0.1,0,0,50,0,0,9.5,0.12\n"
+    "soft-fast,0.1,0.2,0.01,1,10,0,0.01,6.2,0.04\n";
 
 TEST(ModelCatalogue, PicksTheFastestModelWithinTheBound) {
   const auto models = parse_model_catalogue(kCatalogue);
@@ -149,13 +149,15 @@ TEST(ModelCatalogue, PicksTheFastestModelWithinTheBound) {
   EXPECT_EQ(cheapest_within(models, 0.01).name, "finest") << "nothing within 1 %: no reduction";
   EXPECT_DOUBLE_EQ(cheapest_within(models, 0.05).quiescence_speed_fraction, 0.01);
   EXPECT_DOUBLE_EQ(cheapest_within(models, 0.05).quiescence_force_fraction, 1.0);
+  EXPECT_EQ(cheapest_within(models, 0.05).quiescence_quiet_steps, 10);
   EXPECT_DOUBLE_EQ(cheapest_within(models, 0.05).bed_energy_ratio, 0.01);
 }
 
 TEST(ModelCatalogue, RefusesARowWithMissingCells) {
   EXPECT_THROW(
       parse_model_catalogue("name,stiffness_scale,rayleigh_fraction,quiescence_speed_fraction,"
-                            "quiescence_force_fraction,auto_size,bed_energy_ratio,speedup,err_max\n"
+                            "quiescence_force_fraction,quiescence_quiet_steps,auto_size,"
+                            "bed_energy_ratio,speedup,err_max\n"
                             "broken,0.1\n"),
       std::runtime_error);
 }
@@ -176,6 +178,7 @@ TEST(ModelReduction, ErrorBoundChoosesAndSaysWhich) {
   if (expected.quiescence_speed_fraction > 0.0) {
     EXPECT_DOUBLE_EQ(s.model.quiescence.speed_fraction, expected.quiescence_speed_fraction);
     EXPECT_DOUBLE_EQ(s.model.quiescence.force_fraction, expected.quiescence_force_fraction);
+    EXPECT_EQ(s.model.quiescence.quiet_steps, expected.quiescence_quiet_steps);
   }
   if (expected.bed_energy_ratio > 0.0) {
     EXPECT_DOUBLE_EQ(s.stop.bed_energy_ratio, expected.bed_energy_ratio);

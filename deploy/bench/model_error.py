@@ -30,9 +30,9 @@ import sys
 
 import numpy as np
 
-# name → (stiffness_scale, rayleigh_fraction, quiescence (None, "default" or "loose"), auto_size);
-# a name ending in "+early-stop" also stops when the bed's kinetic energy is below EARLY_STOP × K_v
-# (the scene's stop.bed_energy_ratio is 1e-3) once the projectile rests.
+# name → (stiffness_scale, rayleigh_fraction, quiescence (None or a key of QUIESCENCE), auto_size);
+# a name ending in "+early-stop" ("+mild-stop") also stops when the bed's kinetic energy is below
+# 1e-2 (3e-3) × K_v once the projectile rests (the scene's stop.bed_energy_ratio is 1e-3).
 MODELS = {
     "finest": (1.0, 0.1, None, False),
     "dt-0.2": (1.0, 0.2, None, False),
@@ -65,10 +65,24 @@ MODELS = {
     "stiffness-0.5+dt-0.45+early-stop": (0.5, 0.45, None, False),
     "stiffness-0.3+dt-0.27+early-stop": (0.3, 0.27, None, False),
     "stiffness-0.3+dt-0.4+early-stop": (0.3, 0.4, None, False),
+    "dt-0.48+mild-stop": (1.0, 0.48, None, False),
+    "dt-0.48+quiescence-loose+mild-stop": (1.0, 0.48, "loose", False),
+    # quiet_steps is counted in steps: 10 at 0.48 T_R is the quiet time of 50 at 0.1 T_R.
+    "dt-0.48+quiescence-loose-10": (1.0, 0.48, "loose-10", False),
+    "dt-0.48+quiescence-loose-10+mild-stop": (1.0, 0.48, "loose-10", False),
 }
-EARLY_STOP = 1e-2
-QUIESCENCE = {"default": {"enabled": True},
-              "loose": {"enabled": True, "speed_fraction": 1e-2, "force_fraction": 1.0}}
+STOPS = {"early-stop": 1e-2, "mild-stop": 3e-3}  # name suffix → stop.bed_energy_ratio
+
+
+def stop_ratio(name):
+    """The bed_energy_ratio a model's name asks for, or 0 for the scene's own stop rule."""
+    return next((ratio for suffix, ratio in STOPS.items() if name == suffix or name.endswith("+" + suffix)), 0.0)
+
+# Each written out in full (the spec's defaults are 1e-3, 0.1, 50), as the catalogue records them.
+QUIESCENCE = {"default": {"enabled": True, "speed_fraction": 1e-3, "force_fraction": 0.1, "quiet_steps": 50},
+              "loose": {"enabled": True, "speed_fraction": 1e-2, "force_fraction": 1.0, "quiet_steps": 50},
+              "loose-10": {"enabled": True, "speed_fraction": 1e-2, "force_fraction": 1.0, "quiet_steps": 10}}
+QUIESCENCE_CODE = {None: 0, "default": 1, "loose": 2, "loose-10": 3}  # the CSV's quiescence column
 # (summary key, label, scale to the printed unit)
 OBSERVABLES = [("penetration_depth_m", "delta_mm", 1e3), ("crater_diameter_m", "D_c_mm", 1e3),
                ("crater_diameter_zero_m", "D_0_mm", 1e3), ("stopping_time_s", "t_c_ms", 1e3),
@@ -93,8 +107,8 @@ def model_spec(base, seed, name):
     if auto_size:
         model["auto_size"] = {"enabled": True}
     spec["model"] = model
-    if name.endswith("+early-stop") or name == "early-stop":
-        spec.setdefault("stop", {})["bed_energy_ratio"] = EARLY_STOP
+    if stop_ratio(name):
+        spec.setdefault("stop", {})["bed_energy_ratio"] = stop_ratio(name)
     return spec
 
 
@@ -192,7 +206,7 @@ def model_rows(args, runs):
     for name in args.models:
         stiffness, rayleigh, quiescence, auto_size = MODELS[name]
         row = {"name": name, "stiffness_scale": stiffness, "rayleigh_fraction": rayleigh,
-               "quiescence": {None: 0, "default": 1, "loose": 2}[quiescence], "auto_size": int(auto_size)}
+               "quiescence": QUIESCENCE_CODE[quiescence], "auto_size": int(auto_size)}
         mine = [runs[(name, s)] for s in args.seeds]
         row["cpu_seconds"] = statistics.mean(m[0]["cpu_seconds"] for m in mine)
         row["wall_seconds"] = statistics.mean(m[0]["wall_seconds"] for m in mine)
@@ -276,16 +290,18 @@ def write_outputs(args, rows, base, failed):
         for r in rows:
             w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
     catalogue = ["name", "stiffness_scale", "rayleigh_fraction", "quiescence_speed_fraction",
-                 "quiescence_force_fraction", "auto_size", "bed_energy_ratio", "speedup", "err_max", "err_delta_mm", "err_D_c_mm",
+                 "quiescence_force_fraction", "quiescence_quiet_steps", "auto_size", "bed_energy_ratio", "speedup", "err_max", "err_delta_mm", "err_D_c_mm",
                  "err_a_peak_g", "err_curve"]
     with open(docs / "model_catalogue.csv", "w", newline="") as f:
         w = csv.writer(f, lineterminator="\n")
         w.writerow(catalogue)
         for r in sorted(rows, key=lambda r: r["name"] != "finest"):
-            q = {0: (0.0, 0.0), 1: (1e-3, 0.1), 2: (1e-2, 1.0)}[r["quiescence"]]  # QUIESCENCE's values
-            early = r["name"] == "early-stop" or r["name"].endswith("+early-stop")
-            cells = dict(r, quiescence_speed_fraction=q[0], quiescence_force_fraction=q[1],
-                         bed_energy_ratio=EARLY_STOP if early else 0.0)
+            key = next(k for k, code in QUIESCENCE_CODE.items() if code == r["quiescence"])
+            q = QUIESCENCE.get(key, {"speed_fraction": 0.0, "force_fraction": 0.0, "quiet_steps": 50})
+            cells = dict(r, quiescence_speed_fraction=q["speed_fraction"],
+                         quiescence_force_fraction=q["force_fraction"],
+                         quiescence_quiet_steps=q["quiet_steps"],
+                         bed_energy_ratio=stop_ratio(r["name"]))
             if r["name"] == "finest":
                 cells.update(speedup=1.0, err_max=0.0)
             w.writerow([f"{cells[k]:.4g}" if isinstance(cells[k], float) else cells[k] for k in catalogue])

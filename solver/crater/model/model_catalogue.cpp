@@ -29,7 +29,8 @@ std::vector<CatalogueModel> parse_model_catalogue(const std::string& csv) {
   for (std::size_t k = 0; k < header.size(); ++k) column[header[k]] = k;
   for (const char* needed :
        {"name", "stiffness_scale", "rayleigh_fraction", "quiescence_speed_fraction",
-        "quiescence_force_fraction", "auto_size", "bed_energy_ratio", "speedup", "err_max"}) {
+        "quiescence_force_fraction", "quiescence_quiet_steps", "auto_size", "bed_energy_ratio",
+        "speedup", "err_max"}) {
     if (!column.count(needed))
       throw std::runtime_error(std::string("model catalogue: no column ") + needed);
   }
@@ -49,6 +50,7 @@ std::vector<CatalogueModel> parse_model_catalogue(const std::string& csv) {
     m.rayleigh_fraction = std::stod(at("rayleigh_fraction"));
     m.quiescence_speed_fraction = std::stod(at("quiescence_speed_fraction"));
     m.quiescence_force_fraction = std::stod(at("quiescence_force_fraction"));
+    m.quiescence_quiet_steps = std::stoi(at("quiescence_quiet_steps"));
     m.auto_size = at("auto_size") == "1";
     m.bed_energy_ratio = std::stod(at("bed_energy_ratio"));
     m.speedup = std::stod(at("speedup"));

@@ -15,6 +15,7 @@ struct CatalogueModel {
   double rayleigh_fraction = 0.1;
   double quiescence_speed_fraction = 0.0;  // 0: quiescence off
   double quiescence_force_fraction = 0.0;
+  int quiescence_quiet_steps = 50;
   bool auto_size = false;
   double bed_energy_ratio = 0.0;  // > 0: stop.bed_energy_ratio of the model (an earlier stop)
   double speedup = 1.0;           // CPU time of the finest model over this one's

@@ -20,6 +20,7 @@ void apply_catalogue_model(SceneConfig& scene, const CatalogueModel& pick) {
   if (m.quiescence.enabled) {
     m.quiescence.speed_fraction = pick.quiescence_speed_fraction;
     m.quiescence.force_fraction = pick.quiescence_force_fraction;
+    m.quiescence.quiet_steps = pick.quiescence_quiet_steps;
   }
   m.auto_size.enabled = pick.auto_size;
   scene.numerics.rayleigh_fraction = pick.rayleigh_fraction;
