@@ -72,7 +72,9 @@ class QuiescenceTracker {
   double speed_sq_;
   double force_per_mass_;              // force_fraction × g
   std::vector<std::uint8_t> fast_;     // per grain, ghosts included, for the pair loop
-  std::vector<std::uint8_t> changed_;  // woke or fell asleep in this call
+  // Sleepers to wake (marked by the pair loop, then by wake_disturbed), or grains that fell
+  // asleep in sleep_quiet; pair_loop_view clears it before each step's pair loop.
+  std::vector<std::uint8_t> changed_;
   std::vector<std::size_t> changed_list_;
   // The list seen from the partner's side: slots whose partner is j are
   // incoming_slot[incoming_offset[j] .. incoming_offset[j+1]), with their rows.

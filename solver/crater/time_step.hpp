@@ -35,9 +35,8 @@ struct TimeStepChoice {
 // shorter Hertz time (such steps blow up or miss collisions), and warned about above 0.2 T_R or
 // fewer than kWarnStepsPerCollision steps per collision (restitution and energy errors grow).
 // The collision floor is a factor 2 in dt inside the unstable edge the stability map measured
-// (2.55 steps per collision, docs/stability.md); at 5 steps a rebound is ~5 % off (err ≈ 0.26 /
-// steps), which the warning reports, while δ and D_c of small.json stay within 2 % of dt = 0.1 T_R
-// (docs/model.md). It was 8 (a factor 3.1) until the sweep showed the extra margin bought nothing.
+// (2.55 steps per collision, docs/stability.md); at 5 steps a rebound is 6–8 % off, which the
+// warning reports, while δ and D_c of small.json stay within 1 % of dt = 0.1 T_R (docs/model.md). It was 8 (a factor 3.1) until the sweep showed the extra margin bought nothing.
 inline constexpr double kMaxRayleighFraction = 0.5;
 inline constexpr double kWarnRayleighFraction = 0.2;
 inline constexpr double kMinStepsPerCollision = 5.0;
