@@ -12,6 +12,12 @@ namespace crater {
 
 namespace {
 
+// The stiffness knob: grain and projectile moduli × s (the wall stays steel).
+void scale_moduli(SceneConfig& scene, double stiffness_scale) {
+  scene.grain_material.youngs_modulus *= stiffness_scale;
+  scene.projectile.material.youngs_modulus *= stiffness_scale;
+}
+
 void apply_catalogue_model(SceneConfig& scene, const CatalogueModel& pick) {
   ModelReduction& m = scene.model;
   m.chosen_model = pick.name;
@@ -31,8 +37,7 @@ void apply_catalogue_model(SceneConfig& scene, const CatalogueModel& pick) {
 // speed or moduli make too coarse (time_step.hpp) is passed over for the next cheapest.
 bool time_step_accepted(SceneConfig scene, const CatalogueModel& pick) {
   apply_catalogue_model(scene, pick);
-  scene.grain_material.youngs_modulus *= pick.stiffness_scale;
-  scene.projectile.material.youngs_modulus *= pick.stiffness_scale;
+  scale_moduli(scene, pick.stiffness_scale);
   try {
     choose_time_step(scene, impact_speed_of(scene));
     return true;
@@ -71,8 +76,7 @@ void choose_from_catalogue(SceneConfig& scene) {
 void apply_model_reduction(SceneConfig& scene) {
   ModelReduction& m = scene.model;
   if (m.error_bound > 0.0) choose_from_catalogue(scene);
-  scene.grain_material.youngs_modulus *= m.stiffness_scale;
-  scene.projectile.material.youngs_modulus *= m.stiffness_scale;
+  scale_moduli(scene, m.stiffness_scale);
   const SizingAdvice advice = advise_container(scene);
   m.recommended_container_diameter = advice.container_diameter;
   m.recommended_bed_depth = advice.bed_depth;
