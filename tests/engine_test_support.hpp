@@ -7,6 +7,7 @@
 #include <random>
 
 #include "crater/forces/contact_model.hpp"
+#include "crater/scene_config.hpp"
 #include "crater/simulation.hpp"
 
 namespace crater::testing {
@@ -17,6 +18,20 @@ inline const Material kSteel{2e11, 0.3, 7865.0};
 inline ContactModel uniform_model(const Material& grain, const Material& wall, PairCoefficients c) {
   return ContactModel{make_contact_parameters(grain, grain, c), make_contact_parameters(grain, grain, c),
                       make_contact_parameters(grain, wall, c)};
+}
+
+// The engine tests' small bed: 2200 soft polydisperse grains (1.5–3.5 mm) in a 45 mm
+// container, settled at the given friction, for a 5 cm drop.
+inline SceneConfig small_bed_scene(double settling_friction) {
+  SceneConfig s;
+  s.grain_material = {1e7, 0.3, 2600};
+  s.projectile.material = {2e10, 0.3, 7865};
+  s.size_distribution = {{0.0015, 50}, {0.002, 300}, {0.0025, 1500}, {0.003, 300}, {0.0035, 50}};
+  s.container = {0.045, 0.12};
+  s.bed.seed = 3;
+  s.bed.settling_friction = settling_friction;
+  s.projectile.drop_height = 0.05;
+  return s;
 }
 
 // A container so large that only the contacts a test sets up happen.

@@ -6,26 +6,15 @@
 #include <cstdio>
 
 #include "crater/bed_preparation.hpp"
+#include "engine_test_support.hpp"
 
 namespace crater {
 namespace {
 
-SceneConfig small_bed(double settling_friction) {
-  SceneConfig s;
-  s.grain_material = {1e7, 0.3, 2600};
-  s.projectile.material = {2e10, 0.3, 7865};
-  s.size_distribution = {{0.0015, 50}, {0.002, 300}, {0.0025, 1500}, {0.003, 300}, {0.0035, 50}};
-  s.container = {0.045, 0.12};
-  s.bed.seed = 3;
-  s.bed.settling_friction = settling_friction;
-  s.projectile.drop_height = 0.05;
-  return s;
-}
-
 TEST(BedPreparation, LowerSettlingFrictionGivesADenserRandomPacking) {
   BedPreparationReport frictionless_report, frictional_report;
-  const PreparedBed frictionless = prepare_bed(small_bed(0.0), nullptr, &frictionless_report);
-  const PreparedBed frictional = prepare_bed(small_bed(0.5), nullptr, &frictional_report);
+  const PreparedBed frictionless = prepare_bed(testing::small_bed_scene(0.0), nullptr, &frictionless_report);
+  const PreparedBed frictional = prepare_bed(testing::small_bed_scene(0.5), nullptr, &frictional_report);
   EXPECT_TRUE(frictionless_report.settled);
   EXPECT_TRUE(frictional_report.settled);
   // Random packings of spheres lie between random-loose (≈0.55) and random-close (≈0.64,
@@ -41,7 +30,7 @@ TEST(BedPreparation, LowerSettlingFrictionGivesADenserRandomPacking) {
 
 TEST(BedPreparation, TrimmedBedIsFlatAtZeroAndKeepsItsContacts) {
   BedPreparationReport report;
-  const PreparedBed bed = prepare_bed(small_bed(0.3), nullptr, &report);
+  const PreparedBed bed = prepare_bed(testing::small_bed_scene(0.3), nullptr, &report);
   EXPECT_GT(report.trimmed_grains, 0);
   EXPECT_EQ(bed.inserted_grains, 2200);
   EXPECT_EQ(static_cast<std::int64_t>(bed.grains.size()), 2200 - report.trimmed_grains);

@@ -12,20 +12,15 @@
 #include "crater/bed_preparation.hpp"
 #include "crater/impact_run.hpp"
 #include "crater/time_step.hpp"
+#include "engine_test_support.hpp"
 
 namespace crater {
 namespace {
 
+// The engine tests' small bed, struck by a 10 mm sphere.
 SceneConfig impact_scene() {
-  SceneConfig s;
-  s.grain_material = {1e7, 0.3, 2600};
-  s.projectile.material = {2e10, 0.3, 7865};
-  s.size_distribution = {{0.0015, 50}, {0.002, 300}, {0.0025, 1500}, {0.003, 300}, {0.0035, 50}};
-  s.container = {0.045, 0.12};
-  s.bed.seed = 3;
-  s.bed.settling_friction = 0.3;
+  SceneConfig s = testing::small_bed_scene(0.3);
   s.projectile.diameter = 0.010;
-  s.projectile.drop_height = 0.05;
   s.stop.max_time = 0.1;
   return s;
 }
