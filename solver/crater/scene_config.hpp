@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -133,6 +134,15 @@ struct SceneConfig {
 inline double impact_speed_of(const SceneConfig& s) {
   return s.projectile.impact_speed > 0.0 ? s.projectile.impact_speed
                                          : std::sqrt(2.0 * s.numerics.gravity * s.projectile.drop_height);
+}
+
+// Σ count × π d³/6 over the size distribution: the solid volume the bed is made of.
+inline double total_grain_volume(const SceneConfig& s) {
+  double v = 0.0;
+  for (const SizeClass& c : s.size_distribution) {
+    v += static_cast<double>(c.count) * std::numbers::pi * std::pow(c.diameter, 3) / 6.0;
+  }
+  return v;
 }
 
 }  // namespace crater

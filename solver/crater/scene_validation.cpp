@@ -137,10 +137,7 @@ void validate_bed(const BedPreparation& bed) {
 // The random insertion cloud (grain volume / insertion_packing_fraction) must fit below the
 // container's rim, else the bed cannot even be built.
 void validate_fit(const SceneConfig& config) {
-  double grain_volume = 0.0;
-  for (const SizeClass& c : config.size_distribution) {
-    grain_volume += static_cast<double>(c.count) * std::numbers::pi * std::pow(c.diameter, 3) / 6.0;
-  }
+  const double grain_volume = total_grain_volume(config);
   const double area = std::numbers::pi * config.container.diameter * config.container.diameter / 4;
   const double needed = grain_volume / config.bed.insertion_packing_fraction / area;
   if (config.container.height >= needed) return;

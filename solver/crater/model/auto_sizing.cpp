@@ -9,14 +9,6 @@ namespace crater {
 
 namespace {
 
-double grain_volume(const SceneConfig& scene) {
-  double v = 0.0;
-  for (const SizeClass& c : scene.size_distribution) {
-    v += static_cast<double>(c.count) * std::numbers::pi * std::pow(c.diameter, 3) / 6.0;
-  }
-  return v;
-}
-
 double cross_section(double diameter) { return std::numbers::pi * diameter * diameter / 4.0; }
 
 double settled_fraction(const SceneConfig& scene) {
@@ -34,7 +26,7 @@ std::string mm(double metres) {
 }  // namespace
 
 double estimated_bed_depth(const SceneConfig& scene) {
-  return grain_volume(scene) / settled_fraction(scene) / cross_section(scene.container.diameter);
+  return total_grain_volume(scene) / settled_fraction(scene) / cross_section(scene.container.diameter);
 }
 
 SizingAdvice advise_container(const SceneConfig& scene) {
@@ -79,7 +71,7 @@ void apply_sizing(SceneConfig& scene, const SizingAdvice& advice) {
   }
   scene.container.diameter = advice.container_diameter;
   // The insertion cloud must still fit below the wall's top (5 % spare).
-  const double cloud = grain_volume(scene) / scene.bed.insertion_packing_fraction /
+  const double cloud = total_grain_volume(scene) / scene.bed.insertion_packing_fraction /
                        cross_section(scene.container.diameter);
   scene.container.height = std::max(scene.container.height, 1.05 * cloud);
 }
