@@ -15,9 +15,11 @@ namespace crater::testing {
 inline const Material kSand{1e8, 0.3, 2600.0};
 inline const Material kSteel{2e11, 0.3, 7865.0};
 
-inline ContactModel uniform_model(const Material& grain, const Material& wall, PairCoefficients c) {
-  return ContactModel{make_contact_parameters(grain, grain, c), make_contact_parameters(grain, grain, c),
-                      make_contact_parameters(grain, wall, c)};
+inline ContactModel uniform_model(const Material& grain, const Material& wall, PairCoefficients c,
+                                  const ContactSubModels& forms = {}) {
+  return ContactModel{make_contact_parameters(grain, grain, c, forms),
+                      make_contact_parameters(grain, grain, c, forms),
+                      make_contact_parameters(grain, wall, c, forms)};
 }
 
 // The engine tests' small bed: 2200 soft polydisperse grains (1.5–3.5 mm) in a 45 mm

@@ -99,7 +99,8 @@ TEST(EffectiveModuli, MatchThePaperFormulas) {
   EXPECT_NEAR(p.damping_factor, -2 * std::sqrt(5.0 / 6.0) * beta, 1e-12);
 }
 
-// A spinning grain strikes a wall obliquely: at every step of the contact |F_t| ≤ μ F_n.
+// A spinning grain strikes a wall obliquely: at every step of the contact |F_t| ≤ μ F_n in the
+// capped spring + dashpot form (LIGGGHTS' form tests only the spring: test_engine_contact_sub_models).
 TEST(CoulombCap, TangentialForceNeverExceedsMuTimesNormalForce) {
   const double r = 5e-4, mu = 0.3;
   Particles g;
@@ -107,7 +108,9 @@ TEST(CoulombCap, TangentialForceNeverExceedsMuTimesNormalForce) {
   g.velocity[0] = Vec3(0.8, -0.5, 0.3);
   g.angular_velocity[0] = Vec3(200, -50, 400);
   ContainerWalls walls{0.0, 10.0, std::nullopt};
-  const ContactModel model = testing::uniform_model(kSand, testing::kSteel, {0.6, mu, 0.1});
+  ContactSubModels lammps;
+  lammps.tangential = TangentialModel::kCappedSpringDashpot;
+  const ContactModel model = testing::uniform_model(kSand, testing::kSteel, {0.6, mu, 0.1}, lammps);
   Simulation sim(g, walls, model, testing::settings(2e-8, 9.81));
   int contact_steps = 0, sliding_steps = 0;
   for (int k = 0; k < 20000; ++k) {

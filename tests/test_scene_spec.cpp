@@ -198,6 +198,14 @@ const BadSpec kBadSpecs[] = {
      "size_distribution[0].diameter"},
     {"ProjectileAsWideAsContainer", Spec().set("projectile", R"({"diameter": 0.125})").json(),
      "projectile.diameter"},
+    {"UnknownRollingModel", Spec().set("contact_law", R"({"rolling": "epsd4"})").json(),
+     "contact_law.rolling"},
+    {"UnknownTangentialModel", Spec().set("contact_law", R"({"tangential": "hooke"})").json(),
+     "contact_law.tangential"},
+    {"RollingStiffnessFactorZero", Spec().set("contact_law", R"({"rolling_stiffness_factor": 0})").json(),
+     "contact_law.rolling_stiffness_factor"},
+    {"NegativeRollingDamping", Spec().set("contact_law", R"({"rolling_viscous_damping": -1})").json(),
+     "contact_law.rolling_viscous_damping"},
     {"UnknownProjectileField", Spec().set("projectile", R"({"diamter": 0.01})").json(),
      "projectile.diamter"},
     {"UnknownMaterialField", with_grain(R"({"E": 1e8})"), "materials.grain.E"},
@@ -367,6 +375,35 @@ TEST(SceneSpec, BedHashChangesWithTheBed) {
   const SceneConfig c = scene_from_json(Spec().set("bed", R"({"settling_friction": 0.1})").json());
   EXPECT_NE(bed_spec_hash(a), bed_spec_hash(b));
   EXPECT_NE(bed_spec_hash(a), bed_spec_hash(c));
+}
+
+// A bed settled with one contact law is another bed than one settled with another.
+TEST(SceneSpec, BedHashChangesWithTheContactLaw) {
+  const SceneConfig a = scene_from_json(Spec().json());
+  const SceneConfig b = scene_from_json(Spec().set("contact_law", R"({"rolling": "epsd"})").json());
+  const SceneConfig c = scene_from_json(Spec().set("contact_law", R"({"tangential": "lammps"})").json());
+  EXPECT_NE(bed_spec_hash(a), bed_spec_hash(b));
+  EXPECT_NE(bed_spec_hash(a), bed_spec_hash(c));
+  EXPECT_EQ(bed_contact_law(bed_spec_key(b)).rolling, RollingModel::kEpsd);
+  EXPECT_EQ(bed_contact_law(bed_spec_key(c)).tangential, TangentialModel::kCappedSpringDashpot);
+}
+
+// The defaults are LIGGGHTS' forms for the paper's input (docs/engine.md says why).
+TEST(SceneSpec, ContactLawDefaultsToLiggghtsForms) {
+  const SceneConfig a = scene_from_json(Spec().json());
+  EXPECT_EQ(a.contact_law.rolling, RollingModel::kEpsd2);
+  EXPECT_EQ(a.contact_law.tangential, TangentialModel::kLiggghtsHistory);
+  const SceneConfig b = scene_from_json(
+      Spec().set("contact_law", R"({"rolling": "angle_spring", "tangential": "lammps"})").json());
+  EXPECT_EQ(b.contact_law.rolling, RollingModel::kAngleSpring);
+  EXPECT_EQ(b.contact_law.tangential, TangentialModel::kCappedSpringDashpot);
+}
+
+// Beds written before the law was part of the bed spec ran crater's earlier forms.
+TEST(SceneSpec, BedWithoutContactLawRanTheEarlierForms) {
+  const ContactSubModels law = bed_contact_law(R"({"bed": {"seed": 3}})");
+  EXPECT_EQ(law.rolling, RollingModel::kAngleSpring);
+  EXPECT_EQ(law.tangential, TangentialModel::kCappedSpringDashpot);
 }
 
 TEST(SceneSpec, BedHashIsSixteenHexDigits) {

@@ -123,6 +123,7 @@ crater::PreparedBed load_bed_part(const fs::path& path, const crater::SceneConfi
   if (comm.is_root()) std::printf("loading bed %s\n", path.string().c_str());
   crater::PreparedBed whole = crater::io::load_prepared_bed(path);
   whole.grain_youngs_modulus = crater::bed_grain_youngs_modulus(whole.bed_spec_json);
+  whole.contact_law = crater::bed_contact_law(whole.bed_spec_json);
   check_bed_matches(path, whole, scene, comm);
   return crater::select_owned(whole, crater::scene_decomposition(scene, comm));
 }

@@ -26,8 +26,8 @@ double seconds_since(Clock::time_point t0) {
 bool run_until_calm(Simulation& sim, const std::string& phase, double min_time, double max_time,
                     double ratio, const ProgressCallback& progress, Clock::time_point t0) {
   const GrainStatistics s = sim.grain_statistics();
-  const double threshold = ratio * s.m_mean * (-sim.settings().gravity.y()) * s.d_mean *
-                           static_cast<double>(s.count);
+  const double threshold =
+      ratio * s.m_mean * (-sim.settings().gravity.y()) * s.d_mean * static_cast<double>(s.count);
   const auto check_every = std::max<std::int64_t>(1, std::llround(1e-3 / sim.time_step()));
   const double start = sim.time();
   while (sim.time() - start < max_time) {
@@ -90,11 +90,12 @@ DomainDecomposition scene_decomposition(const SceneConfig& scene, const Communic
   return DomainDecomposition::grid(comm.size(), comm.rank(), 0.5 * scene.container.diameter);
 }
 
-PreparedBed prepare_bed(const SceneConfig& scene, const ProgressCallback& progress,
-                        BedPreparationReport* report, const Communicator& comm) {
+namespace {
+
+// The paper's preparation at the scene's own moduli (steps 1–4 of the header).
+PreparedBed settle_trim_relax(const SceneConfig& scene, const ProgressCallback& progress,
+                              BedPreparationReport& rep, const Communicator& comm) {
   const auto t0 = Clock::now();
-  BedPreparationReport local;
-  BedPreparationReport& rep = report ? *report : local;
   const double g = scene.numerics.gravity;
   const TimeStepChoice dt = choose_time_step(scene, impact_speed_of(scene));
   rep.warnings = dt.warnings;
@@ -113,7 +114,8 @@ PreparedBed prepare_bed(const SceneConfig& scene, const ProgressCallback& progre
   ContainerWalls walls{0.0, radius, std::nullopt};
   ContactModel model = ContactModel::from_scene(scene);
   model.grain_grain.friction = scene.bed.settling_friction;
-  Simulation sim(std::move(grains), walls, model, simulation_settings(scene, dt.time_step), comm, domain);
+  Simulation sim(std::move(grains), walls, model, simulation_settings(scene, dt.time_step), comm,
+                 domain);
 
   // 1. Fall and settle with the settling friction (it sets φ).
   const double fall_time = std::sqrt(2.0 * column / g);
@@ -125,7 +127,8 @@ PreparedBed prepare_bed(const SceneConfig& scene, const ProgressCallback& progre
   }
   // 2. Restore the true friction and relax.
   sim.model().grain_grain.friction = scene.grain_grain.friction;
-  if (progress) progress({"relax", sim.step_count(), sim.time(), seconds_since(t0), -1.0, "friction restored"});
+  if (progress)
+    progress({"relax", sim.step_count(), sim.time(), seconds_since(t0), -1.0, "friction restored"});
   sim.run(std::llround(scene.bed.relax_time / dt.time_step));
   throw_if_stop_requested(comm, "relax");
 
@@ -134,8 +137,10 @@ PreparedBed prepare_bed(const SceneConfig& scene, const ProgressCallback& progre
   if (scene.bed.trim) {
     rep.trim_height = lowest_flat_height(sim, radius, 2.0 * s.d_mean, s.d_max);
     std::vector<bool> keep(sim.grains().owned());
-    for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = sim.grains().position[i].y() <= rep.trim_height;
-    rep.trimmed_grains = comm.sum(static_cast<std::int64_t>(std::count(keep.begin(), keep.end(), false)));
+    for (std::size_t i = 0; i < keep.size(); ++i)
+      keep[i] = sim.grains().position[i].y() <= rep.trim_height;
+    rep.trimmed_grains =
+        comm.sum(static_cast<std::int64_t>(std::count(keep.begin(), keep.end(), false)));
     sim.keep_grains(keep);
     if (progress) {
       std::ostringstream m;
@@ -171,9 +176,91 @@ PreparedBed prepare_bed(const SceneConfig& scene, const ProgressCallback& progre
   bed.settled_time = sim.time();
   bed.inserted_grains = inserted;
   bed.grain_youngs_modulus = scene.grain_material.youngs_modulus;
+  bed.contact_law = scene.contact_law;
   rep.steps = sim.step_count();
+  return bed;
+}
+
+// bed.settling_stiffness_scale s < 1: the grains settle with moduli × s (a step √(1/s) longer),
+// as the paper's own trick for steel; the bed is then relaxed at the true moduli.
+SceneConfig softened_for_settling(const SceneConfig& scene) {
+  SceneConfig soft = scene;
+  soft.grain_material.youngs_modulus *= scene.bed.settling_stiffness_scale;
+  soft.projectile.material.youngs_modulus *= scene.bed.settling_stiffness_scale;
+  return soft;
+}
+
+// The bed's grains and contacts in a simulation with the scene's moduli and law, relaxed for
+// bed.relax_time.
+Simulation relaxation_of(const SceneConfig& scene, const PreparedBed& bed, double dt,
+                         const Communicator& comm) {
+  ContainerWalls walls{bed.bottom_height, 0.5 * scene.container.diameter, std::nullopt};
+  Simulation sim(bed.grains, walls, ContactModel::from_scene(scene), simulation_settings(scene, dt),
+                 comm, scene_decomposition(scene, comm));
+  sim.resume(bed.contacts);
+  sim.run(std::llround(scene.bed.relax_time / dt));
+  throw_if_stop_requested(comm, "relax");
+  return sim;
+}
+
+// `bed` with the simulation's grains (at rest) and contacts, and the scene's moduli and law.
+PreparedBed bed_from(const Simulation& sim, const PreparedBed& bed, const SceneConfig& scene) {
+  PreparedBed out = bed;
+  out.grains = sim.grains();
+  out.grains.drop_ghosts();
+  for (auto& v : out.grains.velocity) v.setZero();
+  for (auto& w : out.grains.angular_velocity) w.setZero();
+  out.contacts = sim.active_contacts();
+  out.bottom_height = sim.walls().bottom;
+  out.grain_youngs_modulus = scene.grain_material.youngs_modulus;
+  out.contact_law = scene.contact_law;
+  return out;
+}
+
+// A bed settled softer: relaxed at the true moduli (it expands a little as its overlaps
+// shrink), its surface put back at y = 0 and its φ measured again.
+PreparedBed stiffened(const SceneConfig& scene, const PreparedBed& soft, double dt,
+                      const Communicator& comm) {
+  Simulation sim = relaxation_of(scene, soft, dt, comm);
+  double top = -INFINITY;
+  for (std::size_t i = 0; i < sim.grains().owned(); ++i) {
+    top = std::max(top, sim.grains().position[i].y() + sim.grains().radius[i]);
+  }
+  const BedLevels levels =
+      measure_bed_levels(sim.grains(), sim.walls().bottom, 0.5 * scene.container.diameter,
+                         comm.max(top), sim.grain_statistics(), comm);
+  sim.shift_vertically(-levels.surface);
+  PreparedBed bed = bed_from(sim, soft, scene);
+  bed.packing_fraction = levels.packing_fraction;
+  bed.settled_time = soft.settled_time + scene.bed.relax_time;
+  return bed;
+}
+
+}  // namespace
+
+PreparedBed prepare_bed(const SceneConfig& scene, const ProgressCallback& progress,
+                        BedPreparationReport* report, const Communicator& comm) {
+  const auto t0 = Clock::now();
+  BedPreparationReport local;
+  BedPreparationReport& rep = report ? *report : local;
+  if (scene.bed.settling_stiffness_scale >= 1.0) {
+    PreparedBed bed = settle_trim_relax(scene, progress, rep, comm);
+    rep.wall_seconds = seconds_since(t0);
+    return bed;
+  }
+  const PreparedBed soft = settle_trim_relax(softened_for_settling(scene), progress, rep, comm);
+  const TimeStepChoice dt = choose_time_step(scene, impact_speed_of(scene));
+  if (progress)
+    progress({"relax", rep.steps, soft.settled_time, seconds_since(t0), -1.0, "true moduli"});
+  PreparedBed bed = stiffened(scene, soft, dt.time_step, comm);
+  rep.steps += std::llround(scene.bed.relax_time / dt.time_step);
   rep.wall_seconds = seconds_since(t0);
   return bed;
+}
+
+PreparedBed relaxed_with(const SceneConfig& scene, const PreparedBed& bed, double dt,
+                         const Communicator& comm) {
+  return bed_from(relaxation_of(scene, bed, dt, comm), bed, scene);
 }
 
 }  // namespace crater

@@ -26,6 +26,13 @@ PreparedBed prepare_bed(const SceneConfig& scene, const ProgressCallback& progre
                         BedPreparationReport* report = nullptr,
                         const Communicator& comm = serial_communicator());
 
+// The bed relaxed with the scene's moduli and contact law for bed.relax_time (without the
+// projectile), so that its static overlaps and springs belong to the model that strikes it: for
+// a bed settled softer (bed.settling_stiffness_scale) or prepared for another model. Its
+// structure (φ, contacts) is set by settling and barely changes.
+PreparedBed relaxed_with(const SceneConfig& scene, const PreparedBed& bed, double dt,
+                         const Communicator& comm = serial_communicator());
+
 // The decomposition every phase of a scene uses on `comm`.
 DomainDecomposition scene_decomposition(const SceneConfig& scene, const Communicator& comm);
 

@@ -103,29 +103,32 @@ double process_cpu_seconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-// A bed prepared with other grain moduli is relaxed at the scene's for bed.relax_time (without
-// the projectile), so that its static overlaps belong to the model that strikes it. Its
-// structure (φ, contacts) is set by settling and barely changes.
-PreparedBed relaxed_to_scene(const SceneConfig& scene, const PreparedBed& bed, double dt,
-                             const Communicator& comm) {
-  ContainerWalls walls{bed.bottom_height, 0.5 * scene.container.diameter, std::nullopt};
-  Simulation sim(bed.grains, walls, ContactModel::from_scene(scene), simulation_settings(scene, dt), comm,
-                 scene_decomposition(scene, comm));
-  sim.resume(bed.contacts);
-  sim.run(std::llround(scene.bed.relax_time / dt));
-  PreparedBed relaxed = bed;
-  relaxed.grains = sim.grains();
-  relaxed.grains.drop_ghosts();
-  for (auto& v : relaxed.grains.velocity) v.setZero();
-  for (auto& w : relaxed.grains.angular_velocity) w.setZero();
-  relaxed.contacts = sim.active_contacts();
-  relaxed.grain_youngs_modulus = scene.grain_material.youngs_modulus;
-  return relaxed;
-}
-
 bool moduli_differ(const PreparedBed& bed, const SceneConfig& scene) {
   const double e = scene.grain_material.youngs_modulus;
   return bed.grain_youngs_modulus > 0.0 && std::abs(bed.grain_youngs_modulus - e) > 1e-9 * e;
+}
+
+bool same_law(const ContactSubModels& a, const ContactSubModels& b) {
+  return a.rolling == b.rolling && a.tangential == b.tangential &&
+         a.rolling_stiffness_factor == b.rolling_stiffness_factor &&
+         a.rolling_viscous_damping == b.rolling_viscous_damping;
+}
+
+// The angle spring keeps an angle in a contact's rolling history, the EPSD forms a torque.
+bool rolling_history_is_angle(RollingModel m) { return m == RollingModel::kAngleSpring; }
+
+// A bed settled with another contact law keeps its structure but not its rolling springs when
+// their kind differs: those restart from zero and the relaxation loads them again.
+PreparedBed with_rolling_histories_released(const PreparedBed& bed, const SceneConfig& scene) {
+  PreparedBed out = bed;
+  if (rolling_history_is_angle(bed.contact_law.rolling) ==
+      rolling_history_is_angle(scene.contact_law.rolling)) {
+    return out;
+  }
+  for (PairContactRecord& c : out.contacts) c.history.rolling.setZero();
+  for (ContactHistory& h : out.grains.bottom_history) h.rolling.setZero();
+  for (ContactHistory& h : out.grains.side_history) h.rolling.setZero();
+  return out;
 }
 
 ModelRecord model_record(const SceneConfig& scene, const TimeStepChoice& dt) {
@@ -139,6 +142,8 @@ ModelRecord model_record(const SceneConfig& scene, const TimeStepChoice& dt) {
   m.recommended_container_diameter = scene.model.recommended_container_diameter;
   m.recommended_bed_depth = scene.model.recommended_bed_depth;
   m.chosen_model = scene.model.chosen_model;
+  m.rolling_model = std::string(rolling_model_name(scene.contact_law.rolling));
+  m.tangential_model = std::string(tangential_model_name(scene.contact_law.tangential));
   return m;
 }
 
@@ -149,8 +154,10 @@ RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed_in,
   const auto t0 = Clock::now();
   const double v_p = impact_speed_of(scene);
   const TimeStepChoice dt = choose_time_step(scene, v_p);
-  const bool relax_first = moduli_differ(bed_in, scene);
-  const PreparedBed bed = relax_first ? relaxed_to_scene(scene, bed_in, dt.time_step, comm) : bed_in;
+  const bool relax_first = moduli_differ(bed_in, scene) || !same_law(bed_in.contact_law, scene.contact_law);
+  const PreparedBed bed =
+      relax_first ? relaxed_with(scene, with_rolling_histories_released(bed_in, scene), dt.time_step, comm)
+                  : bed_in;
   const double cpu0 = process_cpu_seconds();
   ContainerWalls walls{bed.bottom_height, 0.5 * scene.container.diameter, std::nullopt};
   SimulationSettings settings = simulation_settings(scene, dt.time_step);

@@ -32,6 +32,10 @@ struct PreparedBed {
   // E of the grains it was prepared with (0: unknown). An impact with other moduli (a reduced
   // or finer model on a shared bed) relaxes the bed at its own moduli first.
   double grain_youngs_modulus = 0.0;
+  // The contact law it was settled and relaxed with. An impact with another law relaxes the bed
+  // with its own first (and drops the rolling histories when their kind differs: an angle for
+  // angle_spring, a torque for the EPSD forms).
+  ContactSubModels contact_law;
 };
 
 }  // namespace crater

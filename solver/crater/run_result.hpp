@@ -99,6 +99,8 @@ struct ModelRecord {
   double recommended_bed_depth = 0.0;
   std::string chosen_model;
   bool bed_relaxed_to_model = false;
+  std::string rolling_model;     // contact_law.rolling
+  std::string tangential_model;  // contact_law.tangential
 };
 
 struct ParticleSnapshot {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "crater/contact/contact_sub_models.hpp"
 #include "crater/vec3.hpp"
 
 namespace crater {
@@ -47,6 +48,9 @@ struct BedPreparation {
   double relax_time = 0.01;      // s of relaxation with the true friction restored
   bool trim = true;              // delete grains above the lowest flat height
   double target_packing_fraction = 0.0;  // 0: none; else a warning when missed by > 0.01
+  // Grain moduli × this while pouring, settling and trimming (a √(1/s) longer step); the bed is
+  // then relaxed at the true moduli. 1: settle at the true moduli.
+  double settling_stiffness_scale = 1.0;
 };
 
 struct Projectile {
@@ -119,6 +123,7 @@ struct SceneConfig {
   PairCoefficients grain_grain{0.6, 0.52, 0.3};
   PairCoefficients grain_projectile{0.6, 0.5, 0.05};
   PairCoefficients grain_wall{0.6, 0.5, 0.05};
+  ContactSubModels contact_law;  // forms of the tangential and rolling laws (LIGGGHTS' by default)
   std::vector<SizeClass> size_distribution;
   Container container;
   BedPreparation bed;

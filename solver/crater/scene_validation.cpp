@@ -132,6 +132,12 @@ void validate_bed(const BedPreparation& bed) {
   // 0.74 ≈ π/√18, the densest packing of equal spheres.
   check("bed.target_packing_fraction", bed.target_packing_fraction, Interval::closed(0, 0.74), "",
         "0: none");
+  check("bed.settling_stiffness_scale", bed.settling_stiffness_scale, Interval::closed(0.01, 1), "",
+        "1: settle at the true moduli");
+  if (bed.settling_stiffness_scale < 1.0 && bed.relax_time <= 0.0) {
+    fail("bed.relax_time", "must be > 0 when bed.settling_stiffness_scale < 1 (the bed relaxes at "
+                           "the true moduli for relax_time), got 0");
+  }
 }
 
 // The random insertion cloud (grain volume / insertion_packing_fraction) must fit below the
@@ -218,6 +224,13 @@ void validate_stop(const StopCriteria& s) {
   check("stop.bed_energy_ratio", s.bed_energy_ratio, Interval::left_open(0, 1), "");
 }
 
+void validate_contact_law(const ContactSubModels& c) {
+  check("contact_law.rolling_stiffness_factor", c.rolling_stiffness_factor,
+        Interval::left_open(0, 100), "", "epsd3's k_s");
+  check("contact_law.rolling_viscous_damping", c.rolling_viscous_damping, Interval::closed(0, 10),
+        "", "epsd and epsd3's eta_r");
+}
+
 void validate_model(const ModelReduction& m) {
   check("model.stiffness_scale", m.stiffness_scale, Interval::left_open(0, 1), "",
         "1: the spec's moduli");
@@ -251,6 +264,7 @@ void validate_scene(const SceneConfig& config) {
   validate_coefficients("coefficients.grain_grain", config.grain_grain);
   validate_coefficients("coefficients.grain_projectile", config.grain_projectile);
   validate_coefficients("coefficients.grain_wall", config.grain_wall);
+  validate_contact_law(config.contact_law);
   // Later checks use the container, the grains and gravity as bounds, so those come first.
   validate_container(config.container);
   validate_size_distribution(config);

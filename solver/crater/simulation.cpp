@@ -58,8 +58,8 @@ void Simulation::step() {
   } else {
     PhaseTimer t(times_.ghosts);
     exchange_.update_ghosts(grains_);
-    if (projectile_list_is_stale(grain_move)) {
-      projectile_neighbors_.rebuild(grains_, projectile_, projectile_skin());
+    if (projectile_.active && projectile_neighbors_.is_stale(projectile_, grain_move)) {
+      projectile_neighbors_.rebuild(grains_, projectile_, projectile_skin(), grain_move);
     }
   }
   compute_forces(dt);
@@ -106,14 +106,7 @@ bool Simulation::lists_are_stale(double grain_move) const {
 }
 
 // The projectile's own list has a thicker skin (it is cheap: a few hundred grains), so that a
-// fast projectile does not force rebuilds of the whole grain list. The grains' displacement
-// since the last grain-list build bounds their displacement since the projectile list's build.
-bool Simulation::projectile_list_is_stale(double grain_move) const {
-  if (!projectile_.active) return false;
-  const double projectile_move = (projectile_.position - projectile_neighbors_.reference_position).norm();
-  return projectile_move + grain_move > projectile_neighbors_.skin;
-}
-
+// fast projectile does not force rebuilds of the whole grain list.
 double Simulation::projectile_skin() const {
   return std::max(settings_.skin, 0.25 * projectile_.radius);
 }
@@ -141,7 +134,7 @@ void Simulation::rebuild_lists() {
   } else {
     neighbors_.rebuild(grains_);
   }
-  projectile_neighbors_.rebuild(grains_, projectile_, projectile_skin());
+  projectile_neighbors_.rebuild(grains_, projectile_, projectile_skin(), 0.0);
   wall_neighbors_.rebuild(grains_, walls_, settings_.skin);
   if (settings_.quiescence.enabled) quiescence_.index(neighbors_, grains_.owned());
 }

@@ -127,7 +127,6 @@ class Simulation {
  private:
   void prepare();
   bool lists_are_stale(double grain_move) const;
-  bool projectile_list_is_stale(double grain_move) const;
   void rebuild_lists();
   double projectile_skin() const;
   void compute_forces(double history_dt);

@@ -13,12 +13,13 @@
 namespace crater {
 
 struct ContactGeometry {
-  Vec3 normal;      // unit vector from body j towards body i
-  double overlap;   // δ_n > 0
-  double r_c;       // effective radius
-  double m_c;       // effective mass
-  double lever_i;   // distance from i's centre to the contact point (its radius)
-  double lever_j;   // same for j (0 for a wall)
+  Vec3 normal;                   // unit vector from body j towards body i
+  double overlap;                // δ_n > 0
+  double r_c;                    // effective radius
+  double m_c;                    // effective mass
+  double lever_i;                // distance from i's centre to its surface along −n (its radius)
+  double lever_j;                // same for j (0 for a wall)
+  double rolling_inertia = 0.0;  // I_r, needed only by the EPSD rolling dashpot
 };
 
 struct BodyMotion {
@@ -27,37 +28,58 @@ struct BodyMotion {
 };
 
 struct ContactOutcome {
-  Vec3 force_on_i;   // body j receives −force_on_i
+  Vec3 force_on_i;  // body j receives −force_on_i
   Vec3 torque_on_i;
   Vec3 torque_on_j;
   double normal_force;
 };
 
+// Lever arms of the tangential force. LIGGGHTS (surface_model_default.h) puts the contact point
+// in the middle of the overlap, r − δ_n/2 from each centre (from the sphere's only, for a wall);
+// LAMMPS' form uses the radii.
+inline void contact_levers(const ContactGeometry& g, const ContactParameters& p, double& lever_i,
+                           double& lever_j) {
+  lever_i = g.lever_i;
+  lever_j = g.lever_j;
+  if (p.tangential_model != TangentialModel::kLiggghtsHistory) return;
+  lever_i -= 0.5 * g.overlap;
+  if (lever_j > 0.0) lever_j -= 0.5 * g.overlap;
+}
+
 // Inlined into the pair loops: it is the innermost, hottest code of the engine.
-[[gnu::always_inline]] inline ContactOutcome evaluate_contact(const ContactGeometry& g, const BodyMotion& i,
-                                       const BodyMotion& j, const ContactParameters& p,
-                                       ContactHistory& history, double dt) {
+[[gnu::always_inline]] inline ContactOutcome evaluate_contact(const ContactGeometry& g,
+                                                              const BodyMotion& i,
+                                                              const BodyMotion& j,
+                                                              const ContactParameters& p,
+                                                              ContactHistory& history, double dt) {
   const Vec3& n = g.normal;
+  double lever_i, lever_j;
+  contact_levers(g, p, lever_i, lever_j);
   // Velocity of i's surface relative to j's at the contact point.
   const Vec3 relative_velocity =
-      i.velocity - j.velocity - (g.lever_i * i.angular_velocity + g.lever_j * j.angular_velocity).cross(n);
+      i.velocity - j.velocity -
+      (lever_i * i.angular_velocity + lever_j * j.angular_velocity).cross(n);
   const double normal_speed = relative_velocity.dot(n);  // > 0 when separating
   const NormalForce fn = hertz_normal_force(g.overlap, -normal_speed, g.r_c, g.m_c, p);
 
   const Vec3 tangential_velocity = relative_velocity - normal_speed * n;
-  const Vec3 ft = mindlin_tangential_force(history.shear, n, tangential_velocity, fn.contact_length,
-                                           fn.damping_root, fn.magnitude, p, dt);
-  const Vec3 rolling =
-      rolling_resistance_torque(history.rolling, n, i.angular_velocity - j.angular_velocity,
-                                fn.stiffness, g.r_c, fn.magnitude, p, dt);
+  const Vec3 ft =
+      p.tangential_model == TangentialModel::kLiggghtsHistory
+          ? liggghts_tangential_force(history.shear, n, tangential_velocity, fn.contact_length,
+                                      fn.damping_root, fn.magnitude, p, dt)
+          : mindlin_tangential_force(history.shear, n, tangential_velocity, fn.contact_length,
+                                     fn.damping_root, fn.magnitude, p, dt);
+  const RollingContact rc{fn.stiffness, fn.contact_length, g.r_c, fn.magnitude, g.rolling_inertia};
+  const Vec3 rolling = rolling_resistance_torque(
+      history.rolling, n, i.angular_velocity - j.angular_velocity, rc, p, dt);
 
   // The tangential force acts at −lever_i n from i and, reversed, at +lever_j n from j:
   // both torques are −lever n × F_t.
   const Vec3 n_cross_ft = n.cross(ft);
   ContactOutcome out;
   out.force_on_i = fn.magnitude * n + ft;
-  out.torque_on_i = -g.lever_i * n_cross_ft + rolling;
-  out.torque_on_j = -g.lever_j * n_cross_ft - rolling;
+  out.torque_on_i = -lever_i * n_cross_ft + rolling;
+  out.torque_on_j = -lever_j * n_cross_ft - rolling;
   out.normal_force = fn.magnitude;
   return out;
 }

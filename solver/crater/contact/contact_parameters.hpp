@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "crater/contact/contact_sub_models.hpp"
 #include "crater/scene_config.hpp"
 
 namespace crater {
@@ -15,9 +16,15 @@ struct ContactParameters {
   double friction = 0.0;          // μ
   double rolling_friction = 0.0;  // μ_r
   // Derived once so that the damping coefficients cost one square root per contact:
-  // γ_n = damping_factor √(2 E_c) √(a m_c) and γ_t = damping_factor √(8 G_c) √(a m_c), a = √(r_c δ_n).
+  // γ_n = damping_factor √(2 E_c) √(a m_c) and γ_t = damping_factor √(8 G_c) √(a m_c), a = √(r_c
+  // δ_n).
   double normal_damping_scale = 0.0;      // damping_factor √(2 E_c)
   double tangential_damping_scale = 0.0;  // damping_factor √(8 G_c)
+  // The scene's choice of sub-model forms (contact_sub_models.hpp).
+  TangentialModel tangential_model = TangentialModel::kLiggghtsHistory;
+  RollingModel rolling_model = RollingModel::kEpsd2;
+  double rolling_stiffness_factor = 2.25;  // epsd3's k_s
+  double rolling_viscous_damping = 0.0;    // epsd/epsd3's η_r
 };
 
 inline double damping_ratio_beta(double restitution) {
@@ -26,7 +33,8 @@ inline double damping_ratio_beta(double restitution) {
 }
 
 inline ContactParameters make_contact_parameters(const Material& a, const Material& b,
-                                                 const PairCoefficients& coefficients) {
+                                                 const PairCoefficients& coefficients,
+                                                 const ContactSubModels& forms = {}) {
   auto compliance = [](const Material& m) {
     return (1.0 - m.poisson_ratio * m.poisson_ratio) / m.youngs_modulus;
   };
@@ -41,6 +49,10 @@ inline ContactParameters make_contact_parameters(const Material& a, const Materi
   p.rolling_friction = coefficients.rolling_friction;
   p.normal_damping_scale = p.damping_factor * std::sqrt(2.0 * p.effective_youngs);
   p.tangential_damping_scale = p.damping_factor * std::sqrt(8.0 * p.effective_shear);
+  p.tangential_model = forms.tangential;
+  p.rolling_model = forms.rolling;
+  p.rolling_stiffness_factor = forms.rolling_stiffness_factor;
+  p.rolling_viscous_damping = forms.rolling_viscous_damping;
   return p;
 }
 

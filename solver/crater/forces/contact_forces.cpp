@@ -9,11 +9,14 @@ namespace crater {
 
 namespace {
 
-// Grains i and j touching at distance dist < reach = r_i + r_j, d = x_i − x_j.
-inline ContactGeometry pair_geometry(const Particles& g, std::size_t i, std::size_t j, const Vec3& d,
-                                     double dist, double reach) {
+// Grains i and j touching at distance dist < reach = r_i + r_j, d = x_i − x_j. I_r only when
+// the law has a rolling dashpot (it costs a division per contact).
+inline ContactGeometry pair_geometry(const Particles& g, std::size_t i, std::size_t j,
+                                     const Vec3& d, double dist, double reach,
+                                     const ContactParameters& p) {
   const double ri = g.radius[i], rj = g.radius[j], mi = g.mass[i], mj = g.mass[j];
-  return {d * (1.0 / dist), reach - dist, ri * rj / reach, mi * mj / (mi + mj), ri, rj};
+  const double inertia = p.rolling_viscous_damping > 0.0 ? rolling_inertia(mi, ri, mj, rj) : 0.0;
+  return {d * (1.0 / dist), reach - dist, ri * rj / reach, mi * mj / (mi + mj), ri, rj, inertia};
 }
 
 // Rows are the owned grains. A ghost partner's owner computes the same pair from its side (with
@@ -50,7 +53,7 @@ void grain_grain_loop(Particles& grains, NeighborList& list, const ContactParame
         continue;
       }
       list.touching[k] = 1;
-      const ContactGeometry g = pair_geometry(grains, i, j, d, std::sqrt(dist_sq), reach);
+      const ContactGeometry g = pair_geometry(grains, i, j, d, std::sqrt(dist_sq), reach, p);
       const BodyMotion mj_motion{grains.velocity[j], grains.angular_velocity[j]};
       const ContactOutcome out = evaluate_contact(g, mi, mj_motion, p, list.history[k], dt);
       fi += out.force_on_i;
@@ -93,13 +96,15 @@ void add_grain_grain_forces(Particles& grains, NeighborList& list, const Contact
   }
 }
 
-std::optional<ContactOutcome> evaluate_pair_now(const Particles& grains, std::size_t i, std::size_t j,
-                                                const ContactParameters& p, ContactHistory history) {
+std::optional<ContactOutcome> evaluate_pair_now(const Particles& grains, std::size_t i,
+                                                std::size_t j, const ContactParameters& p,
+                                                ContactHistory history) {
   const Vec3 d = grains.position[i] - grains.position[j];
   const double reach = grains.radius[i] + grains.radius[j];
   const double dist = d.norm();
   if (dist >= reach) return std::nullopt;
-  return evaluate_contact(pair_geometry(grains, i, j, d, dist, reach), {grains.velocity[i], grains.angular_velocity[i]},
+  return evaluate_contact(pair_geometry(grains, i, j, d, dist, reach, p),
+                          {grains.velocity[i], grains.angular_velocity[i]},
                           {grains.velocity[j], grains.angular_velocity[j]}, p, history, 0.0);
 }
 
@@ -135,10 +140,12 @@ void add_wall_forces(Particles& grains, const ContainerWalls& walls, const WallN
   }
 }
 
-void ProjectileNeighbors::rebuild(Particles& g, const ProjectileState& projectile, double new_skin) {
+void ProjectileNeighbors::rebuild(Particles& g, const ProjectileState& projectile, double new_skin,
+                                  double grain_move) {
   grains.clear();
   reference_position = projectile.position;
   skin = new_skin;
+  grain_move_at_build = grain_move;
   for (std::size_t i = 0; i < g.owned(); ++i) {
     const double reach = projectile.radius + g.radius[i] + skin;
     if (projectile.active && (g.position[i] - projectile.position).squaredNorm() < reach * reach) {
@@ -147,6 +154,11 @@ void ProjectileNeighbors::rebuild(Particles& g, const ProjectileState& projectil
       g.projectile_history[i].reset();
     }
   }
+}
+
+bool ProjectileNeighbors::is_stale(const ProjectileState& projectile, double grain_move) const {
+  const double projectile_move = (projectile.position - reference_position).norm();
+  return projectile_move + grain_move + grain_move_at_build > skin;
 }
 
 void add_projectile_forces(Particles& grains, ProjectileState& projectile,
@@ -169,8 +181,13 @@ void add_projectile_forces(Particles& grains, ProjectileState& projectile,
     const double dist = std::sqrt(dist_sq);
     const double overlap = reach - dist;
     const double mi = grains.mass[i];
-    const ContactGeometry g{d / dist, overlap, ri * projectile.radius / reach,
-                            mi * projectile.mass / (mi + projectile.mass), ri, projectile.radius};
+    const ContactGeometry g{d / dist,
+                            overlap,
+                            ri * projectile.radius / reach,
+                            mi * projectile.mass / (mi + projectile.mass),
+                            ri,
+                            projectile.radius,
+                            rolling_inertia(mi, ri, projectile.mass, projectile.radius)};
     const ContactOutcome out =
         evaluate_contact(g, {grains.velocity[i], grains.angular_velocity[i]}, mp, p, history, dt);
     grains.force[i] += out.force_on_i;

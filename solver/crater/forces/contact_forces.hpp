@@ -6,9 +6,9 @@
 #include <optional>
 #include <vector>
 
-#include "crater/container_walls.hpp"
 #include "crater/contact/contact_law.hpp"
 #include "crater/contact/contact_parameters.hpp"
+#include "crater/container_walls.hpp"
 #include "crater/neighbor/neighbor_list.hpp"
 #include "crater/particles.hpp"
 #include "crater/projectile.hpp"
@@ -29,12 +29,21 @@ struct ContactStatistics {
 
 // Grains within r_p + r_i + skin of the projectile at the last build. Grains left out cannot
 // touch it before the next build, so their projectile histories are released.
+// It is rebuilt between grain-list builds too, so a grain's displacement since its own build is
+// bounded by the triangle inequality: |x − x_build| ≤ (move since the grain list's build now) +
+// (the same at this list's build), the latter kept as grain_move_at_build.
 struct ProjectileNeighbors {
   std::vector<std::uint32_t> grains;
   Vec3 reference_position = Vec3::Zero();
   double skin = 0.0;
+  double grain_move_at_build = 0.0;
 
-  void rebuild(Particles& grains, const ProjectileState& projectile, double skin);
+  // grain_move: the grains' largest displacement since the grain list's build (0 when both are
+  // built together).
+  void rebuild(Particles& grains, const ProjectileState& projectile, double skin,
+               double grain_move);
+  // Whether a grain may have come within reach of the projectile since the last build.
+  bool is_stale(const ProjectileState& projectile, double grain_move) const;
 };
 
 // Grains within skin of the bottom, the side wall or the lid at the last build; the others'
@@ -61,8 +70,9 @@ void add_grain_grain_forces(Particles& grains, NeighborList& list, const Contact
 
 // The contact of grains i and j (j may be a ghost) evaluated without advancing its history,
 // or nothing when they do not touch: for bookkeeping outside the force loop.
-std::optional<ContactOutcome> evaluate_pair_now(const Particles& grains, std::size_t i, std::size_t j,
-                                                const ContactParameters& p, ContactHistory history);
+std::optional<ContactOutcome> evaluate_pair_now(const Particles& grains, std::size_t i,
+                                                std::size_t j, const ContactParameters& p,
+                                                ContactHistory history);
 
 void add_wall_forces(Particles& grains, const ContainerWalls& walls, const WallNeighbors& near,
                      const ContactParameters& p, double dt, ContactStatistics& stats);

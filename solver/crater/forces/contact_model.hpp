@@ -13,9 +13,10 @@ struct ContactModel {
 
   static ContactModel from_scene(const SceneConfig& s) {
     return ContactModel{
-        make_contact_parameters(s.grain_material, s.grain_material, s.grain_grain),
-        make_contact_parameters(s.grain_material, s.projectile.material, s.grain_projectile),
-        make_contact_parameters(s.grain_material, s.wall_material, s.grain_wall)};
+        make_contact_parameters(s.grain_material, s.grain_material, s.grain_grain, s.contact_law),
+        make_contact_parameters(s.grain_material, s.projectile.material, s.grain_projectile,
+                                s.contact_law),
+        make_contact_parameters(s.grain_material, s.wall_material, s.grain_wall, s.contact_law)};
   }
 };
 

@@ -20,6 +20,7 @@ PreparedBed metadata_of(const PreparedBed& bed) {
   meta.inserted_grains = bed.inserted_grains;
   meta.bed_spec_json = bed.bed_spec_json;
   meta.grain_youngs_modulus = bed.grain_youngs_modulus;
+  meta.contact_law = bed.contact_law;
   return meta;
 }
 

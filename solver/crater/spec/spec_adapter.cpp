@@ -74,6 +74,29 @@ void read_coefficients(const v1::PairCoefficients& in, PairCoefficients& out) {
   take(in.has_rolling_friction(), in.rolling_friction(), out.rolling_friction);
 }
 
+void read_contact_law(const v1::ContactLaw& in, ContactSubModels& out) {
+  if (in.has_rolling()) {
+    const auto model = rolling_model_from_name(in.rolling());
+    if (!model) {
+      fail("contact_law.rolling",
+           "must be one of " + rolling_model_names() + ", got \"" + in.rolling() + "\"");
+    }
+    out.rolling = *model;
+  }
+  if (in.has_tangential()) {
+    const auto model = tangential_model_from_name(in.tangential());
+    if (!model) {
+      fail("contact_law.tangential",
+           "must be one of " + tangential_model_names() + ", got \"" + in.tangential() + "\"");
+    }
+    out.tangential = *model;
+  }
+  take(in.has_rolling_stiffness_factor(), in.rolling_stiffness_factor(),
+       out.rolling_stiffness_factor);
+  take(in.has_rolling_viscous_damping(), in.rolling_viscous_damping(),
+       out.rolling_viscous_damping);
+}
+
 std::string class_field(int index, const char* name) {
   return "size_distribution[" + std::to_string(index) + "]." + name;
 }
@@ -173,6 +196,7 @@ void read_bed(const v1::BedPreparation& in, BedPreparation& out) {
   take(in.has_relax_time(), in.relax_time(), out.relax_time);
   take(in.has_trim(), in.trim(), out.trim);
   take(in.has_target_packing_fraction(), in.target_packing_fraction(), out.target_packing_fraction);
+  take(in.has_settling_stiffness_scale(), in.settling_stiffness_scale(), out.settling_stiffness_scale);
 }
 
 void read_projectile(const v1::Projectile& in, Projectile& out) {
@@ -237,6 +261,7 @@ SceneConfig scene_from_spec(const v1::SceneSpec& spec) {
   read_coefficients(spec.coefficients().grain_grain(), config.grain_grain);
   read_coefficients(spec.coefficients().grain_projectile(), config.grain_projectile);
   read_coefficients(spec.coefficients().grain_wall(), config.grain_wall);
+  read_contact_law(spec.contact_law(), config.contact_law);
   config.size_distribution = read_size_distribution(spec);
   read_container(spec.container(), config.container);
   read_bed(spec.bed(), config.bed);
@@ -264,6 +289,13 @@ void write_coefficients(const PairCoefficients& in, v1::PairCoefficients& out) {
   out.set_rolling_friction(in.rolling_friction);
 }
 
+void write_contact_law(const ContactSubModels& in, v1::ContactLaw& out) {
+  out.set_rolling(std::string(rolling_model_name(in.rolling)));
+  out.set_tangential(std::string(tangential_model_name(in.tangential)));
+  out.set_rolling_stiffness_factor(in.rolling_stiffness_factor);
+  out.set_rolling_viscous_damping(in.rolling_viscous_damping);
+}
+
 void write_bed(const BedPreparation& in, v1::BedPreparation& out) {
   out.set_seed(in.seed);
   out.set_insertion_packing_fraction(in.insertion_packing_fraction);
@@ -273,6 +305,7 @@ void write_bed(const BedPreparation& in, v1::BedPreparation& out) {
   out.set_relax_time(in.relax_time);
   out.set_trim(in.trim);
   out.set_target_packing_fraction(in.target_packing_fraction);
+  out.set_settling_stiffness_scale(in.settling_stiffness_scale);
 }
 
 v1::SceneSpec bed_spec(const SceneConfig& config) {
@@ -281,6 +314,7 @@ v1::SceneSpec bed_spec(const SceneConfig& config) {
   write_material(config.wall_material, *spec.mutable_materials()->mutable_wall());
   write_coefficients(config.grain_grain, *spec.mutable_coefficients()->mutable_grain_grain());
   write_coefficients(config.grain_wall, *spec.mutable_coefficients()->mutable_grain_wall());
+  write_contact_law(config.contact_law, *spec.mutable_contact_law());
   for (const SizeClass& c : config.size_distribution) {
     v1::SizeClass* out = spec.add_size_distribution();
     out->set_diameter(c.diameter);
@@ -351,6 +385,24 @@ double bed_grain_youngs_modulus(const std::string& bed_spec_json) {
   options.ignore_unknown_fields = true;
   if (!pb::util::JsonStringToMessage(bed_spec_json, &spec, options).ok()) return 0.0;
   return spec.materials().grain().youngs_modulus();
+}
+
+ContactSubModels bed_contact_law(const std::string& bed_spec_json) {
+  v1::SceneSpec spec;
+  pb::util::JsonParseOptions options;
+  options.ignore_unknown_fields = true;
+  ContactSubModels law;
+  if (!pb::util::JsonStringToMessage(bed_spec_json, &spec, options).ok()) return law;
+  if (!spec.has_contact_law()) {
+    law.rolling = RollingModel::kAngleSpring;
+    law.tangential = TangentialModel::kCappedSpringDashpot;
+    return law;
+  }
+  try {
+    read_contact_law(spec.contact_law(), law);
+  } catch (const SpecError&) {
+  }
+  return law;
 }
 
 std::string bed_spec_hash(const SceneConfig& config) {

@@ -26,6 +26,9 @@ std::string bed_spec_key(const SceneConfig& config);
 
 // The grain Young's modulus a bed_spec_key JSON names; 0 when it names none or is not JSON.
 double bed_grain_youngs_modulus(const std::string& bed_spec_json);
+// The contact law a bed was prepared with, from its bed-spec JSON; beds written before the law
+// was part of the bed spec ran angle_spring rolling and the capped spring + dashpot.
+ContactSubModels bed_contact_law(const std::string& bed_spec_json);
 
 // FNV-1a 64 of bed_spec_key, as 16 lowercase hex digits: the prepared-bed identifier.
 std::string bed_spec_hash(const SceneConfig& config);

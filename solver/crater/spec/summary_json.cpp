@@ -52,6 +52,8 @@ void fill_model(const ModelRecord& in, v1::ModelUsed& out) {
   out.set_recommended_bed_depth_m(in.recommended_bed_depth);
   out.set_chosen_by_error_bound(in.chosen_model);
   out.set_bed_relaxed_to_model(in.bed_relaxed_to_model);
+  out.set_rolling_model(in.rolling_model);
+  out.set_tangential_model(in.tangential_model);
 }
 
 }  // namespace
