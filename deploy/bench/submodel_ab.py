@@ -1,0 +1,188 @@
+#!/usr/bin/python3
+"""Contact sub-models A/B (issue 14): each choice of contact_law against the default, on the
+same prepared beds (a paired design: every variant strikes the very bed the default strikes, so
+bed-to-bed differences cancel in the paired difference).
+
+The beds are settled with the default law (seeds --seeds); a variant first relaxes the bed with
+its own law for bed.relax_time (crater-solve does this whenever a bed was prepared with another
+law, releasing the rolling springs when their kind differs), then the projectile strikes. With
+--settle, every variant also settles its own beds, which measures the settled φ per law.
+
+Observables: δ, D_c, D_0, t_90, a_y,peak, V_y 2.5 ms after touch, the rebound, and (with
+--settle) φ. For each variant and observable: the mean paired change, its standard error over
+the seeds, and their ratio z (|z| > 2.6 is significant at 95 % for 6 seeds: Student's t, 5 dof).
+
+Runs are resumable: a run directory with summary.json (or failed.txt) is not run again.
+
+Writes --docs/submodel_ab.csv (one row per variant and observable) and prints a Markdown table.
+
+usage: deploy/bench/submodel_ab.py [--scene deploy/scenes/paper_3x.json] [--seeds 1 2 3 4 5 6]
+                                   [--jobs 2] [--variants NAME ...] [--settle]
+                                   [--out out/submodel_ab] [--docs docs/model]
+"""
+import argparse
+import concurrent.futures
+import csv
+import json
+import math
+import pathlib
+import statistics
+import sys
+
+import numpy as np
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from model_error import solve  # noqa: E402  (one way of running crater-solve for both benches)
+
+DEFAULT = {"rolling": "epsd2", "tangential": "liggghts"}
+VARIANTS = {
+    "default": {},
+    "rolling-epsd": {"rolling": "epsd"},
+    "rolling-angle-spring": {"rolling": "angle_spring"},
+    "rolling-none": {"rolling": "none"},
+    "tangential-lammps": {"tangential": "lammps"},
+    "crater-0.5": {"rolling": "angle_spring", "tangential": "lammps"},  # the law before issue 14
+}
+VELOCITY_PROBE_S = 2.5e-3  # V_y this long after touch (the issue's comparison with another code)
+# (label, how to read it from a run, scale to the printed unit)
+OBSERVABLES = [("delta_mm", "penetration_depth_m", 1e3), ("D_c_mm", "crater_diameter_m", 1e3),
+               ("D_0_mm", "crater_diameter_zero_m", 1e3), ("t_90_ms", "stopping_time_90_s", 1e3),
+               ("a_peak_g", "peak_acceleration_g", 1.0), ("V_y_2.5ms_m_s", "v_probe", 1.0),
+               ("rebound_mm", "rebound_m", 1e3), ("phi", "packing_fraction", 1.0)]
+
+
+def law(name):
+    return dict(DEFAULT, **VARIANTS[name])
+
+
+def variant_spec(base, seed, name):
+    spec = json.loads(json.dumps(base))
+    spec["bed"]["seed"] = seed
+    spec["contact_law"] = law(name)
+    return spec
+
+
+def velocity_after_touch(result_h5, delay):
+    import h5py
+    with h5py.File(result_h5, "r") as f:
+        element = f["observables/projectile/velocity"]
+        t = np.asarray(element["time"][()], dtype=float)
+        v = np.asarray(element["value"][()], dtype=float)[:, 1]
+    return float(np.interp(delay, t, v))
+
+
+def read_run(run_dir):
+    summary = json.loads((run_dir / "summary.json").read_text())
+    summary["v_probe"] = velocity_after_touch(run_dir / "result.h5", VELOCITY_PROBE_S)
+    return summary
+
+
+def run_all(args, solver, base):
+    out = pathlib.Path(args.out)
+    pool = concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs)
+    settle_names = args.variants if args.settle else ["default"]
+    beds = []
+    for name in settle_names:
+        for seed in args.seeds:
+            bed_dir = out / f"bed-{name}-seed{seed}"
+            if not (bed_dir / "bed.h5").exists():
+                beds.append(pool.submit(solve, solver, variant_spec(base, seed, name), bed_dir, None, True))
+    for f in beds:
+        f.result()
+    print(f"beds ready in {out}", flush=True)
+    tasks = {}
+    for name in args.variants:
+        for seed in args.seeds:
+            run_dir = out / name / f"seed{seed}"
+            if (run_dir / "summary.json").exists() or (run_dir / "failed.txt").exists():
+                continue
+            bed = out / f"bed-default-seed{seed}" / "bed.h5"
+            tasks[(name, seed)] = pool.submit(solve, solver, variant_spec(base, seed, name), run_dir, bed)
+            if args.settle and name != "default":  # the variant on its own bed, for φ
+                own = out / f"{name}-own-bed" / f"seed{seed}"
+                if not (own / "summary.json").exists():
+                    pool.submit(solve, solver, variant_spec(base, seed, name), own,
+                                out / f"bed-{name}-seed{seed}" / "bed.h5")
+    for (name, seed), f in tasks.items():
+        f.result()
+        print(f"  {name} seed {seed} done", flush=True)
+    pool.shutdown()
+
+
+def paired_rows(args):
+    out = pathlib.Path(args.out)
+    runs = {(n, s): read_run(out / n / f"seed{s}") for n in args.variants for s in args.seeds}
+    rows = []
+    for name in args.variants:
+        for label, key, scale in OBSERVABLES:
+            if label == "phi":
+                own = out / f"{name}-own-bed"
+                if name != "default" and not all((own / f"seed{s}" / "summary.json").exists() for s in args.seeds):
+                    continue
+                mine = [scale * (runs[(name, s)] if name == "default" else
+                                 json.loads((own / f"seed{s}" / "summary.json").read_text()))[key]
+                        for s in args.seeds]
+            else:
+                mine = [scale * runs[(name, s)][key] for s in args.seeds]
+            ref = [scale * runs[("default", s)][key] for s in args.seeds]
+            diff = [a - b for a, b in zip(mine, ref)]
+            n = len(diff)
+            se = statistics.stdev(diff) / math.sqrt(n) if n > 1 else float("nan")
+            mean_ref = statistics.mean(ref)
+            rows.append({"variant": name, "observable": label, "n": n,
+                         "default_mean": mean_ref, "default_sd": statistics.stdev(ref) if n > 1 else 0.0,
+                         "variant_mean": statistics.mean(mine), "change": statistics.mean(diff),
+                         "change_se": se,
+                         "change_percent": 100 * statistics.mean(diff) / abs(mean_ref) if mean_ref else float("nan"),
+                         "z": statistics.mean(diff) / se if se > 0 else (0.0 if not any(diff) else float("inf"))})
+    return rows
+
+
+def markdown(rows, variants):
+    labels = [label for label, _, _ in OBSERVABLES if any(r["observable"] == label for r in rows)]
+    lines = ["| variant | " + " | ".join(labels) + " |", "|---|" + "---|" * len(labels)]
+    by = {(r["variant"], r["observable"]): r for r in rows}
+    ref = [by[("default", label)] for label in labels]
+    lines.append("| default (mean ± sd over beds) | " +
+                 " | ".join(f"{r['default_mean']:.4g} ± {r['default_sd']:.2g}" for r in ref) + " |")
+    for name in variants:
+        if name == "default":
+            continue
+        cells = []
+        for label in labels:
+            r = by.get((name, label))
+            cells.append("—" if r is None else f"{r['change_percent']:+.1f} % (z {r['z']:+.1f})")
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    root = pathlib.Path(__file__).resolve().parents[2]
+    parser.add_argument("--scene", default=str(root / "deploy/scenes/paper_3x.json"))
+    parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3, 4, 5, 6])
+    parser.add_argument("--jobs", type=int, default=2)
+    parser.add_argument("--variants", nargs="+", default=list(VARIANTS))
+    parser.add_argument("--settle", action="store_true", help="also settle beds with every variant (φ)")
+    parser.add_argument("--solver", default=str(root / "build/solver/crater-solve"))
+    parser.add_argument("--out", default="out/submodel_ab")
+    parser.add_argument("--docs", default=str(root / "docs/model"))
+    parser.add_argument("--report-only", action="store_true", help="tabulate finished runs only")
+    args = parser.parse_args()
+    if "default" not in args.variants:
+        args.variants.insert(0, "default")
+    base = json.loads(pathlib.Path(args.scene).read_text())
+    if not args.report_only:
+        run_all(args, pathlib.Path(args.solver), base)
+    rows = paired_rows(args)
+    docs = pathlib.Path(args.docs)
+    docs.mkdir(parents=True, exist_ok=True)
+    with open(docs / "submodel_ab.csv", "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    print(markdown(rows, args.variants))
+
+
+if __name__ == "__main__":
+    main()
