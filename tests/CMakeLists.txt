@@ -26,6 +26,8 @@ endfunction()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_spec.cpp)
   crater_test(test_scene_spec crater_spec)
 endif()
+# projectile.impact_point: reading, admission, the bed hash.
+crater_test(test_impact_point_spec crater_spec crater_model)
 # Model reductions: crater correlations, auto-sizing, the measured catalogue.
 crater_test(test_model_reduction crater_spec crater_model)
 # The job event log.

@@ -28,13 +28,16 @@ constexpr double kSoftGrainOverlap = 0.1;
 // Steps between polls for a stop signal (each poll is a reduction over the ranks).
 constexpr std::int64_t kStopPollSteps = 100;
 
-// Height of the projectile centre at which it first touches a grain when lowered along the axis.
-double touch_height(const Particles& g, double projectile_radius, const Communicator& comm) {
+// Height of the projectile's centre when it first touches a grain, falling along the vertical
+// through (cx, cz).
+double touch_height(const Particles& g, double projectile_radius, double cx, double cz,
+                    const Communicator& comm) {
   double touch = -INFINITY;
   for (std::size_t i = 0; i < g.owned(); ++i) {
     const Vec3& x = g.position[i];
     const double reach = projectile_radius + g.radius[i];
-    const double axial_sq = x.x() * x.x() + x.z() * x.z();
+    const double du = x.x() - cx, dv = x.z() - cz;
+    const double axial_sq = du * du + dv * dv;
     if (axial_sq >= reach * reach) continue;
     touch = std::max(touch, x.y() + std::sqrt(reach * reach - axial_sq));
   }
@@ -164,7 +167,8 @@ RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed_in,
   sim.resume(bed.contacts);
 
   ProjectileState p = ProjectileState::make(scene.projectile.diameter, scene.projectile.material.density);
-  p.position = Vec3(0.0, touch_height(bed.grains, p.radius, comm), 0.0);
+  const double cx = scene.projectile.impact_x, cz = scene.projectile.impact_z;
+  p.position = Vec3(cx, touch_height(bed.grains, p.radius, cx, cz, comm), cz);
   p.velocity = Vec3(0.0, -v_p, 0.0);
   p.angular_velocity = scene.projectile.spin;
   sim.set_projectile(p);

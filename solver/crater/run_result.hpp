@@ -51,6 +51,8 @@ struct HeightMaps {
 struct CraterProfile {
   std::vector<double> radius;        // bin centres, m
   std::vector<double> height_change; // m
+  double centre_x = 0.0;  // the axis the rings are taken about: the projectile's final x, z (m)
+  double centre_z = 0.0;
 };
 
 struct ImpactObservables {

@@ -55,6 +55,9 @@ struct Projectile {
   double drop_height = 0.1;   // h: free fall of the projectile's bottom to the surface (m)
   double impact_speed = 0.0;  // V_p (m/s); when > 0 it overrides drop_height
   Vec3 spin = Vec3::Zero();   // initial angular velocity (rad/s)
+  // Horizontal offset (m) of the point struck from the container's axis; not a bed setting.
+  double impact_x = 0.0;
+  double impact_z = 0.0;
 };
 
 struct Numerics {

@@ -195,6 +195,12 @@ void validate_projectile(const SceneConfig& config) {
     fail("projectile.spin", "|spin| must be at most " + format_bound(kMaxSpin) + " rad/s, got " +
                                 format_spec_number(p.spin.norm()));
   }
+  // The sphere must come down inside the wall; model/impact_point_check.hpp then keeps the
+  // expected crater inside it too.
+  const double reach = 0.5 * (config.container.diameter - p.diameter);
+  const char* note = "the projectile inside the container: (container.diameter - projectile.diameter) / 2";
+  check("projectile.impact_point.x", p.impact_x, Interval::open(-reach, reach), "m", note);
+  check("projectile.impact_point.z", p.impact_z, Interval::open(-reach, reach), "m", note);
 }
 
 void validate_outputs(const SceneConfig& config) {

@@ -55,6 +55,8 @@ CraterProfile azimuthal_profile(const HeightMaps& maps, double cx, double cz, do
     }
   }
   CraterProfile p;
+  p.centre_x = cx;
+  p.centre_z = cz;
   for (std::size_t r = 0; r < rings; ++r) {
     if (count[r] == 0) continue;
     p.radius.push_back((static_cast<double>(r) + 0.5) * g.cell);

@@ -191,6 +191,9 @@ void write_crater_profile(hid_t observables, const CraterProfile& profile) {
                          "projectile axis, at bin-centre radii");
   set_unit(write_vector(group.get(), "radius", profile.radius).get(), kMetre);
   set_unit(write_vector(group.get(), "height_change", profile.height_change).get(), kMetre);
+  // The axis of the rings (x, z), so that an off-centre impact's profile can be located.
+  const std::vector<double> centre{profile.centre_x, profile.centre_z};
+  set_unit(write_vector(group.get(), "centre", centre).get(), kMetre);
 }
 
 void write_number(hid_t group, const char* name, double value, const char* unit) {

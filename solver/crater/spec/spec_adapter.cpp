@@ -13,6 +13,7 @@
 #include <regex>
 #include <vector>
 
+#include "crater/model/impact_point_check.hpp"
 #include "crater/model/model_reduction.hpp"
 #include "crater/v1/scene.pb.h"
 
@@ -180,6 +181,8 @@ void read_projectile(const v1::Projectile& in, Projectile& out) {
   take(in.has_drop_height(), in.drop_height(), out.drop_height);
   take(in.has_impact_speed(), in.impact_speed(), out.impact_speed);
   if (in.has_spin()) out.spin = Vec3(in.spin().x(), in.spin().y(), in.spin().z());
+  take(in.impact_point().has_x(), in.impact_point().x(), out.impact_x);
+  take(in.impact_point().has_z(), in.impact_point().z(), out.impact_z);
 }
 
 void read_numerics(const v1::Numerics& in, Numerics& out) {
@@ -318,6 +321,8 @@ SceneConfig scene_from_json(const std::string& json) {
   reduced.model.stiffness_scale = 1.0;
   reduced.model.error_bound = 0.0;
   validate_scene(reduced);
+  // Against the container the run will have (auto-sizing may have widened it).
+  check_impact_point(reduced);
   return config;
 }
 
