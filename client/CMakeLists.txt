@@ -3,14 +3,15 @@
 # source tree (PYTHONPATH=client/python) and installs with them (pip install client/python).
 find_program(CRATER_GRPC_PYTHON_PLUGIN grpc_python_plugin REQUIRED)
 set(CRATER_PY_STUBS ${CMAKE_CURRENT_SOURCE_DIR}/python/crater_client/_generated)
-set(CRATER_PY_PROTOS events scene service summary)
+set(CRATER_PY_PROTOS events scene service summary study)
 set(CRATER_PY_OUTPUTS)
 set(CRATER_PY_INPUTS)
 foreach(name ${CRATER_PY_PROTOS})
   list(APPEND CRATER_PY_INPUTS ${PROJECT_SOURCE_DIR}/proto/crater/v1/${name}.proto)
   list(APPEND CRATER_PY_OUTPUTS ${CRATER_PY_STUBS}/crater/v1/${name}_pb2.py)
 endforeach()
-list(APPEND CRATER_PY_OUTPUTS ${CRATER_PY_STUBS}/crater/v1/service_pb2_grpc.py)
+list(APPEND CRATER_PY_OUTPUTS ${CRATER_PY_STUBS}/crater/v1/service_pb2_grpc.py
+  ${CRATER_PY_STUBS}/crater/v1/study_pb2_grpc.py)
 list(TRANSFORM CRATER_PY_PROTOS PREPEND crater/v1/ OUTPUT_VARIABLE CRATER_PY_PROTO_ARGS)
 list(TRANSFORM CRATER_PY_PROTO_ARGS APPEND .proto)
 add_custom_command(
@@ -25,7 +26,7 @@ add_custom_command(
 add_custom_target(crater_python_client ALL DEPENDS ${CRATER_PY_OUTPUTS})
 
 # The command-line client.
-add_executable(crater cli/crater_cli.cpp)
+add_executable(crater cli/crater_cli.cpp cli/crater_study.cpp)
 target_link_libraries(crater PRIVATE crater_grpc_proto)
 # `crater plot` runs the Python plots from the source tree (or, installed, share/crater/python).
 target_compile_definitions(crater PRIVATE CRATER_PYTHON_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python")

@@ -15,9 +15,10 @@ protobuf_generate(TARGET craterd_config_proto LANGUAGE cpp
 target_include_directories(craterd_config_proto SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 add_library(craterd_core STATIC
-  auth.cpp bed_catalog.cpp config.cpp daemon.cpp event_relay.cpp impact_service.cpp job_cost.cpp
+  auth.cpp bed_catalog.cpp config.cpp daemon.cpp event_relay.cpp fair_share.cpp file_stream.cpp impact_service.cpp job_cost.cpp
   job_id.cpp job_outcome.cpp job_store.cpp local_launcher.cpp request_validation.cpp scheduler.cpp
-  sha256.cpp slurm_commands.cpp slurm_launcher.cpp submission_rate.cpp)
+  sha256.cpp slurm_commands.cpp slurm_launcher.cpp submission_rate.cpp
+  study_admission.cpp study_expansion.cpp study_monitor.cpp study_pack.cpp study_service.cpp study_store.cpp study_table.cpp)
 target_include_directories(craterd_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(craterd_core PUBLIC
   crater_grpc_proto craterd_config_proto crater_spec crater_engine gRPC::grpc++ gRPC::grpc++_reflection
@@ -26,6 +27,8 @@ target_compile_options(craterd_core PRIVATE ${CRATER_WARNINGS})
 
 add_executable(craterd craterd_main.cpp)
 target_link_libraries(craterd PRIVATE craterd_core)
+# DownloadStudy's file is made by crater-study-pack next to crater-solve (study_pack.hpp).
+add_dependencies(craterd crater-study-pack)
 target_compile_options(craterd PRIVATE ${CRATER_WARNINGS})
 
 install(TARGETS craterd RUNTIME DESTINATION bin)

@@ -61,6 +61,8 @@ void FillDefaults(crater::server::Config& c, const fs::path& base_dir, const fs:
   if (c.default_max_active_jobs() == 0) c.set_default_max_active_jobs(10);
   if (c.default_max_grains_per_job() == 0) c.set_default_max_grains_per_job(2'000'000);
   if (c.default_max_submissions_per_minute() == 0) c.set_default_max_submissions_per_minute(30);
+  if (c.default_max_study_members() == 0) c.set_default_max_study_members(200);
+  if (c.default_max_study_grain_steps() == 0) c.set_default_max_study_grain_steps(1e13);
   FillSlurmDefaults(c, base_dir);
   if (c.has_tls()) {
     c.mutable_tls()->set_cert_file(Resolve(c.tls().cert_file(), base_dir));
@@ -72,6 +74,8 @@ void FillDefaults(crater::server::Config& c, const fs::path& base_dir, const fs:
     if (user.max_submissions_per_minute() == 0) {
       user.set_max_submissions_per_minute(c.default_max_submissions_per_minute());
     }
+    if (user.max_study_members() == 0) user.set_max_study_members(c.default_max_study_members());
+    if (user.max_study_grain_steps() == 0) user.set_max_study_grain_steps(c.default_max_study_grain_steps());
   }
 }
 
@@ -93,6 +97,8 @@ void CheckUsers(const crater::server::Config& c) {
     Require(u.max_active_jobs() > 0, field + ".max_active_jobs", "must be positive");
     Require(u.max_grains_per_job() > 0, field + ".max_grains_per_job", "must be positive");
     Require(u.max_submissions_per_minute() > 0, field + ".max_submissions_per_minute", "must be positive");
+    Require(u.max_study_members() > 0, field + ".max_study_members", "must be positive");
+    Require(u.max_study_grain_steps() > 0, field + ".max_study_grain_steps", "must be positive");
   }
   Require(!names.empty(), "users", "at least one user is required");
 }

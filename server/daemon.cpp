@@ -84,7 +84,11 @@ Daemon::Daemon(crater::server::Config config)
       store_(layout_.store()),
       launcher_(LauncherFor(config_)),
       scheduler_(SchedulerOptionsFor(config_), store_, *launcher_, relay_, layout_),
-      service_(config_, store_, scheduler_, relay_, layout_) {}
+      service_(config_, store_, scheduler_, relay_, layout_),
+      study_store_(layout_.study_store()),
+      study_monitor_(study_store_, store_, scheduler_, layout_,
+                     fs::path(config_.solver_path()).parent_path() / "crater-study-pack"),
+      study_service_(config_, study_store_, study_monitor_, layout_) {}
 
 Daemon::~Daemon() { Shutdown(); }
 
@@ -94,17 +98,21 @@ void Daemon::Start() {
   grpc::ServerBuilder builder;
   builder.AddListeningPort(config_.listen_address(), Credentials(config_), &port_);
   builder.RegisterService(&service_);
+  builder.RegisterService(&study_service_);
   server_ = builder.BuildAndStart();
   if (!server_ || port_ == 0) throw std::runtime_error("cannot listen on " + config_.listen_address());
   scheduler_.Start();
+  study_monitor_.Start();
 }
 
 void Daemon::Shutdown(std::chrono::milliseconds grace) {
   relay_.Shutdown();  // first, so that open watch streams return instead of holding shutdown up
+  study_service_.Shutdown();
   if (server_) {
     server_->Shutdown(std::chrono::system_clock::now() + grace);
     server_.reset();
   }
+  study_monitor_.Stop();  // before the scheduler it cancels and wakes
   scheduler_.Stop();
 }
 

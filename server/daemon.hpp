@@ -1,5 +1,5 @@
-// craterd assembled: job store, launcher (local or Slurm), event relay, scheduler and the gRPC server (with the
-// health and reflection services). craterd_main.cpp and the service tests both run this.
+// craterd assembled: job store, launcher (local or Slurm), event relay, scheduler, study store and
+// monitor, and the gRPC server (impact and study services, with the health and reflection services). craterd_main.cpp and the service tests both run this.
 #pragma once
 
 #include <filesystem>
@@ -13,6 +13,9 @@
 #include "server/job_store.hpp"
 #include "server/launcher.hpp"
 #include "server/scheduler.hpp"
+#include "server/study_monitor.hpp"
+#include "server/study_service.hpp"
+#include "server/study_store.hpp"
 
 namespace craterd {
 
@@ -40,6 +43,9 @@ class Daemon {
   EventRelay relay_;
   Scheduler scheduler_;
   ImpactServiceImpl service_;
+  StudyStore study_store_;
+  StudyMonitor study_monitor_;
+  StudyServiceImpl study_service_;
   std::unique_ptr<grpc::Server> server_;
   int port_ = 0;
 };

@@ -1,5 +1,7 @@
 // Where a job's files live: one directory per job (DESIGN.md "one job = one directory").
 //   <data_dir>/jobs.sqlite          the job store
+//   <data_dir>/studies.sqlite       the study store (studies, members, study event logs)
+//   <data_dir>/studies/<id>/study.h5  a study's table and members' series (DownloadStudy)
 //   <data_dir>/jobs/<id>/spec.json  the submitted spec, verbatim
 //                        events.log the event log (delimited crater.v1.JobEvent)
 //                        result.h5, result.xmf, summary.json   written by crater-solve
@@ -17,6 +19,11 @@ class JobLayout {
   explicit JobLayout(std::filesystem::path data_dir) : data_dir_(std::move(data_dir)) {}
 
   std::filesystem::path store() const { return data_dir_ / "jobs.sqlite"; }
+  std::filesystem::path study_store() const { return data_dir_ / "studies.sqlite"; }
+  std::filesystem::path jobs_dir() const { return data_dir_ / "jobs"; }
+  // id must have passed IsValidJobId (study ids have the same form).
+  std::filesystem::path study_dir(const std::string& id) const { return data_dir_ / "studies" / id; }
+  std::filesystem::path study_h5(const std::string& id) const { return study_dir(id) / "study.h5"; }
   // id must have passed IsValidJobId: it becomes a path component.
   std::filesystem::path dir(const std::string& id) const { return data_dir_ / "jobs" / id; }
   std::filesystem::path spec(const std::string& id) const { return dir(id) / "spec.json"; }

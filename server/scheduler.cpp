@@ -1,9 +1,11 @@
 #include "server/scheduler.hpp"
 
 #include <filesystem>
+#include <set>
 #include <stdexcept>
 
 #include "crater/spec/event_log.hpp"
+#include "server/fair_share.hpp"
 #include "server/job_outcome.hpp"
 
 namespace craterd {
@@ -111,13 +113,26 @@ void Scheduler::ReapEnded() {
   }
 }
 
+// One job at a time, each in fair-share order (fair_share.hpp) of what is still queued.
 void Scheduler::StartQueued() {
   if (static_cast<int>(running_.size()) >= options_.max_concurrent_jobs) return;
-  for (const Job& job : store_.WithState(crater::v1::QUEUED)) {
-    if (static_cast<int>(running_.size()) >= options_.max_concurrent_jobs) break;
-    if (running_.count(job.id())) continue;  // launched, waiting in a batch queue
-    if (BedBeingPrepared(job)) continue;  // later jobs may start; this one waits for the bed
-    StartJob(job);
+  const std::vector<Job> queued = store_.WithState(crater::v1::QUEUED);
+  std::set<std::string> tried;  // a job whose launch failed ended FAILED: never try it twice
+  while (static_cast<int>(running_.size()) < options_.max_concurrent_jobs) {
+    std::map<std::string, int> launched;
+    for (const auto& [id, run] : running_) ++launched[run.owner];
+    const Job* next = nullptr;
+    for (const std::size_t i : FairShareOrder(queued, launched, last_start_)) {
+      const Job& job = queued[i];
+      if (running_.count(job.id()) || tried.count(job.id())) continue;  // launched, or tried
+      if (BedBeingPrepared(job)) continue;  // later jobs may start; this one waits for the bed
+      next = &job;
+      break;
+    }
+    if (next == nullptr) return;
+    tried.insert(next->id());
+    last_start_[next->owner()] = ++start_counter_;
+    StartJob(*next);
   }
 }
 
@@ -155,6 +170,7 @@ Scheduler::Running Scheduler::RunningFor(const Job& job, std::unique_ptr<SolverP
   run.process = std::move(process);
   run.bed_hash = job.bed_hash();
   run.bed_only = job.kind() == crater::v1::BED;
+  run.owner = job.owner();
   return run;
 }
 

@@ -1,5 +1,6 @@
 // Runs queued jobs, up to max_concurrent_jobs launched at a time (running, or submitted to a
-// batch queue and waiting there), oldest first; notices when a solver
+// batch queue and waiting there), oldest first within an owner and shared fairly between
+// owners (fair_share.hpp); notices when a solver
 // ends and settles the job's final state; cancels. On start it re-attaches to the solvers a
 // previous daemon left running (a daemon restart does not kill them) and settles those that
 // ended meanwhile. On stop it leaves running solvers alone for the next daemon.
@@ -59,6 +60,7 @@ class Scheduler {
     std::string bed_hash;  // the prepared bed it uses or prepares ("" when unknown)
     bool bed_only = false;  // a BED job
     bool started = false;   // RUNNING in the store (false while it waits in a batch queue)
+    std::string owner;      // for the fair share between owners
   };
 
   void Run();
@@ -84,6 +86,9 @@ class Scheduler {
   bool stopping_ = false;
   bool woken_ = false;
   std::map<std::string, Running> running_;
+  // Fair share (fair_share.hpp): when each owner last had a job started, as a counter.
+  std::map<std::string, std::uint64_t> last_start_;
+  std::uint64_t start_counter_ = 0;
   std::thread thread_;
 };
 

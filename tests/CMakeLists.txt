@@ -62,6 +62,10 @@ foreach(script ${CRATER_PY_TESTS})
   crater_py_test(${name})
 endforeach()
 
+# Studies without a daemon: expansion, admission, the table's statistics.
+crater_test(test_study_plan craterd_core)
+# The scheduler's fair share between owners.
+crater_test(test_fair_share craterd_core)
 # The Slurm backend's parsers, command runner and time limits (no cluster needed).
 crater_test(test_slurm_commands craterd_core)
 

@@ -9,6 +9,7 @@
 //     prepare-bed SPEC.json [--watch]                prepare (and share) the spec's bed
 //     beds                                           the prepared beds
 //     plot JOB [-o DIR]                              fetch the result and draw its plots in DIR
+//     study submit|watch|get|list|cancel|table|fetch  parameter studies (crater_study.hpp)
 // The server and token come from --server/--token, else CRATER_SERVER/CRATER_TOKEN, else a
 // JSON config file {"server": "...", "token": "..."} (--config FILE, CRATER_CONFIG, or
 // ~/.config/crater/client.json).
@@ -31,6 +32,7 @@
 
 #include "crater/v1/scene.pb.h"
 #include "crater/v1/service.grpc.pb.h"
+#include "crater_study.hpp"
 
 namespace {
 
@@ -66,7 +68,8 @@ void check(const grpc::Status& status) {
 class Session {
  public:
   Session(const std::string& server, std::string token)
-      : stub_(v1::ImpactService::NewStub(grpc::CreateChannel(server, grpc::InsecureChannelCredentials()))),
+      : channel_(grpc::CreateChannel(server, grpc::InsecureChannelCredentials())),
+        stub_(v1::ImpactService::NewStub(channel_)),
         token_(std::move(token)) {}
 
   std::unique_ptr<grpc::ClientContext> context() const {
@@ -75,8 +78,11 @@ class Session {
     return c;
   }
   v1::ImpactService::Stub& stub() { return *stub_; }
+  const std::shared_ptr<grpc::Channel>& channel() const { return channel_; }
+  const std::string& token() const { return token_; }
 
  private:
+  std::shared_ptr<grpc::Channel> channel_;
   std::unique_ptr<v1::ImpactService::Stub> stub_;
   std::string token_;
 };
@@ -294,6 +300,9 @@ int run(const std::vector<std::string>& a, Session& s, const char* argv0) {
     }
     return 0;
   }
+  if (command == "study") {
+    return crater_cli::run_study_command(std::vector<std::string>(a.begin() + 1, a.end()), s.channel(), s.token());
+  }
   if (command == "watch") return watch(s, arg(1));
   if (command == "get") return get(s, arg(1));
   if (command == "fetch") return fetch(s, arg(1), option("-o"));
@@ -329,6 +338,8 @@ constexpr const char* kUsage =
     "usage: crater [--server HOST:PORT] [--token TOKEN] COMMAND\n"
     "  submit SPEC.json [--request-id ID] [--watch] | watch JOB | list [--state STATE]\n"
     "  get JOB | cancel JOB | fetch JOB [-o FILE] | plot JOB [-o DIR] | prepare-bed SPEC.json [--watch] | beds\n"
+    "  study submit STUDY.json [--request-id ID] [--watch] | study watch|get|cancel STUDY | study list\n"
+    "  study table STUDY [--csv] [--points] | study fetch STUDY [-o FILE]\n"
     "server and token also from CRATER_SERVER and CRATER_TOKEN, or from a JSON config file\n"
     "{\"server\": ..., \"token\": ...} (--config FILE, CRATER_CONFIG, ~/.config/crater/client.json);\n"
     "default server 127.0.0.1:50151\n";

@@ -8,6 +8,7 @@
             print(event.data["time"][-1], event.data["velocity"][-1, 1])
     print(job.result()["penetration_depth_m"])
     job.fetch("result.h5")             # then h5py.File("result.h5")
+    study = client.submit_study(base, axes=[...], replicas={...})  # crater_client.study
 
     python3 -m crater_client.plots result.h5 --out plots/   # kinematics, θ slices, crater, movie
 
@@ -15,11 +16,14 @@ The gRPC stubs are generated from proto/ at build time (the build writes them to
 crater_client/_generated/); Debian's python3-grpcio, python3-protobuf and python3-numpy are
 all it needs.
 """
-__all__ = ["Client", "CraterError", "Event", "Job"]
+__all__ = ["Client", "CraterError", "Event", "Job", "Study"]
 
 
 def __getattr__(name):
     # Loaded on first use, so that crater_client.plots works without the gRPC stubs.
+    if name == "Study":
+        from . import study
+        return study.Study
     if name in __all__:
         from . import client
         return getattr(client, name)

@@ -213,6 +213,22 @@ class Client:
             if not token:
                 return found
 
+    def submit_study(self, base, axes=(), replicas=None, name: str = "", request_id: str = ""):
+        """Submits a study (crater_client.study): `base` a scene (dict, JSON text or path), `axes`
+        a list of {"path", "values"[, "zip"]} or {"name", "cases"} dicts, `replicas` a dict of
+        "seeds", "impact_points" and/or "count". Every member is validated before any is queued."""
+        from .study import submit_study
+        return submit_study(self, base, axes, replicas, name, request_id)
+
+    def study(self, study_id: str):
+        from .study import get_study
+        return get_study(self, study_id)
+
+    def studies(self) -> list:
+        """All studies visible to this user, newest first."""
+        from .study import list_studies
+        return list_studies(self)
+
     def close(self):
         self._channel.close()
 

@@ -1,0 +1,341 @@
+#include "crater_study.hpp"
+
+#include <google/protobuf/util/json_util.h>
+#include <grpcpp/grpcpp.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "crater/v1/study.grpc.pb.h"
+
+namespace crater_cli {
+namespace {
+
+namespace v1 = crater::v1;
+
+struct StudyCliError {
+  int code;
+  std::string message;
+};
+
+int exit_code_of(grpc::StatusCode code) {
+  switch (code) {
+    case grpc::StatusCode::INVALID_ARGUMENT:
+    case grpc::StatusCode::ALREADY_EXISTS:
+    case grpc::StatusCode::FAILED_PRECONDITION:
+    case grpc::StatusCode::RESOURCE_EXHAUSTED:
+      return 3;
+    case grpc::StatusCode::UNAUTHENTICATED:
+      return 4;
+    case grpc::StatusCode::NOT_FOUND:
+      return 5;
+    case grpc::StatusCode::PERMISSION_DENIED:
+      return 6;
+    case grpc::StatusCode::UNAVAILABLE:
+    case grpc::StatusCode::DEADLINE_EXCEEDED:
+      return 7;
+    default:
+      return 1;
+  }
+}
+
+void check(const grpc::Status& status) {
+  if (!status.ok()) throw StudyCliError{exit_code_of(status.error_code()), status.error_message()};
+}
+
+int exit_code_of(v1::JobState s) { return s == v1::FAILED ? 8 : s == v1::CANCELLED ? 9 : 0; }
+
+const char* state_name(v1::JobState s) { return v1::JobState_Name(s).c_str(); }
+
+// The observables the human-readable table shows (all of them go into --csv).
+const char* const kShown[] = {"penetration_depth_m", "crater_diameter_m", "stopping_time_s",
+                              "peak_acceleration_g"};
+
+class Studies {
+ public:
+  Studies(const std::shared_ptr<grpc::Channel>& channel, std::string token)
+      : stub_(v1::StudyService::NewStub(channel)), token_(std::move(token)) {}
+  std::unique_ptr<grpc::ClientContext> context() const {
+    auto c = std::make_unique<grpc::ClientContext>();
+    if (!token_.empty()) c->AddMetadata("authorization", "Bearer " + token_);
+    return c;
+  }
+  v1::StudyService::Stub& stub() { return *stub_; }
+
+ private:
+  std::unique_ptr<v1::StudyService::Stub> stub_;
+  std::string token_;
+};
+
+void print_study(const v1::Study& s) {
+  std::printf(
+      "%s  %-9s  %s  \"%s\"  %d points x %d replicas = %d members (%d beds): %d done, %d running, "
+      "%d queued, %d failed, %d cancelled%s%s\n",
+      s.id().c_str(), state_name(s.state()), s.owner().c_str(), s.name().c_str(), s.points(),
+      s.replicas(), s.members_total(), s.bed_hashes_size(), s.members_succeeded(),
+      s.members_running(), s.members_queued(), s.members_failed(), s.members_cancelled(),
+      s.reason().empty() ? "" : "  ", s.reason().c_str());
+}
+
+std::string parameters_text(const v1::StudyMember& m) {
+  std::string text;
+  for (const auto& [name, value] : m.parameters())
+    text += (text.empty() ? "" : ", ") + name + " = " + value;
+  return text.empty() ? "(base)" : text;
+}
+
+void print_member(const v1::StudyMember& m) {
+  std::printf(
+      "  member %3d  point %3d  replica %2d  job %s  %-9s  %s  seed %llu  at (%.4g, %.4g) m%s%s\n",
+      m.index(), m.point(), m.replica(), m.job_id().c_str(), state_name(m.state()),
+      parameters_text(m).c_str(), static_cast<unsigned long long>(m.seed()), m.impact_x_m(),
+      m.impact_z_m(), m.reason().empty() ? "" : "  ", m.reason().c_str());
+}
+
+double field_of(const v1::RunSummary& s, const std::string& name) {
+  const auto* f = s.GetDescriptor()->FindFieldByName(name);
+  if (!f) return 0.0;
+  const auto* r = s.GetReflection();
+  return f->cpp_type() == google::protobuf::FieldDescriptor::CPPTYPE_DOUBLE ? r->GetDouble(s, f)
+                                                                            : r->GetInt32(s, f);
+}
+
+void print_row(const v1::StudyRunRow& row) {
+  std::printf("  row: member %d  %s ", row.member().index(), parameters_text(row.member()).c_str());
+  for (const char* name : kShown) std::printf(" %s %.5g", name, field_of(row.summary(), name));
+  std::printf("\n");
+}
+
+// The live view's running count of members done, running and queued.
+void print_counts(Studies& s, const std::string& id) {
+  v1::GetStudyRequest get;
+  get.set_study_id(id);
+  v1::Study study;
+  if (!s.stub().GetStudy(s.context().get(), get, &study).ok()) return;
+  std::printf("    %d/%d done, %d running, %d queued, %d failed, %d cancelled\n",
+              study.members_succeeded(), study.members_total(), study.members_running(),
+              study.members_queued(), study.members_failed(), study.members_cancelled());
+}
+
+// Follows the study's log to its end, resuming after a dropped connection.
+int watch(Studies& s, const std::string& id) {
+  std::uint64_t after = 0;
+  for (int attempt = 0; attempt < 30; ++attempt) {
+    v1::WatchStudyRequest request;
+    request.set_study_id(id);
+    request.set_after_seq(after);
+    auto context = s.context();
+    auto reader = s.stub().WatchStudy(context.get(), request);
+    v1::WatchStudyResponse response;
+    while (reader->Read(&response)) {
+      if (!response.has_event()) continue;
+      const auto& e = response.event();
+      after = e.seq();
+      if (e.has_member()) {
+        print_member(e.member());
+        print_counts(s, id);
+      }
+      if (e.has_row()) print_row(e.row());
+      if (e.has_state()) {
+        std::printf("[%llu] study %s%s%s\n", static_cast<unsigned long long>(e.seq()),
+                    state_name(e.state().state()), e.state().reason().empty() ? "" : ": ",
+                    e.state().reason().c_str());
+        v1::GetStudyRequest get;
+        get.set_study_id(id);
+        v1::Study study;
+        if (s.stub().GetStudy(s.context().get(), get, &study).ok()) print_study(study);
+      }
+      std::fflush(stdout);
+      const auto state = e.state().state();
+      if (e.has_state() &&
+          (state == v1::SUCCEEDED || state == v1::FAILED || state == v1::CANCELLED)) {
+        return exit_code_of(state);
+      }
+    }
+    const grpc::Status status = reader->Finish();
+    if (status.ok()) return 0;
+    if (status.error_code() != grpc::StatusCode::UNAVAILABLE) check(status);
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+  }
+  throw StudyCliError{7, "study " + id + ": the server stayed unavailable"};
+}
+
+void print_csv_runs(const v1::StudyTable& t) {
+  std::printf("member,point,replica,job_id,state");
+  for (const auto& a : t.axis_names()) std::printf(",%s", a.c_str());
+  std::printf(",seed,impact_x_m,impact_z_m");
+  for (const auto& o : t.observable_names()) std::printf(",%s", o.c_str());
+  std::printf("\n");
+  for (const auto& row : t.runs()) {
+    const auto& m = row.member();
+    std::printf("%d,%d,%d,%s,%s", m.index(), m.point(), m.replica(), m.job_id().c_str(),
+                state_name(m.state()));
+    for (const auto& a : t.axis_names())
+      std::printf(",\"%s\"", m.parameters().count(a) ? m.parameters().at(a).c_str() : "");
+    std::printf(",%llu,%.17g,%.17g", static_cast<unsigned long long>(m.seed()), m.impact_x_m(),
+                m.impact_z_m());
+    for (const auto& o : t.observable_names()) std::printf(",%.17g", field_of(row.summary(), o));
+    std::printf("\n");
+  }
+}
+
+void print_csv_points(const v1::StudyTable& t) {
+  std::printf("point,n");
+  for (const auto& a : t.axis_names()) std::printf(",%s", a.c_str());
+  for (const auto& o : t.observable_names())
+    std::printf(",%s_mean,%s_sd,%s_se", o.c_str(), o.c_str(), o.c_str());
+  std::printf("\n");
+  for (const auto& p : t.points()) {
+    std::printf("%d,%d", p.point(), p.n());
+    for (const auto& a : t.axis_names())
+      std::printf(",\"%s\"", p.parameters().count(a) ? p.parameters().at(a).c_str() : "");
+    for (const auto& o : t.observable_names()) {
+      const auto& st = p.observables().count(o) ? p.observables().at(o) : v1::Statistic();
+      std::printf(",%.17g,%.17g,%.17g", st.mean(), st.sd(), st.se());
+    }
+    std::printf("\n");
+  }
+}
+
+void print_table(const v1::StudyTable& t) {
+  std::printf("runs%s:\n", t.complete() ? "" : " (study still running)");
+  for (const auto& row : t.runs()) print_row(row);
+  std::printf("points (mean +- standard error over n runs):\n");
+  for (const auto& p : t.points()) {
+    std::string params;
+    for (const auto& a : t.axis_names())
+      params += (params.empty() ? "" : ", ") + a + " = " + p.parameters().at(a);
+    std::printf("  point %d  %s  n = %d\n", p.point(), params.empty() ? "(base)" : params.c_str(),
+                p.n());
+    for (const char* name : kShown) {
+      const auto& st = p.observables().at(name);
+      std::printf("      %-22s %.5g +- %.2g\n", name, st.mean(), st.se());
+    }
+  }
+}
+
+// Downloads the study's HDF5 file to out (as out.part until it is complete).
+int fetch(Studies& s, const std::string& id, std::string out) {
+  if (out.empty()) out = "study-" + id + ".h5";
+  v1::DownloadStudyRequest request;
+  request.set_study_id(id);
+  auto context = s.context();
+  auto reader = s.stub().DownloadStudy(context.get(), request);
+  const std::string partial = out + ".part";
+  std::ofstream file(partial, std::ios::binary);
+  v1::ResultChunk chunk;
+  std::uint64_t bytes = 0;
+  while (reader->Read(&chunk)) {
+    file.write(chunk.data().data(), static_cast<std::streamsize>(chunk.data().size()));
+    bytes += chunk.data().size();
+  }
+  file.close();
+  const grpc::Status status = reader->Finish();
+  if (!status.ok()) std::remove(partial.c_str());
+  check(status);
+  if (std::rename(partial.c_str(), out.c_str()) != 0) throw StudyCliError{1, "cannot write " + out};
+  std::printf("%s: %llu bytes\n", out.c_str(), static_cast<unsigned long long>(bytes));
+  return 0;
+}
+
+v1::StudyDefinition read_definition(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw StudyCliError{3, "cannot read " + path};
+  std::stringstream text;
+  text << in.rdbuf();
+  v1::StudyDefinition study;
+  const auto status = google::protobuf::util::JsonStringToMessage(text.str(), &study);
+  if (!status.ok())
+    throw StudyCliError{3, path + ": not a study file: " + std::string(status.message())};
+  return study;
+}
+
+int run(const std::vector<std::string>& a, Studies& s) {
+  auto arg = [&](std::size_t k) -> const std::string& {
+    if (k >= a.size())
+      throw StudyCliError{2, "study " + (a.empty() ? std::string() : a[0]) + ": missing argument"};
+    return a[k];
+  };
+  auto option = [&](const std::string& name) -> std::string {
+    for (std::size_t k = 1; k + 1 < a.size(); ++k)
+      if (a[k] == name) return a[k + 1];
+    return "";
+  };
+  auto flag = [&](const std::string& name) {
+    for (const auto& x : a)
+      if (x == name) return true;
+    return false;
+  };
+  const std::string& command = arg(0);
+  if (command == "submit") {
+    v1::SubmitStudyRequest request;
+    *request.mutable_study() = read_definition(arg(1));
+    request.set_request_id(option("--request-id"));
+    v1::Study study;
+    check(s.stub().SubmitStudy(s.context().get(), request, &study));
+    print_study(study);
+    return flag("--watch") ? watch(s, study.id()) : 0;
+  }
+  if (command == "watch") return watch(s, arg(1));
+  if (command == "get") {
+    v1::GetStudyRequest request;
+    request.set_study_id(arg(1));
+    v1::Study study;
+    check(s.stub().GetStudy(s.context().get(), request, &study));
+    print_study(study);
+    for (const auto& m : study.members()) print_member(m);
+    return 0;
+  }
+  if (command == "list") {
+    v1::ListStudiesRequest request;
+    do {
+      v1::ListStudiesResponse page;
+      check(s.stub().ListStudies(s.context().get(), request, &page));
+      for (const auto& study : page.studies()) print_study(study);
+      request.set_page_token(page.next_page_token());
+    } while (!request.page_token().empty());
+    return 0;
+  }
+  if (command == "cancel") {
+    v1::CancelStudyRequest request;
+    request.set_study_id(arg(1));
+    v1::Study study;
+    check(s.stub().CancelStudy(s.context().get(), request, &study));
+    print_study(study);
+    return 0;
+  }
+  if (command == "table") {
+    v1::GetStudyTableRequest request;
+    request.set_study_id(arg(1));
+    v1::StudyTable table;
+    check(s.stub().GetStudyTable(s.context().get(), request, &table));
+    if (!flag("--csv")) {
+      print_table(table);
+    } else if (flag("--points")) {
+      print_csv_points(table);
+    } else {
+      print_csv_runs(table);
+    }
+    return 0;
+  }
+  if (command == "fetch") return fetch(s, arg(1), option("-o"));
+  throw StudyCliError{2, "study: unknown command " + command +
+                             " (submit, watch, get, list, cancel, table, fetch)"};
+}
+
+}  // namespace
+
+int run_study_command(const std::vector<std::string>& args,
+                      const std::shared_ptr<grpc::Channel>& channel, const std::string& token) {
+  try {
+    Studies studies(channel, token);
+    return run(args, studies);
+  } catch (const StudyCliError& e) {
+    std::fprintf(stderr, "crater: %s\n", e.message.c_str());
+    return e.code;
+  }
+}
+
+}  // namespace crater_cli
