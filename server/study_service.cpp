@@ -1,6 +1,9 @@
 #include "server/study_service.hpp"
 
+#include <google/protobuf/io/coded_stream.h>
+#include <google/protobuf/io/zero_copy_stream_impl_lite.h>
 #include <google/protobuf/util/json_util.h>
+#include <google/protobuf/util/type_resolver_util.h>
 #include <google/protobuf/util/time_util.h>
 
 #include <functional>
@@ -34,11 +37,25 @@ Status Guarded(const std::function<Status()>& body) {
   }
 }
 
+// The definition as JSON with every map (Struct) in key order: protobuf's own map order is
+// not stable, and idempotent resubmission compares this text. Deterministic binary sorts the
+// keys, and the JSON is printed from those bytes.
 std::string CanonicalJson(const google::protobuf::Message& m) {
+  std::string binary;
+  {
+    google::protobuf::io::StringOutputStream stream(&binary);
+    google::protobuf::io::CodedOutputStream coded(&stream);
+    coded.SetSerializationDeterministic(true);
+    m.SerializeToCodedStream(&coded);
+  }
+  static const std::unique_ptr<google::protobuf::util::TypeResolver> resolver(
+      google::protobuf::util::NewTypeResolverForDescriptorPool(
+          "type.googleapis.com", google::protobuf::DescriptorPool::generated_pool()));
   std::string text;
   google::protobuf::util::JsonPrintOptions options;
   options.preserve_proto_field_names = true;
-  (void)google::protobuf::util::MessageToJsonString(m, &text, options);
+  (void)google::protobuf::util::BinaryToJsonString(
+      resolver.get(), "type.googleapis.com/" + m.GetDescriptor()->full_name(), binary, &text, options);
   return text;
 }
 

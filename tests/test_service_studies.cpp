@@ -183,7 +183,7 @@ TEST_F(StudyServiceTest, GridStudySurvivesSigkillAndEveryMemberRunsOnce) {
   EXPECT_EQ(study.members_succeeded(), 8);
 
   // Every member exactly once: 8 distinct jobs, nothing else queued, each job's log with one
-  // RUNNING and one summary; 2 beds prepared, not 8.
+  // impact phase and one summary; 2 beds prepared, not 8.
   std::set<std::string> job_ids;
   for (const auto& m : study.members()) job_ids.insert(m.job_id());
   EXPECT_EQ(job_ids.size(), 8u);
@@ -193,7 +193,9 @@ TEST_F(StudyServiceTest, GridStudySurvivesSigkillAndEveryMemberRunsOnce) {
   for (const auto& id : job_ids) {
     int running = 0, summaries = 0;
     for (const auto& e : crater::read_event_log(JobDir(id) / "events.log")) {
-      running += e.has_state() && e.state().state() == crater::v1::RUNNING;
+      // The solver says RUNNING once per phase ("bed", "impact"): a second run would say it again.
+      running += e.has_state() && e.state().state() == crater::v1::RUNNING &&
+                 e.state().phase() == "impact";
       summaries += e.has_summary();
     }
     EXPECT_EQ(running, 1) << id;
