@@ -2,7 +2,8 @@
 // points study on tiny, whose daemon is killed with SIGKILL mid-study and restarted (a separate
 // craterd process), must end with 8 members each run exactly once, 2 beds prepared and a table
 // whose aggregated rows equal those computed here from the members' own results; a cancelled
-// study stops every member; bad studies are refused naming the field, and queue nothing.
+// study stops every member; another user's job is not kept waiting behind a study's members
+// (fair share); bad studies are refused naming the field, and queue nothing.
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -287,6 +288,49 @@ TEST_F(StudyServiceTest, CancelledStudyStopsEveryMember) {
   EXPECT_EQ(SolverProcesses(data_dir_ / "jobs"), 0);
   EXPECT_EQ(studies_->CancelStudy(As(kAlice).get(), cancel, &study).error_code(),
             StatusCode::FAILED_PRECONDITION);
+}
+
+// One solver at a time: Bob's single job, submitted while the first of Alice's three members
+// runs, starts next, before her other two (oldest first would make him wait for all three).
+TEST_F(StudyServiceTest, AnotherUsersJobRunsBeforeTheRestOfAStudy) {
+  StartDaemon();
+  ConnectStudies(daemon_->port());
+  Study study;
+  ASSERT_TRUE(
+      SubmitStudy(
+          Definition(R"("replicas": {"impact_points": [{"x": 0}, {"x": 0.002}, {"x": 0.004}]})"),
+          &study)
+          .ok());
+  study = WaitFor(study.id(),
+                  [](const Study& s) { return s.members_running() > 0 || Ended(s.state()); });
+  ASSERT_EQ(study.members_running(), 1);
+  Job bob;
+  ASSERT_TRUE(Submit(kBob, TinySpec(), &bob).ok());
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::minutes(8);
+  while (bob.state() == crater::v1::QUEUED && std::chrono::steady_clock::now() < give_up) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    ASSERT_TRUE(GetJob(kBob, bob.id(), &bob).ok());
+  }
+  ASSERT_NE(bob.state(), crater::v1::QUEUED);
+  // The jobs themselves (the study's own view follows them a moment later).
+  study = GetStudy(study.id());
+  ASSERT_EQ(study.members_size(), 3);
+  std::vector<crater::v1::JobState> states;
+  for (const auto& m : study.members()) {
+    Job job;
+    ASSERT_TRUE(GetJob(kAlice, m.job_id(), &job).ok());
+    states.push_back(job.state());
+  }
+  EXPECT_EQ(states, (std::vector<crater::v1::JobState>{crater::v1::SUCCEEDED, crater::v1::QUEUED,
+                                                       crater::v1::QUEUED}))
+      << "a member of the study started before Bob's job";
+  crater::v1::CancelStudyRequest cancel;
+  cancel.set_study_id(study.id());
+  ASSERT_TRUE(studies_->CancelStudy(As(kAlice).get(), cancel, &study).ok());
+  ASSERT_TRUE(Cancel(kBob, bob.id(), &bob).ok());
+  EXPECT_EQ(WaitFor(study.id(), [](const Study& s) { return Ended(s.state()); }).state(),
+            crater::v1::CANCELLED);
+  ASSERT_TRUE(WaitUntilStored(bob.id(), crater::v1::CANCELLED, std::chrono::seconds(60)));
 }
 
 TEST_F(StudyServiceTest, BadStudiesAreRefusedNamingTheFieldAndQueueNothing) {
