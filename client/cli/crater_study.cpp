@@ -252,6 +252,51 @@ v1::StudyDefinition read_definition(const std::string& path) {
   return study;
 }
 
+int get(Studies& s, const std::string& id) {
+  v1::GetStudyRequest request;
+  request.set_study_id(id);
+  v1::Study study;
+  check(s.stub().GetStudy(s.context().get(), request, &study));
+  print_study(study);
+  for (const auto& m : study.members()) print_member(m);
+  return 0;
+}
+
+int list(Studies& s) {
+  v1::ListStudiesRequest request;
+  do {
+    v1::ListStudiesResponse page;
+    check(s.stub().ListStudies(s.context().get(), request, &page));
+    for (const auto& study : page.studies()) print_study(study);
+    request.set_page_token(page.next_page_token());
+  } while (!request.page_token().empty());
+  return 0;
+}
+
+int cancel(Studies& s, const std::string& id) {
+  v1::CancelStudyRequest request;
+  request.set_study_id(id);
+  v1::Study study;
+  check(s.stub().CancelStudy(s.context().get(), request, &study));
+  print_study(study);
+  return 0;
+}
+
+int table(Studies& s, const std::string& id, bool csv, bool points) {
+  v1::GetStudyTableRequest request;
+  request.set_study_id(id);
+  v1::StudyTable table;
+  check(s.stub().GetStudyTable(s.context().get(), request, &table));
+  if (!csv) {
+    print_table(table);
+  } else if (points) {
+    print_csv_points(table);
+  } else {
+    print_csv_runs(table);
+  }
+  return 0;
+}
+
 int run(const std::vector<std::string>& a, Studies& s) {
   auto arg = [&](std::size_t k) -> const std::string& {
     if (k >= a.size())
@@ -279,50 +324,13 @@ int run(const std::vector<std::string>& a, Studies& s) {
     return flag("--watch") ? watch(s, study.id()) : 0;
   }
   if (command == "watch") return watch(s, arg(1));
-  if (command == "get") {
-    v1::GetStudyRequest request;
-    request.set_study_id(arg(1));
-    v1::Study study;
-    check(s.stub().GetStudy(s.context().get(), request, &study));
-    print_study(study);
-    for (const auto& m : study.members()) print_member(m);
-    return 0;
-  }
-  if (command == "list") {
-    v1::ListStudiesRequest request;
-    do {
-      v1::ListStudiesResponse page;
-      check(s.stub().ListStudies(s.context().get(), request, &page));
-      for (const auto& study : page.studies()) print_study(study);
-      request.set_page_token(page.next_page_token());
-    } while (!request.page_token().empty());
-    return 0;
-  }
-  if (command == "cancel") {
-    v1::CancelStudyRequest request;
-    request.set_study_id(arg(1));
-    v1::Study study;
-    check(s.stub().CancelStudy(s.context().get(), request, &study));
-    print_study(study);
-    return 0;
-  }
-  if (command == "table") {
-    v1::GetStudyTableRequest request;
-    request.set_study_id(arg(1));
-    v1::StudyTable table;
-    check(s.stub().GetStudyTable(s.context().get(), request, &table));
-    if (!flag("--csv")) {
-      print_table(table);
-    } else if (flag("--points")) {
-      print_csv_points(table);
-    } else {
-      print_csv_runs(table);
-    }
-    return 0;
-  }
+  if (command == "get") return get(s, arg(1));
+  if (command == "list") return list(s);
+  if (command == "cancel") return cancel(s, arg(1));
+  if (command == "table") return table(s, arg(1), flag("--csv"), flag("--points"));
   if (command == "fetch") return fetch(s, arg(1), option("-o"));
-  throw StudyCliError{2, "study: unknown command " + command +
-                             " (submit, watch, get, list, cancel, table, fetch)"};
+  throw StudyCliError{
+      2, "study: unknown command " + command + " (submit, watch, get, list, cancel, table, fetch)"};
 }
 
 }  // namespace
