@@ -4,15 +4,16 @@ target_include_directories(crater_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(crater_core INTERFACE Eigen3::Eigen)
 target_compile_definitions(crater_core INTERFACE CRATER_VERSION="${PROJECT_VERSION}")
 
-# Scene admission rules (field ranges, time-step limits), shared by the engine, the spec
+# Scene admission rules (field ranges, time-step and impact limits), shared by the engine, the spec
 # adapter, the model reductions and the server.
-add_library(crater_validation STATIC crater/scene_validation.cpp crater/time_step.cpp)
+add_library(crater_validation STATIC crater/scene_validation.cpp crater/time_step.cpp
+            crater/impact_admission.cpp)
 target_link_libraries(crater_validation PUBLIC crater_core)
 target_compile_options(crater_validation PRIVATE ${CRATER_WARNINGS})
 
 # Physics, neighbour search, integration, bed preparation, impact, diagnostics.
 file(GLOB_RECURSE CRATER_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crater/*.cpp)
-list(FILTER CRATER_ENGINE_SOURCES EXCLUDE REGEX "/crater/(spec/|io/|model/|scene_validation\\.cpp$|time_step\\.cpp$|parallel/mpi_)")
+list(FILTER CRATER_ENGINE_SOURCES EXCLUDE REGEX "/crater/(spec/|io/|model/|scene_validation\\.cpp$|time_step\\.cpp$|impact_admission\\.cpp$|parallel/mpi_)")
 add_library(crater_engine STATIC ${CRATER_ENGINE_SOURCES})
 target_link_libraries(crater_engine PUBLIC crater_core crater_validation)
 target_compile_options(crater_engine PRIVATE ${CRATER_WARNINGS})

@@ -26,6 +26,8 @@ endfunction()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_spec.cpp)
   crater_test(test_scene_spec crater_spec)
 endif()
+# Admission of what an independent client sent (issue 12): strict JSON, impact limits.
+crater_test(test_spec_admission crater_spec)
 # Model reductions: crater correlations, auto-sizing, the measured catalogue.
 crater_test(test_model_reduction crater_spec crater_model)
 # The job event log.

@@ -212,10 +212,10 @@ const BadSpec kBadSpecs[] = {
     {"NanModulus", with_grain(R"({"youngs_modulus": "NaN"})"), "materials.grain.youngs_modulus"},
     {"InfiniteDensity", with_grain(R"({"density": "Infinity"})"), "materials.grain.density"},
     {"HugeModulus", with_grain(R"({"youngs_modulus": 1e300})"), "materials.grain.youngs_modulus"},
-    {"BeyondDouble", with_grain(R"({"youngs_modulus": 1e400})"), ""},
+    {"BeyondDouble", with_grain(R"({"youngs_modulus": 1e400})"), "materials.grain.youngs_modulus"},
     {"PoissonHalf", with_grain(R"({"poisson_ratio": 0.5})"), "materials.grain.poisson_ratio"},
     {"ProjectileModulusZero",
-     Spec().set("materials", R"({"projectile": {"youngs_modulus": 0, "density": 7865}})").json(),
+     Spec().set("materials", R"({"projectile": {"youngs_modulus": 0, "poisson_ratio": 0.3, "density": 7865}})").json(),
      "materials.projectile.youngs_modulus"},
     {"NanSpin", Spec().set("projectile", R"({"spin": {"x": "NaN"}})").json(), "projectile.spin.x"},
     {"HugeSpin", Spec().set("projectile", R"({"spin": {"x": 8e4, "z": 8e4}})").json(),
@@ -275,17 +275,15 @@ TEST(SceneSpec, MessageNamesFieldBoundAndValue) {
             "got 0.2");
 }
 
-TEST(SceneSpec, UnknownFieldMessageComesFromProtobuf) {
+TEST(SceneSpec, UnknownFieldMessageStartsWithTheField) {
   const std::string message =
       refusal_message(Spec().set("projectile", R"({"diamter": 0.01})").json());
-  EXPECT_EQ(message.rfind("spec: ", 0), 0u) << message;
-  EXPECT_NE(message.find("diamter"), std::string::npos) << message;
+  EXPECT_EQ(message, "projectile.diamter: unknown field");
 }
 
-TEST(SceneSpec, MalformedJsonMessageIsReadable) {
+TEST(SceneSpec, MalformedJsonMessageSaysWhere) {
   const std::string message = refusal_message("{\"projectile\": ");
-  EXPECT_EQ(message.rfind("spec: ", 0), 0u) << message;
-  EXPECT_GT(message.size(), 10u);
+  EXPECT_EQ(message, "not valid JSON at line 1, column 16: expected a value");
 }
 
 TEST(SceneSpec, ContainerTooShortNamesTheNeededHeight) {

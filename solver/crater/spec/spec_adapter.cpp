@@ -13,7 +13,9 @@
 #include <regex>
 #include <vector>
 
+#include "crater/impact_admission.hpp"
 #include "crater/model/model_reduction.hpp"
+#include "crater/spec/spec_json_shape.hpp"
 #include "crater/v1/scene.pb.h"
 
 namespace crater {
@@ -44,14 +46,25 @@ std::string failing_field(const std::string& message) {
   return "";  // malformed JSON, or not an object
 }
 
+// protobuf's complaint with its "(projectile) diamter:" locator replaced by the field's path.
+std::string without_locator(const std::string& message) {
+  static const std::regex locator(R"(^(\([A-Za-z0-9_.\[\]]+\))?(?: ?[A-Za-z0-9_]+)?: ?)");
+  return std::regex_replace(message, locator, "", std::regex_constants::format_first_only);
+}
+
 v1::SceneSpec parse_spec(const std::string& json) {
+  // Duplicate keys, loose bools, wrong types and bad UTF-8 are refused here, naming the field.
+  check_spec_json_shape(json, *v1::SceneSpec::descriptor());
   v1::SceneSpec spec;
   pb::util::JsonParseOptions options;
   options.ignore_unknown_fields = false;
   const auto status = pb::util::JsonStringToMessage(json, &spec, options);
   if (status.ok()) return spec;
+  // Whatever the strict reading let through and protobuf still refuses.
   const std::string message(status.message().data(), status.message().size());
-  throw SpecError(failing_field(message), "spec: " + message);
+  const std::string field = failing_field(message);
+  if (field.empty()) throw SpecError("", "not a valid spec: " + message);
+  throw SpecError(field, field + ": " + without_locator(message));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -228,11 +241,25 @@ void read_model(const v1::ModelReduction& in, ModelReduction& out) {
   }
 }
 
+// scene.proto: "The projectile has no default material": every field of it must be given.
+void read_projectile_material(const v1::Materials& in, Material& out) {
+  const char* kExample = " (steel: youngs_modulus 2e11, poisson_ratio 0.3, density 7865)";
+  if (!in.has_projectile()) {
+    fail("materials.projectile", std::string("required: the projectile has no default material; give "
+                                             "youngs_modulus, poisson_ratio and density") + kExample);
+  }
+  const v1::Material& m = in.projectile();
+  if (!m.has_youngs_modulus()) fail("materials.projectile.youngs_modulus", std::string("required") + kExample);
+  if (!m.has_poisson_ratio()) fail("materials.projectile.poisson_ratio", std::string("required") + kExample);
+  if (!m.has_density()) fail("materials.projectile.density", std::string("required") + kExample);
+  read_material(m, out);
+}
+
 SceneConfig scene_from_spec(const v1::SceneSpec& spec) {
   SceneConfig config;
   take(spec.has_name(), spec.name(), config.name);
   read_material(spec.materials().grain(), config.grain_material);
-  read_material(spec.materials().projectile(), config.projectile.material);
+  read_projectile_material(spec.materials(), config.projectile.material);
   read_material(spec.materials().wall(), config.wall_material);
   read_coefficients(spec.coefficients().grain_grain(), config.grain_grain);
   read_coefficients(spec.coefficients().grain_projectile(), config.grain_projectile);
@@ -318,6 +345,8 @@ SceneConfig scene_from_json(const std::string& json) {
   reduced.model.stiffness_scale = 1.0;
   reduced.model.error_bound = 0.0;
   validate_scene(reduced);
+  // The impact's own limits (time step and overlap at V_p), else it fails after its bed is made.
+  validate_impact(reduced, config.model.stiffness_scale);
   return config;
 }
 
