@@ -16,7 +16,8 @@ target_include_directories(craterd_config_proto SYSTEM PUBLIC ${CMAKE_CURRENT_BI
 
 add_library(craterd_core STATIC
   auth.cpp bed_catalog.cpp config.cpp daemon.cpp event_relay.cpp impact_service.cpp job_cost.cpp
-  job_id.cpp job_outcome.cpp job_store.cpp local_launcher.cpp request_validation.cpp scheduler.cpp
+  job_id.cpp job_outcome.cpp job_store.cpp local_launcher.cpp parse_failure_interceptor.cpp
+  request_validation.cpp scheduler.cpp
   sha256.cpp slurm_commands.cpp slurm_launcher.cpp submission_rate.cpp)
 target_include_directories(craterd_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(craterd_core PUBLIC

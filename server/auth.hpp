@@ -1,5 +1,5 @@
-// Who is calling: the bearer token of the call's "authorization" metadata, looked up among the
-// config's users. No token, a malformed header or an unknown token are all UNAUTHENTICATED.
+// Who is calling: the bearer token of the call's "authorization" metadata ("Bearer <token>",
+// the scheme in any case as RFC 7235 has it), looked up among the config's users. No token, a malformed header or an unknown token are all UNAUTHENTICATED.
 #pragma once
 
 #include <map>

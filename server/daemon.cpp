@@ -10,6 +10,7 @@
 #include <grpcpp/server_builder.h>
 
 #include "server/local_launcher.hpp"
+#include "server/parse_failure_interceptor.hpp"
 #include "server/slurm_launcher.hpp"
 
 namespace craterd {
@@ -94,6 +95,7 @@ void Daemon::Start() {
   grpc::ServerBuilder builder;
   builder.AddListeningPort(config_.listen_address(), Credentials(config_), &port_);
   builder.RegisterService(&service_);
+  builder.experimental().SetInterceptorCreators(ParseFailureInterceptors());
   server_ = builder.BuildAndStart();
   if (!server_ || port_ == 0) throw std::runtime_error("cannot listen on " + config_.listen_address());
   scheduler_.Start();

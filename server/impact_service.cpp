@@ -147,6 +147,32 @@ Status ImpactServiceImpl::ListBeds(grpc::ServerContext* context, const crater::v
   });
 }
 
+// Accepted and refused submissions are counted apart: refusals cost no solver time and have
+// their own, higher limit, so a user fixing typos is not locked out of submitting.
+Status ImpactServiceImpl::Admit(const User& user, const std::string& spec_json, const std::string& request_id,
+                                AdmittedSpec* admitted) {
+  const int limit = user.max_submissions_per_minute();
+  const int refusal_limit = kRefusalsPerSubmission * limit;
+  if (!refused_.HasRoom(user.name(), refusal_limit)) {
+    return Status(StatusCode::RESOURCE_EXHAUSTED, "submissions: " + std::to_string(refusal_limit) +
+                                                      " refused submissions in the last minute for user " +
+                                                      user.name() + " (at most " + std::to_string(refusal_limit) +
+                                                      " per minute); retry later");
+  }
+  const auto too_many = [&] {
+    return Status(StatusCode::RESOURCE_EXHAUSTED, "submissions: at most " + std::to_string(limit) +
+                                                      " per minute for user " + user.name() + "; retry later");
+  };
+  if (!accepted_.HasRoom(user.name(), limit)) return too_many();
+  Status s = CheckRequestId(request_id);
+  if (s.ok()) s = AdmitSpec(spec_json, user, config_.max_spec_bytes(), admitted);
+  if (!s.ok()) {
+    refused_.Allow(user.name(), refusal_limit);
+    return s;
+  }
+  return accepted_.Allow(user.name(), limit) ? Status::OK : too_many();
+}
+
 // The directory and its QUEUED event exist before the row does, so the scheduler never sees
 // a job without its files; a refused or duplicate submission removes them again.
 Status ImpactServiceImpl::CreateJob(grpc::ServerContext& context, crater::v1::JobKind kind,
@@ -154,14 +180,8 @@ Status ImpactServiceImpl::CreateJob(grpc::ServerContext& context, crater::v1::Jo
   const User* caller = nullptr;
   if (Status s = Caller(context, &caller); !s.ok()) return s;
   const User& user = *caller;
-  if (!submissions_.Allow(user.name(), user.max_submissions_per_minute())) {
-    return Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
-                  "submissions: at most " + std::to_string(user.max_submissions_per_minute()) +
-                      " per minute for user " + user.name() + "; retry later");
-  }
-  if (Status s = CheckRequestId(request_id); !s.ok()) return s;
   AdmittedSpec admitted;
-  if (Status s = AdmitSpec(spec_json, user, config_.max_spec_bytes(), &admitted); !s.ok()) return s;
+  if (Status s = Admit(user, spec_json, request_id, &admitted); !s.ok()) return s;
   Job draft;
   draft.set_id(NewJobId());
   draft.set_owner(user.name());
@@ -214,6 +234,9 @@ Status ImpactServiceImpl::ListJobs(grpc::ServerContext* context, const crater::v
       return Status(StatusCode::INVALID_ARGUMENT, "state: unknown job state");
     }
     query.state = request->state();
+    // A job's end is in its log a moment before the scheduler settles it in the store: ask the
+    // store for the active jobs too, and filter on the state each returned job shows.
+    query.or_active = Ended(request->state());
     query.owner = request->owner().empty() && !user->admin() ? user->name() : request->owner();
     if (!MayAccess(*user, query.owner.empty() ? user->name() : query.owner)) {
       return Status(StatusCode::PERMISSION_DENIED, "owner: only admins list other users' jobs");
@@ -221,6 +244,7 @@ Status ImpactServiceImpl::ListJobs(grpc::ServerContext* context, const crater::v
     ListPage page = store_.List(query);
     for (auto& job : page.jobs) {
       FillFromLog(job);
+      if (request->state() != crater::v1::JOB_STATE_UNSPECIFIED && job.state() != request->state()) continue;
       *response->add_jobs() = std::move(job);
     }
     if (page.next_before > 0) response->set_next_page_token(std::to_string(page.next_before));
@@ -234,6 +258,8 @@ Status ImpactServiceImpl::WatchJob(grpc::ServerContext* context, const crater::v
     const User* user = nullptr;
     Job job;
     if (Status s = VisibleJob(*context, request->job_id(), &user, &job); !s.ok()) return s;
+    const auto newest = crater::last_event(layout_.events(job.id()));
+    if (Status s = CheckAfterSeq(request->after_seq(), newest ? newest->seq() : 0); !s.ok()) return s;
     return StreamEvents(*context, job, request->after_seq(), *writer);
   });
 }
@@ -249,14 +275,17 @@ Status ImpactServiceImpl::StreamEvents(grpc::ServerContext& context, const Job& 
   auto next_heartbeat = std::chrono::steady_clock::now() + heartbeat_;
   for (;;) {
     const std::uint64_t generation = signal->generation();
-    for (const auto& event : reader.read_new()) {
-      if (event.seq() <= last_sent) continue;
-      crater::v1::WatchJobResponse response;
-      *response.mutable_event() = event;
-      if (!writer.Write(response)) return Status(StatusCode::CANCELLED, "the watcher went away");
-      last_sent = event.seq();
-      next_heartbeat = std::chrono::steady_clock::now() + heartbeat_;
-      if (crater::is_terminal(event)) return Status::OK;
+    // One bounded chunk of the log at a time: a replay never holds the whole log.
+    for (auto events = reader.read_new(); !events.empty(); events = reader.read_new()) {
+      for (auto& event : events) {
+        if (event.seq() <= last_sent) continue;
+        crater::v1::WatchJobResponse response;
+        *response.mutable_event() = std::move(event);
+        if (!writer.Write(response)) return Status(StatusCode::CANCELLED, "the watcher went away");
+        last_sent = response.event().seq();
+        next_heartbeat = std::chrono::steady_clock::now() + heartbeat_;
+        if (crater::is_terminal(response.event())) return Status::OK;
+      }
     }
     // A job that had ended before the call and has nothing newer than after_seq.
     if (ended) return Status::OK;

@@ -12,6 +12,7 @@
 #include "server/event_relay.hpp"
 #include "server/job_layout.hpp"
 #include "server/job_store.hpp"
+#include "server/request_validation.hpp"
 #include "server/scheduler.hpp"
 
 namespace craterd {
@@ -48,6 +49,9 @@ class ImpactServiceImpl final : public crater::v1::ImpactService::Service {
   grpc::Status VisibleJob(const grpc::ServerContext& context, const std::string& job_id,
                           const crater::server::User** user, crater::v1::Job* job);
   // SubmitImpact and PrepareBed: the same checks, limits and idempotency for both kinds.
+  // The rate limits and the spec's admission (request_validation.hpp).
+  grpc::Status Admit(const crater::server::User& user, const std::string& spec_json, const std::string& request_id,
+                     AdmittedSpec* admitted);
   grpc::Status CreateJob(grpc::ServerContext& context, crater::v1::JobKind kind, const std::string& spec_json,
                          const std::string& request_id, crater::v1::Job* job);
   grpc::Status StreamEvents(grpc::ServerContext& context, const crater::v1::Job& job, std::uint64_t after_seq,
@@ -65,7 +69,10 @@ class ImpactServiceImpl final : public crater::v1::ImpactService::Service {
   EventRelay& relay_;
   JobLayout layout_;
   std::chrono::milliseconds heartbeat_;
-  SubmissionRate submissions_;
+  // A user may have this many refused submissions per accepted one of the per-minute limit.
+  static constexpr int kRefusalsPerSubmission = 10;
+  SubmissionRate accepted_;
+  SubmissionRate refused_;
 };
 
 }  // namespace craterd

@@ -33,6 +33,8 @@ struct EndedRun {
 
 Outcome DecideOutcome(const EndedRun& run);
 
+// The solver's own last "crater-solve: ..." line of a stderr file ("" when it wrote none).
+std::string OwnMessage(const std::filesystem::path& path);
 // The solver's explanation in its stderr: its last "crater-solve: ..." line, else the last
 // non-empty lines, at most max_chars.
 std::string StderrTail(const std::filesystem::path& path, std::size_t max_chars = 600);

@@ -216,12 +216,18 @@ ListPage JobStore::List(const ListQuery& q) {
   std::lock_guard lock(mutex_);
   std::string sql = std::string("SELECT ") + kColumns + " FROM jobs WHERE num < ?";
   if (!q.owner.empty()) sql += " AND owner = ?";
-  if (q.state != crater::v1::JOB_STATE_UNSPECIFIED) sql += " AND state = ?";
+  if (q.state != crater::v1::JOB_STATE_UNSPECIFIED) {
+    sql += q.or_active ? " AND (state = ? OR state IN (?, ?))" : " AND state = ?";
+  }
   sql += " ORDER BY num DESC LIMIT ?";
   Statement s(db_, sql);
   s.Bind(q.before > 0 ? q.before : INT64_MAX);
   if (!q.owner.empty()) s.Bind(q.owner);
   if (q.state != crater::v1::JOB_STATE_UNSPECIFIED) s.Bind(std::int64_t{q.state});
+  if (q.state != crater::v1::JOB_STATE_UNSPECIFIED && q.or_active) {
+    s.Bind(std::int64_t{crater::v1::QUEUED});
+    s.Bind(std::int64_t{crater::v1::RUNNING});
+  }
   s.Bind(std::int64_t{q.page_size} + 1);  // one more tells whether another page follows
   ListPage page;
   std::int64_t last_num = 0;

@@ -26,6 +26,7 @@ class StoreError : public std::runtime_error {
 struct ListQuery {
   std::string owner;  // "" = every owner
   crater::v1::JobState state = crater::v1::JOB_STATE_UNSPECIFIED;
+  bool or_active = false;  // with a state: also the QUEUED and RUNNING jobs (the caller filters)
   int page_size = 50;
   std::int64_t before = 0;  // list jobs inserted before this row number; 0 = from the newest
 };

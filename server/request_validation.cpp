@@ -45,6 +45,13 @@ grpc::Status ParsePageToken(const std::string& token, std::int64_t* before) {
   return grpc::Status::OK;
 }
 
+grpc::Status CheckAfterSeq(std::uint64_t after_seq, std::uint64_t newest_seq) {
+  if (after_seq <= newest_seq) return grpc::Status::OK;
+  return grpc::Status(grpc::StatusCode::OUT_OF_RANGE,
+                      "after_seq: " + std::to_string(after_seq) + " is past the job's newest event (seq " +
+                          std::to_string(newest_seq) + "); resume from a seq this job's stream sent");
+}
+
 grpc::Status AdmitSpec(const std::string& spec_json, const crater::server::User& user,
                        std::int32_t max_spec_bytes, AdmittedSpec* admitted) {
   if (spec_json.empty()) return Invalid("spec_json: required");

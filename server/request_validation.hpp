@@ -19,6 +19,10 @@ grpc::Status CheckPageSize(std::int32_t page_size, int* effective);
 // "" = first page; otherwise the decimal row number a previous page handed out.
 grpc::Status ParsePageToken(const std::string& token, std::int64_t* before);
 
+// WatchJob's after_seq may be at most the seq of the job's newest event (a client can only
+// have seen those); beyond it is OUT_OF_RANGE, as DownloadResult's offset past the end.
+grpc::Status CheckAfterSeq(std::uint64_t after_seq, std::uint64_t newest_seq);
+
 struct AdmittedSpec {
   std::int64_t grains = 0;
   std::string bed_hash;

@@ -1,6 +1,9 @@
-"""craterd limits how often one user may submit: beyond the configured submissions per minute
-the call is refused with RESOURCE_EXHAUSTED naming the limit, other users are not affected,
-and the daemon stays healthy. (Malformed specs are enough to count: no solver runs.)"""
+"""craterd limits how often one user may submit, counting accepted and refused submissions
+apart: with a limit of 3 per minute, 30 typos (malformed specs, refused at once) are each
+judged and only the 31st is refused with RESOURCE_EXHAUSTED naming the refusals; accepted
+submissions count to 3, the 4th is refused naming the limit; other users are not affected and
+the daemon stays healthy. (Issue 12: refusals used to count, so 3 typos locked a user out.)"""
+import json
 import pathlib
 import sys
 import tempfile
@@ -11,23 +14,35 @@ from crater_test_support import TOKENS, check, run_test, start_daemon, stop_daem
 def main(args):
     sys.path.insert(0, str(pathlib.Path(args.source_dir) / "client" / "python"))
     from crater_client import Client, CraterError
+    spec = json.loads((pathlib.Path(args.source_dir) / "deploy" / "scenes" / "tiny.json").read_text())
+    spec["stop"] = {**spec.get("stop", {}), "max_time": 0.01}
     with tempfile.TemporaryDirectory() as tmp:
         daemon, port = start_daemon(args.binary_dir, pathlib.Path(tmp), ["default_max_submissions_per_minute: 3"])
         try:
             alice = Client(f"127.0.0.1:{port}", TOKENS["alice"], timeout=10)
             codes = []
-            for _ in range(4):
+            for _ in range(31):
                 try:
                     alice.submit("{ not json")
                 except CraterError as e:
                     codes.append((e.code, e.details))
-            check([c for c, _ in codes[:3]] == ["INVALID_ARGUMENT"] * 3, "the first three submissions are judged")
-            check(codes[3][0] == "RESOURCE_EXHAUSTED" and "at most 3 per minute" in codes[3][1],
-                  f"the fourth is refused: {codes[3][1]}")
+            check([c for c, _ in codes[:30]] == ["INVALID_ARGUMENT"] * 30, "30 refused submissions are each judged")
+            check(codes[30][0] == "RESOURCE_EXHAUSTED" and "30 refused submissions" in codes[30][1],
+                  f"the 31st is refused for the refusals: {codes[30][1]}")
+            bob = Client(f"127.0.0.1:{port}", TOKENS["bob"], timeout=10)
+            jobs = [bob.submit(json.dumps(spec)) for _ in range(3)]
+            check(len(jobs) == 3, "another user's three valid submissions are accepted")
             try:
-                Client(f"127.0.0.1:{port}", TOKENS["bob"], timeout=10).submit("{ not json")
+                bob.submit(json.dumps(spec))
+                check(False, "a fourth accepted submission within the minute is refused")
             except CraterError as e:
-                check(e.code == "INVALID_ARGUMENT", "another user still submits")
+                check(e.code == "RESOURCE_EXHAUSTED" and "at most 3 per minute" in e.details,
+                      f"the fourth is refused naming the limit: {e.details}")
+            for job in jobs:
+                try:
+                    job.cancel()
+                except CraterError:
+                    pass  # already ended
             check(alice.jobs() == [], "the daemon still serves alice's other calls")
         finally:
             stop_daemon(daemon)

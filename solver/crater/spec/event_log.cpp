@@ -3,12 +3,14 @@
 #include <fcntl.h>
 #include <google/protobuf/io/coded_stream.h>
 #include <google/protobuf/io/zero_copy_stream_impl_lite.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
 #include <cstring>
 #include <fstream>
+#include <algorithm>
 #include <iterator>
 
 #include "crater/spec/summary_json.hpp"
@@ -23,11 +25,26 @@ using v1::JobEvent;
 // A record longer than this is corruption, not an event (a θ slice is at most a few MB).
 constexpr std::uint32_t kMaxRecordBytes = 64u << 20;
 
-std::string read_from(const fs::path& path, std::uint64_t offset) {
+// At most max_bytes of the file from offset ("" past its end or when it does not exist).
+std::string read_from(const fs::path& path, std::uint64_t offset, std::size_t max_bytes) {
   std::ifstream file(path, std::ios::binary);
   if (!file) return {};
   file.seekg(static_cast<std::streamoff>(offset));
-  return std::string((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  std::string bytes(max_bytes, '\0');
+  file.read(bytes.data(), static_cast<std::streamsize>(max_bytes));
+  bytes.resize(static_cast<std::size_t>(std::max<std::streamsize>(file.gcount(), 0)));
+  return bytes;
+}
+
+// The bytes (length prefix + body) of the record starting at bytes[0]; 0 while its length is
+// still being written.
+std::size_t record_span(const std::string& bytes) {
+  google::protobuf::io::CodedInputStream in(reinterpret_cast<const std::uint8_t*>(bytes.data()),
+                                            static_cast<int>(std::min<std::size_t>(bytes.size(), 10)));
+  std::uint32_t size = 0;
+  if (!in.ReadVarint32(&size)) return 0;
+  if (size > kMaxRecordBytes) throw EventLogError("event record of " + std::to_string(size) + " bytes");
+  return static_cast<std::size_t>(in.CurrentPosition()) + size;
 }
 
 // Parses the complete records at the start of bytes; returns the bytes they span.
@@ -76,16 +93,55 @@ void add_vectors(const std::vector<Vec3>& v, std::size_t first,
 
 }  // namespace
 
-std::vector<JobEvent> EventLogReader::read_new() {
+std::vector<JobEvent> EventLogReader::read_new(std::size_t max_bytes) {
   std::vector<JobEvent> events;
-  offset_ += parse_records(read_from(path_, offset_), events);
+  std::string bytes = read_from(path_, offset_, max_bytes);
+  std::size_t consumed = parse_records(bytes, events);
+  // A single record longer than the chunk: read exactly that record.
+  if (consumed == 0 && bytes.size() == max_bytes) {
+    const std::size_t span = record_span(bytes);
+    if (span > bytes.size()) consumed = parse_records(read_from(path_, offset_, span), events);
+  }
+  offset_ += consumed;
   return events;
 }
 
-std::vector<JobEvent> read_event_log(const fs::path& path) { return EventLogReader(path).read_new(); }
+void for_each_event(const fs::path& path, const std::function<void(JobEvent&&)>& visit) {
+  EventLogReader reader(path);
+  for (auto events = reader.read_new(); !events.empty(); events = reader.read_new()) {
+    for (auto& event : events) visit(std::move(event));
+  }
+}
 
+std::vector<JobEvent> read_event_log(const fs::path& path) {
+  std::vector<JobEvent> all;
+  for_each_event(path, [&](JobEvent&& event) { all.push_back(std::move(event)); });
+  return all;
+}
+
+// Walks the length prefixes only (one small pread per record), then parses the last record:
+// GetJob and ListJobs ask this of every running job, whose log may be hundreds of MB.
 std::optional<JobEvent> last_event(const fs::path& path) {
-  auto events = read_event_log(path);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return std::nullopt;
+  struct stat info {};
+  const std::uint64_t size = ::fstat(fd, &info) == 0 ? static_cast<std::uint64_t>(info.st_size) : 0;
+  std::uint64_t at = 0, last = 0;
+  std::size_t last_span = 0;
+  std::string header(10, '\0');
+  while (at < size) {
+    const ssize_t n = ::pread(fd, header.data(), header.size(), static_cast<off_t>(at));
+    if (n <= 0) break;
+    const std::size_t span = record_span(header.substr(0, static_cast<std::size_t>(n)));
+    if (span == 0 || at + span > size) break;  // the writer is still appending it
+    last = at;
+    last_span = span;
+    at += span;
+  }
+  ::close(fd);
+  if (last_span == 0) return std::nullopt;
+  std::vector<JobEvent> events;
+  parse_records(read_from(path, last, last_span), events);
   if (events.empty()) return std::nullopt;
   return std::move(events.back());
 }
@@ -106,8 +162,7 @@ JobEvent state_event(v1::JobState state, const std::string& reason, const std::s
 
 EventLogWriter::EventLogWriter(const fs::path& path) : path_(path) {
   EventLogReader reader(path);
-  const auto existing = reader.read_new();
-  if (!existing.empty()) seq_ = existing.back().seq();
+  for (auto events = reader.read_new(); !events.empty(); events = reader.read_new()) seq_ = events.back().seq();
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) throw EventLogError("cannot open " + path.string() + ": " + std::strerror(errno));
   const auto end = static_cast<off_t>(reader.offset());

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -27,10 +28,14 @@ class EventLogReader {
  public:
   explicit EventLogReader(std::filesystem::path path) : path_(std::move(path)) {}
 
-  // The complete events written since the previous call (none while the file does not exist).
+  // Complete events written since the previous call, from at most max_bytes of the file (or
+  // the one record that starts there, when it is longer), so a replay of a large log holds one
+  // chunk at a time: call again until it returns none. None while the file does not exist.
   // A truncated last record is left for the next call: its writer is still appending it.
   // Throws EventLogError on a record that cannot be parsed.
-  std::vector<v1::JobEvent> read_new();
+  std::vector<v1::JobEvent> read_new(std::size_t max_bytes = kChunkBytes);
+
+  static constexpr std::size_t kChunkBytes = 1u << 20;
 
   // Byte offset just past the last complete record read.
   std::uint64_t offset() const { return offset_; }
@@ -40,7 +45,9 @@ class EventLogReader {
   std::uint64_t offset_ = 0;
 };
 
-// Every complete event of a log (a missing file is an empty log), and the last one.
+// Every complete event of a log (a missing file is an empty log), in bounded chunks; all of
+// them at once; the last one (without parsing the others).
+void for_each_event(const std::filesystem::path& path, const std::function<void(v1::JobEvent&&)>& visit);
 std::vector<v1::JobEvent> read_event_log(const std::filesystem::path& path);
 std::optional<v1::JobEvent> last_event(const std::filesystem::path& path);
 
