@@ -25,8 +25,12 @@ add_custom_command(
 add_custom_target(crater_python_client ALL DEPENDS ${CRATER_PY_OUTPUTS})
 
 # The command-line client.
-add_executable(crater cli/crater_cli.cpp)
-target_link_libraries(crater PRIVATE crater_grpc_proto)
+# It checks downloads with the daemon's own SHA-256 wrapper (server/sha256.cpp, OpenSSL).
+find_package(OpenSSL REQUIRED)
+add_executable(crater cli/crater_cli.cpp cli/download.cpp cli/live_view.cpp cli/session.cpp cli/watch.cpp
+               ${PROJECT_SOURCE_DIR}/server/sha256.cpp)
+target_include_directories(crater PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(crater PRIVATE crater_grpc_proto OpenSSL::Crypto)
 # `crater plot` runs the Python plots from the source tree (or, installed, share/crater/python).
 target_compile_definitions(crater PRIVATE CRATER_PYTHON_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python")
 target_compile_options(crater PRIVATE ${CRATER_WARNINGS})

@@ -1,6 +1,8 @@
 """The crater CLI against a real craterd on loopback: submit --watch to the end, list, get,
-fetch (read back with h5py), and the exit codes scripts rely on for a bad spec, a wrong token
+fetch (read back with h5py, SHA-256 checked, resumed after a broken download), plot into a path
+with a quote (no shell), and the exit codes scripts rely on for a bad spec, a wrong token
 and a missing job."""
+import hashlib
 import json
 import os
 import pathlib
@@ -35,6 +37,8 @@ def main(args):
                   "the live view ends with SUCCEEDED and the summary")
             check("a_y/g" in run.stdout and "ETA" in run.stdout and "depth" in run.stdout,
                   "the live view shows progress, ETA, depth and a_y/g")
+            check("ETA    -1 s" not in run.stdout and not re.search(r" 0 steps/s", run.stdout),
+                  "the live view prints no ETA -1 s or 0 steps/s before the first measurement")
             job_id = run.stdout.split()[0]
             listed = crater("list")
             check(listed.returncode == 0 and job_id in listed.stdout, "list shows the job")
@@ -45,11 +49,23 @@ def main(args):
             check(fetched.returncode == 0 and out.exists(), "fetch writes the file")
             with h5py.File(out, "r") as f:
                 check("observables/projectile/position/value" in f, "the fetched file is an H5MD result")
+            whole = out.read_bytes()
+            check(f"sha256 {hashlib.sha256(whole).hexdigest()}" in fetched.stdout, "fetch reports the checked SHA-256")
+            resumed = work / "resumed.h5"
+            (work / "resumed.h5.part").write_bytes(whole[:1000])  # what a broken download leaves
+            again = crater("fetch", job_id, "-o", str(resumed))
+            check(again.returncode == 0 and "resumed after 1000" in again.stdout and resumed.read_bytes() == whole,
+                  f"fetch resumes a broken download: {again.stdout.strip()}")
+            corrupt = work / "corrupt.h5"
+            (work / "corrupt.h5.part").write_bytes(b"x" * 1000)
+            bad_fetch = crater("fetch", job_id, "-o", str(corrupt))
+            check(bad_fetch.returncode == 1 and "SHA-256 mismatch" in bad_fetch.stderr and not corrupt.exists()
+                  and not (work / "corrupt.h5.part").exists(), f"a corrupt download is refused: {bad_fetch.stderr.strip()}")
 
-            plots = crater("plot", job_id, "-o", str(work / "plots"))
-            check(plots.returncode == 0 and all((work / "plots" / n).stat().st_size > 10000
+            plots = crater("plot", job_id, "-o", str(work / "plot's dir"))
+            check(plots.returncode == 0 and all((work / "plot's dir" / n).stat().st_size > 10000
                                                 for n in ("kinematics.png", "temperature.png", "crater.png")),
-                  "plot fetches the result and writes the plots")
+                  f"plot fetches the result and writes the plots, into a path with a quote: {plots.stderr}")
             config = work / "client.json"
             config.write_text(json.dumps({"server": f"127.0.0.1:{port}", "token": TOKENS["alice"]}))
             bare = {k: v for k, v in env.items() if k not in ("CRATER_SERVER", "CRATER_TOKEN")}
