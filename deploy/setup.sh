@@ -10,6 +10,7 @@ packages=(
   libopenmpi-dev openmpi-bin libhdf5-openmpi-dev hdf5-tools
   libsqlite3-dev libssl-dev openssl
   python3-numpy python3-h5py python3-matplotlib python3-grpcio python3-protobuf
+  python3-tqdm
 )
 
 missing=()

@@ -10,7 +10,7 @@ import grpc
 import numpy as np
 from google.protobuf import json_format
 
-from ._stubs import events_pb2, service_pb2, service_pb2_grpc
+from ._stubs import events_pb2, service_pb2, service_pb2_grpc, summary_pb2
 
 TERMINAL_STATES = ("SUCCEEDED", "FAILED", "CANCELLED")
 
@@ -68,6 +68,27 @@ def _event_data(e) -> Any:
     return json_format.MessageToDict(getattr(e, kind), preserving_proto_field_name=True)
 
 
+def _message_dict(message) -> dict:
+    """A message as a dict with every field, defaults included, under its proto name: protobuf
+    5.26 renamed including_default_value_fields to always_print_fields_with_no_presence, and
+    Debian 12's 3.21 knows only the old name."""
+    try:
+        return json_format.MessageToDict(message, preserving_proto_field_name=True,
+                                         always_print_fields_with_no_presence=True)
+    except TypeError:
+        return json_format.MessageToDict(message, preserving_proto_field_name=True,
+                                         including_default_value_fields=True)
+
+
+def _progress_bar(job_id: str):
+    """A tqdm bar over the fraction done (0-100 %), or None when tqdm is not installed."""
+    try:
+        from tqdm.auto import tqdm
+    except ImportError:
+        return None
+    return tqdm(total=100.0, desc=f"job {job_id}", unit="%", bar_format="{l_bar}{bar}| {n:.0f}/{total:.0f} % {postfix}")
+
+
 def _spec_text(spec) -> str:
     """A scene as JSON text, from a dict, a JSON string or the path of a JSON file."""
     if isinstance(spec, dict):
@@ -95,17 +116,22 @@ class Job:
         self.info = self._client._rpc("GetJob", service_pb2.GetJobRequest(job_id=self.id))
         return self
 
-    def watch(self, after_seq: int = 0, retries: int = 5) -> Iterator[Event]:
-        """Events after `after_seq` until the job ends. A broken stream is resumed from the last
-        sequence number received (up to `retries` times in a row), so no event is seen twice."""
+    def _responses(self, after_seq: int, retries: int, timeout: Optional[float]):
+        """Events and heartbeats (None) after `after_seq` until the job ends. A broken stream is
+        resumed from the last sequence number received (up to `retries` times in a row), so no
+        event is seen twice. `timeout`: seconds for the whole watch (DEADLINE_EXCEEDED after)."""
         last, failures = after_seq, 0
+        deadline = None if timeout is None else time.monotonic() + timeout
         while True:
             request = service_pb2.WatchJobRequest(job_id=self.id, after_seq=last)
+            remaining = None if deadline is None else max(0.0, deadline - time.monotonic())
             try:
-                for response in self._client._stub.WatchJob(request, metadata=self._client._metadata):
+                for response in self._client._stub.WatchJob(request, metadata=self._client._metadata,
+                                                            timeout=remaining):
                     failures = 0
                     if response.WhichOneof("kind") != "event":
-                        continue  # heartbeat
+                        yield None  # a heartbeat: the job is quiet (e.g. queued)
+                        continue
                     e = response.event
                     last = e.seq
                     event = Event(e.seq, e.WhichOneof("kind"), _event_data(e), e)
@@ -114,6 +140,8 @@ class Job:
                         return
                 return
             except grpc.RpcError as err:
+                if err.code() == grpc.StatusCode.DEADLINE_EXCEEDED and deadline is not None:
+                    raise TimeoutError(f"job {self.id} still running after {timeout} s") from None
                 if err.code() not in (grpc.StatusCode.UNAVAILABLE, grpc.StatusCode.DEADLINE_EXCEEDED):
                     raise CraterError(err.code().name, err.details()) from None
                 failures += 1
@@ -121,19 +149,46 @@ class Job:
                     raise CraterError(err.code().name, err.details()) from None
                 time.sleep(min(2.0 ** failures * 0.1, 5.0))
 
+    def watch(self, after_seq: int = 0, retries: int = 5, progress: bool = False) -> Iterator[Event]:
+        """Events after `after_seq` until the job ends. A broken stream is resumed from the last
+        sequence number received (up to `retries` times in a row), so no event is seen twice.
+        progress=True shows a tqdm progress bar (in a notebook too) while iterating."""
+        bar = _progress_bar(self.id) if progress else None
+        try:
+            for event in self._responses(after_seq, retries, None):
+                if event is None:
+                    continue
+                if bar is not None and event.kind == "progress":
+                    p = event.message.progress
+                    bar.n = max(0.0, min(100.0, 100.0 * p.fraction_done))
+                    bar.set_postfix_str(p.phase + (f", ETA {p.eta_seconds:.0f} s" if p.eta_seconds >= 0 else ""))
+                    bar.refresh()
+                elif bar is not None and event.kind == "state":
+                    if event.data["state"] == "SUCCEEDED":
+                        bar.n = 100.0
+                    bar.set_postfix_str(event.data["state"])
+                    bar.refresh()
+                yield event
+        finally:
+            if bar is not None:
+                bar.close()
+
     def wait(self, timeout: Optional[float] = None) -> "Job":
-        """Blocks until the job has ended; returns it refreshed."""
+        """Blocks until the job has ended; returns it refreshed. Raises TimeoutError after
+        `timeout` seconds, also while the job is queued and nothing but heartbeats arrive."""
         deadline = None if timeout is None else time.monotonic() + timeout
-        for _ in self.watch():
+        for _ in self._responses(0, 5, timeout):
             if deadline is not None and time.monotonic() > deadline:
                 raise TimeoutError(f"job {self.id} still running after {timeout} s")
         return self.refresh()
 
+    def summary(self) -> "summary_pb2.RunSummary":
+        """The run's summary as the typed crater.v1.RunSummary message (summary.penetration_depth_m, ...)."""
+        return self._client._rpc("GetResult", service_pb2.GetResultRequest(job_id=self.id))
+
     def result(self) -> dict:
         """The run's summary (crater.v1.RunSummary) as a dict with the summary.json keys."""
-        summary = self._client._rpc("GetResult", service_pb2.GetResultRequest(job_id=self.id))
-        return json_format.MessageToDict(summary, preserving_proto_field_name=True,
-                                         including_default_value_fields=True)
+        return _message_dict(self.summary())
 
     def fetch(self, path, file: str = "h5") -> pathlib.Path:
         """Downloads result.h5 (or the .xmf sidecar with file="xmf") to `path`, checking the
@@ -195,7 +250,7 @@ class Client:
     def beds(self) -> list:
         """The prepared beds, newest first, as dicts (bed_hash, grains, packing_fraction, ...)."""
         response = self._rpc("ListBeds", service_pb2.ListBedsRequest())
-        return [json_format.MessageToDict(b, preserving_proto_field_name=True) for b in response.beds]
+        return [_message_dict(b) for b in response.beds]
 
     def job(self, job_id: str) -> Job:
         return Job(self, self._rpc("GetJob", service_pb2.GetJobRequest(job_id=job_id)))

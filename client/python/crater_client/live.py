@@ -6,23 +6,29 @@ usage: python3 -m crater_client.live JOB [--server HOST:PORT] [--token TOKEN] [-
        [--interval SECONDS]   (server and token also from CRATER_SERVER and CRATER_TOKEN)
 """
 import argparse
+import json
 import os
 import pathlib
 import time
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from .client import Client  # noqa: E402
-from .plots import G, label_kinematics_axes, theta_figure  # noqa: E402
+from .client import Client
+from .plots import DEFAULT_GRAVITY, label_kinematics_axes, theta_figure
 
 
-def _draw_kinematics(t, vy, ay, out, title):
+def _gravity_of(job):
+    """numerics.gravity of the job's spec, else the default."""
+    try:
+        return float(json.loads(job.info.spec_json).get("numerics", {}).get("gravity", DEFAULT_GRAVITY))
+    except (ValueError, AttributeError):
+        return DEFAULT_GRAVITY
+
+
+def _draw_kinematics(t, vy, ay, out, title, gravity):
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
-    ax1.plot(1e3 * t, ay / G, lw=0.8, color="tab:red")
+    ax1.plot(1e3 * t, ay / gravity, lw=0.8, color="tab:red")
     ax2.plot(1e3 * t, vy, lw=1.0, color="tab:blue")
     label_kinematics_axes(ax1, ax2)
     ax1.set_title(title)
@@ -47,12 +53,12 @@ def watch_and_plot(job, out, interval=2.0):
     out = pathlib.Path(out)
     out.mkdir(parents=True, exist_ok=True)
     t, vy, ay, newest_slice, state = [], [], [], None, ""
-    last_draw = 0.0
+    last_draw, gravity = 0.0, _gravity_of(job)
 
     def draw():
         if t:
             _draw_kinematics(np.concatenate(t), np.concatenate(vy), np.concatenate(ay), out,
-                             f"job {job.id}: {state or 'running'}")
+                             f"job {job.id}: {state or 'running'}", gravity)
         if newest_slice is not None:
             _draw_temperature(newest_slice, out)
 
@@ -73,6 +79,8 @@ def watch_and_plot(job, out, interval=2.0):
 
 
 def main():
+    import matplotlib
+    matplotlib.use("Agg")  # files only, no display; chosen here, not at import
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("job")
     parser.add_argument("--server", default=os.environ.get("CRATER_SERVER", "127.0.0.1:50151"))

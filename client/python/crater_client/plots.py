@@ -1,4 +1,6 @@
-"""Plots of impact results (the pictures the paper shows), written as PNG files:
+"""Plots of impact results (the pictures the paper shows). Each plot_* function draws into the
+axes it is given (ax=..., e.g. in a notebook) or into a new figure, returns the Figure, and
+writes a PNG only when given `out`; the command line writes them all:
   kinematics.png   a_y/g and V_y against t (t = 0 at first touch), several runs overlaid
   temperature.png  granular temperature θ on the vertical slice through the projectile axis
   crater.png       surface height change seen from above, and its azimuthal profile with D_c, D_0
@@ -13,13 +15,38 @@ import json
 import pathlib
 
 import h5py
-import matplotlib
+import matplotlib.colors
+import matplotlib.pyplot as plt
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+# No backend is chosen here (that would break Jupyter's): the command line (main) picks Agg.
+DEFAULT_GRAVITY = 9.81  # m/s², the spec's default numerics.gravity
 
-G = 9.81
+
+def gravity_of(f):
+    """numerics.gravity of the run's spec (stored in /parameters/spec_json), else the default."""
+    try:
+        text = f["parameters/spec_json"][()]
+        spec = json.loads(text.decode() if isinstance(text, bytes) else text)
+        return float(spec.get("numerics", {}).get("gravity", DEFAULT_GRAVITY))
+    except (KeyError, ValueError, AttributeError):
+        return DEFAULT_GRAVITY
+
+
+def _figure(ax, nrows=1, ncols=1, **kwargs):
+    """The given axes' figure and axes, or a new figure with nrows x ncols axes."""
+    if ax is not None:
+        if isinstance(ax, (list, tuple, np.ndarray)):
+            axes = list(np.ravel(ax))
+            return axes[0].figure, axes
+        return ax.figure, ax
+    fig, axes = plt.subplots(nrows, ncols, **kwargs)
+    return fig, axes
+
+
+def _save(fig, out, name, **kwargs):
+    if out is not None:
+        fig.savefig(pathlib.Path(out) / name, **kwargs)
 
 
 def summary_of(f):
@@ -46,9 +73,10 @@ def theta_figure(theta, extent_mm, vmax):
     return fig, ax, image, ax.set_title("")
 
 
-def plot_kinematics(files, out, labels=None):
-    """a_y/g and V_y against t for one or several results (h5py files), overlaid."""
-    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+def plot_kinematics(files, out=None, labels=None, ax=None):
+    """a_y/g and V_y against t for one or several results (h5py files), overlaid. ax: a pair of
+    axes (a_y/g, V_y) to draw into. Writes kinematics.png into `out` when given."""
+    fig, (ax1, ax2) = _figure(ax, 2, 1, figsize=(7, 6), sharex=True)
     for k, f in enumerate(files):
         t = f["observables/projectile/velocity/time"][:]
         v = f["observables/projectile/velocity/value"][:]
@@ -57,20 +85,21 @@ def plot_kinematics(files, out, labels=None):
         label = labels[k] if labels else (f"$V_p$ = {s['impact_speed']:.2f} m/s, "
                                           f"$\\delta$ = {1e3 * s['penetration_depth']:.1f} mm, "
                                           f"$t_c$ = {1e3 * s['stopping_time']:.1f} ms")
-        line, = ax1.plot(1e3 * t, a[:, 1] / G, lw=0.8, label=label)
+        line, = ax1.plot(1e3 * t, a[:, 1] / gravity_of(f), lw=0.8, label=label)
         ax2.plot(1e3 * t, v[:, 1], lw=1.0, color=line.get_color())
         ax2.axvline(1e3 * s["stopping_time"], color=line.get_color(), ls="--", lw=0.8)
     label_kinematics_axes(ax1, ax2)
     ax1.set_title("projectile deceleration and velocity (dashed: $t_c$)")
     ax1.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out / "kinematics.png", dpi=120)
-    plt.close(fig)
+    if ax is None:
+        fig.tight_layout()
+    _save(fig, out, "kinematics.png", dpi=120)
+    return fig
 
 
-def plot_temperature(f, out, frames=4, times_ms=None):
+def plot_temperature(f, out=None, frames=4, times_ms=None, ax=None):
     """θ slices: at the frames nearest `times_ms` (ms after touch), or `frames` spread over the
-    penetration."""
+    penetration. ax: a list of axes, one per slice. Writes temperature.png into `out` when given."""
     g = f["observables/granular_temperature_slice"]
     theta, times = g["value"], g["time"][:]
     origin, cell = g.attrs["origin"], float(g.attrs["cell_size"])
@@ -87,18 +116,25 @@ def plot_temperature(f, out, frames=4, times_ms=None):
         picks = [0]
     vmax = max(float(np.max(theta[k])) for k in picks) or 1.0
     norm = matplotlib.colors.PowerNorm(gamma=0.5, vmin=0, vmax=vmax)  # shows the weaker late agitation
-    fig, axes = plt.subplots(1, len(picks), figsize=(3.2 * len(picks) + 1, 3.4), squeeze=False)
-    for ax, k in zip(axes[0], picks):
-        im = ax.imshow(theta[k], origin="lower", extent=extent, cmap="inferno", norm=norm)
-        ax.set_title(f"t = {1e3 * times[k]:.1f} ms")
-        ax.set_xlabel("x (mm)")
-    axes[0][0].set_ylabel("y (mm)")
-    fig.colorbar(im, ax=axes[0].tolist(), label=r"$\theta$ (m$^2$/s$^2$)")
-    fig.savefig(out / "temperature.png", dpi=120, bbox_inches="tight")
-    plt.close(fig)
+    if ax is None:
+        fig, axes = plt.subplots(1, len(picks), figsize=(3.2 * len(picks) + 1, 3.4), squeeze=False)
+        axes = list(axes[0])
+    else:
+        axes = list(ax) if isinstance(ax, (list, tuple, np.ndarray)) else [ax]
+        fig, picks = axes[0].figure, picks[:len(axes)]
+    for a, k in zip(axes, picks):
+        im = a.imshow(theta[k], origin="lower", extent=extent, cmap="inferno", norm=norm)
+        a.set_title(f"t = {1e3 * times[k]:.1f} ms")
+        a.set_xlabel("x (mm)")
+    axes[0].set_ylabel("y (mm)")
+    fig.colorbar(im, ax=axes, label=r"$\theta$ (m$^2$/s$^2$)")
+    _save(fig, out, "temperature.png", dpi=120, bbox_inches="tight")
+    return fig
 
 
-def plot_crater(f, out):
+def plot_crater(f, out=None, ax=None):
+    """The surface height change from above and its azimuthal profile with D_c and D_0. ax: a
+    pair of axes (map, profile). Writes crater.png into `out` when given."""
     hm = f["observables/height_map"]
     change = hm["final"][:] - hm["initial"][:]
     origin, cell = hm.attrs["origin"], float(hm.attrs["cell_size"])
@@ -107,7 +143,7 @@ def plot_crater(f, out):
     r = f["observables/crater_profile/radius"][:]
     dh = f["observables/crater_profile/height_change"][:]
     s = summary_of(f)
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
+    fig, (ax1, ax2) = _figure(ax, 1, 2, figsize=(11, 4.2))
     lim = np.nanmax(np.abs(change)) or 1.0
     im = ax1.imshow(1e3 * change, origin="lower", extent=extent, cmap="RdBu_r",
                     vmin=-1e3 * lim, vmax=1e3 * lim)
@@ -124,9 +160,10 @@ def plot_crater(f, out):
     ax2.set_xlabel("distance from the projectile axis (mm)")
     ax2.set_ylabel("azimuthal mean height change (mm)")
     ax2.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out / "crater.png", dpi=120)
-    plt.close(fig)
+    if ax is None:
+        fig.tight_layout()
+    _save(fig, out, "crater.png", dpi=120)
+    return fig
 
 
 def temperature_movie(f, out, fps=8):
@@ -155,9 +192,9 @@ def plot_results(results, out, movie=True, times_ms=None):
     out.mkdir(parents=True, exist_ok=True)
     files = [h5py.File(r, "r") for r in results]
     try:
-        plot_kinematics(files, out)
-        plot_temperature(files[0], out, times_ms=times_ms)
-        plot_crater(files[0], out)
+        for fig in (plot_kinematics(files, out), plot_temperature(files[0], out, times_ms=times_ms),
+                    plot_crater(files[0], out)):
+            plt.close(fig)
         names = ["kinematics.png", "temperature.png", "crater.png"]
         if movie:
             temperature_movie(files[0], out)
@@ -169,6 +206,8 @@ def plot_results(results, out, movie=True, times_ms=None):
 
 
 def main():
+    import matplotlib
+    matplotlib.use("Agg")  # files only, no display; chosen here, not at import
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("results", nargs="+")
     parser.add_argument("--out", default=None)
