@@ -22,10 +22,12 @@
 #include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/security/credentials.h>
 
+#include "crater/spec/spec_adapter.hpp"
 #include "crater/v1/scene.pb.h"
 #include "crater/v1/service.grpc.pb.h"
 #include "server/config.hpp"
 #include "server/daemon.hpp"
+#include "server/job_store.hpp"
 #include "crater/spec/event_log.hpp"
 #include "server/sha256.hpp"
 #include "server/slurm_commands.hpp"
@@ -63,6 +65,16 @@ inline std::string TinySpec(const std::function<void(crater::v1::SceneSpec&)>& e
   options.preserve_proto_field_names = true;
   EXPECT_TRUE(google::protobuf::util::MessageToJsonString(spec, &json, options).ok());
   return json;
+}
+
+// A spec that passes admission but whose solver fails: its bed is "in the cache" as a file that
+// is not HDF5. (A too-long time step, the failure the tests used before, is refused at submit
+// since issue 12.)
+inline std::string FailingSpec(const fs::path& data_dir) {
+  const std::string spec = TinySpec([](auto& s) { s.set_name("unreadable bed"); });
+  fs::create_directories(data_dir / "beds");
+  std::ofstream(data_dir / "beds" / (crater::bed_spec_hash(crater::scene_from_json(spec)) + ".h5")) << "not HDF5";
+  return spec;
 }
 
 // Processes whose command line names the job's directory (the solver and, with mpirun, its ranks).
@@ -207,19 +219,15 @@ class ServiceTest : public ::testing::Test {
 
   fs::path JobDir(const std::string& id) const { return data_dir_ / "jobs" / id; }
 
-  // Waits until the store (which ListJobs filters on) has the job in this state: the scheduler
-  // saw its solver end, which may be a moment after the solver's own terminal event.
+  // Waits until the job store has the job in this state: the scheduler saw its solver end,
+  // which may be a moment after the solver's own terminal event (which GetJob and ListJobs
+  // already show). Reads the daemon's SQLite file through a second connection.
   bool WaitUntilStored(const std::string& id, crater::v1::JobState state,
                        std::chrono::seconds timeout = std::chrono::seconds(30)) {
     const auto give_up = std::chrono::steady_clock::now() + timeout;
     while (std::chrono::steady_clock::now() < give_up) {
-      crater::v1::ListJobsRequest list;
-      list.set_state(state);
-      crater::v1::ListJobsResponse listed;
-      if (!stub_->ListJobs(As(kAdmin).get(), list, &listed).ok()) return false;
-      for (const auto& job : listed.jobs()) {
-        if (job.id() == id) return true;
-      }
+      const auto stored = craterd::JobStore(data_dir_ / "jobs.sqlite").Get(id);
+      if (stored && stored->state() == state) return true;
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
     return false;

@@ -183,20 +183,16 @@ TEST_P(LauncherServiceTest, CancelRunningJob) {
 }
 
 // A time step the spec rules accept but the solver's stability check refuses (exit code 2).
-std::string UnstableSpec() {
-  return TinySpec([](auto& s) { s.mutable_numerics()->set_time_step(5e-5); });
-}
-
 TEST_F(ServiceTest, FailingJobEndsFailedWithReason) {
   StartDaemon();
   Job job;
-  ASSERT_TRUE(Submit(kAlice, UnstableSpec(), &job).ok());
+  ASSERT_TRUE(Submit(kAlice, FailingSpec(data_dir_), &job).ok());
   const WatchResult watch = Watch(kAlice, job.id(), 0);
   ASSERT_TRUE(watch.status.ok());
   ASSERT_EQ(FinalState(watch), crater::v1::FAILED);
   ExpectContiguous(watch.events, 1);
   const std::string reason = watch.events.back().state().reason();
-  EXPECT_NE(reason.find("numerics.time_step"), std::string::npos) << reason;
+  EXPECT_EQ(reason.rfind("cannot load prepared bed", 0), 0u) << reason;
   Job failed;
   ASSERT_TRUE(GetJob(kAlice, job.id(), &failed).ok());
   EXPECT_EQ(failed.state(), crater::v1::FAILED);
@@ -242,7 +238,7 @@ TEST_F(ServiceTest, BadInputsGetTheRightStatus) {
 
   // Bob's job (it fails fast): alice may not see or cancel it, the admin may.
   Job bobs;
-  ASSERT_TRUE(Submit(kBob, UnstableSpec(), &bobs).ok());
+  ASSERT_TRUE(Submit(kBob, FailingSpec(data_dir_), &bobs).ok());
   expect(GetJob(kAlice, bobs.id(), &job), StatusCode::PERMISSION_DENIED, "job_id");
   expect(Cancel(kAlice, bobs.id(), &job), StatusCode::PERMISSION_DENIED, "job_id");
   EXPECT_TRUE(GetJob(kAdmin, bobs.id(), &job).ok());
@@ -282,10 +278,10 @@ TEST_F(ServiceTest, BadInputsGetTheRightStatus) {
 TEST_F(ServiceTest, RestartKeepsFinishedJobs) {
   StartDaemon();
   Job failed, cancelled;
-  ASSERT_TRUE(Submit(kAlice, UnstableSpec(), &failed, "before-restart").ok());
+  ASSERT_TRUE(Submit(kAlice, FailingSpec(data_dir_), &failed, "before-restart").ok());
   const WatchResult before = Watch(kAlice, failed.id(), 0);
   ASSERT_EQ(FinalState(before), crater::v1::FAILED);
-  ASSERT_TRUE(Submit(kAlice, UnstableSpec(), &cancelled).ok());
+  ASSERT_TRUE(Submit(kAlice, FailingSpec(data_dir_), &cancelled).ok());
   Job ignored;
   Cancel(kAlice, cancelled.id(), &ignored);  // queued or just started
   ASSERT_EQ(FinalState(Watch(kAlice, cancelled.id(), 0)), crater::v1::CANCELLED);
@@ -313,7 +309,7 @@ TEST_F(ServiceTest, RestartKeepsFinishedJobs) {
     EXPECT_EQ(replay.events[i].SerializeAsString(), before.events[i].SerializeAsString());
   }
   Job again;
-  ASSERT_TRUE(Submit(kAlice, UnstableSpec(), &again, "before-restart").ok());
+  ASSERT_TRUE(Submit(kAlice, FailingSpec(data_dir_), &again, "before-restart").ok());
   EXPECT_EQ(again.id(), failed.id()) << "request ids survive the restart";
 }
 

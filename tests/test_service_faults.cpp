@@ -142,17 +142,9 @@ TEST_P(LauncherFaultTest, SigkilledDaemonRestartsAndReattaches) {
   EXPECT_EQ(all.size(), crater::read_event_log(JobDir(job.id()) / "events.log").size());
 
   // The scheduler of the new daemon notices that the adopted solver ended and settles the
-  // store (ListJobs filters on the stored state, not on the log).
+  // store (read directly: GetJob and ListJobs show the log's terminal state before that).
   const auto terminal_seen = std::chrono::steady_clock::now();
-  bool settled = false;
-  for (int i = 0; i < 100 && !settled; ++i) {
-    crater::v1::ListJobsRequest list;
-    list.set_state(crater::v1::SUCCEEDED);
-    crater::v1::ListJobsResponse listed;
-    ASSERT_TRUE(stub_->ListJobs(As(kAlice).get(), list, &listed).ok());
-    settled = listed.jobs_size() == 1 && listed.jobs(0).id() == job.id();
-    if (!settled) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
+  const bool settled = WaitUntilStored(job.id(), crater::v1::SUCCEEDED, std::chrono::seconds(10));
   EXPECT_TRUE(settled) << "the store still says the adopted job runs";
   const double settle_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - terminal_seen).count();
@@ -177,7 +169,7 @@ TEST_P(LauncherFaultTest, SigkilledDaemonRestartsAndReattaches) {
 
   // The restarted daemon also takes new work.
   Job next;
-  ASSERT_TRUE(Submit(kAlice, TinySpec([](auto& s) { s.mutable_numerics()->set_time_step(5e-5); }), &next).ok());
+  ASSERT_TRUE(Submit(kAlice, FailingSpec(data_dir_), &next).ok());
   EXPECT_EQ(FinalState(Watch(kAlice, next.id(), 0)), crater::v1::FAILED);
   const int stopped = second.Kill(SIGTERM);
   EXPECT_TRUE(WIFEXITED(stopped) && WEXITSTATUS(stopped) == 0) << ReadText(data_dir_ / "craterd-2.out");
