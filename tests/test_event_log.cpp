@@ -2,6 +2,7 @@
 // still being written (the server tails the log while the solver appends).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -60,6 +61,40 @@ TEST(EventLog, ATruncatedLastRecordIsLeftForLater) {
     EXPECT_EQ(seen[0].seq(), 1u);
   }
   EXPECT_TRUE(read_event_log(fresh_log("missing.log")).empty());
+}
+
+// A reader returns at most one chunk per call (or the one record there when it is longer), so
+// a replay of a large log never holds all of it; last_event finds the last record from the
+// length prefixes alone, also with a record still being written after it.
+TEST(EventLog, ReadsInBoundedChunksAndFindsTheLastEvent) {
+  const auto path = fresh_log("chunks.log");
+  {
+    EventLogWriter w(path);
+    v1::JobEvent big;
+    big.mutable_temperature()->mutable_theta_m2_s2()->Resize(40000, 1.0);  // 320 kB a record
+    for (int i = 0; i < 6; ++i) {
+      w.state(v1::RUNNING);
+      w.append(big);
+    }
+    w.state(v1::SUCCEEDED);
+  }
+  EventLogReader reader(path);
+  std::vector<std::uint64_t> seqs;
+  std::size_t largest_batch = 0;
+  for (auto batch = reader.read_new(100'000); !batch.empty(); batch = reader.read_new(100'000)) {
+    largest_batch = std::max(largest_batch, batch.size());
+    for (const auto& e : batch) seqs.push_back(e.seq());
+  }
+  ASSERT_EQ(seqs.size(), 13u);
+  for (std::size_t k = 0; k < seqs.size(); ++k) EXPECT_EQ(seqs[k], k + 1);
+  EXPECT_LE(largest_batch, 2u) << "a 100 kB chunk holds one big record, or a few small ones";
+  EXPECT_EQ(reader.offset(), std::filesystem::file_size(path));
+  ASSERT_TRUE(last_event(path).has_value());
+  EXPECT_EQ(last_event(path)->seq(), 13u);
+  EXPECT_EQ(last_event(path)->state().state(), v1::SUCCEEDED);
+  std::ofstream(path, std::ios::binary | std::ios::app) << '\x85';  // a length prefix, cut short
+  EXPECT_EQ(last_event(path)->seq(), 13u);
+  EXPECT_FALSE(last_event(fresh_log("none.log")).has_value());
 }
 
 }  // namespace
