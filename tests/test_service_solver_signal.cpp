@@ -30,6 +30,32 @@ std::vector<pid_t> SolverRanks(const fs::path& dir) {
 
 class SolverSignalTest : public ServiceTest {
  protected:
+  // Runs a 2-rank job, SIGKILLs one rank once it computes, and returns the reason the job
+  // FAILED with (GetJob agrees with the stream).
+  std::string KilledRankReason(int rank) {
+    StartDaemon(/*ranks=*/2);
+    Job job;
+    EXPECT_TRUE(Submit(kAlice, TinySpec(), &job).ok());
+    last_job_ = job.id();
+    const WatchResult started =
+        Watch(kAlice, job.id(), 0, [](const JobEvent& e) { return e.has_progress(); });
+    if (started.events.empty() || !started.events.back().has_progress())
+      return "<the solver did not run>";
+    const std::vector<pid_t> ranks = SolverRanks(JobDir(job.id()));
+    EXPECT_EQ(ranks.size(), 2u);
+    if (ranks.size() != 2u || ::kill(ranks[static_cast<std::size_t>(rank)], SIGKILL) != 0)
+      return "<no such rank>";
+    const WatchResult rest = Watch(kAlice, job.id(), started.events.back().seq());
+    EXPECT_EQ(FinalState(rest), crater::v1::FAILED);
+    if (rest.events.empty()) return "<no end>";
+    Job shown;
+    EXPECT_TRUE(GetJob(kAlice, job.id(), &shown).ok());
+    EXPECT_EQ(shown.reason(), rest.events.back().state().reason());
+    return rest.events.back().state().reason();
+  }
+
+  std::string last_job_;
+
   void TearDown() override {
     for (int i = 0; i < 50 && SolverProcesses(data_dir_ / "jobs") > 0; ++i) {
       for (const pid_t pid : SolverRanks(data_dir_ / "jobs")) ::kill(pid, SIGKILL);
@@ -40,30 +66,22 @@ class SolverSignalTest : public ServiceTest {
 };
 
 TEST_F(SolverSignalTest, ARankKilledBySigkillIsReportedAsSuch) {
-  StartDaemon(/*ranks=*/2);
-  Job job;
-  ASSERT_TRUE(Submit(kAlice, TinySpec(), &job).ok());
-  const WatchResult started =
-      Watch(kAlice, job.id(), 0, [](const JobEvent& e) { return e.has_progress(); });
-  ASSERT_TRUE(!started.events.empty() && started.events.back().has_progress()) << "the solver runs";
-  const std::vector<pid_t> ranks = SolverRanks(JobDir(job.id()));
-  ASSERT_EQ(ranks.size(), 2u);
   // Rank 0 writes the log: killed, nothing but mpirun's exit status says what happened.
-  ASSERT_EQ(::kill(ranks.front(), SIGKILL), 0);
-
-  const WatchResult rest = Watch(kAlice, job.id(), started.events.back().seq());
-  ASSERT_EQ(FinalState(rest), crater::v1::FAILED);
-  const std::string reason = rest.events.back().state().reason();
+  const std::string reason = KilledRankReason(/*rank=*/0);
   RecordProperty("reason", reason);
-  EXPECT_NE(reason.find("killed by signal 9 (SIGKILL)"), std::string::npos) << reason;
+  EXPECT_NE(reason.find("rank 0 was killed by signal 9 (SIGKILL)"), std::string::npos) << reason;
   EXPECT_EQ(reason.find("exit code"), std::string::npos) << reason;
   EXPECT_EQ(reason.find("mpirun"), std::string::npos)
       << "the banner stays in solver.err: " << reason;
-  EXPECT_NE(ReadText(JobDir(job.id()) / "solver.err").find("signal 9"), std::string::npos)
+  EXPECT_NE(ReadText(JobDir(last_job_) / "solver.err").find("signal 9"), std::string::npos)
       << "mpirun's banner is kept in the job's solver.err";
-  Job shown;
-  ASSERT_TRUE(GetJob(kAlice, job.id(), &shown).ok());
-  EXPECT_EQ(shown.reason(), reason);
+}
+
+// Another rank: mpirun stops rank 0 with SIGTERM, which must not pass for a cancellation.
+TEST_F(SolverSignalTest, AnotherRankKilledBySigkillIsReportedAsSuch) {
+  const std::string reason = KilledRankReason(/*rank=*/1);
+  RecordProperty("reason", reason);
+  EXPECT_NE(reason.find("rank 1 was killed by signal 9 (SIGKILL)"), std::string::npos) << reason;
 }
 
 }  // namespace
