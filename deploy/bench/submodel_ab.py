@@ -3,7 +3,9 @@
 same prepared beds (a paired design: every variant strikes the very bed the default strikes, so
 bed-to-bed differences cancel in the paired difference).
 
-The beds are settled with the default law (seeds --seeds); a variant first relaxes the bed with
+Replicas are impacts at --points (x offsets in mm, projectile.impact_point) on beds of --seeds:
+several points on one bed are how error bars are usually made (far cheaper than new beds).
+The beds are settled with the default law; a variant first relaxes the bed with
 its own law for bed.relax_time (crater-solve does this whenever a bed was prepared with another
 law, releasing the rolling springs when their kind differs), then the projectile strikes. With
 --settle, every variant also settles its own beds, which measures the settled φ per law.
@@ -16,8 +18,8 @@ Runs are resumable: a run directory with summary.json (or failed.txt) is not run
 
 Writes --docs/submodel_ab.csv (one row per variant and observable) and prints a Markdown table.
 
-usage: deploy/bench/submodel_ab.py [--scene deploy/scenes/paper_3x.json] [--seeds 1 2 3 4 5 6]
-                                   [--jobs 2] [--variants NAME ...] [--settle]
+usage: deploy/bench/submodel_ab.py [--scene deploy/scenes/paper_3x.json] [--seeds 1 2]
+                                   [--points 0 12 -12] [--jobs 2] [--variants NAME ...] [--settle]
                                    [--out out/submodel_ab] [--docs docs/model]
 """
 import argparse
@@ -55,11 +57,18 @@ def law(name):
     return dict(DEFAULT, **VARIANTS[name])
 
 
-def variant_spec(base, seed, name):
+def variant_spec(base, seed, name, point_mm=0.0):
     spec = json.loads(json.dumps(base))
     spec["bed"]["seed"] = seed
     spec["contact_law"] = law(name)
+    if point_mm:
+        spec["projectile"]["impact_point"] = {"x": point_mm * 1e-3, "z": 0.0}
     return spec
+
+
+def replicas(args):
+    """(seed, point in mm, run directory name) of every replica."""
+    return [(s, p, f"seed{s}-x{p:+g}mm") for s in args.seeds for p in args.points]
 
 
 def velocity_after_touch(result_h5, delay):
@@ -91,27 +100,31 @@ def run_all(args, solver, base):
         f.result()
     print(f"beds ready in {out}", flush=True)
     tasks = {}
-    for name in args.variants:
-        for seed in args.seeds:
-            run_dir = out / name / f"seed{seed}"
+    for seed, point, label in replicas(args):  # replica by replica, so a cut run has whole pairs
+        for name in args.variants:
+            run_dir = out / name / label
             if (run_dir / "summary.json").exists() or (run_dir / "failed.txt").exists():
                 continue
             bed = out / f"bed-default-seed{seed}" / "bed.h5"
-            tasks[(name, seed)] = pool.submit(solve, solver, variant_spec(base, seed, name), run_dir, bed)
-            if args.settle and name != "default":  # the variant on its own bed, for φ
+            tasks[(name, label)] = pool.submit(solve, solver, variant_spec(base, seed, name, point), run_dir, bed)
+    if args.settle:  # each variant on its own beds, for φ
+        for name in args.variants:
+            for seed in args.seeds:
                 own = out / f"{name}-own-bed" / f"seed{seed}"
-                if not (own / "summary.json").exists():
+                if name != "default" and not (own / "summary.json").exists():
                     pool.submit(solve, solver, variant_spec(base, seed, name), own,
                                 out / f"bed-{name}-seed{seed}" / "bed.h5")
-    for (name, seed), f in tasks.items():
+    for (name, label), f in tasks.items():
         f.result()
-        print(f"  {name} seed {seed} done", flush=True)
+        print(f"  {name} {label} done", flush=True)
     pool.shutdown()
 
 
 def paired_rows(args):
     out = pathlib.Path(args.out)
-    runs = {(n, s): read_run(out / n / f"seed{s}") for n in args.variants for s in args.seeds}
+    labels = [label for _, _, label in replicas(args)
+              if all((out / n / label / "summary.json").exists() for n in args.variants)]
+    runs = {(n, r): read_run(out / n / r) for n in args.variants for r in labels}
     rows = []
     for name in args.variants:
         for label, key, scale in OBSERVABLES:
@@ -119,12 +132,13 @@ def paired_rows(args):
                 own = out / f"{name}-own-bed"
                 if name != "default" and not all((own / f"seed{s}" / "summary.json").exists() for s in args.seeds):
                     continue
-                mine = [scale * (runs[(name, s)] if name == "default" else
-                                 json.loads((own / f"seed{s}" / "summary.json").read_text()))[key]
+                mine = [scale * json.loads((own / f"seed{s}" / "summary.json").read_text())[key]
+                        if name != "default" else scale * runs[(name, f"seed{s}-x{args.points[0]:+g}mm")][key]
                         for s in args.seeds]
+                ref = [scale * runs[("default", f"seed{s}-x{args.points[0]:+g}mm")][key] for s in args.seeds]
             else:
-                mine = [scale * runs[(name, s)][key] for s in args.seeds]
-            ref = [scale * runs[("default", s)][key] for s in args.seeds]
+                mine = [scale * runs[(name, r)][key] for r in labels]
+                ref = [scale * runs[("default", r)][key] for r in labels]
             diff = [a - b for a, b in zip(mine, ref)]
             n = len(diff)
             se = statistics.stdev(diff) / math.sqrt(n) if n > 1 else float("nan")
@@ -160,9 +174,12 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     root = pathlib.Path(__file__).resolve().parents[2]
     parser.add_argument("--scene", default=str(root / "deploy/scenes/paper_3x.json"))
-    parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3, 4, 5, 6])
+    parser.add_argument("--seeds", type=int, nargs="+", default=[1, 2])
+    parser.add_argument("--points", type=float, nargs="+", default=[0.0, 12.0, -12.0],
+                        help="impact points, x offset from the axis in mm")
     parser.add_argument("--jobs", type=int, default=2)
-    parser.add_argument("--variants", nargs="+", default=list(VARIANTS))
+    parser.add_argument("--variants", nargs="+",
+                        default=["default", "rolling-angle-spring", "rolling-none", "tangential-lammps"])
     parser.add_argument("--settle", action="store_true", help="also settle beds with every variant (φ)")
     parser.add_argument("--solver", default=str(root / "build/solver/crater-solve"))
     parser.add_argument("--out", default="out/submodel_ab")
