@@ -41,6 +41,17 @@ void FillSlurmDefaults(crater::server::Config& c, const fs::path& base_dir) {
   s.set_bin_dir(Resolve(s.bin_dir(), base_dir));
 }
 
+void FillDashboardDefaults(crater::server::Config& c, const fs::path& base_dir, const fs::path& exe_dir) {
+  auto& d = *c.mutable_dashboard();
+  d.set_static_dir(d.static_dir().empty()
+                       ? (exe_dir / ".." / "share" / "crater" / "dashboard").lexically_normal().string()
+                       : Resolve(d.static_dir(), base_dir));
+  d.set_chart_js(d.chart_js().empty() ? "/usr/share/javascript/chart.js/chart.min.js"
+                                      : Resolve(d.chart_js(), base_dir));
+  if (d.max_event_streams() == 0) d.set_max_event_streams(32);
+  if (d.session_hours() == 0) d.set_session_hours(12);
+}
+
 void FillDefaults(crater::server::Config& c, const fs::path& base_dir, const fs::path& exe_dir) {
   if (c.listen_address().empty()) c.set_listen_address("127.0.0.1:50151");
   if (c.data_dir().empty()) throw ConfigError("data_dir: required");
@@ -62,6 +73,7 @@ void FillDefaults(crater::server::Config& c, const fs::path& base_dir, const fs:
   if (c.default_max_grains_per_job() == 0) c.set_default_max_grains_per_job(2'000'000);
   if (c.default_max_submissions_per_minute() == 0) c.set_default_max_submissions_per_minute(30);
   FillSlurmDefaults(c, base_dir);
+  FillDashboardDefaults(c, base_dir, exe_dir);
   if (c.has_tls()) {
     c.mutable_tls()->set_cert_file(Resolve(c.tls().cert_file(), base_dir));
     c.mutable_tls()->set_key_file(Resolve(c.tls().key_file(), base_dir));
@@ -110,6 +122,10 @@ void Check(const crater::server::Config& c) {
           "must be at least slurm.time_limit_minutes");
   Require(s.particle_steps_per_second() >= 0, "slurm.particle_steps_per_second", "must not be negative");
   Require(s.poll_seconds() > 0, "slurm.poll_seconds", "must be positive");
+  const auto& d = c.dashboard();
+  Require(d.max_event_streams() > 0, "dashboard.max_event_streams", "must be positive");
+  Require(d.events_per_stream() >= 0, "dashboard.events_per_stream", "must not be negative");
+  Require(d.session_hours() > 0, "dashboard.session_hours", "must be positive");
   if (c.has_tls()) {
     Require(!c.tls().cert_file().empty(), "tls.cert_file", "required with tls");
     Require(!c.tls().key_file().empty(), "tls.key_file", "required with tls");

@@ -38,6 +38,9 @@ int main(int argc, char** argv) {
     craterd::Daemon daemon(craterd::LoadConfigFile(argv[2], ExecutableDir(argv[0])));
     daemon.Start();
     std::printf("craterd: listening on port %d\n", daemon.port());
+    if (daemon.dashboard_port() > 0) {
+      std::printf("craterd: dashboard on port %d\n", daemon.dashboard_port());
+    }
     std::fflush(stdout);
     int signal = 0;
     sigwait(&stop_signals, &signal);

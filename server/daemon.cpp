@@ -96,11 +96,16 @@ void Daemon::Start() {
   builder.RegisterService(&service_);
   server_ = builder.BuildAndStart();
   if (!server_ || port_ == 0) throw std::runtime_error("cannot listen on " + config_.listen_address());
+  if (!config_.dashboard().listen_address().empty()) {
+    dashboard_ = std::make_unique<dashboard::DashboardServer>(config_, store_, scheduler_, relay_, layout_);
+    dashboard_port_ = dashboard_->Start();
+  }
   scheduler_.Start();
 }
 
 void Daemon::Shutdown(std::chrono::milliseconds grace) {
   relay_.Shutdown();  // first, so that open watch streams return instead of holding shutdown up
+  if (dashboard_) dashboard_->Shutdown();
   if (server_) {
     server_->Shutdown(std::chrono::system_clock::now() + grace);
     server_.reset();

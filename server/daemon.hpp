@@ -8,6 +8,7 @@
 #include <grpcpp/server.h>
 
 #include "server/craterd_config.pb.h"
+#include "server/dashboard/dashboard_server.hpp"
 #include "server/event_relay.hpp"
 #include "server/impact_service.hpp"
 #include "server/job_store.hpp"
@@ -27,6 +28,8 @@ class Daemon {
   void Start();
   // The bound port (the one chosen when the config said port 0).
   int port() const { return port_; }
+  // The web dashboard's bound port; 0 when dashboard.listen_address is unset.
+  int dashboard_port() const { return dashboard_port_; }
   // Stops accepting calls, ends open watch streams (UNAVAILABLE: clients resume with
   // after_seq), finishes calls in flight for up to `grace`, and stops scheduling. Running
   // solvers keep running; the next daemon re-attaches to them.
@@ -42,6 +45,8 @@ class Daemon {
   ImpactServiceImpl service_;
   std::unique_ptr<grpc::Server> server_;
   int port_ = 0;
+  std::unique_ptr<dashboard::DashboardServer> dashboard_;  // when configured
+  int dashboard_port_ = 0;
 };
 
 }  // namespace craterd

@@ -2,7 +2,7 @@
 //   <data_dir>/jobs.sqlite          the job store
 //   <data_dir>/jobs/<id>/spec.json  the submitted spec, verbatim
 //                        events.log the event log (delimited crater.v1.JobEvent)
-//                        result.h5, result.xmf, summary.json   written by crater-solve
+//                        result.h5, result.xmf, summary.json, crater.json   written by crater-solve
 //                        solver.log, solver.err                its stdout and stderr
 //   <data_dir>/beds/                prepared beds shared by all jobs (default bed cache)
 #pragma once

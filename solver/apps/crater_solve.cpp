@@ -34,6 +34,7 @@
 #include "crater/scene_validation.hpp"
 #include "crater/simulation.hpp"
 #include "crater/spec/spec_adapter.hpp"
+#include "crater/spec/crater_map_json.hpp"
 #include "crater/spec/event_log.hpp"
 #include "crater/spec/summary_json.hpp"
 #include "crater/stop_signal.hpp"
@@ -188,11 +189,11 @@ crater::PreparedBed obtain_bed(const Arguments& args, const crater::SceneConfig&
   return part;
 }
 
-void write_summary(const fs::path& path, const crater::RunResult& result) {
+void write_text_file(const fs::path& path, const std::string& text) {
   crater::io::AtomicOutput out(path);
   {
     std::ofstream file(out.temporary_path());
-    file << crater::summary_json(result);
+    file << text;
     if (!file) throw std::runtime_error("cannot write " + out.temporary_path().string());
   }
   out.commit();
@@ -252,7 +253,9 @@ int run(const Arguments& args, const crater::Communicator& comm) {
   if (!comm.is_root()) return 0;
   result.statistics.preparation_wall_seconds = args.bed ? 0.0 : preparation_seconds;
   crater::io::write_result_h5md(args.out / "result.h5", result);
-  write_summary(args.out / "summary.json", result);
+  write_text_file(args.out / "summary.json", crater::summary_json(result));
+  // The crater's shape for the web dashboard, which does not read HDF5.
+  write_text_file(args.out / "crater.json", crater::crater_map_json(result.height_maps, result.crater_profile));
   if (g_events) {  // the results are in place before the job is declared done
     g_events->summary(result);
     g_events->state(crater::v1::SUCCEEDED);

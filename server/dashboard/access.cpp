@@ -1,0 +1,69 @@
+#include "server/dashboard/access.hpp"
+
+#include <google/protobuf/util/time_util.h>
+
+#include "server/auth.hpp"
+#include "server/request_validation.hpp"
+
+namespace craterd::dashboard {
+namespace {
+
+bool Ended(crater::v1::JobState s) {
+  return s == crater::v1::SUCCEEDED || s == crater::v1::FAILED || s == crater::v1::CANCELLED;
+}
+
+}  // namespace
+
+std::string CookieValue(const httplib::Request& req, const std::string& name) {
+  const std::string header = req.get_header_value("Cookie");
+  std::size_t start = 0;
+  while (start < header.size()) {
+    std::size_t end = header.find(';', start);
+    if (end == std::string::npos) end = header.size();
+    std::size_t first = header.find_first_not_of(' ', start);
+    if (first < end && header.compare(first, name.size() + 1, name + "=") == 0) {
+      return header.substr(first + name.size() + 1, end - first - name.size() - 1);
+    }
+    start = end + 1;
+  }
+  return "";
+}
+
+const crater::server::User* Access::Caller(const httplib::Request& req) const {
+  const std::string session = CookieValue(req, kSessionCookie);
+  return session.empty() ? nullptr : sessions_.UserOf(session);
+}
+
+Verdict Access::VisibleJob(const crater::server::User& user, const std::string& job_id,
+                           crater::v1::Job* job, LiveStatus* live) const {
+  if (const grpc::Status s = CheckJobId(job_id); !s.ok()) return {400, s.error_message()};
+  auto found = store_.Get(job_id);
+  if (!found) return {404, "no job " + job_id};
+  if (!MayAccess(user, found->owner())) return {403, "job " + job_id + " belongs to another user"};
+  *job = std::move(*found);
+  *live = Refresh(*job);
+  return {};
+}
+
+LiveStatus Access::Refresh(crater::v1::Job& job) const {
+  if (Ended(job.state())) {
+    live_.Forget(job.id());
+    return {};
+  }
+  LiveStatus live = live_.Update(job.id());
+  job.set_last_seq(live.last_seq);
+  if (live.terminal) {
+    job.set_state(live.terminal->state().state());
+    job.set_reason(live.terminal->state().reason());
+    *job.mutable_finish_time() = google::protobuf::util::TimeUtil::NanosecondsToTimestamp(
+        static_cast<std::int64_t>(live.terminal->unix_time_s() * 1e9));
+  }
+  return live;
+}
+
+bool Access::EndedInStore(const std::string& job_id) const {
+  const auto job = store_.Get(job_id);
+  return !job || Ended(job->state());
+}
+
+}  // namespace craterd::dashboard

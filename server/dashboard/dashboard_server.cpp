@@ -1,0 +1,158 @@
+#include "server/dashboard/dashboard_server.hpp"
+
+#include <stdexcept>
+#include <thread>
+
+#include "server/dashboard/access.hpp"
+#include "server/dashboard/api_routes.hpp"
+#include "server/dashboard/event_stream.hpp"
+#include "server/dashboard/http.hpp"
+#include "server/dashboard/live_status.hpp"
+#include "server/dashboard/page_routes.hpp"
+#include "server/dashboard/sessions.hpp"
+#include "server/dashboard/static_pages.hpp"
+#include "server/dashboard/views.hpp"
+
+namespace craterd::dashboard {
+namespace {
+
+// Scripts, styles, images and connections only from this origin; no inline script or style, no
+// framing, no plugins, forms post only here.
+constexpr const char* kContentSecurityPolicy =
+    "default-src 'none'; script-src 'self'; style-src 'self'; img-src 'self'; connect-src 'self'; "
+    "form-action 'self'; frame-ancestors 'none'; base-uri 'none'";
+
+EventStreamOptions StreamOptionsFor(const crater::server::Config& c) {
+  EventStreamOptions o;
+  o.max_streams = c.dashboard().max_event_streams();
+  o.events_per_stream = c.dashboard().events_per_stream();
+  o.heartbeat =
+      std::chrono::milliseconds(static_cast<std::int64_t>(c.heartbeat_seconds() * 1000.0));
+  return o;
+}
+
+std::unique_ptr<httplib::Server> NewServer(const crater::server::Config& c) {
+  if (!c.has_tls()) return std::make_unique<httplib::Server>();
+  auto server =
+      std::make_unique<httplib::SSLServer>(c.tls().cert_file().c_str(), c.tls().key_file().c_str());
+  if (!server->is_valid())
+    throw std::runtime_error("dashboard: cannot load tls.cert_file / tls.key_file");
+  return server;
+}
+
+// A POST from a page of another origin is refused even though the SameSite=Strict cookie would
+// not be sent with it anyway (defence in depth for older browsers).
+bool CrossOrigin(const httplib::Request& req) {
+  if (req.method != "POST" || !req.has_header("Origin")) return false;
+  const std::string origin = req.get_header_value("Origin");
+  const std::string host = req.get_header_value("Host");
+  return origin != "http://" + host && origin != "https://" + host;
+}
+
+std::string StatusText(int status) {
+  switch (status) {
+    case 400:
+      return "bad request";
+    case 404:
+      return "not found";
+    case 405:
+      return "method not allowed";
+    case 413:
+      return "request too large";
+    default:
+      return "HTTP status " + std::to_string(status);
+  }
+}
+
+std::pair<std::string, int> HostAndPort(const std::string& address) {
+  const auto colon = address.rfind(':');
+  if (colon == std::string::npos)
+    throw std::runtime_error("dashboard.listen_address: expected host:port");
+  return {address.substr(0, colon), std::stoi(address.substr(colon + 1))};
+}
+
+}  // namespace
+
+struct DashboardServer::Parts {
+  Parts(const crater::server::Config& c, JobStore& store, Scheduler& scheduler, EventRelay& relay,
+        const JobLayout& layout)
+      : config(c),
+        sessions(c, std::chrono::seconds(
+                        static_cast<std::int64_t>(c.dashboard().session_hours() * 3600))),
+        live(layout),
+        access(sessions, store, live),
+        streams(relay, layout, StreamOptionsFor(c)),
+        api{access, store, scheduler, streams, layout, c.bed_cache_dir(), c.has_tls()} {}
+  void Configure(httplib::Server& server);
+
+  const crater::server::Config& config;
+  Sessions sessions;
+  LiveStatusBoard live;
+  Access access;
+  EventStreams streams;
+  ApiContext api;
+  std::unique_ptr<StaticPages> pages;
+  std::unique_ptr<httplib::Server> server;
+  std::thread thread;
+};
+
+DashboardServer::DashboardServer(const crater::server::Config& config, JobStore& store,
+                                 Scheduler& scheduler, EventRelay& relay, JobLayout layout)
+    : parts_(std::make_unique<Parts>(config, store, scheduler, relay, layout)) {}
+
+DashboardServer::~DashboardServer() { Shutdown(); }
+
+void DashboardServer::Parts::Configure(httplib::Server& s) {
+  s.set_default_headers({{"Content-Security-Policy", kContentSecurityPolicy},
+                         {"X-Content-Type-Options", "nosniff"},
+                         {"X-Frame-Options", "DENY"},
+                         {"Referrer-Policy", "no-referrer"}});
+  // Each open event stream holds a thread; these many more keep pages and JSON answering.
+  const auto threads = static_cast<std::size_t>(config.dashboard().max_event_streams() + 8);
+  s.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  s.set_pre_routing_handler([](const httplib::Request& req, httplib::Response& res) {
+    if (!CrossOrigin(req)) return httplib::Server::HandlerResponse::Unhandled;
+    res.status = 403;
+    res.set_content(ErrorJson("cross-origin POST refused"), "application/json");
+    return httplib::Server::HandlerResponse::Handled;
+  });
+  s.set_error_handler([](const httplib::Request&, httplib::Response& res) {
+    if (res.body.empty()) res.set_content(ErrorJson(StatusText(res.status)), "application/json");
+  });
+  // A handler's exception fails its request, never the daemon.
+  s.set_exception_handler(
+      [](const httplib::Request&, httplib::Response& res, std::exception_ptr error) {
+        std::string message = "internal error";
+        try {
+          if (error) std::rethrow_exception(error);
+        } catch (const std::exception& e) {
+          message = e.what();
+        }
+        res.status = 500;
+        res.set_content(ErrorJson(message), "application/json");
+      });
+  AddApiRoutes(s, api);
+  AddPageRoutes(s, *pages, access);
+}
+
+int DashboardServer::Start() {
+  Parts& p = *parts_;
+  const auto& d = p.config.dashboard();
+  p.pages = std::make_unique<StaticPages>(d.static_dir(), d.chart_js());
+  p.server = NewServer(p.config);
+  p.Configure(*p.server);
+  const auto [host, port] = HostAndPort(d.listen_address());
+  const int bound = port == 0 ? p.server->bind_to_any_port(host)
+                              : (p.server->bind_to_port(host, port) ? port : -1);
+  if (bound <= 0) throw std::runtime_error("dashboard: cannot listen on " + d.listen_address());
+  p.thread = std::thread([&p] { p.server->listen_after_bind(); });
+  return bound;
+}
+
+void DashboardServer::Shutdown() {
+  parts_->streams.Shutdown();
+  if (parts_->server) parts_->server->stop();
+  if (parts_->thread.joinable()) parts_->thread.join();
+}
+
+}  // namespace craterd::dashboard

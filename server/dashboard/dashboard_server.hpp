@@ -1,0 +1,38 @@
+// The web dashboard: an HTTP (or, with the config's tls, HTTPS) server on its own listen
+// address beside the gRPC one, on cpp-httplib (Debian's libcpp-httplib). It reads the same
+// job store, event logs and bed cache as the gRPC service and changes state only through the
+// scheduler (cancel), so the two front ends cannot disagree.
+#pragma once
+
+#include <memory>
+
+#include "server/craterd_config.pb.h"
+#include "server/event_relay.hpp"
+#include "server/job_layout.hpp"
+#include "server/job_store.hpp"
+#include "server/scheduler.hpp"
+
+namespace craterd::dashboard {
+
+// httplib.h stays out of this header: it pulls in <resolv.h>, whose _res macro breaks Eigen in
+// the daemon's other headers.
+class DashboardServer {
+ public:
+  DashboardServer(const crater::server::Config& config, JobStore& store, Scheduler& scheduler,
+                  EventRelay& relay, JobLayout layout);
+  ~DashboardServer();
+  DashboardServer(const DashboardServer&) = delete;
+  DashboardServer& operator=(const DashboardServer&) = delete;
+
+  // Loads the pages, binds dashboard.listen_address and serves on a thread of its own; returns
+  // the bound port. Throws std::runtime_error when it cannot.
+  int Start();
+  // Ends open event streams and stops serving.
+  void Shutdown();
+
+ private:
+  struct Parts;
+  std::unique_ptr<Parts> parts_;
+};
+
+}  // namespace craterd::dashboard

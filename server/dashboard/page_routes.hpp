@@ -1,0 +1,14 @@
+// The pages: /login (public), / (the job list), /jobs/ID (one job), /beds, and their scripts
+// and styles under /static/NAME. A page without a session redirects to /login; a job page
+// answers 400/403/404 as the API would, so a bad link fails at once.
+#pragma once
+
+#include "server/dashboard/access.hpp"
+#include "server/dashboard/http.hpp"
+#include "server/dashboard/static_pages.hpp"
+
+namespace craterd::dashboard {
+
+void AddPageRoutes(httplib::Server& server, const StaticPages& pages, Access& access);
+
+}  // namespace craterd::dashboard
