@@ -10,6 +10,8 @@ packages=(
   libopenmpi-dev openmpi-bin libhdf5-openmpi-dev hdf5-tools
   libsqlite3-dev libssl-dev openssl
   python3-numpy python3-h5py python3-matplotlib python3-grpcio python3-protobuf
+  libcpp-httplib-dev libjs-chart.js            # the web dashboard (HTTP server, charts)
+  chromium chromium-driver python3-selenium    # its browser test
 )
 
 missing=()

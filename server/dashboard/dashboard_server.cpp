@@ -106,7 +106,7 @@ void DashboardServer::Parts::Configure(httplib::Server& s) {
   s.set_default_headers({{"Content-Security-Policy", kContentSecurityPolicy},
                          {"X-Content-Type-Options", "nosniff"},
                          {"X-Frame-Options", "DENY"},
-                         {"Referrer-Policy", "no-referrer"}});
+                         {"Referrer-Policy", "same-origin"}});
   // Each open event stream holds a thread; these many more keep pages and JSON answering.
   const auto threads = static_cast<std::size_t>(config.dashboard().max_event_streams() + 8);
   s.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };

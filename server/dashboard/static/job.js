@@ -110,8 +110,8 @@ const summaryRows = [
   ["rebound_m", "rebound", 1000, "mm"],
   ["impact_speed_m_s", "V_p, impact speed", 1, "m/s"],
   ["packing_fraction", "φ, packing fraction", 1, ""],
-  ["grains", "grains", 1, ""],
-  ["steps", "impact steps", 1, ""],
+  ["grains", "grains", 0, ""],
+  ["steps", "impact steps", 0, ""],
   ["wall_seconds", "impact wall time", 1, "s"],
   ["stop_reason", "stopped by", null, ""],
 ];
@@ -124,7 +124,9 @@ function showSummary(summary) {
     row.id = `summary-${key}`;
     crater.cell(row, label);
     const value = summary[key];
-    const shown = scale === null ? String(value) : `${(Number(value) * scale).toPrecision(5)} ${unit}`;
+    // scale null: text; 0: a count; else a number shown in the unit.
+    const shown = scale === null ? String(value)
+        : scale === 0 ? Number(value).toLocaleString() : `${(Number(value) * scale).toPrecision(5)} ${unit}`;
     const cell = crater.cell(row, shown, "number");
     cell.dataset.value = String(value);  // the exact number, for comparison with the API
   }
