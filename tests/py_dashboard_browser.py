@@ -154,6 +154,14 @@ def check_http_rules(port, job_id, last_seq, alice, bob):
     check(status == 200 and body[:8] == b"\x89HDF\r\n\x1a\n", "alice downloads result.h5 (an HDF5 file)")
 
 
+def check_beds_page(driver, base, bed_hash, shots):
+    driver.get(base + "/beds")
+    wait_for(driver, "document.querySelectorAll('#beds tbody tr').length > 0", "the prepared beds")
+    check(driver.execute_script("return document.querySelector('#beds tbody td').textContent;") == bed_hash,
+          f"the beds page lists the job's bed {bed_hash}")
+    driver.save_screenshot(str(shots / "beds.png"))
+
+
 def check_other_user_page(driver, base, job_id, shots):
     log_in(driver, base, "bob")
     driver.get(f"{base}/jobs/{job_id}")
@@ -189,6 +197,7 @@ def main(args):
             events = list(job.watch())
             job.refresh()
             check_page_against_api(driver, job, job.result(), events)
+            check_beds_page(driver, base, job.info.bed_hash, shots)
             bob_session = log_in(driver, base, "bob")
             check_http_rules(web_port, job.id, events[-1].seq, alice_session, bob_session)
             check_other_user_page(driver, base, job.id, shots)
