@@ -3,9 +3,11 @@ python3-selenium) against a real craterd running a real tiny impact: log in, see
 list, open its page while it runs, wait until the charts hold points, reload mid-run, and at the
 end check that the page's numbers (delta, D_c, t_c, kinematics points, last seq) equal the gRPC
 API's and that its event stream had no gap and no duplicate, although the daemon ended every
-stream after a few events (the browser resumed each with Last-Event-ID). Then the security
-rules over plain HTTP: no session → 401, another user's job → 403, bad ids → 400/404, no state
-change on GET, cross-origin POST refused, and Last-Event-ID resumption at the byte level.
+stream after a few events (the browser resumed each with Last-Event-ID). The beds page lists
+the job's bed; the security rules over plain HTTP: no session → 401, another user's job → 403,
+bad ids → 400/404, no state change on GET, cross-origin POST refused, Last-Event-ID resumption
+at the byte level; bob's browser gets no page for alice's job; the owner's cancel button
+cancels a second job.
 Screenshots go to <binary dir>/tests/dashboard-screenshots/."""
 import http.client
 import json
@@ -169,6 +171,19 @@ def check_other_user_page(driver, base, job_id, shots):
     driver.save_screenshot(str(shots / "other-user.png"))
 
 
+def check_cancel_button(driver, base, alice, spec, shots):
+    """The owner's cancel button: a POST from the page, and the job ends CANCELLED."""
+    from selenium.webdriver.common.by import By
+    job = alice.submit(spec)
+    log_in(driver, base, "alice")
+    driver.get(f"{base}/jobs/{job.id}")
+    wait_for(driver, "!document.getElementById('cancel').hidden", "the owner's cancel button")
+    driver.find_element(By.ID, "cancel").click()
+    wait_for(driver, "document.body.dataset.state === 'CANCELLED'", "the page to show CANCELLED")
+    driver.save_screenshot(str(shots / "job-cancelled.png"))
+    check(job.wait().state == "CANCELLED", "the cancel button cancelled the job (gRPC GetJob says CANCELLED)")
+
+
 def main(args):
     sys.path.insert(0, str(pathlib.Path(args.source_dir) / "client" / "python"))
     from crater_client import Client
@@ -201,6 +216,7 @@ def main(args):
             bob_session = log_in(driver, base, "bob")
             check_http_rules(web_port, job.id, events[-1].seq, alice_session, bob_session)
             check_other_user_page(driver, base, job.id, shots)
+            check_cancel_button(driver, base, alice, spec, shots)
         finally:
             if driver:
                 driver.quit()
