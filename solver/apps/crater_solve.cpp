@@ -2,7 +2,8 @@
 //   [mpirun -n K] crater-solve --spec SCENE.json --out DIR [--bed BED.h5] [--bed-cache DIR]
 //                              [--events LOG] [--bed-only]
 // Prepares the bed (or loads a saved one), runs the impact, and writes DIR/result.h5 (H5MD),
-// DIR/result.xmf (ParaView) and DIR/summary.json. A bed it prepares is saved as DIR/bed.h5,
+// DIR/result.xmf (ParaView), DIR/summary.json and DIR/crater.json (the crater's height-change
+// map and profile for the web dashboard). A bed it prepares is saved as DIR/bed.h5,
 // or as <bed-cache>/<bed hash>.h5 so that impacts sharing a bed spec reuse it, with a
 // <bed hash>.json beside it describing the bed (crater.v1.BedInfo). --bed-only stops once the
 // bed is prepared (or found in the cache). With --events,
