@@ -26,6 +26,8 @@ endfunction()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_spec.cpp)
   crater_test(test_scene_spec crater_spec)
 endif()
+# projectile.impact_point: reading, admission, the bed hash.
+crater_test(test_impact_point_spec crater_spec crater_model)
 # Model reductions: crater correlations, auto-sizing, the measured catalogue.
 crater_test(test_model_reduction crater_spec crater_model)
 # The job event log.
@@ -60,6 +62,10 @@ foreach(script ${CRATER_PY_TESTS})
   crater_py_test(${name})
 endforeach()
 
+# Studies without a daemon: expansion, admission, the table's statistics.
+crater_test(test_study_plan craterd_core)
+# The scheduler's fair share between owners.
+crater_test(test_fair_share craterd_core)
 # The Slurm backend's parsers, command runner and time limits (no cluster needed).
 crater_test(test_slurm_commands craterd_core)
 

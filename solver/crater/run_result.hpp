@@ -51,6 +51,8 @@ struct HeightMaps {
 struct CraterProfile {
   std::vector<double> radius;        // bin centres, m
   std::vector<double> height_change; // m
+  double centre_x = 0.0;  // the axis the rings are taken about: the projectile's final x, z (m)
+  double centre_z = 0.0;
 };
 
 struct ImpactObservables {
@@ -99,6 +101,8 @@ struct ModelRecord {
   double recommended_bed_depth = 0.0;
   std::string chosen_model;
   bool bed_relaxed_to_model = false;
+  std::string rolling_model;     // contact_law.rolling
+  std::string tangential_model;  // contact_law.tangential
 };
 
 struct ParticleSnapshot {
