@@ -12,6 +12,8 @@ packages=(
   python3-numpy python3-h5py python3-matplotlib python3-grpcio python3-protobuf
   python3-pandas  # the Python client's study tables (crater_client.study)
   python3-tqdm
+  libcpp-httplib-dev libjs-chart.js            # the web dashboard (HTTP server, charts)
+  chromium chromium-driver python3-selenium    # its browser test
 )
 
 missing=()

@@ -103,6 +103,10 @@ void Daemon::Start() {
   builder.experimental().SetInterceptorCreators(ParseFailureInterceptors());
   server_ = builder.BuildAndStart();
   if (!server_ || port_ == 0) throw std::runtime_error("cannot listen on " + config_.listen_address());
+  if (!config_.dashboard().listen_address().empty()) {
+    dashboard_ = std::make_unique<dashboard::DashboardServer>(config_, store_, scheduler_, relay_, layout_);
+    dashboard_port_ = dashboard_->Start();
+  }
   scheduler_.Start();
   study_monitor_.Start();
 }
@@ -110,6 +114,7 @@ void Daemon::Start() {
 void Daemon::Shutdown(std::chrono::milliseconds grace) {
   relay_.Shutdown();  // first, so that open watch streams return instead of holding shutdown up
   study_service_.Shutdown();
+  if (dashboard_) dashboard_->Shutdown();
   if (server_) {
     server_->Shutdown(std::chrono::system_clock::now() + grace);
     server_.reset();
