@@ -150,7 +150,9 @@ class ServiceTest : public ::testing::Test {
   static std::unique_ptr<grpc::ClientContext> As(const char* token) {
     auto context = std::make_unique<grpc::ClientContext>();
     if (token) context->AddMetadata("authorization", std::string("Bearer ") + token);
-    context->set_deadline(std::chrono::system_clock::now() + std::chrono::minutes(3));
+    // A guard against a hung call, not a timing check: a watch follows a whole tiny job (bed and
+    // impact), which took over 3 minutes on a loaded 2-core machine; CTest's 900 s is the limit.
+    context->set_deadline(std::chrono::system_clock::now() + std::chrono::minutes(10));
     return context;
   }
 
