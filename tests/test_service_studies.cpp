@@ -4,18 +4,14 @@
 // whose aggregated rows equal those computed here from the members' own results; a cancelled
 // study stops every member; another user's job is not kept waiting behind a study's members
 // (fair share); bad studies are refused naming the field, and queue nothing.
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 
 #include <cmath>
 #include <set>
 
 #include "crater/v1/study.grpc.pb.h"
+#include "daemon_process.hpp"
 #include "service_test_support.hpp"
-
-extern char** environ;
 
 namespace {
 
@@ -26,53 +22,6 @@ using crater::v1::StudyService;
 bool Ended(crater::v1::JobState s) {
   return s == crater::v1::SUCCEEDED || s == crater::v1::FAILED || s == crater::v1::CANCELLED;
 }
-
-// build/server/craterd --config FILE as a child process, its output in a file.
-class DaemonProcess {
- public:
-  DaemonProcess(const fs::path& config, const fs::path& output) : output_(output) {
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, 1, output.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                     0644);
-    posix_spawn_file_actions_adddup2(&actions, 1, 2);
-    std::string program = (fs::path(CRATER_BINARY_DIR) / "server" / "craterd").string();
-    std::string flag = "--config", file = config.string();
-    char* argv[] = {program.data(), flag.data(), file.data(), nullptr};
-    if (posix_spawn(&pid_, program.c_str(), &actions, nullptr, argv, environ) != 0) pid_ = 0;
-    posix_spawn_file_actions_destroy(&actions);
-  }
-  ~DaemonProcess() { Kill(SIGTERM); }
-  DaemonProcess(const DaemonProcess&) = delete;
-  DaemonProcess& operator=(const DaemonProcess&) = delete;
-
-  int WaitForPort() const {
-    const std::string marker = "craterd: listening on port ";
-    for (int i = 0; i < 600 && pid_ > 0; ++i) {
-      const std::string text = ReadText(output_);
-      if (const auto at = text.find(marker);
-          at != std::string::npos && text.find('\n', at) != std::string::npos) {
-        return std::atoi(text.c_str() + at + marker.size());
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-    return 0;
-  }
-
-  int Kill(int signal) {
-    if (pid_ <= 0) return 0;
-    ::kill(pid_, signal);
-    int status = 0;
-    ::waitpid(pid_, &status, 0);
-    pid_ = 0;
-    return status;
-  }
-
- private:
-  fs::path output_;
-  pid_t pid_ = 0;
-};
 
 class StudyServiceTest : public ServiceTest {
  protected:

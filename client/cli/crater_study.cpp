@@ -9,41 +9,15 @@
 #include <thread>
 
 #include "crater/v1/study.grpc.pb.h"
+#include "session.hpp"
 
 namespace crater_cli {
 namespace {
 
 namespace v1 = crater::v1;
 
-struct StudyCliError {
-  int code;
-  std::string message;
-};
-
-int exit_code_of(grpc::StatusCode code) {
-  switch (code) {
-    case grpc::StatusCode::INVALID_ARGUMENT:
-    case grpc::StatusCode::ALREADY_EXISTS:
-    case grpc::StatusCode::FAILED_PRECONDITION:
-    case grpc::StatusCode::RESOURCE_EXHAUSTED:
-      return 3;
-    case grpc::StatusCode::UNAUTHENTICATED:
-      return 4;
-    case grpc::StatusCode::NOT_FOUND:
-      return 5;
-    case grpc::StatusCode::PERMISSION_DENIED:
-      return 6;
-    case grpc::StatusCode::UNAVAILABLE:
-    case grpc::StatusCode::DEADLINE_EXCEEDED:
-      return 7;
-    default:
-      return 1;
-  }
-}
-
-void check(const grpc::Status& status) {
-  if (!status.ok()) throw StudyCliError{exit_code_of(status.error_code()), status.error_message()};
-}
+// The CLI's error type and status mapping (session.hpp), so both commands exit alike.
+using StudyCliError = CliError;
 
 int exit_code_of(v1::JobState s) { return s == v1::FAILED ? 8 : s == v1::CANCELLED ? 9 : 0; }
 
