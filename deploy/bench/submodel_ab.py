@@ -128,14 +128,14 @@ def paired_rows(args):
     rows = []
     for name in args.variants:
         for label, key, scale in OBSERVABLES:
-            if label == "phi":
+            if label == "phi":  # settled φ: the beds' own (bed.json), a variant's from --settle
                 own = out / f"{name}-own-bed"
                 if name != "default" and not all((own / f"seed{s}" / "summary.json").exists() for s in args.seeds):
                     continue
-                mine = [scale * json.loads((own / f"seed{s}" / "summary.json").read_text())[key]
-                        if name != "default" else scale * runs[(name, f"seed{s}-x{args.points[0]:+g}mm")][key]
-                        for s in args.seeds]
-                ref = [scale * runs[("default", f"seed{s}-x{args.points[0]:+g}mm")][key] for s in args.seeds]
+                ref = [json.loads((out / f"bed-default-seed{s}" / "bed.json").read_text())["packing_fraction"]
+                       for s in args.seeds]
+                mine = ref if name == "default" else [
+                    json.loads((own / f"seed{s}" / "summary.json").read_text())[key] for s in args.seeds]
             else:
                 mine = [scale * runs[(name, r)][key] for r in labels]
                 ref = [scale * runs[("default", r)][key] for r in labels]
