@@ -36,6 +36,8 @@ grpc::Status StreamFileChunks(grpc::ServerContext& context, const fs::path& path
                                                             " is past the end (" +
                                                             std::to_string(size) + " bytes)");
   }
+  // The file is complete and never rewritten once streamed (a finished result or study file),
+  // so hashing first and streaming second see the same bytes.
   const std::string digest = HashOf(path);
   std::ifstream file(path, std::ios::binary);
   file.seekg(static_cast<std::streamoff>(offset));

@@ -1,7 +1,6 @@
 // A finished file streamed as crater.v1.ResultChunk messages: at most 1 MiB each (a quarter of
 // gRPC's message limit), from a byte offset (resume), the last chunk carrying the SHA-256 of
-// the whole file. Used by DownloadStudy; ImpactService's DownloadResult does the same in its
-// own StreamFile.
+// the whole file. Used by DownloadResult and DownloadStudy.
 #pragma once
 
 #include <grpcpp/server_context.h>

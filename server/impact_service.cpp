@@ -9,9 +9,9 @@
 
 #include "crater/spec/event_log.hpp"
 #include "server/bed_catalog.hpp"
+#include "server/file_stream.hpp"
 #include "server/job_id.hpp"
 #include "server/request_validation.hpp"
-#include "server/sha256.hpp"
 
 namespace craterd {
 namespace {
@@ -22,7 +22,6 @@ using crater::v1::Job;
 using grpc::Status;
 using grpc::StatusCode;
 
-constexpr std::size_t kChunkBytes = 1u << 20;  // 1 MiB, a quarter of gRPC's message limit
 // Watchers check for a cancelled call at least this often while the log is quiet.
 constexpr std::chrono::milliseconds kWatchSlice{250};
 
@@ -59,16 +58,6 @@ void WriteFile(const fs::path& path, const std::string& text) {
   std::ofstream file(path, std::ios::binary);
   file << text;
   if (!file) throw std::runtime_error("cannot write " + path.string());
-}
-
-std::string HashFile(const fs::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  Sha256 hash;
-  std::string buffer(kChunkBytes, '\0');
-  while (file.read(buffer.data(), static_cast<std::streamsize>(buffer.size())) || file.gcount() > 0) {
-    hash.Update(std::string_view(buffer.data(), static_cast<std::size_t>(file.gcount())));
-  }
-  return hash.HexDigest();
 }
 
 crater::v1::WatchJobResponse HeartbeatFor(std::uint64_t last_seq, crater::v1::JobState state) {
@@ -360,37 +349,8 @@ Status ImpactServiceImpl::DownloadResult(grpc::ServerContext* context,
     const fs::path path = request->file() == crater::v1::DownloadResultRequest::RESULT_XMF
                               ? layout_.result_xmf(job.id())
                               : layout_.result_h5(job.id());
-    return StreamFile(*context, path, request->offset(), *writer);
+    return StreamFileChunks(*context, path, request->offset(), *writer);
   });
-}
-
-Status ImpactServiceImpl::StreamFile(grpc::ServerContext& context, const fs::path& path, std::uint64_t offset,
-                                     grpc::ServerWriter<crater::v1::ResultChunk>& writer) {
-  std::error_code error;
-  const std::uint64_t size = fs::file_size(path, error);
-  if (error) return Status(StatusCode::DATA_LOSS, path.filename().string() + " is missing");
-  if (offset > size) {
-    return Status(StatusCode::OUT_OF_RANGE, "offset: " + std::to_string(offset) + " is past the end (" +
-                                                std::to_string(size) + " bytes)");
-  }
-  // The result is complete and never rewritten once the job SUCCEEDED, so hashing first and
-  // streaming second see the same bytes.
-  const std::string digest = HashFile(path);
-  std::ifstream file(path, std::ios::binary);
-  file.seekg(static_cast<std::streamoff>(offset));
-  std::string buffer(kChunkBytes, '\0');
-  do {
-    file.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-    const auto n = static_cast<std::uint64_t>(file.gcount());
-    crater::v1::ResultChunk chunk;
-    chunk.set_offset(offset);
-    chunk.set_data(buffer.data(), n);
-    chunk.set_total_size(size);
-    offset += n;
-    if (offset >= size) chunk.set_sha256(digest);
-    if (context.IsCancelled() || !writer.Write(chunk)) return Status(StatusCode::CANCELLED, "download abandoned");
-  } while (offset < size);
-  return Status::OK;
 }
 
 }  // namespace craterd

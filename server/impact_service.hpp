@@ -56,8 +56,6 @@ class ImpactServiceImpl final : public crater::v1::ImpactService::Service {
                          const std::string& request_id, crater::v1::Job* job);
   grpc::Status StreamEvents(grpc::ServerContext& context, const crater::v1::Job& job, std::uint64_t after_seq,
                             grpc::ServerWriter<crater::v1::WatchJobResponse>& writer);
-  grpc::Status StreamFile(grpc::ServerContext& context, const std::filesystem::path& path, std::uint64_t offset,
-                          grpc::ServerWriter<crater::v1::ResultChunk>& writer);
   // last_seq (and a terminal state the scheduler has not settled yet) of a job still being
   // written come from its log, not the store.
   void FillFromLog(crater::v1::Job& job) const;
