@@ -7,8 +7,13 @@ Replicas are impacts at --points (x offsets in mm, projectile.impact_point) on b
 several points on one bed are how error bars are usually made (far cheaper than new beds).
 The beds are settled with the default law; a variant first relaxes the bed with
 its own law for bed.relax_time (crater-solve does this whenever a bed was prepared with another
-law, releasing the rolling springs when their kind differs), then the projectile strikes. With
---settle, every variant also settles its own beds, which measures the settled φ per law.
+law, releasing the rolling springs when their kind differs), then the projectile strikes.
+
+With --settle, every variant (the default included) also settles beds of its own, from which
+the settled φ per law is read (bed.json). These beds need no impact, and φ is a bulk property,
+so they are settled in a narrower container (--settle-diameter, grain counts scaled by the
+area so the bed keeps its height): a quarter of the grains at 60 mm, which makes --settle-seeds
+beds per law affordable. Their φ is paired by seed like the impacts.
 
 Observables: δ, D_c, D_0, t_90, a_y,peak, V_y 2.5 ms after touch, the rebound, and (with
 --settle) φ. For each variant and observable: the mean paired change, its standard error over
@@ -39,11 +44,15 @@ from model_error import solve  # noqa: E402  (one way of running crater-solve fo
 DEFAULT = {"rolling": "epsd2", "tangential": "liggghts"}
 VARIANTS = {
     "default": {},
-    "rolling-epsd": {"rolling": "epsd"},
+    "rolling-epsd": {"rolling": "epsd"},  # Ai et al.'s k_r, incremental, dashpot off (the paper)
+    "rolling-epsd3": {"rolling": "epsd3", "rolling_viscous_damping": 0.3},  # k_s 2.25: epsd + dashpot
     "rolling-angle-spring": {"rolling": "angle_spring"},
     "rolling-none": {"rolling": "none"},
     "tangential-lammps": {"tangential": "lammps"},
     "crater-0.5": {"rolling": "angle_spring", "tangential": "lammps"},  # the law before issue 14
+    # Not a contact law: the time step at 0.25 instead of the scene's 0.09 T_R (issue 17 asks
+    # whether a coarser step is within noise at the scene's speeds).
+    "dt-0.25": {"numerics.rayleigh_fraction": 0.25},
 }
 VELOCITY_PROBE_S = 2.5e-3  # V_y this long after touch (the issue's comparison with another code)
 # (label, how to read it from a run, scale to the printed unit)
@@ -54,16 +63,41 @@ OBSERVABLES = [("delta_mm", "penetration_depth_m", 1e3), ("D_c_mm", "crater_diam
 
 
 def law(name):
-    return dict(DEFAULT, **VARIANTS[name])
+    """The variant's contact_law: the default with the variant's plain (dot-free) keys."""
+    return dict(DEFAULT, **{k: v for k, v in VARIANTS[name].items() if "." not in k})
+
+
+def set_path(spec, dotted, value):
+    *parents, leaf = dotted.split(".")
+    for key in parents:
+        spec = spec.setdefault(key, {})
+    spec[leaf] = value
 
 
 def variant_spec(base, seed, name, point_mm=0.0):
     spec = json.loads(json.dumps(base))
     spec["bed"]["seed"] = seed
     spec["contact_law"] = law(name)
+    for path, value in VARIANTS[name].items():
+        if "." in path:  # a scene field other than the contact law
+            set_path(spec, path, value)
     if point_mm:
         spec["projectile"]["impact_point"] = {"x": point_mm * 1e-3, "z": 0.0}
     return spec
+
+
+def settle_spec(base, seed, name, diameter):
+    """A variant's bed for φ alone: the scene in a container of `diameter`, counts scaled by area."""
+    spec = variant_spec(base, seed, name)
+    area_ratio = (diameter / spec["container"]["diameter"]) ** 2
+    spec["container"]["diameter"] = diameter
+    for bin_ in spec["size_distribution"]:
+        bin_["count"] = max(1, round(int(bin_["count"]) * area_ratio))
+    return spec
+
+
+def settle_bed(out, name, seed):
+    return out / "settle" / f"{name}-seed{seed}"
 
 
 def replicas(args):
@@ -89,13 +123,9 @@ def read_run(run_dir):
 def run_all(args, solver, base):
     out = pathlib.Path(args.out)
     pool = concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs)
-    settle_names = args.variants if args.settle else ["default"]
-    beds = []
-    for name in settle_names:
-        for seed in args.seeds:
-            bed_dir = out / f"bed-{name}-seed{seed}"
-            if not (bed_dir / "bed.h5").exists():
-                beds.append(pool.submit(solve, solver, variant_spec(base, seed, name), bed_dir, None, True))
+    beds = [pool.submit(solve, solver, variant_spec(base, seed, "default"), out / f"bed-default-seed{seed}",
+                        None, True)
+            for seed in args.seeds if not (out / f"bed-default-seed{seed}" / "bed.h5").exists()]
     for f in beds:
         f.result()
     print(f"beds ready in {out}", flush=True)
@@ -107,17 +137,25 @@ def run_all(args, solver, base):
                 continue
             bed = out / f"bed-default-seed{seed}" / "bed.h5"
             tasks[(name, label)] = pool.submit(solve, solver, variant_spec(base, seed, name, point), run_dir, bed)
-    if args.settle:  # each variant on its own beds, for φ
-        for name in args.variants:
-            for seed in args.seeds:
-                own = out / f"{name}-own-bed" / f"seed{seed}"
-                if name != "default" and not (own / "summary.json").exists():
-                    pool.submit(solve, solver, variant_spec(base, seed, name), own,
-                                out / f"bed-{name}-seed{seed}" / "bed.h5")
+    if args.settle:  # each variant settles its own (narrower) beds, for φ
+        for seed in args.settle_seeds:
+            for name in args.variants:
+                bed_dir = settle_bed(out, name, seed)
+                if not (bed_dir / "bed.json").exists():
+                    tasks[(name, f"settle seed{seed}")] = pool.submit(
+                        solve, solver, settle_spec(base, seed, name, args.settle_diameter), bed_dir, None, True)
     for (name, label), f in tasks.items():
         f.result()
         print(f"  {name} {label} done", flush=True)
     pool.shutdown()
+
+
+def settled_phi(out, name, seeds):
+    """φ of the variant's own settle beds, or None while any is missing."""
+    files = [settle_bed(out, name, s) / "bed.json" for s in seeds]
+    if not all(f.exists() for f in files):
+        return None
+    return [json.loads(f.read_text())["packing_fraction"] for f in files]
 
 
 def paired_rows(args):
@@ -128,14 +166,11 @@ def paired_rows(args):
     rows = []
     for name in args.variants:
         for label, key, scale in OBSERVABLES:
-            if label == "phi":  # settled φ: the beds' own (bed.json), a variant's from --settle
-                own = out / f"{name}-own-bed"
-                if name != "default" and not all((own / f"seed{s}" / "summary.json").exists() for s in args.seeds):
+            if label == "phi":  # settled φ: each law's own settle beds (--settle), paired by seed
+                mine = settled_phi(out, name, args.settle_seeds)
+                ref = settled_phi(out, "default", args.settle_seeds)
+                if mine is None or ref is None:
                     continue
-                ref = [json.loads((out / f"bed-default-seed{s}" / "bed.json").read_text())["packing_fraction"]
-                       for s in args.seeds]
-                mine = ref if name == "default" else [
-                    json.loads((own / f"seed{s}" / "summary.json").read_text())[key] for s in args.seeds]
             else:
                 mine = [scale * runs[(name, r)][key] for r in labels]
                 ref = [scale * runs[("default", r)][key] for r in labels]
@@ -181,14 +216,20 @@ def main():
     parser.add_argument("--variants", nargs="+",
                         default=["default", "rolling-angle-spring", "rolling-none", "tangential-lammps"])
     parser.add_argument("--settle", action="store_true", help="also settle beds with every variant (φ)")
+    parser.add_argument("--settle-seeds", type=int, nargs="+", default=[1, 2, 3])
+    parser.add_argument("--settle-diameter", type=float, default=0.06,
+                        help="container diameter of the settle beds in m (counts scaled by area)")
     parser.add_argument("--solver", default=str(root / "build/solver/crater-solve"))
     parser.add_argument("--out", default="out/submodel_ab")
     parser.add_argument("--docs", default=str(root / "docs/model"))
+    parser.add_argument("--drop-height", type=float, help="override the scene's projectile.drop_height (m)")
     parser.add_argument("--report-only", action="store_true", help="tabulate finished runs only")
     args = parser.parse_args()
     if "default" not in args.variants:
         args.variants.insert(0, "default")
     base = json.loads(pathlib.Path(args.scene).read_text())
+    if args.drop_height is not None:
+        base["projectile"]["drop_height"] = args.drop_height
     if not args.report_only:
         run_all(args, pathlib.Path(args.solver), base)
     rows = paired_rows(args)
