@@ -29,6 +29,23 @@ add_library(crater_io STATIC ${CRATER_IO_SOURCES})
 target_link_libraries(crater_io PUBLIC crater_core HDF5::HDF5 MPI::MPI_C)
 target_compile_options(crater_io PRIVATE ${CRATER_WARNINGS})
 
+# The literature's scaling laws (PHYSICS.md, "Correlations from the literature"): one
+# implementation, linked into the model reductions (the auto-sizing) and exported through a C ABI
+# as the shared library crater_scaling, which the Python analysis loads (crater_client.scaling).
+add_library(crater_scaling_laws STATIC crater/model/scaling/lambert_w.cpp
+            crater/model/scaling/impact_scales.cpp crater/model/scaling/crater_size_laws.cpp
+            crater/model/scaling/katsuragi_durian.cpp)
+target_include_directories(crater_scaling_laws PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# PIC to go into the shared library; hidden so that it exports only the C functions.
+set_target_properties(crater_scaling_laws PROPERTIES POSITION_INDEPENDENT_CODE ON
+                      CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_compile_options(crater_scaling_laws PRIVATE ${CRATER_WARNINGS})
+add_library(crater_scaling SHARED crater/model/scaling/scaling_c_api.cpp)
+target_link_libraries(crater_scaling PRIVATE crater_scaling_laws)
+set_target_properties(crater_scaling PROPERTIES CXX_VISIBILITY_PRESET hidden
+                      VISIBILITY_INLINES_HIDDEN ON)
+target_compile_options(crater_scaling PRIVATE ${CRATER_WARNINGS})
+
 # Model reductions applied to a scene before it runs, and the measured catalogue they are chosen
 # from (docs/model/model_catalogue.csv, compiled in so that solver and server agree).
 set(CRATER_MODEL_CATALOGUE ${PROJECT_SOURCE_DIR}/docs/model/model_catalogue.csv)
@@ -38,7 +55,7 @@ configure_file(crater/model/model_catalogue_data.cpp.in
                ${CMAKE_CURRENT_BINARY_DIR}/model_catalogue_data.cpp @ONLY)
 file(GLOB CRATER_MODEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crater/model/*.cpp)
 add_library(crater_model STATIC ${CRATER_MODEL_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/model_catalogue_data.cpp)
-target_link_libraries(crater_model PUBLIC crater_core crater_validation)
+target_link_libraries(crater_model PUBLIC crater_core crater_validation crater_scaling_laws)
 target_compile_options(crater_model PRIVATE ${CRATER_WARNINGS})
 
 # The one adapter between the protobuf spec and the solver's plain types.
@@ -57,3 +74,5 @@ foreach(app crater-solve crater-bench crater-stability-map crater-study-pack)
 endforeach()
 
 install(TARGETS crater-solve crater-bench crater-stability-map crater-study-pack RUNTIME DESTINATION bin)
+# Beside bin/, where crater_client.scaling looks for it (<prefix>/lib).
+install(TARGETS crater_scaling LIBRARY DESTINATION lib)

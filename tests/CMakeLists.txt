@@ -32,6 +32,8 @@ crater_test(test_impact_point_spec crater_spec crater_model)
 crater_test(test_spec_admission crater_spec)
 # Model reductions: crater correlations, auto-sizing, the measured catalogue.
 crater_test(test_model_reduction crater_spec crater_model)
+# The literature's scaling laws against values worked by hand (issue 17).
+crater_test(test_scaling_laws crater_scaling_laws)
 # The job event log.
 crater_test(test_event_log crater_spec)
 # HDF5 results and prepared-bed files.

@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 #include <string>
 
 #include "crater/model/auto_sizing.hpp"
@@ -30,16 +29,6 @@ ImpactCorrelationInput paper_impact(double drop_height) {
   in.drop_height = drop_height;
   in.impact_speed = std::sqrt(2.0 * 9.81 * drop_height);
   return in;
-}
-
-TEST(LambertW, InvertsWExpW) {
-  for (double x : {-1.0 / std::numbers::e + 1e-9, -0.3, -0.1, 0.0, 0.5, 1.0, 10.0, 1e3, 1e6}) {
-    const double w = lambert_w0(x);
-    EXPECT_NEAR(w * std::exp(w), x, 1e-12 * (1.0 + std::abs(x))) << "x = " << x;
-    EXPECT_GE(w, -1.0);
-  }
-  EXPECT_NEAR(lambert_w0(std::numbers::e), 1.0, 1e-14);
-  EXPECT_THROW(lambert_w0(-0.5), std::domain_error);
 }
 
 TEST(CraterCorrelations, ReproducePhysicsWorkedValues) {

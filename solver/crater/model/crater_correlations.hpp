@@ -1,5 +1,7 @@
 // Expected crater size from the literature's correlations (PHYSICS.md, "Correlations"), used to
-// size a container before any grain is simulated. All inputs and outputs in SI units.
+// size a container before any grain is simulated. The laws themselves are in scaling/ (shared
+// with the Python analysis through the crater_scaling library); this only combines them.
+// All inputs and outputs in SI units.
 #pragma once
 
 namespace crater {
@@ -21,9 +23,6 @@ struct ExpectedCrater {
   double total_drop = 0.0;       // H = h + δ_Katsuragi (as PHYSICS.md's worked values)
   double depth() const { return depth_katsuragi > depth_uehara ? depth_katsuragi : depth_uehara; }
 };
-
-// Principal branch of the Lambert function, W(x) e^{W(x)} = x, for x ≥ −1/e.
-double lambert_w0(double x);
 
 ExpectedCrater expected_crater(const ImpactCorrelationInput& in);
 
