@@ -34,7 +34,7 @@ target_compile_options(crater_io PRIVATE ${CRATER_WARNINGS})
 # as the shared library crater_scaling, which the Python analysis loads (crater_client.scaling).
 add_library(crater_scaling_laws STATIC crater/model/scaling/lambert_w.cpp
             crater/model/scaling/impact_scales.cpp crater/model/scaling/crater_size_laws.cpp
-            crater/model/scaling/katsuragi_durian.cpp)
+            crater/model/scaling/katsuragi_durian.cpp crater/model/scaling/expected_crater.cpp)
 target_include_directories(crater_scaling_laws PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # PIC to go into the shared library; hidden so that it exports only the C functions.
 set_target_properties(crater_scaling_laws PROPERTIES POSITION_INDEPENDENT_CODE ON

@@ -1,11 +1,11 @@
 // Container and bed sized from the expected crater, and the warning when a user's container is
-// too small for the impact (issue 6). The correlations are in crater_correlations.hpp.
+// too small for the impact (issue 6). The correlations are in scaling/.
 #pragma once
 
 #include <string>
 #include <vector>
 
-#include "crater/model/crater_correlations.hpp"
+#include "crater/model/scaling/expected_crater.hpp"
 #include "crater/scene_config.hpp"
 
 namespace crater {

@@ -13,7 +13,7 @@ double uehara_group(double projectile_density, double grain_density, double repo
 
 }  // namespace
 
-// The operation order is the auto-sizing's (crater_correlations.cpp before the laws moved here),
+// The operation order is the auto-sizing's (before the laws moved here),
 // so that its container sizes are unchanged to the last bit.
 double uehara_diameter(double projectile_density, double grain_density, double repose_friction,
                        double diameter, double total_drop) {

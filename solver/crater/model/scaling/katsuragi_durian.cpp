@@ -7,7 +7,7 @@
 
 namespace crater::scaling {
 
-// The operation order is the auto-sizing's (crater_correlations.cpp before the laws moved here),
+// The operation order is the auto-sizing's (before the laws moved here),
 // so that its container sizes are unchanged to the last bit.
 KatsuragiConstants katsuragi_constants(double projectile_density, double grain_density,
                                        double repose_friction, double diameter, double gravity) {

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "crater/model/scaling/crater_size_laws.hpp"
+#include "crater/model/scaling/expected_crater.hpp"
 #include "crater/model/scaling/impact_scales.hpp"
 #include "crater/model/scaling/katsuragi_durian.hpp"
 #include "crater/model/scaling/lambert_w.hpp"
@@ -121,6 +122,28 @@ double crater_katsuragi_inertial_acceleration(double d1, double speed) {
 double crater_inertial_acceleration(double acceleration, double depth, double kappa, double mass,
                                     double gravity) {
   return inertial_acceleration(acceleration, depth, kappa, mass, gravity);
+}
+
+int crater_expected_crater(double projectile_diameter, double projectile_density,
+                           double grain_density, double repose_friction, double drop_height,
+                           double impact_speed, double gravity, double* out) {
+  crater::ImpactCorrelationInput in;
+  in.projectile_diameter = projectile_diameter;
+  in.projectile_density = projectile_density;
+  in.grain_density = grain_density;
+  in.repose_friction = repose_friction;
+  in.drop_height = drop_height;
+  in.impact_speed = impact_speed;
+  in.gravity = gravity;
+  try {
+    const crater::ExpectedCrater c = crater::expected_crater(in);
+    const double values[4] = {c.depth_katsuragi, c.depth_uehara, c.diameter_uehara, c.total_drop};
+    for (int i = 0; i < 4; ++i) out[i] = values[i];
+    return 0;
+  } catch (const std::domain_error&) {
+    for (int i = 0; i < 4; ++i) out[i] = std::numeric_limits<double>::quiet_NaN();
+    return -1;
+  }
 }
 
 }  // extern "C"

@@ -62,6 +62,13 @@ CRATER_SCALING_API double crater_katsuragi_inertial_acceleration(double d1, doub
 CRATER_SCALING_API double crater_inertial_acceleration(double acceleration, double depth,
                                                        double kappa, double mass, double gravity);
 
+/* expected_crater.hpp, the auto-sizing's numbers: out[4] = {δ_Katsuragi, δ_Uehara, D_c Uehara,
+ * H = h + δ_Katsuragi}. Returns 0, or -1 (out all NaN) where the laws have no value. */
+CRATER_SCALING_API int crater_expected_crater(double projectile_diameter, double projectile_density,
+                                              double grain_density, double repose_friction,
+                                              double drop_height, double impact_speed,
+                                              double gravity, double* out);
+
 #ifdef __cplusplus
 }
 #endif

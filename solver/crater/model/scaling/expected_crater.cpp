@@ -1,4 +1,4 @@
-#include "crater/model/crater_correlations.hpp"
+#include "crater/model/scaling/expected_crater.hpp"
 
 #include "crater/model/scaling/crater_size_laws.hpp"
 #include "crater/model/scaling/impact_scales.hpp"

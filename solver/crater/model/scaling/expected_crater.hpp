@@ -1,6 +1,6 @@
 // Expected crater size from the literature's correlations (PHYSICS.md, "Correlations"), used to
-// size a container before any grain is simulated. The laws themselves are in scaling/ (shared
-// with the Python analysis through the crater_scaling library); this only combines them.
+// size a container before any grain is simulated (model/auto_sizing.cpp) and, through the C ABI,
+// by the analysis for its reference lines. It only combines the laws of the files beside it.
 // All inputs and outputs in SI units.
 #pragma once
 
