@@ -7,7 +7,7 @@
 #include <string>
 
 #include "crater/model/auto_sizing.hpp"
-#include "crater/model/crater_correlations.hpp"
+#include "crater/model/scaling/expected_crater.hpp"
 #include "crater/model/model_catalogue.hpp"
 #include "crater/scene_validation.hpp"
 #include "crater/spec/spec_adapter.hpp"
