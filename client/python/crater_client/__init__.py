@@ -12,6 +12,10 @@
 
     python3 -m crater_client.plots result.h5 --out plots/   # kinematics, θ slices, crater, movie
 
+crater_client.scaling calls the solver's scaling laws (Uehara, Katsuragi & Durian, Seguin, t_o)
+through its shared library crater_scaling; crater_client.fits fits them with error bars
+(docs/scaling_laws.md).
+
 The gRPC stubs are generated from proto/ at build time (the build writes them to
 crater_client/_generated/); Debian's python3-grpcio, python3-protobuf and python3-numpy are
 all it needs.

@@ -45,7 +45,8 @@ def candidate_paths():
     if solver:
         paths.append(pathlib.Path(solver).resolve().parent.parent / "lib" / LIBRARY_NAME)
     # Source tree: client/python/crater_client/scaling.py -> build/solver/.
-    paths.append(here.parents[2] / "build" / "solver" / LIBRARY_NAME)
+    if [p.name for p in here.parents[:2]] == ["python", "client"]:
+        paths.append(here.parents[2] / "build" / "solver" / LIBRARY_NAME)
     return paths
 
 
