@@ -240,6 +240,23 @@ def _katsuragi_uncertainties(p, cov, mass):
             "kappa": (m * p[1], m * s1), "xi": (m * p[0], m * s0)}
 
 
+def _katsuragi_run_bootstrap(design, target, run_indices, mass, n_boot, seed):
+    """σ of d₁, κ/m_p, κ and ξ over refits on whole runs drawn with replacement."""
+    n_runs = len(run_indices)
+    rng = np.random.default_rng(seed)
+    draws = []
+    for _ in range(n_boot):
+        pick = np.concatenate([run_indices[i] for i in rng.integers(0, n_runs, n_runs)])
+        draws.append(np.linalg.lstsq(design[pick], target[pick], rcond=None)[0])
+    draws = np.array(draws)
+    m = np.nan if mass is None else mass
+    values = {"d1": 1.0 / draws[:, 0], "kappa_per_mass": draws[:, 1], "kappa": m * draws[:, 1],
+              "xi": m * draws[:, 0]}
+    # Resampling n runs loses the same (n − 1)/n of the variance as resampling replicas.
+    factor = np.sqrt(n_runs / (n_runs - 1.0))
+    return {k: float(factor * np.std(v, ddof=1)) for k, v in values.items()}
+
+
 def fit_katsuragi_drag(a_y, depth, speed, mass=None, g=G, runs=None, n_boot=2000, seed=0):
     """Fits Katsuragi & Durian's drag to a projectile's samples: a_y + g = V²/d₁ + (κ/m_p) y, a
     linear least squares in (1/d₁, κ/m_p) with no intercept (the model has none).
@@ -253,27 +270,12 @@ def fit_katsuragi_drag(a_y, depth, speed, mass=None, g=G, runs=None, n_boot=2000
     design = np.column_stack([v * v, y])
     p, cov = _least_squares(design, target)
     fit = _katsuragi_uncertainties(p, cov, mass)
+    run_indices = [np.arange(len(target))] if runs is None else _group_indices(runs, len(target))
     boot = {k: np.nan for k in fit}
-    n_runs = 1
-    if runs is not None:
-        run_indices = _group_indices(runs, len(target))
-        n_runs = len(run_indices)
-        if n_runs >= 2:
-            rng = np.random.default_rng(seed)
-            draws = []
-            for _ in range(n_boot):
-                pick = np.concatenate([run_indices[i] for i in rng.integers(0, n_runs, n_runs)])
-                q, _, _, _ = np.linalg.lstsq(design[pick], target[pick], rcond=None)
-                draws.append(q)
-            draws = np.array(draws)
-            values = {"d1": 1.0 / draws[:, 0], "kappa_per_mass": draws[:, 1],
-                      "kappa": (np.nan if mass is None else mass) * draws[:, 1],
-                      "xi": (np.nan if mass is None else mass) * draws[:, 0]}
-            # Resampling n runs loses the same (n − 1)/n of the variance as resampling replicas.
-            factor = np.sqrt(n_runs / (n_runs - 1.0))
-            boot = {k: float(factor * np.std(vals, ddof=1)) for k, vals in values.items()}
+    if len(run_indices) >= 2:
+        boot = _katsuragi_run_bootstrap(design, target, run_indices, mass, n_boot, seed)
     return KatsuragiFit(
         **{k: float(fit[k][0]) for k in fit},
         **{k + "_sigma_cov": float(fit[k][1]) for k in fit},
         **{k + "_sigma_boot": boot[k] for k in fit},
-        n_samples=len(target), n_runs=n_runs)
+        n_samples=len(target), n_runs=len(run_indices))
