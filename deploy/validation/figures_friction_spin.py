@@ -1,0 +1,114 @@
+"""The paper's results 7 and 8: the four friction cases, and the projectile's spin."""
+import math
+import re
+
+import h5py
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+
+from crater_client import fits
+from validation_data import GRAVITY, HEIGHT, first_replica, point_stats, read_series
+
+FRICTION = "friction"  # the case axis of deploy/studies/validation_friction.json
+SPIN = "spin"          # the case axis of deploy/studies/validation_spin.json
+ALL_ON, ALL_OFF = "mu != 0 (all on)", "mu = 0 (all off, rolling too)"
+OBSERVABLES = ["penetration_depth_m", "crater_diameter_m", "stopping_time_s", "rebound_m", "H_m"]
+
+
+def ratio(stats_off, stats_on, name):
+    """mean_off / mean_on and its standard error (first-order propagation of both se)."""
+    a, b = stats_off[f"{name}_mean"], stats_on[f"{name}_mean"]
+    se = abs(a / b) * math.hypot(stats_off[f"{name}_se"] / a, stats_on[f"{name}_se"] / b)
+    return a / b, se
+
+
+def friction_cases(collected, runs, out):
+    """Result 7: δ and D_c against h per case, D_c ∝ H^b without friction, a_y(t) with and
+    without friction at h = 0.1 m. Returns (ratios per h, fit of b for μ = 0, rebound at μ = 0)."""
+    stats = point_stats(runs, [HEIGHT, FRICTION], OBSERVABLES)
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
+    for case, group in stats.groupby(FRICTION, sort=False):
+        for ax, name in zip(axes[:2], ("penetration_depth_m", "crater_diameter_m")):
+            ax.errorbar(group[HEIGHT], 1e3 * group[f"{name}_mean"], yerr=1e3 * group[f"{name}_se"], marker="o",
+                        ms=4, capsize=3, lw=1, label=case)
+    axes[0].set(xscale="log", xlabel="h (m)", ylabel="δ (mm)")
+    axes[1].set(xscale="log", xlabel="h (m)", ylabel="$D_c$ (mm)")
+    for case in (ALL_ON, ALL_OFF):
+        row = first_replica(runs[(runs[FRICTION] == case) & (runs[HEIGHT] == 0.1)])
+        path = collected.result(row["job_id"].iloc[0]) if len(row) else None
+        if path is not None:
+            s = read_series(path)
+            axes[2].plot(1e3 * s.t, s.a / GRAVITY, lw=0.7, label=case)
+    axes[2].set(xlabel="t (ms)", ylabel="$a_y/g$ (h = 0.1 m)")
+    for ax in axes:
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out / "friction_cases.png", dpi=130)
+    plt.close(fig)
+    ratios = {}
+    for h, group in stats.groupby(HEIGHT):
+        on, off = group[group[FRICTION] == ALL_ON], group[group[FRICTION] == ALL_OFF]
+        if len(on) and len(off):
+            ratios[h] = {name: ratio(off.iloc[0], on.iloc[0], name)
+                         for name in ("penetration_depth_m", "crater_diameter_m", "stopping_time_s")}
+    off = runs[runs[FRICTION] == ALL_OFF]
+    fit = fits.fit_power_law(off["H_m"], off["crater_diameter_m"], groups=off[HEIGHT]) \
+        if off[HEIGHT].nunique() > 1 else None
+    rebound = (off["rebound_m"].mean(), off["rebound_m"].std(ddof=1) / math.sqrt(len(off))) if len(off) > 1 else None
+    return ratios, fit, rebound
+
+
+def spin_table(spin_runs, no_spin_runs):
+    """The spin study's runs with K_w/K_v and the spin axis parsed from the case labels, and the
+    height study's h = 0.1 m loosest-bed runs as K_w/K_v = 0."""
+    parsed = spin_runs[SPIN].str.extract(r"K_w/K_v = ([\d.]+) about (\w)")
+    runs = spin_runs.assign(ratio=parsed[0].astype(float), axis=parsed[1])
+    zero = no_spin_runs.assign(ratio=0.0, axis="y")
+    return pd.concat([zero, runs], ignore_index=True)
+
+
+def revolution_y_degrees(collected, job_id):
+    path = collected.result(job_id)
+    return math.degrees(read_series(path).spin_angle[1]) if path is not None else math.nan
+
+
+def spin(collected, runs, out):
+    """Result 8: D_c, δ, α_y and the rebound against K_w/K_v (about y); δ about x, y, z at
+    K_w/K_v = 1. Returns the point statistics."""
+    runs = runs.assign(alpha_y_deg=[revolution_y_degrees(collected, j) for j in runs["job_id"]])
+    about_y = point_stats(runs[runs["axis"] == "y"], ["ratio"], OBSERVABLES + ["alpha_y_deg"])
+    fig, axes = plt.subplots(1, 4, figsize=(18, 4))
+    panels = [("crater_diameter_m", 1e3, "$D_c$ (mm)"), ("penetration_depth_m", 1e3, "δ (mm)"),
+              ("alpha_y_deg", 1.0, r"$\alpha_y$ (°)"), ("rebound_m", 1e3, r"$Δy_{rebound}$ (mm)")]
+    for ax, (name, scale, label) in zip(axes, panels):
+        ax.errorbar(100 * about_y["ratio"], scale * about_y[f"{name}_mean"], yerr=scale * about_y[f"{name}_se"],
+                    marker="o", ms=4, capsize=3, lw=1)
+        ax.set(xlabel=r"$K_\omega/K_v$ (%), spin about y", ylabel=label)
+    fig.tight_layout()
+    fig.savefig(out / "spin.png", dpi=130)
+    plt.close(fig)
+    by_axis = point_stats(runs[runs["ratio"] == 1.0], ["axis"], OBSERVABLES)
+    return about_y, by_axis
+
+
+def crater_top_views(collected, runs, out):
+    """Top views of the final surface (bed height map) for spin about x, y and z at K_w/K_v = 1."""
+    picks = [first_replica(runs[(runs["ratio"] == 1.0) & (runs["axis"] == a)]) for a in ("x", "y", "z")]
+    picks = [(a, p["job_id"].iloc[0]) for a, p in zip("xyz", picks) if len(p)]
+    if not picks:
+        return
+    fig, axes = plt.subplots(1, len(picks), figsize=(4.5 * len(picks), 4), squeeze=False)
+    for ax, (axis, job_id) in zip(axes[0], picks):
+        path = collected.result(job_id)
+        if path is None:
+            continue
+        with h5py.File(path, "r") as f:
+            g = f["observables/height_map"]
+            change = 1e3 * (g["final"][:] - g["initial"][:])
+        image = ax.imshow(change, origin="lower", cmap="RdBu_r", vmin=-np.abs(change).max(), vmax=np.abs(change).max())
+        ax.set_title(f"spin about {axis}, $K_\\omega/K_v$ = 1")
+        fig.colorbar(image, ax=ax, label="surface height change (mm)")
+    fig.tight_layout()
+    fig.savefig(out / "crater_top_views.png", dpi=130)
+    plt.close(fig)

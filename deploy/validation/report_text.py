@@ -1,0 +1,114 @@
+"""docs/validation.md as it is assembled: the summary table of the paper's results 1-8 at the
+top, then one section per result with its figure, then the tables (CSV) it quotes."""
+import dataclasses
+import math
+import pathlib
+
+RESULTS = {  # PHYSICS.md, "Results the paper reports"
+    1: "D_c ∝ H^{1/4}, independent of φ",
+    2: "δ grows with H, depends on φ; δ φ^{9/2} collapses",
+    3: "a_y: peak after impact growing with V_p² and φ",
+    4: "a_y,inertial against V² agrees with Katsuragi",
+    5: "t_c nearly independent of V_p, close to t_o",
+    6: "de-fluidised region below the projectile first; Δy_rebound grows with H",
+    7: "frictionless grains: D_c ~1.5×, δ ~4×, t_c ~4×, no rebound",
+    8: "spin: δ +40 %, D_c +20 % at K_ω/K_v = 2; rebound suppressed",
+}
+
+HOW = """## How the figures were made
+`deploy/validation/reproduce.sh` (see the README) submits the four study files
+`deploy/studies/validation_*.json` to a local craterd, waits, collects every finished member's
+summary and result file (`deploy/validation/run_studies.py`) and writes this page
+(`deploy/validation/report.py`). The study files are written by
+`deploy/validation/make_studies.py` from the scaled scenes `deploy/scenes/paper_k3.json` (the
+figures) and `paper_k4.json` (the scale check): the paper's Table I sizes and counts scaled by
+k (d × k, counts / k³), its 125 mm container and bed height, sand 1e8 Pa and a 2e10 Pa steel
+projectile as the paper, D_p = 15 mm. Every point has 4 replicas (beds of seeds 1 and 2, each
+struck on the axis and 6 mm off it), so error bars (standard errors of the mean over
+replicas) include the bed-to-bed spread. φ is set as in the paper by the friction while
+settling (bed.settling_friction 0.52, 0.2, 0.02). Fit uncertainties are bootstrap standard
+deviations over replicas (resampled within each point) unless said otherwise; the scaling
+laws and fits are `crater_client.scaling` (docs/scaling_laws.md).
+"""
+
+
+def fmt(value, digits=3):
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return "—"
+    return f"{value:.{digits}g}"
+
+
+def pm(value, error, digits=2):
+    """"v ± e" with the error to `digits` significant figures and the value to the same place."""
+    if error is None or math.isnan(error) or error <= 1e-6 * abs(value):
+        return fmt(value, 4)
+    place = max(0, digits - 1 - int(math.floor(math.log10(abs(error)))))
+    return f"{value:.{place}f} ± {error:.{place}f}"
+
+
+def verdict_ratio(measured, error, paper, tolerance):
+    """reproduced when the measured factor is within `tolerance` (relative, the paper's "~")
+    of the paper's, allowing 2 standard errors; partly when it is on the same side of 1."""
+    if math.isnan(measured):
+        return "pending"
+    if abs(measured - paper) <= tolerance * paper + 2 * error:
+        return "reproduced"
+    return "partly" if (measured - 1) * (paper - 1) > 0 else "not"
+
+
+def worst(verdicts):
+    order = ["not", "partly", "pending", "reproduced"]
+    return min(verdicts, key=order.index) if verdicts else "pending"
+
+
+@dataclasses.dataclass
+class Report:
+    docs: pathlib.Path
+    rows: dict = dataclasses.field(default_factory=dict)
+    parts: list = dataclasses.field(default_factory=list)
+    notes: list = dataclasses.field(default_factory=list)
+
+    def __post_init__(self):
+        self.figures = self.docs / "validation"
+        self.figures.mkdir(parents=True, exist_ok=True)
+        self.path = self.docs / "validation.md"
+
+    def row(self, number, result, paper, crater, verdict):
+        self.rows[number] = (result, paper, crater, verdict)
+
+    def section(self, title, figure, text):
+        lines = [f"## {title}"] if title else []
+        if figure and (self.figures / figure).exists():
+            lines.append(f"![{figure}](validation/{figure})")
+        if text:
+            lines.append(text)
+        self.parts.append("\n\n".join(lines))
+
+    def table(self, name, frame):
+        frame.to_csv(self.figures / f"{name}.csv", index=False)
+        self.parts.append(f"Table: [`validation/{name}.csv`](validation/{name}.csv)")
+
+    def note(self, text):
+        self.notes.append(text)
+
+    def progress(self, members):
+        lines = []
+        for stem, table in members.items():
+            if len(table):
+                done = int((table["state"] == "SUCCEEDED").sum())
+                lines.append(f"{stem}: {done} of {len(table)} members finished")
+            else:
+                lines.append(f"{stem}: not submitted yet")
+        self.notes.append("Progress: " + "; ".join(lines) + ".")
+
+    def summary_table(self):
+        lines = ["| # | result (paper) | paper | crater | verdict |", "|---|---|---|---|---|"]
+        for number, text in RESULTS.items():
+            result, paper, crater, verdict = self.rows.get(number, (text, "", "pending", "pending"))
+            lines.append(f"| {number} | {result} | {paper} | {crater} | {verdict} |")
+        return "\n".join(lines)
+
+    def write(self):
+        text = ["# Validation: the paper's study reproduced (Carvalho, Lima & Franklin, PRE 107, 044901)",
+                "\n\n".join(self.notes), self.summary_table(), HOW] + self.parts
+        self.path.write_text("\n\n".join(text) + "\n")

@@ -1,0 +1,114 @@
+#!/usr/bin/python3
+"""Runs the reproduction's studies through craterd and collects what the report reads
+(deploy/validation/reproduce.sh calls it; see there for the whole procedure).
+
+- Each study file is submitted with request id <file stem>-<sha256 of the file>: a rerun finds
+  the study already submitted (also after a daemon restart) instead of queueing it twice, and
+  an edited file is a new study.
+- A member that FAILED (a solver killed when the machine stopped, for one) is run again as a
+  single job with request id <its job id>-retry<k>, at most --retries times; its result stands
+  in for the member's.
+- Collected into --collect: <stem>_runs.csv (one row per member: axes, seed, impact point, job,
+  state, every RunSummary number) and results/<job id>.h5 of every finished run (the time series
+  the figures need), each fetched once.
+
+usage: run_studies.py --server HOST:PORT --token T --collect DIR [--no-wait] STUDY.json ...
+"""
+import argparse
+import hashlib
+import json
+import pathlib
+import sys
+import time
+
+from crater_client import Client, CraterError
+
+POLL_S = 30.0
+
+
+def request_id(path):
+    return f"{path.stem}-{hashlib.sha256(path.read_bytes()).hexdigest()[:16]}"
+
+
+def submit(client, path):
+    definition = json.loads(path.read_text())
+    return client.submit_study(definition["base"], axes=definition.get("axes", []),
+                               replicas=definition.get("replicas"), name=definition.get("name", ""),
+                               request_id=request_id(path))
+
+
+def retry_of(client, member, retries):
+    """The retry job standing in for a FAILED member: the first of its retries that did not fail
+    (submitting it if new: a submit with a known request id returns that job), else the last."""
+    job = None
+    spec = client.job(member.job_id).info.spec_json
+    for k in range(1, retries + 1):
+        job = client.submit(spec, request_id=f"{member.job_id}-retry{k}")
+        if job.state != "FAILED":
+            break
+    return job
+
+
+def member_rows(client, study, retries):
+    """(rows, all ended?) of one study: the table's runs, a FAILED member replaced by its retry."""
+    table = study.table()
+    members = {m.index: m for m in study.refresh().info.members}
+    ended = True
+    for i, row in table.iterrows():
+        member = members[int(row["member"])]
+        if row["state"] in ("QUEUED", "RUNNING"):
+            ended = False
+        if row["state"] != "FAILED" or retries == 0:
+            continue
+        job = retry_of(client, member, retries)
+        table.loc[i, "retry_job_id"] = job.id
+        if job.state in ("QUEUED", "RUNNING"):
+            ended = False
+        elif job.state == "SUCCEEDED":
+            summary = job.summary()
+            for name in table.columns:
+                if hasattr(summary, name):
+                    table.loc[i, name] = getattr(summary, name)
+            table.loc[i, ["job_id", "state"]] = [job.id, "SUCCEEDED"]
+    return table, ended
+
+
+def fetch_results(client, table, results):
+    results.mkdir(parents=True, exist_ok=True)
+    for job_id in table.loc[table["state"] == "SUCCEEDED", "job_id"]:
+        target = results / f"{job_id}.h5"
+        if not target.exists():
+            client.job(job_id).fetch(target)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--server", required=True)
+    parser.add_argument("--token", required=True)
+    parser.add_argument("--collect", required=True, type=pathlib.Path)
+    parser.add_argument("--retries", type=int, default=2)
+    parser.add_argument("--no-wait", action="store_true", help="collect what has finished and return")
+    parser.add_argument("studies", nargs="+", type=pathlib.Path)
+    args = parser.parse_args()
+    client = Client(args.server, token=args.token, timeout=600)
+    try:
+        studies = {path.stem: submit(client, path) for path in args.studies}
+    except CraterError as e:
+        sys.exit(f"run_studies: a study was refused: {e}")
+    args.collect.mkdir(parents=True, exist_ok=True)
+    while True:
+        all_ended = True
+        for stem, study in studies.items():
+            table, ended = member_rows(client, study, args.retries)
+            all_ended = all_ended and ended
+            table.to_csv(args.collect / f"{stem}_runs.csv", index=False)
+            fetch_results(client, table, args.collect / "results")
+            done = int((table["state"] == "SUCCEEDED").sum())
+            print(f"{stem}: {done}/{len(table)} members done ({study.id})", flush=True)
+        if all_ended or args.no_wait:
+            return
+        time.sleep(POLL_S)
+
+
+if __name__ == "__main__":
+    main()
