@@ -239,6 +239,12 @@ const BadSpec kBadSpecs[] = {
      "numerics.time_step"},
     {"DenseInsertionCloud", Spec().set("bed", R"({"insertion_packing_fraction": 0.6})").json(),
      "bed.insertion_packing_fraction"},
+    {"NegativeInsertionDiameter", Spec().set("bed", R"({"insertion_diameter": -0.01})").json(),
+     "bed.insertion_diameter"},
+    {"InsertionWiderThanContainer", Spec().set("bed", R"({"insertion_diameter": 0.2})").json(),
+     "bed.insertion_diameter"},
+    {"InsertionNarrowerThanAGrain", Spec().set("bed", R"({"insertion_diameter": 0.0015})").json(),
+     "bed.insertion_diameter"},
     {"SettleEnergyRatioOne", Spec().set("bed", R"({"settle_energy_ratio": 1})").json(),
      "bed.settle_energy_ratio"},
     {"ZeroInterval", Spec().set("outputs", R"({"field_interval": 0})").json(),
@@ -303,6 +309,29 @@ TEST(SceneSpec, ContainerTooShortNamesTheNeededHeight) {
                           .json());
   EXPECT_NE(message.find("container.height: must be >= 0.00177778 m"), std::string::npos)
       << message;
+}
+
+// The largest grain of Spec() is 2 mm and its container 125 mm wide.
+TEST(SceneSpec, InsertionDiameterMessageNamesTheRange) {
+  EXPECT_EQ(refusal_message(Spec().set("bed", R"({"insertion_diameter": 0.001})").json()),
+            "bed.insertion_diameter: must be in [0.002, 0.125] m (0: the container's; else from "
+            "the largest grain diameter to container.diameter), got 0.001");
+  EXPECT_EQ(scene_from_json(Spec().set("bed", R"({"insertion_diameter": 0.03})").json())
+                .bed.insertion_diameter,
+            0.03);
+  EXPECT_EQ(scene_from_json(Spec().json()).bed.insertion_diameter, 0.0);
+}
+
+// A narrow column needs a taller cloud: 1000 grains of 2 mm at 0.3 in a 20 mm column need
+// 4.19e-6 m³ / 0.3 / (π 0.01²) = 44.4 mm.
+TEST(SceneSpec, NarrowInsertionColumnNeedsATallerContainer) {
+  const std::string message =
+      refusal_message(Spec()
+                          .set("size_distribution", R"([{"diameter": 0.002, "count": 1000}])")
+                          .set("container", R"({"diameter": 0.1, "height": 0.04})")
+                          .set("bed", R"({"insertion_diameter": 0.02})")
+                          .json());
+  EXPECT_NE(message.find("container.height: must be >= 0.0444444 m"), std::string::npos) << message;
 }
 
 TEST(SceneSpec, LoadSceneFileNamesUnreadablePath) {
@@ -373,6 +402,18 @@ TEST(SceneSpec, BedHashChangesWithTheBed) {
   const SceneConfig c = scene_from_json(Spec().set("bed", R"({"settling_friction": 0.1})").json());
   EXPECT_NE(bed_spec_hash(a), bed_spec_hash(b));
   EXPECT_NE(bed_spec_hash(a), bed_spec_hash(c));
+}
+
+// A pour is another bed; beds prepared before the field existed keep their hash (the key
+// leaves the field out at 0, the container's column).
+TEST(SceneSpec, BedHashChangesWithTheInsertionColumnOnly) {
+  const SceneConfig a = scene_from_json(Spec().json());
+  const SceneConfig b =
+      scene_from_json(Spec().set("bed", R"({"insertion_diameter": 0.03})").json());
+  const SceneConfig c = scene_from_json(Spec().set("bed", R"({"insertion_diameter": 0})").json());
+  EXPECT_NE(bed_spec_hash(a), bed_spec_hash(b));
+  EXPECT_EQ(bed_spec_hash(a), bed_spec_hash(c));
+  EXPECT_EQ(bed_spec_key(a).find("insertion_diameter"), std::string::npos) << bed_spec_key(a);
 }
 
 // A bed settled with one contact law is another bed than one settled with another.

@@ -61,7 +61,7 @@ double insertion_height(const SceneConfig& s) {
   for (const auto& c : s.size_distribution) {
     solid += static_cast<double>(c.count) * M_PI * c.diameter * c.diameter * c.diameter / 6.0;
   }
-  const double usable_radius = 0.5 * s.container.diameter - 0.5 * largest_diameter(s);
+  const double usable_radius = 0.5 * insertion_column_diameter(s) - 0.5 * largest_diameter(s);
   return solid / (s.bed.insertion_packing_fraction * M_PI * usable_radius * usable_radius);
 }
 
@@ -70,7 +70,8 @@ Particles insert_random_grains(const SceneConfig& s) {
   std::sort(classes.begin(), classes.end(),
             [](const SizeClass& a, const SizeClass& b) { return a.diameter > b.diameter; });
   const double d_max = largest_diameter(s);
-  const double radius = 0.5 * s.container.diameter;
+  // The central column (bed.insertion_diameter), the whole container by default.
+  const double radius = 0.5 * insertion_column_diameter(s);
   double height = insertion_height(s) + d_max;
   std::mt19937_64 rng(s.bed.seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);

@@ -51,6 +51,8 @@ struct BedPreparation {
   // Grain moduli × this while pouring, settling and trimming (a √(1/s) longer step); the bed is
   // then relaxed at the true moduli. 1: settle at the true moduli.
   double settling_stiffness_scale = 1.0;
+  // Diameter of the central insertion column (m); 0: the container's (a pour when narrower).
+  double insertion_diameter = 0.0;
 };
 
 struct Projectile {
@@ -151,6 +153,12 @@ inline double total_grain_volume(const SceneConfig& s) {
     v += static_cast<double>(c.count) * std::numbers::pi * std::pow(c.diameter, 3) / 6.0;
   }
   return v;
+}
+
+// Diameter of the column the random cloud is inserted in: bed.insertion_diameter, or the
+// container's when it is 0.
+inline double insertion_column_diameter(const SceneConfig& s) {
+  return s.bed.insertion_diameter > 0.0 ? s.bed.insertion_diameter : s.container.diameter;
 }
 
 }  // namespace crater

@@ -140,18 +140,29 @@ void validate_bed(const BedPreparation& bed) {
   }
 }
 
+// A narrower insertion column pours a pile; it must still hold the largest grain.
+void validate_insertion_column(const SceneConfig& config) {
+  const double d = config.bed.insertion_diameter;
+  if (d == 0.0) return;
+  double largest = 0.0;
+  for (const SizeClass& c : config.size_distribution) largest = std::max(largest, c.diameter);
+  check("bed.insertion_diameter", d, Interval::closed(largest, config.container.diameter), "m",
+        "0: the container's; else from the largest grain diameter to container.diameter");
+}
+
 // The random insertion cloud (grain volume / insertion_packing_fraction) must fit below the
 // container's rim, else the bed cannot even be built.
 void validate_fit(const SceneConfig& config) {
   const double grain_volume = total_grain_volume(config);
-  const double area = std::numbers::pi * config.container.diameter * config.container.diameter / 4;
+  const double column = insertion_column_diameter(config);
+  const double area = std::numbers::pi * column * column / 4;
   const double needed = grain_volume / config.bed.insertion_packing_fraction / area;
   if (config.container.height >= needed) return;
   fail("container.height",
        "must be >= " + format_bound(needed) + " m to hold the insertion cloud (grain volume " +
            format_bound(grain_volume) + " m^3 / bed.insertion_packing_fraction " +
            format_spec_number(config.bed.insertion_packing_fraction) +
-           " over the container's cross-section), got " +
+           " over the insertion column's cross-section), got " +
            format_spec_number(config.container.height));
 }
 
@@ -275,6 +286,7 @@ void validate_scene(const SceneConfig& config) {
   validate_container(config.container);
   validate_size_distribution(config);
   validate_bed(config.bed);
+  validate_insertion_column(config);
   validate_fit(config);
   validate_model(config.model);
   validate_numerics(config);

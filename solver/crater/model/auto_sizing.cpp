@@ -72,7 +72,7 @@ void apply_sizing(SceneConfig& scene, const SizingAdvice& advice) {
   scene.container.diameter = advice.container_diameter;
   // The insertion cloud must still fit below the wall's top (5 % spare).
   const double cloud = total_grain_volume(scene) / scene.bed.insertion_packing_fraction /
-                       cross_section(scene.container.diameter);
+                       cross_section(insertion_column_diameter(scene));
   scene.container.height = std::max(scene.container.height, 1.05 * cloud);
 }
 

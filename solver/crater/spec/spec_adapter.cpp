@@ -211,6 +211,7 @@ void read_bed(const v1::BedPreparation& in, BedPreparation& out) {
   take(in.has_trim(), in.trim(), out.trim);
   take(in.has_target_packing_fraction(), in.target_packing_fraction(), out.target_packing_fraction);
   take(in.has_settling_stiffness_scale(), in.settling_stiffness_scale(), out.settling_stiffness_scale);
+  take(in.has_insertion_diameter(), in.insertion_diameter(), out.insertion_diameter);
 }
 
 void read_projectile(const v1::Projectile& in, Projectile& out) {
@@ -336,6 +337,9 @@ void write_bed(const BedPreparation& in, v1::BedPreparation& out) {
   out.set_trim(in.trim);
   out.set_target_packing_fraction(in.target_packing_fraction);
   out.set_settling_stiffness_scale(in.settling_stiffness_scale);
+  // Only when set: 0 is no default that could change (it means the container's column), and
+  // leaving it out keeps the hashes of every bed prepared before the field existed.
+  if (in.insertion_diameter > 0.0) out.set_insertion_diameter(in.insertion_diameter);
 }
 
 v1::SceneSpec bed_spec(const SceneConfig& config) {
