@@ -88,10 +88,10 @@ def figure(rows, path):
                         label=f"seed {r['seed']}: μ = {r['mu']:.3f} ({r['angle_deg']:.1f}°)")
         lo, hi = r["window"]
         x = np.array([lo, hi])
-        ax.plot(1e3 * x, 1e3 * (r["intercept"] - r["mu"] * x), "--", lw=2, color=line.get_color())
+        ax.plot(1e3 * x, 1e3 * (r["intercept"] - r["mu"] * x), "k--", lw=1.2)
     ax.set_xlabel("distance from the axis ρ (mm)")
     ax.set_ylabel("surface height above the floor (mm)")
-    ax.set_title("poured piles (repose.json): mean column top per bin; dashed: flank fits")
+    ax.set_title("poured piles (repose.json): mean column top per bin; black dashed: flank fits")
     ax.set_xlim(left=0)
     ax.set_ylim(bottom=0)
     ax.legend(fontsize=7)
