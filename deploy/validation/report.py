@@ -35,7 +35,7 @@ def repose_friction(docs):
     if path.exists():
         import pandas as pd
         table = pd.read_csv(path)
-        return float(table["mu_rep"].mean()), f"the engine's angle of repose ({len(table)} piles)"
+        return float(table["mu"].mean()), f"the engine's angle of repose ({len(table)} piles, docs/validation/angle_of_repose.md)"
     return PAPER_MU_REP, "the paper's Katsuragi constants (the engine's angle of repose not measured yet)"
 
 
