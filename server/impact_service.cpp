@@ -11,6 +11,7 @@
 #include "server/bed_catalog.hpp"
 #include "server/file_stream.hpp"
 #include "server/job_id.hpp"
+#include "server/job_state.hpp"
 #include "server/request_validation.hpp"
 
 namespace craterd {
@@ -24,10 +25,6 @@ using grpc::StatusCode;
 
 // Watchers check for a cancelled call at least this often while the log is quiet.
 constexpr std::chrono::milliseconds kWatchSlice{250};
-
-bool Ended(crater::v1::JobState s) {
-  return s == crater::v1::SUCCEEDED || s == crater::v1::FAILED || s == crater::v1::CANCELLED;
-}
 
 // Turns any exception of the layers below into INTERNAL, so a store or file error fails the
 // call, not the daemon.

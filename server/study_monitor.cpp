@@ -8,6 +8,7 @@
 
 #include "crater/spec/event_log.hpp"
 #include "server/job_id.hpp"
+#include "server/job_state.hpp"
 #include "server/study_pack.hpp"
 #include "server/study_table.hpp"
 
@@ -16,10 +17,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using crater::v1::JobState;
-
-bool Ended(JobState s) {
-  return s == crater::v1::SUCCEEDED || s == crater::v1::FAILED || s == crater::v1::CANCELLED;
-}
 
 std::optional<crater::v1::RunSummary> ReadRunSummary(const fs::path& path) {
   std::ifstream file(path);

@@ -5,6 +5,7 @@
 
 #include <chrono>
 
+#include "server/job_state.hpp"
 #include "server/job_store.hpp"  // StoreError
 
 namespace craterd {
@@ -42,10 +43,6 @@ CREATE TABLE IF NOT EXISTS study_events (
   PRIMARY KEY (study_id, seq)
 );
 )sql";
-
-bool Ended(crater::v1::JobState s) {
-  return s == crater::v1::SUCCEEDED || s == crater::v1::FAILED || s == crater::v1::CANCELLED;
-}
 
 class Statement {
  public:

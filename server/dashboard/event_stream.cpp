@@ -5,6 +5,7 @@
 
 #include "crater/spec/event_log.hpp"
 #include "server/dashboard/views.hpp"
+#include "server/job_state.hpp"
 
 namespace craterd::dashboard {
 namespace {
@@ -12,10 +13,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 // How often a quiet stream checks for shutdown and a vanished browser.
 constexpr std::chrono::milliseconds kSlice{250};
-
-bool Ended(crater::v1::JobState s) {
-  return s == crater::v1::SUCCEEDED || s == crater::v1::FAILED || s == crater::v1::CANCELLED;
-}
 
 // One open stream: its own reader and position in the log.
 struct Stream {
