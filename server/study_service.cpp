@@ -11,7 +11,9 @@
 
 #include "server/file_stream.hpp"
 #include "server/job_id.hpp"
+#include "server/job_state.hpp"
 #include "server/request_validation.hpp"
+#include "server/study_access.hpp"
 #include "server/study_admission.hpp"
 #include "server/study_table.hpp"
 
@@ -24,10 +26,6 @@ using grpc::Status;
 using grpc::StatusCode;
 
 constexpr std::chrono::milliseconds kWatchPoll{250};
-
-bool Ended(crater::v1::JobState s) {
-  return s == crater::v1::SUCCEEDED || s == crater::v1::FAILED || s == crater::v1::CANCELLED;
-}
 
 Status Guarded(const std::function<Status()>& body) {
   try {
@@ -99,13 +97,6 @@ std::vector<MemberRecord> Records(const AdmittedStudy& admitted) {
   return records;
 }
 
-Status CheckStudyId(const std::string& id) {
-  if (id.empty()) return Status(StatusCode::INVALID_ARGUMENT, "study_id: required");
-  if (!IsValidJobId(id))
-    return Status(StatusCode::INVALID_ARGUMENT, "study_id: must be 16 lowercase hex digits");
-  return Status::OK;
-}
-
 }  // namespace
 
 StudyServiceImpl::StudyServiceImpl(const crater::server::Config& config, StudyStore& studies,
@@ -128,17 +119,7 @@ Status StudyServiceImpl::VisibleStudy(const grpc::ServerContext& context,
                                       const std::string& study_id, const User** user,
                                       Study* study) {
   if (Status s = Caller(context, user); !s.ok()) return s;
-  if (Status s = CheckStudyId(study_id); !s.ok()) return s;
-  auto found = studies_.Get(study_id);
-  if (!found) return Status(StatusCode::NOT_FOUND, "study_id: no study " + study_id);
-  if (!MayAccess(**user, found->owner())) {
-    return Status(StatusCode::PERMISSION_DENIED,
-                  "study_id: study " + study_id + " belongs to another user");
-  }
-  *study = std::move(*found);
-  FillMemberCounts(studies_.Members(study_id), *study);
-  study->set_last_seq(studies_.LastSeq(study_id));
-  return Status::OK;
+  return craterd::VisibleStudy(studies_, **user, study_id, study);
 }
 
 Status StudyServiceImpl::Admit(const User& user, const crater::v1::SubmitStudyRequest& request,
@@ -208,8 +189,7 @@ Status StudyServiceImpl::ListStudies(grpc::ServerContext* context,
     }
     StudyPage page = studies_.List(owner, page_size, before);
     for (Study& study : page.studies) {
-      FillMemberCounts(studies_.Members(study.id()), study);
-      study.set_last_seq(studies_.LastSeq(study.id()));
+      AddLiveFields(studies_, study);
       *response->add_studies() = std::move(study);
     }
     if (page.next_before > 0) response->set_next_page_token(std::to_string(page.next_before));
@@ -263,13 +243,7 @@ Status StudyServiceImpl::CancelStudy(grpc::ServerContext* context,
   return Guarded([&] {
     const User* user = nullptr;
     if (Status s = VisibleStudy(*context, request->study_id(), &user, study); !s.ok()) return s;
-    if (Ended(study->state())) {
-      return Status(StatusCode::FAILED_PRECONDITION,
-                    "study " + study->id() + " has already ended (" +
-                        crater::v1::JobState_Name(study->state()) + ")");
-    }
-    studies_.RequestCancel(study->id(), user->name());  // false: a cancel is under way already
-    monitor_.Update(study->id());  // cancels queued members at once, asks running ones to stop
+    if (Status s = CancelVisibleStudy(studies_, monitor_, *user, *study); !s.ok()) return s;
     const std::string id = study->id();
     return VisibleStudy(*context, id, &user, study);
   });
