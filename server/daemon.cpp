@@ -104,7 +104,8 @@ void Daemon::Start() {
   server_ = builder.BuildAndStart();
   if (!server_ || port_ == 0) throw std::runtime_error("cannot listen on " + config_.listen_address());
   if (!config_.dashboard().listen_address().empty()) {
-    dashboard_ = std::make_unique<dashboard::DashboardServer>(config_, store_, scheduler_, relay_, layout_);
+    dashboard_ = std::make_unique<dashboard::DashboardServer>(
+        config_, store_, scheduler_, relay_, layout_, study_store_, study_monitor_);
     dashboard_port_ = dashboard_->Start();
   }
   scheduler_.Start();

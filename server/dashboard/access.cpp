@@ -3,16 +3,28 @@
 #include <google/protobuf/util/time_util.h>
 
 #include "server/auth.hpp"
+#include "server/job_state.hpp"
 #include "server/request_validation.hpp"
+#include "server/study_access.hpp"
 
 namespace craterd::dashboard {
-namespace {
 
-bool Ended(crater::v1::JobState s) {
-  return s == crater::v1::SUCCEEDED || s == crater::v1::FAILED || s == crater::v1::CANCELLED;
+Verdict VerdictOf(const grpc::Status& status) {
+  switch (status.error_code()) {
+    case grpc::StatusCode::OK:
+      return {};
+    case grpc::StatusCode::INVALID_ARGUMENT:
+      return {400, status.error_message()};
+    case grpc::StatusCode::PERMISSION_DENIED:
+      return {403, status.error_message()};
+    case grpc::StatusCode::NOT_FOUND:
+      return {404, status.error_message()};
+    case grpc::StatusCode::FAILED_PRECONDITION:
+      return {409, status.error_message()};
+    default:
+      return {500, status.error_message()};
+  }
 }
-
-}  // namespace
 
 std::string CookieValue(const httplib::Request& req, const std::string& name) {
   const std::string header = req.get_header_value("Cookie");
@@ -43,6 +55,11 @@ Verdict Access::VisibleJob(const crater::server::User& user, const std::string& 
   *job = std::move(*found);
   *live = Refresh(*job);
   return {};
+}
+
+Verdict Access::VisibleStudy(const crater::server::User& user, const std::string& study_id,
+                             crater::v1::Study* study) const {
+  return VerdictOf(craterd::VisibleStudy(studies_, user, study_id, study));
 }
 
 LiveStatus Access::Refresh(crater::v1::Job& job) const {

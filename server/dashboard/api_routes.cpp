@@ -6,6 +6,7 @@
 #include <regex>
 
 #include "server/bed_catalog.hpp"
+#include "server/dashboard/responses.hpp"
 #include "server/dashboard/views.hpp"
 
 namespace craterd::dashboard {
@@ -15,23 +16,6 @@ namespace fs = std::filesystem;
 using crater::server::User;
 using httplib::Request;
 using httplib::Response;
-
-void Refuse(Response& res, int status, const std::string& message) {
-  res.status = status;
-  res.set_content(ErrorJson(message), "application/json");
-}
-
-void Json(Response& res, const std::string& body) {
-  res.set_header("Cache-Control", "no-store");
-  res.set_content(body, "application/json");
-}
-
-// The caller, or nullptr after answering 401.
-const User* Authenticated(const ApiContext& c, const Request& req, Response& res) {
-  const User* user = c.access.Caller(req);
-  if (!user) Refuse(res, 401, "log in first: no valid session");
-  return user;
-}
 
 void Login(const ApiContext& c, const Request& req, Response& res) {
   const auto session = c.access.sessions().Login(req.get_param_value("token"));
@@ -57,7 +41,7 @@ void Logout(const ApiContext& c, const Request& req, Response& res) {
 }
 
 void ListJobs(const ApiContext& c, const Request& req, Response& res) {
-  const User* user = Authenticated(c, req, res);
+  const User* user = Authenticated(c.access, req, res);
   if (!user) return;
   ListQuery query;
   query.owner = user->admin() ? "" : user->name();
@@ -73,7 +57,7 @@ void ListJobs(const ApiContext& c, const Request& req, Response& res) {
 // The job of the URL for its caller, or false after answering 400/401/403/404.
 bool JobOfUrl(const ApiContext& c, const Request& req, Response& res, const User** user,
               crater::v1::Job* job, LiveStatus* live) {
-  *user = Authenticated(c, req, res);
+  *user = Authenticated(c.access, req, res);
   if (!*user) return false;
   const Verdict v = c.access.VisibleJob(**user, req.matches[1], job, live);
   if (!v.ok()) Refuse(res, v.status, v.message);
@@ -178,7 +162,7 @@ void AddApiRoutes(httplib::Server& server, ApiContext& c) {
   server.Post("/api/login", [&c](const Request& req, Response& res) { Login(c, req, res); });
   server.Post("/api/logout", [&c](const Request& req, Response& res) { Logout(c, req, res); });
   server.Get("/api/me", [&c](const Request& req, Response& res) {
-    if (const User* user = Authenticated(c, req, res)) Json(res, JobListJson({}, *user));
+    if (const User* user = Authenticated(c.access, req, res)) Json(res, JobListJson({}, *user));
   });
   server.Get("/api/jobs", [&c](const Request& req, Response& res) { ListJobs(c, req, res); });
   server.Get("/api/jobs/([^/]+)", [&c](const Request& req, Response& res) { GetJob(c, req, res); });
@@ -189,7 +173,7 @@ void AddApiRoutes(httplib::Server& server, ApiContext& c) {
   server.Post("/api/jobs/([^/]+)/cancel",
               [&c](const Request& req, Response& res) { CancelJob(c, req, res); });
   server.Get("/api/beds", [&c](const Request& req, Response& res) {
-    if (Authenticated(c, req, res)) Json(res, BedsJson(ListPreparedBeds(c.bed_cache)));
+    if (Authenticated(c.access, req, res)) Json(res, BedsJson(ListPreparedBeds(c.bed_cache)));
   });
 }
 

@@ -11,6 +11,7 @@
 #include "server/dashboard/page_routes.hpp"
 #include "server/dashboard/sessions.hpp"
 #include "server/dashboard/static_pages.hpp"
+#include "server/dashboard/study_routes.hpp"
 #include "server/dashboard/views.hpp"
 
 namespace craterd::dashboard {
@@ -75,14 +76,15 @@ std::pair<std::string, int> HostAndPort(const std::string& address) {
 
 struct DashboardServer::Parts {
   Parts(const crater::server::Config& c, JobStore& store, Scheduler& scheduler, EventRelay& relay,
-        const JobLayout& layout)
+        const JobLayout& layout, StudyStore& studies, StudyMonitor& monitor)
       : config(c),
         sessions(c, std::chrono::seconds(
                         static_cast<std::int64_t>(c.dashboard().session_hours() * 3600))),
         live(layout),
-        access(sessions, store, live),
+        access(sessions, store, live, studies),
         streams(relay, layout, StreamOptionsFor(c)),
-        api{access, store, scheduler, streams, layout, c.bed_cache_dir(), c.has_tls()} {}
+        api{access, store, scheduler, streams, layout, c.bed_cache_dir(), c.has_tls()},
+        study_api{access, studies, monitor} {}
   void Configure(httplib::Server& server);
 
   const crater::server::Config& config;
@@ -91,14 +93,16 @@ struct DashboardServer::Parts {
   Access access;
   EventStreams streams;
   ApiContext api;
+  StudyRoutesContext study_api;
   std::unique_ptr<StaticPages> pages;
   std::unique_ptr<httplib::Server> server;
   std::thread thread;
 };
 
 DashboardServer::DashboardServer(const crater::server::Config& config, JobStore& store,
-                                 Scheduler& scheduler, EventRelay& relay, JobLayout layout)
-    : parts_(std::make_unique<Parts>(config, store, scheduler, relay, layout)) {}
+                                 Scheduler& scheduler, EventRelay& relay, JobLayout layout,
+                                 StudyStore& studies, StudyMonitor& monitor)
+    : parts_(std::make_unique<Parts>(config, store, scheduler, relay, layout, studies, monitor)) {}
 
 DashboardServer::~DashboardServer() { Shutdown(); }
 
@@ -132,6 +136,7 @@ void DashboardServer::Parts::Configure(httplib::Server& s) {
         res.set_content(ErrorJson(message), "application/json");
       });
   AddApiRoutes(s, api);
+  AddStudyRoutes(s, study_api);
   AddPageRoutes(s, *pages, access);
 }
 

@@ -1,7 +1,7 @@
 // The web dashboard: an HTTP (or, with the config's tls, HTTPS) server on its own listen
 // address beside the gRPC one, on cpp-httplib (Debian's libcpp-httplib). It reads the same
-// job store, event logs and bed cache as the gRPC service and changes state only through the
-// scheduler (cancel), so the two front ends cannot disagree.
+// job store, event logs, bed cache and study store as the gRPC services and changes state only
+// through the scheduler and the study monitor (cancel), so the two front ends cannot disagree.
 #pragma once
 
 #include <memory>
@@ -11,6 +11,8 @@
 #include "server/job_layout.hpp"
 #include "server/job_store.hpp"
 #include "server/scheduler.hpp"
+#include "server/study_monitor.hpp"
+#include "server/study_store.hpp"
 
 namespace craterd::dashboard {
 
@@ -19,7 +21,7 @@ namespace craterd::dashboard {
 class DashboardServer {
  public:
   DashboardServer(const crater::server::Config& config, JobStore& store, Scheduler& scheduler,
-                  EventRelay& relay, JobLayout layout);
+                  EventRelay& relay, JobLayout layout, StudyStore& studies, StudyMonitor& monitor);
   ~DashboardServer();
   DashboardServer(const DashboardServer&) = delete;
   DashboardServer& operator=(const DashboardServer&) = delete;

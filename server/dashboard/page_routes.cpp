@@ -1,5 +1,7 @@
 #include "server/dashboard/page_routes.hpp"
 
+#include <functional>
+
 #include "server/dashboard/views.hpp"
 
 namespace craterd::dashboard {
@@ -29,18 +31,20 @@ void Page(const StaticPages& pages, Access& access, const std::string& name, con
   Serve(pages, name, res);
 }
 
-void JobPage(const StaticPages& pages, Access& access, const Request& req, Response& res) {
+// A page of one job or study: served to a user who may see the URL's id, otherwise the API's
+// refusal (400/403/404) as text, so a bad link fails at once.
+using Check = std::function<Verdict(const crater::server::User&, const std::string& id)>;
+void ItemPage(const StaticPages& pages, Access& access, const std::string& name, const Check& check,
+              const Request& req, Response& res) {
   const auto* user = access.Caller(req);
   if (!user) return Page(pages, access, "", req, res);
-  crater::v1::Job job;
-  LiveStatus live;
-  const Verdict v = access.VisibleJob(*user, req.matches[1], &job, &live);
+  const Verdict v = check(*user, req.matches[1]);
   if (!v.ok()) {
     res.status = v.status;
     res.set_content(v.message + "\n", "text/plain; charset=utf-8");
     return;
   }
-  Serve(pages, "job.html", res);
+  Serve(pages, name, res);
 }
 
 }  // namespace
@@ -53,8 +57,24 @@ void AddPageRoutes(httplib::Server& server, const StaticPages& pages, Access& ac
   server.Get("/beds", [&](const Request& req, Response& res) {
     Page(pages, access, "beds.html", req, res);
   });
-  server.Get("/jobs/([^/]+)",
-             [&](const Request& req, Response& res) { JobPage(pages, access, req, res); });
+  server.Get("/studies", [&](const Request& req, Response& res) {
+    Page(pages, access, "studies.html", req, res);
+  });
+  const Check job = [&access](const auto& user, const std::string& id) {
+    crater::v1::Job job;
+    LiveStatus live;
+    return access.VisibleJob(user, id, &job, &live);
+  };
+  server.Get("/jobs/([^/]+)", [&pages, &access, job](const Request& req, Response& res) {
+    ItemPage(pages, access, "job.html", job, req, res);
+  });
+  const Check study = [&access](const auto& user, const std::string& id) {
+    crater::v1::Study study;
+    return access.VisibleStudy(user, id, &study);
+  };
+  server.Get("/studies/([^/]+)", [&pages, &access, study](const Request& req, Response& res) {
+    ItemPage(pages, access, "study.html", study, req, res);
+  });
   // Scripts and styles are public (they hold no data), so the login page can use them.
   server.Get("/static/([^/]+)", [&pages](const Request& req, Response& res) {
     Serve(pages, req.matches[1], res);

@@ -113,6 +113,19 @@ std::string EventJson(const crater::v1::JobEvent& event) {
   return text;  // one line: SSE data must not contain a bare newline
 }
 
+std::string StudyJson(const crater::v1::Study& study) { return Print(study); }
+
+std::string StudyListJson(std::vector<crater::v1::Study> studies) {
+  crater::v1::ListStudiesResponse list;
+  for (auto& study : studies) {
+    study.clear_study_json();
+    *list.add_studies() = std::move(study);
+  }
+  return Print(list);
+}
+
+std::string StudyTableJson(const crater::v1::StudyTable& table) { return Print(table); }
+
 std::string ErrorJson(const std::string& message) {
   Struct error;
   (*error.mutable_fields())["error"] = Text(message);
