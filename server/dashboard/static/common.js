@@ -39,6 +39,11 @@ const crater = {
     return unixSeconds > 0 ? new Date(unixSeconds * 1000).toLocaleString() : "–";
   },
 
+  // A google.protobuf.Timestamp in the JSON mapping (RFC 3339 text; absent when unset).
+  timestamp(text) {
+    return text ? new Date(text).toLocaleString() : "–";
+  },
+
   showError(error) {
     const p = document.getElementById("error");
     if (!p) return;

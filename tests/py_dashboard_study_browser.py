@@ -1,0 +1,152 @@
+"""The study page in a real browser (headless Chromium, as py_dashboard_browser) against a real
+craterd running a small study on tiny: 2 drop heights x 2 impact points on one bed (4 members;
+n = 2 per point, so the error bars are real ones). The study list shows it; its page's chart
+holds points while members still run; at the end the page's table (n, and mean, se and sd of
+every observable it shows) equals the gRPC API's GetStudyTable, the chart holds one point per
+point at the API's means with its standard errors, and the members' states are the API's.
+Bob's browser gets no page for alice's study and his list leaves it out; the owner's cancel
+button cancels a second study. (The JSON routes' rules: test_service_dashboard_studies.)
+Screenshots go to <binary dir>/tests/dashboard-study-screenshots/."""
+import json
+import math
+import pathlib
+import shutil
+import sys
+import tempfile
+import time
+
+from crater_test_support import TOKENS, check, run_test, start_daemon, stop_daemon
+from py_dashboard_browser import log_in, request, start_browser, wait_for
+
+AXES = [{"path": "projectile.drop_height", "values": [0.02, 0.05]}]
+REPLICAS = {"impact_points": [{"x": 0.0, "z": 0.0}, {"x": 0.004, "z": 0.0}]}
+# The observables the page's table shows (study.js) and the scale to its unit.
+SHOWN = {"penetration_depth_m": 1000, "crater_diameter_m": 1000, "crater_diameter_zero_m": 1000,
+         "stopping_time_s": 1000, "stopping_time_90_s": 1000, "peak_acceleration_g": 1, "rebound_m": 1000,
+         "impact_speed_m_s": 1, "packing_fraction": 1}
+
+
+def js(driver, expression):
+    return driver.execute_script(f"return {expression};")
+
+
+def check_list(driver, base, study, shots):
+    driver.get(base + "/studies")
+    wait_for(driver, f"document.querySelector('tr[data-study-id=\"{study.id}\"]') !== null", "the study in the list")
+    driver.save_screenshot(str(shots / "study-list.png"))
+
+
+def watch_running_study(driver, base, study, shots):
+    driver.get(f"{base}/studies/{study.id}")
+    wait_for(driver, "Number(document.body.dataset.chartPoints || 0) > 0", "the chart's first point")
+    running = js(driver, "document.body.dataset.final") is None
+    check(running, "the chart held a point while members still ran")
+    driver.save_screenshot(str(shots / "study-running.png"))
+    wait_for(driver, "document.body.dataset.final === 'shown'", "the study's final table")
+    time.sleep(0.5)  # not an assertion: lets the last chart frame paint before the screenshot
+    driver.save_screenshot(str(shots / "study-finished.png"))
+
+
+def cell_data(driver, cell_id):
+    return js(driver, f"Object.assign({{}}, document.getElementById('{cell_id}').dataset)")
+
+
+def check_table(driver, table):
+    for point in table.points:
+        shown_n = js(driver, f"document.querySelector('#points tr[data-point=\"{point.point}\"] td[data-n]').dataset.n")
+        check(int(shown_n) == point.n == 2, f"point {point.point}: n = {point.n} on the page and in the API")
+        for name in SHOWN:
+            s = point.observables[name]
+            data = cell_data(driver, f"point-{point.point}-{name}")
+            check(float(data["mean"]) == s.mean and float(data["se"]) == s.se and float(data["sd"]) == s.sd,
+                  f"point {point.point} {name}: mean {data['mean']} ± se {data['se']} equal GetStudyTable's")
+        height = json.loads(point.parameters["projectile.drop_height"])
+        row = js(driver, f"document.querySelector('#points tr[data-point=\"{point.point}\"]').cells[1].textContent")
+        check(json.loads(row) == height, f"point {point.point}: drop height {height} on the page")
+
+
+def check_chart(driver, table):
+    datasets = js(driver, "Chart.getChart(document.getElementById('chart-means')).data.datasets"
+                          ".map((d) => d.data.map((p) => [p.x, p.y, p.se]))")
+    points = [p for d in datasets for p in d]
+    check(len(points) == len(table.points) == 2, f"the chart holds {len(points)} points, one per point")
+    for point in table.points:
+        s = point.observables["penetration_depth_m"]
+        x = json.loads(point.parameters["projectile.drop_height"])
+        match = [p for p in points if p[0] == x]
+        check(len(match) == 1 and math.isclose(match[0][1], 1000 * s.mean, rel_tol=1e-12)
+              and math.isclose(match[0][2], 1000 * s.se, rel_tol=1e-12) and s.se > 0,
+              f"h = {x}: the chart's mean {match[0][1] if match else None} mm ± {match[0][2] if match else None}"
+              " is GetStudyTable's delta")
+
+
+def check_members(driver, study):
+    states = js(driver, "[...document.querySelectorAll('#members tbody tr')].map((r) => r.cells[r.cells.length - 1].textContent)")
+    from crater.v1 import events_pb2  # on sys.path once crater_client is imported
+    api = [events_pb2.JobState.Name(m.state) for m in study.refresh().info.members]
+    check(states == api == ["SUCCEEDED"] * 4, f"the page's member states {states} are the API's")
+
+
+def check_other_user(driver, base, study, shots):
+    log_in(driver, base, "bob")
+    driver.get(f"{base}/studies/{study.id}")
+    check("belongs to another user" in driver.page_source, "bob's browser gets no page for alice's study")
+    driver.get(base + "/studies")
+    wait_for(driver, "document.getElementById('user').textContent !== ''", "bob's study list")
+    check(js(driver, f"document.querySelector('tr[data-study-id=\"{study.id}\"]')") is None,
+          "bob's study list leaves alice's study out")
+
+
+def check_cancel_button(driver, base, alice, spec, shots):
+    from selenium.webdriver.common.by import By
+    study = alice.submit_study(spec, axes=AXES, name="to be cancelled")
+    log_in(driver, base, "alice")
+    driver.get(f"{base}/studies/{study.id}")
+    wait_for(driver, "!document.getElementById('cancel').hidden", "the owner's cancel button")
+    driver.find_element(By.ID, "cancel").click()
+    wait_for(driver, "document.body.dataset.state === 'CANCELLED'", "the page to show CANCELLED", timeout=120)
+    driver.save_screenshot(str(shots / "study-cancelled.png"))
+    check(study.wait(timeout=120).state == "CANCELLED", "the cancel button cancelled the study (gRPC says CANCELLED)")
+
+
+def main(args):
+    sys.path.insert(0, str(pathlib.Path(args.source_dir) / "client" / "python"))
+    from crater_client import Client
+
+    spec = json.loads((pathlib.Path(args.source_dir) / "deploy" / "scenes" / "tiny.json").read_text())
+    spec["stop"]["max_time"] = 0.02  # short impacts keep the test quick
+    shots = pathlib.Path(args.binary_dir) / "tests" / "dashboard-study-screenshots"
+    shutil.rmtree(shots, ignore_errors=True)
+    shots.mkdir(parents=True)
+    with tempfile.TemporaryDirectory() as tmp:
+        work = pathlib.Path(tmp)
+        daemon, port = start_daemon(args.binary_dir, work, ['dashboard { listen_address: "127.0.0.1:0" }'])
+        driver = None
+        try:
+            web_port = int(daemon.stdout.readline().rsplit(" ", 1)[1])
+            base = f"http://127.0.0.1:{web_port}"
+            check(request(web_port, "GET", "/studies")[0] == 303, "the study list sends a visitor without a session to /login")
+            alice = Client(f"127.0.0.1:{port}", TOKENS["alice"])
+            study = alice.submit_study(spec, axes=AXES, replicas=REPLICAS, name="drop height on tiny")
+            driver = start_browser(work / "chromium-profile")
+            driver.set_window_size(1400, 1250)  # the study page is shorter than a job's
+            log_in(driver, base, "alice")
+            check_list(driver, base, study, shots)
+            watch_running_study(driver, base, study, shots)
+            check(study.wait(timeout=600).state == "SUCCEEDED", "the study succeeded")
+            table = study.raw_table()
+            check(table.complete, "GetStudyTable: complete")
+            check_table(driver, table)
+            check_chart(driver, table)
+            check_members(driver, study)
+            check_other_user(driver, base, study, shots)
+            check_cancel_button(driver, base, alice, spec, shots)
+        finally:
+            if driver:
+                driver.quit()
+            stop_daemon(daemon)
+    print("screenshots in", shots)
+
+
+if __name__ == "__main__":
+    run_test(main)
