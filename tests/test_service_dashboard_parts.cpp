@@ -1,5 +1,6 @@
 // The dashboard's pieces on their own: session cookies, logins, the table of static files,
-// config defaults and crater.json (the browser test, py_dashboard_browser, runs them together).
+// config defaults, the shared event JSON and crater.json (the browser test, py_dashboard_browser,
+// runs them together).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -10,6 +11,7 @@
 #include "crater/spec/crater_map_json.hpp"
 #include "server/config.hpp"
 #include "server/dashboard/access.hpp"
+#include "server/dashboard/event_json_cache.hpp"
 #include "server/dashboard/sessions.hpp"
 #include "server/dashboard/static_pages.hpp"
 
@@ -94,6 +96,32 @@ TEST(DashboardConfig, OffByDefaultWithDefaultsFilledIn) {
                                     "users { name: \"a\" token: \"a-token-0123456789\" }",
                                     "/", "/"),
                craterd::ConfigError);
+}
+
+crater::v1::JobEvent ProgressEvent(std::uint64_t seq) {
+  crater::v1::JobEvent event;
+  event.set_seq(seq);
+  event.mutable_progress()->set_step(static_cast<std::int64_t>(seq) * 100);
+  return event;
+}
+
+TEST(DashboardEventJson, StreamsOfOneJobShareOnePrintedCopy) {
+  craterd::dashboard::EventJsonCache cache;
+  const auto first = cache.Json("job-a", ProgressEvent(1));
+  EXPECT_NE(first->find("\"step\":\"100\""), std::string::npos) << *first;
+  EXPECT_EQ(cache.Json("job-a", ProgressEvent(1)), first) << "the same copy, not printed again";
+  EXPECT_NE(cache.Json("job-b", ProgressEvent(1)), first) << "another job's seq 1 is another event";
+  EXPECT_NE(cache.Json("job-a", ProgressEvent(2)), first);
+}
+
+TEST(DashboardEventJson, TheOldestGoFirstPastTheByteBound) {
+  craterd::dashboard::EventJsonCache cache(1);  // room for one event at a time
+  const auto one = cache.Json("job", ProgressEvent(1));
+  const auto two = cache.Json("job", ProgressEvent(2));
+  EXPECT_EQ(cache.Json("job", ProgressEvent(2)), two) << "the newest stays";
+  const auto again = cache.Json("job", ProgressEvent(1));
+  EXPECT_NE(again, one) << "the oldest was dropped and is printed anew";
+  EXPECT_EQ(*again, *one);
 }
 
 TEST(CraterMapJson, EmptyCellsAreNullAndTheGridIsDescribed) {

@@ -16,8 +16,10 @@ constexpr std::chrono::milliseconds kSlice{250};
 
 // One open stream: its own reader and position in the log.
 struct Stream {
-  Stream(std::shared_ptr<LogSignal> s, const std::filesystem::path& log, std::uint64_t after)
-      : signal(std::move(s)), reader(log), last_sent(after) {}
+  Stream(std::string id, std::shared_ptr<LogSignal> s, const std::filesystem::path& log,
+         std::uint64_t after)
+      : job_id(std::move(id)), signal(std::move(s)), reader(log), last_sent(after) {}
+  std::string job_id;
   std::shared_ptr<LogSignal> signal;
   crater::EventLogReader reader;
   std::uint64_t last_sent;
@@ -32,11 +34,12 @@ bool Send(httplib::DataSink& sink, const std::string& text) {
 
 // One call of the chunked provider: sends what is new, else waits a slice. false aborts.
 bool Pump(Stream& s, const EventStreamOptions& options, const std::atomic<bool>& stopping,
-          const std::function<bool()>& job_ended, httplib::DataSink& sink) {
+          EventJsonCache& json, const std::function<bool()>& job_ended, httplib::DataSink& sink) {
   const std::uint64_t generation = s.signal->generation();
   for (const auto& event : s.reader.read_new()) {
     if (event.seq() <= s.last_sent) continue;
-    if (!Send(sink, "id: " + std::to_string(event.seq()) + "\ndata: " + EventJson(event) + "\n\n"))
+    const auto data = json.Json(s.job_id, event);
+    if (!Send(sink, "id: " + std::to_string(event.seq()) + "\ndata: " + *data + "\n\n"))
       return false;
     s.last_sent = event.seq();
     s.next_heartbeat = Clock::now() + options.heartbeat;
@@ -82,7 +85,7 @@ void EventStreams::Serve(const crater::v1::Job& job, std::uint64_t after_seq,
     res.set_content(ErrorJson("too many open event streams; retry later"), "application/json");
     return;
   }
-  auto stream = std::make_shared<Stream>(relay_.Signal(job.id(), log), log, after_seq);
+  auto stream = std::make_shared<Stream>(job.id(), relay_.Signal(job.id(), log), log, after_seq);
   stream->ended = Ended(job.state());
   stream->next_heartbeat = Clock::now() + options_.heartbeat;
   res.set_header("Cache-Control", "no-store");
@@ -97,7 +100,7 @@ void EventStreams::Serve(const crater::v1::Job& job, std::uint64_t after_seq,
           *started = true;
           return Send(sink, "retry: 1000\n\n");
         }
-        return Pump(*stream, options_, stopping_, job_ended, sink);
+        return Pump(*stream, options_, stopping_, json_, job_ended, sink);
       },
       [this](bool) { --open_; });
 }

@@ -2,7 +2,8 @@
 // Last-Event-ID and resumes after it without a gap or a duplicate, as WatchJob does with
 // after_seq. One log, one relay: each stream reads the log with its own crater::EventLogReader
 // and sleeps on the gRPC side's EventRelay signal, so a slow browser holds no buffer and no
-// lock the solver or other watchers could wait on (the file is the buffer).
+// lock the solver or other watchers could wait on (the file is the buffer). The events' JSON is
+// printed once per job for all its streams (EventJsonCache).
 #pragma once
 
 #include <atomic>
@@ -11,6 +12,7 @@
 #include <functional>
 
 #include "crater/v1/service.pb.h"
+#include "server/dashboard/event_json_cache.hpp"
 #include "server/dashboard/http.hpp"
 #include "server/event_relay.hpp"
 #include "server/job_layout.hpp"
@@ -41,6 +43,7 @@ class EventStreams {
   EventRelay& relay_;
   JobLayout layout_;
   EventStreamOptions options_;
+  EventJsonCache json_;
   std::atomic<int> open_{0};
   std::atomic<bool> stopping_{false};
 };
