@@ -9,7 +9,10 @@ Design (docs/validation.md, "How the studies were made"):
   so error bars include the bed-to-bed spread, not only the impact point's;
 - φ is set as in the paper, by the grain-grain friction while settling (lower → denser):
   bed.settling_friction 0.52 (the loosest, the paper's φ = 0.554 figures), 0.2 and 0.02;
-- friction cases and spin run on the loosest beds at h = 0.1 m, as the paper's figures 10-13.
+- friction cases and spin run on the loosest beds at h = 0.1 m, as the paper's figures 10-13;
+- the time step is 0.25 T_R, not the scene's 0.09: paired on the same beds (paper_3x, h = 0.1 m,
+  6 pairs; h = 1 m, the fastest impact) it changed no observable beyond its standard error
+  while running 3-5x faster (docs/validation/time_step.md).
 """
 import copy
 import json
@@ -21,6 +24,7 @@ REPLICAS = {"seeds": [1, 2], "impact_points": [{"x": 0.0, "z": 0.0}, {"x": 0.006
 HEIGHTS = [0.01, 0.05, 0.1, 0.5, 1.0]  # m: V_p 0.44 to 4.43 m/s, Fr^-1 0.75 to 0.0075
 SETTLING_FRICTIONS = [0.52, 0.2, 0.02]
 LOOSE = SETTLING_FRICTIONS[0]
+RAYLEIGH_FRACTION = 0.25
 SPIN_HEIGHT = 0.1
 SPIN_RATIOS = [0.1, 0.5, 1.0, 2.0]  # K_w/K_v about y (0 is the height study's h = 0.1 m point)
 FRICTIONLESS = {f"coefficients.{pair}.{c}": 0 for pair in ("grain_grain", "grain_projectile", "grain_wall")
@@ -28,7 +32,9 @@ FRICTIONLESS = {f"coefficients.{pair}.{c}": 0 for pair in ("grain_grain", "grain
 
 
 def scene(name):
-    return json.loads((ROOT / "deploy/scenes" / f"{name}.json").read_text())
+    base = json.loads((ROOT / "deploy/scenes" / f"{name}.json").read_text())
+    base["numerics"]["rayleigh_fraction"] = RAYLEIGH_FRACTION
+    return base
 
 
 def loose(base, height):

@@ -26,7 +26,9 @@ k (d × k, counts / k³), its 125 mm container and bed height, sand 1e8 Pa and a
 projectile as the paper, D_p = 15 mm. Every point has 4 replicas (beds of seeds 1 and 2, each
 struck on the axis and 6 mm off it), so error bars (standard errors of the mean over
 replicas) include the bed-to-bed spread. φ is set as in the paper by the friction while
-settling (bed.settling_friction 0.52, 0.2, 0.02). Fit uncertainties are bootstrap standard
+settling (bed.settling_friction 0.52, 0.2, 0.02). The time step is 0.25 T_R, within noise of
+0.09 T_R at h = 0.1 and 1 m on the same beds ([validation/time_step.md](validation/time_step.md)).
+Fit uncertainties are bootstrap standard
 deviations over replicas (resampled within each point) unless said otherwise; the scaling
 laws and fits are `crater_client.scaling` (docs/scaling_laws.md).
 """
