@@ -55,5 +55,5 @@ echo "== craterd on 127.0.0.1:$port (pid $(cat "$pidfile"))"
 export PYTHONPATH="client/python${PYTHONPATH:+:$PYTHONPATH}"
 export CRATER_SCALING_LIB="${CRATER_SCALING_LIB:-$(pwd)/build/solver/libcrater_scaling.so}"
 /usr/bin/python3 deploy/validation/run_studies.py --server "127.0.0.1:$port" --token "$token" \
-  --collect "$state/collected" "$@" deploy/studies/validation_*.json
+  --collect "$state/collected" "$@" deploy/studies/validation_{height_packing,spin,scale,friction}.json
 /usr/bin/python3 deploy/validation/report.py --collected "$state/collected" --docs docs
