@@ -12,7 +12,7 @@ Design (docs/validation.md, "How the studies were made"):
 - friction cases and spin run on the loosest beds at h = 0.1 m, as the paper's figures 10-13;
 - the time step is 0.25 T_R, not the scene's 0.09: paired on the same beds (paper_3x, h = 0.1 m,
   6 pairs; h = 1 m, the fastest impact) it changed no observable beyond its standard error
-  while running 3-5x faster (docs/validation/time_step.md).
+  while running 2.7-3x faster (docs/validation/time_step.md).
 """
 import copy
 import json
