@@ -167,8 +167,8 @@ TEST(StudyPlan, CostCountsEachBedOnceAndIsHeldAgainstTheLimit) {
 
 TEST(StudyPlan, EveryDeployedStudyIsAdmitted) {
   std::map<std::string, std::pair<std::size_t, std::size_t>> expected = {
-      {"tiny_height_packing.json", {8, 2}},     // 2 heights x 2 packings x 2 points: 2 beds
-      {"paper_friction_cases.json", {72, 8}},   // 3 heights x 4 cases x 2 seeds x 3 points
+      {"tiny_height_packing.json", {8, 2}},    // 2 heights x 2 packings x 2 points: 2 beds
+      {"paper_friction_cases.json", {72, 8}},  // 3 heights x 4 cases x 2 seeds x 3 points
       // The reproduction (deploy/validation/make_studies.py): 4 replicas = 2 seeds x 2 points.
       {"validation_height_packing.json", {60, 6}},  // 3 packings x 5 heights: 3 x 2 beds
       {"validation_spin.json", {24, 2}},            // 6 spins on the loosest beds
