@@ -28,7 +28,9 @@ namespace {
 class PhaseTimer {
  public:
   explicit PhaseTimer(double& total) : total_(total), start_(std::chrono::steady_clock::now()) {}
-  ~PhaseTimer() { total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+  ~PhaseTimer() {
+    total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
   PhaseTimer(const PhaseTimer&) = delete;
   PhaseTimer& operator=(const PhaseTimer&) = delete;
 
@@ -66,13 +68,15 @@ void Simulation::step() {
   const bool quiescent = settings_.quiescence.enabled;
   {
     PhaseTimer t(times_.integrate);
-    if (quiescent) quiescence_.wake_disturbed(grains_, neighbors_, projectile_neighbors_, model_.grain_grain);
+    if (quiescent)
+      quiescence_.wake_disturbed(grains_, neighbors_, projectile_neighbors_, model_.grain_grain);
     kick(grains_, dt);
     kick(projectile_, settings_.gravity, dt);
     const std::size_t owned = grains_.owned();
     grain_steps_ += static_cast<std::int64_t>(owned);
     awake_grain_steps_ += static_cast<std::int64_t>(
-        quiescent ? quiescence_.sleep_quiet(grains_, neighbors_, projectile_neighbors_, model_.grain_grain)
+        quiescent ? quiescence_.sleep_quiet(grains_, neighbors_, projectile_neighbors_,
+                                            model_.grain_grain)
                   : owned);
   }
   time_ += dt;
@@ -167,7 +171,8 @@ void Simulation::compute_forces(double history_dt) {
     stats_ = ContactStatistics{};
     if (settings_.quiescence.enabled) {
       SleeperWake sleepers = quiescence_.pair_loop_view(grains_);
-      add_grain_grain_forces(grains_, neighbors_, model_.grain_grain, history_dt, stats_, &sleepers);
+      add_grain_grain_forces(grains_, neighbors_, model_.grain_grain, history_dt, stats_,
+                             &sleepers);
     } else {
       add_grain_grain_forces(grains_, neighbors_, model_.grain_grain, history_dt, stats_);
     }
@@ -193,9 +198,8 @@ void Simulation::check_overlaps() {
   if (worst <= settings_.max_overlap_fraction) return;
   std::ostringstream msg;
   msg << "numerical blow-up at step " << step_count_ << " (t = " << time_
-      << " s): a contact overlap reached " << 100.0 * worst
-      << " % of a grain radius (limit " << 100.0 * settings_.max_overlap_fraction
-      << " %); the time step " << settings_.time_step
+      << " s): a contact overlap reached " << 100.0 * worst << " % of a grain radius (limit "
+      << 100.0 * settings_.max_overlap_fraction << " %); the time step " << settings_.time_step
       << " s is too large for this stiffness and speed";
   throw NumericalInstability(msg.str());
 }
@@ -275,12 +279,8 @@ std::size_t bytes_of(const std::vector<T>& v) {
 }  // namespace
 
 std::size_t Simulation::memory_bytes() const {
-  const Particles& g = grains_;
-  return bytes_of(g.id) + bytes_of(g.position) + bytes_of(g.velocity) + bytes_of(g.angular_velocity) +
-         bytes_of(g.force) + bytes_of(g.torque) + bytes_of(g.radius) + bytes_of(g.mass) +
-         bytes_of(g.inverse_mass) + bytes_of(g.inverse_inertia) + bytes_of(g.bottom_history) +
-         bytes_of(g.side_history) + bytes_of(g.projectile_history) + bytes_of(g.asleep) + bytes_of(g.quiet_steps) + bytes_of(g.frozen_force) + bytes_of(g.frozen_torque) + bytes_of(neighbors_.offset) +
-         bytes_of(neighbors_.partner) + bytes_of(neighbors_.history) + bytes_of(neighbors_.touching) +
+  return grains_.memory_bytes() + bytes_of(neighbors_.offset) + bytes_of(neighbors_.partner) +
+         bytes_of(neighbors_.history) + bytes_of(neighbors_.touching) +
          neighbors_.reference_bytes() + bytes_of(projectile_neighbors_.grains) +
          bytes_of(wall_neighbors_.grains);
 }
@@ -303,7 +303,7 @@ double Simulation::awake_fraction() const {
 double Simulation::grain_kinetic_energy() const { return comm_.sum(local_kinetic_energy()); }
 
 GrainStatistics Simulation::grain_statistics() const {
-  double sums[3] = {0.0, 0.0, 0.0};         // count, Σd, Σm
+  double sums[3] = {0.0, 0.0, 0.0};             // count, Σd, Σm
   double extremes[2] = {-INFINITY, -INFINITY};  // −d_min, d_max
   for (std::size_t i = 0; i < grains_.owned(); ++i) {
     const double d = 2.0 * grains_.radius[i];
@@ -337,8 +337,9 @@ double Simulation::local_elastic_energy() const {
       const double overlap = reach - (grains_.position[i] - grains_.position[j]).norm();
       if (overlap <= 0.0) continue;
       const double share = j < n ? 1.0 : 0.5;
-      elastic += share * hertz_elastic_energy(overlap, grains_.radius[i] * grains_.radius[j] / reach,
-                                              model_.grain_grain);
+      elastic +=
+          share * hertz_elastic_energy(overlap, grains_.radius[i] * grains_.radius[j] / reach,
+                                       model_.grain_grain);
     }
   }
   for (std::size_t i = 0; i < n; ++i) {
@@ -352,7 +353,8 @@ double Simulation::local_elastic_energy() const {
     const double reach = r + projectile_.radius;
     const double overlap = reach - (x - projectile_.position).norm();
     if (overlap > 0.0) {
-      elastic += hertz_elastic_energy(overlap, r * projectile_.radius / reach, model_.grain_projectile);
+      elastic +=
+          hertz_elastic_energy(overlap, r * projectile_.radius / reach, model_.grain_projectile);
     }
   }
   return elastic;
@@ -360,7 +362,8 @@ double Simulation::local_elastic_energy() const {
 
 EnergyBreakdown Simulation::energy() const {
   const double g = -settings_.gravity.y();
-  double parts[3] = {local_kinetic_energy(), 0.0, local_elastic_energy()};  // kinetic, potential, elastic
+  double parts[3] = {local_kinetic_energy(), 0.0,
+                     local_elastic_energy()};  // kinetic, potential, elastic
   for (std::size_t i = 0; i < grains_.owned(); ++i) {
     parts[1] += grains_.mass[i] * g * (grains_.position[i].y() - walls_.bottom);
   }

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -19,37 +20,15 @@ namespace {
 
 constexpr const char* kFormatName = "crater prepared bed";
 
-// The three per-grain histories of contacts with the bottom, side wall and projectile.
-struct HistoryField {
-  const char* group;
-  std::vector<ContactHistory> Particles::*member;
-};
-constexpr HistoryField kHistories[] = {{"bottom_history", &Particles::bottom_history},
-                                       {"side_history", &Particles::side_history},
-                                       {"projectile_history", &Particles::projectile_history}};
-
-struct VectorField {
-  const char* name;
-  std::vector<Vec3> Particles::*member;
-  const char* unit;
-};
-constexpr VectorField kVectorFields[] = {
-    {"position", &Particles::position, "m"},
-    {"velocity", &Particles::velocity, "m s-1"},
-    {"angular_velocity", &Particles::angular_velocity, "rad s-1"},
-    {"force", &Particles::force, "N"},
-    {"torque", &Particles::torque, "N m"}};
-
-struct ScalarField {
-  const char* name;
-  std::vector<double> Particles::*member;
-  const char* unit;
-};
-constexpr ScalarField kScalarFields[] = {
-    {"radius", &Particles::radius, "m"},
-    {"mass", &Particles::mass, "kg"},
-    {"inverse_mass", &Particles::inverse_mass, "kg-1"},
-    {"inverse_inertia", &Particles::inverse_inertia, "kg-1 m-2"}};
+// The grain fields a bed stores are those of particle_fields() marked kSaved, by their names
+// there (position, velocity, ..., bottom_history/{shear,rolling}, ...); the quiescence state is
+// not stored: a loaded bed starts awake.
+template <class Visit>
+void for_each_saved_field(Visit&& visit) {
+  for_each_particle_field([&](const auto& f) {
+    if constexpr (std::decay_t<decltype(f)>::life == FieldLife::kSaved) visit(f);
+  });
+}
 
 // ---- saving -------------------------------------------------------------------------------
 
@@ -62,9 +41,7 @@ void require_length(std::size_t actual, std::size_t expected, const std::string&
 
 void check_lengths(const Particles& g) {
   const std::size_t n = g.id.size();
-  for (const VectorField& f : kVectorFields) require_length((g.*f.member).size(), n, f.name);
-  for (const ScalarField& f : kScalarFields) require_length((g.*f.member).size(), n, f.name);
-  for (const HistoryField& h : kHistories) require_length((g.*h.member).size(), n, h.group);
+  for_each_saved_field([&](const auto& f) { require_length((g.*f.member).size(), n, f.name); });
 }
 
 void write_vectors(hid_t group, const char* name, const std::vector<Vec3>& vectors,
@@ -86,18 +63,25 @@ void write_histories(hid_t group, const std::vector<Record>& records, auto histo
   write_vectors(group, "rolling", rolling, "rad");
 }
 
+// One field's dataset(s): ids bare, numbers and vectors with their unit, a history as a group of
+// two vector datasets.
+template <class T>
+void write_field(hid_t grains, const ParticleField<T, FieldLife::kSaved>& f,
+                 const std::vector<T>& values) {
+  if constexpr (std::is_same_v<T, ContactHistory>) {
+    Hdf5Handle group = create_group(grains, f.name);
+    write_histories(group.get(), values, [](const ContactHistory& c) { return c; });
+  } else if constexpr (std::is_same_v<T, Vec3>) {
+    write_vectors(grains, f.name, values, f.unit);
+  } else {
+    Hdf5Handle data = write_vector(grains, f.name, values);
+    if (*f.unit != '\0') set_unit(data.get(), f.unit);
+  }
+}
+
 void write_grains(hid_t file, const Particles& g) {
   Hdf5Handle grains = create_group(file, "grains");
-  write_vector(grains.get(), "id", g.id);
-  for (const VectorField& f : kVectorFields)
-    write_vectors(grains.get(), f.name, g.*f.member, f.unit);
-  for (const ScalarField& f : kScalarFields) {
-    set_unit(write_vector(grains.get(), f.name, g.*f.member).get(), f.unit);
-  }
-  for (const HistoryField& h : kHistories) {
-    Hdf5Handle group = create_group(grains.get(), h.group);
-    write_histories(group.get(), g.*h.member, [](const ContactHistory& c) { return c; });
-  }
+  for_each_saved_field([&](const auto& f) { write_field(grains.get(), f, g.*f.member); });
 }
 
 void write_contacts(hid_t file, const std::vector<PairContactRecord>& contacts) {
@@ -209,22 +193,28 @@ void check_format(hid_t file) {
   }
 }
 
+template <class T>
+std::vector<T> read_field(hid_t file, const ParticleField<T, FieldLife::kSaved>& f, std::size_t n) {
+  const std::string path = std::string("/grains/") + f.name;
+  if constexpr (std::is_same_v<T, ContactHistory>) {
+    return read_histories(file, path, n);
+  } else if constexpr (std::is_same_v<T, Vec3>) {
+    return read_vectors(file, path, n);
+  } else if constexpr (std::is_same_v<T, double>) {
+    return read_doubles(file, path, {n});
+  } else {
+    static_assert(std::is_same_v<T, std::int64_t>, "a saved field of a type the bed cannot read");
+    return read_ids(file, path);
+  }
+}
+
+// The ids come first in the list and fix the grain count for the other fields.
 Particles read_grains(hid_t file) {
   Particles g;
-  g.id = read_ids(file, "/grains/id");
-  const std::size_t n = g.id.size();
-  for (const VectorField& f : kVectorFields) {
-    g.*f.member = read_vectors(file, std::string("/grains/") + f.name, n);
-  }
-  for (const ScalarField& f : kScalarFields) {
-    g.*f.member = read_doubles(file, std::string("/grains/") + f.name, {n});
-  }
+  for_each_saved_field([&](const auto& f) { g.*f.member = read_field(file, f, g.id.size()); });
   require_positive(g.radius, "/grains/radius");
   require_positive(g.mass, "/grains/mass");
-  for (const HistoryField& h : kHistories) {
-    g.*h.member = read_histories(file, std::string("/grains/") + h.group, n);
-  }
-  g.wake_all();
+  g.wake_all();  // the run-state fields, one blank entry per grain
   return g;
 }
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 
 #include "crater/parallel/byte_buffer.hpp"
 #include "crater/particles.hpp"
@@ -30,34 +31,37 @@ inline ContactHistory get_history(ByteReader& r) {
   return h;
 }
 
-// Everything an owned grain carries, so that its new owner continues it exactly.
-inline void pack_grain(ByteWriter& w, const Particles& g, std::size_t i) {
-  w.put(g.id[i]);
-  for (const Vec3* v : {&g.position[i], &g.velocity[i], &g.angular_velocity[i], &g.force[i], &g.torque[i]}) {
-    put_vec(w, *v);
+// One field value of a grain, in its byte layout.
+template <class T>
+void put_value(ByteWriter& w, const T& v) {
+  if constexpr (std::is_same_v<T, Vec3>) {
+    put_vec(w, v);
+  } else if constexpr (std::is_same_v<T, ContactHistory>) {
+    put_history(w, v);
+  } else {
+    w.put(v);
   }
-  for (double s : {g.radius[i], g.mass[i], g.inverse_mass[i], g.inverse_inertia[i]}) w.put(s);
-  put_history(w, g.bottom_history[i]);
-  put_history(w, g.side_history[i]);
-  put_history(w, g.projectile_history[i]);
+}
+template <class T>
+void get_value(ByteReader& r, T& v) {
+  if constexpr (std::is_same_v<T, Vec3>) {
+    v = get_vec(r);
+  } else if constexpr (std::is_same_v<T, ContactHistory>) {
+    v = get_history(r);
+  } else {
+    v = r.get<T>();
+  }
+}
+
+// Everything an owned grain carries (every field of particle_fields(), the quiescence state
+// included), so that its new owner continues it exactly.
+inline void pack_grain(ByteWriter& w, const Particles& g, std::size_t i) {
+  for_each_particle_field([&](const auto& f) { put_value(w, (g.*f.member)[i]); });
 }
 
 inline void unpack_grain(ByteReader& r, Particles& g) {
-  const auto id = r.get<std::int64_t>();
-  const Vec3 x = get_vec(r), v = get_vec(r), w = get_vec(r), f = get_vec(r), t = get_vec(r);
-  const double radius = r.get<double>(), mass = r.get<double>();
-  const double inverse_mass = r.get<double>(), inverse_inertia = r.get<double>();
-  g.add(id, x, radius, 1.0);
-  g.velocity.back() = v;
-  g.angular_velocity.back() = w;
-  g.force.back() = f;
-  g.torque.back() = t;
-  g.mass.back() = mass;
-  g.inverse_mass.back() = inverse_mass;
-  g.inverse_inertia.back() = inverse_inertia;
-  g.bottom_history.back() = get_history(r);
-  g.side_history.back() = get_history(r);
-  g.projectile_history.back() = get_history(r);
+  const std::size_t i = g.append_blank();
+  for_each_particle_field([&](const auto& f) { get_value(r, (g.*f.member)[i]); });
 }
 
 inline void pack_record(ByteWriter& w, const PairContactRecord& rec) {
