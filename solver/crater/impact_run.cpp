@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cmath>
+#include <ctime>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -12,9 +12,13 @@
 #include "crater/diagnostics/granular_temperature.hpp"
 #include "crater/diagnostics/height_map.hpp"
 #include "crater/diagnostics/projectile_probe.hpp"
+#include "crater/observers/observer_list.hpp"
+#include "crater/observers/progress_reporter.hpp"
+#include "crater/observers/run_guards.hpp"
+#include "crater/observers/stop_criterion.hpp"
+#include "crater/observers/temperature_sampler.hpp"
 #include "crater/parallel/bed_distribution.hpp"
 #include "crater/simulation.hpp"
-#include "crater/stop_signal.hpp"
 #include "crater/time_step.hpp"
 
 namespace crater {
@@ -25,8 +29,6 @@ using Clock = std::chrono::steady_clock;
 
 // Overlaps beyond this fraction of a radius make the Hertz law (small strain) questionable.
 constexpr double kSoftGrainOverlap = 0.1;
-// Steps between polls for a stop signal (each poll is a reduction over the ranks).
-constexpr std::int64_t kStopPollSteps = 100;
 
 // Height of the projectile's centre when it first touches a grain, falling along the vertical
 // through (cx, cz).
@@ -54,50 +56,6 @@ Grid2D temperature_grid(const SceneConfig& s, const PreparedBed& bed, double cel
   // From the bottom to two projectile diameters above the surface (ejecta).
   grid.ny = static_cast<int>(std::ceil((2.0 * s.projectile.diameter - bed.bottom_height) / cell));
   return grid;
-}
-
-struct StopCheck {
-  double rest_speed, rest_duration, bed_energy_limit, max_time;
-  double below_since = -1.0;
-
-  // Returns a reason to stop, or an empty string.
-  std::string operator()(const Simulation& sim, double t) {
-    if (t >= max_time) return "time limit (stop.max_time)";
-    if (sim.projectile().velocity.norm() >= rest_speed) {
-      below_since = -1.0;
-      return "";
-    }
-    if (below_since < 0.0) below_since = t;
-    if (t - below_since < rest_duration) return "";
-    if (sim.grain_kinetic_energy() > bed_energy_limit) return "";
-    return "projectile at rest and bed calm";
-  }
-};
-
-// A progress report and the projectile samples gathered since the last one.
-void report(const Simulation& sim, const ImpactListener& listener, const ProjectileProbe& probe,
-            std::size_t& reported_samples, Clock::time_point t0, double max_time, double radius) {
-  if (listener.kinematics) {
-    listener.kinematics(probe.samples(), reported_samples);
-    reported_samples = probe.samples().time.size();
-  }
-  if (!listener.progress) return;
-  std::ostringstream m;
-  m << "depth " << -(sim.projectile().position.y() - radius) << " m, V_y "
-    << sim.projectile().velocity.y() << " m/s";
-  const Communicator& comm = sim.comm();
-  if (comm.size() > 1) {
-    // Collective: every rank reaches this report at the same step.
-    const auto owned = static_cast<double>(sim.grains().owned());
-    double grains[2] = {owned, owned};
-    comm.max(&grains[0], 1);
-    comm.sum(&grains[1], 1);
-    m << ", " << comm.size() << " ranks, grains per rank max " << grains[0] << " / mean "
-      << grains[1] / comm.size();
-  }
-  listener.progress({"impact", sim.step_count(), sim.time(),
-                     std::chrono::duration<double>(Clock::now() - t0).count(),
-                     sim.time() / max_time, m.str()});
 }
 
 double process_cpu_seconds() {
@@ -150,118 +108,99 @@ ModelRecord model_record(const SceneConfig& scene, const TimeStepChoice& dt) {
   return m;
 }
 
-}  // namespace
+// Relaxed first when it was settled with other moduli or another contact law.
+bool needs_relaxation(const PreparedBed& bed, const SceneConfig& scene) {
+  return moduli_differ(bed, scene) || !same_law(bed.contact_law, scene.contact_law);
+}
 
-RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed_in,
-                     const ImpactListener& listener, const Communicator& comm) {
-  const auto t0 = Clock::now();
-  const double v_p = impact_speed_of(scene);
-  const TimeStepChoice dt = choose_time_step(scene, v_p);
-  const bool relax_first = moduli_differ(bed_in, scene) || !same_law(bed_in.contact_law, scene.contact_law);
-  const PreparedBed bed =
-      relax_first ? relaxed_with(scene, with_rolling_histories_released(bed_in, scene), dt.time_step, comm)
-                  : bed_in;
-  const double cpu0 = process_cpu_seconds();
-  ContainerWalls walls{bed.bottom_height, 0.5 * scene.container.diameter, std::nullopt};
-  SimulationSettings settings = simulation_settings(scene, dt.time_step);
+SimulationSettings impact_settings(const SceneConfig& scene, double time_step, double v_p) {
+  SimulationSettings settings = simulation_settings(scene, time_step);
   if (scene.model.quiescence.enabled) {
     settings.quiescence = {true, scene.model.quiescence.speed_fraction * v_p,
                            static_cast<std::int32_t>(scene.model.quiescence.quiet_steps),
                            scene.model.quiescence.force_fraction};
   }
-  Simulation sim(bed.grains, walls, ContactModel::from_scene(scene), settings, comm,
-                 scene_decomposition(scene, comm));
-  sim.resume(bed.contacts);
+  return settings;
+}
 
-  ProjectileState p = ProjectileState::make(scene.projectile.diameter, scene.projectile.material.density);
+// Touching the surface above the impact point, moving down at V_p with the scene's spin.
+ProjectileState starting_projectile(const SceneConfig& scene, const PreparedBed& bed, double v_p,
+                                    const Communicator& comm) {
+  ProjectileState p =
+      ProjectileState::make(scene.projectile.diameter, scene.projectile.material.density);
   const double cx = scene.projectile.impact_x, cz = scene.projectile.impact_z;
   p.position = Vec3(cx, touch_height(bed.grains, p.radius, cx, cz, comm), cz);
   p.velocity = Vec3(0.0, -v_p, 0.0);
   p.angular_velocity = scene.projectile.spin;
-  sim.set_projectile(p);
+  return p;
+}
 
+// What the result records before the run: the model, the warnings so far, the bed.
+RunResult result_header(const SceneConfig& scene, const TimeStepChoice& dt, const PreparedBed& bed,
+                        bool relaxed, double projectile_mass) {
   RunResult result;
   result.engine_version = CRATER_VERSION;
   result.spec_json = scene.spec_json;
   result.warnings = dt.warnings;
-  result.warnings.insert(result.warnings.end(), scene.model.warnings.begin(), scene.model.warnings.end());
+  result.warnings.insert(result.warnings.end(), scene.model.warnings.begin(),
+                         scene.model.warnings.end());
   result.model = model_record(scene, dt);
-  result.model.bed_relaxed_to_model = relax_first;
+  result.model.bed_relaxed_to_model = relaxed;
   result.packing_fraction = bed.packing_fraction;
   result.bed_height = -bed.bottom_height;
   result.container_diameter = scene.container.diameter;
   result.projectile_diameter = scene.projectile.diameter;
-  result.projectile_mass = p.mass;
+  result.projectile_mass = projectile_mass;
+  return result;
+}
 
-  const GrainStatistics sizes = sim.grain_statistics();
-  const double d_mean = sizes.d_mean;
+// The output grids (cells from the grains' mean size unless the spec gives them), the initial
+// height map and the first frame. Returns the radius the height maps are read within.
+double record_initial_state(RunResult& result, const Simulation& sim, const SceneConfig& scene,
+                            const PreparedBed& bed, const GrainStatistics& sizes) {
+  const Communicator& comm = sim.comm();
   const double radius = 0.5 * scene.container.diameter;
-  const double map_cell = scene.outputs.height_map_cell_size > 0 ? scene.outputs.height_map_cell_size : 2.0 * d_mean;
-  const double field_cell = scene.outputs.field_cell_size > 0 ? scene.outputs.field_cell_size : 3.0 * d_mean;
+  const double map_cell = scene.outputs.height_map_cell_size > 0
+                              ? scene.outputs.height_map_cell_size
+                              : 2.0 * sizes.d_mean;
+  const double field_cell =
+      scene.outputs.field_cell_size > 0 ? scene.outputs.field_cell_size : 3.0 * sizes.d_mean;
   const double map_radius = radius - sizes.d_max;
   result.height_maps.grid = column_grid(radius, map_cell);
-  result.height_maps.initial = surface_height_map(sim.grains(), result.height_maps.grid, map_radius, comm);
+  result.height_maps.initial =
+      surface_height_map(sim.grains(), result.height_maps.grid, map_radius, comm);
   result.temperature.grid = temperature_grid(scene, bed, field_cell);
   result.snapshots.push_back(gather_snapshot(comm, sim.grains(), 0, 0.0));
+  return map_radius;
+}
 
-  ProjectileProbe probe(scene.outputs.kinematics_interval, sim.settings().gravity);
-  const double k_v = 0.5 * p.mass * v_p * v_p;
-  StopCheck stop{scene.stop.rest_speed > 0 ? scene.stop.rest_speed : 0.01 * v_p,
-                 scene.stop.rest_duration, scene.stop.bed_energy_ratio * k_v, scene.stop.max_time};
-  double next_field = 0.0, next_progress = scene.outputs.progress_interval;
-  std::string reason;
-  std::size_t reported_samples = 0;
-  while (reason.empty()) {
-    const double t = sim.time();
-    if (t + 1e-12 >= next_field) {
-      const TemperatureFrame f = granular_temperature_slice(
-          sim.grains(), result.temperature.grid, sim.projectile().position.z(), comm);
-      result.temperature.step.push_back(sim.step_count());
-      result.temperature.time.push_back(t);
-      result.temperature.theta.push_back(f.theta);
-      result.temperature.grain_count.push_back(f.grain_count);
-      next_field += scene.outputs.field_interval;
-      result.temperature.plane_z = sim.projectile().position.z();
-      if (listener.temperature) listener.temperature(result.temperature, result.temperature.time.size() - 1);
-    }
-    sim.step();
-    if (sim.step_count() % kStopPollSteps == 0) throw_if_stop_requested(comm, "impact");
-    if (sim.projectile().position.y() - p.radius < bed.bottom_height) {
-      throw std::runtime_error("the projectile reached the container bottom: the bed (" +
-                               std::to_string(-bed.bottom_height) +
-                               " m) is too shallow for this impact; raise the grain counts");
-    }
-    probe.observe(sim.projectile(), sim.time(), sim.step_count());
-    if (sim.time() >= next_progress) {
-      report(sim, listener, probe, reported_samples, t0, scene.stop.max_time, p.radius);
-      next_progress += scene.outputs.progress_interval;
-    }
-    reason = stop(sim, sim.time());
-  }
-  result.temperature.plane_z = sim.projectile().position.z();
-  result.height_maps.final = surface_height_map(sim.grains(), result.height_maps.grid, map_radius, comm);
+StopRule stop_rule(const SceneConfig& scene, double v_p, double projectile_mass) {
+  const double k_v = 0.5 * projectile_mass * v_p * v_p;
+  return {scene.stop.rest_speed > 0 ? scene.stop.rest_speed : 0.01 * v_p, scene.stop.rest_duration,
+          scene.stop.bed_energy_ratio * k_v, scene.stop.max_time};
+}
+
+// The final height map and frame, the projectile's observables and the crater's size.
+void record_final_state(RunResult& result, const Simulation& sim, const SceneConfig& scene,
+                        const ProjectileProbe& probe, double v_p, double map_radius,
+                        StopReason reason) {
+  const Communicator& comm = sim.comm();
+  const Vec3& x = sim.projectile().position;
+  result.temperature.plane_z = x.z();
+  result.height_maps.final =
+      surface_height_map(sim.grains(), result.height_maps.grid, map_radius, comm);
   result.snapshots.push_back(gather_snapshot(comm, sim.grains(), sim.step_count(), sim.time()));
   result.kinematics = probe.samples();
-  if (listener.kinematics) listener.kinematics(result.kinematics, reported_samples);
-  result.observables = projectile_observables(probe, v_p, scene.numerics.gravity, scene.outputs.acceleration_window);
-  result.observables.came_to_rest = reason != "time limit (stop.max_time)";
-  result.crater_profile = azimuthal_profile(result.height_maps, sim.projectile().position.x(),
-                                            sim.projectile().position.z(), map_radius);
+  result.observables =
+      projectile_observables(probe, v_p, scene.numerics.gravity, scene.outputs.acceleration_window);
+  result.observables.came_to_rest = reason != StopReason::kTimeLimit;
+  result.crater_profile = azimuthal_profile(result.height_maps, x.x(), x.z(), map_radius);
   crater_diameters(result.crater_profile, map_radius, result.observables);
+}
 
-  RunStatistics& st = result.statistics;
-  st.grains = sizes.count;
-  st.steps = sim.step_count();
-  st.time_step = sim.time_step();
-  st.simulated_time = sim.time();
-  st.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-  st.particle_steps_per_second = static_cast<double>(st.grains) * static_cast<double>(st.steps) / st.wall_seconds;
-  st.neighbor_rebuilds = sim.list_rebuilds();
-  st.stop_reason = reason;
-  st.max_overlap_ratio = sim.largest_overlap_ratio();
-  st.cpu_seconds = comm.sum(process_cpu_seconds() - cpu0);
-  result.model.awake_fraction = sim.awake_fraction();
-  st.ranks = comm.size();
+// Grains and work per rank: the largest over the mean (1 is perfect balance); collective.
+void record_balance(RunStatistics& st, const Simulation& sim) {
+  const Communicator& comm = sim.comm();
   const double work = sim.step_times().forces + sim.step_times().lists;
   double balance[4] = {static_cast<double>(sim.grains().owned()), work,
                        static_cast<double>(sim.grains().owned()), work};
@@ -269,6 +208,25 @@ RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed_in,
   comm.sum(balance + 2, 2);
   st.grain_imbalance = balance[0] / (balance[2] / comm.size());
   st.compute_imbalance = balance[3] > 0.0 ? balance[1] / (balance[3] / comm.size()) : 1.0;
+}
+
+void record_statistics(RunResult& result, const Simulation& sim, std::int64_t grains,
+                       Clock::time_point t0, double cpu0, StopReason reason) {
+  RunStatistics& st = result.statistics;
+  st.grains = grains;
+  st.steps = sim.step_count();
+  st.time_step = sim.time_step();
+  st.simulated_time = sim.time();
+  st.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  st.particle_steps_per_second =
+      static_cast<double>(st.grains) * static_cast<double>(st.steps) / st.wall_seconds;
+  st.neighbor_rebuilds = sim.list_rebuilds();
+  st.stop_reason = stop_reason_text(reason);
+  st.max_overlap_ratio = sim.largest_overlap_ratio();
+  st.cpu_seconds = sim.comm().sum(process_cpu_seconds() - cpu0);
+  result.model.awake_fraction = sim.awake_fraction();
+  st.ranks = sim.comm().size();
+  record_balance(st, sim);
   if (st.max_overlap_ratio > kSoftGrainOverlap) {
     std::ostringstream w;
     w << "the largest contact overlap reached " << 100.0 * st.max_overlap_ratio
@@ -276,6 +234,52 @@ RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed_in,
          "for this impact speed (raise materials.grain.youngs_modulus or lower the speed)";
     result.warnings.push_back(w.str());
   }
+}
+
+}  // namespace
+
+// The phases: the bed (relaxed to the scene's law if needed), the projectile touching it, the
+// initial records, the steps with their observers until the stop criterion holds, the final
+// records.
+RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed_in,
+                     const ImpactListener& listener, const Communicator& comm) {
+  const auto t0 = Clock::now();
+  const double v_p = impact_speed_of(scene);
+  const TimeStepChoice dt = choose_time_step(scene, v_p);
+  const bool relax_first = needs_relaxation(bed_in, scene);
+  const PreparedBed bed =
+      relax_first
+          ? relaxed_with(scene, with_rolling_histories_released(bed_in, scene), dt.time_step, comm)
+          : bed_in;
+  const double cpu0 = process_cpu_seconds();
+  const ContainerWalls walls{bed.bottom_height, 0.5 * scene.container.diameter, std::nullopt};
+  Simulation sim(bed.grains, walls, ContactModel::from_scene(scene),
+                 impact_settings(scene, dt.time_step, v_p), comm, scene_decomposition(scene, comm));
+  sim.resume(bed.contacts);
+  sim.set_projectile(starting_projectile(scene, bed, v_p, comm));
+  RunResult result = result_header(scene, dt, bed, relax_first, sim.projectile().mass);
+  const GrainStatistics sizes = sim.grain_statistics();
+  const double map_radius = record_initial_state(result, sim, scene, bed, sizes);
+
+  ProjectileProbe probe(scene.outputs.kinematics_interval, sim.settings().gravity);
+  StopCriterion stop(stop_rule(scene, v_p, sim.projectile().mass));
+  TemperatureSampler theta(result.temperature, listener.temperature);
+  ProgressReporter progress(listener.progress, listener.kinematics, probe, scene.stop.max_time, t0);
+  const double report_every = scene.outputs.progress_interval;
+  ObserverList before, after;
+  before.add(Trigger::every_interval(scene.outputs.field_interval, 0.0, 1e-12), std::ref(theta));
+  after.add(Trigger::every_steps(kStopPollSteps), poll_stop_signal);
+  after.add(Trigger::every_step(), guard_bottom);
+  after.add(Trigger::every_step(), [&probe](const Simulation& s) {
+    probe.observe(s.projectile(), s.time(), s.step_count());
+  });
+  after.add(Trigger::every_interval(report_every, report_every), std::ref(progress));
+  after.add(Trigger::every_step(), std::ref(stop));
+  run_observed(sim, before, after, [&stop] { return stop.reached(); });
+
+  record_final_state(result, sim, scene, probe, v_p, map_radius, stop.reason());
+  progress.finish(result.kinematics);
+  record_statistics(result, sim, sizes.count, t0, cpu0, stop.reason());
   return result;
 }
 

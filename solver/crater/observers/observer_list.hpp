@@ -1,0 +1,47 @@
+// Observers of a running phase, each with its trigger, and the loop that runs them around the
+// steps. An observer is any callable taking the simulation; it reads the state and records or
+// reports it (or throws to end the run), and never changes the physics.
+#pragma once
+
+#include <functional>
+#include <utility>
+#include <vector>
+
+#include "crater/observers/trigger.hpp"
+#include "crater/simulation.hpp"
+
+namespace crater {
+
+using Observer = std::function<void(const Simulation&)>;
+
+class ObserverList {
+ public:
+  // Observers run in the order they were added.
+  void add(Trigger when, Observer observer) { entries_.push_back({when, std::move(observer)}); }
+  void run(const Simulation& sim) {
+    for (Entry& e : entries_) {
+      if (e.when(sim.step_count(), sim.time())) e.observer(sim);
+    }
+  }
+
+ private:
+  struct Entry {
+    Trigger when;
+    Observer observer;
+  };
+  std::vector<Entry> entries_;
+};
+
+// Steps until `done()` holds after a step: `before` sees the state each step starts from (the
+// first at t = 0), `after` the state each step ends with, before `done()` is asked.
+template <class Done>
+void run_observed(Simulation& sim, ObserverList& before, ObserverList& after, Done&& done) {
+  for (;;) {
+    before.run(sim);
+    sim.step();
+    after.run(sim);
+    if (done()) return;
+  }
+}
+
+}  // namespace crater

@@ -1,0 +1,41 @@
+// Progress of a running impact, every outputs.progress_interval: the projectile samples gathered
+// since the last report and a progress line (depth, V_y, and on several ranks the grains per
+// rank).
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <functional>
+
+#include "crater/diagnostics/projectile_probe.hpp"
+#include "crater/progress.hpp"
+#include "crater/run_result.hpp"
+#include "crater/simulation.hpp"
+
+namespace crater {
+
+class ProgressReporter {
+ public:
+  using KinematicsCallback = std::function<void(const KinematicsSeries& series, std::size_t first)>;
+  ProgressReporter(ProgressCallback progress, KinematicsCallback kinematics,
+                   const ProjectileProbe& probe, double max_time,
+                   std::chrono::steady_clock::time_point start)
+      : progress_(std::move(progress)),
+        kinematics_(std::move(kinematics)),
+        probe_(probe),
+        max_time_(max_time),
+        start_(start) {}
+  void operator()(const Simulation& sim);  // collective on several ranks
+  // The samples not reported yet, from the whole series `final`.
+  void finish(const KinematicsSeries& final) const;
+
+ private:
+  ProgressCallback progress_;
+  KinematicsCallback kinematics_;
+  const ProjectileProbe& probe_;
+  double max_time_;
+  std::chrono::steady_clock::time_point start_;
+  std::size_t reported_samples_ = 0;
+};
+
+}  // namespace crater
