@@ -7,6 +7,7 @@ not when the synthetic crater grows as H^0.4 instead of H^{1/4}.
 usage: py_validation_report.py --source-dir REPO --binary-dir BUILD
 """
 import argparse
+import itertools
 import math
 import os
 import pathlib
@@ -34,6 +35,7 @@ HEIGHTS = [0.01, 0.05, 0.1, 0.5, 1.0]
 PACKINGS = {0.52: 0.56, 0.2: 0.58, 0.02: 0.60}  # settling friction → φ
 N_COLLAPSE = 4.5
 REPLICAS = [(1, 0.0), (1, 0.006), (2, 0.0), (2, 0.006)]
+JOB_IDS = itertools.count()  # unique over all synthetic studies, as the daemon's job ids
 
 
 def katsuragi_motion(speed, dt=1e-5):
@@ -45,7 +47,7 @@ def katsuragi_motion(speed, dt=1e-5):
         v -= a_up * dt
         y += v * dt
         t += dt
-    rows += [(t + k * dt, y, 0.0, G * 0) for k in range(1, 50)]
+    rows += [(t + k * dt, y, 0.0, 0.0) for k in range(1, 50)]  # at rest
     return np.array(rows)
 
 
@@ -77,10 +79,9 @@ def write_result(path, speed, spin_y=0.0):
 
 
 def summary_row(h, phi, rng, diameter_exponent, scale=1.0):
-    x = lambda drop: (D_P ** 2 * drop) ** (1 / 3)  # noqa: E731
     delta = 0.0
-    for _ in range(50):  # δ = c x(h + δ) φ^{-n}: fixed point
-        delta = 0.05 * x(h + delta) * phi ** -N_COLLAPSE * 0.56 ** N_COLLAPSE * scale
+    for _ in range(50):  # δ = c (D_p² H)^{1/3} φ^{-n}, H = h + δ: fixed point
+        delta = 0.05 * (D_P ** 2 * (h + delta)) ** (1 / 3) * phi ** -N_COLLAPSE * 0.56 ** N_COLLAPSE * scale
     delta *= 1 + 0.03 * rng.standard_normal()
     big_h = h + delta
     return {"penetration_depth_m": delta, "crater_diameter_m": 0.06 * big_h ** diameter_exponent * (1 + 0.03 * rng.standard_normal()),
@@ -96,7 +97,7 @@ def members(points, rng, collected, diameter_exponent):
     rows = []
     for i, (axes, phi, h, scale) in enumerate(points):
         for r, (seed, x) in enumerate(REPLICAS):
-            job = f"{len(list((collected / 'results').glob('*'))) + len(rows):016x}"
+            job = f"{next(JOB_IDS):016x}"
             row = {"member": len(rows), "point": i, "replica": r, "job_id": job, "state": "SUCCEEDED", **axes,
                    "seed": seed, "impact_x_m": x, "impact_z_m": 0.0,
                    **summary_row(h, phi, rng, diameter_exponent, scale)}

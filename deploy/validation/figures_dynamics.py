@@ -9,15 +9,12 @@ import numpy as np
 
 from crater_client import fits, scaling
 from crater_client.plots import plot_temperature
+from figure_style import errorbar, save
 from validation_data import GRAIN_DENSITY, GRAVITY, HEIGHT, PROJECTILE_DENSITY, SETTLING_FRICTION, \
-    first_replica, packing_label, point_stats, read_series
+    by_packing, first_replica, loosest, packing_label, point_stats, read_series
 
 # The paper's Katsuragi constants (its figure 7c): κ = 37.6287 kg/s², d₁ = 0.0189 m.
 PAPER_KAPPA, PAPER_D1 = 37.6287, 0.0189
-
-
-def loosest(runs):
-    return runs[runs[SETTLING_FRICTION] == runs[SETTLING_FRICTION].max()]
 
 
 def series_by_height(collected, runs):
@@ -39,20 +36,16 @@ def deceleration(curves, runs, out):
     ax1.set(xlabel="t (ms)", ylabel="$a_y/g$", title=f"loosest beds ({packing_label(runs, runs[SETTLING_FRICTION].max())})")
     ax1.legend(fontsize=8)
     slopes = {}
-    for mu in sorted(runs[SETTLING_FRICTION].unique(), reverse=True):
-        group = runs[runs[SETTLING_FRICTION] == mu]
+    for label, group in by_packing(runs):
         stats = point_stats(group, [HEIGHT], ["impact_speed_m_s", "peak_acceleration_g"])
         v2 = stats["impact_speed_m_s_mean"] ** 2
-        ax2.errorbar(v2, stats["peak_acceleration_g_mean"], yerr=stats["peak_acceleration_g_se"], marker="o",
-                     ms=4, capsize=3, lw=1, label=packing_label(runs, mu))
+        errorbar(ax2, v2, stats, "peak_acceleration_g", label)
         if len(stats) > 2:
-            (slope, intercept), cov = np.polyfit(v2, stats["peak_acceleration_g_mean"], 1, cov=True)
-            slopes[packing_label(runs, mu)] = (slope, math.sqrt(cov[0, 0]))
+            (slope, _), cov = np.polyfit(v2, stats["peak_acceleration_g_mean"], 1, cov=True)
+            slopes[label] = (slope, math.sqrt(cov[0, 0]))
     ax2.set(xlabel="$V_p^2$ (m²/s²)", ylabel="$a_{y,peak}/g$")
     ax2.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out / "deceleration.png", dpi=130)
-    plt.close(fig)
+    save(fig, out, "deceleration.png")
     return slopes
 
 
@@ -70,9 +63,7 @@ def inertial_drag(curves, m_p, out):
     ax.plot(v2, scaling.katsuragi_inertial_acceleration(PAPER_D1, np.sqrt(v2)), "k--", label="Katsuragi et al. ($d_1$ = 0.0189 m)")
     ax.set(xlabel="$V^2$ (m²/s²)", ylabel="$a_{y,inertial}$ (m/s²)")
     ax.legend(fontsize=8, markerscale=5)
-    fig.tight_layout()
-    fig.savefig(out / "inertial_drag.png", dpi=130)
-    plt.close(fig)
+    save(fig, out, "inertial_drag.png")
     if not samples:
         return None
     a, y, v, run = (np.concatenate(parts) for parts in zip(*samples))
@@ -84,20 +75,15 @@ def stopping_time(runs, d_p, out):
     V_p ≥ 1 m/s (the paper: nearly independent of V_p, close to t_o)."""
     t_o = scaling.goldman_umbanhowar_time(PROJECTILE_DENSITY, GRAIN_DENSITY, d_p, GRAVITY)
     fig, ax = plt.subplots(figsize=(6, 4.2))
-    for mu in sorted(runs[SETTLING_FRICTION].unique(), reverse=True):
-        stats = point_stats(runs[runs[SETTLING_FRICTION] == mu], [HEIGHT],
-                            ["impact_speed_m_s", "stopping_time_s", "stopping_time_90_s"])
-        ax.errorbar(stats["impact_speed_m_s_mean"], 1e3 * stats["stopping_time_s_mean"],
-                    yerr=1e3 * stats["stopping_time_s_se"], marker="o", ms=4, capsize=3, lw=1,
-                    label=f"$t_c$, {packing_label(runs, mu)}")
+    for label, group in by_packing(runs):
+        stats = point_stats(group, [HEIGHT], ["impact_speed_m_s", "stopping_time_s", "stopping_time_90_s"])
+        errorbar(ax, stats["impact_speed_m_s_mean"], stats, "stopping_time_s", f"$t_c$, {label}", 1e3)
         ax.plot(stats["impact_speed_m_s_mean"], 1e3 * stats["stopping_time_90_s_mean"], "x:", lw=0.8,
-                label=f"$t_{{90}}$, {packing_label(runs, mu)}")
+                label=f"$t_{{90}}$, {label}")
     ax.axhline(1e3 * t_o, color="k", ls="--", lw=1, label=f"$t_o$ = {1e3 * t_o:.1f} ms")
     ax.set(xlabel="$V_p$ (m/s)", ylabel="time (ms)")
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(out / "stopping_time.png", dpi=130)
-    plt.close(fig)
+    save(fig, out, "stopping_time.png")
     fast = runs[runs["impact_speed_m_s"] >= 0.99]
     return t_o, fast["stopping_time_s"].mean(), fast["stopping_time_s"].std(ddof=1), len(fast)
 
@@ -114,16 +100,13 @@ def velocity_and_rebound(curves, runs, out):
     ax1.set(xlabel="t (ms)", ylabel="$V_y$ (m/s)")
     ax2.set(xlabel="t (ms)", ylabel="$V_y$ (m/s), zoomed on the stop")
     ax1.legend(fontsize=8)
-    for mu in sorted(runs[SETTLING_FRICTION].unique(), reverse=True):
-        stats = point_stats(runs[runs[SETTLING_FRICTION] == mu], [HEIGHT], ["H_m", "rebound_m"])
-        ax3.errorbar(stats["H_m_mean"], stats["rebound_m_mean"] / runs["projectile_diameter_m"].iloc[0],
-                     yerr=stats["rebound_m_se"] / runs["projectile_diameter_m"].iloc[0], marker="o", ms=4,
-                     capsize=3, lw=1, label=packing_label(runs, mu))
+    d_p = runs["projectile_diameter_m"].iloc[0]
+    for label, group in by_packing(runs):
+        stats = point_stats(group, [HEIGHT], ["H_m", "rebound_m"])
+        errorbar(ax3, stats["H_m_mean"], stats, "rebound_m", label, 1 / d_p)
     ax3.set(xscale="log", xlabel="H (m)", ylabel="$Δy_{rebound}/D_p$")
     ax3.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out / "velocity_rebound.png", dpi=130)
-    plt.close(fig)
+    save(fig, out, "velocity_rebound.png")
 
 
 def temperature_below_above(path, series, d_p, impact_x=0.0):
@@ -164,8 +147,6 @@ def temperature(path, series, d_p, out):
     ax.axvline(1e3 * t_c, color="k", ls="--", lw=0.8, label="$t_c$")
     ax.set(xlabel="t (ms)", ylabel=r"mean $\theta$ (m²/s²)")
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out / "temperature_below_above.png", dpi=130)
-    plt.close(fig)
+    save(fig, out, "temperature_below_above.png")
     late = rows[(rows[:, 0] > 0.6 * t_c) & (rows[:, 0] < t_c)] if len(rows) else rows
     return late

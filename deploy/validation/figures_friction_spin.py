@@ -1,6 +1,5 @@
 """The paper's results 7 and 8: the four friction cases, and the projectile's spin."""
 import math
-import re
 
 import h5py
 import matplotlib.pyplot as plt
@@ -8,6 +7,7 @@ import numpy as np
 import pandas as pd
 
 from crater_client import fits
+from figure_style import errorbar, save
 from validation_data import GRAVITY, HEIGHT, first_replica, point_stats, read_series
 
 FRICTION = "friction"  # the case axis of deploy/studies/validation_friction.json
@@ -30,8 +30,7 @@ def friction_cases(collected, runs, out):
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
     for case, group in stats.groupby(FRICTION, sort=False):
         for ax, name in zip(axes[:2], ("penetration_depth_m", "crater_diameter_m")):
-            ax.errorbar(group[HEIGHT], 1e3 * group[f"{name}_mean"], yerr=1e3 * group[f"{name}_se"], marker="o",
-                        ms=4, capsize=3, lw=1, label=case)
+            errorbar(ax, group[HEIGHT], group, name, case, 1e3)
     axes[0].set(xscale="log", xlabel="h (m)", ylabel="δ (mm)")
     axes[1].set(xscale="log", xlabel="h (m)", ylabel="$D_c$ (mm)")
     for case in (ALL_ON, ALL_OFF):
@@ -43,9 +42,7 @@ def friction_cases(collected, runs, out):
     axes[2].set(xlabel="t (ms)", ylabel="$a_y/g$ (h = 0.1 m)")
     for ax in axes:
         ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(out / "friction_cases.png", dpi=130)
-    plt.close(fig)
+    save(fig, out, "friction_cases.png")
     ratios = {}
     for h, group in stats.groupby(HEIGHT):
         on, off = group[group[FRICTION] == ALL_ON], group[group[FRICTION] == ALL_OFF]
@@ -82,12 +79,9 @@ def spin(collected, runs, out):
     panels = [("crater_diameter_m", 1e3, "$D_c$ (mm)"), ("penetration_depth_m", 1e3, "δ (mm)"),
               ("alpha_y_deg", 1.0, r"$\alpha_y$ (°)"), ("rebound_m", 1e3, r"$Δy_{rebound}$ (mm)")]
     for ax, (name, scale, label) in zip(axes, panels):
-        ax.errorbar(100 * about_y["ratio"], scale * about_y[f"{name}_mean"], yerr=scale * about_y[f"{name}_se"],
-                    marker="o", ms=4, capsize=3, lw=1)
+        errorbar(ax, 100 * about_y["ratio"], about_y, name, y_scale=scale)
         ax.set(xlabel=r"$K_\omega/K_v$ (%), spin about y", ylabel=label)
-    fig.tight_layout()
-    fig.savefig(out / "spin.png", dpi=130)
-    plt.close(fig)
+    save(fig, out, "spin.png")
     by_axis = point_stats(runs[runs["ratio"] == 1.0], ["axis"], OBSERVABLES)
     return about_y, by_axis
 
@@ -109,6 +103,4 @@ def crater_top_views(collected, runs, out):
         image = ax.imshow(change, origin="lower", cmap="RdBu_r", vmin=-np.abs(change).max(), vmax=np.abs(change).max())
         ax.set_title(f"spin about {axis}, $K_\\omega/K_v$ = 1")
         fig.colorbar(image, ax=ax, label="surface height change (mm)")
-    fig.tight_layout()
-    fig.savefig(out / "crater_top_views.png", dpi=130)
-    plt.close(fig)
+    save(fig, out, "crater_top_views.png")

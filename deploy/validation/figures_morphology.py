@@ -2,20 +2,13 @@
 total drop H (and V_p), by packing fraction, with the literature's correlations and the
 paper's δ φ^n collapse. Each function draws one figure and returns the numbers the report
 quotes."""
-import math
-
 import matplotlib.pyplot as plt
 import numpy as np
 
 from crater_client import fits, scaling
+from figure_style import errorbar, save
 from validation_data import GRAIN_DENSITY, GRAVITY, HEIGHT, PROJECTILE_DENSITY, SETTLING_FRICTION, \
-    packing_label, point_stats
-
-
-def _by_packing(runs):
-    """(label, runs) per settling friction, loosest bed first."""
-    for mu in sorted(runs[SETTLING_FRICTION].unique(), reverse=True):
-        yield packing_label(runs, mu), runs[runs[SETTLING_FRICTION] == mu]
+    by_packing, point_stats
 
 
 def point_labels(runs):
@@ -23,15 +16,10 @@ def point_labels(runs):
     return runs[HEIGHT].astype(str) + "/" + runs[SETTLING_FRICTION].astype(str)
 
 
-def _errorbar(ax, stats, x, y, label, scale=1e3):
-    ax.errorbar(scale * stats[f"{x}_mean"], scale * stats[f"{y}_mean"], yerr=scale * stats[f"{y}_se"],
-                marker="o", ms=4, capsize=3, lw=1, label=label)
-
-
 def _fit_each_packing(runs, y):
     """Power-law fits y = A H^b per packing and over all (bootstrap over replicas per point)."""
     found = {label: fits.fit_power_law(group["H_m"], group[y], groups=group[HEIGHT])
-             for label, group in _by_packing(runs)}
+             for label, group in by_packing(runs)}
     found["all φ"] = fits.fit_power_law(runs["H_m"], runs[y], groups=point_labels(runs))
     return found
 
@@ -39,28 +27,26 @@ def _fit_each_packing(runs, y):
 def crater_diameter(runs, mu_rep, out):
     """Result 1: D_c against H by φ, Uehara's line; b of D_c ∝ H^b per φ and pooled."""
     fig, ax = plt.subplots(figsize=(6, 4.2))
-    for label, group in _by_packing(runs):
-        _errorbar(ax, point_stats(group, [HEIGHT], ["H_m", "crater_diameter_m"]), "H_m", "crater_diameter_m", label)
+    for label, group in by_packing(runs):
+        stats = point_stats(group, [HEIGHT], ["H_m", "crater_diameter_m"])
+        errorbar(ax, 1e3 * stats["H_m_mean"], stats, "crater_diameter_m", label, 1e3)
     d_p = runs["projectile_diameter_m"].iloc[0]
     h = np.geomspace(runs["H_m"].min(), runs["H_m"].max(), 50)
     ax.plot(1e3 * h, 1e3 * scaling.uehara_diameter(PROJECTILE_DENSITY, GRAIN_DENSITY, mu_rep, d_p, h),
             "k--", lw=1, label=f"Uehara et al. (μ_rep = {mu_rep:.2f})")
     ax.set(xscale="log", yscale="log", xlabel="H = h + δ (mm)", ylabel="$D_c$ (mm)")
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out / "crater_diameter_vs_H.png", dpi=130)
-    plt.close(fig)
+    save(fig, out, "crater_diameter_vs_H.png")
     return _fit_each_packing(runs, "crater_diameter_m")
 
 
 def depth(runs, mu_rep, out):
     """Result 2: δ against H with the three correlations, and δ against V_p, by φ."""
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
-    for label, group in _by_packing(runs):
-        _errorbar(ax1, point_stats(group, [HEIGHT], ["H_m", "penetration_depth_m"]), "H_m", "penetration_depth_m", label)
-        stats = point_stats(group, [HEIGHT], ["impact_speed_m_s", "penetration_depth_m"])
-        ax2.errorbar(stats["impact_speed_m_s_mean"], 1e3 * stats["penetration_depth_m_mean"],
-                     yerr=1e3 * stats["penetration_depth_m_se"], marker="o", ms=4, capsize=3, lw=1, label=label)
+    for label, group in by_packing(runs):
+        stats = point_stats(group, [HEIGHT], ["H_m", "impact_speed_m_s", "penetration_depth_m"])
+        errorbar(ax1, 1e3 * stats["H_m_mean"], stats, "penetration_depth_m", label, 1e3)
+        errorbar(ax2, stats["impact_speed_m_s_mean"], stats, "penetration_depth_m", label, 1e3)
     d_p, m_p = runs["projectile_diameter_m"].iloc[0], runs["projectile_mass_kg"].iloc[0]
     h = np.geomspace(runs["H_m"].min(), runs["H_m"].max(), 50)
     d1, kappa = scaling.katsuragi_constants(PROJECTILE_DENSITY, GRAIN_DENSITY, mu_rep, d_p, GRAVITY)
@@ -75,9 +61,7 @@ def depth(runs, mu_rep, out):
     ax2.set(xlabel="$V_p$ (m/s)", ylabel="δ (mm)")
     for ax in (ax1, ax2):
         ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out / "depth_vs_H_and_Vp.png", dpi=130)
-    plt.close(fig)
+    save(fig, out, "depth_vs_H_and_Vp.png")
     return _fit_each_packing(runs, "penetration_depth_m")
 
 
@@ -88,26 +72,16 @@ def collapse(runs, out):
                                         groups=point_labels(runs))
     d_p = runs["projectile_diameter_m"].iloc[0]
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
-    for label, group in _by_packing(runs):
+    for label, group in by_packing(runs):
         g = group.assign(collapsed=group["penetration_depth_m"] * group["packing_fraction"] ** fit.n,
                          uehara_x=scaling.collapse_variable(d_p, group["H_m"]))
         stats = point_stats(g, [HEIGHT], ["H_m", "uehara_x", "collapsed"])
         for ax, x in zip(axes, ("H_m", "uehara_x")):
-            ax.errorbar(stats[f"{x}_mean"], stats["collapsed_mean"], yerr=stats["collapsed_se"], marker="o",
-                        ms=4, capsize=3, lw=1, label=label)
+            errorbar(ax, stats[f"{x}_mean"], stats, "collapsed", label)
     axes[0].set(xscale="log", yscale="log", xlabel="H (m)", ylabel=f"δ φ^{fit.n:.2f} (m)")
     axes[1].set(xscale="log", yscale="log", xlabel="$D_p^{2/3} H^{1/3}$ (m)", ylabel=f"δ φ^{fit.n:.2f} (m)")
     for ax in axes:
         ax.legend(fontsize=8, title=f"n = {fit.n:.2f} ± {fit.n_sigma:.2f}")
-    fig.tight_layout()
-    fig.savefig(out / "depth_collapse.png", dpi=130)
-    plt.close(fig)
+    save(fig, out, "depth_collapse.png")
     return fit
 
-
-def verdict_exponent(value, sigma, expected, width=2.0):
-    """reproduced / partly / not, from |value − expected| in units of σ."""
-    if math.isnan(value) or math.isnan(sigma):
-        return "pending"
-    z = abs(value - expected) / sigma if sigma > 0 else math.inf
-    return "reproduced" if z <= width else ("partly" if z <= 2 * width else "not")

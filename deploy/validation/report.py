@@ -6,11 +6,11 @@ can be written at any point of the reproduction (deploy/validation/reproduce.sh 
 usage: report.py --collected out/validation/collected --docs docs
 """
 import argparse
-import math
 import pathlib
 import sys
 
 import matplotlib
+import pandas as pd
 
 matplotlib.use("Agg")
 
@@ -18,8 +18,8 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import figures_dynamics as dyn  # noqa: E402
 import figures_friction_spin as fs  # noqa: E402
 import figures_morphology as morph  # noqa: E402
-from report_text import Report, pm, verdict_ratio, worst  # noqa: E402
-from validation_data import HEIGHT, SETTLING_FRICTION, Collected, point_stats  # noqa: E402
+from report_text import Report, pm, verdict_exponent, verdict_ratio, worst  # noqa: E402
+from validation_data import HEIGHT, SETTLING_FRICTION, Collected, first_replica, loosest, point_stats  # noqa: E402
 
 # μ_rep when the engine's own angle of repose has not been measured: the value the paper's
 # Katsuragi constants imply (PHYSICS.md, "Correlations").
@@ -33,7 +33,6 @@ def repose_friction(docs):
     """(μ_rep, its source): the engine's measured angle of repose if there is one."""
     path = docs / "validation" / "angle_of_repose.csv"
     if path.exists():
-        import pandas as pd
         table = pd.read_csv(path)
         return float(table["mu"].mean()), f"the engine's angle of repose ({len(table)} piles, docs/validation/angle_of_repose.md)"
     return PAPER_MU_REP, "the paper's Katsuragi constants (the engine's angle of repose not measured yet)"
@@ -45,14 +44,14 @@ def morphology(report, runs, mu_rep):
     pooled = fits_d["all φ"]
     per_phi = "; ".join(f"{label}: b = {pm(f.exponent, f.exponent_sigma)}" for label, f in fits_d.items())
     report.row(1, "D_c ∝ H^b, independent of φ", "b = 1/4, one curve for all φ", f"b = {pm(pooled.exponent, pooled.exponent_sigma)} ({per_phi})",
-               morph.verdict_exponent(pooled.exponent, pooled.exponent_sigma, 0.25))
+               verdict_exponent(pooled.exponent, pooled.exponent_sigma, 0.25))
     report.section("1. Crater diameter against the drop distance", "crater_diameter_vs_H.png",
                    f"Fits D_c = A H^b per φ and over all beds: {per_phi}. Uehara's line uses μ_rep = {mu_rep:.2f}.")
     collapse = morph.collapse(runs, report.figures)
     per_phi = "; ".join(f"{label}: δ ∝ H^{pm(f.exponent, f.exponent_sigma)}" for label, f in fits_delta.items())
     report.row(2, "δ grows with H, depends on φ; δ φ^n collapses", "n = 9/2 (4.74 slightly better)",
                f"n = {pm(collapse.n, collapse.n_sigma)}; {per_phi}",
-               morph.verdict_exponent(collapse.n, collapse.n_sigma, 4.5))
+               verdict_exponent(collapse.n, collapse.n_sigma, 4.5))
     report.section("2. Penetration depth, and the δ φ^n collapse", "depth_vs_H_and_Vp.png",
                    f"{per_phi}.")
     report.section("", "depth_collapse.png", f"n = {pm(collapse.n, collapse.n_sigma)} minimises the scatter of "
@@ -89,7 +88,7 @@ def temperature(report, collected, runs, curves):
     top = max(curves) if curves else None
     if top is None:
         return
-    row = dyn.first_replica(dyn.loosest(runs))
+    row = first_replica(loosest(runs))
     job = row[row[HEIGHT] == top]["job_id"].iloc[0]
     late = dyn.temperature(collected.result(job), curves[top], runs["projectile_diameter_m"].iloc[0], report.figures)
     below_first = len(late) > 0 and (late[:, 1] < late[:, 2]).mean() > 0.5
@@ -116,7 +115,7 @@ def friction(report, collected, runs):
 
 
 def spin(report, collected, spin_runs, height_runs):
-    no_spin = height_runs[(height_runs[HEIGHT] == 0.1) & (height_runs[SETTLING_FRICTION] == height_runs[SETTLING_FRICTION].max())]
+    no_spin = loosest(height_runs)[lambda r: r[HEIGHT] == 0.1]
     runs = fs.spin_table(spin_runs, no_spin)
     about_y, by_axis = fs.spin(collected, runs, report.figures)
     fs.crater_top_views(collected, runs, report.figures)
@@ -134,8 +133,8 @@ def spin(report, collected, spin_runs, height_runs):
 
 def scale(report, k3, k4):
     """What the grain scale costs: δ, D_c and a_y,peak at h = 0.1 m for k = 3 and k = 4."""
-    loose3 = k3[(k3[HEIGHT] == 0.1) & (k3[SETTLING_FRICTION] == k3[SETTLING_FRICTION].max())].assign(k=3)
-    both = point_stats(__import__("pandas").concat([loose3, k4.assign(k=4)]), ["k"], SUMMARY_COLUMNS)
+    loose3 = loosest(k3)[lambda r: r[HEIGHT] == 0.1].assign(k=3)
+    both = point_stats(pd.concat([loose3, k4.assign(k=4)]), ["k"], SUMMARY_COLUMNS)
     report.table("scale", both)
     lines = [f"- k = {int(r['k'])} (n = {int(r['n'])}): δ = {pm(1e3 * r['penetration_depth_m_mean'], 1e3 * r['penetration_depth_m_se'])} mm, "
              f"D_c = {pm(1e3 * r['crater_diameter_m_mean'], 1e3 * r['crater_diameter_m_se'])} mm, "

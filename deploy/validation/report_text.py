@@ -58,6 +58,14 @@ def verdict_ratio(measured, error, paper, tolerance):
     return "partly" if (measured - 1) * (paper - 1) > 0 else "not"
 
 
+def verdict_exponent(value, sigma, expected, width=2.0):
+    """reproduced / partly / not, from |value − expected| in units of σ."""
+    if math.isnan(value) or math.isnan(sigma):
+        return "pending"
+    z = abs(value - expected) / sigma if sigma > 0 else math.inf
+    return "reproduced" if z <= width else ("partly" if z <= 2 * width else "not")
+
+
 def worst(verdicts):
     order = ["not", "partly", "pending", "reproduced"]
     return min(verdicts, key=order.index) if verdicts else "pending"

@@ -37,13 +37,14 @@ def submit(client, path):
                                request_id=request_id(path))
 
 
-def retry_of(client, member, retries):
-    """The retry job standing in for a FAILED member: the first of its retries that did not fail
-    (submitting it if new: a submit with a known request id returns that job), else the last."""
+def retry_of(client, job_id, retries):
+    """The retry job standing in for the FAILED member job `job_id`: the first of its retries that
+    did not fail (submitting it if new: a submit with a known request id returns that job), else
+    the last."""
     job = None
-    spec = client.job(member.job_id).info.spec_json
+    spec = client.job(job_id).info.spec_json
     for k in range(1, retries + 1):
-        job = client.submit(spec, request_id=f"{member.job_id}-retry{k}")
+        job = client.submit(spec, request_id=f"{job_id}-retry{k}")
         if job.state != "FAILED":
             break
     return job
@@ -52,15 +53,13 @@ def retry_of(client, member, retries):
 def member_rows(client, study, retries):
     """(rows, all ended?) of one study: the table's runs, a FAILED member replaced by its retry."""
     table = study.table()
-    members = {m.index: m for m in study.refresh().info.members}
     ended = True
     for i, row in table.iterrows():
-        member = members[int(row["member"])]
         if row["state"] in ("QUEUED", "RUNNING"):
             ended = False
         if row["state"] != "FAILED" or retries == 0:
             continue
-        job = retry_of(client, member, retries)
+        job = retry_of(client, row["job_id"], retries)
         table.loc[i, "retry_job_id"] = job.id
         if job.state in ("QUEUED", "RUNNING"):
             ended = False

@@ -62,6 +62,17 @@ def packing_label(runs, settling_friction):
     return f"φ = {phi.mean():.3f}"
 
 
+def by_packing(runs):
+    """(φ label, runs) per settling friction, loosest beds first."""
+    for mu in sorted(runs[SETTLING_FRICTION].unique(), reverse=True):
+        yield packing_label(runs, mu), runs[runs[SETTLING_FRICTION] == mu]
+
+
+def loosest(runs):
+    """The runs on the loosest beds (the highest settling friction), the paper's φ = 0.554 figures."""
+    return runs[runs[SETTLING_FRICTION] == runs[SETTLING_FRICTION].max()]
+
+
 @dataclasses.dataclass
 class Series:
     """The projectile's vertical motion after touch: t (s), depth y of its bottom below the
