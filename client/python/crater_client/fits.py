@@ -147,6 +147,15 @@ def _batched_least_squares(design, target, rows):
     return np.linalg.solve(normal, right[..., None])[..., 0]
 
 
+def _bootstrap_coefficients(design, target, indices, n_boot, seed):
+    """(coefficients of each resample over replicas within their point, the small-sample
+    factor), or None when no point has two replicas to resample."""
+    rows = _bootstrap_rows(indices, n_boot, seed)
+    if rows is None:
+        return None
+    return _batched_least_squares(design, target, rows), _small_sample_factor(indices)
+
+
 def _positive(name, values):
     values = np.asarray(values, dtype=float).ravel()
     if not np.all(values > 0):
@@ -167,13 +176,12 @@ def fit_power_law(x, y, groups=None, n_boot=2000, seed=0):
     design = np.column_stack([np.ones_like(lx), lx])
     (log_a, b), cov = _least_squares(design, ly)
     indices = _group_indices(lx if groups is None else groups, len(lx))
-    rows = _bootstrap_rows(indices, n_boot, seed)
-    if rows is None:
+    bootstrap = _bootstrap_coefficients(design, ly, indices, n_boot, seed)
+    if bootstrap is None:
         sigma_b = sigma_a = np.nan
         interval = (np.nan, np.nan)
     else:
-        boot = _batched_least_squares(design, ly, rows)
-        factor = _small_sample_factor(indices)
+        boot, factor = bootstrap
         sigma_b, interval = _spread(boot[:, 1], b, factor)
         sigma_a = float(np.exp(log_a)) * _spread(boot[:, 0], log_a, factor)[0]
     prefactor = float(np.exp(log_a))
@@ -215,13 +223,12 @@ def fit_collapse_exponent(delta, phi, x, groups=None, n_boot=2000, seed=0):
     if groups is None:
         groups = np.column_stack([design[:, 1], design[:, 2]])
     indices = _group_indices(groups, len(ly))
-    rows = _bootstrap_rows(indices, n_boot, seed)
-    if rows is None:
+    bootstrap = _bootstrap_coefficients(design, ly, indices, n_boot, seed)
+    if bootstrap is None:
         sigma_n = sigma_b = np.nan
         interval = (np.nan, np.nan)
     else:
-        boot = _batched_least_squares(design, ly, rows)
-        factor = _small_sample_factor(indices)
+        boot, factor = bootstrap
         sigma_n, interval = _spread(-boot[:, 2], -minus_n, factor)
         sigma_b = _spread(boot[:, 1], b, factor)[0]
     n = -float(minus_n)
