@@ -28,6 +28,14 @@ const crater = {
     return td;
   },
 
+  // A cell holding a link to `href` reading `text` (textContent, never HTML).
+  linkCell(row, href, text) {
+    const link = Object.assign(document.createElement("a"), {href, textContent: text});
+    const td = row.insertCell();
+    td.append(link);
+    return td;
+  },
+
   duration(seconds) {
     if (!(seconds >= 0)) return "–";
     if (seconds < 90) return `${seconds.toFixed(0)} s`;

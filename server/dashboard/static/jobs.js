@@ -18,10 +18,7 @@ function progressCell(row, job) {
 function jobRow(tbody, job) {
   const row = tbody.insertRow();
   row.dataset.jobId = job.id;
-  const link = document.createElement("a");
-  link.href = `/jobs/${job.id}`;
-  link.textContent = job.id;
-  row.insertCell().append(link);
+  crater.linkCell(row, `/jobs/${job.id}`, job.id);
   crater.cell(row, job.scene);
   crater.cell(row, job.owner);
   crater.cell(row, job.kind.toLowerCase());

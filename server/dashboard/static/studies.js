@@ -4,10 +4,7 @@
 function studyRow(tbody, study) {
   const row = tbody.insertRow();
   row.dataset.studyId = study.id;
-  const link = document.createElement("a");
-  link.href = `/studies/${study.id}`;
-  link.textContent = study.id;
-  row.insertCell().append(link);
+  crater.linkCell(row, `/studies/${study.id}`, study.id);
   crater.cell(row, study.name);
   crater.cell(row, study.owner);
   crater.cell(row, study.state, `state ${study.state.toLowerCase()}`).title = study.reason;

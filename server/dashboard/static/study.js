@@ -72,8 +72,8 @@ function showMembers(study) {
     for (const axis of axes) crater.cell(row, (m.parameters || {})[axis] || "");
     crater.cell(row, String(m.seed), "number");
     crater.cell(row, `${(1000 * m.impact_x_m).toFixed(1)}, ${(1000 * m.impact_z_m).toFixed(1)}`, "number");
-    const link = Object.assign(document.createElement("a"), {href: `/jobs/${m.job_id}`, textContent: m.job_id});
-    row.insertCell().append(m.job_id ? link : "–");
+    if (m.job_id) crater.linkCell(row, `/jobs/${m.job_id}`, m.job_id);
+    else crater.cell(row, "–");
     crater.cell(row, m.state, `state ${m.state.toLowerCase()}`).title = m.reason;
   }
 }
