@@ -37,7 +37,7 @@ ranks_per_job: 1
 max_concurrent_jobs: $(nproc)
 solver_environment { key: "OMPI_ALLOW_RUN_AS_ROOT" value: "1" }
 solver_environment { key: "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM" value: "1" }
-users { name: "validation" token: "$token" max_study_members: 400 max_study_grain_steps: 1e15 }
+users { name: "validation" token: "$token" max_active_jobs: 400 max_study_members: 400 max_study_grain_steps: 1e15 }
 CONF
   echo "== starting craterd (log: $state/craterd.log)"
   nohup ./build/server/craterd --config "$state/craterd.conf" > "$state/craterd.log" 2>&1 &

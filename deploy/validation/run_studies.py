@@ -40,11 +40,17 @@ def submit(client, path):
 def retry_of(client, job_id, retries):
     """The retry job standing in for the FAILED member job `job_id`: the first of its retries that
     did not fail (submitting it if new: a submit with a known request id returns that job), else
-    the last."""
+    the last. None while the daemon refuses a new job because the user's queue is full: the next
+    poll submits it."""
     job = None
     spec = client.job(job_id).info.spec_json
     for k in range(1, retries + 1):
-        job = client.submit(spec, request_id=f"{job_id}-retry{k}")
+        try:
+            job = client.submit(spec, request_id=f"{job_id}-retry{k}")
+        except CraterError as e:
+            if e.code != "RESOURCE_EXHAUSTED":
+                raise
+            return None
         if job.state != "FAILED":
             break
     return job
@@ -60,6 +66,9 @@ def member_rows(client, study, retries):
         if row["state"] != "FAILED" or retries == 0:
             continue
         job = retry_of(client, row["job_id"], retries)
+        if job is None:
+            ended = False
+            continue
         table.loc[i, "retry_job_id"] = job.id
         if job.state in ("QUEUED", "RUNNING"):
             ended = False
