@@ -72,7 +72,7 @@ def write_result(path, speed, spin_y=0.0):
         for k, tk in enumerate(times):
             centre = 0.5 * D_P - np.interp(tk, t, depth)
             theta[k] = np.where(y_cells[:, None] < centre, np.exp(-6 * tk / t_c), np.exp(-3 * tk / t_c))
-        g["value"], g["time"], g["grain_count"] = theta, times, np.ones_like(theta)
+        g["value"], g["time"], g["grain_count"] = theta, times, np.full_like(theta, 10)
         g.attrs["origin"], g.attrs["cell_size"] = [-0.03, -0.06, 0.0], 0.005
         hm = f.create_group("observables/height_map")
         hm["initial"], hm["final"] = np.zeros((8, 8)), -np.eye(8) * 0.001

@@ -109,41 +109,51 @@ def velocity_and_rebound(curves, runs, out):
     save(fig, out, "velocity_rebound.png")
 
 
-def temperature_below_above(path, series, d_p, impact_x=0.0):
-    """Mean θ in the slice cells within one D_p below and above the projectile, per frame:
-    (t, θ_below, θ_above). The paper: θ falls to zero below it first (the de-fluidised region)."""
+# A slice cell's θ = |u'|²/3 about its own mean velocity: a cell with one or two grains in it
+# reads ~0 whatever they do, so such cells count as empty.
+MIN_GRAINS_PER_CELL = 3
+
+
+def temperature_below_behind(path, series, d_p, impact_x=0.0):
+    """Mean θ per frame in front of (below) and behind (above) the projectile: (t, θ_below,
+    θ_behind). Below: the cells within one D_p under its bottom and D_p/2 of its axis. Behind:
+    the cells above its centre and within 1.5 D_p of its axis, i.e. the crater's walls and any
+    grains over the projectile (the crater stays open: the cells straight above it are empty in
+    our runs). The paper (θ snapshots at φ = 0.554, h = 1 m): θ reaches zero below it earlier
+    than above it."""
     rows = []
     with h5py.File(path, "r") as f:
         g = f["observables/granular_temperature_slice"]
-        theta, times = g["value"][:], g["time"][:]
+        theta, times, grains = g["value"][:], g["time"][:], g["grain_count"][:]
         origin, cell = g.attrs["origin"], float(g.attrs["cell_size"])
     ny, nx = theta.shape[1:]
     x = origin[0] + (np.arange(nx) + 0.5) * cell
     y = origin[1] + (np.arange(ny) + 0.5) * cell
-    column = np.abs(x - impact_x) < 0.5 * d_p
     radius = 0.5 * d_p
     for k, t in enumerate(times):
         y_centre = radius - np.interp(t, series.t, series.depth)
-        below = (y < y_centre - radius) & (y > y_centre - radius - d_p)
-        above = (y > y_centre + radius) & (y < y_centre + radius + d_p)
-        if below.any() and above.any():
-            rows.append((t, theta[k][np.ix_(below, column)].mean(), theta[k][np.ix_(above, column)].mean()))
+        filled = grains[k] >= MIN_GRAINS_PER_CELL
+        below = ((y < y_centre - radius) & (y > y_centre - radius - d_p))[:, None] & \
+            (np.abs(x - impact_x) < radius)[None, :] & filled
+        behind = (y > y_centre)[:, None] & (np.abs(x - impact_x) < 3.0 * radius)[None, :] & filled
+        if below.any() and behind.any():
+            rows.append((t, theta[k][below].mean(), theta[k][behind].mean()))
     return np.array(rows)
 
 
 def temperature(path, series, d_p, out):
     """Result 6: θ slices through the axis before the rebound (h = 1 m run of the loosest beds)
-    and θ below against above the projectile over time."""
+    and θ below against behind the projectile over time."""
     t_c = series.summary["stopping_time"]
     with h5py.File(path, "r") as f:
         fig = plot_temperature(f, times_ms=[1e3 * t_c * q for q in (0.1, 0.4, 0.7, 0.95)])
         fig.savefig(out / "temperature_slices.png", dpi=120, bbox_inches="tight")
         plt.close(fig)
-    rows = temperature_below_above(path, series, d_p)
+    rows = temperature_below_behind(path, series, d_p)
     fig, ax = plt.subplots(figsize=(6, 3.8))
     if len(rows):
-        ax.semilogy(1e3 * rows[:, 0], rows[:, 1], "o-", ms=3, label="within $D_p$ below the projectile")
-        ax.semilogy(1e3 * rows[:, 0], rows[:, 2], "s-", ms=3, label="within $D_p$ above it")
+        ax.semilogy(1e3 * rows[:, 0], rows[:, 1], "o-", ms=3, label="below the projectile (within $D_p$)")
+        ax.semilogy(1e3 * rows[:, 0], rows[:, 2], "s-", ms=3, label="behind it (above its centre, within $1.5 D_p$ of its axis)")
     ax.axvline(1e3 * t_c, color="k", ls="--", lw=0.8, label="$t_c$")
     ax.set(xlabel="t (ms)", ylabel=r"mean $\theta$ (m²/s²)")
     ax.legend(fontsize=8)

@@ -93,10 +93,12 @@ def temperature(report, collected, runs, curves):
     late = dyn.temperature(collected.result(job), curves[top], runs["projectile_diameter_m"].iloc[0], report.figures)
     below_first = len(late) > 0 and (late[:, 1] < late[:, 2]).mean() > 0.5
     report.row(6, "θ → 0 below the projectile before above it (rebound)", "de-fluidised region below first",
-               f"θ below < θ above in {int((late[:, 1] < late[:, 2]).sum())} of {len(late)} late frames" if len(late) else "no late frames",
+               f"θ below < θ behind in {int((late[:, 1] < late[:, 2]).sum())} of {len(late)} frames of 0.6–1 t_c" if len(late) else "no late frames",
                "reproduced" if below_first else "not")
     report.section(f"6. Granular temperature (h = {top:g} m, loosest beds)", "temperature_slices.png", "")
-    report.section("", "temperature_below_above.png", "Mean θ in the slice cells within one D_p below and above the projectile.")
+    report.section("", "temperature_below_above.png", "Mean θ of the slice cells in front of the projectile (within one D_p below its bottom, D_p/2 of its axis) "
+                   "and behind it (above its centre, within 1.5 D_p of its axis: the crater's walls, as the crater stays open "
+                   "above the projectile), cells with ≥ 3 grains.")
 
 
 def friction(report, collected, runs):
