@@ -64,7 +64,7 @@ add_library(crater_spec STATIC ${CRATER_SPEC_SOURCES})
 target_link_libraries(crater_spec PUBLIC crater_core crater_proto crater_validation crater_model)
 target_compile_options(crater_spec PRIVATE ${CRATER_WARNINGS})
 
-foreach(app crater-solve crater-bench crater-stability-map crater-study-pack)
+foreach(app crater-solve crater-bench crater-stability-map crater-study-pack crater-insert)
   string(REPLACE "-" "_" app_source ${app})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/${app_source}.cpp)
     add_executable(${app} apps/${app_source}.cpp)
@@ -73,6 +73,6 @@ foreach(app crater-solve crater-bench crater-stability-map crater-study-pack)
   endif()
 endforeach()
 
-install(TARGETS crater-solve crater-bench crater-stability-map crater-study-pack RUNTIME DESTINATION bin)
+install(TARGETS crater-solve crater-bench crater-stability-map crater-study-pack crater-insert RUNTIME DESTINATION bin)
 # Beside bin/, where crater_client.scaling looks for it (<prefix>/lib).
 install(TARGETS crater_scaling LIBRARY DESTINATION lib)

@@ -5,6 +5,12 @@
       writes DIR/bed.data (atom_style sphere), DIR/in.settle (the LAMMPS input of crater-bench's
       settling phase: the bed at rest under gravity in its container) and DIR/reference.json
       (what the crater bed looks like, for the sanity check).
+      --contacts-from SETTLED.h5: take the rolling stiffness's contact radius from another bed
+      (for a bed without contacts, such as crater-insert's insertion).
+      --pour: also write DIR/in.pour, bed preparation's settle in LAMMPS: fall for the column's
+      free-fall time, then run until the kinetic energy (translational + rotational) is below
+      bed.settle_energy_ratio x N m_mean g d_mean, checked every millisecond as crater does, or
+      bed.max_settle_time has passed.
   bed_to_lammps.py check --out DIR [--dump final.dump]
       compares DIR/final.dump (written by in.settle after its run) with the crater bed: grains
       lost, displacement, largest overlap, kinetic energy; prints one line per quantity.
@@ -213,6 +219,7 @@ def convert(args):
     with open(args.spec) as f:
         spec = json.load(f)
     bed = load_bed(args.bed)
+    contacts_bed = load_bed(args.contacts_from) if args.contacts_from else bed
     os.makedirs(args.out, exist_ok=True)
 
     grain = material(spec, "grain", DEFAULT_GRAIN)
@@ -231,9 +238,9 @@ def convert(args):
     skin = float(field(numerics, "skin_fraction", 0.1)) * d_max
     gravity = float(field(numerics, "gravity", 9.81))
 
-    r_c, overlap = pair_contacts(bed)
+    r_c, overlap = pair_contacts(contacts_bed)
     gg_args, gg_derived = contact_model(grain, grain, gg, settling_friction, r_c, overlap, False)
-    w_rc, w_overlap = wall_contacts(bed)
+    w_rc, w_overlap = wall_contacts(contacts_bed)
     gw_args, gw_derived = contact_model(grain, wall, gw, gw["friction"], w_rc, w_overlap, True)
 
     n = len(bed["id"])
@@ -288,14 +295,20 @@ compute         vmax all reduce max v_speed
 variable        comz equal xcm(all,z)
 thermo_style    custom step atoms ke c_rke c_vmax v_comz
 thermo_modify   norm no format float %.10g
-thermo          ${{steps}}
-run             ${{steps}}
-# The final state, for bed_to_lammps.py check (after the timed loop). -var dump NAME renames it.
+"""
+    run_settle = """thermo          ${steps}
+run             ${steps}
+"""
+    final_dump = """# The final state, for bed_to_lammps.py check (after the timed loop). -var dump NAME renames it.
 variable        dump index final.dump
-write_dump      all custom ${{dump}} id x y z radius vx vy vz modify sort id
+write_dump      all custom ${dump} id x y z radius vx vy vz modify sort id
 """
     with open(os.path.join(args.out, "in.settle"), "w") as f:
-        f.write(settle)
+        f.write(settle + run_settle + final_dump)
+    if args.pour:
+        with open(os.path.join(args.out, "in.pour"), "w") as f:
+            f.write(settle.replace("crater-bench's settling phase", "bed preparation's settle")
+                    + pour_section(spec, bed, time_step, gravity) + final_dump)
 
     ke, rke = kinetic_energy(bed["mass"], r, bed["velocity"], bed["angular_velocity"])
     reference = {
@@ -315,6 +328,27 @@ write_dump      all custom ${{dump}} id x y z radius vx vy vz modify sort id
     print(f"bed_to_lammps: {n} grains, dt = {time_step:.4g} s, skin = {skin:.4g} m, "
           f"k_roll gg = {gg_derived['k_roll']:.4g} N/m, gw = {gw_derived['k_roll']:.4g} N/m, "
           f"Tsuji input {gg_derived['tsuji_input']:.4f} for restitution {gg['restitution']}")
+
+
+def pour_section(spec, bed, time_step, gravity):
+    """The run of in.pour: bed_preparation.cpp's run_until_calm with the same numbers."""
+    settings = field(spec, "bed", {})
+    ratio = float(field(settings, "settle_energy_ratio", 1e-4))
+    max_time = float(field(settings, "max_settle_time", 2.0))
+    r, m = bed["radius"], bed["mass"]
+    threshold = ratio * float(np.mean(m)) * gravity * float(np.mean(2.0 * r)) * len(r)
+    height = float(np.max(bed["position"][:, 1] + r) - bed["bottom"])
+    fall_steps = round(math.sqrt(2.0 * height / gravity) / time_step)
+    every = max(1, round(1e-3 / time_step))
+    max_steps = round(max_time / time_step) - fall_steps
+    return f"""# Fall for the column's free-fall time, then until calm (kinetic energy < {threshold:.6g} J).
+variable        energy equal ke+c_rke
+thermo          {50 * every}
+run             {fall_steps}
+fix             calm all halt {every} v_energy < {threshold:.10g} error continue
+run             {max_steps}
+print           "pour: calm after $(step) steps, t = $(step*dt) s"
+"""
 
 
 # ---- the sanity check ---------------------------------------------------------------------------
@@ -369,6 +403,8 @@ def main():
     c.add_argument("--bed", required=True)
     c.add_argument("--spec", required=True)
     c.add_argument("--out", required=True)
+    c.add_argument("--contacts-from", help="bed whose contacts set the rolling stiffness")
+    c.add_argument("--pour", action="store_true", help="also write in.pour (settle until calm)")
     k = sub.add_parser("check")
     k.add_argument("--out", required=True)
     k.add_argument("--dump", default="final.dump", help="LAMMPS dump in --out (default final.dump)")
