@@ -41,7 +41,7 @@ import numpy as np
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 SOLVER = ROOT / "build" / "solver" / "crater-solve"
 INSERT = ROOT / "build" / "solver" / "crater-insert"
-PROGRESS = re.compile(r"^\[(\w+)\] step +(\d+) +t = +([0-9.eE+-]+) s +wall +([0-9.]+) s(.*)$")
+PROGRESS = re.compile(r"^\[(\w+) *\] step +(\d+) +t = +([0-9.eE+-]+) s +wall +([0-9.]+) s(.*)$")
 
 
 def merged(base, extra):
@@ -84,6 +84,15 @@ def phases(log):
     return out
 
 
+def add_phases(row, log):
+    """Where each phase starts (simulated s, step, wall s) from the solver's progress lines."""
+    for phase, step, t, w in phases(log):
+        label = phase if phase != "relax" or "relax_from_step" not in row else "stiffen"
+        row[f"{label}_from_t_s"], row[f"{label}_from_step"], row[f"{label}_from_wall_s"] = t, step, w
+    # The settle (fall included) ends where the first relaxation starts.
+    row["settle_steps"], row["settle_end_t_s"] = row["relax_from_step"], row["relax_from_t_s"]
+
+
 def bed_numbers(path):
     with h5py.File(path, "r") as f:
         return {"phi": float(f["packing_fraction"][()]), "grains": int(f["grains/id"].shape[0]),
@@ -106,14 +115,7 @@ def prepare(spec, name, seed, args):
                             "--bed-only"], args.ranks, directory / "bed.log")
     row = {"variant": name, "seed": seed, "cpu_s": cpu, "wall_s": wall}
     row.update(bed_numbers(directory / "bed.h5"))
-    marks = phases(directory / "bed.log")
-    for (phase, step, t, w), nxt in zip(marks, marks[1:] + [None]):
-        label = phase if phase != "relax" or "relax" not in row else "stiffen"
-        row[f"{label}_from_t_s"] = t
-        row[f"{label}_from_step"] = step
-        row[f"{label}_from_wall_s"] = w
-    # The settle (fall included) ends where the first relaxation starts.
-    row["settle_steps"], row["settle_end_t_s"] = row["relax_from_step"], row["relax_from_t_s"]
+    add_phases(row, directory / "bed.log")
     if args.impact:
         impact_dir = directory / "impact"
         impact_dir.mkdir(exist_ok=True)
@@ -179,6 +181,8 @@ def main():
     parser.add_argument("--impact", action="store_true")
     parser.add_argument("--lammps", action="store_true")
     parser.add_argument("--ranks", type=int, default=1)
+    parser.add_argument("--reparse", action="store_true",
+                        help="no runs: read --out's bed_time.json and logs again and print the tables")
     parser.add_argument("--out", type=pathlib.Path, default=ROOT / "out" / "bed_time")
     args = parser.parse_args()
     spec = json.loads(args.spec.read_text())
@@ -191,6 +195,13 @@ def main():
             sys.exit(f"bed_time: --variant {name}: not JSON ({e})")
     print(f"machine: {os.cpu_count()} cores, load {os.getloadavg()[0]:.1f}; scene {args.spec.name}; "
           f"{args.ranks} rank(s); seeds {args.seeds}")
+    if args.reparse:
+        rows = json.loads((args.out / "bed_time.json").read_text())
+        for row in rows:
+            if row["variant"] != "lammps":
+                add_phases(row, args.out / f"{row['variant']}-seed{row['seed']}" / "bed.log")
+        paired_table(rows, list(dict.fromkeys(r["variant"] for r in rows)), args.seeds)
+        return
     rows = []
     for seed in args.seeds:
         for name, scene in variants.items():
