@@ -18,7 +18,7 @@ after crater's beds of that seed: its time is LAMMPS' time-to-bed for the same g
 only: crater's time also includes its relaxations and the trim).
 
 usage: bed_time.py --spec SCENE.json --seeds 1 2 [--variant NAME=JSON ...] [--impact]
-                   [--lammps] [--ranks N] [--out DIR]
+                   [--lammps | --lammps-only | --reparse] [--ranks N] [--out DIR]
   --variant soft='{"bed": {"settling_stiffness_scale": 0.1}}'   (JSON merged into the scene)
   The first variant is the reference; "default" (the scene as it is) is always first.
 """
@@ -180,6 +180,8 @@ def main():
     parser.add_argument("--variant", action="append", default=[], metavar="NAME=JSON")
     parser.add_argument("--impact", action="store_true")
     parser.add_argument("--lammps", action="store_true")
+    parser.add_argument("--lammps-only", action="store_true",
+                        help="only LAMMPS' settle, added to an earlier run's bed_time.json in --out")
     parser.add_argument("--ranks", type=int, default=1)
     parser.add_argument("--reparse", action="store_true",
                         help="no runs: read --out's bed_time.json and logs again and print the tables")
@@ -200,6 +202,14 @@ def main():
         for row in rows:
             if row["variant"] != "lammps":
                 add_phases(row, args.out / f"{row['variant']}-seed{row['seed']}" / "bed.log")
+        paired_table(rows, list(dict.fromkeys(r["variant"] for r in rows)), args.seeds)
+        return
+    if args.lammps_only:
+        rows = [r for r in json.loads((args.out / "bed_time.json").read_text()) if r["variant"] != "lammps"]
+        for seed in args.seeds:
+            rows.append(lammps_pour(spec, seed, args))
+            print(json.dumps(rows[-1]), flush=True)
+        (args.out / "bed_time.json").write_text(json.dumps(rows, indent=1))
         paired_table(rows, list(dict.fromkeys(r["variant"] for r in rows)), args.seeds)
         return
     rows = []
