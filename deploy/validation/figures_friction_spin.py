@@ -86,21 +86,34 @@ def spin(collected, runs, out):
     return about_y, by_axis
 
 
+def top_view(ax, path, title):
+    """The final bed seen from above, every grain drawn lowest first and coloured by the height of
+    its top, so that what shows is the surface: the crater, its rim and the corona (the paper's
+    top views). Returns the colour mapping."""
+    with h5py.File(path, "r") as f:
+        x = f["particles/bed/position/value"][-1]
+        r = f["particles/bed/radius"][-1] if f["particles/bed/radius"].ndim > 1 else f["particles/bed/radius"][:]
+        centre = f["observables/projectile/position/value"][0]
+    top = x[:, 1] + r
+    order = np.argsort(top)
+    dots_per_m = ax.figure.dpi * ax.get_position().width * ax.figure.get_figwidth() / np.ptp(x[:, 0])
+    image = ax.scatter(1e3 * x[order, 0], 1e3 * x[order, 2], s=(2 * r[order] * dots_per_m) ** 2 * 0.8,
+                       c=1e3 * top[order], cmap="terrain", vmin=-25, vmax=15, linewidths=0)
+    ax.plot(1e3 * centre[0], 1e3 * centre[2], "k+", ms=10)
+    ax.set(aspect="equal", title=title, xlabel="x (mm)", ylabel="z (mm)")
+    return image
+
+
 def crater_top_views(collected, runs, out):
-    """Top views of the final surface (bed height map) for spin about x, y and z at K_w/K_v = 1."""
+    """Top views of the final bed for spin about x, y and z at K_w/K_v = 1 (first replica, on
+    the axis)."""
     picks = [first_replica(runs[(runs["ratio"] == 1.0) & (runs["axis"] == a)]) for a in ("x", "y", "z")]
     picks = [(a, p["job_id"].iloc[0]) for a, p in zip("xyz", picks) if len(p)]
+    picks = [(a, collected.result(job)) for a, job in picks if collected.result(job) is not None]
     if not picks:
         return
-    fig, axes = plt.subplots(1, len(picks), figsize=(4.5 * len(picks), 4), squeeze=False)
-    for ax, (axis, job_id) in zip(axes[0], picks):
-        path = collected.result(job_id)
-        if path is None:
-            continue
-        with h5py.File(path, "r") as f:
-            g = f["observables/height_map"]
-            change = 1e3 * (g["final"][:] - g["initial"][:])
-        image = ax.imshow(change, origin="lower", cmap="RdBu_r", vmin=-np.abs(change).max(), vmax=np.abs(change).max())
-        ax.set_title(f"spin about {axis}, $K_\\omega/K_v$ = 1")
-        fig.colorbar(image, ax=ax, label="surface height change (mm)")
+    fig, axes = plt.subplots(1, len(picks), figsize=(4.5 * len(picks), 4.2), squeeze=False)
+    for ax, (axis, path) in zip(axes[0], picks):
+        image = top_view(ax, path, f"spin about {axis}, $K_\\omega/K_v$ = 1")
+    fig.colorbar(image, ax=list(axes[0]), label="height of the grain tops (mm; surface at 0)")
     save(fig, out, "crater_top_views.png")
