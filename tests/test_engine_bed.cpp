@@ -4,8 +4,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 
 #include "crater/bed_preparation.hpp"
+#include "crater/time_step.hpp"
 #include "engine_test_support.hpp"
 
 namespace crater {
@@ -42,6 +44,36 @@ TEST(BedPreparation, TrimmedBedIsFlatAtZeroAndKeepsItsContacts) {
   // A resting bed has about half its grains' coordination as active contacts (z ≈ 4–6 each).
   EXPECT_GT(bed.contacts.size(), bed.grains.size());
   EXPECT_LT(bed.contacts.size(), 4 * bed.grains.size());
+}
+
+// A bed settled at 0.1 × the moduli is brought to the true ones in stages and relaxed until calm:
+// it must then be at rest at the true moduli. At rest, another relaxation moves grains by about
+// the change of their Hertz overlaps (~1 µm here, 0.04 % of a diameter); a bed still popping
+// from the stiffening moves by a good part of a diameter (one jump of the moduli and a fixed
+// 0.01 s relaxation: paper_3x's surface then sank 0.5 mm = 0.17 d). Bound: 1 % of d_mean.
+TEST(BedPreparation, BedSettledSofterIsAtRestAtTheTrueModuli) {
+  SceneConfig scene = testing::small_bed_scene(0.3);
+  scene.grain_material.youngs_modulus = 1e8;
+  scene.bed.settling_stiffness_scale = 0.1;
+  BedPreparationReport report;
+  const PreparedBed bed = prepare_bed(scene, nullptr, &report);
+  EXPECT_TRUE(report.settled);
+  EXPECT_EQ(bed.grain_youngs_modulus, 1e8);
+  const double dt = choose_time_step(scene, 1.0).time_step;
+  const PreparedBed again = relaxed_with(scene, bed, dt);
+  ASSERT_EQ(again.grains.size(), bed.grains.size());
+  std::map<std::int64_t, Vec3> before;  // the simulation may reorder grains: match them by id
+  for (std::size_t i = 0; i < bed.grains.size(); ++i) before[bed.grains.id[i]] = bed.grains.position[i];
+  double moved = 0.0;
+  for (std::size_t i = 0; i < again.grains.size(); ++i) {
+    moved += (again.grains.position[i] - before.at(again.grains.id[i])).norm();
+  }
+  moved /= static_cast<double>(bed.grains.size());
+  EXPECT_LT(moved, 0.01 * 0.0025) << "mean displacement " << moved << " m";
+  EXPECT_GT(bed.packing_fraction, 0.53);
+  EXPECT_LT(bed.packing_fraction, 0.67);
+  std::printf("soft-settled bed: phi = %.4f, mean displacement in a further relaxation %.3g m\n",
+              bed.packing_fraction, moved);
 }
 
 }  // namespace

@@ -183,10 +183,11 @@ PreparedBed settle_trim_relax(const SceneConfig& scene, const ProgressCallback& 
 
 // bed.settling_stiffness_scale s < 1: the grains settle with moduli × s (a step √(1/s) longer),
 // as the paper's own trick for steel; the bed is then relaxed at the true moduli.
-SceneConfig softened_for_settling(const SceneConfig& scene) {
+// The scene with its grains' and projectile's moduli × factor.
+SceneConfig with_moduli_scaled(const SceneConfig& scene, double factor) {
   SceneConfig soft = scene;
-  soft.grain_material.youngs_modulus *= scene.bed.settling_stiffness_scale;
-  soft.projectile.material.youngs_modulus *= scene.bed.settling_stiffness_scale;
+  soft.grain_material.youngs_modulus *= factor;
+  soft.projectile.material.youngs_modulus *= factor;
   return soft;
 }
 
@@ -219,9 +220,31 @@ PreparedBed bed_from(const Simulation& sim, const PreparedBed& bed, const SceneC
 
 // A bed settled softer: relaxed at the true moduli (it expands a little as its overlaps
 // shrink), its surface put back at y = 0 and its φ measured again.
+// Raising the moduli by 1/s at fixed overlaps multiplies every contact force by 1/s at once: the
+// elastic energy set free (for paper_3x at s = 0.1, of order the bed's weight times a couple of
+// millimetres) pops the bed, and bed.relax_time was too short for it to settle again (measured:
+// the whole surface then sank 0.5 mm during the impact and no crater rim was found). So the moduli
+// rise geometrically, at most ×2 per stage, over bed.relax_time at the true moduli' time step,
+// and the bed then relaxes until calm by the settle's own criterion.
 PreparedBed stiffened(const SceneConfig& scene, const PreparedBed& soft, double dt,
+                      const ProgressCallback& progress, Clock::time_point t0,
                       const Communicator& comm) {
-  Simulation sim = relaxation_of(scene, soft, dt, comm);
+  const double scale = scene.bed.settling_stiffness_scale;
+  ContainerWalls walls{soft.bottom_height, 0.5 * scene.container.diameter, std::nullopt};
+  Simulation sim(soft.grains, walls, ContactModel::from_scene(with_moduli_scaled(scene, scale)),
+                 simulation_settings(scene, dt), comm, scene_decomposition(scene, comm));
+  sim.resume(soft.contacts);
+  const int stages = std::max(1, static_cast<int>(std::ceil(-std::log2(scale) - 1e-9)));
+  const auto steps_per_stage =
+      std::max<std::int64_t>(1, std::llround(scene.bed.relax_time / dt / stages));
+  for (int k = 1; k <= stages; ++k) {
+    const double factor = k == stages ? 1.0 : scale * std::pow(1.0 / scale, double(k) / stages);
+    sim.model() = ContactModel::from_scene(with_moduli_scaled(scene, factor));
+    sim.run(steps_per_stage);
+    throw_if_stop_requested(comm, "stiffen");
+  }
+  run_until_calm(sim, "stiffen", 0.0, scene.bed.max_settle_time, scene.bed.settle_energy_ratio,
+                 progress, t0);
   double top = -INFINITY;
   for (std::size_t i = 0; i < sim.grains().owned(); ++i) {
     top = std::max(top, sim.grains().position[i].y() + sim.grains().radius[i]);
@@ -232,7 +255,7 @@ PreparedBed stiffened(const SceneConfig& scene, const PreparedBed& soft, double 
   sim.shift_vertically(-levels.surface);
   PreparedBed bed = bed_from(sim, soft, scene);
   bed.packing_fraction = levels.packing_fraction;
-  bed.settled_time = soft.settled_time + scene.bed.relax_time;
+  bed.settled_time = soft.settled_time + sim.time();
   return bed;
 }
 
@@ -248,12 +271,14 @@ PreparedBed prepare_bed(const SceneConfig& scene, const ProgressCallback& progre
     rep.wall_seconds = seconds_since(t0);
     return bed;
   }
-  const PreparedBed soft = settle_trim_relax(softened_for_settling(scene), progress, rep, comm);
+  const PreparedBed soft = settle_trim_relax(
+      with_moduli_scaled(scene, scene.bed.settling_stiffness_scale), progress, rep, comm);
   const TimeStepChoice dt = choose_time_step(scene, impact_speed_of(scene));
   if (progress)
-    progress({"relax", rep.steps, soft.settled_time, seconds_since(t0), -1.0, "true moduli"});
-  PreparedBed bed = stiffened(scene, soft, dt.time_step, comm);
-  rep.steps += std::llround(scene.bed.relax_time / dt.time_step);
+    progress(
+        {"stiffen", rep.steps, soft.settled_time, seconds_since(t0), -1.0, "to the true moduli"});
+  PreparedBed bed = stiffened(scene, soft, dt.time_step, progress, t0, comm);
+  rep.steps += std::llround((bed.settled_time - soft.settled_time) / dt.time_step);
   rep.wall_seconds = seconds_since(t0);
   return bed;
 }

@@ -8,7 +8,7 @@
 namespace crater {
 
 struct Progress {
-  std::string phase;   // "insert", "settle", "relax", "trim", "impact"
+  std::string phase;   // "insert", "settle", "relax", "trim", "stiffen", "impact"
   std::int64_t step = 0;
   double simulated_time = 0.0;  // s within the phase
   double wall_seconds = 0.0;

@@ -48,8 +48,8 @@ struct BedPreparation {
   double relax_time = 0.01;      // s of relaxation with the true friction restored
   bool trim = true;              // delete grains above the lowest flat height
   double target_packing_fraction = 0.0;  // 0: none; else a warning when missed by > 0.01
-  // Grain moduli × this while pouring, settling and trimming (a √(1/s) longer step); the bed is
-  // then relaxed at the true moduli. 1: settle at the true moduli.
+  // Grain moduli × this while pouring, settling and trimming (a √(1/s) longer step); the moduli
+  // then rise to the true ones in stages (bed_preparation.cpp, stiffened). 1: the true moduli.
   double settling_stiffness_scale = 1.0;
   // Diameter of the central insertion column (m); 0: the container's (a pour when narrower).
   double insertion_diameter = 0.0;

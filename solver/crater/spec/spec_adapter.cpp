@@ -445,7 +445,11 @@ ContactSubModels bed_contact_law(const std::string& bed_spec_json) {
 
 std::string bed_spec_hash(const SceneConfig& config) {
   std::uint64_t hash = 14695981039346656037ULL;  // FNV-1a 64 offset basis
-  for (const char c : bed_spec_key(config)) {
+  std::string key = bed_spec_key(config);
+  // Beds settled softer are stiffened in stages since December 2026: one stiffened before, in a
+  // single jump of the moduli, must not come from a cache for one of today's.
+  if (config.bed.settling_stiffness_scale < 1.0) key += "|stiffened in stages";
+  for (const char c : key) {
     hash ^= static_cast<unsigned char>(c);
     hash *= 1099511628211ULL;  // FNV prime
   }
