@@ -25,6 +25,10 @@ bash deploy/setup.sh
 echo "== building"
 bash deploy/build.sh crater-solve craterd crater crater_scaling
 
+# Every member runs the same solver: the first start copies the build's, later builds (a change
+# in summation order moves t_c, PHYSICS.md) do not reach a sweep under way. Delete the copy to
+# take a new build, and the finished members with it (out/validation/data).
+[ -x "$state/crater-solve" ] || cp build/solver/crater-solve "$state/crater-solve"
 [ -f "$state/token" ] || od -An -N12 -tx1 /dev/urandom | tr -d ' \n' > "$state/token"
 token="validation-$(cat "$state/token")"
 if ! daemon_alive; then
@@ -32,7 +36,7 @@ if ! daemon_alive; then
   cat > "$state/craterd.conf" <<CONF
 listen_address: "127.0.0.1:0"
 data_dir: "data"
-solver_path: "$(pwd)/build/solver/crater-solve"
+solver_path: "$(pwd)/$state/crater-solve"
 ranks_per_job: 1
 max_concurrent_jobs: $(nproc)
 solver_environment { key: "OMPI_ALLOW_RUN_AS_ROOT" value: "1" }
