@@ -9,7 +9,8 @@ seconds (from the child's rusage: on a shared machine CPU seconds are the figure
 φ and the number of grains. With --impact it then strikes every bed with the scene's projectile
 (the same impact for every variant) and adds δ, D_c and t_c. The last table gives each variant
 against the first, paired by seed: the mean difference and its standard error over seeds, next
-to the bed-to-bed spread (sd over seeds) of the first variant.
+to the bed-to-bed spread (sd over seeds) of the first variant. Each finished bed is saved to
+--out/bed_time.json at once; a rerun with the same --out skips what is there (resumable).
 
 With --lammps, each seed's insertion (crater-insert: the very grains and positions crater starts
 from) is also settled by LAMMPS (Debian's `lmp`, in.pour of deploy/bench/bed_to_lammps.py: the
@@ -212,16 +213,20 @@ def main():
         (args.out / "bed_time.json").write_text(json.dumps(rows, indent=1))
         paired_table(rows, list(dict.fromkeys(r["variant"] for r in rows)), args.seeds)
         return
-    rows = []
+    # Resumable: each finished bed (and impact) is saved at once and not run again.
+    saved = args.out / "bed_time.json"
+    rows = json.loads(saved.read_text()) if saved.exists() else []
+    done = {(r["variant"], r["seed"]) for r in rows}
     for seed in args.seeds:
-        for name, scene in variants.items():
-            row = prepare(scene, name, seed, args)
+        jobs = list(variants.items()) + ([("lammps", None)] if args.lammps else [])
+        for name, scene in jobs:
+            if (name, seed) in done:
+                continue
+            row = lammps_pour(spec, seed, args) if name == "lammps" else prepare(scene, name, seed, args)
             rows.append(row)
             print(json.dumps(row), flush=True)
-        if args.lammps:
-            rows.append(lammps_pour(spec, seed, args))
-            print(json.dumps(rows[-1]), flush=True)
-    (args.out / "bed_time.json").write_text(json.dumps(rows, indent=1))
+            args.out.mkdir(parents=True, exist_ok=True)
+            saved.write_text(json.dumps(rows, indent=1))
     paired_table(rows, list(variants) + (["lammps"] if args.lammps else []), args.seeds)
 
 
