@@ -11,6 +11,10 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+# No errno from math functions: std::sqrt then compiles to the bare instruction instead of the
+# instruction plus a test and a call into libm for negative arguments (ten of them in the pair
+# loop). Results are bit-identical: sqrt is correctly rounded either way, nothing reads errno.
+add_compile_options(-fno-math-errno)
 # Tuning for the build machine's CPU: about 10 % faster here, but the binaries then run only on
 # CPUs with the same instruction set, so it is off by default (turn it on when building on the
 # cluster nodes that run the solver).

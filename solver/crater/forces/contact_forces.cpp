@@ -9,14 +9,16 @@ namespace crater {
 
 namespace {
 
-// Grains i and j touching at distance dist < reach = r_i + r_j, d = x_i − x_j. I_r only when
-// the law has a rolling dashpot (it costs a division per contact).
+// Grains i and j touching at distance dist < reach = r_i + r_j, d = x_i − x_j, with the pair's
+// r_c and m_c (PairConstants). I_r only when the law has a rolling dashpot (it costs a division
+// per contact).
 inline ContactGeometry pair_geometry(const Particles& g, std::size_t i, std::size_t j,
                                      const Vec3& d, double dist, double reach,
-                                     const ContactParameters& p) {
-  const double ri = g.radius[i], rj = g.radius[j], mi = g.mass[i], mj = g.mass[j];
-  const double inertia = p.rolling_viscous_damping > 0.0 ? rolling_inertia(mi, ri, mj, rj) : 0.0;
-  return {d * (1.0 / dist), reach - dist, ri * rj / reach, mi * mj / (mi + mj), ri, rj, inertia};
+                                     const PairConstants& c, const ContactParameters& p) {
+  const double ri = g.radius[i], rj = g.radius[j];
+  const double inertia =
+      p.rolling_viscous_damping > 0.0 ? rolling_inertia(g.mass[i], ri, g.mass[j], rj) : 0.0;
+  return {d * (1.0 / dist), reach - dist, c.r_c, c.m_c, ri, rj, inertia};
 }
 
 // Rows are the owned grains. A ghost partner's owner computes the same pair from its side (with
@@ -53,7 +55,8 @@ void grain_grain_loop(Particles& grains, NeighborList& list, const ContactParame
         continue;
       }
       list.touching[k] = 1;
-      const ContactGeometry g = pair_geometry(grains, i, j, d, std::sqrt(dist_sq), reach, p);
+      const ContactGeometry g =
+          pair_geometry(grains, i, j, d, std::sqrt(dist_sq), reach, list.constants[k], p);
       const BodyMotion mj_motion{grains.velocity[j], grains.angular_velocity[j]};
       const ContactOutcome out = evaluate_contact(g, mi, mj_motion, p, list.history[k], dt);
       fi += out.force_on_i;
@@ -103,7 +106,10 @@ std::optional<ContactOutcome> evaluate_pair_now(const Particles& grains, std::si
   const double reach = grains.radius[i] + grains.radius[j];
   const double dist = d.norm();
   if (dist >= reach) return std::nullopt;
-  return evaluate_contact(pair_geometry(grains, i, j, d, dist, reach, p),
+  const double ri = grains.radius[i], rj = grains.radius[j], mi = grains.mass[i],
+               mj = grains.mass[j];
+  const PairConstants c{ri * rj / reach, mi * mj / (mi + mj)};
+  return evaluate_contact(pair_geometry(grains, i, j, d, dist, reach, c, p),
                           {grains.velocity[i], grains.angular_velocity[i]},
                           {grains.velocity[j], grains.angular_velocity[j]}, p, history, 0.0);
 }

@@ -20,8 +20,11 @@ struct ContactStatistics {
   double max_overlap_ratio = 0.0;  // largest δ_n / (smaller radius)
   std::int64_t contacts = 0;
 
+  // Divides only when the ratio may be a new largest one: overlap/r > m implies overlap >
+  // m r (1 − 1e-12) whatever the roundings, so the result is the same as dividing every time.
   void record(double overlap, double smaller_radius) {
     ++contacts;
+    if (overlap <= max_overlap_ratio * smaller_radius * (1.0 - 1e-12)) return;
     const double ratio = overlap / smaller_radius;
     if (ratio > max_overlap_ratio) max_overlap_ratio = ratio;
   }

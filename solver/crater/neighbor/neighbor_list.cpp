@@ -23,7 +23,8 @@ ContactHistory as_seen_from(bool smaller_id_is_i, const ContactHistory& h) {
 
 }  // namespace
 
-void NeighborList::rebuild(const Particles& grains, const std::vector<PairContactRecord>* handed_over) {
+void NeighborList::rebuild(const Particles& grains,
+                           const std::vector<PairContactRecord>* handed_over) {
   const bool carry_rows = handed_over == nullptr && same_owned_order(grains);
   if (handed_over == nullptr && !carry_rows &&
       std::any_of(touching.begin(), touching.end(), [](std::uint8_t t) { return t != 0; })) {
@@ -43,6 +44,7 @@ void NeighborList::rebuild(const Particles& grains, const std::vector<PairContac
   }
   history.assign(partner.size(), ContactHistory{});
   touching.assign(partner.size(), 0);
+  compute_constants(grains);
   if (carry_rows) carry_over_histories(old, built_ids_, grains);
   if (handed_over != nullptr) restore_contacts(grains, *handed_over);
   reference_position_.assign(grains.position.begin(),
@@ -51,15 +53,29 @@ void NeighborList::rebuild(const Particles& grains, const std::vector<PairContac
   built_owned_ = grains.owned();
 }
 
+void NeighborList::compute_constants(const Particles& grains) {
+  constants.resize(partner.size());
+  for (std::size_t i = 0; i + 1 < offset.size(); ++i) {
+    const double ri = grains.radius[i], mi = grains.mass[i];
+    for (std::size_t k = offset[i]; k < offset[i + 1]; ++k) {
+      const std::uint32_t j = partner[k];
+      const double rj = grains.radius[j], mj = grains.mass[j];
+      constants[k] = {ri * rj / (ri + rj), mi * mj / (mi + mj)};
+    }
+  }
+}
+
 bool NeighborList::same_owned_order(const Particles& grains) const {
   return built_owned_ == grains.owned() && offset.size() == grains.owned() + 1 &&
-         std::equal(grains.id.begin(), grains.id.begin() + static_cast<std::ptrdiff_t>(grains.owned()),
+         std::equal(grains.id.begin(),
+                    grains.id.begin() + static_cast<std::ptrdiff_t>(grains.owned()),
                     built_ids_.begin());
 }
 
 // Row i holds the same grain before and after; its partners are matched by global id (ghosts
 // may come back in another order). Rows are short, so a linear search per entry is cheapest.
-void NeighborList::carry_over_histories(const NeighborList& old, const std::vector<std::int64_t>& old_ids,
+void NeighborList::carry_over_histories(const NeighborList& old,
+                                        const std::vector<std::int64_t>& old_ids,
                                         const Particles& grains) {
   for (std::size_t i = 0; i + 1 < offset.size(); ++i) {
     for (std::size_t o = old.offset[i]; o < old.offset[i + 1]; ++o) {

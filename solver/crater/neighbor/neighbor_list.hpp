@@ -17,6 +17,15 @@ namespace crater {
 
 enum class PairSearch { kCellList, kBruteForce };
 
+// What a pair's contact law needs of the two grains that never changes while they are listed:
+// the effective radius and mass of the paper's Appendix, r_c = r_i r_j/(r_i + r_j) and
+// m_c = m_i m_j/(m_i + m_j). Computed once per list build instead of twice per step and contact
+// (two divisions), with the same arithmetic, so the forces are bit-identical.
+struct PairConstants {
+  double r_c;
+  double m_c;
+};
+
 class NeighborList {
  public:
   explicit NeighborList(double skin = 0.0, PairSearch search = PairSearch::kCellList)
@@ -27,7 +36,8 @@ class NeighborList {
   // Rebuilds the pairs of the owned grains (with each other and with ghosts). Histories are
   // carried over row by row when the owned grains kept their order; after a reordering they
   // must be handed over as records (keyed by global ids) taken before the grains moved.
-  void rebuild(const Particles& grains, const std::vector<PairContactRecord>* handed_over = nullptr);
+  void rebuild(const Particles& grains,
+               const std::vector<PairContactRecord>* handed_over = nullptr);
 
   // Largest displacement of an owned grain since the last build. A pair the list lacks can
   // touch once twice this exceeds the skin.
@@ -42,11 +52,15 @@ class NeighborList {
   std::vector<std::size_t> offset;
   std::vector<std::uint32_t> partner;
   std::vector<ContactHistory> history;
-  std::vector<std::uint8_t> touching;  // pair overlapped at the last force evaluation
+  std::vector<std::uint8_t> touching;    // pair overlapped at the last force evaluation
+  std::vector<PairConstants> constants;  // r_c, m_c of each pair (PairConstants)
 
   std::size_t pair_count() const { return partner.size(); }
+  // Bytes beyond offset, partner, history and touching: build references and pair constants.
   std::size_t reference_bytes() const {
-    return reference_position_.capacity() * sizeof(Vec3) + built_ids_.capacity() * sizeof(std::int64_t);
+    return reference_position_.capacity() * sizeof(Vec3) +
+           built_ids_.capacity() * sizeof(std::int64_t) +
+           constants.capacity() * sizeof(PairConstants);
   }
 
  private:
@@ -55,6 +69,7 @@ class NeighborList {
   void carry_over_histories(const NeighborList& old, const std::vector<std::int64_t>& old_ids,
                             const Particles& grains);
   bool same_owned_order(const Particles& grains) const;
+  void compute_constants(const Particles& grains);
 
   double skin_;
   PairSearch search_;
