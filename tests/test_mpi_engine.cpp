@@ -24,12 +24,15 @@ DomainDecomposition decomposition() {
 }
 
 SimulationSettings heap_settings() {
-  SimulationSettings s = testing::settings(0.1 * rayleigh_time(0.3e-3, testing::kSand), 500.0, 1e-4);
+  SimulationSettings s =
+      testing::settings(0.1 * rayleigh_time(0.3e-3, testing::kSand), 500.0, 1e-4);
   s.sort_every_rebuilds = 20;
   return s;
 }
 
-ContactModel heap_model() { return testing::uniform_model(testing::kSand, testing::kSteel, {0.6, 0.5, 0.3}); }
+ContactModel heap_model() {
+  return testing::uniform_model(testing::kSand, testing::kSteel, {0.6, 0.5, 0.3});
+}
 ContainerWalls heap_walls() { return ContainerWalls{0.0, kContainerRadius, std::nullopt}; }
 
 // A packed polydisperse heap with contact histories, the same on every rank: 400 grains
@@ -102,7 +105,8 @@ std::map<std::uint64_t, ContactHistory> by_pair(const std::vector<PairContactRec
 
 double largest_position_difference(const Particles& a, const Particles& b) {
   double worst = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, (a.position[i] - b.position[i]).norm());
+  for (std::size_t i = 0; i < a.size(); ++i)
+    worst = std::max(worst, (a.position[i] - b.position[i]).norm());
   return worst;
 }
 
@@ -120,7 +124,8 @@ TEST(ParallelEngine, SameContactsAndForcesAtTheStartAndSameTrajectories) {
     ASSERT_GT(expected.size(), 200u);
     ASSERT_EQ(contacts.size(), expected.size());
     for (const auto& [key, h] : expected) {
-      ASSERT_TRUE(contacts.count(key)) << "pair " << key << " missing on " << g_comm->size() << " ranks";
+      ASSERT_TRUE(contacts.count(key))
+          << "pair " << key << " missing on " << g_comm->size() << " ranks";
       EXPECT_LT((contacts.at(key).shear - h.shear).norm(), 1e-12 * (h.shear.norm() + 1e-12));
     }
     double force_scale = 0.0, worst = 0.0;
@@ -164,7 +169,8 @@ TEST(ParallelEngine, HistoryCrossesRankBoundariesWithItsGrains) {
   trio.grains.add(1, Vec3(0.2e-3, r, z0 + half_gap), r, 2600);
   trio.grains.add(2, Vec3(0.2e-3, r + lift, z0), r, 2600);
   for (std::size_t i = 0; i < 3; ++i) trio.grains.velocity[i] = Vec3(0.0, 0.0, 0.05);
-  const SimulationSettings s = testing::settings(0.1 * rayleigh_time(r, testing::kSand), 9.81, 1e-4);
+  const SimulationSettings s =
+      testing::settings(0.1 * rayleigh_time(r, testing::kSand), 9.81, 1e-4);
   auto start = [&](const Communicator& comm, const DomainDecomposition& domain) {
     const PreparedBed part = select_owned(trio, domain);
     Simulation sim(part.grains, heap_walls(), heap_model(), s, comm, domain);
@@ -179,7 +185,8 @@ TEST(ParallelEngine, HistoryCrossesRankBoundariesWithItsGrains) {
   const PreparedBed a = gathered(serial), b = gathered(parallel);
   if (g_comm->is_root()) {
     ASSERT_GT(a.grains.position[1].z(), 0.0) << "the front grain has not crossed z = 0 yet";
-    ASSERT_LT(a.grains.position[2].z(), 0.0) << "the upper grain crossed too: no cross-boundary pair";
+    ASSERT_LT(a.grains.position[2].z(), 0.0)
+        << "the upper grain crossed too: no cross-boundary pair";
     const auto expected = by_pair(a.contacts), found = by_pair(b.contacts);
     const std::uint64_t crossing = pair_key(1, 2);
     ASSERT_TRUE(expected.count(crossing)) << "grains 1 and 2 no longer touch";
@@ -197,6 +204,63 @@ TEST(ParallelEngine, HistoryCrossesRankBoundariesWithItsGrains) {
   if (g_comm->is_root()) {
     EXPECT_LT(largest_position_difference(a_end.grains, b_end.grains), 1e-9 * r);
   }
+}
+
+// Work out of balance: the heap without the grains above a third of its height on the z < 0
+// side, so the uniform columns of 2 or 4 ranks give the z > 0 ranks about three times the grains
+// and contacts of the others (max/mean ≈ 1.5).
+// With the cuts rebalanced at every list build (column_balance.hpp) the ranks' contact counts
+// even out, and the run still follows the serial one to rounding (only summation order moves).
+TEST(ParallelEngine, RebalancedColumnsEvenOutTheWorkAndKeepTheTrajectories) {
+  const PreparedBed& heap = packed_heap();
+  double top = 0.0;
+  for (std::size_t i = 0; i < heap.grains.size(); ++i)
+    top = std::max(top, heap.grains.position[i].y());
+  PreparedBed lopsided = heap;
+  std::vector<bool> keep(heap.grains.size());
+  for (std::size_t i = 0; i < heap.grains.size(); ++i) {
+    keep[i] = heap.grains.position[i].z() > 0.0 || heap.grains.position[i].y() < top / 3.0;
+  }
+  lopsided.grains.keep_if(keep);
+  SimulationSettings s = heap_settings();
+  s.rebuild_every_step = true;  // a build, and so a rebalancing, every step
+  auto start = [&](const Communicator& comm, DomainDecomposition domain) {
+    const PreparedBed part = select_owned(lopsided, domain);
+    Simulation sim(part.grains, heap_walls(), heap_model(), s, comm, domain);
+    sim.resume({});
+    sim.set_projectile(falling_projectile());
+    return sim;
+  };
+  // Largest over mean of the ranks' contact evaluations in the last step.
+  auto contact_imbalance = [](const Simulation& sim) {
+    double c[2] = {static_cast<double>(sim.last_contacts().contacts), 0.0};
+    c[1] = c[0];
+    sim.comm().max(&c[0], 1);
+    sim.comm().sum(&c[1], 1);
+    return c[0] / (c[1] / sim.comm().size());
+  };
+  Simulation serial = start(serial_communicator(), DomainDecomposition());
+  Simulation fixed = start(*g_comm, decomposition());
+  Simulation balanced = start(*g_comm, decomposition().with_rebalancing(1, 1.0));
+  serial.run(300);
+  fixed.run(300);
+  balanced.run(300);
+  const double before = contact_imbalance(fixed), after = contact_imbalance(balanced);
+  if (g_comm->is_root()) {
+    std::printf("contact evaluations, max/mean over %d ranks: fixed cuts %.3f, rebalanced %.3f\n",
+                g_comm->size(), before, after);
+  }
+  if (g_comm->size() > 1) {
+    EXPECT_GT(before, 1.2) << "the heap is not lopsided enough to test anything";
+    EXPECT_LT(after, 1.0 + 0.5 * (before - 1.0)) << "rebalancing did not halve the excess work";
+  }
+  const PreparedBed a = gathered(serial), b = gathered(balanced);
+  if (g_comm->is_root()) {
+    ASSERT_EQ(a.grains.size(), b.grains.size());
+    EXPECT_LT(largest_position_difference(a.grains, b.grains), 1e-9 * 5e-4);
+  }
+  EXPECT_LT((balanced.projectile().position - serial.projectile().position).norm(),
+            1e-9 * serial.projectile().position.norm());
 }
 
 // A state saved from K ranks (through the bed file) is continued on 1 rank and matches the

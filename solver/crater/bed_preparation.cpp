@@ -90,6 +90,10 @@ DomainDecomposition scene_decomposition(const SceneConfig& scene, const Communic
   return DomainDecomposition::grid(comm.size(), comm.rank(), 0.5 * scene.container.diameter);
 }
 
+DomainDecomposition impact_decomposition(const SceneConfig& scene, const Communicator& comm) {
+  return scene_decomposition(scene, comm).with_rebalancing(kImpactRebalanceEvery);
+}
+
 namespace {
 
 // The paper's preparation at the scene's own moduli (steps 1–4 of the header).

@@ -12,9 +12,9 @@
 namespace crater {
 
 struct BedPreparationReport {
-  double settle_time = 0.0;          // simulated s until the settle criterion held
-  bool settled = false;              // false if max_settle_time ran out first
-  double trim_height = 0.0;          // y (before the shift) above which grains were deleted
+  double settle_time = 0.0;  // simulated s until the settle criterion held
+  bool settled = false;      // false if max_settle_time ran out first
+  double trim_height = 0.0;  // y (before the shift) above which grains were deleted
   std::int64_t trimmed_grains = 0;
   std::int64_t steps = 0;
   double wall_seconds = 0.0;
@@ -35,6 +35,11 @@ PreparedBed relaxed_with(const SceneConfig& scene, const PreparedBed& bed, doubl
 
 // The decomposition every phase of a scene uses on `comm`.
 DomainDecomposition scene_decomposition(const SceneConfig& scene, const Communicator& comm);
+// The impact's: the same columns, their cuts moved by the work every kImpactRebalanceEvery list
+// builds (an off-centre impact loads one side; column_balance.hpp). Preparation keeps fixed
+// cuts: its work is spread evenly and its beds stay the same on every rank count.
+constexpr int kImpactRebalanceEvery = 10;
+DomainDecomposition impact_decomposition(const SceneConfig& scene, const Communicator& comm);
 
 // Settings of the simulation shared by preparation and impact (time step, skin, gravity).
 SimulationSettings simulation_settings(const SceneConfig& scene, double time_step);

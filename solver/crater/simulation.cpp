@@ -130,7 +130,7 @@ void Simulation::rebuild_lists() {
     records.insert(records.end(), current.begin(), current.end());
   }
   grains_.drop_ghosts();
-  exchange_.migrate(grains_, records);
+  exchange_.migrate(grains_, records, &neighbors_);
   if (sort_now) sort_owned_grains();
   exchange_.build_ghosts(grains_, ghost_cutoff());
   if (order_changes) {

@@ -1,9 +1,11 @@
 // Spatial decomposition of the bed over ranks: a px × pz grid of columns in the horizontal
 // x–z plane. The bed is a short wide cylinder, so vertical columns keep every rank's share of
 // the bed's height (and of the impact's depth) and cut only the short horizontal faces; the
-// outermost columns extend to infinity so every grain has exactly one owner.
+// outermost columns extend to infinity so every grain has exactly one owner. The cuts start
+// uniform; with rebalancing on (with_rebalancing) DomainExchange shifts them by measured work.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -33,13 +35,36 @@ class DomainDecomposition {
     return d;
   }
 
+  // Cuts moved by work every `every_rebuilds` list builds when the ranks' work differs by more
+  // than `threshold` (max/mean); 0: fixed cuts (column_balance.hpp).
+  DomainDecomposition& with_rebalancing(int every_rebuilds, double threshold = 1.03) {
+    rebalance_every_ = every_rebuilds;
+    rebalance_threshold_ = threshold;
+    return *this;
+  }
+  int rebalance_every() const { return rebalance_every_; }
+  double rebalance_threshold() const { return rebalance_threshold_; }
+
+  // Columns along x (axis 0) or z (axis 2), and the parts − 1 cuts between them.
+  int parts(int axis) const { return axis == 0 ? px_ : pz_; }
+  std::vector<double> interior_cuts(int axis) const {
+    const std::vector<double>& c = axis == 0 ? x_cuts_ : z_cuts_;
+    return std::vector<double>(c.begin() + 1, c.end() - 1);
+  }
+  void set_interior_cuts(int axis, const std::vector<double>& interior) {
+    std::vector<double>& c = axis == 0 ? x_cuts_ : z_cuts_;
+    std::copy(interior.begin(), interior.end(), c.begin() + 1);
+  }
+
   int ranks() const { return px_ * pz_; }
   int px() const { return px_; }
   int pz() const { return pz_; }
   int rank() const { return cz_ * px_ + cx_; }
 
   bool owns(const Vec3& x) const { return owner_of(x) == rank(); }
-  int owner_of(const Vec3& x) const { return column(z_cuts_, x.z()) * px_ + column(x_cuts_, x.x()); }
+  int owner_of(const Vec3& x) const {
+    return column(z_cuts_, x.z()) * px_ + column(x_cuts_, x.x());
+  }
 
   double lo_x() const { return x_cuts_[cx_]; }
   double hi_x() const { return x_cuts_[cx_ + 1]; }
@@ -70,6 +95,8 @@ class DomainDecomposition {
   }
 
   int px_ = 1, pz_ = 1, cx_ = 0, cz_ = 0;
+  int rebalance_every_ = 0;
+  double rebalance_threshold_ = 1.03;
   std::vector<double> x_cuts_, z_cuts_;
 };
 

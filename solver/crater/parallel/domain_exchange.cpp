@@ -4,6 +4,7 @@
 #include <unordered_set>
 
 #include "crater/parallel/byte_buffer.hpp"
+#include "crater/parallel/column_balance.hpp"
 #include "crater/parallel/grain_packing.hpp"
 
 namespace crater {
@@ -16,8 +17,12 @@ constexpr std::array<int, 2> kAxes{0, 2};
 int neighbor_along(const DomainDecomposition& d, int axis, int direction) {
   return axis == 0 ? d.neighbor(direction, 0) : d.neighbor(0, direction);
 }
-double lower_bound(const DomainDecomposition& d, int axis) { return axis == 0 ? d.lo_x() : d.lo_z(); }
-double upper_bound(const DomainDecomposition& d, int axis) { return axis == 0 ? d.hi_x() : d.hi_z(); }
+double lower_bound(const DomainDecomposition& d, int axis) {
+  return axis == 0 ? d.lo_x() : d.lo_z();
+}
+double upper_bound(const DomainDecomposition& d, int axis) {
+  return axis == 0 ? d.hi_x() : d.hi_z();
+}
 
 // A migration message: the leaving grains, then the pair records that involve them.
 // Few grains leave at a time, so the records are scanned once against the leavers' ids rather
@@ -40,7 +45,8 @@ std::vector<char> pack_migrants(const Particles& g, const std::vector<std::size_
   return std::move(w.bytes());
 }
 
-void unpack_migrants(const std::vector<char>& bytes, Particles& g, std::vector<PairContactRecord>& records) {
+void unpack_migrants(const std::vector<char>& bytes, Particles& g,
+                     std::vector<PairContactRecord>& records) {
   if (bytes.empty()) return;
   ByteReader r(bytes);
   const auto grains = r.get<std::uint64_t>();
@@ -51,8 +57,21 @@ void unpack_migrants(const std::vector<char>& bytes, Particles& g, std::vector<P
 
 }  // namespace
 
-void DomainExchange::migrate(Particles& grains, std::vector<PairContactRecord>& records) const {
+void DomainExchange::rebalance(const Particles& grains, const NeighborList& last_list) {
+  const int every = domain_.rebalance_every();
+  if (every <= 0 || ghost_cutoff_ <= 0.0 || migrations_++ % every != 0) return;
+  const std::vector<std::int64_t> work = grain_work(grains, last_list);
+  if (work_imbalance(work, comm_) <= domain_.rebalance_threshold()) return;
+  for (int axis : kAxes) {
+    domain_.set_interior_cuts(axis,
+                              balanced_cuts(domain_, axis, grains, work, ghost_cutoff_, comm_));
+  }
+}
+
+void DomainExchange::migrate(Particles& grains, std::vector<PairContactRecord>& records,
+                             const NeighborList* last_list) {
   if (domain_.ranks() == 1) return;
+  if (last_list) rebalance(grains, *last_list);
   for (int axis : kAxes) {
     const int lower = neighbor_along(domain_, axis, -1), upper = neighbor_along(domain_, axis, +1);
     if (lower < 0 && upper < 0) continue;
@@ -79,6 +98,7 @@ void DomainExchange::migrate(Particles& grains, std::vector<PairContactRecord>& 
 }
 
 void DomainExchange::build_ghosts(Particles& grains, double cutoff) {
+  ghost_cutoff_ = cutoff;
   grains.drop_ghosts();
   legs_.clear();
   if (domain_.ranks() == 1) return;

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "crater/neighbor/neighbor_list.hpp"
 #include "crater/parallel/communicator.hpp"
 #include "crater/parallel/domain_decomposition.hpp"
 #include "crater/particles.hpp"
@@ -21,7 +22,10 @@ class DomainExchange {
 
   // Sends the owned grains that left this domain to their new owners together with the pair
   // records involving them, and takes in the grains and records that arrive. No ghosts allowed.
-  void migrate(Particles& grains, std::vector<PairContactRecord>& records) const;
+  // With the decomposition's rebalancing on and the list of the last build (rows = the owned
+  // grains), the cuts are first moved by the work counted in it (column_balance.hpp).
+  void migrate(Particles& grains, std::vector<PairContactRecord>& records,
+               const NeighborList* last_list = nullptr);
 
   // Appends ghost copies of the neighbours' grains within `cutoff` of this domain and remembers
   // the plan for update_ghosts(). Replaces any previous ghosts.
@@ -41,9 +45,14 @@ class DomainExchange {
     std::size_t receive_begin = 0, receive_count = 0;
   };
 
+  // Moves the cuts when the work is out of balance (every rebalance_every() calls).
+  void rebalance(const Particles& grains, const NeighborList& last_list);
+
   const Communicator& comm_;
   DomainDecomposition domain_;
   std::vector<Leg> legs_;
+  double ghost_cutoff_ = 0.0;  // of the last build_ghosts: the narrowest column allowed
+  std::int64_t migrations_ = 0;
 };
 
 }  // namespace crater
