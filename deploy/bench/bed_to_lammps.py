@@ -3,8 +3,12 @@
 
   bed_to_lammps.py convert --bed BED.h5 --spec SCENE.json --out DIR
       writes DIR/bed.data (atom_style sphere), DIR/in.settle (the LAMMPS input of crater-bench's
-      settling phase: the bed at rest under gravity in its container) and DIR/reference.json
-      (what the crater bed looks like, for the sanity check).
+      settling phase: the bed at rest under gravity in its container), DIR/impact.data and
+      DIR/in.impact (crater-bench's impact phase: the same bed with the projectile as a second
+      atom type, touching the highest grain's level above the spec's impact point, moving down at
+      V_p) and DIR/reference.json (what the crater bed looks like, for the sanity check).
+      --time-step DT uses crater's time step (crater-bench prints it) instead of the Rayleigh
+      fraction of the smallest grain.
   bed_to_lammps.py check --out DIR [--dump final.dump]
       compares DIR/final.dump (written by in.settle after its run) with the crater bed: grains
       lost, displacement, largest overlap, kinetic energy; prints one line per quantity.
@@ -45,6 +49,8 @@ DEFAULT_GRAIN = {"youngs_modulus": 1e8, "poisson_ratio": 0.3, "density": 2600.0}
 DEFAULT_WALL = {"youngs_modulus": 2e11, "poisson_ratio": 0.3, "density": 7865.0}
 DEFAULT_GG = {"restitution": 0.6, "friction": 0.52, "rolling_friction": 0.3}
 DEFAULT_GW = {"restitution": 0.6, "friction": 0.5, "rolling_friction": 0.05}
+DEFAULT_GP = {"restitution": 0.6, "friction": 0.5, "rolling_friction": 0.05}
+DEFAULT_PROJECTILE = {"youngs_modulus": 2e10, "poisson_ratio": 0.3, "density": 7865.0}
 
 
 def material(spec, which, defaults):
@@ -209,6 +215,31 @@ def contact_model(grain, other, coeff, friction, r_c, overlap, wall):
     return args, derived
 
 
+def write_data(path, bed_path, x, v, w, r, density, box, projectile):
+    """atom_style sphere data file: the grains (type 1) and, if given, the projectile (type 2)."""
+    n = len(r)
+    atoms = n + (1 if projectile else 0)
+    with open(path, "w") as f:
+        f.write(f"crater bed {os.path.basename(bed_path)}: {n} grains"
+                f"{' and the projectile' if projectile else ''}, crater (x,y,z) -> (x,-z,y)\n\n")
+        f.write(f"{atoms} atoms\n{2 if projectile else 1} atom types\n\n")
+        f.write(f"{box[0]:.12g} {box[1]:.12g} xlo xhi\n{box[2]:.12g} {box[3]:.12g} ylo yhi\n")
+        f.write(f"{box[4]:.12g} {box[5]:.12g} zlo zhi\n\nAtoms # sphere\n\n")
+        for i in range(n):  # id type diameter density x y z
+            f.write(f"{i + 1} 1 {2 * r[i]:.17g} {density[i]:.17g} "
+                    f"{x[i, 0]:.17g} {x[i, 1]:.17g} {x[i, 2]:.17g}\n")
+        if projectile:
+            c = projectile["centre"]
+            f.write(f"{n + 1} 2 {2 * projectile['radius']:.17g} {projectile['density']:.17g} "
+                    f"{c[0]:.17g} {c[1]:.17g} {c[2]:.17g}\n")
+        f.write("\nVelocities\n\n")
+        for i in range(n):  # id vx vy vz wx wy wz
+            f.write(f"{i + 1} {v[i, 0]:.17g} {v[i, 1]:.17g} {v[i, 2]:.17g} "
+                    f"{w[i, 0]:.17g} {w[i, 1]:.17g} {w[i, 2]:.17g}\n")
+        if projectile:  # crater's -y is LAMMPS' -z
+            f.write(f"{n + 1} 0 0 {-projectile['speed']:.17g} 0 0 0\n")
+
+
 def convert(args):
     with open(args.spec) as f:
         spec = json.load(f)
@@ -225,7 +256,7 @@ def convert(args):
 
     diameters = [float(field(c, "diameter")) for c in field(spec, "size_distribution", [])]
     d_min, d_max = min(diameters), max(diameters)
-    time_step = float(field(numerics, "time_step", 0.0) or 0.0)
+    time_step = args.time_step or float(field(numerics, "time_step", 0.0) or 0.0)
     if time_step <= 0.0:
         time_step = float(field(numerics, "rayleigh_fraction", 0.1)) * rayleigh_time(0.5 * d_min, grain)
     skin = float(field(numerics, "skin_fraction", 0.1)) * d_max
@@ -235,6 +266,13 @@ def convert(args):
     gg_args, gg_derived = contact_model(grain, grain, gg, settling_friction, r_c, overlap, False)
     w_rc, w_overlap = wall_contacts(bed)
     gw_args, gw_derived = contact_model(grain, wall, gw, gw["friction"], w_rc, w_overlap, True)
+    # The impact phase runs with the scene's grain friction. The bed has no grain-projectile
+    # contact to take the rolling stiffness's contact radius from: the grain-wall contacts'
+    # (a grain on a much stiffer body too) stand in; it changes no cost.
+    gg_impact_args, _ = contact_model(grain, grain, gg, gg["friction"], r_c, overlap, False)
+    gp = coefficients(spec, "grain_projectile", DEFAULT_GP)
+    gp_args, gp_derived = contact_model(grain, material(spec, "projectile", DEFAULT_PROJECTILE), gp,
+                                        gp["friction"], w_rc, w_overlap, False)
 
     n = len(bed["id"])
     x = to_lammps(bed["position"])
@@ -247,19 +285,24 @@ def convert(args):
     box = (-radius - margin, radius + margin, -radius - margin, radius + margin,
            bed["bottom"] - margin, float(np.max(x[:, 2] + r)) + 10.0 * d_max)
 
-    with open(os.path.join(args.out, "bed.data"), "w") as f:
-        f.write(f"crater bed {os.path.basename(args.bed)}: {n} grains, crater (x,y,z) -> (x,-z,y)\n\n")
-        f.write(f"{n} atoms\n1 atom types\n\n")
-        f.write(f"{box[0]:.12g} {box[1]:.12g} xlo xhi\n{box[2]:.12g} {box[3]:.12g} ylo yhi\n")
-        f.write(f"{box[4]:.12g} {box[5]:.12g} zlo zhi\n\nAtoms # sphere\n\n")
-        for i in range(n):  # id type diameter density x y z
-            f.write(f"{i + 1} 1 {2 * r[i]:.17g} {density[i]:.17g} "
-                    f"{x[i, 0]:.17g} {x[i, 1]:.17g} {x[i, 2]:.17g}\n")
-        f.write("\nVelocities\n\n")
-        for i in range(n):  # id vx vy vz wx wy wz
-            f.write(f"{i + 1} {v[i, 0]:.17g} {v[i, 1]:.17g} {v[i, 2]:.17g} "
-                    f"{w[i, 0]:.17g} {w[i, 1]:.17g} {w[i, 2]:.17g}\n")
-
+    write_data(os.path.join(args.out, "bed.data"), args.bed, x, v, w, r, density, box, None)
+    # The impact: crater-bench puts the projectile's centre r_p above the highest grain top,
+    # over the impact point, moving down at V_p without spin (crater_bench.cpp).
+    proj = field(spec, "projectile", {})
+    proj_mat = material(spec, "projectile", DEFAULT_PROJECTILE)
+    r_p = 0.5 * float(field(proj, "diameter", 0.015))
+    v_p = float(field(proj, "impact_speed", 0.0) or 0.0)
+    if v_p <= 0.0:
+        v_p = math.sqrt(2.0 * gravity * float(field(proj, "drop_height", 0.1)))
+    point = field(proj, "impact_point", {})
+    crater_centre = np.array([[float(field(point, "x", 0.0)),
+                               float(np.max(bed["position"][:, 1] + r)) + r_p,
+                               float(field(point, "z", 0.0))]])
+    centre = to_lammps(crater_centre)[0]
+    projectile = {"centre": centre, "radius": r_p, "density": proj_mat["density"], "speed": v_p}
+    impact_box = box[:5] + (max(box[5], centre[2] + r_p + 2.0 * d_max),)
+    write_data(os.path.join(args.out, "impact.data"), args.bed, x, v, w, r, density, impact_box,
+               projectile)
     settle = f"""# crater-bench's settling phase in LAMMPS (written by deploy/bench/bed_to_lammps.py).
 # Bed {os.path.basename(args.bed)}: {n} grains. Run: lmp -in in.settle -var steps N
 # Derived constants (crater's law, contact_parameters.hpp):
@@ -297,6 +340,10 @@ write_dump      all custom ${{dump}} id x y z radius vx vy vz modify sort id
     with open(os.path.join(args.out, "in.settle"), "w") as f:
         f.write(settle)
 
+    with open(os.path.join(args.out, "in.impact"), "w") as f:
+        f.write(impact_input(args, n, skin, gravity, time_step, radius, bed["bottom"], d_max,
+                             projectile, gg_impact_args, gp_args, gw_args, gp_derived))
+
     ke, rke = kinetic_energy(bed["mass"], r, bed["velocity"], bed["angular_velocity"])
     reference = {
         "bed": os.path.relpath(args.bed, args.out),  # relative: the cache may move
@@ -315,6 +362,45 @@ write_dump      all custom ${{dump}} id x y z radius vx vy vz modify sort id
     print(f"bed_to_lammps: {n} grains, dt = {time_step:.4g} s, skin = {skin:.4g} m, "
           f"k_roll gg = {gg_derived['k_roll']:.4g} N/m, gw = {gw_derived['k_roll']:.4g} N/m, "
           f"Tsuji input {gg_derived['tsuji_input']:.4f} for restitution {gg['restitution']}")
+
+
+def impact_input(args, n, skin, gravity, time_step, radius, bottom, d_max, projectile, gg_args,
+                 gp_args, gw_args, gp_derived):
+    """crater-bench's impact phase in LAMMPS: two atom types, one contact law per type pair."""
+    # The projectile is 10-25 grain diameters across: with one cutoff for everything LAMMPS'
+    # bins and ghost shells would be sized by it. `neighbor multi` and `comm_modify mode multi`
+    # (LAMMPS' own answer to polydisperse systems) size them per type; crater has the projectile
+    # outside the grain list altogether (DESIGN.md). The columns are split as crater's are: in
+    # the horizontal plane only (processors * * 1).
+    return f"""# crater-bench's impact phase in LAMMPS (written by deploy/bench/bed_to_lammps.py).
+# Bed {os.path.basename(args.bed)}: {n} grains and the projectile (atom {n + 1}, type 2, r_p =
+# {projectile['radius']:.6g} m, V_p = {projectile['speed']:.6g} m/s). Run: lmp -in in.impact -var steps N
+#   grain-projectile: {json.dumps(gp_derived)}
+units           si
+atom_style      sphere
+boundary        f f f
+processors      * * 1
+read_data       impact.data
+neighbor        {skin:.10g} multi
+comm_modify     mode multi vel yes
+neigh_modify    delay 0 every 1 check yes
+pair_style      granular
+pair_coeff      1 1 {gg_args}
+pair_coeff      1 2 {gp_args}
+pair_coeff      2 2 {gp_args}
+fix             integrate all nve/sphere
+fix             gravity all gravity {gravity:.10g} vector 0 0 -1
+fix             bottom all wall/gran granular {gw_args} zplane {bottom:.17g} NULL
+fix             side all wall/gran granular {gw_args} zcylinder {radius:.17g}
+timestep        {time_step:.17g}
+group           projectile type 2
+variable        pz equal xcm(projectile,z)
+variable        pvz equal vcm(projectile,z)
+thermo_style    custom step atoms ke v_pz v_pvz
+thermo_modify   norm no format float %.10g
+thermo          ${{steps}}
+run             ${{steps}}
+"""
 
 
 # ---- the sanity check ---------------------------------------------------------------------------
@@ -369,6 +455,8 @@ def main():
     c.add_argument("--bed", required=True)
     c.add_argument("--spec", required=True)
     c.add_argument("--out", required=True)
+    c.add_argument("--time-step", type=float, default=0.0,
+                   help="crater's time step (s); default: rayleigh_fraction x T_R of the smallest grain")
     k = sub.add_parser("check")
     k.add_argument("--out", required=True)
     k.add_argument("--dump", default="final.dump", help="LAMMPS dump in --out (default final.dump)")

@@ -1,12 +1,17 @@
 // crater-bench: speed of the engine on a fixed settled bed.
 //   [mpirun -n K] crater-bench [--spec SCENE.json] [--steps N] [--bed BED.h5] [--repeat R]
+//                              [--phase both|settle|impact] [--rebalance EVERY]
 // Runs the bed for N steps as in the settling phase (settling friction, no projectile) and as
-// in the impact phase (projectile striking at V_p), alternating K times so that both phases see
-// the same machine load, and prints particle-steps per second per core for each, their ratio,
-// and the peak memory per grain. Without --bed the bed is prepared first (and saved next to
+// in the impact phase (projectile striking at V_p above the spec's impact point), alternating R
+// times so that both phases see the same machine load, and prints particle-steps per second per
+// core for each, their ratio, the time step, the engine's memory per grain at the impact and the
+// ranks' balance (max/mean of per-rank contact evaluations and force seconds). The impact's
+// column cuts are rebalanced as in a run (every kImpactRebalanceEvery list builds); --rebalance
+// sets the interval, 0 keeps them fixed. Without --bed the bed is prepared first (and saved next to
 // the working directory as bench-bed-<hash>.h5 for the next run). Under mpirun the bed is split
 // over the ranks as in a run; the figures are then per core, with the ranks' grain counts.
 #include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -34,17 +39,31 @@ struct Options {
   std::int64_t steps = 2000;
   int repeat = 3;
   std::string bed;
+  bool settle = true, impact = true;  // --phase
+  int rebalance = crater::kImpactRebalanceEvery;
 };
 
 Options parse(int argc, char** argv) {
   Options o;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i], value = argv[i + 1];
-    if (flag == "--spec") o.spec = value;
-    else if (flag == "--steps") o.steps = std::stoll(value);
-    else if (flag == "--repeat") o.repeat = std::stoi(value);
-    else if (flag == "--bed") o.bed = value;
-    else throw std::invalid_argument("unknown option " + flag);
+    if (flag == "--spec")
+      o.spec = value;
+    else if (flag == "--steps")
+      o.steps = std::stoll(value);
+    else if (flag == "--repeat")
+      o.repeat = std::stoi(value);
+    else if (flag == "--bed")
+      o.bed = value;
+    else if (flag == "--rebalance")
+      o.rebalance = std::stoi(value);
+    else if (flag == "--phase") {
+      if (value != "both" && value != "settle" && value != "impact")
+        throw std::invalid_argument("--phase takes both, settle or impact");
+      o.settle = value != "impact";
+      o.impact = value != "settle";
+    } else
+      throw std::invalid_argument("unknown option " + flag);
   }
   return o;
 }
@@ -52,11 +71,13 @@ Options parse(int argc, char** argv) {
 // The whole bed, on every rank.
 crater::PreparedBed bench_bed(const Options& o, const crater::SceneConfig& scene,
                               const crater::Communicator& comm) {
-  const fs::path path = o.bed.empty() ? fs::path("bench-bed-" + crater::bed_spec_hash(scene) + ".h5")
-                                      : fs::path(o.bed);
+  const fs::path path = o.bed.empty()
+                            ? fs::path("bench-bed-" + crater::bed_spec_hash(scene) + ".h5")
+                            : fs::path(o.bed);
   if (!fs::exists(path)) {
     if (comm.is_root()) {
-      std::printf("preparing the bed of %s (saved as %s)...\n", o.spec.c_str(), path.string().c_str());
+      std::printf("preparing the bed of %s (saved as %s)...\n", o.spec.c_str(),
+                  path.string().c_str());
     }
     const crater::PreparedBed whole =
         crater::gather_bed(comm, crater::prepare_bed(scene, nullptr, nullptr, comm));
@@ -67,24 +88,30 @@ crater::PreparedBed bench_bed(const Options& o, const crater::SceneConfig& scene
   return crater::io::load_prepared_bed(path);
 }
 
-crater::Simulation make_simulation(const crater::SceneConfig& scene, const crater::PreparedBed& whole,
-                                   bool impact, const crater::Communicator& comm) {
-  const crater::DomainDecomposition domain = crater::scene_decomposition(scene, comm);
+// rebalance: the impact's interval of cut moves (0: fixed); the settling phase keeps them fixed.
+crater::Simulation make_simulation(const crater::SceneConfig& scene,
+                                   const crater::PreparedBed& whole, bool impact, int rebalance,
+                                   const crater::Communicator& comm) {
+  crater::DomainDecomposition domain = crater::scene_decomposition(scene, comm);
+  if (impact) domain.with_rebalancing(rebalance);
   const crater::PreparedBed bed = crater::select_owned(whole, domain);
   const double v_p = crater::impact_speed_of(scene);
   const double dt = crater::choose_time_step(scene, v_p).time_step;
   crater::ContactModel model = crater::ContactModel::from_scene(scene);
   if (!impact) model.grain_grain.friction = scene.bed.settling_friction;
   crater::ContainerWalls walls{bed.bottom_height, 0.5 * scene.container.diameter, std::nullopt};
-  crater::Simulation sim(bed.grains, walls, model, crater::simulation_settings(scene, dt), comm, domain);
+  crater::Simulation sim(bed.grains, walls, model, crater::simulation_settings(scene, dt), comm,
+                         domain);
   sim.resume(bed.contacts);
   if (impact) {
-    auto p = crater::ProjectileState::make(scene.projectile.diameter, scene.projectile.material.density);
+    auto p =
+        crater::ProjectileState::make(scene.projectile.diameter, scene.projectile.material.density);
     double top = 0.0;
     for (std::size_t i = 0; i < whole.grains.size(); ++i) {
       top = std::max(top, whole.grains.position[i].y() + whole.grains.radius[i]);
     }
-    p.position = crater::Vec3(0.0, top + p.radius, 0.0);
+    // Above the impact point, touching the highest grain's level (bed_to_lammps.py does the same).
+    p.position = crater::Vec3(scene.projectile.impact_x, top + p.radius, scene.projectile.impact_z);
     p.velocity = crater::Vec3(0.0, -v_p, 0.0);
     p.angular_velocity = scene.projectile.spin;
     sim.set_projectile(p);
@@ -93,23 +120,58 @@ crater::Simulation make_simulation(const crater::SceneConfig& scene, const crate
   return sim;
 }
 
-// Seconds for `steps` steps of a fresh simulation of the phase.
+// What one timed phase measured on this rank.
+struct PhaseRecord {
+  std::int64_t rebuilds = 0;
+  std::size_t engine_bytes = 0;  // largest over the steps' ends sampled (start and end)
+  std::size_t owned = 0;
+  double contacts = 0.0;  // Σ over the steps of the contacts evaluated (pairs, walls, projectile)
+  double cpu_seconds = 0.0;  // this process's CPU time for the steps (sharing-proof, 1 rank)
+  crater::StepTimes times;
+};
+
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Seconds for `steps` steps of a fresh simulation of the phase (the slowest rank's).
 double time_phase(const crater::SceneConfig& scene, const crater::PreparedBed& bed, bool impact,
-                  std::int64_t steps, std::int64_t* rebuilds, std::size_t* engine_bytes,
-                  const crater::Communicator& comm, std::size_t* owned, crater::StepTimes* times) {
-  crater::Simulation sim = make_simulation(scene, bed, impact, comm);
+                  const Options& o, const crater::Communicator& comm, PhaseRecord* record) {
+  const std::int64_t steps = o.steps;
+  crater::Simulation sim = make_simulation(scene, bed, impact, o.rebalance, comm);
+  double contacts = 0.0;
+  const double cpu0 = process_cpu_seconds();
   const auto t0 = std::chrono::steady_clock::now();
-  sim.run(steps);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  *rebuilds = sim.list_rebuilds();
-  *engine_bytes = std::max(*engine_bytes, sim.memory_bytes());
-  *owned = sim.grains().owned();
-  *times = sim.step_times();
+  for (std::int64_t s = 0; s < steps; ++s) {
+    sim.step();
+    contacts += static_cast<double>(sim.last_contacts().contacts);
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu = process_cpu_seconds() - cpu0;
+  // The least disturbed round's (like the wall time's best, below).
+  if (record->cpu_seconds == 0.0 || cpu < record->cpu_seconds) record->cpu_seconds = cpu;
+  record->rebuilds = sim.list_rebuilds();
+  record->engine_bytes = std::max(record->engine_bytes, sim.memory_bytes());
+  record->owned = sim.grains().owned();
+  record->contacts = contacts;
+  record->times = sim.step_times();
   return comm.max(seconds);
 }
 
+// Largest over mean of one number across the ranks (1 on one rank).
+double max_over_mean(double value, const crater::Communicator& comm) {
+  double v[2] = {value, value};
+  comm.max(&v[0], 1);
+  comm.sum(&v[1], 1);
+  return v[1] > 0.0 ? v[0] / (v[1] / comm.size()) : 1.0;
+}
+
 // Microseconds per step in each phase, as "name mean [max]" over the ranks.
-std::string phase_split(const crater::StepTimes& t, std::int64_t steps, const crater::Communicator& comm) {
+std::string phase_split(const crater::StepTimes& t, std::int64_t steps,
+                        const crater::Communicator& comm) {
   double mean[5] = {t.integrate, t.lists, t.ghosts, t.forces, t.reductions};
   double max[5] = {t.integrate, t.lists, t.ghosts, t.forces, t.reductions};
   comm.sum(mean, 5);
@@ -132,6 +194,32 @@ double peak_rss_bytes() {
   return static_cast<double>(usage.ru_maxrss) * 1024.0;
 }
 
+// One phase's line: best seconds, speed, list builds, balance and the per-step split.
+void report_phase(const char* name, const std::vector<double>& seconds, const PhaseRecord& r,
+                  double work, std::int64_t steps, const crater::Communicator& comm) {
+  const double contacts = max_over_mean(r.contacts, comm);
+  const double forces = max_over_mean(r.times.forces, comm);
+  const std::string split = phase_split(r.times, steps, comm);
+  double bytes = static_cast<double>(r.engine_bytes);
+  comm.sum(&bytes, 1);  // every rank's engine state, over the whole bed's grains
+  double cpu = r.cpu_seconds;
+  comm.sum(&cpu, 1);
+  if (!comm.is_root()) return;
+  // The fastest round is the least disturbed by other work on a shared machine.
+  const double best = *std::min_element(seconds.begin(), seconds.end());
+  std::printf("%s phase: %8.3f s  %6.3g particle-steps/s/core  (%lld list builds)\n", name, best,
+              work / best / comm.size(), static_cast<long long>(r.rebuilds));
+  // On a shared machine the CPU time is the steadier figure (with MPI it includes waiting).
+  std::printf("%s cpu: %8.3f s summed over ranks  %6.3g particle-steps/cpu-s\n", name, cpu,
+              work / cpu);
+  std::printf("%s balance (max/mean over ranks): contact evaluations %.3f, force seconds %.3f\n",
+              name, contacts, forces);
+  std::printf("%s per step, last round (mean over ranks, max in brackets): %s\n", name,
+              split.c_str());
+  std::printf("%s memory: engine state %.0f bytes per grain\n", name,
+              bytes / (work / static_cast<double>(steps)));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -143,50 +231,43 @@ int main(int argc, char** argv) {
     const crater::SceneConfig scene = crater::load_scene_file(o.spec);
     const crater::PreparedBed bed = bench_bed(o, scene, comm);
     const double n = static_cast<double>(bed.grains.size());
-    const double cores = comm.size();
     if (root) {
-      std::printf("bed: %zu grains, phi = %.4f, %zu active contacts; %lld steps per phase, %d rounds, "
-                  "%d rank(s)\n",
-                  bed.grains.size(), bed.packing_fraction, bed.contacts.size(),
-                  static_cast<long long>(o.steps), o.repeat, comm.size());
+      const double v_p = crater::impact_speed_of(scene);
+      std::printf(
+          "bed: %zu grains, phi = %.4f, %zu active contacts; %lld steps per phase, %d rounds, "
+          "%d rank(s)\n",
+          bed.grains.size(), bed.packing_fraction, bed.contacts.size(),
+          static_cast<long long>(o.steps), o.repeat, comm.size());
+      std::printf("time step: %.10g s, impact speed %.6g m/s at (%.4g, %.4g) m\n",
+                  crater::choose_time_step(scene, v_p).time_step, v_p, scene.projectile.impact_x,
+                  scene.projectile.impact_z);
     }
     std::vector<double> settle, impact;
-    std::int64_t settle_rebuilds = 0, impact_rebuilds = 0;
-    std::size_t engine_bytes = 0, owned = 0;
-    crater::StepTimes settle_times, impact_times;
+    PhaseRecord settle_record, impact_record;
     for (int round = 0; round < o.repeat; ++round) {
-      settle.push_back(time_phase(scene, bed, false, o.steps, &settle_rebuilds, &engine_bytes, comm,
-                                  &owned, &settle_times));
-      impact.push_back(time_phase(scene, bed, true, o.steps, &impact_rebuilds, &engine_bytes, comm,
-                                  &owned, &impact_times));
+      if (o.settle) settle.push_back(time_phase(scene, bed, false, o, comm, &settle_record));
+      if (o.impact) impact.push_back(time_phase(scene, bed, true, o, comm, &impact_record));
     }
-    const std::string settle_split = phase_split(settle_times, o.steps, comm);
-    const std::string impact_split = phase_split(impact_times, o.steps, comm);
+    const PhaseRecord& any = o.impact ? impact_record : settle_record;
     // Load balance: the ranks' grain counts (largest over mean).
-    double counts[2] = {static_cast<double>(owned), static_cast<double>(owned)};
-    comm.max(&counts[0], 1);
-    comm.sum(&counts[1], 1);
-    const double imbalance = counts[0] / (counts[1] / cores);
-    if (!root) return 0;
-    // The fastest round is the least disturbed by other work on a shared machine.
-    const double best_settle = *std::min_element(settle.begin(), settle.end());
-    const double best_impact = *std::min_element(impact.begin(), impact.end());
+    const double imbalance = max_over_mean(static_cast<double>(any.owned), comm);
+    double largest = static_cast<double>(any.owned);
+    comm.max(&largest, 1);
     const double work = n * static_cast<double>(o.steps);
-    std::printf("settling phase: %8.3f s  %6.3g particle-steps/s/core  (%lld list builds)\n",
-                best_settle, work / best_settle / cores, static_cast<long long>(settle_rebuilds));
-    std::printf("impact phase:   %8.3f s  %6.3g particle-steps/s/core  (%lld list builds)\n",
-                best_impact, work / best_impact / cores, static_cast<long long>(impact_rebuilds));
-    std::printf("ranks: %d, grains per rank: largest %.0f, mean %.0f (imbalance %.3f)\n", comm.size(),
-                counts[0], counts[1] / cores, imbalance);
-    std::printf("impact / settling speed: %.3f\n", best_settle / best_impact);
-    std::printf("per step, last round (mean over ranks, max in brackets), settling: %s\n",
-                settle_split.c_str());
-    std::printf("per step, last round (mean over ranks, max in brackets), impact:   %s\n",
-                impact_split.c_str());
-    std::printf("memory: engine state %.0f bytes per grain; process peak %.1f MiB = %.0f bytes per "
-                "grain (includes the loaded bed and a second copy of the state)\n",
-                static_cast<double>(engine_bytes) / n, peak_rss_bytes() / (1024.0 * 1024.0),
-                peak_rss_bytes() / n);
+    if (o.settle) report_phase("settling", settle, settle_record, work, o.steps, comm);
+    if (o.impact) report_phase("impact", impact, impact_record, work, o.steps, comm);
+    if (!root) return 0;
+    std::printf("ranks: %d, grains per rank: largest %.0f, mean %.0f (imbalance %.3f)\n",
+                comm.size(), largest, n / comm.size(), imbalance);
+    if (o.settle && o.impact) {
+      std::printf("impact / settling speed: %.3f\n",
+                  *std::min_element(settle.begin(), settle.end()) /
+                      *std::min_element(impact.begin(), impact.end()));
+    }
+    std::printf(
+        "memory: process peak %.1f MiB = %.0f bytes per grain (includes the loaded bed and "
+        "a second copy of the state)\n",
+        peak_rss_bytes() / (1024.0 * 1024.0), peak_rss_bytes() / n);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "crater-bench: %s\n", e.what());
