@@ -202,7 +202,10 @@ if [ "$phase" != impact ]; then
   awk '/^ *Step /{getline a; getline b; print "  LAMMPS thermo (step, atoms, KE, rotational KE, max speed, COM height):"; print "   " a; print "   " b}' "$work/lammps-settle-1rank-$rounds.log"
 fi
 if [ "$phase" != settle ]; then
-  echo "impact, projectile after $steps steps (LAMMPS: step, atoms, KE, z, v_z; crater: see its log):"
-  awk '/^ *Step /{getline a; getline b; print "   " b}' "$work/lammps-impact-1rank-$rounds.log"
+  first=$(echo $ranks | cut -d' ' -f1)
+  echo "impact, the projectile after $steps steps on $first rank(s):"
+  echo "  crater $(sed -n 's/^impact projectile: //p' "$work/crater-$first-$rounds.log")"
+  awk '/^ *Step /{getline a; getline b; split(b, f); print "  LAMMPS v_z = " f[5] " m/s (LAMMPS z is crater y)"}' \
+    "$work/lammps-impact-${first}rank-$rounds.log"
 fi
 echo "logs: $work/"

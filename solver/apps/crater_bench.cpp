@@ -126,7 +126,8 @@ struct PhaseRecord {
   std::size_t engine_bytes = 0;  // largest over the steps' ends sampled (start and end)
   std::size_t owned = 0;
   double contacts = 0.0;  // Σ over the steps of the contacts evaluated (pairs, walls, projectile)
-  double cpu_seconds = 0.0;  // this process's CPU time for the steps (sharing-proof, 1 rank)
+  double projectile_speed = 0.0;  // its vertical velocity after the steps (m/s), for sanity
+  double cpu_seconds = 0.0;       // this process's CPU time for the steps (sharing-proof, 1 rank)
   crater::StepTimes times;
 };
 
@@ -157,6 +158,7 @@ double time_phase(const crater::SceneConfig& scene, const crater::PreparedBed& b
   record->engine_bytes = std::max(record->engine_bytes, sim.memory_bytes());
   record->owned = sim.grains().owned();
   record->contacts = contacts;
+  record->projectile_speed = sim.projectile().velocity.y();
   record->times = sim.step_times();
   return comm.max(seconds);
 }
@@ -216,6 +218,9 @@ void report_phase(const char* name, const std::vector<double>& seconds, const Ph
               name, contacts, forces);
   std::printf("%s per step, last round (mean over ranks, max in brackets): %s\n", name,
               split.c_str());
+  if (r.projectile_speed != 0.0) {
+    std::printf("%s projectile: v_y = %.6g m/s after the steps\n", name, r.projectile_speed);
+  }
   std::printf("%s memory: engine state %.0f bytes per grain\n", name,
               bytes / (work / static_cast<double>(steps)));
 }
