@@ -254,7 +254,8 @@ RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed_in,
   const double cpu0 = process_cpu_seconds();
   const ContainerWalls walls{bed.bottom_height, 0.5 * scene.container.diameter, std::nullopt};
   Simulation sim(bed.grains, walls, ContactModel::from_scene(scene),
-                 impact_settings(scene, dt.time_step, v_p), comm, impact_decomposition(scene, comm));
+                 impact_settings(scene, dt.time_step, v_p), comm,
+                 impact_decomposition(scene, comm));
   sim.resume(bed.contacts);
   sim.set_projectile(starting_projectile(scene, bed, v_p, comm));
   RunResult result = result_header(scene, dt, bed, relax_first, sim.projectile().mass);
