@@ -3,8 +3,12 @@
 
   bed_to_lammps.py convert --bed BED.h5 --spec SCENE.json --out DIR
       writes DIR/bed.data (atom_style sphere), DIR/in.settle (the LAMMPS input of crater-bench's
-      settling phase: the bed at rest under gravity in its container) and DIR/reference.json
-      (what the crater bed looks like, for the sanity check).
+      settling phase: the bed at rest under gravity in its container), DIR/impact.data and
+      DIR/in.impact (crater-bench's impact phase: the same bed with the projectile as a second
+      atom type, touching the highest grain's level above the spec's impact point, moving down at
+      V_p) and DIR/reference.json (what the crater bed looks like, for the sanity check).
+      --time-step DT uses crater's time step (crater-bench prints it) instead of the Rayleigh
+      fraction of the smallest grain.
       --contacts-from SETTLED.h5: take the rolling stiffness's contact radius from another bed
       (for a bed without contacts, such as crater-insert's insertion).
       --pour: also write DIR/in.pour, bed preparation's settle in LAMMPS: fall for the column's
@@ -32,6 +36,8 @@ import sys
 import h5py
 import numpy as np
 
+from lammps_impact import impact_input, write_data  # beside this file
+
 # ---- the scene spec (protobuf JSON: snake_case or lowerCamel names) ----------------------------
 
 
@@ -51,6 +57,8 @@ DEFAULT_GRAIN = {"youngs_modulus": 1e8, "poisson_ratio": 0.3, "density": 2600.0}
 DEFAULT_WALL = {"youngs_modulus": 2e11, "poisson_ratio": 0.3, "density": 7865.0}
 DEFAULT_GG = {"restitution": 0.6, "friction": 0.52, "rolling_friction": 0.3}
 DEFAULT_GW = {"restitution": 0.6, "friction": 0.5, "rolling_friction": 0.05}
+DEFAULT_GP = {"restitution": 0.6, "friction": 0.5, "rolling_friction": 0.05}
+DEFAULT_PROJECTILE = {"youngs_modulus": 2e10, "poisson_ratio": 0.3, "density": 7865.0}
 
 
 def material(spec, which, defaults):
@@ -232,7 +240,7 @@ def convert(args):
 
     diameters = [float(field(c, "diameter")) for c in field(spec, "size_distribution", [])]
     d_min, d_max = min(diameters), max(diameters)
-    time_step = float(field(numerics, "time_step", 0.0) or 0.0)
+    time_step = args.time_step or float(field(numerics, "time_step", 0.0) or 0.0)
     if time_step <= 0.0:
         time_step = float(field(numerics, "rayleigh_fraction", 0.1)) * rayleigh_time(0.5 * d_min, grain)
     skin = float(field(numerics, "skin_fraction", 0.1)) * d_max
@@ -242,6 +250,13 @@ def convert(args):
     gg_args, gg_derived = contact_model(grain, grain, gg, settling_friction, r_c, overlap, False)
     w_rc, w_overlap = wall_contacts(contacts_bed)
     gw_args, gw_derived = contact_model(grain, wall, gw, gw["friction"], w_rc, w_overlap, True)
+    # The impact phase runs with the scene's grain friction. The bed has no grain-projectile
+    # contact to take the rolling stiffness's contact radius from: the grain-wall contacts'
+    # (a grain on a much stiffer body too) stand in; it changes no cost.
+    gg_impact_args, _ = contact_model(grain, grain, gg, gg["friction"], r_c, overlap, False)
+    gp = coefficients(spec, "grain_projectile", DEFAULT_GP)
+    gp_args, gp_derived = contact_model(grain, material(spec, "projectile", DEFAULT_PROJECTILE), gp,
+                                        gp["friction"], w_rc, w_overlap, False)
 
     n = len(bed["id"])
     x = to_lammps(bed["position"])
@@ -254,19 +269,24 @@ def convert(args):
     box = (-radius - margin, radius + margin, -radius - margin, radius + margin,
            bed["bottom"] - margin, float(np.max(x[:, 2] + r)) + 10.0 * d_max)
 
-    with open(os.path.join(args.out, "bed.data"), "w") as f:
-        f.write(f"crater bed {os.path.basename(args.bed)}: {n} grains, crater (x,y,z) -> (x,-z,y)\n\n")
-        f.write(f"{n} atoms\n1 atom types\n\n")
-        f.write(f"{box[0]:.12g} {box[1]:.12g} xlo xhi\n{box[2]:.12g} {box[3]:.12g} ylo yhi\n")
-        f.write(f"{box[4]:.12g} {box[5]:.12g} zlo zhi\n\nAtoms # sphere\n\n")
-        for i in range(n):  # id type diameter density x y z
-            f.write(f"{i + 1} 1 {2 * r[i]:.17g} {density[i]:.17g} "
-                    f"{x[i, 0]:.17g} {x[i, 1]:.17g} {x[i, 2]:.17g}\n")
-        f.write("\nVelocities\n\n")
-        for i in range(n):  # id vx vy vz wx wy wz
-            f.write(f"{i + 1} {v[i, 0]:.17g} {v[i, 1]:.17g} {v[i, 2]:.17g} "
-                    f"{w[i, 0]:.17g} {w[i, 1]:.17g} {w[i, 2]:.17g}\n")
-
+    write_data(os.path.join(args.out, "bed.data"), args.bed, x, v, w, r, density, box, None)
+    # The impact: crater-bench puts the projectile's centre r_p above the highest grain top,
+    # over the impact point, moving down at V_p without spin (crater_bench.cpp).
+    proj = field(spec, "projectile", {})
+    proj_mat = material(spec, "projectile", DEFAULT_PROJECTILE)
+    r_p = 0.5 * float(field(proj, "diameter", 0.015))
+    v_p = float(field(proj, "impact_speed", 0.0) or 0.0)
+    if v_p <= 0.0:
+        v_p = math.sqrt(2.0 * gravity * float(field(proj, "drop_height", 0.1)))
+    point = field(proj, "impact_point", {})
+    crater_centre = np.array([[float(field(point, "x", 0.0)),
+                               float(np.max(bed["position"][:, 1] + r)) + r_p,
+                               float(field(point, "z", 0.0))]])
+    centre = to_lammps(crater_centre)[0]
+    projectile = {"centre": centre, "radius": r_p, "density": proj_mat["density"], "speed": v_p}
+    impact_box = box[:5] + (max(box[5], centre[2] + r_p + 2.0 * d_max),)
+    write_data(os.path.join(args.out, "impact.data"), args.bed, x, v, w, r, density, impact_box,
+               projectile)
     settle = f"""# crater-bench's settling phase in LAMMPS (written by deploy/bench/bed_to_lammps.py).
 # Bed {os.path.basename(args.bed)}: {n} grains. Run: lmp -in in.settle -var steps N
 # Derived constants (crater's law, contact_parameters.hpp):
@@ -309,6 +329,10 @@ write_dump      all custom ${dump} id x y z radius vx vy vz modify sort id
         with open(os.path.join(args.out, "in.pour"), "w") as f:
             f.write(settle.replace("crater-bench's settling phase", "bed preparation's settle")
                     + pour_section(spec, bed, time_step, gravity) + final_dump)
+
+    with open(os.path.join(args.out, "in.impact"), "w") as f:
+        f.write(impact_input(args, n, skin, gravity, time_step, radius, bed["bottom"], d_max,
+                             projectile, gg_impact_args, gp_args, gw_args, gp_derived))
 
     ke, rke = kinetic_energy(bed["mass"], r, bed["velocity"], bed["angular_velocity"])
     reference = {
@@ -405,6 +429,8 @@ def main():
     c.add_argument("--out", required=True)
     c.add_argument("--contacts-from", help="bed whose contacts set the rolling stiffness")
     c.add_argument("--pour", action="store_true", help="also write in.pour (settle until calm)")
+    c.add_argument("--time-step", type=float, default=0.0,
+                   help="crater's time step (s); default: rayleigh_fraction x T_R of the smallest grain")
     k = sub.add_parser("check")
     k.add_argument("--out", required=True)
     k.add_argument("--dump", default="final.dump", help="LAMMPS dump in --out (default final.dump)")
