@@ -74,6 +74,13 @@ def write_result(path, speed, spin_y=0.0):
             theta[k] = np.where(y_cells[:, None] < centre, np.exp(-6 * tk / t_c), np.exp(-3 * tk / t_c))
         g["value"], g["time"], g["grain_count"] = theta, times, np.full_like(theta, 10)
         g.attrs["origin"], g.attrs["cell_size"] = [-0.03, -0.06, 0.0], 0.005
+        # The bed's first and last frames (the top views): a flat layer of grains, dented.
+        grid = np.linspace(-0.05, 0.05, 21)
+        gx, gz = [a.ravel() for a in np.meshgrid(grid, grid)]
+        first = np.stack([gx, np.full_like(gx, -0.0025), gz], axis=1)
+        last = first.copy()
+        last[:, 1] -= 0.01 * np.exp(-(gx**2 + gz**2) / 0.02**2)
+        f["particles/bed/position/value"], f["particles/bed/radius"] = [first, last], np.full(len(gx), 0.0025)
         hm = f.create_group("observables/height_map")
         hm["initial"], hm["final"] = np.zeros((8, 8)), -np.eye(8) * 0.001
 
