@@ -96,6 +96,17 @@ DomainDecomposition impact_decomposition(const SceneConfig& scene, const Communi
 
 namespace {
 
+// The surface and φ of the simulation's bed as it stands (measure_bed_levels from its bottom
+// wall and its highest grain top).
+BedLevels levels_now(const Simulation& sim, double container_radius) {
+  double top = -INFINITY;
+  for (std::size_t i = 0; i < sim.grains().owned(); ++i) {
+    top = std::max(top, sim.grains().position[i].y() + sim.grains().radius[i]);
+  }
+  return measure_bed_levels(sim.grains(), sim.walls().bottom, container_radius, sim.comm().max(top),
+                            sim.grain_statistics(), sim.comm());
+}
+
 // The paper's preparation at the scene's own moduli (steps 1–4 of the header).
 PreparedBed settle_trim_relax(const SceneConfig& scene, const ProgressCallback& progress,
                               BedPreparationReport& rep, const Communicator& comm) {
@@ -155,12 +166,7 @@ PreparedBed settle_trim_relax(const SceneConfig& scene, const ProgressCallback& 
   }
 
   // 4. Measure the surface and φ; put the surface at y = 0.
-  double top = -INFINITY;
-  for (std::size_t i = 0; i < sim.grains().owned(); ++i) {
-    top = std::max(top, sim.grains().position[i].y() + sim.grains().radius[i]);
-  }
-  const BedLevels levels =
-      measure_bed_levels(sim.grains(), 0.0, radius, comm.max(top), sim.grain_statistics(), comm);
+  const BedLevels levels = levels_now(sim, radius);
   sim.shift_vertically(-levels.surface);
   if (scene.bed.target_packing_fraction > 0.0 &&
       std::abs(levels.packing_fraction - scene.bed.target_packing_fraction) > 0.01) {
@@ -185,9 +191,9 @@ PreparedBed settle_trim_relax(const SceneConfig& scene, const ProgressCallback& 
   return bed;
 }
 
-// bed.settling_stiffness_scale s < 1: the grains settle with moduli × s (a step √(1/s) longer),
-// as the paper's own trick for steel; the bed is then relaxed at the true moduli.
-// The scene with its grains' and projectile's moduli × factor.
+// The scene with its grains' and projectile's moduli × factor: bed.settling_stiffness_scale
+// s < 1 settles the grains with moduli × s (a step √(1/s) longer), as the paper's own trick for
+// steel, and stiffened() raises them to the true ones.
 SceneConfig with_moduli_scaled(const SceneConfig& scene, double factor) {
   SceneConfig soft = scene;
   soft.grain_material.youngs_modulus *= factor;
@@ -195,14 +201,21 @@ SceneConfig with_moduli_scaled(const SceneConfig& scene, double factor) {
   return soft;
 }
 
-// The bed's grains and contacts in a simulation with the scene's moduli and law, relaxed for
-// bed.relax_time.
+// The bed's grains and contacts in its container, in a simulation with `model` and the scene's
+// settings at step dt.
+Simulation simulation_of(const SceneConfig& scene, const PreparedBed& bed,
+                         const ContactModel& model, double dt, const Communicator& comm) {
+  ContainerWalls walls{bed.bottom_height, 0.5 * scene.container.diameter, std::nullopt};
+  Simulation sim(bed.grains, walls, model, simulation_settings(scene, dt), comm,
+                 scene_decomposition(scene, comm));
+  sim.resume(bed.contacts);
+  return sim;
+}
+
+// The bed with the scene's moduli and law, relaxed for bed.relax_time.
 Simulation relaxation_of(const SceneConfig& scene, const PreparedBed& bed, double dt,
                          const Communicator& comm) {
-  ContainerWalls walls{bed.bottom_height, 0.5 * scene.container.diameter, std::nullopt};
-  Simulation sim(bed.grains, walls, ContactModel::from_scene(scene), simulation_settings(scene, dt),
-                 comm, scene_decomposition(scene, comm));
-  sim.resume(bed.contacts);
+  Simulation sim = simulation_of(scene, bed, ContactModel::from_scene(scene), dt, comm);
   sim.run(std::llround(scene.bed.relax_time / dt));
   throw_if_stop_requested(comm, "relax");
   return sim;
@@ -222,22 +235,20 @@ PreparedBed bed_from(const Simulation& sim, const PreparedBed& bed, const SceneC
   return out;
 }
 
-// A bed settled softer: relaxed at the true moduli (it expands a little as its overlaps
-// shrink), its surface put back at y = 0 and its φ measured again.
-// Raising the moduli by 1/s at fixed overlaps multiplies every contact force by 1/s at once: the
-// elastic energy set free (for paper_3x at s = 0.1, of order the bed's weight times a couple of
-// millimetres) pops the bed, and bed.relax_time was too short for it to settle again (measured:
-// the whole surface then sank 0.5 mm during the impact and no crater rim was found). So the moduli
-// rise geometrically, at most ×2 per stage, over bed.relax_time at the true moduli' time step,
-// and the bed then relaxes until calm by the settle's own criterion.
+// A bed settled softer, brought to the true moduli (it expands a little as its overlaps shrink),
+// its surface put back at y = 0 and its φ measured again. Raising the moduli by 1/s at fixed
+// overlaps multiplies every contact force by 1/s at once: the elastic energy set free (for
+// paper_3x at s = 0.1, of order the bed's weight times a couple of millimetres) pops the bed,
+// and bed.relax_time was too short for it to settle again (measured: the whole surface then sank
+// 0.5 mm during the impact and no crater rim was found). So the moduli rise geometrically, at
+// most ×2 per stage, over bed.relax_time at the true moduli' time step, and the bed then relaxes
+// until calm by the settle's own criterion.
 PreparedBed stiffened(const SceneConfig& scene, const PreparedBed& soft, double dt,
                       const ProgressCallback& progress, Clock::time_point t0,
                       const Communicator& comm) {
   const double scale = scene.bed.settling_stiffness_scale;
-  ContainerWalls walls{soft.bottom_height, 0.5 * scene.container.diameter, std::nullopt};
-  Simulation sim(soft.grains, walls, ContactModel::from_scene(with_moduli_scaled(scene, scale)),
-                 simulation_settings(scene, dt), comm, scene_decomposition(scene, comm));
-  sim.resume(soft.contacts);
+  Simulation sim = simulation_of(
+      scene, soft, ContactModel::from_scene(with_moduli_scaled(scene, scale)), dt, comm);
   const int stages = std::max(1, static_cast<int>(std::ceil(-std::log2(scale) - 1e-9)));
   const auto steps_per_stage =
       std::max<std::int64_t>(1, std::llround(scene.bed.relax_time / dt / stages));
@@ -249,13 +260,7 @@ PreparedBed stiffened(const SceneConfig& scene, const PreparedBed& soft, double 
   }
   run_until_calm(sim, "stiffen", 0.0, scene.bed.max_settle_time, scene.bed.settle_energy_ratio,
                  progress, t0);
-  double top = -INFINITY;
-  for (std::size_t i = 0; i < sim.grains().owned(); ++i) {
-    top = std::max(top, sim.grains().position[i].y() + sim.grains().radius[i]);
-  }
-  const BedLevels levels =
-      measure_bed_levels(sim.grains(), sim.walls().bottom, 0.5 * scene.container.diameter,
-                         comm.max(top), sim.grain_statistics(), comm);
+  const BedLevels levels = levels_now(sim, 0.5 * scene.container.diameter);
   sim.shift_vertically(-levels.surface);
   PreparedBed bed = bed_from(sim, soft, scene);
   bed.packing_fraction = levels.packing_fraction;
