@@ -106,12 +106,10 @@ std::optional<ContactOutcome> evaluate_pair_now(const Particles& grains, std::si
   const double reach = grains.radius[i] + grains.radius[j];
   const double dist = d.norm();
   if (dist >= reach) return std::nullopt;
-  const double ri = grains.radius[i], rj = grains.radius[j], mi = grains.mass[i],
-               mj = grains.mass[j];
-  const PairConstants c{ri * rj / reach, mi * mj / (mi + mj)};
-  return evaluate_contact(pair_geometry(grains, i, j, d, dist, reach, c, p),
-                          {grains.velocity[i], grains.angular_velocity[i]},
-                          {grains.velocity[j], grains.angular_velocity[j]}, p, history, 0.0);
+  return evaluate_contact(
+      pair_geometry(grains, i, j, d, dist, reach, pair_constants(grains, i, j), p),
+      {grains.velocity[i], grains.angular_velocity[i]},
+      {grains.velocity[j], grains.angular_velocity[j]}, p, history, 0.0);
 }
 
 void WallNeighbors::rebuild(Particles& g, const ContainerWalls& walls, double skin) {

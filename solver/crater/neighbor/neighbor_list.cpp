@@ -56,11 +56,8 @@ void NeighborList::rebuild(const Particles& grains,
 void NeighborList::compute_constants(const Particles& grains) {
   constants.resize(partner.size());
   for (std::size_t i = 0; i + 1 < offset.size(); ++i) {
-    const double ri = grains.radius[i], mi = grains.mass[i];
     for (std::size_t k = offset[i]; k < offset[i + 1]; ++k) {
-      const std::uint32_t j = partner[k];
-      const double rj = grains.radius[j], mj = grains.mass[j];
-      constants[k] = {ri * rj / (ri + rj), mi * mj / (mi + mj)};
+      constants[k] = pair_constants(grains, i, partner[k]);
     }
   }
 }

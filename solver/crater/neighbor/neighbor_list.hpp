@@ -26,6 +26,12 @@ struct PairConstants {
   double m_c;
 };
 
+inline PairConstants pair_constants(const Particles& grains, std::size_t i, std::size_t j) {
+  const double ri = grains.radius[i], rj = grains.radius[j], mi = grains.mass[i],
+               mj = grains.mass[j];
+  return {ri * rj / (ri + rj), mi * mj / (mi + mj)};
+}
+
 class NeighborList {
  public:
   explicit NeighborList(double skin = 0.0, PairSearch search = PairSearch::kCellList)
