@@ -42,7 +42,7 @@ import numpy as np
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 SOLVER = ROOT / "build" / "solver" / "crater-solve"
 INSERT = ROOT / "build" / "solver" / "crater-insert"
-PROGRESS = re.compile(r"^\[(\w+) *\] step +(\d+) +t = +([0-9.eE+-]+) s +wall +([0-9.]+) s(.*)$")
+PROGRESS = re.compile(r"^\[(\w+) *\] step +(\d+) +t = +([0-9.eE+-]+) s +wall +([0-9.]+) s")
 
 
 def merged(base, extra):
@@ -80,7 +80,7 @@ def phases(log):
     out = []
     for line in pathlib.Path(log).read_text().splitlines():
         m = PROGRESS.match(line)
-        if m and (not out or out[-1][0] != m.group(1) or "true moduli" in m.group(5)):
+        if m and (not out or out[-1][0] != m.group(1)):
             out.append((m.group(1), int(m.group(2)), float(m.group(3)), float(m.group(4))))
     return out
 
@@ -88,8 +88,7 @@ def phases(log):
 def add_phases(row, log):
     """Where each phase starts (simulated s, step, wall s) from the solver's progress lines."""
     for phase, step, t, w in phases(log):
-        label = phase if phase != "relax" or "relax_from_step" not in row else "stiffen"
-        row[f"{label}_from_t_s"], row[f"{label}_from_step"], row[f"{label}_from_wall_s"] = t, step, w
+        row[f"{phase}_from_t_s"], row[f"{phase}_from_step"], row[f"{phase}_from_wall_s"] = t, step, w
     # The settle (fall included) ends where the first relaxation starts.
     row["settle_steps"], row["settle_end_t_s"] = row["relax_from_step"], row["relax_from_t_s"]
 

@@ -3,7 +3,7 @@
 // The grains of bed preparation's first step (random_insertion.hpp: the same seed gives the same
 // grains, positions and order), at rest and without contacts, in the prepared-bed format
 // (io/bed_file.hpp). For benchmarks that settle the very same grains in another code
-// (deploy/bench/bed_time.sh converts it to LAMMPS with deploy/bench/bed_to_lammps.py).
+// (deploy/bench/bed_time.py converts it to LAMMPS with deploy/bench/bed_to_lammps.py).
 #include <cstdio>
 #include <exception>
 #include <string>
