@@ -19,7 +19,7 @@ after crater's beds of that seed: its time is LAMMPS' time-to-bed for the same g
 only: crater's time also includes its relaxations and the trim).
 
 usage: bed_time.py --spec SCENE.json --seeds 1 2 [--variant NAME=JSON ...] [--impact]
-                   [--lammps | --lammps-only | --reparse] [--ranks N] [--out DIR]
+                   [--lammps | --lammps-only | --reparse] [--ranks N] [--out DIR] [--build DIR]
   --variant soft='{"bed": {"settling_stiffness_scale": 0.1}}'   (JSON merged into the scene)
   The first variant is the reference; "default" (the scene as it is) is always first.
 """
@@ -55,8 +55,9 @@ def merged(base, extra):
     return out
 
 
-def run_solver(arguments, ranks, log, program=SOLVER, cwd=None):
+def run_solver(arguments, ranks, log, program=None, cwd=None):
     """Runs crater-solve (or `program`); returns (CPU seconds of its processes, wall seconds)."""
+    program = program or SOLVER
     command = [str(program)] + arguments
     if ranks > 1:
         command = ["mpirun", "-np", str(ranks)] + command
@@ -111,11 +112,16 @@ def prepare(spec, name, seed, args):
     directory.mkdir(parents=True, exist_ok=True)
     scene = merged(spec, {"bed": {"seed": seed}})
     (directory / "scene.json").write_text(json.dumps(scene, indent=1))
-    cpu, wall = run_solver(["--spec", str(directory / "scene.json"), "--out", str(directory),
-                            "--bed-only"], args.ranks, directory / "bed.log")
-    row = {"variant": name, "seed": seed, "cpu_s": cpu, "wall_s": wall}
-    row.update(bed_numbers(directory / "bed.h5"))
-    add_phases(row, directory / "bed.log")
+    bed_row = directory / "bed_row.json"  # a bed finished before a stop is not prepared again
+    if bed_row.exists() and (directory / "bed.h5").exists():
+        row = json.loads(bed_row.read_text())
+    else:
+        cpu, wall = run_solver(["--spec", str(directory / "scene.json"), "--out", str(directory),
+                                "--bed-only"], args.ranks, directory / "bed.log")
+        row = {"variant": name, "seed": seed, "cpu_s": cpu, "wall_s": wall}
+        row.update(bed_numbers(directory / "bed.h5"))
+        add_phases(row, directory / "bed.log")
+        bed_row.write_text(json.dumps(row))
     if args.impact:
         impact_dir = directory / "impact"
         impact_dir.mkdir(exist_ok=True)
@@ -186,7 +192,11 @@ def main():
     parser.add_argument("--reparse", action="store_true",
                         help="no runs: read --out's bed_time.json and logs again and print the tables")
     parser.add_argument("--out", type=pathlib.Path, default=ROOT / "out" / "bed_time")
+    parser.add_argument("--build", type=pathlib.Path, default=ROOT / "build",
+                        help="the build tree whose crater-solve and crater-insert run (default: build/)")
     args = parser.parse_args()
+    global SOLVER, INSERT
+    SOLVER, INSERT = args.build / "solver" / "crater-solve", args.build / "solver" / "crater-insert"
     spec = json.loads(args.spec.read_text())
     variants = {"default": spec}
     for item in args.variant:

@@ -189,6 +189,24 @@ done
 echo "(particle-steps per second per core of the bed's $grains grains, wall clock, fastest round;"
 echo " ratio = crater / LAMMPS. Right: CPU seconds summed over the ranks and their ratio, steadier"
 echo " on a shared machine; with several ranks they include MPI's busy waiting.)"
+# Paired by round: each round's LAMMPS time over crater's run just before it. On a machine whose
+# speed drifts between rounds (a shared VM), the median of these is steadier than best over best.
+echo
+echo "paired by round (LAMMPS wall s / crater wall s of the same round): median [min, max] over $rounds round(s)"
+for ph in "${lammps_phases[@]}"; do
+  name=$([ "$ph" = settle ] && echo settling || echo impact)
+  for n in $ranks; do
+    ratios=$(for round in $(seq 1 "$rounds"); do
+      c=$(sed -n "s/^$name phase: *\([0-9.]*\) s.*/\1/p" "$work/crater-$n-$round.log")
+      l=$(lammps_seconds "$work/lammps-$ph-${n}rank-$round.log")
+      awk -v c="$c" -v l="$l" 'BEGIN { printf "%.3f\n", l / c }'
+    done | sort -g)
+    printf '%-8s %-5d %s  (rounds: %s)\n' "$ph" "$n" \
+      "$(awk '{ v[NR] = $1 } END { m = NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2;
+                              printf "%.2f [%.2f, %.2f]", m, v[1], v[NR] }' <<< "$ratios")" \
+      "$(tr '\n' ' ' <<< "$ratios" | sed 's/ $//')"
+  done
+done
 for n in $ranks; do
   f="$work/crater-$n-1.log"
   echo "crater, $n rank(s): $(sed -n 's/^impact memory: //p' "$f" | head -1)$(sed -n 's/^impact balance (max\/mean over ranks): \(.*\)/; balance (max\/mean over ranks) \1/p' "$f")"
