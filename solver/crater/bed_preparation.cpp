@@ -61,17 +61,6 @@ double lowest_flat_height(const Simulation& sim, double container_radius, double
 
 }  // namespace
 
-SimulationSettings simulation_settings(const SceneConfig& scene, double time_step) {
-  double d_max = 0.0;
-  for (const auto& c : scene.size_distribution) d_max = std::max(d_max, c.diameter);
-  SimulationSettings s;
-  s.time_step = time_step;
-  s.gravity = Vec3(0.0, -scene.numerics.gravity, 0.0);
-  s.skin = scene.numerics.skin_fraction * d_max;
-  s.max_overlap_fraction = scene.numerics.max_overlap_fraction;
-  return s;
-}
-
 BedLevels measure_bed_levels(const Particles& grains, double bottom, double container_radius,
                              double top_guess, const GrainStatistics& s, const Communicator& comm) {
   const double region = 0.5 * container_radius;
@@ -101,7 +90,7 @@ PreparedBed settle_trim_relax(const SceneConfig& scene, const ProgressCallback& 
                               BedPreparationReport& rep, const Communicator& comm) {
   const auto t0 = Clock::now();
   const double g = scene.numerics.gravity;
-  const TimeStepChoice dt = choose_time_step(scene, impact_speed_of(scene));
+  const TimeStepChoice dt = resolve(scene).time_step;
   rep.warnings = dt.warnings;
 
   if (progress) progress({"insert", 0, 0.0, 0.0, -1.0, "random insertion"});
@@ -277,7 +266,7 @@ PreparedBed prepare_bed(const SceneConfig& scene, const ProgressCallback& progre
   }
   const PreparedBed soft = settle_trim_relax(
       with_moduli_scaled(scene, scene.bed.settling_stiffness_scale), progress, rep, comm);
-  const TimeStepChoice dt = choose_time_step(scene, impact_speed_of(scene));
+  const TimeStepChoice dt = resolve(scene).time_step;
   if (progress)
     progress(
         {"stiffen", rep.steps, soft.settled_time, seconds_since(t0), -1.0, "to the true moduli"});

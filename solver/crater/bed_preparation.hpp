@@ -6,6 +6,7 @@
 
 #include "crater/prepared_bed.hpp"
 #include "crater/progress.hpp"
+#include "crater/run_plan.hpp"
 #include "crater/scene_config.hpp"
 #include "crater/simulation.hpp"
 
@@ -40,9 +41,6 @@ DomainDecomposition scene_decomposition(const SceneConfig& scene, const Communic
 // cuts: its work is spread evenly and its beds stay the same on every rank count.
 constexpr int kImpactRebalanceEvery = 10;
 DomainDecomposition impact_decomposition(const SceneConfig& scene, const Communicator& comm);
-
-// Settings of the simulation shared by preparation and impact (time step, skin, gravity).
-SimulationSettings simulation_settings(const SceneConfig& scene, double time_step);
 
 // Surface level and φ of a bed whose bottom is at `bottom` (central region: half the radius).
 struct BedLevels {

@@ -16,9 +16,7 @@ constexpr double kHighestModulus = 1e13;  // Pa, validate_scene's upper bound
 constexpr int kBisections = 60;
 
 double smallest_grain_radius(const SceneConfig& s) {
-  double d = s.size_distribution.front().diameter;
-  for (const SizeClass& c : s.size_distribution) d = std::min(d, c.diameter);
-  return 0.5 * d;
+  return 0.5 * size_range(s.size_distribution).d_min;
 }
 
 // The larger peak overlap of the two collisions a grain sees at V_p (struck by the projectile,

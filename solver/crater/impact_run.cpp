@@ -18,8 +18,8 @@
 #include "crater/observers/stop_criterion.hpp"
 #include "crater/observers/temperature_sampler.hpp"
 #include "crater/parallel/bed_distribution.hpp"
+#include "crater/run_plan.hpp"
 #include "crater/simulation.hpp"
-#include "crater/time_step.hpp"
 
 namespace crater {
 
@@ -92,35 +92,9 @@ PreparedBed with_rolling_histories_released(const PreparedBed& bed, const SceneC
   return out;
 }
 
-ModelRecord model_record(const SceneConfig& scene, const TimeStepChoice& dt) {
-  ModelRecord m;
-  m.stiffness_scale = scene.model.stiffness_scale;
-  m.grain_youngs_modulus = scene.grain_material.youngs_modulus;
-  m.projectile_youngs_modulus = scene.projectile.material.youngs_modulus;
-  m.rayleigh_fraction = dt.time_step / dt.rayleigh_time;
-  m.quiescence = scene.model.quiescence.enabled;
-  m.auto_sized = scene.model.auto_size.enabled;
-  m.recommended_container_diameter = scene.model.recommended_container_diameter;
-  m.recommended_bed_depth = scene.model.recommended_bed_depth;
-  m.chosen_model = scene.model.chosen_model;
-  m.rolling_model = std::string(rolling_model_name(scene.contact_law.rolling));
-  m.tangential_model = std::string(tangential_model_name(scene.contact_law.tangential));
-  return m;
-}
-
 // Relaxed first when it was settled with other moduli or another contact law.
 bool needs_relaxation(const PreparedBed& bed, const SceneConfig& scene) {
   return moduli_differ(bed, scene) || !same_law(bed.contact_law, scene.contact_law);
-}
-
-SimulationSettings impact_settings(const SceneConfig& scene, double time_step, double v_p) {
-  SimulationSettings settings = simulation_settings(scene, time_step);
-  if (scene.model.quiescence.enabled) {
-    settings.quiescence = {true, scene.model.quiescence.speed_fraction * v_p,
-                           static_cast<std::int32_t>(scene.model.quiescence.quiet_steps),
-                           scene.model.quiescence.force_fraction};
-  }
-  return settings;
 }
 
 // Touching the surface above the impact point, moving down at V_p with the scene's spin.
@@ -136,15 +110,13 @@ ProjectileState starting_projectile(const SceneConfig& scene, const PreparedBed&
 }
 
 // What the result records before the run: the model, the warnings so far, the bed.
-RunResult result_header(const SceneConfig& scene, const TimeStepChoice& dt, const PreparedBed& bed,
+RunResult result_header(const SceneConfig& scene, const RunPlan& plan, const PreparedBed& bed,
                         bool relaxed, double projectile_mass) {
   RunResult result;
   result.engine_version = CRATER_VERSION;
   result.spec_json = scene.spec_json;
-  result.warnings = dt.warnings;
-  result.warnings.insert(result.warnings.end(), scene.model.warnings.begin(),
-                         scene.model.warnings.end());
-  result.model = model_record(scene, dt);
+  result.warnings = plan.warnings;
+  result.model = plan.model;
   result.model.bed_relaxed_to_model = relaxed;
   result.packing_fraction = bed.packing_fraction;
   result.bed_height = -bed.bottom_height;
@@ -172,12 +144,6 @@ double record_initial_state(RunResult& result, const Simulation& sim, const Scen
   result.temperature.grid = temperature_grid(scene, bed, field_cell);
   result.snapshots.push_back(gather_snapshot(comm, sim.grains(), 0, 0.0));
   return map_radius;
-}
-
-StopRule stop_rule(const SceneConfig& scene, double v_p, double projectile_mass) {
-  const double k_v = 0.5 * projectile_mass * v_p * v_p;
-  return {scene.stop.rest_speed > 0 ? scene.stop.rest_speed : 0.01 * v_p, scene.stop.rest_duration,
-          scene.stop.bed_energy_ratio * k_v, scene.stop.max_time};
 }
 
 // The final height map and frame, the projectile's observables and the crater's size.
@@ -244,26 +210,25 @@ void record_statistics(RunResult& result, const Simulation& sim, std::int64_t gr
 RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed_in,
                      const ImpactListener& listener, const Communicator& comm) {
   const auto t0 = Clock::now();
-  const double v_p = impact_speed_of(scene);
-  const TimeStepChoice dt = choose_time_step(scene, v_p);
+  const RunPlan plan = resolve(scene);
+  const double v_p = plan.impact_speed;
+  const double dt = plan.time_step.time_step;
   const bool relax_first = needs_relaxation(bed_in, scene);
   const PreparedBed bed =
-      relax_first
-          ? relaxed_with(scene, with_rolling_histories_released(bed_in, scene), dt.time_step, comm)
-          : bed_in;
+      relax_first ? relaxed_with(scene, with_rolling_histories_released(bed_in, scene), dt, comm)
+                  : bed_in;
   const double cpu0 = process_cpu_seconds();
   const ContainerWalls walls{bed.bottom_height, 0.5 * scene.container.diameter, std::nullopt};
-  Simulation sim(bed.grains, walls, ContactModel::from_scene(scene),
-                 impact_settings(scene, dt.time_step, v_p), comm,
+  Simulation sim(bed.grains, walls, ContactModel::from_scene(scene), plan.impact, comm,
                  impact_decomposition(scene, comm));
   sim.resume(bed.contacts);
   sim.set_projectile(starting_projectile(scene, bed, v_p, comm));
-  RunResult result = result_header(scene, dt, bed, relax_first, sim.projectile().mass);
+  RunResult result = result_header(scene, plan, bed, relax_first, sim.projectile().mass);
   const GrainStatistics sizes = sim.grain_statistics();
   const double map_radius = record_initial_state(result, sim, scene, bed, sizes);
 
   ProjectileProbe probe(scene.outputs.kinematics_interval, sim.settings().gravity);
-  StopCriterion stop(stop_rule(scene, v_p, sim.projectile().mass));
+  StopCriterion stop(plan.stop);
   TemperatureSampler theta(result.temperature, listener.temperature);
   ProgressReporter progress(listener.progress, listener.kinematics, probe, scene.stop.max_time, t0);
   const double report_every = scene.outputs.progress_interval;

@@ -12,11 +12,7 @@ namespace crater {
 
 namespace {
 
-double largest_diameter(const SceneConfig& s) {
-  double d = 0.0;
-  for (const auto& c : s.size_distribution) d = std::max(d, c.diameter);
-  return d;
-}
+double largest_diameter(const SceneConfig& s) { return size_range(s.size_distribution).d_max; }
 
 // Hash grid of already placed grains for overlap tests.
 class PlacementGrid {
@@ -94,7 +90,8 @@ Particles insert_random_grains(const SceneConfig& s) {
       } while (grid.overlaps(x, r, grains));
       if (x.y() + r > s.container.height) {
         std::ostringstream msg;
-        msg << "container.height: " << s.container.height << " m is too low to insert the grains at "
+        msg << "container.height: " << s.container.height
+            << " m is too low to insert the grains at "
             << "bed.insertion_packing_fraction " << s.bed.insertion_packing_fraction
             << " (needs about " << height << " m)";
         throw std::runtime_error(msg.str());

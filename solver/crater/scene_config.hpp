@@ -3,6 +3,7 @@
 // SI units throughout; frame of PHYSICS.md (y up, origin at the centre of the bed surface).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -29,7 +30,7 @@ struct PairCoefficients {
 
 // One diameter class of the polydisperse bed (paper's Table I).
 struct SizeClass {
-  double diameter = 0.0;  // m
+  double diameter = 0.0;   // m
   std::int64_t count = 0;  // grains inserted before trimming
 };
 
@@ -44,9 +45,9 @@ struct BedPreparation {
   double settling_friction = 0.52;          // μ_gg while settling: sets φ (lower → denser)
   // Settled when the mean kinetic energy per grain falls below this fraction of m̄ g d̄.
   double settle_energy_ratio = 1e-4;
-  double max_settle_time = 2.0;  // s of simulated time before settling gives up
-  double relax_time = 0.01;      // s of relaxation with the true friction restored
-  bool trim = true;              // delete grains above the lowest flat height
+  double max_settle_time = 2.0;          // s of simulated time before settling gives up
+  double relax_time = 0.01;              // s of relaxation with the true friction restored
+  bool trim = true;                      // delete grains above the lowest flat height
   double target_packing_fraction = 0.0;  // 0: none; else a warning when missed by > 0.01
   // Grain moduli × this while pouring, settling and trimming (a √(1/s) longer step); the moduli
   // then rise to the true ones in stages (bed_preparation.cpp, stiffened). 1: the true moduli.
@@ -67,28 +68,28 @@ struct Projectile {
 };
 
 struct Numerics {
-  double time_step = 0.0;           // s; 0: use rayleigh_fraction
-  double rayleigh_fraction = 0.1;   // dt = fraction × Rayleigh time of the smallest grain
-  double skin_fraction = 0.1;       // Verlet skin as a fraction of the largest grain diameter
-  double gravity = 9.81;            // m/s², along −y
+  double time_step = 0.0;          // s; 0: use rayleigh_fraction
+  double rayleigh_fraction = 0.1;  // dt = fraction × Rayleigh time of the smallest grain
+  double skin_fraction = 0.1;      // Verlet skin as a fraction of the largest grain diameter
+  double gravity = 9.81;           // m/s², along −y
   // Blow-up when any overlap exceeds this × smaller radius. Soft (E-reduced) grains struck at
   // metres per second legitimately reach 15–20 %; unstable steps pass 100 % within a few steps.
   double max_overlap_fraction = 0.4;
 };
 
 struct Outputs {
-  double kinematics_interval = 1e-5;   // s between stored projectile samples
-  double field_interval = 1e-3;        // s between granular-temperature slices
-  double field_cell_size = 0.0;        // m; 0: 3 mean grain diameters
-  double height_map_cell_size = 0.0;   // m; 0: 2 mean grain diameters
-  double acceleration_window = 5e-5;   // s; boxcar window for a_y,peak
-  double progress_interval = 5e-3;     // s of simulated time between progress lines
+  double kinematics_interval = 1e-5;  // s between stored projectile samples
+  double field_interval = 1e-3;       // s between granular-temperature slices
+  double field_cell_size = 0.0;       // m; 0: 3 mean grain diameters
+  double height_map_cell_size = 0.0;  // m; 0: 2 mean grain diameters
+  double acceleration_window = 5e-5;  // s; boxcar window for a_y,peak
+  double progress_interval = 5e-3;    // s of simulated time between progress lines
 };
 
 struct StopCriteria {
-  double max_time = 0.2;         // s after first touch
-  double rest_speed = 0.0;       // m/s; 0: 1 % of V_p
-  double rest_duration = 2e-3;   // s the projectile must stay below rest_speed
+  double max_time = 0.2;           // s after first touch
+  double rest_speed = 0.0;         // m/s; 0: 1 % of V_p
+  double rest_duration = 2e-3;     // s the projectile must stay below rest_speed
   double bed_energy_ratio = 1e-3;  // and bed KE below this × K_v of the projectile
 };
 
@@ -96,7 +97,7 @@ struct StopCriteria {
 // neighbour or the projectile wakes them.
 struct Quiescence {
   bool enabled = false;
-  double speed_fraction = 1e-3;  // sleep/wake speed as a fraction of V_p
+  double speed_fraction = 1e-3;   // sleep/wake speed as a fraction of V_p
   std::int64_t quiet_steps = 50;  // steps a grain stays slow before it sleeps
   double force_fraction = 0.1;    // sleep below / wake above this net force over m g
 };
@@ -104,8 +105,9 @@ struct Quiescence {
 // Container and bed sized from the expected crater (model/auto_sizing.hpp).
 struct AutoSize {
   bool enabled = false;
-  double diameter_margin = 1.5;  // container diameter over the expected D_c (the paper: 1.76 at h = 1 m)
-  double depth_margin = 1.0;     // bed depth below the expected δ, in projectile diameters
+  double diameter_margin =
+      1.5;  // container diameter over the expected D_c (the paper: 1.76 at h = 1 m)
+  double depth_margin = 1.0;      // bed depth below the expected δ, in projectile diameters
   double repose_friction = 0.52;  // μ_rep of the correlations
 };
 
@@ -114,8 +116,8 @@ struct ModelReduction {
   double stiffness_scale = 1.0;  // applied to the grain and projectile moduli by the adapter
   Quiescence quiescence;
   AutoSize auto_size;
-  double error_bound = 0.0;     // > 0: the knobs were chosen from the measured catalogue
-  std::string chosen_model;     // its catalogue name, when error_bound chose
+  double error_bound = 0.0;  // > 0: the knobs were chosen from the measured catalogue
+  std::string chosen_model;  // its catalogue name, when error_bound chose
   double recommended_container_diameter = 0.0;  // filled by auto-sizing (m)
   double recommended_bed_depth = 0.0;
   std::vector<std::string> warnings;  // what the reductions found (a container too small, ...)
@@ -142,8 +144,26 @@ struct SceneConfig {
 
 // V_p: projectile.impact_speed when given, else the free-fall speed from drop_height.
 inline double impact_speed_of(const SceneConfig& s) {
-  return s.projectile.impact_speed > 0.0 ? s.projectile.impact_speed
-                                         : std::sqrt(2.0 * s.numerics.gravity * s.projectile.drop_height);
+  return s.projectile.impact_speed > 0.0
+             ? s.projectile.impact_speed
+             : std::sqrt(2.0 * s.numerics.gravity * s.projectile.drop_height);
+}
+
+// The smallest and largest diameters of a size distribution and its number of grains (d_min is
+// +∞ and d_max 0 for an empty one, which validation refuses).
+struct SizeRange {
+  double d_min = INFINITY;
+  double d_max = 0.0;
+  std::int64_t count = 0;
+};
+inline SizeRange size_range(const std::vector<SizeClass>& classes) {
+  SizeRange r;
+  for (const SizeClass& c : classes) {
+    r.d_min = std::min(r.d_min, c.diameter);
+    r.d_max = std::max(r.d_max, c.diameter);
+    r.count += c.count;
+  }
+  return r;
 }
 
 // Σ count × π d³/6 over the size distribution: the solid volume the bed is made of.

@@ -135,8 +135,9 @@ void validate_bed(const BedPreparation& bed) {
   check("bed.settling_stiffness_scale", bed.settling_stiffness_scale, Interval::closed(0.01, 1), "",
         "1: settle at the true moduli");
   if (bed.settling_stiffness_scale < 1.0 && bed.relax_time <= 0.0) {
-    fail("bed.relax_time", "must be > 0 when bed.settling_stiffness_scale < 1 (the bed relaxes at "
-                           "the true moduli for relax_time), got 0");
+    fail("bed.relax_time",
+         "must be > 0 when bed.settling_stiffness_scale < 1 (the bed relaxes at "
+         "the true moduli for relax_time), got 0");
   }
 }
 
@@ -179,8 +180,7 @@ void validate_numerics(const SceneConfig& config) {
   check("numerics.skin_fraction", n.skin_fraction, Interval::left_open(0, 1), "");
   check("numerics.max_overlap_fraction", n.max_overlap_fraction, Interval::open(0, 1), "");
   // A step as long as the Rayleigh time of the smallest grain is unstable for certain.
-  double smallest = kInf;
-  for (const SizeClass& c : config.size_distribution) smallest = std::min(smallest, c.diameter);
+  const double smallest = size_range(config.size_distribution).d_min;
   // Against the moduli the run will use (model.stiffness_scale, validated before).
   Material effective = config.grain_material;
   effective.youngs_modulus *= config.model.stiffness_scale;
@@ -215,7 +215,8 @@ void validate_projectile(const SceneConfig& config) {
   // The sphere must come down inside the wall; model/impact_point_check.hpp then keeps the
   // expected crater inside it too.
   const double reach = 0.5 * (config.container.diameter - p.diameter);
-  const char* note = "the projectile inside the container: (container.diameter - projectile.diameter) / 2";
+  const char* note =
+      "the projectile inside the container: (container.diameter - projectile.diameter) / 2";
   check("projectile.impact_point.x", p.impact_x, Interval::open(-reach, reach), "m", note);
   check("projectile.impact_point.z", p.impact_z, Interval::open(-reach, reach), "m", note);
 }
@@ -251,17 +252,18 @@ void validate_contact_law(const ContactSubModels& c) {
 void validate_model(const ModelReduction& m) {
   check("model.stiffness_scale", m.stiffness_scale, Interval::left_open(0, 1), "",
         "1: the spec's moduli");
-  check("model.quiescence.speed_fraction", m.quiescence.speed_fraction,
-        Interval::left_open(0, 0.1), "", "of V_p");
+  check("model.quiescence.speed_fraction", m.quiescence.speed_fraction, Interval::left_open(0, 0.1),
+        "", "of V_p");
   check("model.quiescence.quiet_steps", static_cast<double>(m.quiescence.quiet_steps),
         Interval::closed(2, 100000), "steps");
-  check("model.quiescence.force_fraction", m.quiescence.force_fraction, Interval::left_open(0, 1), "",
-        "of the grain's weight");
-  check("model.auto_size.diameter_margin", m.auto_size.diameter_margin, Interval::closed(1.2, 10), "",
-        "container diameter over the expected D_c");
+  check("model.quiescence.force_fraction", m.quiescence.force_fraction, Interval::left_open(0, 1),
+        "", "of the grain's weight");
+  check("model.auto_size.diameter_margin", m.auto_size.diameter_margin, Interval::closed(1.2, 10),
+        "", "container diameter over the expected D_c");
   check("model.auto_size.depth_margin", m.auto_size.depth_margin, Interval::closed(0.5, 20), "",
         "projectile diameters below the expected depth");
-  check("model.auto_size.repose_friction", m.auto_size.repose_friction, Interval::left_open(0, 2), "");
+  check("model.auto_size.repose_friction", m.auto_size.repose_friction, Interval::left_open(0, 2),
+        "");
   check("model.error_bound", m.error_bound, Interval::right_open(0, 1), "", "0: none");
 }
 

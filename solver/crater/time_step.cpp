@@ -18,9 +18,7 @@ double hertz_contact_time(double m_c, double r_c, double e_c, double speed) {
 }
 
 TimeStepChoice choose_time_step(const SceneConfig& s, double impact_speed) {
-  double d_min = s.size_distribution.front().diameter;
-  for (const auto& c : s.size_distribution) d_min = std::min(d_min, c.diameter);
-  const double r = 0.5 * d_min;
+  const double r = 0.5 * size_range(s.size_distribution).d_min;
   const double m = s.grain_material.density * (4.0 / 3.0) * M_PI * r * r * r;
   const double rp = 0.5 * s.projectile.diameter;
   const double mp = s.projectile.material.density * (4.0 / 3.0) * M_PI * rp * rp * rp;
@@ -28,9 +26,11 @@ TimeStepChoice choose_time_step(const SceneConfig& s, double impact_speed) {
   TimeStepChoice c;
   c.rayleigh_time = rayleigh_time(r, s.grain_material);
   const double speed = std::max(impact_speed, 1e-3);
-  const auto gp = make_contact_parameters(s.grain_material, s.projectile.material, s.grain_projectile);
+  const auto gp =
+      make_contact_parameters(s.grain_material, s.projectile.material, s.grain_projectile);
   const auto gg = make_contact_parameters(s.grain_material, s.grain_material, s.grain_grain);
-  c.hertz_time_impact = hertz_contact_time(m * mp / (m + mp), r * rp / (r + rp), gp.effective_youngs, speed);
+  c.hertz_time_impact =
+      hertz_contact_time(m * mp / (m + mp), r * rp / (r + rp), gp.effective_youngs, speed);
   c.hertz_time_grains = hertz_contact_time(0.5 * m, 0.5 * r, gg.effective_youngs, speed);
   c.time_step = s.numerics.time_step > 0.0 ? s.numerics.time_step
                                            : s.numerics.rayleigh_fraction * c.rayleigh_time;
@@ -44,13 +44,13 @@ TimeStepChoice choose_time_step(const SceneConfig& s, double impact_speed) {
         << fraction << " of the Rayleigh time " << c.rayleigh_time << " s (limit "
         << kMaxRayleighFraction << ") and resolves a collision at the impact speed in "
         << steps_per_collision << " steps (need at least " << kMinStepsPerCollision
-        << "); use at most " << std::min(kMaxRayleighFraction * c.rayleigh_time, hertz / kMinStepsPerCollision)
-        << " s";
+        << "); use at most "
+        << std::min(kMaxRayleighFraction * c.rayleigh_time, hertz / kMinStepsPerCollision) << " s";
     throw UnstableTimeStep(why.str());
   }
   if (fraction > kWarnRayleighFraction) {
-    why << "time step is " << fraction << " of the Rayleigh time (recommended <= "
-        << kWarnRayleighFraction << ")";
+    why << "time step is " << fraction
+        << " of the Rayleigh time (recommended <= " << kWarnRayleighFraction << ")";
     c.warnings.push_back(why.str());
   }
   if (steps_per_collision < kWarnStepsPerCollision) {
