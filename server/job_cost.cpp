@@ -5,23 +5,23 @@
 #include <exception>
 
 #include "crater/spec/spec_adapter.hpp"
-#include "crater/time_step.hpp"
 
 namespace craterd {
+
+double MaxParticleSteps(const crater::RunPlan& plan, bool prepares_bed, bool bed_only) {
+  const crater::SceneConfig& scene = plan.scene;
+  double simulated = bed_only ? 0.0 : scene.stop.max_time;
+  if (prepares_bed) simulated += scene.bed.max_settle_time + 2.0 * scene.bed.relax_time;
+  const auto grains = static_cast<double>(crater::size_range(scene.size_distribution).count);
+  return grains * simulated / plan.time_step.time_step;
+}
 
 std::optional<double> MaxParticleSteps(const std::string& spec_json, bool prepares_bed,
                                        bool bed_only) {
   try {
-    const crater::SceneConfig scene = crater::scene_from_json(spec_json);
-    // The solver's own choice, so that the estimate follows any change to it.
-    const double dt = crater::choose_time_step(scene, crater::impact_speed_of(scene)).time_step;
-    double simulated = bed_only ? 0.0 : scene.stop.max_time;
-    if (prepares_bed) simulated += scene.bed.max_settle_time + 2.0 * scene.bed.relax_time;
-    double grains = 0;
-    for (const auto& size_class : scene.size_distribution)
-      grains += static_cast<double>(size_class.count);
-    if (!(dt > 0.0)) return std::nullopt;
-    return grains * simulated / dt;
+    const crater::RunPlan plan = crater::resolve(crater::scene_from_json(spec_json));
+    if (!(plan.time_step.time_step > 0.0)) return std::nullopt;
+    return MaxParticleSteps(plan, prepares_bed, bed_only);
   } catch (const std::exception&) {  // the solver will report the spec's problem itself
     return std::nullopt;
   }

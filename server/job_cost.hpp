@@ -6,6 +6,8 @@
 #include <optional>
 #include <string>
 
+#include "crater/run_plan.hpp"
+
 namespace craterd {
 
 struct TimeLimitPolicy {
@@ -15,8 +17,10 @@ struct TimeLimitPolicy {
 };
 
 // Grain-steps the solver runs at most: (max_settle_time + 2 relax_time when it prepares the
-// bed) + stop.max_time, over the time step it will choose, times the grains inserted. nullopt
-// when the spec cannot be read.
+// bed) + stop.max_time, over the time step of the plan (the solver's own choice, so the estimate
+// follows any change to it), times the grains inserted.
+double MaxParticleSteps(const crater::RunPlan& plan, bool prepares_bed, bool bed_only);
+// The same from the spec's text; nullopt when the spec cannot be read or resolved.
 std::optional<double> MaxParticleSteps(const std::string& spec_json, bool prepares_bed,
                                        bool bed_only);
 

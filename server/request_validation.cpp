@@ -3,6 +3,7 @@
 #include <charconv>
 #include <regex>
 
+#include "crater/run_plan.hpp"
 #include "crater/spec/spec_adapter.hpp"
 #include "server/job_id.hpp"
 
@@ -48,32 +49,32 @@ grpc::Status ParsePageToken(const std::string& token, std::int64_t* before) {
 grpc::Status CheckAfterSeq(std::uint64_t after_seq, std::uint64_t newest_seq) {
   if (after_seq <= newest_seq) return grpc::Status::OK;
   return grpc::Status(grpc::StatusCode::OUT_OF_RANGE,
-                      "after_seq: " + std::to_string(after_seq) + " is past the job's newest event (seq " +
-                          std::to_string(newest_seq) + "); resume from a seq this job's stream sent");
+                      "after_seq: " + std::to_string(after_seq) +
+                          " is past the job's newest event (seq " + std::to_string(newest_seq) +
+                          "); resume from a seq this job's stream sent");
 }
 
 grpc::Status AdmitSpec(const std::string& spec_json, const crater::server::User& user,
                        std::int32_t max_spec_bytes, AdmittedSpec* admitted) {
   if (spec_json.empty()) return Invalid("spec_json: required");
   if (spec_json.size() > static_cast<std::size_t>(max_spec_bytes)) {
-    return Invalid("spec_json: " + std::to_string(spec_json.size()) + " bytes exceed the limit of " +
-                   std::to_string(max_spec_bytes));
+    return Invalid("spec_json: " + std::to_string(spec_json.size()) +
+                   " bytes exceed the limit of " + std::to_string(max_spec_bytes));
   }
-  crater::SceneConfig scene;
+  crater::RunPlan plan;  // the solver's own, so that a scene it would refuse is refused here
   try {
-    scene = crater::scene_from_json(spec_json);
+    plan = crater::resolve(crater::scene_from_json(spec_json));
   } catch (const crater::SpecError& e) {
     // what() starts with the field's path, so this reads "spec_json.projectile.diameter: ...".
     return Invalid(std::string(e.field().empty() ? "spec_json: " : "spec_json.") + e.what());
   }
-  admitted->grains = 0;
-  for (const auto& size_class : scene.size_distribution) admitted->grains += size_class.count;
+  admitted->grains = crater::size_range(plan.scene.size_distribution).count;
   if (admitted->grains > user.max_grains_per_job()) {
     return Invalid("spec_json.size_distribution: " + std::to_string(admitted->grains) +
                    " grains exceed the limit of " + std::to_string(user.max_grains_per_job()) +
                    " per job for user " + user.name());
   }
-  admitted->bed_hash = crater::bed_spec_hash(scene);
+  admitted->bed_hash = crater::bed_spec_hash(plan.scene);
   return grpc::Status::OK;
 }
 

@@ -48,14 +48,15 @@ AdmittedMember AdmitMember(const crater::v1::StudyDefinition& study,
                      "study.base: a member's spec of " + std::to_string(plan.spec_json.size()) +
                          " bytes exceeds the limit of " + std::to_string(limits.max_spec_bytes));
   }
-  crater::SceneConfig scene;
+  crater::RunPlan run;
   try {
-    scene = crater::scene_from_json(plan.spec_json);
+    run = crater::resolve(crater::scene_from_json(plan.spec_json));
   } catch (const crater::SpecError& e) {
     throw Traced(study, names, plan, e);
   }
+  const crater::SceneConfig& scene = run.scene;
   AdmittedMember m;
-  for (const auto& c : scene.size_distribution) m.grains += c.count;
+  m.grains = crater::size_range(scene.size_distribution).count;
   if (m.grains > limits.max_grains_per_job) {
     throw StudyError("study.base", "study.base.size_distribution: " + std::to_string(m.grains) +
                                        " grains exceed the limit of " +
@@ -66,6 +67,7 @@ AdmittedMember AdmitMember(const crater::v1::StudyDefinition& study,
   m.seed = scene.bed.seed;
   m.impact_x = scene.projectile.impact_x;
   m.impact_z = scene.projectile.impact_z;
+  m.run = std::move(run);
   m.plan = std::move(plan);
   return m;
 }
@@ -83,7 +85,7 @@ AdmittedStudy AdmitStudy(const crater::v1::StudyDefinition& study, const StudyLi
     AdmittedMember m = AdmitMember(study, plan.axis_names, std::move(member), limits);
     const bool prepares_bed = beds.insert(m.bed_hash).second;
     if (prepares_bed) admitted.bed_hashes.push_back(m.bed_hash);
-    admitted.grain_steps += MaxParticleSteps(m.plan.spec_json, prepares_bed, false).value_or(0.0);
+    admitted.grain_steps += MaxParticleSteps(m.run, prepares_bed, false);
     admitted.members.push_back(std::move(m));
   }
   if (admitted.grain_steps > limits.max_grain_steps) {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "crater/run_plan.hpp"
 #include "crater/v1/study.pb.h"
 #include "server/study_expansion.hpp"
 
@@ -23,6 +24,7 @@ struct StudyLimits {
 
 struct AdmittedMember {
   MemberPlan plan;
+  crater::RunPlan run;  // what the solver will run for the member
   std::int64_t grains = 0;
   std::string bed_hash;
   std::uint64_t seed = 0;

@@ -54,6 +54,7 @@ SimulationSettings simulation_settings(const SceneConfig& scene, double time_ste
 
 RunPlan resolve(const SceneConfig& scene) {
   RunPlan plan;
+  plan.scene = scene;
   plan.impact_speed = impact_speed_of(scene);
   plan.time_step = choose_time_step(scene, plan.impact_speed);
   plan.impact = impact_settings(scene, plan.time_step.time_step, plan.impact_speed);

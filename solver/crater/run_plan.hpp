@@ -17,6 +17,7 @@
 namespace crater {
 
 struct RunPlan {
+  SceneConfig scene;          // the scene as run
   double impact_speed = 0.0;  // V_p
   TimeStepChoice time_step;   // at V_p (throws UnstableTimeStep when refused)
   SimulationSettings impact;  // the impact's settings, quiescence included
