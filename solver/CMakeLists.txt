@@ -15,7 +15,7 @@ target_compile_options(crater_validation PRIVATE ${CRATER_WARNINGS})
 file(GLOB_RECURSE CRATER_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crater/*.cpp)
 list(FILTER CRATER_ENGINE_SOURCES EXCLUDE REGEX "/crater/(spec/|io/|model/|scene_validation\\.cpp$|time_step\\.cpp$|contact/contact_sub_models\\.cpp$|impact_admission\\.cpp$|parallel/mpi_)")
 add_library(crater_engine STATIC ${CRATER_ENGINE_SOURCES})
-target_link_libraries(crater_engine PUBLIC crater_core crater_validation)
+target_link_libraries(crater_engine PUBLIC crater_core crater_validation crater_model)
 target_compile_options(crater_engine PRIVATE ${CRATER_WARNINGS})
 
 # The Open MPI communicator; the engine itself sees only crater/parallel/communicator.hpp.
@@ -61,7 +61,7 @@ target_compile_options(crater_model PRIVATE ${CRATER_WARNINGS})
 # The one adapter between the protobuf spec and the solver's plain types.
 file(GLOB CRATER_SPEC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crater/spec/*.cpp)
 add_library(crater_spec STATIC ${CRATER_SPEC_SOURCES})
-target_link_libraries(crater_spec PUBLIC crater_core crater_proto crater_validation crater_model)
+target_link_libraries(crater_spec PUBLIC crater_core crater_proto crater_validation)
 target_compile_options(crater_spec PRIVATE ${CRATER_WARNINGS})
 
 foreach(app crater-solve crater-bench crater-stability-map crater-study-pack crater-insert)

@@ -24,14 +24,14 @@ endfunction()
 
 # Spec parsing and validation.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_spec.cpp)
-  crater_test(test_scene_spec crater_spec)
+  crater_test(test_scene_spec crater_spec crater_engine)
 endif()
 # projectile.impact_point: reading, admission, the bed hash.
-crater_test(test_impact_point_spec crater_spec crater_model)
+crater_test(test_impact_point_spec crater_spec crater_engine)
 # Admission of what an independent client sent (issue 12): strict JSON, impact limits.
-crater_test(test_spec_admission crater_spec)
+crater_test(test_spec_admission crater_spec crater_engine)
 # Model reductions: crater correlations, auto-sizing, the measured catalogue.
-crater_test(test_model_reduction crater_spec crater_model)
+crater_test(test_model_reduction crater_spec crater_engine)
 # The literature's scaling laws against values worked by hand (issue 17).
 crater_test(test_scaling_laws crater_scaling_laws)
 # The job event log.

@@ -6,6 +6,10 @@
 // makes them fail.
 #pragma once
 
+#include <google/protobuf/util/json_util.h>
+#include <grpcpp/create_channel.h>
+#include <grpcpp/generic/generic_stub.h>
+#include <grpcpp/security/credentials.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -17,18 +21,14 @@
 #include <sstream>
 #include <thread>
 
-#include <google/protobuf/util/json_util.h>
-#include <grpcpp/create_channel.h>
-#include <grpcpp/generic/generic_stub.h>
-#include <grpcpp/security/credentials.h>
-
+#include "crater/run_plan.hpp"
+#include "crater/spec/event_log.hpp"
 #include "crater/spec/spec_adapter.hpp"
 #include "crater/v1/scene.pb.h"
 #include "crater/v1/service.grpc.pb.h"
 #include "server/config.hpp"
 #include "server/daemon.hpp"
 #include "server/job_store.hpp"
-#include "crater/spec/event_log.hpp"
 #include "server/sha256.hpp"
 #include "server/slurm_commands.hpp"
 
@@ -73,7 +73,8 @@ inline std::string TinySpec(const std::function<void(crater::v1::SceneSpec&)>& e
 inline std::string FailingSpec(const fs::path& data_dir) {
   const std::string spec = TinySpec([](auto& s) { s.set_name("unreadable bed"); });
   fs::create_directories(data_dir / "beds");
-  std::ofstream(data_dir / "beds" / (crater::bed_spec_hash(crater::scene_from_json(spec)) + ".h5")) << "not HDF5";
+  const crater::SceneConfig scene = crater::resolve(crater::scene_from_json(spec)).scene;
+  std::ofstream(data_dir / "beds" / (crater::bed_spec_hash(scene) + ".h5")) << "not HDF5";
   return spec;
 }
 
@@ -133,15 +134,16 @@ class ServiceTest : public ::testing::Test {
   }
 
   void StartDaemon(int ranks = 1, int concurrent = 1) {
-    daemon_ = std::make_unique<craterd::Daemon>(
-        craterd::ParseConfig(ConfigText(ranks, concurrent), data_dir_, fs::path(CRATER_BINARY_DIR) / "server"));
+    daemon_ = std::make_unique<craterd::Daemon>(craterd::ParseConfig(
+        ConfigText(ranks, concurrent), data_dir_, fs::path(CRATER_BINARY_DIR) / "server"));
     daemon_->Start();
     Connect(daemon_->port());
   }
 
   // Points the client at a daemon on this port (in this process or another one).
   void Connect(int port) {
-    channel_ = grpc::CreateChannel("127.0.0.1:" + std::to_string(port), grpc::InsecureChannelCredentials());
+    channel_ = grpc::CreateChannel("127.0.0.1:" + std::to_string(port),
+                                   grpc::InsecureChannelCredentials());
     stub_ = ImpactService::NewStub(channel_);
   }
 
@@ -156,7 +158,8 @@ class ServiceTest : public ::testing::Test {
     return context;
   }
 
-  grpc::Status Submit(const char* token, const std::string& spec, Job* job, const std::string& request_id = "") {
+  grpc::Status Submit(const char* token, const std::string& spec, Job* job,
+                      const std::string& request_id = "") {
     crater::v1::SubmitImpactRequest request;
     request.set_spec_json(spec);
     request.set_request_id(request_id);
@@ -209,8 +212,8 @@ class ServiceTest : public ::testing::Test {
     grpc::ByteBuffer request(&empty, 1);  // an empty HealthCheckRequest
     grpc::ByteBuffer response;
     std::promise<grpc::Status> done;
-    generic.UnaryCall(&context, "/grpc.health.v1.Health/Check", grpc::StubOptions(), &request, &response,
-                      [&](grpc::Status s) { done.set_value(s); });
+    generic.UnaryCall(&context, "/grpc.health.v1.Health/Check", grpc::StubOptions(), &request,
+                      &response, [&](grpc::Status s) { done.set_value(s); });
     if (!done.get_future().get().ok()) return false;
     std::vector<grpc::Slice> slices;
     response.Dump(&slices);
@@ -269,8 +272,9 @@ struct SlurmJobView {
   std::string state;
 };
 inline SlurmJobView SlurmJobOf(const std::string& job_id) {
-  const auto r = craterd::RunCommand({"squeue", "--me", "-h", "-t", "all", "-n", "crater-" + job_id, "-o", "%i|%T"},
-                                     std::chrono::seconds(20));
+  const auto r = craterd::RunCommand(
+      {"squeue", "--me", "-h", "-t", "all", "-n", "crater-" + job_id, "-o", "%i|%T"},
+      std::chrono::seconds(20));
   const std::string line = r.out.substr(0, r.out.find('\n'));
   const auto bar = line.find('|');
   if (r.exit_code != 0 || bar == std::string::npos) return {};
@@ -304,19 +308,23 @@ class WithLauncher : public Fixture, public ::testing::WithParamInterface<std::s
   // Nothing a failed Slurm test submitted may outlive it: its jobs run in this test's data
   // directory.
   void CancelSlurmJobs() const {
-    const auto r = craterd::RunCommand({"squeue", "--me", "-h", "-o", "%i|%Z"}, std::chrono::seconds(20));
+    const auto r =
+        craterd::RunCommand({"squeue", "--me", "-h", "-o", "%i|%Z"}, std::chrono::seconds(20));
     std::istringstream lines(r.out);
     for (std::string line; std::getline(lines, line);) {
       const auto bar = line.find('|');
-      if (bar != std::string::npos && line.find(this->data_dir_.string(), bar) != std::string::npos) {
-        craterd::RunCommand({"scancel", "--signal=KILL", "--full", line.substr(0, bar)}, std::chrono::seconds(20));
+      if (bar != std::string::npos &&
+          line.find(this->data_dir_.string(), bar) != std::string::npos) {
+        craterd::RunCommand({"scancel", "--signal=KILL", "--full", line.substr(0, bar)},
+                            std::chrono::seconds(20));
       }
     }
   }
 };
 
 // "local" and "slurm", named so (a CTest filter puts the Slurm ones on the cluster's lock).
-inline std::string LauncherName(const ::testing::TestParamInfo<std::string>& info) { return info.param; }
-
+inline std::string LauncherName(const ::testing::TestParamInfo<std::string>& info) {
+  return info.param;
+}
 
 }  // namespace service_test

@@ -159,9 +159,9 @@ TEST(Quiescence, ImpactMatchesTheFullModelWithinTheBedSpreadWhileIntegratingFewe
   SceneConfig strict = full, loose = full;
   strict.model.quiescence.enabled = true;  // defaults: 1e-3 V_p, 0.1 m g
   loose.model.quiescence = {true, 1e-2, 50, 1.0};
-  const RunResult a = run_impact(full, shared_bed(), {}, serial_communicator());
-  const RunResult b = run_impact(strict, shared_bed(), {}, serial_communicator());
-  const RunResult c = run_impact(loose, shared_bed(), {}, serial_communicator());
+  const RunResult a = run_impact(plan_for(full), shared_bed(), {}, serial_communicator());
+  const RunResult b = run_impact(plan_for(strict), shared_bed(), {}, serial_communicator());
+  const RunResult c = run_impact(plan_for(loose), shared_bed(), {}, serial_communicator());
   EXPECT_DOUBLE_EQ(a.model.awake_fraction, 1.0);
   expect_within_bed_spread(a, b, "default thresholds");
   expect_within_bed_spread(a, c, "loose thresholds");

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "crater/model/auto_sizing.hpp"
+#include "crater/run_plan.hpp"
 #include "crater/scene_validation.hpp"
 #include "crater/spec/spec_adapter.hpp"
 
@@ -21,7 +22,7 @@ std::string SpecAt(const std::string& impact_point) {
 
 std::string Refusal(const std::string& json, std::string* field = nullptr) {
   try {
-    scene_from_json(json);
+    resolve(scene_from_json(json));  // the impact point is checked against the scene as run
   } catch (const SpecError& error) {
     if (field) *field = error.field();
     return error.what();

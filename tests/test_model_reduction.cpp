@@ -7,8 +7,9 @@
 #include <string>
 
 #include "crater/model/auto_sizing.hpp"
-#include "crater/model/scaling/expected_crater.hpp"
 #include "crater/model/model_catalogue.hpp"
+#include "crater/model/scaling/expected_crater.hpp"
+#include "crater/run_plan.hpp"
 #include "crater/scene_validation.hpp"
 #include "crater/spec/spec_adapter.hpp"
 #include "crater/time_step.hpp"
@@ -64,13 +65,16 @@ bool mentions(const std::vector<std::string>& warnings, const std::string& text)
   return false;
 }
 
+// What the engine runs of a spec: the reductions are resolve()'s.
+RunPlan resolved(const std::string& json) { return resolve(scene_from_json(json)); }
+
 TEST(AutoSize, WarnsWhenTheContainerIsNarrowerThanTheCrater) {
   // D_c (Uehara) is 41.4 mm at h = 0.1 m: 1.5 × D_c = 62 mm is the default advice.
-  const SceneConfig narrow = scene_from_json(scene_json(0.05, 30000, ""));
-  EXPECT_TRUE(mentions(narrow.model.warnings, "container.diameter")) << "a 50 mm container";
+  const RunPlan narrow = resolved(scene_json(0.05, 30000, ""));
+  EXPECT_TRUE(mentions(narrow.warnings, "container.diameter")) << "a 50 mm container";
   EXPECT_NEAR(narrow.model.recommended_container_diameter, 1.5 * 41.4e-3, 0.1e-3);
-  const SceneConfig wide = scene_from_json(scene_json(0.09, 60000, ""));
-  EXPECT_FALSE(mentions(wide.model.warnings, "container.diameter")) << "a 90 mm container";
+  const RunPlan wide = resolved(scene_json(0.09, 60000, ""));
+  EXPECT_FALSE(mentions(wide.warnings, "container.diameter")) << "a 90 mm container";
 }
 
 TEST(AutoSize, WarnsWhenTheBedIsShallowerThanTheExpectedDepth) {
@@ -79,23 +83,30 @@ TEST(AutoSize, WarnsWhenTheBedIsShallowerThanTheExpectedDepth) {
   const SceneConfig shallow = scene_from_json(scene_json(0.09, 20000, ""));
   EXPECT_NEAR(estimated_bed_depth(shallow),
               20000 * std::pow(0.002, 3) / 6 / 0.6 / std::pow(0.045, 2) * 1.0, 1e-9);
-  EXPECT_TRUE(mentions(shallow.model.warnings, "deep"));
-  const SceneConfig deep = scene_from_json(scene_json(0.09, 80000, ""));
-  EXPECT_FALSE(mentions(deep.model.warnings, "deep"));
+  EXPECT_TRUE(mentions(resolved(scene_json(0.09, 20000, "")).warnings, "deep"));
+  EXPECT_FALSE(mentions(resolved(scene_json(0.09, 80000, "")).warnings, "deep"));
 }
 
 TEST(AutoSize, ResizesContainerAndScalesCountsToTheAdvice) {
-  const SceneConfig sized =
-      scene_from_json(scene_json(0.12, 90000, R"({"auto_size": {"enabled": true}})"));
-  EXPECT_NEAR(sized.container.diameter, sized.model.recommended_container_diameter, 1e-12);
-  EXPECT_NEAR(estimated_bed_depth(sized), sized.model.recommended_bed_depth,
-              1e-3 * sized.model.recommended_bed_depth);
-  EXPECT_TRUE(sized.model.warnings.empty()) << "a sized container needs no warning";
+  const RunPlan plan = resolved(scene_json(0.12, 90000, R"({"auto_size": {"enabled": true}})"));
+  const SceneConfig& sized = plan.scene;
+  EXPECT_NEAR(sized.container.diameter, plan.model.recommended_container_diameter, 1e-12);
+  EXPECT_NEAR(estimated_bed_depth(sized), plan.model.recommended_bed_depth,
+              1e-3 * plan.model.recommended_bed_depth);
+  EXPECT_TRUE(plan.warnings.empty()) << "a sized container needs no warning";
   EXPECT_LT(sized.size_distribution[0].count, 90000);
+  EXPECT_EQ(scene_from_json(scene_json(0.12, 90000, R"({"auto_size": {"enabled": true}})"))
+                .size_distribution[0]
+                .count,
+            90000)
+      << "the scene read from the spec is what the user asked for";
 }
 
 TEST(ModelReduction, StiffnessScaleMultipliesGrainAndProjectileModuli) {
-  const SceneConfig s = scene_from_json(scene_json(0.09, 60000, R"({"stiffness_scale": 0.1})"));
+  const RunPlan plan = resolved(scene_json(0.09, 60000, R"({"stiffness_scale": 0.1})"));
+  const SceneConfig& s = plan.scene;
+  EXPECT_DOUBLE_EQ(plan.model.stiffness_scale, 0.1);
+  EXPECT_DOUBLE_EQ(plan.model.grain_youngs_modulus, 1e7);
   EXPECT_DOUBLE_EQ(s.grain_material.youngs_modulus, 1e7);
   EXPECT_DOUBLE_EQ(s.projectile.material.youngs_modulus, 2e9);
   EXPECT_DOUBLE_EQ(s.wall_material.youngs_modulus, 2e11) << "the steel wall is not scaled";
@@ -104,7 +115,7 @@ TEST(ModelReduction, StiffnessScaleMultipliesGrainAndProjectileModuli) {
 TEST(ModelReduction, RefusesOutOfRangeKnobsNamingTheField) {
   auto refused = [](const std::string& model) {
     try {
-      scene_from_json(scene_json(0.09, 60000, model));
+      resolved(scene_json(0.09, 60000, model));
     } catch (const SpecError& e) {
       return e.field();
     }
@@ -158,9 +169,11 @@ TEST(ModelCatalogue, CompiledCatalogueHasTheFinestModel) {
 }
 
 TEST(ModelReduction, ErrorBoundChoosesAndSaysWhich) {
-  const SceneConfig s = scene_from_json(scene_json(0.09, 60000, R"({"error_bound": 0.5})"));
+  const RunPlan plan = resolved(scene_json(0.09, 60000, R"({"error_bound": 0.5})"));
+  const SceneConfig& s = plan.scene;
   const CatalogueModel expected = cheapest_within(measured_models(), 0.5);
-  EXPECT_EQ(s.model.chosen_model, expected.name);
+  EXPECT_EQ(plan.model.chosen_model, expected.name);
+  EXPECT_DOUBLE_EQ(plan.model.stiffness_scale, expected.stiffness_scale);
   EXPECT_DOUBLE_EQ(s.grain_material.youngs_modulus, 1e8 * expected.stiffness_scale);
   EXPECT_DOUBLE_EQ(s.numerics.rayleigh_fraction, expected.rayleigh_fraction);
   EXPECT_EQ(s.model.quiescence.enabled, expected.quiescence_speed_fraction > 0.0);
@@ -172,7 +185,7 @@ TEST(ModelReduction, ErrorBoundChoosesAndSaysWhich) {
   if (expected.bed_energy_ratio > 0.0) {
     EXPECT_DOUBLE_EQ(s.stop.bed_energy_ratio, expected.bed_energy_ratio);
   }
-  EXPECT_TRUE(mentions(s.model.warnings, "chose '" + expected.name + "'"));
+  EXPECT_TRUE(mentions(plan.warnings, "chose '" + expected.name + "'"));
   EXPECT_NE(expected.name, "finest") << "a 50 % bound admits a reduced model of the catalogue";
 }
 
@@ -183,8 +196,9 @@ TEST(ModelReduction, ErrorBoundPassesOverModelsTooCoarseForTheScene) {
   std::string fast = scene_json(0.09, 60000, R"({"error_bound": 0.5})");
   const std::string low = "\"drop_height\": 0.1";
   fast.replace(fast.find(low), low.size(), "\"drop_height\": 2.0");
-  const SceneConfig s = scene_from_json(fast);
-  EXPECT_NO_THROW(choose_time_step(s, impact_speed_of(s))) << s.model.chosen_model;
+  const RunPlan plan = resolved(fast);
+  const SceneConfig& s = plan.scene;
+  EXPECT_NO_THROW(choose_time_step(s, impact_speed_of(s))) << plan.model.chosen_model;
 
   SceneConfig cheapest = scene_from_json(fast.substr(0, fast.find(", \"model\"")) + "}");
   const CatalogueModel unchecked = cheapest_within(measured_models(), 0.5);
@@ -198,17 +212,18 @@ TEST(ModelReduction, ErrorBoundPassesOverModelsTooCoarseForTheScene) {
     refused = true;
   }
   if (refused) {
-    EXPECT_NE(s.model.chosen_model, unchecked.name);
-    EXPECT_TRUE(mentions(s.model.warnings, "passed over")) << "the note names what was skipped";
-    EXPECT_TRUE(mentions(s.model.warnings, "'" + unchecked.name + "'"));
+    EXPECT_NE(plan.model.chosen_model, unchecked.name);
+    EXPECT_TRUE(mentions(plan.warnings, "passed over")) << "the note names what was skipped";
+    EXPECT_TRUE(mentions(plan.warnings, "'" + unchecked.name + "'"));
   } else {
-    EXPECT_EQ(s.model.chosen_model, unchecked.name);
+    EXPECT_EQ(plan.model.chosen_model, unchecked.name);
   }
 }
 
 TEST(ModelReduction, ATinyBoundKeepsTheFinestModelAndTheSpecsTimeStep) {
-  const SceneConfig s = scene_from_json(scene_json(0.09, 60000, R"({"error_bound": 1e-6})"));
-  EXPECT_EQ(s.model.chosen_model, "finest");
+  const RunPlan plan = resolved(scene_json(0.09, 60000, R"({"error_bound": 1e-6})"));
+  const SceneConfig& s = plan.scene;
+  EXPECT_EQ(plan.model.chosen_model, "finest");
   EXPECT_DOUBLE_EQ(s.grain_material.youngs_modulus, 1e8);
   EXPECT_DOUBLE_EQ(s.numerics.rayleigh_fraction, 0.1);
   EXPECT_FALSE(s.model.quiescence.enabled);
@@ -220,7 +235,7 @@ TEST(ModelReduction, AReducedSceneIsValidatedToo) {
   // the reduction.
   auto refused = [](const std::string& json) {
     try {
-      scene_from_json(json);
+      resolved(json);
     } catch (const SpecError& e) {
       return e.field();
     }

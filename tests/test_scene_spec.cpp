@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "crater/run_plan.hpp"
 #include "crater/scene_validation.hpp"
 #include "crater/spec/spec_adapter.hpp"
 #include "crater/spec/summary_json.hpp"
@@ -56,7 +57,7 @@ class Spec {
 // The field a spec is refused for, or "<accepted>".
 std::string refused_field(const std::string& json) {
   try {
-    scene_from_json(json);
+    resolve(scene_from_json(json));  // admitted: read, validated and resolved
   } catch (const SpecError& error) {
     return error.field();
   }
@@ -65,7 +66,7 @@ std::string refused_field(const std::string& json) {
 
 std::string refusal_message(const std::string& json) {
   try {
-    scene_from_json(json);
+    resolve(scene_from_json(json));  // admitted: read, validated and resolved
   } catch (const SpecError& error) {
     return error.what();
   }
@@ -79,7 +80,7 @@ TEST(SceneSpec, EveryDeployedSceneParsesAndValidates) {
     if (entry.path().extension() != ".json") continue;
     SCOPED_TRACE(entry.path().filename().string());
     SceneConfig config;
-    EXPECT_NO_THROW(config = load_scene_file(entry.path().string()));
+    EXPECT_NO_THROW(config = resolve(load_scene_file(entry.path().string())).scene);
     EXPECT_FALSE(config.spec_json.empty());
     ++scenes;
   }
@@ -202,9 +203,11 @@ const BadSpec kBadSpecs[] = {
      "contact_law.rolling"},
     {"UnknownTangentialModel", Spec().set("contact_law", R"({"tangential": "hooke"})").json(),
      "contact_law.tangential"},
-    {"RollingStiffnessFactorZero", Spec().set("contact_law", R"({"rolling_stiffness_factor": 0})").json(),
+    {"RollingStiffnessFactorZero",
+     Spec().set("contact_law", R"({"rolling_stiffness_factor": 0})").json(),
      "contact_law.rolling_stiffness_factor"},
-    {"NegativeRollingDamping", Spec().set("contact_law", R"({"rolling_viscous_damping": -1})").json(),
+    {"NegativeRollingDamping",
+     Spec().set("contact_law", R"({"rolling_viscous_damping": -1})").json(),
      "contact_law.rolling_viscous_damping"},
     {"UnknownProjectileField", Spec().set("projectile", R"({"diamter": 0.01})").json(),
      "projectile.diamter"},
@@ -223,7 +226,10 @@ const BadSpec kBadSpecs[] = {
     {"BeyondDouble", with_grain(R"({"youngs_modulus": 1e400})"), "materials.grain.youngs_modulus"},
     {"PoissonHalf", with_grain(R"({"poisson_ratio": 0.5})"), "materials.grain.poisson_ratio"},
     {"ProjectileModulusZero",
-     Spec().set("materials", R"({"projectile": {"youngs_modulus": 0, "poisson_ratio": 0.3, "density": 7865}})").json(),
+     Spec()
+         .set("materials",
+              R"({"projectile": {"youngs_modulus": 0, "poisson_ratio": 0.3, "density": 7865}})")
+         .json(),
      "materials.projectile.youngs_modulus"},
     {"NanSpin", Spec().set("projectile", R"({"spin": {"x": "NaN"}})").json(), "projectile.spin.x"},
     {"HugeSpin", Spec().set("projectile", R"({"spin": {"x": 8e4, "z": 8e4}})").json(),
@@ -420,7 +426,8 @@ TEST(SceneSpec, BedHashChangesWithTheInsertionColumnOnly) {
 TEST(SceneSpec, BedHashChangesWithTheContactLaw) {
   const SceneConfig a = scene_from_json(Spec().json());
   const SceneConfig b = scene_from_json(Spec().set("contact_law", R"({"rolling": "epsd"})").json());
-  const SceneConfig c = scene_from_json(Spec().set("contact_law", R"({"tangential": "lammps"})").json());
+  const SceneConfig c =
+      scene_from_json(Spec().set("contact_law", R"({"tangential": "lammps"})").json());
   EXPECT_NE(bed_spec_hash(a), bed_spec_hash(b));
   EXPECT_NE(bed_spec_hash(a), bed_spec_hash(c));
   EXPECT_EQ(bed_contact_law(bed_spec_key(b)).rolling, RollingModel::kEpsd);

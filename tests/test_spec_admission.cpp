@@ -8,6 +8,7 @@
 #include <string>
 
 #include "crater/impact_admission.hpp"
+#include "crater/run_plan.hpp"
 #include "crater/scene_validation.hpp"
 #include "crater/spec/spec_adapter.hpp"
 
@@ -34,7 +35,7 @@ struct Refusal {
 
 Refusal refusal(const std::string& json) {
   try {
-    scene_from_json(json);
+    resolve(scene_from_json(json));  // the impact's limits are resolve()'s
   } catch (const SpecError& e) {
     return {e.field(), e.what()};
   }

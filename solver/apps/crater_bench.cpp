@@ -26,6 +26,7 @@
 #include "crater/io/bed_file.hpp"
 #include "crater/parallel/bed_distribution.hpp"
 #include "crater/parallel/mpi_communicator.hpp"
+#include "crater/run_plan.hpp"
 #include "crater/simulation.hpp"
 #include "crater/spec/spec_adapter.hpp"
 #include "crater/time_step.hpp"
@@ -233,7 +234,8 @@ int main(int argc, char** argv) {
   const bool root = comm.is_root();
   try {
     const Options o = parse(argc, argv);
-    const crater::SceneConfig scene = crater::load_scene_file(o.spec);
+    const crater::RunPlan plan = crater::resolve(crater::load_scene_file(o.spec));
+    const crater::SceneConfig& scene = plan.scene;  // the phases below are built from it
     const crater::PreparedBed bed = bench_bed(o, scene, comm);
     const double n = static_cast<double>(bed.grains.size());
     if (root) {

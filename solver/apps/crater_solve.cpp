@@ -32,11 +32,12 @@
 #include "crater/io/h5md_writer.hpp"
 #include "crater/parallel/bed_distribution.hpp"
 #include "crater/parallel/mpi_communicator.hpp"
+#include "crater/run_plan.hpp"
 #include "crater/scene_validation.hpp"
 #include "crater/simulation.hpp"
-#include "crater/spec/spec_adapter.hpp"
 #include "crater/spec/crater_map_json.hpp"
 #include "crater/spec/event_log.hpp"
+#include "crater/spec/spec_adapter.hpp"
 #include "crater/spec/summary_json.hpp"
 #include "crater/stop_signal.hpp"
 #include "crater/time_step.hpp"
@@ -56,7 +57,8 @@ struct Arguments {
 };
 
 constexpr const char* kUsage =
-    "usage: crater-solve --spec SCENE.json --out DIR [--bed BED.h5] [--bed-cache DIR] [--events LOG]\n"
+    "usage: crater-solve --spec SCENE.json --out DIR [--bed BED.h5] [--bed-cache DIR] [--events "
+    "LOG]\n"
     "                    [--bed-only]\n";
 
 std::optional<Arguments> parse_arguments(int argc, char** argv) {
@@ -88,7 +90,7 @@ std::optional<Arguments> parse_arguments(int argc, char** argv) {
   return a;
 }
 
-const crater::Communicator* g_comm = nullptr;       // for the progress printer
+const crater::Communicator* g_comm = nullptr;      // for the progress printer
 std::unique_ptr<crater::EventLogWriter> g_events;  // rank 0, with --events
 
 // Rank 0 speaks for the run.
@@ -110,13 +112,15 @@ void check_bed_matches(const fs::path& path, const crater::PreparedBed& bed,
   if (std::abs(bed.container.diameter - d) > 1e-9 * d) {
     throw crater::SpecError("container.diameter",
                             "container.diameter: the bed " + path.string() + " was prepared in a " +
-                                std::to_string(bed.container.diameter) + " m container, the spec has " +
-                                std::to_string(d) + " m");
+                                std::to_string(bed.container.diameter) +
+                                " m container, the spec has " + std::to_string(d) + " m");
   }
-  if (comm.is_root() && !bed.bed_spec_json.empty() && bed.bed_spec_json != crater::bed_spec_key(scene)) {
-    std::printf("warning: the bed %s was prepared from other bed settings than this spec's; using it "
-                "as it is\n",
-                path.string().c_str());
+  if (comm.is_root() && !bed.bed_spec_json.empty() &&
+      bed.bed_spec_json != crater::bed_spec_key(scene)) {
+    std::printf(
+        "warning: the bed %s was prepared from other bed settings than this spec's; using it "
+        "as it is\n",
+        path.string().c_str());
   }
 }
 
@@ -178,11 +182,12 @@ crater::PreparedBed obtain_bed(const Arguments& args, const crater::SceneConfig&
   part.bed_spec_json = crater::bed_spec_key(scene);
   const crater::PreparedBed whole = crater::gather_bed(comm, part);
   if (comm.is_root()) {
-    std::printf("bed prepared: %zu grains (%lld inserted, %lld trimmed), phi = %.4f, height %.4f m, "
-                "%.1f s wall\n",
-                whole.grains.size(), static_cast<long long>(whole.inserted_grains),
-                static_cast<long long>(report.trimmed_grains), whole.packing_fraction,
-                -whole.bottom_height, report.wall_seconds);
+    std::printf(
+        "bed prepared: %zu grains (%lld inserted, %lld trimmed), phi = %.4f, height %.4f m, "
+        "%.1f s wall\n",
+        whole.grains.size(), static_cast<long long>(whole.inserted_grains),
+        static_cast<long long>(report.trimmed_grains), whole.packing_fraction, -whole.bottom_height,
+        report.wall_seconds);
     for (const auto& w : report.warnings) std::printf("warning: %s\n", w.c_str());
     fs::create_directories(cached.parent_path());
     crater::io::save_prepared_bed(cached, whole);
@@ -216,14 +221,28 @@ crater::ImpactListener impact_listener(const crater::Communicator& comm) {
   return listener;
 }
 
+// The spec file resolved (run_plan.hpp); resolve's refusals name the file as the adapter's do.
+crater::RunPlan resolve_scene_file(const fs::path& path) {
+  const crater::SceneConfig asked = crater::load_scene_file(path.string());
+  try {
+    return crater::resolve(asked);
+  } catch (const crater::SpecError& error) {
+    throw crater::SpecError(error.field(), path.string() + ": " + error.what());
+  }
+}
+
 int run(const Arguments& args, const crater::Communicator& comm) {
   if (comm.is_root() && args.events) {
     g_events = std::make_unique<crater::EventLogWriter>(*args.events);
     g_events->state(crater::v1::RUNNING, "", "bed");
   }
-  const crater::SceneConfig scene = crater::load_scene_file(args.spec);
+  const crater::RunPlan plan = resolve_scene_file(args.spec);
+  const crater::SceneConfig& scene = plan.scene;
   if (comm.is_root()) {
-    for (const auto& w : scene.model.warnings) std::printf("model: %s\n", w.c_str());
+    // The model reductions' warnings follow the time step's (run_plan.hpp).
+    for (std::size_t i = plan.time_step.warnings.size(); i < plan.warnings.size(); ++i) {
+      std::printf("model: %s\n", plan.warnings[i].c_str());
+    }
     fs::create_directories(args.out);
   }
   if (args.bed_only && args.bed_cache) {
@@ -251,23 +270,25 @@ int run(const Arguments& args, const crater::Communicator& comm) {
   }
 
   if (g_events) g_events->state(crater::v1::RUNNING, "", "impact");
-  crater::RunResult result = crater::run_impact(scene, bed, impact_listener(comm), comm);
+  crater::RunResult result = crater::run_impact(plan, bed, impact_listener(comm), comm);
   if (!comm.is_root()) return 0;
   result.statistics.preparation_wall_seconds = args.bed ? 0.0 : preparation_seconds;
   crater::io::write_result_h5md(args.out / "result.h5", result);
   write_text_file(args.out / "summary.json", crater::summary_json(result));
   // The crater's shape for the web dashboard, which does not read HDF5.
-  write_text_file(args.out / "crater.json", crater::crater_map_json(result.height_maps, result.crater_profile));
+  write_text_file(args.out / "crater.json",
+                  crater::crater_map_json(result.height_maps, result.crater_profile));
   if (g_events) {  // the results are in place before the job is declared done
     g_events->summary(result);
     g_events->state(crater::v1::SUCCEEDED);
   }
 
   const auto& o = result.observables;
-  std::printf("impact done (%s): delta = %.5f m, D_c = %.5f m, D_0 = %.5f m, t_c = %.5f s, "
-              "rebound = %.6f m, a_y,peak = %.2f g\n",
-              result.statistics.stop_reason.c_str(), o.penetration_depth, o.crater_diameter,
-              o.crater_diameter_zero, o.stopping_time, o.rebound, o.peak_acceleration_g);
+  std::printf(
+      "impact done (%s): delta = %.5f m, D_c = %.5f m, D_0 = %.5f m, t_c = %.5f s, "
+      "rebound = %.6f m, a_y,peak = %.2f g\n",
+      result.statistics.stop_reason.c_str(), o.penetration_depth, o.crater_diameter,
+      o.crater_diameter_zero, o.stopping_time, o.rebound, o.peak_acceleration_g);
   std::printf("%lld grains x %lld steps on %d rank(s) in %.2f s: %.3g particle-steps/s\n",
               static_cast<long long>(result.statistics.grains),
               static_cast<long long>(result.statistics.steps), comm.size(),
@@ -279,8 +300,10 @@ int run(const Arguments& args, const crater::Communicator& comm) {
 
 // Errors that every rank meets alike (the spec) are reported once; any other error on one
 // rank ends the whole job, since the others would wait for it forever.
-int fail(const crater::Communicator& comm, bool same_on_all_ranks, int code, const std::string& what) {
-  if (!same_on_all_ranks || comm.is_root()) std::fprintf(stderr, "crater-solve: %s\n", what.c_str());
+int fail(const crater::Communicator& comm, bool same_on_all_ranks, int code,
+         const std::string& what) {
+  if (!same_on_all_ranks || comm.is_root())
+    std::fprintf(stderr, "crater-solve: %s\n", what.c_str());
   std::fflush(stderr);
   if (g_events) {
     try {

@@ -90,7 +90,7 @@ PreparedBed settle_trim_relax(const SceneConfig& scene, const ProgressCallback& 
                               BedPreparationReport& rep, const Communicator& comm) {
   const auto t0 = Clock::now();
   const double g = scene.numerics.gravity;
-  const TimeStepChoice dt = resolve(scene).time_step;
+  const TimeStepChoice dt = plan_for(scene).time_step;
   rep.warnings = dt.warnings;
 
   if (progress) progress({"insert", 0, 0.0, 0.0, -1.0, "random insertion"});
@@ -266,7 +266,7 @@ PreparedBed prepare_bed(const SceneConfig& scene, const ProgressCallback& progre
   }
   const PreparedBed soft = settle_trim_relax(
       with_moduli_scaled(scene, scene.bed.settling_stiffness_scale), progress, rep, comm);
-  const TimeStepChoice dt = resolve(scene).time_step;
+  const TimeStepChoice dt = plan_for(scene).time_step;
   if (progress)
     progress(
         {"stiffen", rep.steps, soft.settled_time, seconds_since(t0), -1.0, "to the true moduli"});

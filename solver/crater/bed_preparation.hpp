@@ -23,6 +23,7 @@ struct BedPreparationReport {
 };
 
 // Returns this rank's part of the bed (select_owned / gather_bed convert to and from the whole).
+// `scene` is a scene as run (RunPlan::scene: its model reductions already applied).
 PreparedBed prepare_bed(const SceneConfig& scene, const ProgressCallback& progress,
                         BedPreparationReport* report = nullptr,
                         const Communicator& comm = serial_communicator());

@@ -207,10 +207,10 @@ void record_statistics(RunResult& result, const Simulation& sim, std::int64_t gr
 // The phases: the bed (relaxed to the scene's law if needed), the projectile touching it, the
 // initial records, the steps with their observers until the stop criterion holds, the final
 // records.
-RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed_in,
-                     const ImpactListener& listener, const Communicator& comm) {
+RunResult run_impact(const RunPlan& plan, const PreparedBed& bed_in, const ImpactListener& listener,
+                     const Communicator& comm) {
   const auto t0 = Clock::now();
-  const RunPlan plan = resolve(scene);
+  const SceneConfig& scene = plan.scene;
   const double v_p = plan.impact_speed;
   const double dt = plan.time_step.time_step;
   const bool relax_first = needs_relaxation(bed_in, scene);

@@ -10,8 +10,8 @@
 #include "crater/parallel/communicator.hpp"
 #include "crater/prepared_bed.hpp"
 #include "crater/progress.hpp"
+#include "crater/run_plan.hpp"
 #include "crater/run_result.hpp"
-#include "crater/scene_config.hpp"
 
 namespace crater {
 
@@ -25,9 +25,9 @@ struct ImpactListener {
 };
 
 // `bed` is this rank's part (see parallel/bed_distribution.hpp); the result is complete on
-// rank 0 (snapshots are gathered there), the other ranks hold the same observables.
-RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed,
-                     const ImpactListener& listener,
+// rank 0 (snapshots are gathered there), the other ranks hold the same observables. `plan` is
+// resolve()'s (or plan_for() of a scene built as run).
+RunResult run_impact(const RunPlan& plan, const PreparedBed& bed, const ImpactListener& listener,
                      const Communicator& comm = serial_communicator());
 
 }  // namespace crater

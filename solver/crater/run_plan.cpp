@@ -1,21 +1,27 @@
 #include "crater/run_plan.hpp"
 
+#include <utility>
+
+#include "crater/impact_admission.hpp"
+#include "crater/model/impact_point_check.hpp"
 #include "crater/projectile.hpp"
+#include "crater/scene_validation.hpp"
 
 namespace crater {
 namespace {
 
-ModelRecord model_record(const SceneConfig& scene, const TimeStepChoice& dt) {
+ModelRecord model_record(const SceneConfig& scene, const TimeStepChoice& dt,
+                         const ModelChoice& choice) {
   ModelRecord m;
-  m.stiffness_scale = scene.model.stiffness_scale;
+  m.stiffness_scale = choice.stiffness_scale;
   m.grain_youngs_modulus = scene.grain_material.youngs_modulus;
   m.projectile_youngs_modulus = scene.projectile.material.youngs_modulus;
   m.rayleigh_fraction = dt.time_step / dt.rayleigh_time;
   m.quiescence = scene.model.quiescence.enabled;
   m.auto_sized = scene.model.auto_size.enabled;
-  m.recommended_container_diameter = scene.model.recommended_container_diameter;
-  m.recommended_bed_depth = scene.model.recommended_bed_depth;
-  m.chosen_model = scene.model.chosen_model;
+  m.recommended_container_diameter = choice.recommended_container_diameter;
+  m.recommended_bed_depth = choice.recommended_bed_depth;
+  m.chosen_model = choice.chosen_model;
   m.rolling_model = std::string(rolling_model_name(scene.contact_law.rolling));
   m.tangential_model = std::string(tangential_model_name(scene.contact_law.tangential));
   return m;
@@ -52,17 +58,27 @@ SimulationSettings simulation_settings(const SceneConfig& scene, double time_ste
   return s;
 }
 
-RunPlan resolve(const SceneConfig& scene) {
+RunPlan resolve(const SceneConfig& asked) {
+  SceneConfig scene = asked;
+  ModelChoice choice = apply_model_reduction(scene);
+  validate_scene(scene);
+  // The impact's own limits, else it fails after its bed is made; against the container the
+  // run will have (auto-sizing may have widened it).
+  validate_impact(scene, choice.stiffness_scale);
+  check_impact_point(scene);
+  return plan_for(scene, std::move(choice));
+}
+
+RunPlan plan_for(const SceneConfig& scene, ModelChoice choice) {
   RunPlan plan;
   plan.scene = scene;
   plan.impact_speed = impact_speed_of(scene);
   plan.time_step = choose_time_step(scene, plan.impact_speed);
   plan.impact = impact_settings(scene, plan.time_step.time_step, plan.impact_speed);
   plan.stop = stop_rule(scene, plan.impact_speed);
-  plan.model = model_record(scene, plan.time_step);
+  plan.model = model_record(scene, plan.time_step, choice);
   plan.warnings = plan.time_step.warnings;
-  plan.warnings.insert(plan.warnings.end(), scene.model.warnings.begin(),
-                       scene.model.warnings.end());
+  plan.warnings.insert(plan.warnings.end(), choice.warnings.begin(), choice.warnings.end());
   return plan;
 }
 

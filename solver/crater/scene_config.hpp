@@ -113,14 +113,10 @@ struct AutoSize {
 
 // Model reductions: each is off by default (docs/model.md measures what each costs).
 struct ModelReduction {
-  double stiffness_scale = 1.0;  // applied to the grain and projectile moduli by the adapter
+  double stiffness_scale = 1.0;  // applied to the grain and projectile moduli by resolve()
   Quiescence quiescence;
   AutoSize auto_size;
-  double error_bound = 0.0;  // > 0: the knobs were chosen from the measured catalogue
-  std::string chosen_model;  // its catalogue name, when error_bound chose
-  double recommended_container_diameter = 0.0;  // filled by auto-sizing (m)
-  double recommended_bed_depth = 0.0;
-  std::vector<std::string> warnings;  // what the reductions found (a container too small, ...)
+  double error_bound = 0.0;  // > 0: choose the knobs from the measured catalogue
 };
 
 struct SceneConfig {

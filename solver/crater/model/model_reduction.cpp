@@ -20,7 +20,6 @@ void scale_moduli(SceneConfig& scene, double stiffness_scale) {
 
 void apply_catalogue_model(SceneConfig& scene, const CatalogueModel& pick) {
   ModelReduction& m = scene.model;
-  m.chosen_model = pick.name;
   m.stiffness_scale = pick.stiffness_scale;
   m.quiescence.enabled = pick.quiescence_speed_fraction > 0.0;
   if (m.quiescence.enabled) {
@@ -46,7 +45,7 @@ bool time_step_accepted(SceneConfig scene, const CatalogueModel& pick) {
   }
 }
 
-void choose_from_catalogue(SceneConfig& scene) {
+void choose_from_catalogue(SceneConfig& scene, ModelChoice& choice) {
   ModelReduction& m = scene.model;
   std::vector<CatalogueModel> candidates = measured_models();
   std::vector<std::string> passed_over;
@@ -57,6 +56,7 @@ void choose_from_catalogue(SceneConfig& scene) {
     pick = cheapest_within(candidates, m.error_bound);
   }
   apply_catalogue_model(scene, pick);
+  choice.chosen_model = pick.name;
   std::ostringstream note;
   note << "model.error_bound " << m.error_bound << ": chose '" << pick.name << "' (stiffness × "
        << pick.stiffness_scale << ", dt = " << pick.rayleigh_fraction << " T_R, quiescence "
@@ -68,23 +68,28 @@ void choose_from_catalogue(SceneConfig& scene) {
     note << "; passed over, as their time step is too coarse for this scene:";
     for (const std::string& name : passed_over) note << " '" << name << "'";
   }
-  m.warnings.push_back(note.str());
+  choice.warnings.push_back(note.str());
 }
 
 }  // namespace
 
-void apply_model_reduction(SceneConfig& scene) {
+ModelChoice apply_model_reduction(SceneConfig& scene) {
+  ModelChoice choice;
   ModelReduction& m = scene.model;
-  if (m.error_bound > 0.0) choose_from_catalogue(scene);
+  if (m.error_bound > 0.0) choose_from_catalogue(scene, choice);
   scale_moduli(scene, m.stiffness_scale);
+  choice.stiffness_scale = m.stiffness_scale;
+  m.stiffness_scale = 1.0;  // applied
+  m.error_bound = 0.0;      // chosen
   const SizingAdvice advice = advise_container(scene);
-  m.recommended_container_diameter = advice.container_diameter;
-  m.recommended_bed_depth = advice.bed_depth;
+  choice.recommended_container_diameter = advice.container_diameter;
+  choice.recommended_bed_depth = advice.bed_depth;
   if (m.auto_size.enabled) {
     apply_sizing(scene, advice);
   } else {
-    m.warnings.insert(m.warnings.end(), advice.warnings.begin(), advice.warnings.end());
+    choice.warnings.insert(choice.warnings.end(), advice.warnings.begin(), advice.warnings.end());
   }
+  return choice;
 }
 
 }  // namespace crater

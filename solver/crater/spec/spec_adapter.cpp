@@ -13,9 +13,6 @@
 #include <regex>
 #include <vector>
 
-#include "crater/impact_admission.hpp"
-#include "crater/model/impact_point_check.hpp"
-#include "crater/model/model_reduction.hpp"
 #include "crater/spec/spec_json_shape.hpp"
 #include "crater/v1/scene.pb.h"
 
@@ -107,8 +104,7 @@ void read_contact_law(const v1::ContactLaw& in, ContactSubModels& out) {
   }
   take(in.has_rolling_stiffness_factor(), in.rolling_stiffness_factor(),
        out.rolling_stiffness_factor);
-  take(in.has_rolling_viscous_damping(), in.rolling_viscous_damping(),
-       out.rolling_viscous_damping);
+  take(in.has_rolling_viscous_damping(), in.rolling_viscous_damping(), out.rolling_viscous_damping);
 }
 
 std::string class_field(int index, const char* name) {
@@ -210,7 +206,8 @@ void read_bed(const v1::BedPreparation& in, BedPreparation& out) {
   take(in.has_relax_time(), in.relax_time(), out.relax_time);
   take(in.has_trim(), in.trim(), out.trim);
   take(in.has_target_packing_fraction(), in.target_packing_fraction(), out.target_packing_fraction);
-  take(in.has_settling_stiffness_scale(), in.settling_stiffness_scale(), out.settling_stiffness_scale);
+  take(in.has_settling_stiffness_scale(), in.settling_stiffness_scale(),
+       out.settling_stiffness_scale);
   take(in.has_insertion_diameter(), in.insertion_diameter(), out.insertion_diameter);
 }
 
@@ -273,12 +270,16 @@ void read_model(const v1::ModelReduction& in, ModelReduction& out) {
 void read_projectile_material(const v1::Materials& in, Material& out) {
   const char* kExample = " (steel: youngs_modulus 2e11, poisson_ratio 0.3, density 7865)";
   if (!in.has_projectile()) {
-    fail("materials.projectile", std::string("required: the projectile has no default material; give "
-                                             "youngs_modulus, poisson_ratio and density") + kExample);
+    fail("materials.projectile",
+         std::string("required: the projectile has no default material; give "
+                     "youngs_modulus, poisson_ratio and density") +
+             kExample);
   }
   const v1::Material& m = in.projectile();
-  if (!m.has_youngs_modulus()) fail("materials.projectile.youngs_modulus", std::string("required") + kExample);
-  if (!m.has_poisson_ratio()) fail("materials.projectile.poisson_ratio", std::string("required") + kExample);
+  if (!m.has_youngs_modulus())
+    fail("materials.projectile.youngs_modulus", std::string("required") + kExample);
+  if (!m.has_poisson_ratio())
+    fail("materials.projectile.poisson_ratio", std::string("required") + kExample);
   if (!m.has_density()) fail("materials.projectile.density", std::string("required") + kExample);
   read_material(m, out);
 }
@@ -379,17 +380,6 @@ SceneConfig scene_from_json(const std::string& json) {
   SceneConfig config = scene_from_spec(parse_spec(json));
   config.spec_json = json;
   validate_scene(config);
-  apply_model_reduction(config);
-  // The reduced scene must be admissible too (auto-sizing changes counts and the container, a
-  // catalogue choice the time step). Its moduli are already scaled: check them at scale 1.
-  SceneConfig reduced = config;
-  reduced.model.stiffness_scale = 1.0;
-  reduced.model.error_bound = 0.0;
-  validate_scene(reduced);
-  // The impact's own limits (time step and overlap at V_p), else it fails after its bed is made.
-  validate_impact(reduced, config.model.stiffness_scale);
-  // Against the container the run will have (auto-sizing may have widened it).
-  check_impact_point(reduced);
   return config;
 }
 

@@ -1,5 +1,6 @@
 // The one adapter between the public protobuf spec (crater.v1.SceneSpec, JSON mapping) and the
-// solver's plain SceneConfig. Everything else in the engine sees only SceneConfig.
+// solver's plain SceneConfig. Everything else in the engine sees only SceneConfig; what the
+// engine runs of it (model reductions, time step, settings) is resolve()'s (run_plan.hpp).
 #pragma once
 
 #include <string>
@@ -11,8 +12,9 @@ namespace crater {
 
 // Parses a SceneSpec in protobuf's JSON mapping (unknown fields are refused), fills a
 // SceneConfig (absent fields keep its defaults; fractions become integer counts summing to
-// total_count), stores the JSON text verbatim in spec_json and validates the result.
-// Throws SpecError naming the field ("" when the JSON itself is malformed).
+// total_count), stores the JSON text verbatim in spec_json and validates the result once: the
+// scene the user asked for, before any model reduction. Throws SpecError naming the field (""
+// when the JSON itself is malformed). A scene is admitted when resolve() accepts it too.
 SceneConfig scene_from_json(const std::string& json);
 
 // scene_from_json on a file's contents; SpecError messages are prefixed with the path.
