@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "crater/spec/bed_cache.hpp"
 #include "crater/v1/summary.pb.h"
 #include "server/job_id.hpp"
 
@@ -18,7 +19,8 @@ std::optional<crater::v1::Bed> ReadBedSidecar(const fs::path& sidecar) {
   const std::string hash = sidecar.stem().string();
   // A bed hash has the shape of a job id: 16 lowercase hex digits.
   std::error_code error;
-  if (!IsValidJobId(hash) || !fs::is_regular_file(sidecar.parent_path() / (hash + ".h5"), error)) {
+  if (!IsValidJobId(hash) ||
+      !fs::is_regular_file(crater::cached_bed_file(sidecar.parent_path(), hash), error)) {
     return std::nullopt;
   }
   std::ifstream file(sidecar);

@@ -4,6 +4,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "crater/spec/bed_cache.hpp"
 #include "crater/spec/event_log.hpp"
 #include "server/fair_share.hpp"
 #include "server/job_outcome.hpp"
@@ -13,9 +14,13 @@ namespace craterd {
 using crater::v1::Job;
 using crater::v1::JobState;
 
-Scheduler::Scheduler(SchedulerOptions options, JobStore& store, Launcher& launcher, EventRelay& relay,
-                     JobLayout layout)
-    : options_(std::move(options)), store_(store), launcher_(launcher), relay_(relay), layout_(std::move(layout)) {}
+Scheduler::Scheduler(SchedulerOptions options, JobStore& store, Launcher& launcher,
+                     EventRelay& relay, JobLayout layout)
+    : options_(std::move(options)),
+      store_(store),
+      launcher_(launcher),
+      relay_(relay),
+      layout_(std::move(layout)) {}
 
 Scheduler::~Scheduler() { Stop(); }
 
@@ -143,7 +148,8 @@ bool Scheduler::BedBeingPrepared(const Job& job) const {
   // The solver saves the bed atomically (temporary file, then rename): once the file exists it
   // is complete, and the waiting job loads it.
   std::error_code error;
-  return shared && !std::filesystem::exists(options_.bed_cache / (job.bed_hash() + ".h5"), error);
+  return shared && !std::filesystem::exists(
+                       crater::cached_bed_file(options_.bed_cache, job.bed_hash()), error);
 }
 
 void Scheduler::StartJob(const Job& job) {
@@ -165,7 +171,8 @@ void Scheduler::StartJob(const Job& job) {
   }
 }
 
-Scheduler::Running Scheduler::RunningFor(const Job& job, std::unique_ptr<SolverProcess> process) const {
+Scheduler::Running Scheduler::RunningFor(const Job& job,
+                                         std::unique_ptr<SolverProcess> process) const {
   Running run;
   run.process = std::move(process);
   run.bed_hash = job.bed_hash();
@@ -176,9 +183,12 @@ Scheduler::Running Scheduler::RunningFor(const Job& job, std::unique_ptr<SolverP
 
 void Scheduler::Settle(const std::string& id, const Running& run, const ExitStatus& status) {
   const std::filesystem::path bed_json =
-      run.bed_only && !run.bed_hash.empty() ? options_.bed_cache / (run.bed_hash + ".json") : "";
-  const Outcome outcome = DecideOutcome(EndedRun{status, run.cancelled_by, layout_.events(id),
-                                                 layout_.summary(id), bed_json, layout_.solver_stderr(id)});
+      run.bed_only && !run.bed_hash.empty()
+          ? crater::cached_bed_info_file(options_.bed_cache, run.bed_hash)
+          : "";
+  const Outcome outcome =
+      DecideOutcome(EndedRun{status, run.cancelled_by, layout_.events(id), layout_.summary(id),
+                             bed_json, layout_.solver_stderr(id)});
   for (const auto& event : outcome.to_append) crater::append_event(layout_.events(id), event);
   const auto last = crater::last_event(layout_.events(id));
   store_.MarkFinished(id, outcome.state, outcome.reason, last ? last->seq() : 0);
@@ -186,7 +196,8 @@ void Scheduler::Settle(const std::string& id, const Running& run, const ExitStat
 }
 
 void Scheduler::End(const std::string& id, JobState state, const std::string& reason) {
-  const std::uint64_t seq = crater::append_event(layout_.events(id), crater::state_event(state, reason));
+  const std::uint64_t seq =
+      crater::append_event(layout_.events(id), crater::state_event(state, reason));
   store_.MarkFinished(id, state, reason, seq);
   relay_.Notify(id);
 }

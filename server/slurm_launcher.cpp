@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "crater/spec/bed_cache.hpp"
 #include "server/slurm_commands.hpp"
 
 namespace craterd {
@@ -273,7 +274,7 @@ std::unique_ptr<SolverProcess> SlurmLauncher::Launch(const LaunchRequest& r) {
   std::error_code ignored;
   fs::remove(r.job_dir / kExitCodeFile, ignored);
   const bool prepares_bed =
-      r.bed_hash.empty() || !fs::exists(r.bed_cache / (r.bed_hash + ".h5"), ignored);
+      r.bed_hash.empty() || !fs::exists(crater::cached_bed_file(r.bed_cache, r.bed_hash), ignored);
   const int minutes = TimeLimitMinutes(
       options_.time_limit, MaxParticleSteps(ReadText(r.spec), prepares_bed, r.bed_only));
   const CommandResult result =

@@ -22,6 +22,7 @@
 #include <thread>
 
 #include "crater/run_plan.hpp"
+#include "crater/spec/bed_cache.hpp"
 #include "crater/spec/event_log.hpp"
 #include "crater/spec/spec_adapter.hpp"
 #include "crater/v1/scene.pb.h"
@@ -74,7 +75,8 @@ inline std::string FailingSpec(const fs::path& data_dir) {
   const std::string spec = TinySpec([](auto& s) { s.set_name("unreadable bed"); });
   fs::create_directories(data_dir / "beds");
   const crater::SceneConfig scene = crater::resolve(crater::scene_from_json(spec)).scene;
-  std::ofstream(data_dir / "beds" / (crater::bed_spec_hash(scene) + ".h5")) << "not HDF5";
+  std::ofstream(crater::cached_bed_file(data_dir / "beds", crater::bed_spec_hash(scene)))
+      << "not HDF5";
   return spec;
 }
 

@@ -66,7 +66,7 @@ TEST_F(ServiceBedTest, PreparedBedIsListedAndReused) {
   ASSERT_TRUE(Submit(kAlice, impact_spec, &impact).ok());
   EXPECT_EQ(impact.kind(), crater::v1::IMPACT);
   EXPECT_EQ(impact.bed_hash(), bed_job.bed_hash());
-  const fs::path bed_file = data_dir_ / "beds" / (bed_job.bed_hash() + ".h5");
+  const fs::path bed_file = crater::cached_bed_file(data_dir_ / "beds", bed_job.bed_hash());
   bool impact_started_early = false;
   while (!fs::exists(bed_file)) {
     Job b, i;

@@ -262,7 +262,7 @@ TEST_F(ServiceFaultTest, SameBedSpecIsPreparedOnce) {
   ASSERT_TRUE(Submit(kAlice, TinySpec([](auto& s) { s.mutable_projectile()->set_drop_height(0.05); }), &low).ok());
   ASSERT_FALSE(high.bed_hash().empty());
   EXPECT_EQ(high.bed_hash(), low.bed_hash());
-  const fs::path bed = data_dir_ / "beds" / (high.bed_hash() + ".h5");
+  const fs::path bed = crater::cached_bed_file(data_dir_ / "beds", high.bed_hash());
 
   // While the bed file is missing, the second job stays QUEUED.
   bool low_waited = false;

@@ -35,6 +35,7 @@
 #include "crater/run_plan.hpp"
 #include "crater/scene_validation.hpp"
 #include "crater/simulation.hpp"
+#include "crater/spec/bed_cache.hpp"
 #include "crater/spec/crater_map_json.hpp"
 #include "crater/spec/event_log.hpp"
 #include "crater/spec/spec_adapter.hpp"
@@ -171,8 +172,9 @@ void write_bed_info(const fs::path& bed_path, const crater::PreparedBed& whole,
 crater::PreparedBed obtain_bed(const Arguments& args, const crater::SceneConfig& scene,
                                const crater::Communicator& comm) {
   if (args.bed) return load_bed_part(*args.bed, scene, comm);
-  const fs::path cached = args.bed_cache ? *args.bed_cache / (crater::bed_spec_hash(scene) + ".h5")
-                                         : args.out / "bed.h5";
+  const fs::path cached =
+      args.bed_cache ? crater::cached_bed_file(*args.bed_cache, crater::bed_spec_hash(scene))
+                     : args.out / "bed.h5";
   if (args.bed_cache && fs::exists(cached)) {
     if (comm.is_root()) std::printf("reusing the prepared bed %s\n", cached.string().c_str());
     return load_bed_part(cached, scene, comm);
@@ -246,12 +248,13 @@ int run(const Arguments& args, const crater::Communicator& comm) {
     fs::create_directories(args.out);
   }
   if (args.bed_only && args.bed_cache) {
-    const fs::path cached = *args.bed_cache / (crater::bed_spec_hash(scene) + ".h5");
+    const std::string hash = crater::bed_spec_hash(scene);
+    const fs::path cached = crater::cached_bed_file(*args.bed_cache, hash);
     if (fs::exists(cached)) {
       if (comm.is_root()) {
         std::printf("the bed is already prepared in %s\n", args.bed_cache->string().c_str());
         // A bed cached before beds were described gets its description now.
-        if (!fs::exists(fs::path(cached).replace_extension(".json"))) {
+        if (!fs::exists(crater::cached_bed_info_file(*args.bed_cache, hash))) {
           write_bed_info(cached, crater::io::load_prepared_bed(cached), scene);
         }
       }
