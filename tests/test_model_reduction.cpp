@@ -93,7 +93,9 @@ TEST(AutoSize, ResizesContainerAndScalesCountsToTheAdvice) {
   EXPECT_NEAR(sized.container.diameter, plan.model.recommended_container_diameter, 1e-12);
   EXPECT_NEAR(estimated_bed_depth(sized), plan.model.recommended_bed_depth,
               1e-3 * plan.model.recommended_bed_depth);
-  EXPECT_TRUE(plan.warnings.empty()) << "a sized container needs no warning";
+  // The time step's warnings come first; the reductions' would name the container or the depth.
+  EXPECT_FALSE(mentions(plan.warnings, "container.diameter")) << "a sized container is wide enough";
+  EXPECT_FALSE(mentions(plan.warnings, "deep")) << "and deep enough";
   EXPECT_LT(sized.size_distribution[0].count, 90000);
   EXPECT_EQ(scene_from_json(scene_json(0.12, 90000, R"({"auto_size": {"enabled": true}})"))
                 .size_distribution[0]

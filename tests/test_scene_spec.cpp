@@ -90,8 +90,12 @@ TEST(SceneSpec, EveryDeployedSceneParsesAndValidates) {
 TEST(SceneSpec, TinySceneValues) {
   const SceneConfig c =
       load_scene_file((fs::path(CRATER_SOURCE_DIR) / "deploy/scenes/tiny.json").string());
-  EXPECT_DOUBLE_EQ(c.grain_material.youngs_modulus, 1e7);
-  EXPECT_DOUBLE_EQ(c.projectile.material.youngs_modulus, 2e10);
+  // What the spec asks for; the run scales both moduli by model.stiffness_scale 0.1.
+  EXPECT_DOUBLE_EQ(c.grain_material.youngs_modulus, 1e8);
+  EXPECT_DOUBLE_EQ(c.projectile.material.youngs_modulus, 2e11);
+  const SceneConfig run = resolve(c).scene;
+  EXPECT_DOUBLE_EQ(run.grain_material.youngs_modulus, 1e7);
+  EXPECT_DOUBLE_EQ(run.projectile.material.youngs_modulus, 2e10);
   EXPECT_DOUBLE_EQ(c.wall_material.youngs_modulus, 2e11);
   EXPECT_DOUBLE_EQ(c.grain_grain.friction, 0.52);
   EXPECT_DOUBLE_EQ(c.grain_projectile.rolling_friction, 0.05);
