@@ -2,10 +2,10 @@
 // starts with the offending field ("spec_json.projectile.diameter: ...", "job_id: ...").
 #pragma once
 
+#include <grpcpp/support/status.h>
+
 #include <cstdint>
 #include <string>
-
-#include <grpcpp/support/status.h>
 
 #include "server/craterd_config.pb.h"
 
@@ -28,8 +28,8 @@ struct AdmittedSpec {
   std::string bed_hash;
 };
 
-// The solver's own parser and admission rules (crater::scene_from_json), plus the service's
-// limits: the size of the text and the user's grains per job.
+// The solver's own parser and admission rules (crater::scene_from_json, crater::resolve), plus the
+// service's limits: the size of the text and the user's grains per job.
 grpc::Status AdmitSpec(const std::string& spec_json, const crater::server::User& user,
                        std::int32_t max_spec_bytes, AdmittedSpec* admitted);
 

@@ -1,7 +1,7 @@
 // A study admitted as a whole before any member is queued: every member's spec passes the
-// solver's own admission (crater::scene_from_json), a refused field is traced back to the axis
-// (or replica) that set it, and the study's cost (grain-steps of every member, each distinct bed
-// prepared once) is held against the caller's limits.
+// solver's own admission (crater::scene_from_json, crater::resolve), a refused field is traced back
+// to the axis (or replica) that set it, and the study's cost (grain-steps of every member, each
+// distinct bed prepared once) is held against the caller's limits.
 #pragma once
 
 #include <cstdint>

@@ -10,6 +10,7 @@
 
 #include "crater/io/bed_file.hpp"
 #include "crater/random_insertion.hpp"
+#include "crater/run_plan.hpp"
 #include "crater/spec/spec_adapter.hpp"
 
 int main(int argc, char** argv) {
@@ -26,7 +27,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const crater::SceneConfig scene = crater::load_scene_file(spec);
+    // The scene as run (model reductions applied), as crater-solve inserts it.
+    const crater::SceneConfig scene = crater::resolve(crater::load_scene_file(spec)).scene;
     crater::PreparedBed bed;
     bed.grains = crater::insert_random_grains(scene);
     bed.container = scene.container;
