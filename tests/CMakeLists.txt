@@ -36,10 +36,11 @@ crater_test(test_model_reduction crater_spec crater_model)
 crater_test(test_scaling_laws crater_scaling_laws)
 # The job event log.
 crater_test(test_event_log crater_spec)
-# HDF5 results and prepared-bed files.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_h5md_io.cpp)
-  crater_test(test_h5md_io crater_io)
-endif()
+# HDF5 results (H5MD file, XDMF sidecar, partial results) and prepared-bed files, sharing
+# h5md_test_support.hpp.
+foreach(name test_h5md_result test_xdmf_sidecar test_h5md_partial_results test_bed_file)
+  crater_test(${name} crater_io)
+endforeach()
 # Engine tests (contact physics, neighbour lists, integration, bed, impact).
 file(GLOB CRATER_ENGINE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_engine_*.cpp)
 foreach(source ${CRATER_ENGINE_TESTS})
