@@ -3,6 +3,7 @@
 
 #include <random>
 
+#include "crater/diagnostics/energy.hpp"
 #include "crater/time_step.hpp"
 #include "engine_test_support.hpp"
 
@@ -38,13 +39,14 @@ class DenseGasEnergy : public ::testing::TestWithParam<PairSearch> {};
 TEST_P(DenseGasEnergy, DriftsLessThanOneIn10000AtTheDefaultStep) {
   Simulation sim = dense_gas(GetParam(), 0.1, 1 << 30);  // the test measures energy itself
   sim.step();
-  const EnergyBreakdown start = sim.energy();
+  const EnergyBreakdown start = mechanical_energy(sim);
   double worst = 0.0;
   std::int64_t collisions = 0;
   for (int block = 0; block < 40; ++block) {
     sim.run(500);
     collisions += sim.last_contacts().contacts;
-    worst = std::max(worst, std::abs(sim.energy().total() - start.total()) / start.total());
+    worst =
+        std::max(worst, std::abs(mechanical_energy(sim).total() - start.total()) / start.total());
   }
   EXPECT_GT(collisions, 40);               // grains did collide
   EXPECT_GT(start.kinetic, 0.1 * start.total());  // and kinetic energy is a real part of it

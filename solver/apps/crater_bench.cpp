@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "crater/bed_preparation.hpp"
+#include "crater/diagnostics/run_accounting.hpp"
 #include "crater/impact_run.hpp"
 #include "crater/io/bed_file.hpp"
 #include "crater/parallel/bed_distribution.hpp"
@@ -102,7 +103,7 @@ double time_phase(const crater::SceneConfig& scene, const crater::PreparedBed& b
   sim.run(steps);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   *rebuilds = sim.list_rebuilds();
-  *engine_bytes = std::max(*engine_bytes, sim.memory_bytes());
+  *engine_bytes = std::max(*engine_bytes, engine_memory_bytes(sim));
   *owned = sim.grains().owned();
   *times = sim.step_times();
   return comm.max(seconds);

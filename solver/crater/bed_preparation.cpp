@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 
+#include "crater/diagnostics/energy.hpp"
 #include "crater/diagnostics/height_map.hpp"
 #include "crater/diagnostics/solid_fraction.hpp"
 #include "crater/random_insertion.hpp"
@@ -25,7 +26,7 @@ double seconds_since(Clock::time_point t0) {
 // millisecond of simulated time, not before min_time) or max_time passes. Returns whether it did.
 bool run_until_calm(Simulation& sim, const std::string& phase, double min_time, double max_time,
                     double ratio, const ProgressCallback& progress, Clock::time_point t0) {
-  const GrainStatistics s = sim.grain_statistics();
+  const GrainStatistics s = grain_statistics(sim);
   const double threshold =
       ratio * s.m_mean * (-sim.settings().gravity.y()) * s.d_mean * static_cast<double>(s.count);
   const auto check_every = std::max<std::int64_t>(1, std::llround(1e-3 / sim.time_step()));
@@ -34,7 +35,7 @@ bool run_until_calm(Simulation& sim, const std::string& phase, double min_time, 
     sim.run(check_every);
     throw_if_stop_requested(sim.comm(), phase.c_str());
     const double elapsed = sim.time() - start;
-    const double ke = sim.grain_kinetic_energy();
+    const double ke = grain_kinetic_energy(sim);
     if (progress && sim.step_count() % (50 * check_every) == 0) {
       std::ostringstream m;
       m << "kinetic energy " << ke << " J (calm below " << threshold << " J)";
@@ -133,7 +134,7 @@ PreparedBed settle_trim_relax(const SceneConfig& scene, const ProgressCallback& 
   throw_if_stop_requested(comm, "relax");
 
   // 3. Trim above the lowest flat height, then relax again.
-  const GrainStatistics s = sim.grain_statistics();
+  const GrainStatistics s = grain_statistics(sim);
   if (scene.bed.trim) {
     rep.trim_height = lowest_flat_height(sim, radius, 2.0 * s.d_mean, s.d_max);
     std::vector<bool> keep(sim.grains().owned());
@@ -156,7 +157,7 @@ PreparedBed settle_trim_relax(const SceneConfig& scene, const ProgressCallback& 
     top = std::max(top, sim.grains().position[i].y() + sim.grains().radius[i]);
   }
   const BedLevels levels =
-      measure_bed_levels(sim.grains(), 0.0, radius, comm.max(top), sim.grain_statistics(), comm);
+      measure_bed_levels(sim.grains(), 0.0, radius, comm.max(top), grain_statistics(sim), comm);
   sim.shift_vertically(-levels.surface);
   if (scene.bed.target_packing_fraction > 0.0 &&
       std::abs(levels.packing_fraction - scene.bed.target_packing_fraction) > 0.01) {
@@ -228,7 +229,7 @@ PreparedBed stiffened(const SceneConfig& scene, const PreparedBed& soft, double 
   }
   const BedLevels levels =
       measure_bed_levels(sim.grains(), sim.walls().bottom, 0.5 * scene.container.diameter,
-                         comm.max(top), sim.grain_statistics(), comm);
+                         comm.max(top), grain_statistics(sim), comm);
   sim.shift_vertically(-levels.surface);
   PreparedBed bed = bed_from(sim, soft, scene);
   bed.packing_fraction = levels.packing_fraction;

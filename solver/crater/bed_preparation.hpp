@@ -4,6 +4,7 @@
 // The returned bed has its free surface (half-bulk solid fraction) at y = 0.
 #pragma once
 
+#include "crater/diagnostics/run_accounting.hpp"
 #include "crater/prepared_bed.hpp"
 #include "crater/progress.hpp"
 #include "crater/scene_config.hpp"

@@ -12,6 +12,7 @@
 #include "crater/diagnostics/granular_temperature.hpp"
 #include "crater/diagnostics/height_map.hpp"
 #include "crater/diagnostics/projectile_probe.hpp"
+#include "crater/diagnostics/run_accounting.hpp"
 #include "crater/observers/observer_list.hpp"
 #include "crater/observers/progress_reporter.hpp"
 #include "crater/observers/run_guards.hpp"
@@ -224,7 +225,7 @@ void record_statistics(RunResult& result, const Simulation& sim, std::int64_t gr
   st.stop_reason = stop_reason_text(reason);
   st.max_overlap_ratio = sim.largest_overlap_ratio();
   st.cpu_seconds = sim.comm().sum(process_cpu_seconds() - cpu0);
-  result.model.awake_fraction = sim.awake_fraction();
+  result.model.awake_fraction = awake_fraction(sim);
   st.ranks = sim.comm().size();
   record_balance(st, sim);
   if (st.max_overlap_ratio > kSoftGrainOverlap) {
@@ -258,7 +259,7 @@ RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed_in,
   sim.resume(bed.contacts);
   sim.set_projectile(starting_projectile(scene, bed, v_p, comm));
   RunResult result = result_header(scene, dt, bed, relax_first, sim.projectile().mass);
-  const GrainStatistics sizes = sim.grain_statistics();
+  const GrainStatistics sizes = grain_statistics(sim);
   const double map_radius = record_initial_state(result, sim, scene, bed, sizes);
 
   ProjectileProbe probe(scene.outputs.kinematics_interval, sim.settings().gravity);

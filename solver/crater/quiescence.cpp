@@ -74,11 +74,11 @@ void QuiescenceTracker::transfer_frozen_pairs(Particles& g, NeighborList& list,
   }
 }
 
-SleeperWake QuiescenceTracker::pair_loop_view(const Particles& g) {
+std::optional<SleeperWake> QuiescenceTracker::pair_loop_view(const Particles& g) {
   fast_.resize(g.size());
   for (std::size_t i = 0; i < g.size(); ++i) fast_[i] = fast(g, i);
   changed_.assign(g.owned(), 0);
-  return {fast_, changed_};
+  return SleeperWake{fast_, changed_};
 }
 
 // One pass over the sleepers: those marked by the pair loop or the projectile's list, or with a
@@ -142,6 +142,18 @@ std::size_t QuiescenceTracker::sleep_quiet(Particles& g, NeighborList& list,
   // Its contacts with sleepers (old or new) are frozen from the next step on.
   transfer_frozen_pairs(g, list, p, +1.0);
   return awake;
+}
+
+void QuiescenceTracker::kicked(StepState& s) {
+  grain_steps_ += static_cast<std::int64_t>(s.grains.owned());
+  awake_grain_steps_ += static_cast<std::int64_t>(
+      sleep_quiet(s.grains, s.neighbors, s.near_projectile, s.model.grain_grain));
+}
+
+double QuiescenceTracker::awake_fraction(const Communicator& comm) const {
+  double sums[2] = {static_cast<double>(awake_grain_steps_), static_cast<double>(grain_steps_)};
+  comm.sum(sums, 2);
+  return sums[1] > 0.0 ? sums[0] / sums[1] : 1.0;
 }
 
 }  // namespace crater

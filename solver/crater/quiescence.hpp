@@ -16,6 +16,9 @@
 // A woken grain takes its frozen force back at once, so its first kick uses its full force.
 // What is neglected is a force imbalance below force_fraction × m g and partner motion below
 // the wake speed; deploy/bench/model_error.py measures what that costs in δ, D_c, t_c, a_y.
+//
+// It is a plug-in of the step (step_hooks.hpp): Simulation installs it when
+// SimulationSettings::quiescence is enabled and otherwise knows nothing of it.
 #pragma once
 
 #include <cstdint>
@@ -24,7 +27,9 @@
 #include "crater/contact/contact_parameters.hpp"
 #include "crater/forces/contact_forces.hpp"
 #include "crater/neighbor/neighbor_list.hpp"
+#include "crater/parallel/communicator.hpp"
 #include "crater/particles.hpp"
+#include "crater/step_hooks.hpp"
 
 namespace crater {
 
@@ -35,18 +40,29 @@ struct QuiescenceSettings {
   double force_fraction = 0.1;    // sleep below, wake above this × m g of net force
 };
 
-class QuiescenceTracker {
+class QuiescenceTracker final : public StepHooks {
  public:
   QuiescenceTracker(const QuiescenceSettings& settings, double gravity);
+
+  // The step's points (step_hooks.hpp): index after a list build, the pair loop's view, wake
+  // after the forces, sleep after the kick; a reset wakes every grain (no frozen shares).
+  void lists_rebuilt(StepState& s) override { index(s.neighbors, s.grains.owned()); }
+  // Before the pair loop (ghosts updated): flags the fast grains, ghosts included, and clears
+  // the wake marks that the loop sets for sleepers with a fast list partner.
+  std::optional<SleeperWake> pair_loop_view(const Particles& g) override;
+  void forces_done(StepState& s) override {
+    wake_disturbed(s.grains, s.neighbors, s.near_projectile, s.model.grain_grain);
+  }
+  void kicked(StepState& s) override;
+  void state_reset(Particles& g) override { g.wake_all(); }
+
+  // Share of the owned grains' steps that were integrated (not held asleep); collective.
+  double awake_fraction(const Communicator& comm) const;
 
   // Indexes the list after each rebuild, so that a grain's pairs are found from either side
   // (the list stores each pair once): each step then evaluates contacts only of fast or changing
   // grains, besides a few O(n) flag passes.
   void index(const NeighborList& list, std::size_t owned);
-
-  // Before the pair loop (ghosts updated): flags the fast grains, ghosts included, and clears
-  // the wake marks that the loop sets for sleepers with a fast list partner.
-  SleeperWake pair_loop_view(const Particles& g);
 
   // After the forces, before the kick: wakes disturbed sleepers (restoring their full force)
   // and holds the others at rest (no force, so the integrator leaves them in place).
@@ -70,8 +86,8 @@ class QuiescenceTracker {
 
   QuiescenceSettings settings_;
   double speed_sq_;
-  double force_per_mass_;              // force_fraction × g
-  std::vector<std::uint8_t> fast_;     // per grain, ghosts included, for the pair loop
+  double force_per_mass_;           // force_fraction × g
+  std::vector<std::uint8_t> fast_;  // per grain, ghosts included, for the pair loop
   // Sleepers to wake (marked by the pair loop, then by wake_disturbed), or grains that fell
   // asleep in sleep_quiet; pair_loop_view clears it before each step's pair loop.
   std::vector<std::uint8_t> changed_;
@@ -81,6 +97,8 @@ class QuiescenceTracker {
   std::vector<std::size_t> incoming_offset_;
   std::vector<std::size_t> incoming_slot_;
   std::vector<std::uint32_t> incoming_row_;
+  std::int64_t grain_steps_ = 0;        // Σ owned grains over this rank's steps
+  std::int64_t awake_grain_steps_ = 0;  // of which awake
 };
 
 }  // namespace crater

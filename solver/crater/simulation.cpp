@@ -4,8 +4,10 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <sstream>
 
+#include "crater/diagnostics/energy.hpp"
 #include "crater/velocity_verlet.hpp"
 
 namespace crater {
@@ -19,8 +21,11 @@ Simulation::Simulation(Particles grains, ContainerWalls walls, ContactModel mode
       walls_(walls),
       model_(model),
       settings_(settings),
-      neighbors_(settings.skin, settings.search),
-      quiescence_(settings.quiescence, -settings.gravity.y()) {}
+      neighbors_(settings.skin, settings.search) {
+  if (settings.quiescence.enabled) {
+    add_hooks(std::make_unique<QuiescenceTracker>(settings.quiescence, -settings.gravity.y()));
+  }
+}
 
 namespace {
 
@@ -65,19 +70,13 @@ void Simulation::step() {
     }
   }
   compute_forces(dt);
-  const bool quiescent = settings_.quiescence.enabled;
   {
     PhaseTimer t(times_.integrate);
-    if (quiescent)
-      quiescence_.wake_disturbed(grains_, neighbors_, projectile_neighbors_, model_.grain_grain);
+    StepState state = hook_state();
+    for (auto& h : hooks_) h->forces_done(state);
     kick(grains_, dt);
     kick(projectile_, settings_.gravity, dt);
-    const std::size_t owned = grains_.owned();
-    grain_steps_ += static_cast<std::int64_t>(owned);
-    awake_grain_steps_ += static_cast<std::int64_t>(
-        quiescent ? quiescence_.sleep_quiet(grains_, neighbors_, projectile_neighbors_,
-                                            model_.grain_grain)
-                  : owned);
+    for (auto& h : hooks_) h->kicked(state);
   }
   time_ += dt;
   ++step_count_;
@@ -100,7 +99,7 @@ void Simulation::prepare() {
   rebuild_lists();
   if (!forces_current_) compute_forces(0.0);
   forces_current_ = true;
-  energy_reference_ = energy().total();
+  energy_reference_ = mechanical_energy(*this).total();
   ready_ = true;
 }
 
@@ -140,7 +139,8 @@ void Simulation::rebuild_lists() {
   }
   projectile_neighbors_.rebuild(grains_, projectile_, projectile_skin(), 0.0);
   wall_neighbors_.rebuild(grains_, walls_, settings_.skin);
-  if (settings_.quiescence.enabled) quiescence_.index(neighbors_, grains_.owned());
+  StepState state = hook_state();
+  for (auto& h : hooks_) h->lists_rebuilt(state);
 }
 
 // Cell order keeps neighbours close in memory.
@@ -169,13 +169,12 @@ void Simulation::compute_forces(double history_dt) {
       grains_.torque[i].setZero();
     }
     stats_ = ContactStatistics{};
-    if (settings_.quiescence.enabled) {
-      SleeperWake sleepers = quiescence_.pair_loop_view(grains_);
-      add_grain_grain_forces(grains_, neighbors_, model_.grain_grain, history_dt, stats_,
-                             &sleepers);
-    } else {
-      add_grain_grain_forces(grains_, neighbors_, model_.grain_grain, history_dt, stats_);
+    std::optional<SleeperWake> sleepers;
+    for (auto& h : hooks_) {
+      if (auto view = h->pair_loop_view(grains_)) sleepers.emplace(*view);
     }
+    add_grain_grain_forces(grains_, neighbors_, model_.grain_grain, history_dt, stats_,
+                           sleepers ? &*sleepers : nullptr);
     add_wall_forces(grains_, walls_, wall_neighbors_, model_.grain_wall, history_dt, stats_);
     add_projectile_forces(grains_, projectile_, projectile_neighbors_, model_.grain_projectile,
                           history_dt, stats_);
@@ -218,7 +217,7 @@ void Simulation::check_health() {
     throw NumericalInstability(msg.str());
   }
   // Contacts only dissipate and the walls do no work: mechanical energy cannot grow.
-  const double e = energy().total();
+  const double e = mechanical_energy(*this).total();
   if (e > energy_reference_ * (1.0 + settings_.energy_growth_tolerance)) {
     std::ostringstream msg;
     msg << "numerical blow-up at step " << step_count_ << " (t = " << time_
@@ -243,7 +242,7 @@ void Simulation::keep_grains(const std::vector<bool>& keep) {
   handed_over_ = neighbors_.active_contacts(grains_);
   grains_.drop_ghosts();
   grains_.keep_if(keep);
-  grains_.wake_all();  // forces are recomputed from scratch: no frozen shares
+  reset_hooks();
   neighbors_ = NeighborList(settings_.skin, settings_.search);
   ready_ = false;
   forces_current_ = false;
@@ -251,7 +250,7 @@ void Simulation::keep_grains(const std::vector<bool>& keep) {
 
 void Simulation::shift_vertically(double dy) {
   for (auto& x : grains_.position) x.y() += dy;
-  grains_.wake_all();  // forces are recomputed from scratch: no frozen shares
+  reset_hooks();
   walls_.bottom += dy;
   if (walls_.lid) *walls_.lid += dy;
   if (projectile_.active) projectile_.position.y() += dy;
@@ -260,8 +259,12 @@ void Simulation::shift_vertically(double dy) {
   // Positions moved rigidly: a rebuild is forced by prepare(), histories are kept by id.
 }
 
+void Simulation::reset_hooks() {
+  for (auto& h : hooks_) h->state_reset(grains_);
+}
+
 void Simulation::clear_contact_histories() {
-  grains_.wake_all();  // the frozen shares belonged to the released springs
+  reset_hooks();  // e.g. quiescence's frozen shares belonged to the released springs
   for (auto& h : neighbors_.history) h.reset();
   std::fill(neighbors_.touching.begin(), neighbors_.touching.end(), 0);
   for (std::size_t i = 0; i < grains_.size(); ++i) {
@@ -269,112 +272,6 @@ void Simulation::clear_contact_histories() {
     grains_.side_history[i].reset();
     grains_.projectile_history[i].reset();
   }
-}
-
-namespace {
-template <class T>
-std::size_t bytes_of(const std::vector<T>& v) {
-  return v.capacity() * sizeof(T);
-}
-}  // namespace
-
-std::size_t Simulation::memory_bytes() const {
-  return grains_.memory_bytes() + bytes_of(neighbors_.offset) + bytes_of(neighbors_.partner) +
-         bytes_of(neighbors_.history) + bytes_of(neighbors_.touching) +
-         neighbors_.reference_bytes() + bytes_of(projectile_neighbors_.grains) +
-         bytes_of(wall_neighbors_.grains);
-}
-
-double Simulation::local_kinetic_energy() const {
-  double e = 0.0;
-  for (std::size_t i = 0; i < grains_.owned(); ++i) {
-    e += 0.5 * grains_.mass[i] * grains_.velocity[i].squaredNorm() +
-         0.5 * grains_.angular_velocity[i].squaredNorm() / grains_.inverse_inertia[i];
-  }
-  return e;
-}
-
-double Simulation::awake_fraction() const {
-  double sums[2] = {static_cast<double>(awake_grain_steps_), static_cast<double>(grain_steps_)};
-  comm_.sum(sums, 2);
-  return sums[1] > 0.0 ? sums[0] / sums[1] : 1.0;
-}
-
-double Simulation::grain_kinetic_energy() const { return comm_.sum(local_kinetic_energy()); }
-
-GrainStatistics Simulation::grain_statistics() const {
-  double sums[3] = {0.0, 0.0, 0.0};             // count, Σd, Σm
-  double extremes[2] = {-INFINITY, -INFINITY};  // −d_min, d_max
-  for (std::size_t i = 0; i < grains_.owned(); ++i) {
-    const double d = 2.0 * grains_.radius[i];
-    sums[0] += 1.0;
-    sums[1] += d;
-    sums[2] += grains_.mass[i];
-    extremes[0] = std::max(extremes[0], -d);
-    extremes[1] = std::max(extremes[1], d);
-  }
-  comm_.sum(sums, 3);
-  comm_.max(extremes, 2);
-  GrainStatistics st;
-  st.count = std::llround(sums[0]);
-  st.d_mean = sums[1] / sums[0];
-  st.m_mean = sums[2] / sums[0];
-  st.d_min = -extremes[0];
-  st.d_max = extremes[1];
-  return st;
-}
-
-// Hertz energy of the normal springs this rank evaluates: owned pairs fully, pairs with a
-// ghost by half (the ghost's owner holds the other half), walls and projectile.
-double Simulation::local_elastic_energy() const {
-  double elastic = 0.0;
-  const auto& nl = neighbors_;
-  const std::size_t n = grains_.owned();
-  for (std::size_t i = 0; i < n && nl.offset.size() == n + 1; ++i) {
-    for (std::size_t k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
-      const std::uint32_t j = nl.partner[k];
-      const double reach = grains_.radius[i] + grains_.radius[j];
-      const double overlap = reach - (grains_.position[i] - grains_.position[j]).norm();
-      if (overlap <= 0.0) continue;
-      const double share = j < n ? 1.0 : 0.5;
-      elastic +=
-          share * hertz_elastic_energy(overlap, grains_.radius[i] * grains_.radius[j] / reach,
-                                       model_.grain_grain);
-    }
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3& x = grains_.position[i];
-    const double r = grains_.radius[i], m = grains_.mass[i];
-    for (const auto& wall : {walls_.bottom_contact(x, r, m), walls_.side_contact(x, r, m),
-                             walls_.lid_contact(x, r, m)}) {
-      if (wall) elastic += hertz_elastic_energy(wall->overlap, r, model_.grain_wall);
-    }
-    if (!projectile_.active) continue;
-    const double reach = r + projectile_.radius;
-    const double overlap = reach - (x - projectile_.position).norm();
-    if (overlap > 0.0) {
-      elastic +=
-          hertz_elastic_energy(overlap, r * projectile_.radius / reach, model_.grain_projectile);
-    }
-  }
-  return elastic;
-}
-
-EnergyBreakdown Simulation::energy() const {
-  const double g = -settings_.gravity.y();
-  double parts[3] = {local_kinetic_energy(), 0.0,
-                     local_elastic_energy()};  // kinetic, potential, elastic
-  for (std::size_t i = 0; i < grains_.owned(); ++i) {
-    parts[1] += grains_.mass[i] * g * (grains_.position[i].y() - walls_.bottom);
-  }
-  comm_.sum(parts, 3);
-  EnergyBreakdown e{parts[0], parts[1], parts[2]};
-  if (projectile_.active) {  // the same on every rank: counted once
-    e.kinetic += 0.5 * projectile_.mass * projectile_.velocity.squaredNorm() +
-                 0.5 * projectile_.inertia * projectile_.angular_velocity.squaredNorm();
-    e.potential += projectile_.mass * g * (projectile_.position.y() - walls_.bottom);
-  }
-  return e;
 }
 
 }  // namespace crater

@@ -1,8 +1,10 @@
 // The state of one DEM system (grains, walls, optional projectile) and its time step.
-// Diagnostics observe it between steps; they never run inside the force loop.
+// Diagnostics observe it between steps (diagnostics/, observers/); they never run inside the
+// force loop. Plug-ins (step_hooks.hpp) take part in each step at fixed points.
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -16,6 +18,7 @@
 #include "crater/particles.hpp"
 #include "crater/projectile.hpp"
 #include "crater/quiescence.hpp"
+#include "crater/step_hooks.hpp"
 
 namespace crater {
 
@@ -30,12 +33,12 @@ struct SimulationSettings {
   Vec3 gravity = Vec3(0.0, -9.81, 0.0);
   double skin = 1e-4;
   PairSearch search = PairSearch::kCellList;
-  int sort_every_rebuilds = 20;      // spatial re-sort of the grains (0: never)
-  bool rebuild_every_step = false;   // for tests: lists rebuilt each step (same physics)
-  double max_overlap_fraction = 0.4; // blow-up when an overlap exceeds this × smaller radius
-  int health_check_interval = 200;   // steps between NaN and energy checks
+  int sort_every_rebuilds = 20;           // spatial re-sort of the grains (0: never)
+  bool rebuild_every_step = false;        // for tests: lists rebuilt each step (same physics)
+  double max_overlap_fraction = 0.4;      // blow-up when an overlap exceeds this × smaller radius
+  int health_check_interval = 200;        // steps between NaN and energy checks
   double energy_growth_tolerance = 0.05;  // relative growth of mechanical energy that is a blow-up
-  QuiescenceSettings quiescence;     // far-field sleeping (off by default)
+  QuiescenceSettings quiescence;          // far-field sleeping (off by default; a step plug-in)
 };
 
 // Wall seconds this rank spent in each phase of its steps (for load balance and scaling models;
@@ -49,34 +52,26 @@ struct StepTimes {
   double total() const { return integrate + lists + ghosts + forces + reductions; }
 };
 
-struct EnergyBreakdown {
-  double kinetic = 0.0;    // translational + rotational, grains and projectile
-  double potential = 0.0;  // gravity, from the container bottom
-  double elastic = 0.0;    // normal Hertz springs
-  double total() const { return kinetic + potential + elastic; }
-};
-
-// Sizes of the grains of all ranks.
-struct GrainStatistics {
-  std::int64_t count = 0;
-  double d_min = 0.0, d_max = 0.0, d_mean = 0.0, m_mean = 0.0;
-};
-
 // One rank's part of the system: the grains it owns (plus ghosts of its neighbours'), the
 // walls, and the same projectile as every other rank. With the default serial communicator
-// and decomposition it is the whole system.
+// and decomposition it is the whole system. Energy, grain sizes, memory and the awake share
+// are measured from outside (diagnostics/energy.hpp, diagnostics/run_accounting.hpp).
 class Simulation {
  public:
-  Simulation(Particles grains, ContainerWalls walls, ContactModel model, SimulationSettings settings,
-             const Communicator& comm = serial_communicator(), DomainDecomposition domain = {});
+  // Installs the plug-ins the settings ask for (quiescence).
+  Simulation(Particles grains, ContainerWalls walls, ContactModel model,
+             SimulationSettings settings, const Communicator& comm = serial_communicator(),
+             DomainDecomposition domain = {});
 
-  // One time step; the phases in order:
+  // One time step; the phases in order, with the plug-ins' hooks (step_hooks.hpp) in brackets:
   //   1. half kick + drift      (v(t+dt/2), x(t+dt))
   //   2. neighbour lists        (rebuilt when a grain may have moved half a skin, with
   //                              migration between ranks; else ghosts refreshed)
+  //                             [lists_rebuilt, after a rebuild]
   //   3. forces                 (contacts with grains, walls, projectile; gravity;
   //                              the projectile's force summed over ranks)
-  //   4. half kick              (v(t+dt))
+  //                             [pair_loop_view, before the pair loop; forces_done]
+  //   4. half kick              (v(t+dt))  [kicked]
   //   5. numerical health       (overlaps every step; NaN and energy every few steps)
   void step();
   void run(std::int64_t steps);
@@ -95,8 +90,20 @@ class Simulation {
   const StepTimes& step_times() const { return times_; }
   // Largest δ_n / (smaller radius) seen on any rank since the simulation started.
   double largest_overlap_ratio() const { return largest_overlap_ratio_; }
-  // Share of the owned grains' steps that were integrated (1 without quiescence); collective.
-  double awake_fraction() const;
+  const NeighborList& neighbors() const { return neighbors_; }
+  const ProjectileNeighbors& projectile_neighbors() const { return projectile_neighbors_; }
+  const WallNeighbors& wall_neighbors() const { return wall_neighbors_; }
+
+  // Adds a plug-in; its hooks run after those added before it. Install the same on every rank.
+  void add_hooks(std::unique_ptr<StepHooks> hooks) { hooks_.push_back(std::move(hooks)); }
+  // The installed plug-in of type H, or null.
+  template <class H>
+  const H* hooks_of() const {
+    for (const auto& h : hooks_) {
+      if (const auto* found = dynamic_cast<const H*>(h.get())) return found;
+    }
+    return nullptr;
+  }
 
   double time() const { return time_; }
   std::int64_t step_count() const { return step_count_; }
@@ -109,14 +116,10 @@ class Simulation {
   void keep_grains(const std::vector<bool>& keep);
   // Moves everything by a rigid vertical offset (to put the bed surface at y = 0).
   void shift_vertically(double dy);
-  // Kinetic energy of all ranks' grains, and their sizes.
-  double grain_kinetic_energy() const;
-  GrainStatistics grain_statistics() const;
-  // Bytes held by this rank's grain arrays and lists (the engine's own footprint).
-  std::size_t memory_bytes() const;
-  EnergyBreakdown energy() const;  // of the whole system
   // This rank's touching pairs (owned–owned and owned–ghost), keyed by global ids.
-  std::vector<PairContactRecord> active_contacts() const { return neighbors_.active_contacts(grains_); }
+  std::vector<PairContactRecord> active_contacts() const {
+    return neighbors_.active_contacts(grains_);
+  }
   // Continues a saved state exactly: its histories (records of this rank's grains, by ids) are
   // restored at the next list build and its stored forces (those of its last step) start the
   // next half kick, as if the run had never stopped.
@@ -133,9 +136,9 @@ class Simulation {
   void check_overlaps();
   void sort_owned_grains();
   double ghost_cutoff() const;
-  double local_elastic_energy() const;
-  double local_kinetic_energy() const;  // this rank's owned grains
   void check_health();
+  StepState hook_state() { return {grains_, neighbors_, projectile_neighbors_, model_}; }
+  void reset_hooks();  // forces are to be recomputed from scratch
 
   const Communicator& comm_;
   DomainExchange exchange_;
@@ -145,8 +148,8 @@ class Simulation {
   SimulationSettings settings_;
   NeighborList neighbors_;
   ProjectileNeighbors projectile_neighbors_;
-  QuiescenceTracker quiescence_;
   WallNeighbors wall_neighbors_;
+  std::vector<std::unique_ptr<StepHooks>> hooks_;
   ProjectileState projectile_;
   ContactStatistics stats_;
   double time_ = 0.0;
@@ -157,8 +160,6 @@ class Simulation {
   bool forces_current_ = false;  // grain forces belong to the current state
   double energy_reference_ = 0.0;
   double largest_overlap_ratio_ = 0.0;
-  std::int64_t grain_steps_ = 0;        // Σ owned grains over this rank's steps
-  std::int64_t awake_grain_steps_ = 0;  // of which awake
   StepTimes times_;
   std::vector<PairContactRecord> handed_over_;  // histories waiting for the next list build
 };

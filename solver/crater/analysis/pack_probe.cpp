@@ -6,6 +6,7 @@
 
 #include "crater/analysis/hertz_estimates.hpp"
 #include "crater/bed_preparation.hpp"
+#include "crater/diagnostics/energy.hpp"
 #include "crater/forces/contact_model.hpp"
 #include "crater/simulation.hpp"
 #include "crater/time_step.hpp"
@@ -68,13 +69,13 @@ PackMeasurement elastic_pack_energy(const SceneConfig& scene, double speed, doub
   const std::int64_t sample = std::max<std::int64_t>(1, steps / 200);
   double contact_steps = 0.0;
   try {
-    const double start = sim.energy().total();  // no contacts yet: all kinetic
+    const double start = mechanical_energy(sim).total();  // no contacts yet: all kinetic
     double e = start;
     for (std::int64_t k = 0; k < steps; ++k) {
       sim.step();
       contact_steps += static_cast<double>(sim.last_contacts().contacts);
       if ((k + 1) % sample != 0 && k + 1 != steps) continue;
-      e = sim.energy().total();
+      e = mechanical_energy(sim).total();
       out.energy_drift = std::max(out.energy_drift, std::abs(e - start) / start);
     }
     out.energy_change = (e - start) / start;

@@ -1,5 +1,7 @@
 #include "crater/observers/stop_criterion.hpp"
 
+#include "crater/diagnostics/energy.hpp"
+
 namespace crater {
 
 std::string stop_reason_text(StopReason reason) {
@@ -26,7 +28,7 @@ void StopCriterion::operator()(const Simulation& sim) {
   }
   if (below_since_ < 0.0) below_since_ = t;
   if (t - below_since_ < rule_.rest_duration) return;
-  if (sim.grain_kinetic_energy() > rule_.bed_energy_limit) return;
+  if (grain_kinetic_energy(sim) > rule_.bed_energy_limit) return;
   reason_ = StopReason::kAtRest;
 }
 
