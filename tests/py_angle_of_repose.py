@@ -9,7 +9,7 @@ import sys
 
 import numpy as np
 
-from crater_test_support import check, run_test
+from crater_test_support import CraterTestCase, run_tests
 
 BOTTOM = -0.07  # m, the floor (a prepared bed's surface is at y = 0, its floor below)
 D = 0.003  # m, lattice spacing, the grains' mean diameter
@@ -41,25 +41,26 @@ def synthetic_pile(angle_deg, radius, rng):
     return np.array(xs), np.array(rs)
 
 
-def main(args):
-    sys.path.insert(0, str(pathlib.Path(args.source_dir) / "deploy" / "bench"))
-    import repose_slope
+class AngleOfReposeTest(CraterTestCase):
+    def test_angle_of_repose(self):
+        sys.path.insert(0, str(pathlib.Path(self.source_dir) / "deploy" / "bench"))
+        import repose_slope
 
-    rng = np.random.default_rng(17)
-    for angle in (22.0, 31.0, 36.0):
-        position, radius = synthetic_pile(angle, 0.06, rng)
-        m = repose_slope.measure(position, radius, BOTTOM)
-        mu = math.tan(math.radians(angle))
-        tol = repose_slope.tolerance(mu, m["cell"], m["window"])
-        print(f"angle {angle}: mu {m['mu']:.4f} (true {mu:.4f}, tolerance {tol:.4f}), "
-              f"foot {m['r_foot'] * 1e3:.1f} mm, {m['points']} surface points")
-        check(abs(m["mu"] - mu) <= tol, f"recovers tan({angle} deg) = {mu:.4f}: {m['mu']:.4f}")
-        for wrong in (angle - 6.0, angle + 6.0):
-            mu_wrong = math.tan(math.radians(wrong))
-            check(abs(m["mu"] - mu_wrong) > repose_slope.tolerance(mu_wrong, m["cell"], m["window"]),
-                  f"a {angle} deg cone is not read as {wrong} deg")
-        check(0.035 < m["r_foot"] < 0.06, f"the foot lies inside the cone: {m['r_foot']:.4f} m")
+        rng = np.random.default_rng(17)
+        for angle in (22.0, 31.0, 36.0):
+            position, radius = synthetic_pile(angle, 0.06, rng)
+            m = repose_slope.measure(position, radius, BOTTOM)
+            mu = math.tan(math.radians(angle))
+            tol = repose_slope.tolerance(mu, m["cell"], m["window"])
+            print(f"angle {angle}: mu {m['mu']:.4f} (true {mu:.4f}, tolerance {tol:.4f}), "
+                  f"foot {m['r_foot'] * 1e3:.1f} mm, {m['points']} surface points")
+            self.expect(abs(m["mu"] - mu) <= tol, f"recovers tan({angle} deg) = {mu:.4f}: {m['mu']:.4f}")
+            for wrong in (angle - 6.0, angle + 6.0):
+                mu_wrong = math.tan(math.radians(wrong))
+                self.expect(abs(m["mu"] - mu_wrong) > repose_slope.tolerance(mu_wrong, m["cell"], m["window"]),
+                            f"a {angle} deg cone is not read as {wrong} deg")
+            self.expect(0.035 < m["r_foot"] < 0.06, f"the foot lies inside the cone: {m['r_foot']:.4f} m")
 
 
 if __name__ == "__main__":
-    run_test(main)
+    run_tests()

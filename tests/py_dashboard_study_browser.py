@@ -15,7 +15,7 @@ import sys
 import tempfile
 import time
 
-from crater_test_support import TOKENS, check, run_test, start_daemon, stop_daemon
+from crater_test_support import CraterTestCase, TOKENS, run_tests, start_daemon, stop_daemon
 from py_dashboard_browser import log_in, request, start_browser, wait_for
 
 AXES = [{"path": "projectile.drop_height", "values": [0.02, 0.05]}]
@@ -36,117 +36,112 @@ def check_list(driver, base, study, shots):
     driver.save_screenshot(str(shots / "study-list.png"))
 
 
-def watch_running_study(driver, base, study, shots):
-    driver.get(f"{base}/studies/{study.id}")
-    wait_for(driver, "Number(document.body.dataset.chartPoints || 0) > 0", "the chart's first point")
-    running = js(driver, "document.body.dataset.final") is None
-    check(running, "the chart held a point while members still ran")
-    driver.save_screenshot(str(shots / "study-running.png"))
-    wait_for(driver, "document.body.dataset.final === 'shown'", "the study's final table")
-    time.sleep(0.5)  # not an assertion: lets the last chart frame paint before the screenshot
-    driver.save_screenshot(str(shots / "study-finished.png"))
-
-
 def cell_data(driver, cell_id):
     return js(driver, f"Object.assign({{}}, document.getElementById('{cell_id}').dataset)")
 
 
-def check_table(driver, table):
-    for point in table.points:
-        shown_n = js(driver, f"document.querySelector('#points tr[data-point=\"{point.point}\"] td[data-n]').dataset.n")
-        check(int(shown_n) == point.n == 2, f"point {point.point}: n = {point.n} on the page and in the API")
-        for name in SHOWN:
-            s = point.observables[name]
-            data = cell_data(driver, f"point-{point.point}-{name}")
-            check(float(data["mean"]) == s.mean and float(data["se"]) == s.se and float(data["sd"]) == s.sd,
-                  f"point {point.point} {name}: mean {data['mean']} ± se {data['se']} equal GetStudyTable's")
-        height = json.loads(point.parameters["projectile.drop_height"])
-        row = js(driver, f"document.querySelector('#points tr[data-point=\"{point.point}\"]').cells[1].textContent")
-        check(json.loads(row) == height, f"point {point.point}: drop height {height} on the page")
+class DashboardStudyBrowserTest(CraterTestCase):
+    def watch_running_study(self, driver, base, study, shots):
+        driver.get(f"{base}/studies/{study.id}")
+        wait_for(driver, "Number(document.body.dataset.chartPoints || 0) > 0", "the chart's first point")
+        running = js(driver, "document.body.dataset.final") is None
+        self.expect(running, "the chart held a point while members still ran")
+        driver.save_screenshot(str(shots / "study-running.png"))
+        wait_for(driver, "document.body.dataset.final === 'shown'", "the study's final table")
+        time.sleep(0.5)  # not an assertion: lets the last chart frame paint before the screenshot
+        driver.save_screenshot(str(shots / "study-finished.png"))
 
+    def check_table(self, driver, table):
+        for point in table.points:
+            shown_n = js(driver, f"document.querySelector('#points tr[data-point=\"{point.point}\"] td[data-n]').dataset.n")
+            self.expect(int(shown_n) == point.n == 2, f"point {point.point}: n = {point.n} on the page and in the API")
+            for name in SHOWN:
+                s = point.observables[name]
+                data = cell_data(driver, f"point-{point.point}-{name}")
+                self.expect(float(data["mean"]) == s.mean and float(data["se"]) == s.se and float(data["sd"]) == s.sd,
+                            f"point {point.point} {name}: mean {data['mean']} ± se {data['se']} equal GetStudyTable's")
+            height = json.loads(point.parameters["projectile.drop_height"])
+            row = js(driver, f"document.querySelector('#points tr[data-point=\"{point.point}\"]').cells[1].textContent")
+            self.expect(json.loads(row) == height, f"point {point.point}: drop height {height} on the page")
 
-def check_chart(driver, table):
-    datasets = js(driver, "Chart.getChart(document.getElementById('chart-means')).data.datasets"
-                          ".map((d) => d.data.map((p) => [p.x, p.y, p.se]))")
-    points = [p for d in datasets for p in d]
-    check(len(points) == len(table.points) == 2, f"the chart holds {len(points)} points, one per point")
-    for point in table.points:
-        s = point.observables["penetration_depth_m"]
-        x = json.loads(point.parameters["projectile.drop_height"])
-        match = [p for p in points if p[0] == x]
-        check(len(match) == 1 and math.isclose(match[0][1], 1000 * s.mean, rel_tol=1e-12)
-              and math.isclose(match[0][2], 1000 * s.se, rel_tol=1e-12) and s.se > 0,
-              f"h = {x}: the chart's mean {match[0][1] if match else None} mm ± {match[0][2] if match else None}"
-              " is GetStudyTable's delta")
+    def check_chart(self, driver, table):
+        datasets = js(driver, "Chart.getChart(document.getElementById('chart-means')).data.datasets"
+                              ".map((d) => d.data.map((p) => [p.x, p.y, p.se]))")
+        points = [p for d in datasets for p in d]
+        self.expect(len(points) == len(table.points) == 2, f"the chart holds {len(points)} points, one per point")
+        for point in table.points:
+            s = point.observables["penetration_depth_m"]
+            x = json.loads(point.parameters["projectile.drop_height"])
+            match = [p for p in points if p[0] == x]
+            self.expect(len(match) == 1 and math.isclose(match[0][1], 1000 * s.mean, rel_tol=1e-12)
+                        and math.isclose(match[0][2], 1000 * s.se, rel_tol=1e-12) and s.se > 0,
+                        f"h = {x}: the chart's mean {match[0][1] if match else None} mm ± {match[0][2] if match else None}"
+                        " is GetStudyTable's delta")
 
+    def check_members(self, driver, study):
+        states = js(driver, "[...document.querySelectorAll('#members tbody tr')].map((r) => r.cells[r.cells.length - 1].textContent)")
+        from crater.v1 import events_pb2  # on sys.path once crater_client is imported
+        api = [events_pb2.JobState.Name(m.state) for m in study.refresh().info.members]
+        self.expect(states == api == ["SUCCEEDED"] * 4, f"the page's member states {states} are the API's")
 
-def check_members(driver, study):
-    states = js(driver, "[...document.querySelectorAll('#members tbody tr')].map((r) => r.cells[r.cells.length - 1].textContent)")
-    from crater.v1 import events_pb2  # on sys.path once crater_client is imported
-    api = [events_pb2.JobState.Name(m.state) for m in study.refresh().info.members]
-    check(states == api == ["SUCCEEDED"] * 4, f"the page's member states {states} are the API's")
+    def check_other_user(self, driver, base, study, shots):
+        log_in(driver, base, "bob")
+        driver.get(f"{base}/studies/{study.id}")
+        self.expect("belongs to another user" in driver.page_source, "bob's browser gets no page for alice's study")
+        driver.get(base + "/studies")
+        wait_for(driver, "document.getElementById('user').textContent !== ''", "bob's study list")
+        self.expect(js(driver, f"document.querySelector('tr[data-study-id=\"{study.id}\"]')") is None,
+                    "bob's study list leaves alice's study out")
 
+    def check_cancel_button(self, driver, base, alice, spec, shots):
+        from selenium.webdriver.common.by import By
+        study = alice.submit_study(spec, axes=AXES, name="to be cancelled")
+        log_in(driver, base, "alice")
+        driver.get(f"{base}/studies/{study.id}")
+        wait_for(driver, "!document.getElementById('cancel').hidden", "the owner's cancel button")
+        driver.find_element(By.ID, "cancel").click()
+        wait_for(driver, "document.body.dataset.state === 'CANCELLED'", "the page to show CANCELLED", timeout=120)
+        driver.save_screenshot(str(shots / "study-cancelled.png"))
+        self.expect(study.wait(timeout=120).state == "CANCELLED", "the cancel button cancelled the study (gRPC says CANCELLED)")
 
-def check_other_user(driver, base, study, shots):
-    log_in(driver, base, "bob")
-    driver.get(f"{base}/studies/{study.id}")
-    check("belongs to another user" in driver.page_source, "bob's browser gets no page for alice's study")
-    driver.get(base + "/studies")
-    wait_for(driver, "document.getElementById('user').textContent !== ''", "bob's study list")
-    check(js(driver, f"document.querySelector('tr[data-study-id=\"{study.id}\"]')") is None,
-          "bob's study list leaves alice's study out")
+    def test_dashboard_study_browser(self):
+        sys.path.insert(0, str(pathlib.Path(self.source_dir) / "client" / "python"))
+        from crater_client import Client
 
-
-def check_cancel_button(driver, base, alice, spec, shots):
-    from selenium.webdriver.common.by import By
-    study = alice.submit_study(spec, axes=AXES, name="to be cancelled")
-    log_in(driver, base, "alice")
-    driver.get(f"{base}/studies/{study.id}")
-    wait_for(driver, "!document.getElementById('cancel').hidden", "the owner's cancel button")
-    driver.find_element(By.ID, "cancel").click()
-    wait_for(driver, "document.body.dataset.state === 'CANCELLED'", "the page to show CANCELLED", timeout=120)
-    driver.save_screenshot(str(shots / "study-cancelled.png"))
-    check(study.wait(timeout=120).state == "CANCELLED", "the cancel button cancelled the study (gRPC says CANCELLED)")
-
-
-def main(args):
-    sys.path.insert(0, str(pathlib.Path(args.source_dir) / "client" / "python"))
-    from crater_client import Client
-
-    spec = json.loads((pathlib.Path(args.source_dir) / "deploy" / "scenes" / "tiny.json").read_text())
-    spec["stop"]["max_time"] = 0.02  # short impacts keep the test quick
-    shots = pathlib.Path(args.binary_dir) / "tests" / "dashboard-study-screenshots"
-    shutil.rmtree(shots, ignore_errors=True)
-    shots.mkdir(parents=True)
-    with tempfile.TemporaryDirectory() as tmp:
-        work = pathlib.Path(tmp)
-        daemon, port = start_daemon(args.binary_dir, work, ['dashboard { listen_address: "127.0.0.1:0" }'])
-        driver = None
-        try:
-            web_port = int(daemon.stdout.readline().rsplit(" ", 1)[1])
-            base = f"http://127.0.0.1:{web_port}"
-            check(request(web_port, "GET", "/studies")[0] == 303, "the study list sends a visitor without a session to /login")
-            alice = Client(f"127.0.0.1:{port}", TOKENS["alice"])
-            study = alice.submit_study(spec, axes=AXES, replicas=REPLICAS, name="drop height on tiny")
-            driver = start_browser(work / "chromium-profile")
-            driver.set_window_size(1400, 1250)  # the study page is shorter than a job's
-            log_in(driver, base, "alice")
-            check_list(driver, base, study, shots)
-            watch_running_study(driver, base, study, shots)
-            check(study.wait(timeout=600).state == "SUCCEEDED", "the study succeeded")
-            table = study.raw_table()
-            check(table.complete, "GetStudyTable: complete")
-            check_table(driver, table)
-            check_chart(driver, table)
-            check_members(driver, study)
-            check_other_user(driver, base, study, shots)
-            check_cancel_button(driver, base, alice, spec, shots)
-        finally:
-            if driver:
-                driver.quit()
-            stop_daemon(daemon)
-    print("screenshots in", shots)
+        spec = json.loads((pathlib.Path(self.source_dir) / "deploy" / "scenes" / "tiny.json").read_text())
+        spec["stop"]["max_time"] = 0.02  # short impacts keep the test quick
+        shots = pathlib.Path(self.binary_dir) / "tests" / "dashboard-study-screenshots"
+        shutil.rmtree(shots, ignore_errors=True)
+        shots.mkdir(parents=True)
+        with tempfile.TemporaryDirectory() as tmp:
+            work = pathlib.Path(tmp)
+            daemon, port = start_daemon(self.binary_dir, work, ['dashboard { listen_address: "127.0.0.1:0" }'])
+            driver = None
+            try:
+                web_port = int(daemon.stdout.readline().rsplit(" ", 1)[1])
+                base = f"http://127.0.0.1:{web_port}"
+                self.expect(request(web_port, "GET", "/studies")[0] == 303, "the study list sends a visitor without a session to /login")
+                alice = Client(f"127.0.0.1:{port}", TOKENS["alice"])
+                study = alice.submit_study(spec, axes=AXES, replicas=REPLICAS, name="drop height on tiny")
+                driver = start_browser(work / "chromium-profile")
+                driver.set_window_size(1400, 1250)  # the study page is shorter than a job's
+                log_in(driver, base, "alice")
+                check_list(driver, base, study, shots)
+                self.watch_running_study(driver, base, study, shots)
+                self.expect(study.wait(timeout=600).state == "SUCCEEDED", "the study succeeded")
+                table = study.raw_table()
+                self.expect(table.complete, "GetStudyTable: complete")
+                self.check_table(driver, table)
+                self.check_chart(driver, table)
+                self.check_members(driver, study)
+                self.check_other_user(driver, base, study, shots)
+                self.check_cancel_button(driver, base, alice, spec, shots)
+            finally:
+                if driver:
+                    driver.quit()
+                stop_daemon(daemon)
+        print("screenshots in", shots)
 
 
 if __name__ == "__main__":
-    run_test(main)
+    run_tests()

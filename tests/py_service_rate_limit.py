@@ -8,45 +8,46 @@ import pathlib
 import sys
 import tempfile
 
-from crater_test_support import TOKENS, check, run_test, start_daemon, stop_daemon
+from crater_test_support import CraterTestCase, TOKENS, run_tests, start_daemon, stop_daemon
 
 
-def main(args):
-    sys.path.insert(0, str(pathlib.Path(args.source_dir) / "client" / "python"))
-    from crater_client import Client, CraterError
-    spec = json.loads((pathlib.Path(args.source_dir) / "deploy" / "scenes" / "tiny.json").read_text())
-    spec["stop"] = {**spec.get("stop", {}), "max_time": 0.01}
-    with tempfile.TemporaryDirectory() as tmp:
-        daemon, port = start_daemon(args.binary_dir, pathlib.Path(tmp), ["default_max_submissions_per_minute: 3"])
-        try:
-            alice = Client(f"127.0.0.1:{port}", TOKENS["alice"], timeout=10)
-            codes = []
-            for _ in range(31):
-                try:
-                    alice.submit("{ not json")
-                except CraterError as e:
-                    codes.append((e.code, e.details))
-            check([c for c, _ in codes[:30]] == ["INVALID_ARGUMENT"] * 30, "30 refused submissions are each judged")
-            check(codes[30][0] == "RESOURCE_EXHAUSTED" and "30 refused submissions" in codes[30][1],
-                  f"the 31st is refused for the refusals: {codes[30][1]}")
-            bob = Client(f"127.0.0.1:{port}", TOKENS["bob"], timeout=10)
-            jobs = [bob.submit(json.dumps(spec)) for _ in range(3)]
-            check(len(jobs) == 3, "another user's three valid submissions are accepted")
+class ServiceRateLimitTest(CraterTestCase):
+    def test_service_rate_limit(self):
+        sys.path.insert(0, str(pathlib.Path(self.source_dir) / "client" / "python"))
+        from crater_client import Client, CraterError
+        spec = json.loads((pathlib.Path(self.source_dir) / "deploy" / "scenes" / "tiny.json").read_text())
+        spec["stop"] = {**spec.get("stop", {}), "max_time": 0.01}
+        with tempfile.TemporaryDirectory() as tmp:
+            daemon, port = start_daemon(self.binary_dir, pathlib.Path(tmp), ["default_max_submissions_per_minute: 3"])
             try:
-                bob.submit(json.dumps(spec))
-                check(False, "a fourth accepted submission within the minute is refused")
-            except CraterError as e:
-                check(e.code == "RESOURCE_EXHAUSTED" and "at most 3 per minute" in e.details,
-                      f"the fourth is refused naming the limit: {e.details}")
-            for job in jobs:
+                alice = Client(f"127.0.0.1:{port}", TOKENS["alice"], timeout=10)
+                codes = []
+                for _ in range(31):
+                    try:
+                        alice.submit("{ not json")
+                    except CraterError as e:
+                        codes.append((e.code, e.details))
+                self.expect([c for c, _ in codes[:30]] == ["INVALID_ARGUMENT"] * 30, "30 refused submissions are each judged")
+                self.expect(codes[30][0] == "RESOURCE_EXHAUSTED" and "30 refused submissions" in codes[30][1],
+                            f"the 31st is refused for the refusals: {codes[30][1]}")
+                bob = Client(f"127.0.0.1:{port}", TOKENS["bob"], timeout=10)
+                jobs = [bob.submit(json.dumps(spec)) for _ in range(3)]
+                self.expect(len(jobs) == 3, "another user's three valid submissions are accepted")
                 try:
-                    job.cancel()
-                except CraterError:
-                    pass  # already ended
-            check(alice.jobs() == [], "the daemon still serves alice's other calls")
-        finally:
-            stop_daemon(daemon)
+                    bob.submit(json.dumps(spec))
+                    self.expect(False, "a fourth accepted submission within the minute is refused")
+                except CraterError as e:
+                    self.expect(e.code == "RESOURCE_EXHAUSTED" and "at most 3 per minute" in e.details,
+                                f"the fourth is refused naming the limit: {e.details}")
+                for job in jobs:
+                    try:
+                        job.cancel()
+                    except CraterError:
+                        pass  # already ended
+                self.expect(alice.jobs() == [], "the daemon still serves alice's other calls")
+            finally:
+                stop_daemon(daemon)
 
 
 if __name__ == "__main__":
-    run_test(main)
+    run_tests()

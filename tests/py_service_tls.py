@@ -4,7 +4,7 @@ import pathlib
 import subprocess
 import sys
 
-from crater_test_support import TOKENS, check, run_test, start_daemon, stop_daemon
+from crater_test_support import CraterTestCase, TOKENS, run_tests, start_daemon, stop_daemon
 
 
 def self_signed_certificate(work):
@@ -16,26 +16,27 @@ def self_signed_certificate(work):
     return key, cert
 
 
-def main(args):
-    sys.path.insert(0, str(pathlib.Path(args.source_dir) / "client" / "python"))
-    from crater_client import Client, CraterError
-    import tempfile
-    with tempfile.TemporaryDirectory() as tmp:
-        work = pathlib.Path(tmp)
-        key, cert = self_signed_certificate(work)
-        daemon, port = start_daemon(args.binary_dir, work, [f'tls {{ cert_file: "{cert}" key_file: "{key}" }}'])
-        try:
-            secure = Client(f"localhost:{port}", TOKENS["alice"], timeout=10, root_certificates=cert.read_bytes())
-            check(secure.jobs() == [], "a client trusting the server's certificate lists jobs over TLS")
-            check(secure.beds() == [], "and lists beds")
+class ServiceTlsTest(CraterTestCase):
+    def test_service_tls(self):
+        sys.path.insert(0, str(pathlib.Path(self.source_dir) / "client" / "python"))
+        from crater_client import Client, CraterError
+        import tempfile
+        with tempfile.TemporaryDirectory() as tmp:
+            work = pathlib.Path(tmp)
+            key, cert = self_signed_certificate(work)
+            daemon, port = start_daemon(self.binary_dir, work, [f'tls {{ cert_file: "{cert}" key_file: "{key}" }}'])
             try:
-                Client(f"127.0.0.1:{port}", TOKENS["alice"], timeout=5).jobs()
-                check(False, "a plaintext client was served by a TLS server")
-            except CraterError as e:
-                check(e.code in ("UNAVAILABLE", "DEADLINE_EXCEEDED"), f"a plaintext client is refused: {e.code}")
-        finally:
-            stop_daemon(daemon)
+                secure = Client(f"localhost:{port}", TOKENS["alice"], timeout=10, root_certificates=cert.read_bytes())
+                self.expect(secure.jobs() == [], "a client trusting the server's certificate lists jobs over TLS")
+                self.expect(secure.beds() == [], "and lists beds")
+                try:
+                    Client(f"127.0.0.1:{port}", TOKENS["alice"], timeout=5).jobs()
+                    self.expect(False, "a plaintext client was served by a TLS server")
+                except CraterError as e:
+                    self.expect(e.code in ("UNAVAILABLE", "DEADLINE_EXCEEDED"), f"a plaintext client is refused: {e.code}")
+            finally:
+                stop_daemon(daemon)
 
 
 if __name__ == "__main__":
-    run_test(main)
+    run_tests()

@@ -14,120 +14,118 @@ import subprocess
 import sys
 import tempfile
 
-from crater_test_support import TOKENS, check, run_test, start_daemon, stop_daemon
+from crater_test_support import CraterTestCase, TOKENS, run_tests, start_daemon, stop_daemon
 
 AXES = [{"path": "projectile.drop_height", "values": [0.02, 0.05]}]
 REPLICAS = {"impact_points": [{"x": 0.0, "z": 0.0}, {"x": 0.004, "z": 0.0}]}
 
 
-def check_close(a, b, message):
-    check(abs(a - b) <= 1e-12 * max(abs(a), abs(b), 1e-300), f"{message}: {a!r} vs {b!r}")
+class StudyClientsTest(CraterTestCase):
+    def check_close(self, a, b, message):
+        self.expect(abs(a - b) <= 1e-12 * max(abs(a), abs(b), 1e-300), f"{message}: {a!r} vs {b!r}")
 
-
-def python_side(client, base, tmp):
-    """Submits the study; returns it once the CLI has watched it to the end (see main)."""
-    from crater_client import CraterError
-    try:
-        client.submit_study(base, axes=[{"path": "projectile.drop_height", "values": []}])
-        check(False, "an empty axis is refused")
-    except CraterError as e:
-        check(e.code == "INVALID_ARGUMENT" and e.details.startswith("study.axes[0]: is empty"), f"refused: {e.details}")
-    study = client.submit_study(base, axes=AXES, replicas=REPLICAS, name="h on tiny", request_id="clients-1")
-    again = client.submit_study(base, axes=AXES, replicas=REPLICAS, name="h on tiny", request_id="clients-1")
-    check(again.id == study.id, "a retry with the same request_id returns the same study")
-    check(study.info.members_total == 4 and len(study.info.bed_hashes) == 1, "4 members on one bed")
-    return study
-
-
-def check_tables(study, points_csv, tmp):
-    runs = study.table()
-    check(runs.shape[0] == 4 and set(runs["state"]) == {"SUCCEEDED"}, f"table(): 4 SUCCEEDED runs\n{runs}")
-    check(sorted(runs["projectile.drop_height"]) == [0.02, 0.02, 0.05, 0.05], "the axis column holds the values")
-    points = study.summary()
-    check(points.shape[0] == 2 and list(points["n"]) == [2, 2], "summary(): 2 points of n = 2")
-    by_height = runs.groupby("projectile.drop_height")["penetration_depth_m"]
-    mean, sd = by_height.mean(), by_height.std(ddof=1)
-    for _, p in points.iterrows():
-        h = p["projectile.drop_height"]
-        check_close(p["penetration_depth_m_mean"], mean[h], f"mean delta at h = {h} equals pandas'")
-        check_close(p["penetration_depth_m_se"], sd[h] / 2 ** 0.5, f"se of delta at h = {h} equals sd/sqrt(n)")
-    rows = list(csv.DictReader(io.StringIO(points_csv)))
-    check(len(rows) == 2, "the CLI's --points CSV has 2 rows")
-    for row in rows:
-        h = json.loads(row["projectile.drop_height"])
-        check_close(float(row["penetration_depth_m_mean"]), mean[h], f"CLI mean delta at h = {h}")
-    ax = study.plot(x="projectile.drop_height", y="penetration_depth_m")
-    png = pathlib.Path(tmp) / "delta.png"
-    ax.figure.savefig(png)
-    import matplotlib.image
-    pixels = matplotlib.image.imread(png)
-    check(pixels[..., :3].std() > 0.05 and len(ax.lines) >= 1, "plot() draws the means with error bars")
-
-
-def check_download(client, study, runs_csv, crater, tmp):
-    """DownloadStudy: one HDF5 file with the table and every member's projectile series."""
-    import h5py
-    import numpy as np
-    path = study.fetch(pathlib.Path(tmp) / "study.h5")
-    cli_path = pathlib.Path(tmp) / "cli-study.h5"
-    run = crater("fetch", study.id, "-o", str(cli_path))
-    check(run.returncode == 0 and cli_path.read_bytes() == path.read_bytes(), "CLI fetch gets the same file")
-    runs = list(csv.DictReader(io.StringIO(runs_csv)))
-    with h5py.File(path, "r") as f:
-        depth = f["runs/penetration_depth_m"][:]
-        check(np.array_equal(depth, [float(r["penetration_depth_m"]) for r in runs]), "/runs holds the table's runs")
-        means = f["points/penetration_depth_m/mean"][:]
-        check(np.array_equal(means, study.summary()["penetration_depth_m_mean"].to_numpy()), "/points holds the means")
-        check(sorted(f["members"].keys(), key=int) == ["0", "1", "2", "3"], "/members has every member")
-        job = client.job(runs[3]["job_id"])
-        result = job.fetch(pathlib.Path(tmp) / "member3.h5")
-        with h5py.File(result, "r") as r:
-            mine = f["members/3/projectile/position/value"][:]
-            check(np.array_equal(mine, r["observables/projectile/position/value"][:]) and mine.shape[0] > 10,
-                  f"member 3's position series ({mine.shape[0]} samples) equals its own result's")
-
-
-def main(args):
-    sys.path.insert(0, str(pathlib.Path(args.source_dir) / "client" / "python"))
-    from crater_client import Client
-    cli = str(pathlib.Path(args.binary_dir) / "client" / "crater")
-    base = json.loads((pathlib.Path(args.source_dir) / "deploy" / "scenes" / "tiny.json").read_text())
-    base["stop"]["max_time"] = 0.02
-    with tempfile.TemporaryDirectory() as tmp:
-        daemon, port = start_daemon(args.binary_dir, tmp)
-        env = dict(os.environ, CRATER_SERVER=f"127.0.0.1:{port}", CRATER_TOKEN=TOKENS["alice"])
-
-        def crater(*words):
-            return subprocess.run([cli, "study", *words], capture_output=True, text=True, env=env, timeout=900)
-
+    def python_side(self, client, base, tmp):
+        """Submits the study; returns it once the CLI has watched it to the end (see test_study_clients)."""
+        from crater_client import CraterError
         try:
-            bad = pathlib.Path(tmp) / "bad.json"
-            bad.write_text(json.dumps({"base": base, "axes": [{"path": "projectile.drop_heigth", "values": [0.1]}]}))
-            run = crater("submit", str(bad))
-            check(run.returncode == 3 and "study.axes[0].path" in run.stderr and "drop_heigth" in run.stderr,
-                  f"CLI: an unknown path is refused with exit 3: {run.stderr.strip()}")
-            with Client(f"127.0.0.1:{port}", token=TOKENS["alice"]) as client:
-                study = python_side(client, base, tmp)
-                run = crater("watch", study.id)
-                check(run.returncode == 0 and "study SUCCEEDED" in run.stdout, f"CLI watch to the end:\n{run.stdout[-1500:]}")
-                check(run.stdout.count("row: member") == 4, "the live view shows each run's row as it lands")
-                events = list(study.watch())
-                check([e.seq for e in events] == list(range(1, len(events) + 1)), "Python watch: seqs 1..N")
-                check(sum(e.kind == "row" for e in events) == 4, "Python watch: 4 rows")
-                listed = crater("list")
-                check(listed.returncode == 0 and study.id in listed.stdout and "SUCCEEDED" in listed.stdout,
-                      "CLI list shows the study")
-                got = crater("get", study.id)
-                check(got.stdout.count("  member ") == 4, "CLI get lists the 4 members")
-                runs_csv = crater("table", study.id, "--csv")
-                rows = list(csv.DictReader(io.StringIO(runs_csv.stdout)))
-                check(len(rows) == 4 and "penetration_depth_m" in rows[0], "CLI table --csv: 4 runs")
-                points = crater("table", study.id, "--csv", "--points")
-                check_tables(study, points.stdout, tmp)
-                check(len(client.studies()) == 1, "client.studies() lists it")
-                check_download(client, study, runs_csv.stdout, crater, tmp)
-        finally:
-            stop_daemon(daemon)
+            client.submit_study(base, axes=[{"path": "projectile.drop_height", "values": []}])
+            self.expect(False, "an empty axis is refused")
+        except CraterError as e:
+            self.expect(e.code == "INVALID_ARGUMENT" and e.details.startswith("study.axes[0]: is empty"), f"refused: {e.details}")
+        study = client.submit_study(base, axes=AXES, replicas=REPLICAS, name="h on tiny", request_id="clients-1")
+        again = client.submit_study(base, axes=AXES, replicas=REPLICAS, name="h on tiny", request_id="clients-1")
+        self.expect(again.id == study.id, "a retry with the same request_id returns the same study")
+        self.expect(study.info.members_total == 4 and len(study.info.bed_hashes) == 1, "4 members on one bed")
+        return study
+
+    def check_tables(self, study, points_csv, tmp):
+        runs = study.table()
+        self.expect(runs.shape[0] == 4 and set(runs["state"]) == {"SUCCEEDED"}, f"table(): 4 SUCCEEDED runs\n{runs}")
+        self.expect(sorted(runs["projectile.drop_height"]) == [0.02, 0.02, 0.05, 0.05], "the axis column holds the values")
+        points = study.summary()
+        self.expect(points.shape[0] == 2 and list(points["n"]) == [2, 2], "summary(): 2 points of n = 2")
+        by_height = runs.groupby("projectile.drop_height")["penetration_depth_m"]
+        mean, sd = by_height.mean(), by_height.std(ddof=1)
+        for _, p in points.iterrows():
+            h = p["projectile.drop_height"]
+            self.check_close(p["penetration_depth_m_mean"], mean[h], f"mean delta at h = {h} equals pandas'")
+            self.check_close(p["penetration_depth_m_se"], sd[h] / 2 ** 0.5, f"se of delta at h = {h} equals sd/sqrt(n)")
+        rows = list(csv.DictReader(io.StringIO(points_csv)))
+        self.expect(len(rows) == 2, "the CLI's --points CSV has 2 rows")
+        for row in rows:
+            h = json.loads(row["projectile.drop_height"])
+            self.check_close(float(row["penetration_depth_m_mean"]), mean[h], f"CLI mean delta at h = {h}")
+        ax = study.plot(x="projectile.drop_height", y="penetration_depth_m")
+        png = pathlib.Path(tmp) / "delta.png"
+        ax.figure.savefig(png)
+        import matplotlib.image
+        pixels = matplotlib.image.imread(png)
+        self.expect(pixels[..., :3].std() > 0.05 and len(ax.lines) >= 1, "plot() draws the means with error bars")
+
+    def check_download(self, client, study, runs_csv, crater, tmp):
+        """DownloadStudy: one HDF5 file with the table and every member's projectile series."""
+        import h5py
+        import numpy as np
+        path = study.fetch(pathlib.Path(tmp) / "study.h5")
+        cli_path = pathlib.Path(tmp) / "cli-study.h5"
+        run = crater("fetch", study.id, "-o", str(cli_path))
+        self.expect(run.returncode == 0 and cli_path.read_bytes() == path.read_bytes(), "CLI fetch gets the same file")
+        runs = list(csv.DictReader(io.StringIO(runs_csv)))
+        with h5py.File(path, "r") as f:
+            depth = f["runs/penetration_depth_m"][:]
+            self.expect(np.array_equal(depth, [float(r["penetration_depth_m"]) for r in runs]), "/runs holds the table's runs")
+            means = f["points/penetration_depth_m/mean"][:]
+            self.expect(np.array_equal(means, study.summary()["penetration_depth_m_mean"].to_numpy()), "/points holds the means")
+            self.expect(sorted(f["members"].keys(), key=int) == ["0", "1", "2", "3"], "/members has every member")
+            job = client.job(runs[3]["job_id"])
+            result = job.fetch(pathlib.Path(tmp) / "member3.h5")
+            with h5py.File(result, "r") as r:
+                mine = f["members/3/projectile/position/value"][:]
+                self.expect(np.array_equal(mine, r["observables/projectile/position/value"][:]) and mine.shape[0] > 10,
+                            f"member 3's position series ({mine.shape[0]} samples) equals its own result's")
+
+    def test_study_clients(self):
+        sys.path.insert(0, str(pathlib.Path(self.source_dir) / "client" / "python"))
+        from crater_client import Client
+        cli = str(pathlib.Path(self.binary_dir) / "client" / "crater")
+        base = json.loads((pathlib.Path(self.source_dir) / "deploy" / "scenes" / "tiny.json").read_text())
+        base["stop"]["max_time"] = 0.02
+        with tempfile.TemporaryDirectory() as tmp:
+            daemon, port = start_daemon(self.binary_dir, tmp)
+            env = dict(os.environ, CRATER_SERVER=f"127.0.0.1:{port}", CRATER_TOKEN=TOKENS["alice"])
+
+            def crater(*words):
+                return subprocess.run([cli, "study", *words], capture_output=True, text=True, env=env, timeout=900)
+
+            try:
+                bad = pathlib.Path(tmp) / "bad.json"
+                bad.write_text(json.dumps({"base": base, "axes": [{"path": "projectile.drop_heigth", "values": [0.1]}]}))
+                run = crater("submit", str(bad))
+                self.expect(run.returncode == 3 and "study.axes[0].path" in run.stderr and "drop_heigth" in run.stderr,
+                            f"CLI: an unknown path is refused with exit 3: {run.stderr.strip()}")
+                with Client(f"127.0.0.1:{port}", token=TOKENS["alice"]) as client:
+                    study = self.python_side(client, base, tmp)
+                    run = crater("watch", study.id)
+                    self.expect(run.returncode == 0 and "study SUCCEEDED" in run.stdout, f"CLI watch to the end:\n{run.stdout[-1500:]}")
+                    self.expect(run.stdout.count("row: member") == 4, "the live view shows each run's row as it lands")
+                    events = list(study.watch())
+                    self.expect([e.seq for e in events] == list(range(1, len(events) + 1)), "Python watch: seqs 1..N")
+                    self.expect(sum(e.kind == "row" for e in events) == 4, "Python watch: 4 rows")
+                    listed = crater("list")
+                    self.expect(listed.returncode == 0 and study.id in listed.stdout and "SUCCEEDED" in listed.stdout,
+                                "CLI list shows the study")
+                    got = crater("get", study.id)
+                    self.expect(got.stdout.count("  member ") == 4, "CLI get lists the 4 members")
+                    runs_csv = crater("table", study.id, "--csv")
+                    rows = list(csv.DictReader(io.StringIO(runs_csv.stdout)))
+                    self.expect(len(rows) == 4 and "penetration_depth_m" in rows[0], "CLI table --csv: 4 runs")
+                    points = crater("table", study.id, "--csv", "--points")
+                    self.check_tables(study, points.stdout, tmp)
+                    self.expect(len(client.studies()) == 1, "client.studies() lists it")
+                    self.check_download(client, study, runs_csv.stdout, crater, tmp)
+            finally:
+                stop_daemon(daemon)
 
 
-run_test(main)
+if __name__ == "__main__":
+    run_tests()
