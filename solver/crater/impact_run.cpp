@@ -14,6 +14,7 @@
 #include "crater/diagnostics/projectile_probe.hpp"
 #include "crater/diagnostics/run_accounting.hpp"
 #include "crater/observers/observer_list.hpp"
+#include "crater/observers/particle_frames.hpp"
 #include "crater/observers/progress_reporter.hpp"
 #include "crater/observers/run_guards.hpp"
 #include "crater/observers/stop_criterion.hpp"
@@ -190,7 +191,9 @@ void record_final_state(RunResult& result, const Simulation& sim, const SceneCon
   result.temperature.plane_z = x.z();
   result.height_maps.final =
       surface_height_map(sim.grains(), result.height_maps.grid, map_radius, comm);
-  result.snapshots.push_back(gather_snapshot(comm, sim.grains(), sim.step_count(), sim.time()));
+  if (result.snapshots.back().step != sim.step_count()) {  // not already a periodic frame
+    result.snapshots.push_back(gather_snapshot(comm, sim.grains(), sim.step_count(), sim.time()));
+  }
   result.kinematics = probe.samples();
   result.observables =
       projectile_observables(probe, v_p, scene.numerics.gravity, scene.outputs.acceleration_window);
@@ -275,6 +278,7 @@ RunResult run_impact(const SceneConfig& scene, const PreparedBed& bed_in,
     probe.observe(s.projectile(), s.time(), s.step_count());
   });
   after.add(Trigger::every_interval(report_every, report_every), std::ref(progress));
+  add_particle_frames(after, scene.outputs.frame_interval, result.snapshots);
   after.add(Trigger::every_step(), std::ref(stop));
   run_observed(sim, before, after, [&stop] { return stop.reached(); });
 

@@ -83,6 +83,7 @@ struct Outputs {
   double height_map_cell_size = 0.0;   // m; 0: 2 mean grain diameters
   double acceleration_window = 5e-5;   // s; boxcar window for a_y,peak
   double progress_interval = 5e-3;     // s of simulated time between progress lines
+  double frame_interval = 0.0;         // s between particle frames; 0: first and last only
 };
 
 struct StopCriteria {

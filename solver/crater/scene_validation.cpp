@@ -231,6 +231,13 @@ void validate_outputs(const SceneConfig& config) {
   const char* note = "0: derived from the mean grain diameter; at most container.diameter";
   check("outputs.field_cell_size", o.field_cell_size, cell, "m", note);
   check("outputs.height_map_cell_size", o.height_map_cell_size, cell, "m", note);
+  // Each particle frame holds every grain and stays in memory until the result is written.
+  constexpr double kMaxParticleFrames = 1000;
+  if (o.frame_interval != 0.0) {
+    check("outputs.frame_interval", o.frame_interval,
+          Interval::closed(config.stop.max_time / kMaxParticleFrames, config.stop.max_time), "s",
+          "0: off; at most 1000 frames over stop.max_time");
+  }
 }
 
 void validate_stop(const StopCriteria& s) {

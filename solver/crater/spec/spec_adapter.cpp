@@ -238,6 +238,7 @@ void read_outputs(const v1::Outputs& in, Outputs& out) {
   take(in.has_height_map_cell_size(), in.height_map_cell_size(), out.height_map_cell_size);
   take(in.has_acceleration_window(), in.acceleration_window(), out.acceleration_window);
   take(in.has_progress_interval(), in.progress_interval(), out.progress_interval);
+  take(in.has_frame_interval(), in.frame_interval(), out.frame_interval);
 }
 
 void read_stop(const v1::StopCriteria& in, StopCriteria& out) {
