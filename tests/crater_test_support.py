@@ -63,6 +63,8 @@ def start_daemon(binary_dir, work, extra_config=()):
 def stop_daemon(daemon):
     daemon.terminate()
     daemon.wait(timeout=60)
+    daemon.stdout.close()
+    daemon.stderr.close()
     if daemon.returncode != 0:
         raise AssertionError(f"craterd did not shut down cleanly on SIGTERM: exit {daemon.returncode}")
     print("ok: craterd shut down cleanly on SIGTERM", flush=True)

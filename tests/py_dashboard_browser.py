@@ -72,22 +72,24 @@ def sse_ids(body):
     return [int(line[4:]) for line in body.decode().splitlines() if line.startswith("id: ")]
 
 
-class DashboardBrowserTest(CraterTestCase):
-    def log_in(self, driver, base, user):
-        from selenium.webdriver.common.by import By
-        driver.delete_all_cookies()
-        driver.get(base + "/login")
-        driver.find_element(By.ID, "token").send_keys(TOKENS[user])
-        driver.find_element(By.ID, "login-button").click()
-        wait_for(driver, "location.pathname === '/' && document.getElementById('user').textContent !== ''",
-                 f"{user}'s job list")
-        cookies = driver.get_cookies()
-        session = [c for c in cookies if c["name"] == "crater_session"]
-        self.expect(len(session) == 1 and session[0]["httpOnly"] and session[0].get("sameSite") == "Strict",
-                    f"{user} logged in: an HttpOnly, SameSite=Strict session cookie")
-        self.expect(driver.execute_script("return document.cookie;") == "", "scripts cannot read the session cookie")
-        return session[0]["value"]
+def log_in(test, driver, base, user):
+    """Logs user in through the login page; test (a CraterTestCase) checks the session cookie."""
+    from selenium.webdriver.common.by import By
+    driver.delete_all_cookies()
+    driver.get(base + "/login")
+    driver.find_element(By.ID, "token").send_keys(TOKENS[user])
+    driver.find_element(By.ID, "login-button").click()
+    wait_for(driver, "location.pathname === '/' && document.getElementById('user').textContent !== ''",
+             f"{user}'s job list")
+    cookies = driver.get_cookies()
+    session = [c for c in cookies if c["name"] == "crater_session"]
+    test.expect(len(session) == 1 and session[0]["httpOnly"] and session[0].get("sameSite") == "Strict",
+                f"{user} logged in: an HttpOnly, SameSite=Strict session cookie")
+    test.expect(driver.execute_script("return document.cookie;") == "", "scripts cannot read the session cookie")
+    return session[0]["value"]
 
+
+class DashboardBrowserTest(CraterTestCase):
     def watch_running_job(self, driver, base, job_id, shots):
         driver.get(f"{base}/jobs/{job_id}")
         wait_for(driver, "Number(document.body.dataset.kinematicsPoints || 0) > 0 || document.body.dataset.result",
@@ -161,7 +163,7 @@ class DashboardBrowserTest(CraterTestCase):
         driver.save_screenshot(str(shots / "beds.png"))
 
     def check_other_user_page(self, driver, base, job_id, shots):
-        self.log_in(driver, base, "bob")
+        log_in(self, driver, base, "bob")
         driver.get(f"{base}/jobs/{job_id}")
         self.expect("belongs to another user" in driver.page_source, "bob's browser gets no page for alice's job")
         driver.save_screenshot(str(shots / "other-user.png"))
@@ -170,7 +172,7 @@ class DashboardBrowserTest(CraterTestCase):
         """The owner's cancel button: a POST from the page, and the job ends CANCELLED."""
         from selenium.webdriver.common.by import By
         job = alice.submit(spec)
-        self.log_in(driver, base, "alice")
+        log_in(self, driver, base, "alice")
         driver.get(f"{base}/jobs/{job.id}")
         wait_for(driver, "!document.getElementById('cancel').hidden", "the owner's cancel button")
         driver.find_element(By.ID, "cancel").click()
@@ -199,7 +201,7 @@ class DashboardBrowserTest(CraterTestCase):
                 alice = Client(f"127.0.0.1:{port}", TOKENS["alice"])
                 job = alice.submit(spec)
                 driver = start_browser(work / "chromium-profile")
-                alice_session = self.log_in(driver, base, "alice")
+                alice_session = log_in(self, driver, base, "alice")
                 wait_for(driver, f"document.querySelector('tr[data-job-id=\"{job.id}\"]') !== null", "the job in the list")
                 driver.save_screenshot(str(shots / "job-list.png"))
                 self.watch_running_job(driver, base, job.id, shots)
@@ -207,7 +209,7 @@ class DashboardBrowserTest(CraterTestCase):
                 job.refresh()
                 self.check_page_against_api(driver, job, job.result(), events)
                 self.check_beds_page(driver, base, job.info.bed_hash, shots)
-                bob_session = self.log_in(driver, base, "bob")
+                bob_session = log_in(self, driver, base, "bob")
                 self.check_http_rules(web_port, job.id, events[-1].seq, alice_session, bob_session)
                 self.check_other_user_page(driver, base, job.id, shots)
                 self.check_cancel_button(driver, base, alice, spec, shots)

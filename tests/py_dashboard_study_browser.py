@@ -85,7 +85,7 @@ class DashboardStudyBrowserTest(CraterTestCase):
         self.expect(states == api == ["SUCCEEDED"] * 4, f"the page's member states {states} are the API's")
 
     def check_other_user(self, driver, base, study, shots):
-        log_in(driver, base, "bob")
+        log_in(self, driver, base, "bob")
         driver.get(f"{base}/studies/{study.id}")
         self.expect("belongs to another user" in driver.page_source, "bob's browser gets no page for alice's study")
         driver.get(base + "/studies")
@@ -96,7 +96,7 @@ class DashboardStudyBrowserTest(CraterTestCase):
     def check_cancel_button(self, driver, base, alice, spec, shots):
         from selenium.webdriver.common.by import By
         study = alice.submit_study(spec, axes=AXES, name="to be cancelled")
-        log_in(driver, base, "alice")
+        log_in(self, driver, base, "alice")
         driver.get(f"{base}/studies/{study.id}")
         wait_for(driver, "!document.getElementById('cancel').hidden", "the owner's cancel button")
         driver.find_element(By.ID, "cancel").click()
@@ -125,7 +125,7 @@ class DashboardStudyBrowserTest(CraterTestCase):
                 study = alice.submit_study(spec, axes=AXES, replicas=REPLICAS, name="drop height on tiny")
                 driver = start_browser(work / "chromium-profile")
                 driver.set_window_size(1400, 1250)  # the study page is shorter than a job's
-                log_in(driver, base, "alice")
+                log_in(self, driver, base, "alice")
                 check_list(driver, base, study, shots)
                 self.watch_running_study(driver, base, study, shots)
                 self.expect(study.wait(timeout=600).state == "SUCCEEDED", "the study succeeded")
