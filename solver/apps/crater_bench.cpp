@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "crater/bed_preparation.hpp"
+#include "crater/diagnostics/run_accounting.hpp"
 #include "crater/impact_run.hpp"
 #include "crater/io/bed_file.hpp"
 #include "crater/parallel/bed_distribution.hpp"
@@ -156,7 +157,7 @@ double time_phase(const crater::SceneConfig& scene, const crater::PreparedBed& b
   // The least disturbed round's (like the wall time's best, below).
   if (record->cpu_seconds == 0.0 || cpu < record->cpu_seconds) record->cpu_seconds = cpu;
   record->rebuilds = sim.list_rebuilds();
-  record->engine_bytes = std::max(record->engine_bytes, sim.memory_bytes());
+  record->engine_bytes = std::max(record->engine_bytes, engine_memory_bytes(sim));
   record->owned = sim.grains().owned();
   record->contacts = contacts;
   record->projectile_speed = sim.projectile().velocity.y();

@@ -12,7 +12,9 @@
 #include "crater/diagnostics/granular_temperature.hpp"
 #include "crater/diagnostics/height_map.hpp"
 #include "crater/diagnostics/projectile_probe.hpp"
+#include "crater/diagnostics/run_accounting.hpp"
 #include "crater/observers/observer_list.hpp"
+#include "crater/observers/particle_frames.hpp"
 #include "crater/observers/progress_reporter.hpp"
 #include "crater/observers/run_guards.hpp"
 #include "crater/observers/stop_criterion.hpp"
@@ -155,7 +157,9 @@ void record_final_state(RunResult& result, const Simulation& sim, const SceneCon
   result.temperature.plane_z = x.z();
   result.height_maps.final =
       surface_height_map(sim.grains(), result.height_maps.grid, map_radius, comm);
-  result.snapshots.push_back(gather_snapshot(comm, sim.grains(), sim.step_count(), sim.time()));
+  if (result.snapshots.back().step != sim.step_count()) {  // not already a periodic frame
+    result.snapshots.push_back(gather_snapshot(comm, sim.grains(), sim.step_count(), sim.time()));
+  }
   result.kinematics = probe.samples();
   result.observables =
       projectile_observables(probe, v_p, scene.numerics.gravity, scene.outputs.acceleration_window);
@@ -190,7 +194,7 @@ void record_statistics(RunResult& result, const Simulation& sim, std::int64_t gr
   st.stop_reason = stop_reason_text(reason);
   st.max_overlap_ratio = sim.largest_overlap_ratio();
   st.cpu_seconds = sim.comm().sum(process_cpu_seconds() - cpu0);
-  result.model.awake_fraction = sim.awake_fraction();
+  result.model.awake_fraction = awake_fraction(sim);
   st.ranks = sim.comm().size();
   record_balance(st, sim);
   if (st.max_overlap_ratio > kSoftGrainOverlap) {
@@ -224,7 +228,7 @@ RunResult run_impact(const RunPlan& plan, const PreparedBed& bed_in, const Impac
   sim.resume(bed.contacts);
   sim.set_projectile(starting_projectile(scene, bed, v_p, comm));
   RunResult result = result_header(scene, plan, bed, relax_first, sim.projectile().mass);
-  const GrainStatistics sizes = sim.grain_statistics();
+  const GrainStatistics sizes = grain_statistics(sim);
   const double map_radius = record_initial_state(result, sim, scene, bed, sizes);
 
   ProjectileProbe probe(scene.outputs.kinematics_interval, sim.settings().gravity);
@@ -240,6 +244,7 @@ RunResult run_impact(const RunPlan& plan, const PreparedBed& bed_in, const Impac
     probe.observe(s.projectile(), s.time(), s.step_count());
   });
   after.add(Trigger::every_interval(report_every, report_every), std::ref(progress));
+  add_particle_frames(after, scene.outputs.frame_interval, result.snapshots);
   after.add(Trigger::every_step(), std::ref(stop));
   run_observed(sim, before, after, [&stop] { return stop.reached(); });
 
