@@ -61,7 +61,7 @@ target_compile_options(crater_model PRIVATE ${CRATER_WARNINGS})
 # The one adapter between the protobuf spec and the solver's plain types.
 file(GLOB CRATER_SPEC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crater/spec/*.cpp)
 add_library(crater_spec STATIC ${CRATER_SPEC_SOURCES})
-target_link_libraries(crater_spec PUBLIC crater_core crater_proto crater_validation)
+target_link_libraries(crater_spec PUBLIC crater_core crater_proto crater_validation crater_io)
 target_compile_options(crater_spec PRIVATE ${CRATER_WARNINGS})
 
 foreach(app crater-solve crater-bench crater-stability-map crater-study-pack crater-insert)

@@ -50,7 +50,7 @@ class ClientServiceTest(CraterTestCase):
                             f"result(): delta = {result['penetration_depth_m']:.4g} m, {result['grains']} grains")
                 path = job.fetch(work / "fetched.h5")
                 with h5py.File(path, "r") as f:
-                    delta = float(f["observables/summary/penetration_depth"][()])
+                    delta = float(f["observables/summary/penetration_depth_m"][()])
                     y = f["observables/projectile/position/value"][:, 1]
                 self.expect(delta == result["penetration_depth_m"], "the fetched HDF5 file reads back and matches result()")
                 self.expect(np.all(np.isfinite(y)), "its projectile trajectory is finite")

@@ -88,12 +88,13 @@ class TinyEndToEndTest(CraterTestCase):
             with h5py.File(out / "result.h5", "r") as f:
                 self.expect(list(f["h5md"].attrs["version"]) == [1, 1], "H5MD version 1.1")
                 s = f["observables/summary"]
-                for h5_key, json_key in [("penetration_depth", "penetration_depth_m"),
-                                         ("crater_diameter", "crater_diameter_m"),
-                                         ("stopping_time", "stopping_time_s"),
-                                         ("rebound", "rebound_m"),
-                                         ("peak_acceleration_g", "peak_acceleration_g")]:
-                    self.expect(float(s[h5_key][()]) == summary[json_key], f"HDF5 {h5_key} equals summary")
+                # One schema: the group carries summary.json's names and values.
+                self.expect(sorted(k for k in s if k != "model") == sorted(k for k in summary if k != "model"),
+                            "HDF5 summary names are summary.json's")
+                self.expect(sorted(s["model"]) == sorted(model), "HDF5 summary/model names are summary.json's model")
+                for key in ("penetration_depth_m", "crater_diameter_m", "stopping_time_s", "rebound_m",
+                            "peak_acceleration_g", "packing_fraction", "time_step_s"):
+                    self.expect(float(s[key][()]) == summary[key], f"HDF5 {key} equals summary")
                 self.expect(int(s["grains"][()]) == summary["grains"], "HDF5 grain count equals summary")
                 pos = f["observables/projectile/position/value"]
                 t = f["observables/projectile/position/time"][:]

@@ -79,7 +79,7 @@ TEST_F(IoTest, RewritingReplacesTheResult) {
   result.observables.impact_speed = 2.5;
   crater::io::write_result_h5md(dir_ / "result.h5", result);
   Hdf5Handle file = open_file(dir_ / "result.h5");
-  EXPECT_EQ(read_f64(file.get(), "/observables/summary/impact_speed"), std::vector<double>{2.5});
+  EXPECT_EQ(read_f64(file.get(), "/observables/summary/impact_speed_m_s"), std::vector<double>{2.5});
   EXPECT_EQ(directory_listing(dir_), (std::set<std::string>{"result.h5", "result.xmf"}));
 }
 

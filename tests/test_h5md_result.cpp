@@ -187,19 +187,19 @@ TEST_F(IoTest, SummaryHasEveryField) {
     const char* name;
     double value;
     const char* unit;  // nullptr: dimensionless, no unit attribute
-  } numbers[] = {{"impact_speed", o.impact_speed, "m s-1"},
-                 {"penetration_depth", o.penetration_depth, "m"},
-                 {"max_depth", o.max_depth, "m"},
-                 {"crater_diameter", o.crater_diameter, "m"},
-                 {"crater_diameter_zero", o.crater_diameter_zero, "m"},
-                 {"stopping_time", o.stopping_time, "s"},
-                 {"stopping_time_90", o.stopping_time_90, "s"},
-                 {"rest_time", o.rest_time, "s"},
-                 {"rebound", o.rebound, "m"},
+  } numbers[] = {{"impact_speed_m_s", o.impact_speed, "m s-1"},
+                 {"penetration_depth_m", o.penetration_depth, "m"},
+                 {"max_depth_m", o.max_depth, "m"},
+                 {"crater_diameter_m", o.crater_diameter, "m"},
+                 {"crater_diameter_zero_m", o.crater_diameter_zero, "m"},
+                 {"stopping_time_s", o.stopping_time, "s"},
+                 {"stopping_time_90_s", o.stopping_time_90, "s"},
+                 {"rest_time_s", o.rest_time, "s"},
+                 {"rebound_m", o.rebound, "m"},
                  {"peak_acceleration_g", o.peak_acceleration_g, nullptr},
-                 {"revolution_angle_total", o.revolution_angle_total, "rad"},
-                 {"time_step", s.time_step, "s"},
-                 {"simulated_time", s.simulated_time, "s"},
+                 {"revolution_angle_total_rad", o.revolution_angle_total, "rad"},
+                 {"time_step_s", s.time_step, "s"},
+                 {"simulated_time_s", s.simulated_time, "s"},
                  {"wall_seconds", s.wall_seconds, "s"},
                  {"particle_steps_per_second", s.particle_steps_per_second, "s-1"},
                  {"preparation_wall_seconds", s.preparation_wall_seconds, "s"}};
@@ -214,8 +214,8 @@ TEST_F(IoTest, SummaryHasEveryField) {
       EXPECT_FALSE(has_attribute(f, g + n.name, "unit"));
     }
   }
-  EXPECT_EQ(read_f64(f, g + "revolution_angle"), (std::vector<double>{0.0, 0.1, 2.5}));
-  EXPECT_EQ(unit_of(f, g + "revolution_angle"), "rad");
+  EXPECT_EQ(read_f64(f, g + "revolution_angle_rad"), (std::vector<double>{0.0, 0.1, 2.5}));
+  EXPECT_EQ(unit_of(f, g + "revolution_angle_rad"), "rad");
   EXPECT_EQ(file_type_class(f, g + "came_to_rest"), H5T_ENUM);
   EXPECT_EQ(read<std::int8_t>(f, g + "came_to_rest", H5T_NATIVE_INT8), std::vector<std::int8_t>{1});
   EXPECT_EQ(read_i64(f, g + "grains"), std::vector<std::int64_t>{s.grains});

@@ -8,9 +8,11 @@
 #include <map>
 #include <numeric>
 #include <ostream>
+#include <set>
 #include <string>
 #include <vector>
 
+#include "crater/io/run_summary.hpp"
 #include "crater/run_plan.hpp"
 #include "crater/scene_validation.hpp"
 #include "crater/spec/spec_adapter.hpp"
@@ -492,6 +494,26 @@ TEST(SummaryJson, PrintsEveryFieldWithUnitNames) {
   EXPECT_EQ(back.grains(), 4770);
   EXPECT_EQ(back.stop_reason(), "rest");
   ASSERT_EQ(back.warnings_size(), 1);
+}
+
+// The one summary list names every field of RunSummary and ModelUsed once, so summary.json and
+// the result file's summary group (both written from it) cannot drift apart.
+TEST(SummaryJson, TheSummaryListNamesEveryProtoFieldOnce) {
+  std::multiset<std::string> named;
+  for (const SummaryEntry& entry : summary_entries(RunResult{})) named.insert(entry.name);
+  std::multiset<std::string> fields;
+  const google::protobuf::Descriptor* summary = v1::RunSummary::descriptor();
+  for (int i = 0; i < summary->field_count(); ++i) {
+    const google::protobuf::FieldDescriptor* field = summary->field(i);
+    if (field->message_type() == nullptr) {
+      fields.insert(field->name());
+      continue;
+    }
+    for (int j = 0; j < field->message_type()->field_count(); ++j) {
+      fields.insert(field->name() + "." + field->message_type()->field(j)->name());
+    }
+  }
+  EXPECT_EQ(named, fields);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -55,7 +55,7 @@ def inertial_drag(curves, m_p, out):
     fig, ax = plt.subplots(figsize=(6, 4.2))
     samples = []
     for h, s in curves.items():
-        moving = (s.t > 0) & (s.v < 0) & (s.t < s.summary["stopping_time"])
+        moving = (s.t > 0) & (s.v < 0) & (s.t < s.summary["stopping_time_s"])
         inertial = scaling.inertial_acceleration(s.a[moving], s.depth[moving], PAPER_KAPPA, m_p, GRAVITY)
         ax.plot(s.v[moving] ** 2, inertial, ".", ms=1.5, alpha=0.5, label=f"h = {h:g} m")
         samples.append((s.a[moving], s.depth[moving], s.v[moving], np.full(moving.sum(), h)))
@@ -93,7 +93,7 @@ def velocity_and_rebound(curves, runs, out):
     fig, (ax1, ax2, ax3) = plt.subplots(1, 3, figsize=(15, 4.2))
     for h, s in curves.items():
         ax1.plot(1e3 * s.t, s.v, lw=0.8, label=f"h = {h:g} m")
-        late = s.t > 0.6 * s.summary["stopping_time"]
+        late = s.t > 0.6 * s.summary["stopping_time_s"]
         ax2.plot(1e3 * s.t[late], s.v[late], lw=0.8)
     ax2.axhline(0, color="k", lw=0.5)
     ax2.set_ylim(-0.05, 0.05)
@@ -144,7 +144,7 @@ def temperature_below_behind(path, series, d_p, impact_x=0.0):
 def temperature(path, series, d_p, out):
     """Result 6: θ slices through the axis before the rebound (h = 1 m run of the loosest beds)
     and θ below against behind the projectile over time."""
-    t_c = series.summary["stopping_time"]
+    t_c = series.summary["stopping_time_s"]
     with h5py.File(path, "r") as f:
         fig = plot_temperature(f, times_ms=[1e3 * t_c * q for q in (0.1, 0.4, 0.7, 0.95)])
         fig.savefig(out / "temperature_slices.png", dpi=120, bbox_inches="tight")

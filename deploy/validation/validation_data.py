@@ -7,6 +7,8 @@ import pathlib
 import numpy as np
 import pandas as pd
 
+from crater_client.plots import summary_of
+
 HEIGHT = "projectile.drop_height"
 SETTLING_FRICTION = "bed.settling_friction"
 GRAVITY = 9.81
@@ -92,10 +94,10 @@ def read_series(path):
         t = p["velocity/time"][:]
         y_centre = p["position/value"][:, 1]
         radius = float(np.interp(0.0, t, y_centre))  # the bottom touches the surface y = 0 at t = 0
-        summary = {k: f["observables/summary"][k][()] for k in f["observables/summary"]}
+        summary = summary_of(f)
         return Series(t=t, depth=radius - y_centre, v=p["velocity/value"][:, 1],
                       a=p["acceleration/value"][:, 1],
-                      spin_angle=np.asarray(summary.get("revolution_angle", [0, 0, 0]), dtype=float),
+                      spin_angle=np.asarray(summary.get("revolution_angle_rad", [0, 0, 0]), dtype=float),
                       summary=summary)
 
 

@@ -49,8 +49,32 @@ def _save(fig, out, name, **kwargs):
         fig.savefig(pathlib.Path(out) / name, **kwargs)
 
 
+# Result files written before the summary took the proto's field names (summary.json's).
+LEGACY_SUMMARY_NAMES = {
+    "impact_speed": "impact_speed_m_s", "penetration_depth": "penetration_depth_m",
+    "max_depth": "max_depth_m", "crater_diameter": "crater_diameter_m",
+    "crater_diameter_zero": "crater_diameter_zero_m", "stopping_time": "stopping_time_s",
+    "stopping_time_90": "stopping_time_90_s", "rest_time": "rest_time_s", "rebound": "rebound_m",
+    "revolution_angle": "revolution_angle_rad",
+    "revolution_angle_total": "revolution_angle_total_rad", "time_step": "time_step_s",
+    "simulated_time": "simulated_time_s",
+}
+
+
 def summary_of(f):
-    return {k: f["observables/summary"][k][()] for k in f["observables/summary"]}
+    """/observables/summary as a dict with summary.json's names (crater.v1.RunSummary's), also
+    for files written with the older names; ModelUsed's fields under "model"."""
+    def value(dataset):
+        v = dataset[()]
+        return v.decode() if isinstance(v, bytes) else v
+    group = f["observables/summary"]
+    summary = {}
+    for key in group:
+        if key == "model":
+            summary["model"] = {k: value(group["model"][k]) for k in group["model"]}
+        else:
+            summary[LEGACY_SUMMARY_NAMES.get(key, key)] = value(group[key])
+    return summary
 
 
 def label_kinematics_axes(ax1, ax2):
@@ -82,12 +106,12 @@ def plot_kinematics(files, out=None, labels=None, ax=None):
         v = f["observables/projectile/velocity/value"][:]
         a = f["observables/projectile/acceleration/value"][:]
         s = summary_of(f)
-        label = labels[k] if labels else (f"$V_p$ = {s['impact_speed']:.2f} m/s, "
-                                          f"$\\delta$ = {1e3 * s['penetration_depth']:.1f} mm, "
-                                          f"$t_c$ = {1e3 * s['stopping_time']:.1f} ms")
+        label = labels[k] if labels else (f"$V_p$ = {s['impact_speed_m_s']:.2f} m/s, "
+                                          f"$\\delta$ = {1e3 * s['penetration_depth_m']:.1f} mm, "
+                                          f"$t_c$ = {1e3 * s['stopping_time_s']:.1f} ms")
         line, = ax1.plot(1e3 * t, a[:, 1] / gravity_of(f), lw=0.8, label=label)
         ax2.plot(1e3 * t, v[:, 1], lw=1.0, color=line.get_color())
-        ax2.axvline(1e3 * s["stopping_time"], color=line.get_color(), ls="--", lw=0.8)
+        ax2.axvline(1e3 * s["stopping_time_s"], color=line.get_color(), ls="--", lw=0.8)
     label_kinematics_axes(ax1, ax2)
     ax1.set_title("projectile deceleration and velocity (dashed: $t_c$)")
     ax1.legend(fontsize=8)
@@ -106,7 +130,7 @@ def plot_temperature(f, out=None, frames=4, times_ms=None, ax=None):
     ny, nx = theta.shape[1], theta.shape[2]
     extent = 1e3 * np.array([origin[0], origin[0] + nx * cell, origin[1], origin[1] + ny * cell])
     # Frames spread over the penetration (first touch to t_c), where the bed is agitated.
-    t_c = float(f["observables/summary/stopping_time"][()])
+    t_c = float(summary_of(f)["stopping_time_s"])
     last = max(1, int(np.searchsorted(times, t_c)))
     if times_ms:
         picks = np.unique([int(np.argmin(np.abs(1e3 * times - t))) for t in times_ms])
@@ -153,10 +177,10 @@ def plot_crater(f, out=None, ax=None):
     fig.colorbar(im, ax=ax1, label="height change (mm)")
     ax2.plot(1e3 * r, 1e3 * dh, "o-", ms=3)
     ax2.axhline(0, color="0.6", lw=0.5)
-    ax2.axvline(0.5e3 * s["crater_diameter"], color="tab:red", ls="--",
-                label=f"$D_c/2$ (rim), $D_c$ = {1e3 * s['crater_diameter']:.1f} mm")
-    ax2.axvline(0.5e3 * s["crater_diameter_zero"], color="tab:green", ls=":",
-                label=f"$D_0/2$, $D_0$ = {1e3 * s['crater_diameter_zero']:.1f} mm")
+    ax2.axvline(0.5e3 * s["crater_diameter_m"], color="tab:red", ls="--",
+                label=f"$D_c/2$ (rim), $D_c$ = {1e3 * s['crater_diameter_m']:.1f} mm")
+    ax2.axvline(0.5e3 * s["crater_diameter_zero_m"], color="tab:green", ls=":",
+                label=f"$D_0/2$, $D_0$ = {1e3 * s['crater_diameter_zero_m']:.1f} mm")
     ax2.set_xlabel("distance from the projectile axis (mm)")
     ax2.set_ylabel("azimuthal mean height change (mm)")
     ax2.legend(fontsize=8)

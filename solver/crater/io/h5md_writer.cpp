@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <variant>
 #include <vector>
 
 #include "crater/io/atomic_output.hpp"
@@ -12,6 +14,7 @@
 #include "crater/io/hdf5_file.hpp"
 #include "crater/io/hdf5_write.hpp"
 #include "crater/io/result_layout.hpp"
+#include "crater/io/run_summary.hpp"
 #include "crater/io/xdmf_views.hpp"
 
 namespace crater::io {
@@ -23,8 +26,6 @@ constexpr const char* kSpeed = "m s-1";
 constexpr const char* kAcceleration = "m s-2";
 constexpr const char* kAngularSpeed = "rad s-1";
 constexpr const char* kNewton = "N";
-constexpr const char* kSecond = "s";
-constexpr const char* kRadian = "rad";
 constexpr const char* kSpeedSquared = "m+2 s-2";
 
 std::string join(const std::vector<std::string>& lines, const char* separator) {
@@ -201,41 +202,42 @@ void write_number(hid_t group, const char* name, double value, const char* unit)
   if (unit != nullptr) set_unit(dataset.get(), unit);
 }
 
-void write_summary(hid_t observables, const ImpactObservables& o, const RunStatistics& s) {
-  Hdf5Handle group = create_group(observables, "summary");
-  const hid_t g = group.get();
-  write_number(g, "impact_speed", o.impact_speed, kSpeed);
-  write_number(g, "penetration_depth", o.penetration_depth, kMetre);
-  write_number(g, "max_depth", o.max_depth, kMetre);
-  write_number(g, "crater_diameter", o.crater_diameter, kMetre);
-  write_number(g, "crater_diameter_zero", o.crater_diameter_zero, kMetre);
-  write_number(g, "stopping_time", o.stopping_time, kSecond);
-  write_number(g, "stopping_time_90", o.stopping_time_90, kSecond);
-  write_number(g, "rest_time", o.rest_time, kSecond);
-  write_number(g, "rebound", o.rebound, kMetre);
-  // In units of the run's gravity, which RunResult does not carry: no H5MD unit string.
-  Hdf5Handle peak = write_scalar(g, "peak_acceleration_g", o.peak_acceleration_g);
-  write_string_attribute(peak.get(), "description",
-                         "peak of the window-averaged vertical acceleration, in units of g");
-  Hdf5Handle angle = write_dataset(g, "revolution_angle", {3}, o.revolution_angle.data());
-  set_unit(angle.get(), kRadian);
-  write_number(g, "revolution_angle_total", o.revolution_angle_total, kRadian);
-  write_bool(g, "came_to_rest", o.came_to_rest);
+// /observables/summary: the entries of summary_entries (io/run_summary.hpp), named as the
+// proto's fields, so summary.json and this group carry the same names; ModelUsed's in a
+// subgroup model/.
+void write_summary_entry(hid_t group, const std::string& name, const SummaryEntry& entry) {
+  std::visit(
+      [&](const auto& v) {
+        using T = std::decay_t<decltype(v)>;
+        Hdf5Handle dataset;
+        if constexpr (std::is_same_v<T, bool>) {
+          dataset = write_bool(group, name, v);
+        } else if constexpr (std::is_same_v<T, std::string>) {
+          dataset = write_string(group, name, v);
+        } else if constexpr (std::is_same_v<T, std::vector<std::string>>) {
+          dataset = write_strings(group, name, v);
+        } else if constexpr (std::is_same_v<T, std::vector<double>>) {
+          dataset = write_vector(group, name, v);
+        } else {
+          dataset = write_scalar(group, name, v);
+        }
+        if (entry.unit != nullptr) set_unit(dataset.get(), entry.unit);
+      },
+      entry.value);
+}
 
-  write_scalar(g, "grains", s.grains);
-  write_scalar(g, "steps", s.steps);
-  write_number(g, "time_step", s.time_step, kSecond);
-  write_number(g, "simulated_time", s.simulated_time, kSecond);
-  write_number(g, "wall_seconds", s.wall_seconds, kSecond);
-  write_number(g, "particle_steps_per_second", s.particle_steps_per_second, "s-1");
-  write_number(g, "preparation_wall_seconds", s.preparation_wall_seconds, kSecond);
-  write_scalar(g, "neighbor_rebuilds", s.neighbor_rebuilds);
-  write_string(g, "stop_reason", s.stop_reason);
-  write_number(g, "max_overlap_ratio", s.max_overlap_ratio, nullptr);
-  write_scalar(g, "ranks", static_cast<std::int64_t>(s.ranks));
-  write_number(g, "grain_imbalance", s.grain_imbalance, nullptr);
-  write_number(g, "compute_imbalance", s.compute_imbalance, nullptr);
-  write_number(g, "cpu_seconds", s.cpu_seconds, kSecond);
+void write_summary(hid_t observables, const RunResult& result) {
+  Hdf5Handle group = create_group(observables, "summary");
+  Hdf5Handle model;
+  for (const SummaryEntry& entry : summary_entries(result)) {
+    const auto dot = entry.name.find('.');
+    if (dot == std::string::npos) {
+      write_summary_entry(group.get(), entry.name, entry);
+      continue;
+    }
+    if (!model.valid()) model = create_group(group.get(), entry.name.substr(0, dot));
+    write_summary_entry(model.get(), entry.name.substr(dot + 1), entry);
+  }
 }
 
 void write_observables(hid_t file, const RunResult& result, const ResultLayout& layout) {
@@ -244,7 +246,7 @@ void write_observables(hid_t file, const RunResult& result, const ResultLayout& 
   if (layout.temperature) write_temperature(observables.get(), result.temperature, layout);
   write_height_maps(observables.get(), result.height_maps, layout);
   if (layout.crater_profile) write_crater_profile(observables.get(), result.crater_profile);
-  write_summary(observables.get(), result.observables, result.statistics);
+  write_summary(observables.get(), result);
 }
 
 // ---- /parameters ------------------------------------------------------------------------

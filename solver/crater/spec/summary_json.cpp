@@ -2,74 +2,75 @@
 
 #include <google/protobuf/util/json_util.h>
 
-#include "crater/v1/summary.pb.h"
+#include <stdexcept>
+#include <type_traits>
+
+#include "crater/io/run_summary.hpp"
 
 namespace crater {
 namespace {
 
-void fill_observables(const ImpactObservables& in, v1::RunSummary& out) {
-  out.set_penetration_depth_m(in.penetration_depth);
-  out.set_crater_diameter_m(in.crater_diameter);
-  out.set_crater_diameter_zero_m(in.crater_diameter_zero);
-  out.set_stopping_time_s(in.stopping_time);
-  out.set_stopping_time_90_s(in.stopping_time_90);
-  out.set_rest_time_s(in.rest_time);
-  out.set_rebound_m(in.rebound);
-  out.set_peak_acceleration_g(in.peak_acceleration_g);
-  out.set_max_depth_m(in.max_depth);
-  out.set_impact_speed_m_s(in.impact_speed);
-  for (int axis = 0; axis < 3; ++axis) out.add_revolution_angle_rad(in.revolution_angle[axis]);
-  out.set_revolution_angle_total_rad(in.revolution_angle_total);
-  out.set_came_to_rest(in.came_to_rest);
+using google::protobuf::FieldDescriptor;
+using google::protobuf::Message;
+
+// Puts one entry's value into the field of that name. A name or a type that does not match the
+// proto is a programming error in summary_entries (tests/test_run_summary.cpp finds it).
+void set_scalar(Message& message, const FieldDescriptor& field, const SummaryValue& value) {
+  const google::protobuf::Reflection& r = *message.GetReflection();
+  const auto mismatch = [&] {
+    return std::logic_error("summary entry " + field.full_name() + " does not match its type");
+  };
+  std::visit(
+      [&](const auto& v) {
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, double>) {
+          if (field.cpp_type() != FieldDescriptor::CPPTYPE_DOUBLE) throw mismatch();
+          r.SetDouble(&message, &field, v);
+        } else if constexpr (std::is_same_v<T, std::int64_t>) {
+          if (field.cpp_type() != FieldDescriptor::CPPTYPE_INT32) throw mismatch();
+          r.SetInt32(&message, &field, static_cast<std::int32_t>(v));
+        } else if constexpr (std::is_same_v<T, bool>) {
+          if (field.cpp_type() != FieldDescriptor::CPPTYPE_BOOL) throw mismatch();
+          r.SetBool(&message, &field, v);
+        } else if constexpr (std::is_same_v<T, std::string>) {
+          if (field.cpp_type() != FieldDescriptor::CPPTYPE_STRING) throw mismatch();
+          r.SetString(&message, &field, v);
+        } else if constexpr (std::is_same_v<T, std::vector<double>>) {
+          if (!field.is_repeated() || field.cpp_type() != FieldDescriptor::CPPTYPE_DOUBLE) {
+            throw mismatch();
+          }
+          for (double x : v) r.AddDouble(&message, &field, x);
+        } else {
+          if (!field.is_repeated() || field.cpp_type() != FieldDescriptor::CPPTYPE_STRING) {
+            throw mismatch();
+          }
+          for (const std::string& s : v) r.AddString(&message, &field, s);
+        }
+      },
+      value);
 }
 
-void fill_statistics(const RunStatistics& in, v1::RunSummary& out) {
-  out.set_grains(static_cast<std::int32_t>(in.grains));
-  out.set_steps(static_cast<std::int32_t>(in.steps));
-  out.set_time_step_s(in.time_step);
-  out.set_simulated_time_s(in.simulated_time);
-  out.set_wall_seconds(in.wall_seconds);
-  out.set_preparation_wall_seconds(in.preparation_wall_seconds);
-  out.set_particle_steps_per_second(in.particle_steps_per_second);
-  out.set_neighbor_rebuilds(static_cast<std::int32_t>(in.neighbor_rebuilds));
-  out.set_max_overlap_ratio(in.max_overlap_ratio);
-  out.set_ranks(in.ranks);
-  out.set_grain_imbalance(in.grain_imbalance);
-  out.set_compute_imbalance(in.compute_imbalance);
-  out.set_stop_reason(in.stop_reason);
-  out.set_cpu_seconds(in.cpu_seconds);
-}
-
-void fill_model(const ModelRecord& in, v1::ModelUsed& out) {
-  out.set_stiffness_scale(in.stiffness_scale);
-  out.set_grain_youngs_modulus_pa(in.grain_youngs_modulus);
-  out.set_projectile_youngs_modulus_pa(in.projectile_youngs_modulus);
-  out.set_rayleigh_fraction(in.rayleigh_fraction);
-  out.set_quiescence(in.quiescence);
-  out.set_awake_fraction(in.awake_fraction);
-  out.set_auto_sized(in.auto_sized);
-  out.set_recommended_container_diameter_m(in.recommended_container_diameter);
-  out.set_recommended_bed_depth_m(in.recommended_bed_depth);
-  out.set_chosen_by_error_bound(in.chosen_model);
-  out.set_bed_relaxed_to_model(in.bed_relaxed_to_model);
-  out.set_rolling_model(in.rolling_model);
-  out.set_tangential_model(in.tangential_model);
+void set_entry(Message& message, const std::string& name, const SummaryValue& value) {
+  const auto dot = name.find('.');
+  const FieldDescriptor* field = message.GetDescriptor()->FindFieldByName(name.substr(0, dot));
+  if (field == nullptr) {
+    throw std::logic_error("summary entry " + name + " is not a field of " +
+                           message.GetDescriptor()->full_name());
+  }
+  if (dot == std::string::npos) return set_scalar(message, *field, value);
+  if (field->cpp_type() != FieldDescriptor::CPPTYPE_MESSAGE) {
+    throw std::logic_error("summary entry " + name + ": " + field->name() + " is not a message");
+  }
+  set_entry(*message.GetReflection()->MutableMessage(&message, field), name.substr(dot + 1), value);
 }
 
 }  // namespace
 
 v1::RunSummary summary_message(const RunResult& result) {
   v1::RunSummary summary;
-  fill_observables(result.observables, summary);
-  fill_statistics(result.statistics, summary);
-  fill_model(result.model, *summary.mutable_model());
-  summary.set_packing_fraction(result.packing_fraction);
-  summary.set_bed_height_m(result.bed_height);
-  summary.set_engine_version(result.engine_version);
-  for (const std::string& warning : result.warnings) summary.add_warnings(warning);
-  summary.set_container_diameter_m(result.container_diameter);
-  summary.set_projectile_diameter_m(result.projectile_diameter);
-  summary.set_projectile_mass_kg(result.projectile_mass);
+  for (const SummaryEntry& entry : summary_entries(result)) {
+    set_entry(summary, entry.name, entry.value);
+  }
   return summary;
 }
 

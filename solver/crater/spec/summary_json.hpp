@@ -13,7 +13,9 @@ namespace crater {
 // names ("penetration_depth_m").
 std::string summary_json(const RunResult& result);
 
-// The same numbers as a message (the event log's final summary event).
+// The same numbers as a message (the event log's final summary event), filled from
+// summary_entries (io/run_summary.hpp), the one list the result file's summary group is written
+// from too.
 v1::RunSummary summary_message(const RunResult& result);
 
 }  // namespace crater
