@@ -233,6 +233,37 @@ crater::RunPlan resolve_scene_file(const fs::path& path) {
   }
 }
 
+// --bed-only with --bed-cache: true when the scene's bed is already in the cache (the root then
+// describes it if it has no description yet).
+bool bed_already_cached(const Arguments& args, const crater::SceneConfig& scene,
+                        const crater::Communicator& comm) {
+  const std::string hash = crater::bed_spec_hash(scene);
+  const fs::path cached = crater::cached_bed_file(*args.bed_cache, hash);
+  if (!fs::exists(cached)) return false;
+  if (comm.is_root()) {
+    std::printf("the bed is already prepared in %s\n", args.bed_cache->string().c_str());
+    // A bed cached before beds were described gets its description now.
+    if (!fs::exists(crater::cached_bed_info_file(*args.bed_cache, hash))) {
+      write_bed_info(cached, crater::io::load_prepared_bed(cached), scene);
+    }
+  }
+  return true;
+}
+
+// result.h5 (+ .xmf), summary.json and crater.json, then the job's final events: the results
+// are in place before the job is declared done.
+void write_results(const fs::path& out, const crater::RunResult& result) {
+  crater::io::write_result_h5md(out / "result.h5", result);
+  write_text_file(out / "summary.json", crater::summary_json(result));
+  // The crater's shape for the web dashboard, which does not read HDF5.
+  write_text_file(out / "crater.json",
+                  crater::crater_map_json(result.height_maps, result.crater_profile));
+  if (g_events) {
+    g_events->summary(result);
+    g_events->state(crater::v1::SUCCEEDED);
+  }
+}
+
 int run(const Arguments& args, const crater::Communicator& comm) {
   if (comm.is_root() && args.events) {
     g_events = std::make_unique<crater::EventLogWriter>(*args.events);
@@ -247,20 +278,9 @@ int run(const Arguments& args, const crater::Communicator& comm) {
     }
     fs::create_directories(args.out);
   }
-  if (args.bed_only && args.bed_cache) {
-    const std::string hash = crater::bed_spec_hash(scene);
-    const fs::path cached = crater::cached_bed_file(*args.bed_cache, hash);
-    if (fs::exists(cached)) {
-      if (comm.is_root()) {
-        std::printf("the bed is already prepared in %s\n", args.bed_cache->string().c_str());
-        // A bed cached before beds were described gets its description now.
-        if (!fs::exists(crater::cached_bed_info_file(*args.bed_cache, hash))) {
-          write_bed_info(cached, crater::io::load_prepared_bed(cached), scene);
-        }
-      }
-      if (g_events) g_events->state(crater::v1::SUCCEEDED);
-      return 0;
-    }
+  if (args.bed_only && bed_already_cached(args, scene, comm)) {
+    if (g_events) g_events->state(crater::v1::SUCCEEDED);
+    return 0;
   }
   const auto wall_start = std::chrono::steady_clock::now();
   const crater::PreparedBed bed = obtain_bed(args, scene, comm);
@@ -276,15 +296,7 @@ int run(const Arguments& args, const crater::Communicator& comm) {
   crater::RunResult result = crater::run_impact(plan, bed, impact_listener(comm), comm);
   if (!comm.is_root()) return 0;
   result.statistics.preparation_wall_seconds = args.bed ? 0.0 : preparation_seconds;
-  crater::io::write_result_h5md(args.out / "result.h5", result);
-  write_text_file(args.out / "summary.json", crater::summary_json(result));
-  // The crater's shape for the web dashboard, which does not read HDF5.
-  write_text_file(args.out / "crater.json",
-                  crater::crater_map_json(result.height_maps, result.crater_profile));
-  if (g_events) {  // the results are in place before the job is declared done
-    g_events->summary(result);
-    g_events->state(crater::v1::SUCCEEDED);
-  }
+  write_results(args.out, result);
 
   const auto& o = result.observables;
   std::printf(

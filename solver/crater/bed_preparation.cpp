@@ -98,33 +98,73 @@ BedLevels levels_now(const Simulation& sim, double container_radius) {
                             grain_statistics(sim), sim.comm());
 }
 
-// The paper's preparation at the scene's own moduli (steps 1–4 of the header).
-PreparedBed settle_trim_relax(const SceneConfig& scene, const ProgressCallback& progress,
-                              BedPreparationReport& rep, const Communicator& comm) {
-  const auto t0 = Clock::now();
-  const double g = scene.numerics.gravity;
-  const TimeStepChoice dt = plan_for(scene).time_step;
-  rep.warnings = dt.warnings;
-
-  if (progress) progress({"insert", 0, 0.0, 0.0, -1.0, "random insertion"});
-  // Every rank draws the same random bed and keeps its own part of it.
+// Step 0: every rank draws the same random bed and keeps its own part of it, in the container
+// with the settling friction.
+Simulation inserted_bed(const SceneConfig& scene, double dt, const Communicator& comm,
+                        std::int64_t& inserted) {
   const DomainDecomposition domain = scene_decomposition(scene, comm);
   const Particles all = insert_random_grains(scene);
-  const auto inserted = static_cast<std::int64_t>(all.size());
+  inserted = static_cast<std::int64_t>(all.size());
   Particles grains;
   for (std::size_t i = 0; i < all.size(); ++i) {
     if (domain.owns(all.position[i])) grains.append_from(all, i);
   }
-  const double column = insertion_height(scene);
-  const double radius = 0.5 * scene.container.diameter;
-  ContainerWalls walls{0.0, radius, std::nullopt};
+  const ContainerWalls walls{0.0, 0.5 * scene.container.diameter, std::nullopt};
   ContactModel model = ContactModel::from_scene(scene);
   model.grain_grain.friction = scene.bed.settling_friction;
-  Simulation sim(std::move(grains), walls, model, simulation_settings(scene, dt.time_step), comm,
-                 domain);
+  return Simulation(std::move(grains), walls, model, simulation_settings(scene, dt), comm, domain);
+}
+
+// Step 3: trim above the lowest flat height, then relax again.
+void trim_and_relax(Simulation& sim, const SceneConfig& scene, double dt,
+                    const ProgressCallback& progress, Clock::time_point t0,
+                    BedPreparationReport& rep) {
+  const GrainStatistics s = grain_statistics(sim);
+  rep.trim_height = lowest_flat_height(sim, 0.5 * scene.container.diameter, 2.0 * s.d_mean, s.d_max);
+  std::vector<bool> keep(sim.grains().owned());
+  for (std::size_t i = 0; i < keep.size(); ++i)
+    keep[i] = sim.grains().position[i].y() <= rep.trim_height;
+  rep.trimmed_grains =
+      sim.comm().sum(static_cast<std::int64_t>(std::count(keep.begin(), keep.end(), false)));
+  sim.keep_grains(keep);
+  if (progress) {
+    std::ostringstream m;
+    m << "trimmed " << rep.trimmed_grains << " grains above y = " << rep.trim_height << " m";
+    progress({"trim", sim.step_count(), sim.time(), seconds_since(t0), -1.0, m.str()});
+  }
+  sim.run(std::llround(scene.bed.relax_time / dt));
+}
+
+// The bed as it stands, with its levels measured and its surface already at y = 0.
+PreparedBed bed_as_prepared(const Simulation& sim, const SceneConfig& scene,
+                            const BedLevels& levels, std::int64_t inserted) {
+  PreparedBed bed;
+  bed.contacts = sim.active_contacts();
+  bed.grains = sim.grains();
+  bed.grains.drop_ghosts();
+  bed.container = scene.container;
+  bed.bottom_height = sim.walls().bottom;
+  bed.packing_fraction = levels.packing_fraction;
+  bed.settled_time = sim.time();
+  bed.inserted_grains = inserted;
+  bed.grain_youngs_modulus = scene.grain_material.youngs_modulus;
+  bed.contact_law = scene.contact_law;
+  return bed;
+}
+
+// The paper's preparation at the scene's own moduli (steps 1–4 of the header).
+PreparedBed settle_trim_relax(const SceneConfig& scene, const ProgressCallback& progress,
+                              BedPreparationReport& rep, const Communicator& comm) {
+  const auto t0 = Clock::now();
+  const TimeStepChoice dt = plan_for(scene).time_step;
+  rep.warnings = dt.warnings;
+
+  if (progress) progress({"insert", 0, 0.0, 0.0, -1.0, "random insertion"});
+  std::int64_t inserted = 0;
+  Simulation sim = inserted_bed(scene, dt.time_step, comm, inserted);
 
   // 1. Fall and settle with the settling friction (it sets φ).
-  const double fall_time = std::sqrt(2.0 * column / g);
+  const double fall_time = std::sqrt(2.0 * insertion_height(scene) / scene.numerics.gravity);
   rep.settled = run_until_calm(sim, "settle", fall_time, scene.bed.max_settle_time,
                                scene.bed.settle_energy_ratio, progress, t0);
   rep.settle_time = sim.time();
@@ -138,26 +178,10 @@ PreparedBed settle_trim_relax(const SceneConfig& scene, const ProgressCallback& 
   sim.run(std::llround(scene.bed.relax_time / dt.time_step));
   throw_if_stop_requested(comm, "relax");
 
-  // 3. Trim above the lowest flat height, then relax again.
-  const GrainStatistics s = grain_statistics(sim);
-  if (scene.bed.trim) {
-    rep.trim_height = lowest_flat_height(sim, radius, 2.0 * s.d_mean, s.d_max);
-    std::vector<bool> keep(sim.grains().owned());
-    for (std::size_t i = 0; i < keep.size(); ++i)
-      keep[i] = sim.grains().position[i].y() <= rep.trim_height;
-    rep.trimmed_grains =
-        comm.sum(static_cast<std::int64_t>(std::count(keep.begin(), keep.end(), false)));
-    sim.keep_grains(keep);
-    if (progress) {
-      std::ostringstream m;
-      m << "trimmed " << rep.trimmed_grains << " grains above y = " << rep.trim_height << " m";
-      progress({"trim", sim.step_count(), sim.time(), seconds_since(t0), -1.0, m.str()});
-    }
-    sim.run(std::llround(scene.bed.relax_time / dt.time_step));
-  }
+  if (scene.bed.trim) trim_and_relax(sim, scene, dt.time_step, progress, t0, rep);
 
   // 4. Measure the surface and φ; put the surface at y = 0.
-  const BedLevels levels = levels_now(sim, radius);
+  const BedLevels levels = levels_now(sim, 0.5 * scene.container.diameter);
   sim.shift_vertically(-levels.surface);
   if (scene.bed.target_packing_fraction > 0.0 &&
       std::abs(levels.packing_fraction - scene.bed.target_packing_fraction) > 0.01) {
@@ -166,20 +190,8 @@ PreparedBed settle_trim_relax(const SceneConfig& scene, const ProgressCallback& 
       << scene.bed.target_packing_fraction << " (adjust bed.settling_friction)";
     rep.warnings.push_back(w.str());
   }
-
-  PreparedBed bed;
-  bed.contacts = sim.active_contacts();
-  bed.grains = sim.grains();
-  bed.grains.drop_ghosts();
-  bed.container = scene.container;
-  bed.bottom_height = sim.walls().bottom;
-  bed.packing_fraction = levels.packing_fraction;
-  bed.settled_time = sim.time();
-  bed.inserted_grains = inserted;
-  bed.grain_youngs_modulus = scene.grain_material.youngs_modulus;
-  bed.contact_law = scene.contact_law;
   rep.steps = sim.step_count();
-  return bed;
+  return bed_as_prepared(sim, scene, levels, inserted);
 }
 
 // The scene with its grains' and projectile's moduli × factor: bed.settling_stiffness_scale
