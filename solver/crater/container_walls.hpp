@@ -18,7 +18,7 @@ struct ContainerWalls {
 
   // Walls have infinite mass and radius: r_c = r_i, m_c = m_i, lever_j = 0, I_r = 1.4 m r².
   static ContactGeometry wall_geometry(const Vec3& normal, double overlap, double r, double m) {
-    return ContactGeometry{normal, overlap, r, m, r, 0.0, 1.4 * m * r * r};
+    return contact_geometry(normal, overlap, r, m, r, 0.0, 1.4 * m * r * r);
   }
 
   std::optional<ContactGeometry> bottom_contact(const Vec3& x, double r, double m) const {

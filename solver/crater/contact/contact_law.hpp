@@ -4,6 +4,7 @@
 // This is the arithmetic only; the loops that find pairs and keep histories live elsewhere.
 #pragma once
 
+#include "crater/contact/contact_geometry.hpp"
 #include "crater/contact/contact_history.hpp"
 #include "crater/contact/hertz_normal.hpp"
 #include "crater/contact/mindlin_tangential.hpp"
@@ -11,16 +12,6 @@
 #include "crater/vec3.hpp"
 
 namespace crater {
-
-struct ContactGeometry {
-  Vec3 normal;                   // unit vector from body j towards body i
-  double overlap;                // δ_n > 0
-  double r_c;                    // effective radius
-  double m_c;                    // effective mass
-  double lever_i;                // distance from i's centre to its surface along −n (its radius)
-  double lever_j;                // same for j (0 for a wall)
-  double rolling_inertia = 0.0;  // I_r, needed only by the EPSD rolling dashpot
-};
 
 struct BodyMotion {
   Vec3 velocity;
@@ -60,7 +51,7 @@ inline void contact_levers(const ContactGeometry& g, const ContactParameters& p,
       i.velocity - j.velocity -
       (lever_i * i.angular_velocity + lever_j * j.angular_velocity).cross(n);
   const double normal_speed = relative_velocity.dot(n);  // > 0 when separating
-  const NormalForce fn = hertz_normal_force(g.overlap, -normal_speed, g.r_c, g.m_c, p);
+  const NormalForce fn = hertz_normal_force(g.overlap, -normal_speed, g.size, p);
 
   const Vec3 tangential_velocity = relative_velocity - normal_speed * n;
   const Vec3 ft =

@@ -17,15 +17,34 @@ struct NormalForce {
   double damping_root = 0.0;    // √(a m_c), shared with the tangential damping
 };
 
-inline NormalForce hertz_normal_force(double overlap, double overlap_rate, double r_c, double m_c,
+// The two square roots of a contact's size, a = √(r_c δ_n) and √(a m_c): they depend on the
+// geometry only, so the pair loop computes them for a whole row of pairs before any force (the
+// square roots of different pairs then overlap in the pipeline instead of forming one chain per
+// contact with the law's arithmetic).
+struct ContactSize {
+  double contact_length;  // a
+  double damping_root;    // √(a m_c)
+};
+
+inline ContactSize contact_size(double overlap, double r_c, double m_c) {
+  const double a = std::sqrt(r_c * overlap);
+  return {a, std::sqrt(a * m_c)};
+}
+
+inline NormalForce hertz_normal_force(double overlap, double overlap_rate, const ContactSize& size,
                                       const ContactParameters& p) {
   NormalForce out;
-  out.contact_length = std::sqrt(r_c * overlap);
+  out.contact_length = size.contact_length;
   out.stiffness = (4.0 / 3.0) * p.effective_youngs * out.contact_length;
-  out.damping_root = std::sqrt(out.contact_length * m_c);
+  out.damping_root = size.damping_root;
   const double damping = p.normal_damping_scale * out.damping_root;  // γ_n
   out.magnitude = out.stiffness * overlap + damping * overlap_rate;
   return out;
+}
+
+inline NormalForce hertz_normal_force(double overlap, double overlap_rate, double r_c, double m_c,
+                                      const ContactParameters& p) {
+  return hertz_normal_force(overlap, overlap_rate, contact_size(overlap, r_c, m_c), p);
 }
 
 // Elastic energy stored by the Hertz spring: ∫ (4/3) E_c √r_c δ^{3/2} dδ = (8/15) E_c √r_c δ^{5/2}.

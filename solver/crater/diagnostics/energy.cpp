@@ -2,6 +2,8 @@
 
 #include <cstdint>
 
+#include "crater/contact/contact_geometry.hpp"
+
 namespace crater {
 
 namespace {
@@ -28,12 +30,12 @@ double local_elastic_energy(const Simulation& sim) {
   for (std::size_t i = 0; i < n && nl.offset.size() == n + 1; ++i) {
     for (std::size_t k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
       const std::uint32_t j = nl.partner[k];
-      const double reach = g.radius[i] + g.radius[j];
-      const double overlap = reach - (g.position[i] - g.position[j]).norm();
-      if (overlap <= 0.0) continue;
+      const SpherePair s = sphere_pair(g.position[i], g.radius[i], g.position[j], g.radius[j]);
+      if (!s.touching()) continue;
       const double share = j < n ? 1.0 : 0.5;
-      elastic += share * hertz_elastic_energy(overlap, g.radius[i] * g.radius[j] / reach,
-                                              model.grain_grain);
+      const ContactGeometry contact = sphere_contact_geometry(
+          s, g.radius[i], g.radius[j], effective_radius(g.radius[i], g.radius[j]), 0.0, 0.0);
+      elastic += share * contact_elastic_energy(contact, model.grain_grain);
     }
   }
   const ContainerWalls& walls = sim.walls();
@@ -42,14 +44,14 @@ double local_elastic_energy(const Simulation& sim) {
     const double r = g.radius[i], m = g.mass[i];
     for (const auto& wall :
          {walls.bottom_contact(x, r, m), walls.side_contact(x, r, m), walls.lid_contact(x, r, m)}) {
-      if (wall) elastic += hertz_elastic_energy(wall->overlap, r, model.grain_wall);
+      if (wall) elastic += contact_elastic_energy(*wall, model.grain_wall);
     }
     if (!p.active) continue;
-    const double reach = r + p.radius;
-    const double overlap = reach - (x - p.position).norm();
-    if (overlap > 0.0) {
-      elastic += hertz_elastic_energy(overlap, r * p.radius / reach, model.grain_projectile);
-    }
+    const SpherePair s = sphere_pair(x, r, p.position, p.radius);
+    if (!s.touching()) continue;
+    const ContactGeometry contact =
+        sphere_contact_geometry(s, r, p.radius, effective_radius(r, p.radius), 0.0, 0.0);
+    elastic += contact_elastic_energy(contact, model.grain_projectile);
   }
   return elastic;
 }

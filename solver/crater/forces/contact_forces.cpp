@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "crater/contact/contact_law.hpp"
 
@@ -9,32 +10,41 @@ namespace crater {
 
 namespace {
 
-// Grains i and j touching at distance dist < reach = r_i + r_j, d = x_i − x_j, with the pair's
-// r_c and m_c (PairConstants). I_r only when the law has a rolling dashpot (it costs a division
-// per contact).
-inline ContactGeometry pair_geometry(const Particles& g, std::size_t i, std::size_t j,
-                                     const Vec3& d, double dist, double reach,
-                                     const PairConstants& c, const ContactParameters& p) {
+// Grains i and j touching (s.touching()), with the pair's r_c and m_c (PairConstants). I_r only
+// when the law has a rolling dashpot (it costs a division per contact).
+inline ContactGeometry grain_pair_geometry(const Particles& g, std::size_t i, std::size_t j,
+                                           const SpherePair& s, const PairConstants& c,
+                                           const ContactParameters& p) {
   const double ri = g.radius[i], rj = g.radius[j];
   const double inertia =
       p.rolling_viscous_damping > 0.0 ? rolling_inertia(g.mass[i], ri, g.mass[j], rj) : 0.0;
-  return {d * (1.0 / dist), reach - dist, c.r_c, c.m_c, ri, rj, inertia};
+  return sphere_contact_geometry(s, ri, rj, c.r_c, c.m_c, inertia);
 }
+
+// A touching pair of the current row, its geometry computed before any force.
+struct TouchingPair {
+  std::size_t k;  // index in the list
+  std::uint32_t j;
+  ContactGeometry geometry;
+};
 
 // Rows are the owned grains. A ghost partner's owner computes the same pair from its side (with
 // exactly negated arithmetic), so the reaction is applied only to owned partners.
+// Each row goes in two passes: first the touching test and the geometry of every partner (their
+// square roots and division are independent, so they overlap in the pipeline), then the contact
+// law, pair after pair in list order (so the forces add up in the same order as in one pass).
 // With kSkipSleepers, sleepers is not null (add_grain_grain_forces).
 template <bool kSkipSleepers>
 void grain_grain_loop(Particles& grains, NeighborList& list, const ContactParameters& p, double dt,
                       ContactStatistics& stats, SleeperWake* sleepers) {
+  static thread_local std::vector<TouchingPair> row;
   const std::size_t n = grains.owned();
   for (std::size_t i = 0; i < n; ++i) {
     const bool i_asleep = kSkipSleepers && grains.asleep[i];
     const bool i_fast = kSkipSleepers && sleepers->fast[i];
     const Vec3 xi = grains.position[i];
     const double ri = grains.radius[i];
-    const BodyMotion mi{grains.velocity[i], grains.angular_velocity[i]};
-    Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
+    row.clear();
     for (std::size_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
       const std::uint32_t j = list.partner[k];
       if constexpr (kSkipSleepers) {
@@ -44,10 +54,8 @@ void grain_grain_loop(Particles& grains, NeighborList& list, const ContactParame
         if (i_asleep && sleepers->fast[j]) sleepers->wake[i] = 1;
         if (j_asleep && i_fast) sleepers->wake[j] = 1;
       }
-      const Vec3 d = xi - grains.position[j];
-      const double reach = ri + grains.radius[j];
-      const double dist_sq = d.squaredNorm();
-      if (dist_sq >= reach * reach) {
+      const SpherePair s = sphere_pair(xi, ri, grains.position[j], grains.radius[j]);
+      if (!s.touching()) {
         if (list.touching[k]) {  // the contact ended: its springs are released
           list.history[k].reset();
           list.touching[k] = 0;
@@ -55,17 +63,21 @@ void grain_grain_loop(Particles& grains, NeighborList& list, const ContactParame
         continue;
       }
       list.touching[k] = 1;
-      const ContactGeometry g =
-          pair_geometry(grains, i, j, d, std::sqrt(dist_sq), reach, list.constants[k], p);
-      const BodyMotion mj_motion{grains.velocity[j], grains.angular_velocity[j]};
-      const ContactOutcome out = evaluate_contact(g, mi, mj_motion, p, list.history[k], dt);
+      row.push_back({k, j, grain_pair_geometry(grains, i, j, s, list.constants[k], p)});
+    }
+    const BodyMotion mi{grains.velocity[i], grains.angular_velocity[i]};
+    Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
+    for (const TouchingPair& pair : row) {
+      const std::uint32_t j = pair.j;
+      const BodyMotion mj{grains.velocity[j], grains.angular_velocity[j]};
+      const ContactOutcome out = evaluate_contact(pair.geometry, mi, mj, p, list.history[pair.k], dt);
       fi += out.force_on_i;
       ti += out.torque_on_i;
       if (j < n) {
         grains.force[j] -= out.force_on_i;
         grains.torque[j] += out.torque_on_j;
       }
-      stats.record(g.overlap, std::min(ri, grains.radius[j]));
+      stats.record(pair.geometry.overlap, std::min(ri, grains.radius[j]));
     }
     grains.force[i] += fi;
     grains.torque[i] += ti;
@@ -102,14 +114,12 @@ void add_grain_grain_forces(Particles& grains, NeighborList& list, const Contact
 std::optional<ContactOutcome> evaluate_pair_now(const Particles& grains, std::size_t i,
                                                 std::size_t j, const ContactParameters& p,
                                                 ContactHistory history) {
-  const Vec3 d = grains.position[i] - grains.position[j];
-  const double reach = grains.radius[i] + grains.radius[j];
-  const double dist = d.norm();
-  if (dist >= reach) return std::nullopt;
-  return evaluate_contact(
-      pair_geometry(grains, i, j, d, dist, reach, pair_constants(grains, i, j), p),
-      {grains.velocity[i], grains.angular_velocity[i]},
-      {grains.velocity[j], grains.angular_velocity[j]}, p, history, 0.0);
+  const SpherePair s =
+      sphere_pair(grains.position[i], grains.radius[i], grains.position[j], grains.radius[j]);
+  if (!s.touching()) return std::nullopt;
+  return evaluate_contact(grain_pair_geometry(grains, i, j, s, pair_constants(grains, i, j), p),
+                          {grains.velocity[i], grains.angular_velocity[i]},
+                          {grains.velocity[j], grains.angular_velocity[j]}, p, history, 0.0);
 }
 
 void WallNeighbors::rebuild(Particles& g, const ContainerWalls& walls, double skin) {
@@ -174,31 +184,25 @@ void add_projectile_forces(Particles& grains, ProjectileState& projectile,
   const BodyMotion mp{projectile.velocity, projectile.angular_velocity};
   for (const std::uint32_t i : near.grains) {
     ContactHistory& history = grains.projectile_history[i];
-    const Vec3 d = grains.position[i] - projectile.position;  // grain is body i
-    const double ri = grains.radius[i];
-    const double reach = ri + projectile.radius;
-    const double dist_sq = d.squaredNorm();
-    if (dist_sq >= reach * reach) {
+    const double ri = grains.radius[i], mi = grains.mass[i], rp = projectile.radius;
+    const SpherePair s = sphere_pair(grains.position[i], ri, projectile.position, rp);  // grain: i
+    if (!s.touching()) {
       if (history.is_active()) history.reset();
       continue;
     }
-    const double dist = std::sqrt(dist_sq);
-    const double overlap = reach - dist;
-    const double mi = grains.mass[i];
-    const ContactGeometry g{d / dist,
-                            overlap,
-                            ri * projectile.radius / reach,
-                            mi * projectile.mass / (mi + projectile.mass),
-                            ri,
-                            projectile.radius,
-                            rolling_inertia(mi, ri, projectile.mass, projectile.radius)};
+    // d / dist here against the pairs' d * (1 / dist): the two differ in the last bit, and
+    // results are kept bit-identical until that change is made on purpose (docs/NOTES.md).
+    const double dist = std::sqrt(s.dist_sq);
+    const ContactGeometry g = contact_geometry(
+        s.d / dist, s.reach - dist, effective_radius(ri, rp), effective_mass(mi, projectile.mass),
+        ri, rp, rolling_inertia(mi, ri, projectile.mass, rp));
     const ContactOutcome out =
         evaluate_contact(g, {grains.velocity[i], grains.angular_velocity[i]}, mp, p, history, dt);
     grains.force[i] += out.force_on_i;
     grains.torque[i] += out.torque_on_i;
     projectile.contact_force -= out.force_on_i;
     projectile.contact_torque += out.torque_on_j;
-    stats.record(overlap, ri);
+    stats.record(g.overlap, ri);
   }
 }
 

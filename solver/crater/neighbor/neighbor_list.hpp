@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "crater/contact/contact_geometry.hpp"
 #include "crater/contact/contact_history.hpp"
 #include "crater/neighbor/cell_grid.hpp"
 #include "crater/particles.hpp"
@@ -27,9 +28,8 @@ struct PairConstants {
 };
 
 inline PairConstants pair_constants(const Particles& grains, std::size_t i, std::size_t j) {
-  const double ri = grains.radius[i], rj = grains.radius[j], mi = grains.mass[i],
-               mj = grains.mass[j];
-  return {ri * rj / (ri + rj), mi * mj / (mi + mj)};
+  return {effective_radius(grains.radius[i], grains.radius[j]),
+          effective_mass(grains.mass[i], grains.mass[j])};
 }
 
 class NeighborList {
