@@ -1,13 +1,14 @@
 // A study admitted as a whole before any member is queued: every member's spec passes the
-// solver's own admission (crater::scene_from_json), a refused field is traced back to the axis
-// (or replica) that set it, and the study's cost (grain-steps of every member, each distinct bed
-// prepared once) is held against the caller's limits.
+// solver's own admission (crater::scene_from_json, crater::resolve), a refused field is traced back
+// to the axis (or replica) that set it, and the study's cost (grain-steps of every member, each
+// distinct bed prepared once) is held against the caller's limits.
 #pragma once
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "crater/run_plan.hpp"
 #include "crater/v1/study.pb.h"
 #include "server/study_expansion.hpp"
 
@@ -23,6 +24,7 @@ struct StudyLimits {
 
 struct AdmittedMember {
   MemberPlan plan;
+  crater::RunPlan run;  // what the solver will run for the member
   std::int64_t grains = 0;
   std::string bed_hash;
   std::uint64_t seed = 0;

@@ -24,22 +24,23 @@ endfunction()
 
 # Spec parsing and validation.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_spec.cpp)
-  crater_test(test_scene_spec crater_spec)
+  crater_test(test_scene_spec crater_spec crater_engine)
 endif()
 # projectile.impact_point: reading, admission, the bed hash.
-crater_test(test_impact_point_spec crater_spec crater_model)
+crater_test(test_impact_point_spec crater_spec crater_engine)
 # Admission of what an independent client sent (issue 12): strict JSON, impact limits.
-crater_test(test_spec_admission crater_spec)
+crater_test(test_spec_admission crater_spec crater_engine)
 # Model reductions: crater correlations, auto-sizing, the measured catalogue.
-crater_test(test_model_reduction crater_spec crater_model)
+crater_test(test_model_reduction crater_spec crater_engine)
 # The literature's scaling laws against values worked by hand (issue 17).
 crater_test(test_scaling_laws crater_scaling_laws)
 # The job event log.
 crater_test(test_event_log crater_spec)
-# HDF5 results and prepared-bed files.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_h5md_io.cpp)
-  crater_test(test_h5md_io crater_io)
-endif()
+# HDF5 results (H5MD file, XDMF sidecar, partial results) and prepared-bed files, sharing
+# h5md_test_support.hpp.
+foreach(name test_h5md_result test_xdmf_sidecar test_h5md_partial_results test_bed_file)
+  crater_test(${name} crater_io)
+endforeach()
 # Engine tests (contact physics, neighbour lists, integration, bed, impact).
 file(GLOB CRATER_ENGINE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_engine_*.cpp)
 foreach(source ${CRATER_ENGINE_TESTS})

@@ -8,9 +8,12 @@
 #include <map>
 #include <numeric>
 #include <ostream>
+#include <set>
 #include <string>
 #include <vector>
 
+#include "crater/io/run_summary.hpp"
+#include "crater/run_plan.hpp"
 #include "crater/scene_validation.hpp"
 #include "crater/spec/spec_adapter.hpp"
 #include "crater/spec/summary_json.hpp"
@@ -56,7 +59,7 @@ class Spec {
 // The field a spec is refused for, or "<accepted>".
 std::string refused_field(const std::string& json) {
   try {
-    scene_from_json(json);
+    resolve(scene_from_json(json));  // admitted: read, validated and resolved
   } catch (const SpecError& error) {
     return error.field();
   }
@@ -65,7 +68,7 @@ std::string refused_field(const std::string& json) {
 
 std::string refusal_message(const std::string& json) {
   try {
-    scene_from_json(json);
+    resolve(scene_from_json(json));  // admitted: read, validated and resolved
   } catch (const SpecError& error) {
     return error.what();
   }
@@ -79,7 +82,7 @@ TEST(SceneSpec, EveryDeployedSceneParsesAndValidates) {
     if (entry.path().extension() != ".json") continue;
     SCOPED_TRACE(entry.path().filename().string());
     SceneConfig config;
-    EXPECT_NO_THROW(config = load_scene_file(entry.path().string()));
+    EXPECT_NO_THROW(config = resolve(load_scene_file(entry.path().string())).scene);
     EXPECT_FALSE(config.spec_json.empty());
     ++scenes;
   }
@@ -89,8 +92,12 @@ TEST(SceneSpec, EveryDeployedSceneParsesAndValidates) {
 TEST(SceneSpec, TinySceneValues) {
   const SceneConfig c =
       load_scene_file((fs::path(CRATER_SOURCE_DIR) / "deploy/scenes/tiny.json").string());
-  EXPECT_DOUBLE_EQ(c.grain_material.youngs_modulus, 1e7);
-  EXPECT_DOUBLE_EQ(c.projectile.material.youngs_modulus, 2e10);
+  // What the spec asks for; the run scales both moduli by model.stiffness_scale 0.1.
+  EXPECT_DOUBLE_EQ(c.grain_material.youngs_modulus, 1e8);
+  EXPECT_DOUBLE_EQ(c.projectile.material.youngs_modulus, 2e11);
+  const SceneConfig run = resolve(c).scene;
+  EXPECT_DOUBLE_EQ(run.grain_material.youngs_modulus, 1e7);
+  EXPECT_DOUBLE_EQ(run.projectile.material.youngs_modulus, 2e10);
   EXPECT_DOUBLE_EQ(c.wall_material.youngs_modulus, 2e11);
   EXPECT_DOUBLE_EQ(c.grain_grain.friction, 0.52);
   EXPECT_DOUBLE_EQ(c.grain_projectile.rolling_friction, 0.05);
@@ -202,9 +209,11 @@ const BadSpec kBadSpecs[] = {
      "contact_law.rolling"},
     {"UnknownTangentialModel", Spec().set("contact_law", R"({"tangential": "hooke"})").json(),
      "contact_law.tangential"},
-    {"RollingStiffnessFactorZero", Spec().set("contact_law", R"({"rolling_stiffness_factor": 0})").json(),
+    {"RollingStiffnessFactorZero",
+     Spec().set("contact_law", R"({"rolling_stiffness_factor": 0})").json(),
      "contact_law.rolling_stiffness_factor"},
-    {"NegativeRollingDamping", Spec().set("contact_law", R"({"rolling_viscous_damping": -1})").json(),
+    {"NegativeRollingDamping",
+     Spec().set("contact_law", R"({"rolling_viscous_damping": -1})").json(),
      "contact_law.rolling_viscous_damping"},
     {"UnknownProjectileField", Spec().set("projectile", R"({"diamter": 0.01})").json(),
      "projectile.diamter"},
@@ -223,7 +232,10 @@ const BadSpec kBadSpecs[] = {
     {"BeyondDouble", with_grain(R"({"youngs_modulus": 1e400})"), "materials.grain.youngs_modulus"},
     {"PoissonHalf", with_grain(R"({"poisson_ratio": 0.5})"), "materials.grain.poisson_ratio"},
     {"ProjectileModulusZero",
-     Spec().set("materials", R"({"projectile": {"youngs_modulus": 0, "poisson_ratio": 0.3, "density": 7865}})").json(),
+     Spec()
+         .set("materials",
+              R"({"projectile": {"youngs_modulus": 0, "poisson_ratio": 0.3, "density": 7865}})")
+         .json(),
      "materials.projectile.youngs_modulus"},
     {"NanSpin", Spec().set("projectile", R"({"spin": {"x": "NaN"}})").json(), "projectile.spin.x"},
     {"HugeSpin", Spec().set("projectile", R"({"spin": {"x": 8e4, "z": 8e4}})").json(),
@@ -420,7 +432,8 @@ TEST(SceneSpec, BedHashChangesWithTheInsertionColumnOnly) {
 TEST(SceneSpec, BedHashChangesWithTheContactLaw) {
   const SceneConfig a = scene_from_json(Spec().json());
   const SceneConfig b = scene_from_json(Spec().set("contact_law", R"({"rolling": "epsd"})").json());
-  const SceneConfig c = scene_from_json(Spec().set("contact_law", R"({"tangential": "lammps"})").json());
+  const SceneConfig c =
+      scene_from_json(Spec().set("contact_law", R"({"tangential": "lammps"})").json());
   EXPECT_NE(bed_spec_hash(a), bed_spec_hash(b));
   EXPECT_NE(bed_spec_hash(a), bed_spec_hash(c));
   EXPECT_EQ(bed_contact_law(bed_spec_key(b)).rolling, RollingModel::kEpsd);
@@ -481,6 +494,26 @@ TEST(SummaryJson, PrintsEveryFieldWithUnitNames) {
   EXPECT_EQ(back.grains(), 4770);
   EXPECT_EQ(back.stop_reason(), "rest");
   ASSERT_EQ(back.warnings_size(), 1);
+}
+
+// The one summary list names every field of RunSummary and ModelUsed once, so summary.json and
+// the result file's summary group (both written from it) cannot drift apart.
+TEST(SummaryJson, TheSummaryListNamesEveryProtoFieldOnce) {
+  std::multiset<std::string> named;
+  for (const SummaryEntry& entry : summary_entries(RunResult{})) named.insert(entry.name);
+  std::multiset<std::string> fields;
+  const google::protobuf::Descriptor* summary = v1::RunSummary::descriptor();
+  for (int i = 0; i < summary->field_count(); ++i) {
+    const google::protobuf::FieldDescriptor* field = summary->field(i);
+    if (field->message_type() == nullptr) {
+      fields.insert(field->name());
+      continue;
+    }
+    for (int j = 0; j < field->message_type()->field_count(); ++j) {
+      fields.insert(field->name() + "." + field->message_type()->field(j)->name());
+    }
+  }
+  EXPECT_EQ(named, fields);
 }
 
 // ---------------------------------------------------------------------------------------------

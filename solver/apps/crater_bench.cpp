@@ -22,10 +22,12 @@
 #include <vector>
 
 #include "crater/bed_preparation.hpp"
+#include "crater/diagnostics/run_accounting.hpp"
 #include "crater/impact_run.hpp"
 #include "crater/io/bed_file.hpp"
 #include "crater/parallel/bed_distribution.hpp"
 #include "crater/parallel/mpi_communicator.hpp"
+#include "crater/run_plan.hpp"
 #include "crater/simulation.hpp"
 #include "crater/spec/spec_adapter.hpp"
 #include "crater/time_step.hpp"
@@ -155,7 +157,7 @@ double time_phase(const crater::SceneConfig& scene, const crater::PreparedBed& b
   // The least disturbed round's (like the wall time's best, below).
   if (record->cpu_seconds == 0.0 || cpu < record->cpu_seconds) record->cpu_seconds = cpu;
   record->rebuilds = sim.list_rebuilds();
-  record->engine_bytes = std::max(record->engine_bytes, sim.memory_bytes());
+  record->engine_bytes = std::max(record->engine_bytes, engine_memory_bytes(sim));
   record->owned = sim.grains().owned();
   record->contacts = contacts;
   record->projectile_speed = sim.projectile().velocity.y();
@@ -233,7 +235,8 @@ int main(int argc, char** argv) {
   const bool root = comm.is_root();
   try {
     const Options o = parse(argc, argv);
-    const crater::SceneConfig scene = crater::load_scene_file(o.spec);
+    const crater::RunPlan plan = crater::resolve(crater::load_scene_file(o.spec));
+    const crater::SceneConfig& scene = plan.scene;  // the phases below are built from it
     const crater::PreparedBed bed = bench_bed(o, scene, comm);
     const double n = static_cast<double>(bed.grains.size());
     if (root) {

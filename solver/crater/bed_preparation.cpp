@@ -6,7 +6,9 @@
 #include <limits>
 #include <sstream>
 
+#include "crater/diagnostics/energy.hpp"
 #include "crater/diagnostics/height_map.hpp"
+#include "crater/diagnostics/run_accounting.hpp"
 #include "crater/diagnostics/solid_fraction.hpp"
 #include "crater/random_insertion.hpp"
 #include "crater/stop_signal.hpp"
@@ -25,7 +27,7 @@ double seconds_since(Clock::time_point t0) {
 // millisecond of simulated time, not before min_time) or max_time passes. Returns whether it did.
 bool run_until_calm(Simulation& sim, const std::string& phase, double min_time, double max_time,
                     double ratio, const ProgressCallback& progress, Clock::time_point t0) {
-  const GrainStatistics s = sim.grain_statistics();
+  const GrainStatistics s = grain_statistics(sim);
   const double threshold =
       ratio * s.m_mean * (-sim.settings().gravity.y()) * s.d_mean * static_cast<double>(s.count);
   const auto check_every = std::max<std::int64_t>(1, std::llround(1e-3 / sim.time_step()));
@@ -34,7 +36,7 @@ bool run_until_calm(Simulation& sim, const std::string& phase, double min_time, 
     sim.run(check_every);
     throw_if_stop_requested(sim.comm(), phase.c_str());
     const double elapsed = sim.time() - start;
-    const double ke = sim.grain_kinetic_energy();
+    const double ke = grain_kinetic_energy(sim);
     if (progress && sim.step_count() % (50 * check_every) == 0) {
       std::ostringstream m;
       m << "kinetic energy " << ke << " J (calm below " << threshold << " J)";
@@ -60,17 +62,6 @@ double lowest_flat_height(const Simulation& sim, double container_radius, double
 }
 
 }  // namespace
-
-SimulationSettings simulation_settings(const SceneConfig& scene, double time_step) {
-  double d_max = 0.0;
-  for (const auto& c : scene.size_distribution) d_max = std::max(d_max, c.diameter);
-  SimulationSettings s;
-  s.time_step = time_step;
-  s.gravity = Vec3(0.0, -scene.numerics.gravity, 0.0);
-  s.skin = scene.numerics.skin_fraction * d_max;
-  s.max_overlap_fraction = scene.numerics.max_overlap_fraction;
-  return s;
-}
 
 BedLevels measure_bed_levels(const Particles& grains, double bottom, double container_radius,
                              double top_guess, const GrainStatistics& s, const Communicator& comm) {
@@ -104,36 +95,76 @@ BedLevels levels_now(const Simulation& sim, double container_radius) {
     top = std::max(top, sim.grains().position[i].y() + sim.grains().radius[i]);
   }
   return measure_bed_levels(sim.grains(), sim.walls().bottom, container_radius, sim.comm().max(top),
-                            sim.grain_statistics(), sim.comm());
+                            grain_statistics(sim), sim.comm());
+}
+
+// Step 0: every rank draws the same random bed and keeps its own part of it, in the container
+// with the settling friction.
+Simulation inserted_bed(const SceneConfig& scene, double dt, const Communicator& comm,
+                        std::int64_t& inserted) {
+  const DomainDecomposition domain = scene_decomposition(scene, comm);
+  const Particles all = insert_random_grains(scene);
+  inserted = static_cast<std::int64_t>(all.size());
+  Particles grains;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (domain.owns(all.position[i])) grains.append_from(all, i);
+  }
+  const ContainerWalls walls{0.0, 0.5 * scene.container.diameter, std::nullopt};
+  ContactModel model = ContactModel::from_scene(scene);
+  model.grain_grain.friction = scene.bed.settling_friction;
+  return Simulation(std::move(grains), walls, model, simulation_settings(scene, dt), comm, domain);
+}
+
+// Step 3: trim above the lowest flat height, then relax again.
+void trim_and_relax(Simulation& sim, const SceneConfig& scene, double dt,
+                    const ProgressCallback& progress, Clock::time_point t0,
+                    BedPreparationReport& rep) {
+  const GrainStatistics s = grain_statistics(sim);
+  rep.trim_height = lowest_flat_height(sim, 0.5 * scene.container.diameter, 2.0 * s.d_mean, s.d_max);
+  std::vector<bool> keep(sim.grains().owned());
+  for (std::size_t i = 0; i < keep.size(); ++i)
+    keep[i] = sim.grains().position[i].y() <= rep.trim_height;
+  rep.trimmed_grains =
+      sim.comm().sum(static_cast<std::int64_t>(std::count(keep.begin(), keep.end(), false)));
+  sim.keep_grains(keep);
+  if (progress) {
+    std::ostringstream m;
+    m << "trimmed " << rep.trimmed_grains << " grains above y = " << rep.trim_height << " m";
+    progress({"trim", sim.step_count(), sim.time(), seconds_since(t0), -1.0, m.str()});
+  }
+  sim.run(std::llround(scene.bed.relax_time / dt));
+}
+
+// The bed as it stands, with its levels measured and its surface already at y = 0.
+PreparedBed bed_as_prepared(const Simulation& sim, const SceneConfig& scene,
+                            const BedLevels& levels, std::int64_t inserted) {
+  PreparedBed bed;
+  bed.contacts = sim.active_contacts();
+  bed.grains = sim.grains();
+  bed.grains.drop_ghosts();
+  bed.container = scene.container;
+  bed.bottom_height = sim.walls().bottom;
+  bed.packing_fraction = levels.packing_fraction;
+  bed.settled_time = sim.time();
+  bed.inserted_grains = inserted;
+  bed.grain_youngs_modulus = scene.grain_material.youngs_modulus;
+  bed.contact_law = scene.contact_law;
+  return bed;
 }
 
 // The paper's preparation at the scene's own moduli (steps 1–4 of the header).
 PreparedBed settle_trim_relax(const SceneConfig& scene, const ProgressCallback& progress,
                               BedPreparationReport& rep, const Communicator& comm) {
   const auto t0 = Clock::now();
-  const double g = scene.numerics.gravity;
-  const TimeStepChoice dt = choose_time_step(scene, impact_speed_of(scene));
+  const TimeStepChoice dt = plan_for(scene).time_step;
   rep.warnings = dt.warnings;
 
   if (progress) progress({"insert", 0, 0.0, 0.0, -1.0, "random insertion"});
-  // Every rank draws the same random bed and keeps its own part of it.
-  const DomainDecomposition domain = scene_decomposition(scene, comm);
-  const Particles all = insert_random_grains(scene);
-  const auto inserted = static_cast<std::int64_t>(all.size());
-  Particles grains;
-  for (std::size_t i = 0; i < all.size(); ++i) {
-    if (domain.owns(all.position[i])) grains.append_from(all, i);
-  }
-  const double column = insertion_height(scene);
-  const double radius = 0.5 * scene.container.diameter;
-  ContainerWalls walls{0.0, radius, std::nullopt};
-  ContactModel model = ContactModel::from_scene(scene);
-  model.grain_grain.friction = scene.bed.settling_friction;
-  Simulation sim(std::move(grains), walls, model, simulation_settings(scene, dt.time_step), comm,
-                 domain);
+  std::int64_t inserted = 0;
+  Simulation sim = inserted_bed(scene, dt.time_step, comm, inserted);
 
   // 1. Fall and settle with the settling friction (it sets φ).
-  const double fall_time = std::sqrt(2.0 * column / g);
+  const double fall_time = std::sqrt(2.0 * insertion_height(scene) / scene.numerics.gravity);
   rep.settled = run_until_calm(sim, "settle", fall_time, scene.bed.max_settle_time,
                                scene.bed.settle_energy_ratio, progress, t0);
   rep.settle_time = sim.time();
@@ -147,26 +178,10 @@ PreparedBed settle_trim_relax(const SceneConfig& scene, const ProgressCallback& 
   sim.run(std::llround(scene.bed.relax_time / dt.time_step));
   throw_if_stop_requested(comm, "relax");
 
-  // 3. Trim above the lowest flat height, then relax again.
-  const GrainStatistics s = sim.grain_statistics();
-  if (scene.bed.trim) {
-    rep.trim_height = lowest_flat_height(sim, radius, 2.0 * s.d_mean, s.d_max);
-    std::vector<bool> keep(sim.grains().owned());
-    for (std::size_t i = 0; i < keep.size(); ++i)
-      keep[i] = sim.grains().position[i].y() <= rep.trim_height;
-    rep.trimmed_grains =
-        comm.sum(static_cast<std::int64_t>(std::count(keep.begin(), keep.end(), false)));
-    sim.keep_grains(keep);
-    if (progress) {
-      std::ostringstream m;
-      m << "trimmed " << rep.trimmed_grains << " grains above y = " << rep.trim_height << " m";
-      progress({"trim", sim.step_count(), sim.time(), seconds_since(t0), -1.0, m.str()});
-    }
-    sim.run(std::llround(scene.bed.relax_time / dt.time_step));
-  }
+  if (scene.bed.trim) trim_and_relax(sim, scene, dt.time_step, progress, t0, rep);
 
   // 4. Measure the surface and φ; put the surface at y = 0.
-  const BedLevels levels = levels_now(sim, radius);
+  const BedLevels levels = levels_now(sim, 0.5 * scene.container.diameter);
   sim.shift_vertically(-levels.surface);
   if (scene.bed.target_packing_fraction > 0.0 &&
       std::abs(levels.packing_fraction - scene.bed.target_packing_fraction) > 0.01) {
@@ -175,20 +190,8 @@ PreparedBed settle_trim_relax(const SceneConfig& scene, const ProgressCallback& 
       << scene.bed.target_packing_fraction << " (adjust bed.settling_friction)";
     rep.warnings.push_back(w.str());
   }
-
-  PreparedBed bed;
-  bed.contacts = sim.active_contacts();
-  bed.grains = sim.grains();
-  bed.grains.drop_ghosts();
-  bed.container = scene.container;
-  bed.bottom_height = sim.walls().bottom;
-  bed.packing_fraction = levels.packing_fraction;
-  bed.settled_time = sim.time();
-  bed.inserted_grains = inserted;
-  bed.grain_youngs_modulus = scene.grain_material.youngs_modulus;
-  bed.contact_law = scene.contact_law;
   rep.steps = sim.step_count();
-  return bed;
+  return bed_as_prepared(sim, scene, levels, inserted);
 }
 
 // The scene with its grains' and projectile's moduli × factor: bed.settling_stiffness_scale
@@ -282,7 +285,7 @@ PreparedBed prepare_bed(const SceneConfig& scene, const ProgressCallback& progre
   }
   const PreparedBed soft = settle_trim_relax(
       with_moduli_scaled(scene, scene.bed.settling_stiffness_scale), progress, rep, comm);
-  const TimeStepChoice dt = choose_time_step(scene, impact_speed_of(scene));
+  const TimeStepChoice dt = plan_for(scene).time_step;
   if (progress)
     progress(
         {"stiffen", rep.steps, soft.settled_time, seconds_since(t0), -1.0, "to the true moduli"});

@@ -4,8 +4,10 @@
 // The returned bed has its free surface (half-bulk solid fraction) at y = 0.
 #pragma once
 
+#include "crater/diagnostics/run_accounting.hpp"
 #include "crater/prepared_bed.hpp"
 #include "crater/progress.hpp"
+#include "crater/run_plan.hpp"
 #include "crater/scene_config.hpp"
 #include "crater/simulation.hpp"
 
@@ -22,6 +24,7 @@ struct BedPreparationReport {
 };
 
 // Returns this rank's part of the bed (select_owned / gather_bed convert to and from the whole).
+// `scene` is a scene as run (RunPlan::scene: its model reductions already applied).
 PreparedBed prepare_bed(const SceneConfig& scene, const ProgressCallback& progress,
                         BedPreparationReport* report = nullptr,
                         const Communicator& comm = serial_communicator());
@@ -40,9 +43,6 @@ DomainDecomposition scene_decomposition(const SceneConfig& scene, const Communic
 // cuts: its work is spread evenly and its beds stay the same on every rank count.
 constexpr int kImpactRebalanceEvery = 10;
 DomainDecomposition impact_decomposition(const SceneConfig& scene, const Communicator& comm);
-
-// Settings of the simulation shared by preparation and impact (time step, skin, gravity).
-SimulationSettings simulation_settings(const SceneConfig& scene, double time_step);
 
 // Surface level and φ of a bed whose bottom is at `bottom` (central region: half the radius).
 struct BedLevels {
