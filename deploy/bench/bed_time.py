@@ -107,11 +107,15 @@ def impact_numbers(directory):
     return {name: summary[name] for name in names}
 
 
-def prepare(spec, name, seed, args):
+def prepare(spec, name, seed, args, impact_spec):
+    """The variant's bed of `seed`, then (--impact) the reference scene's impact on it: every bed
+    is struck by the same projectile at the same time step, also when a variant changes the
+    numerics of the preparation."""
     directory = args.out / f"{name}-seed{seed}"
     directory.mkdir(parents=True, exist_ok=True)
     scene = merged(spec, {"bed": {"seed": seed}})
     (directory / "scene.json").write_text(json.dumps(scene, indent=1))
+    (directory / "impact_scene.json").write_text(json.dumps(merged(impact_spec, {"bed": {"seed": seed}}), indent=1))
     bed_row = directory / "bed_row.json"  # a bed finished before a stop is not prepared again
     if bed_row.exists() and (directory / "bed.h5").exists():
         row = json.loads(bed_row.read_text())
@@ -125,7 +129,7 @@ def prepare(spec, name, seed, args):
     if args.impact:
         impact_dir = directory / "impact"
         impact_dir.mkdir(exist_ok=True)
-        cpu, wall = run_solver(["--spec", str(directory / "scene.json"), "--out", str(impact_dir),
+        cpu, wall = run_solver(["--spec", str(directory / "impact_scene.json"), "--out", str(impact_dir),
                                 "--bed", str(directory / "bed.h5")], args.ranks,
                                impact_dir / "impact.log")
         row.update(impact_numbers(impact_dir))
@@ -231,7 +235,7 @@ def main():
         for name, scene in jobs:
             if (name, seed) in done:
                 continue
-            row = lammps_pour(spec, seed, args) if name == "lammps" else prepare(scene, name, seed, args)
+            row = lammps_pour(spec, seed, args) if name == "lammps" else prepare(scene, name, seed, args, spec)
             rows.append(row)
             print(json.dumps(row), flush=True)
             args.out.mkdir(parents=True, exist_ok=True)
