@@ -10,6 +10,7 @@
 
 #include "crater/io/atomic_output.hpp"
 #include "crater/io/h5md_element.hpp"
+#include "crater/io/h5md_units.hpp"
 #include "crater/io/hdf5_error.hpp"
 #include "crater/io/hdf5_file.hpp"
 #include "crater/io/hdf5_write.hpp"
@@ -20,13 +21,7 @@
 namespace crater::io {
 namespace {
 
-// H5MD unit strings (units module 1.0: factors separated by spaces, signed powers).
-constexpr const char* kMetre = "m";
-constexpr const char* kSpeed = "m s-1";
-constexpr const char* kAcceleration = "m s-2";
-constexpr const char* kAngularSpeed = "rad s-1";
-constexpr const char* kNewton = "N";
-constexpr const char* kSpeedSquared = "m+2 s-2";
+using namespace crater::units;  // H5MD unit strings
 
 std::string join(const std::vector<std::string>& lines, const char* separator) {
   std::string joined;

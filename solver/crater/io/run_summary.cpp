@@ -1,15 +1,11 @@
 #include "crater/io/run_summary.hpp"
 
+#include "crater/io/h5md_units.hpp"
+
 namespace crater {
 namespace {
 
-constexpr const char* kMetre = "m";
-constexpr const char* kSecond = "s";
-constexpr const char* kSpeed = "m s-1";
-constexpr const char* kRadian = "rad";
-constexpr const char* kKilogram = "kg";
-constexpr const char* kPascal = "Pa";
-constexpr const char* kPerSecond = "s-1";
+using namespace crater::units;  // H5MD unit strings
 
 void add_observables(const ImpactObservables& o, std::vector<SummaryEntry>& out) {
   out.push_back({"penetration_depth_m", o.penetration_depth, kMetre});
