@@ -10,6 +10,9 @@
 
 #include "crater/analysis/hertz_estimates.hpp"
 #include "crater/analysis/stability_probe.hpp"
+#include "crater/random_insertion.hpp"
+#include "crater/run_plan.hpp"
+#include "crater/spec/spec_adapter.hpp"
 #include "crater/time_step.hpp"
 
 namespace crater {
@@ -140,6 +143,36 @@ TEST(StabilityMap, RayleighTimeAloneWouldAcceptAStepTheImpactSpeedMakesInaccurat
   EXPECT_EQ(r.verdict, StepVerdict::kRefuse);
   EXPECT_TRUE(contains(r.verdict_message, "numerics.time_step")) << r.verdict_message;
   EXPECT_TRUE(contains(r.verdict_message, "steps")) << r.verdict_message;
+}
+
+// The bed's step is checked against the pour's own collisions. small.json settles at 0.1 × the
+// moduli (bed.settling_stiffness_scale), where the projectile's collision at V_p is the shortest
+// of all; but no projectile is in the pour. Its shortest collision is two of the smallest grains
+// meeting at the speed of a fall down the whole column, √(2 g H): the Hertz time of that
+// collision, longer than the projectile's, is the one the step is measured against, and the
+// message names it. Same step either way.
+TEST(BedTimeStep, TheSoftPourIsCheckedAgainstItsOwnCollisionsNotTheProjectiles) {
+  const SceneConfig scene =
+      resolve(load_scene_file(std::string(CRATER_SOURCE_DIR) + "/deploy/scenes/small.json")).scene;
+  ASSERT_LT(scene.bed.settling_stiffness_scale, 1.0);
+  SceneConfig soft = scene;  // the moduli the pour runs at (bed_preparation.cpp)
+  soft.grain_material.youngs_modulus *= scene.bed.settling_stiffness_scale;
+  soft.projectile.material.youngs_modulus *= scene.bed.settling_stiffness_scale;
+  const TimeStepChoice as_impact = plan_for(soft).time_step;
+  const double pour_speed = std::sqrt(2.0 * soft.numerics.gravity * insertion_height(soft));
+  const TimeStepChoice as_pour = choose_bed_time_step(soft, pour_speed);
+  EXPECT_EQ(as_pour.time_step, as_impact.time_step);
+
+  const double r = 0.5 * size_range(soft.size_distribution).d_min;
+  const double m = soft.grain_material.density * (4.0 / 3.0) * M_PI * r * r * r;
+  const double e_c = make_contact_parameters(soft.grain_material, soft.grain_material,
+                                             soft.grain_grain).effective_youngs;
+  EXPECT_DOUBLE_EQ(as_pour.hertz_time_grains, hertz_contact_time(0.5 * m, 0.5 * r, e_c, pour_speed));
+  EXPECT_GT(as_pour.hertz_time_grains, as_impact.hertz_time_impact);
+  for (const std::string& w : as_pour.warnings) {
+    EXPECT_TRUE(contains(w, "grain collision at the pour's speed") ||
+                contains(w, "Rayleigh time")) << w;
+  }
 }
 
 // Sand of 10⁶ Pa struck at 10 m/s would overlap by more than its radius (δ_max ≈ 1.1 r): no

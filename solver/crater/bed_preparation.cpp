@@ -156,7 +156,9 @@ PreparedBed bed_as_prepared(const Simulation& sim, const SceneConfig& scene,
 PreparedBed settle_trim_relax(const SceneConfig& scene, const ProgressCallback& progress,
                               BedPreparationReport& rep, const Communicator& comm) {
   const auto t0 = Clock::now();
-  const TimeStepChoice dt = plan_for(scene).time_step;
+  // Checked against the pour's collisions: the fastest grain falls the whole column.
+  const double pour_speed = std::sqrt(2.0 * scene.numerics.gravity * insertion_height(scene));
+  const TimeStepChoice dt = choose_bed_time_step(scene, pour_speed);
   rep.warnings = dt.warnings;
 
   if (progress) progress({"insert", 0, 0.0, 0.0, -1.0, "random insertion"});

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 #include "crater/contact/contact_parameters.hpp"
 
@@ -17,32 +18,22 @@ double hertz_contact_time(double m_c, double r_c, double e_c, double speed) {
   return 2.87 * std::pow(m_c * m_c / (r_c * e_c * e_c * speed), 0.2);
 }
 
-TimeStepChoice choose_time_step(const SceneConfig& s, double impact_speed) {
-  const double r = 0.5 * size_range(s.size_distribution).d_min;
-  const double m = s.grain_material.density * (4.0 / 3.0) * M_PI * r * r * r;
-  const double rp = 0.5 * s.projectile.diameter;
-  const double mp = s.projectile.material.density * (4.0 / 3.0) * M_PI * rp * rp * rp;
+namespace {
 
-  TimeStepChoice c;
-  c.rayleigh_time = rayleigh_time(r, s.grain_material);
-  const double speed = std::max(impact_speed, 1e-3);
-  const auto gp =
-      make_contact_parameters(s.grain_material, s.projectile.material, s.grain_projectile);
-  const auto gg = make_contact_parameters(s.grain_material, s.grain_material, s.grain_grain);
-  c.hertz_time_impact =
-      hertz_contact_time(m * mp / (m + mp), r * rp / (r + rp), gp.effective_youngs, speed);
-  c.hertz_time_grains = hertz_contact_time(0.5 * m, 0.5 * r, gg.effective_youngs, speed);
+// The scene's step (numerics.time_step, or numerics.rayleigh_fraction of T_R) checked against
+// T_R and against the shortest collision that can happen, `hertz` s long (`collision` names it
+// in the messages).
+TimeStepChoice checked_step(const SceneConfig& s, TimeStepChoice c, double hertz,
+                            const char* collision) {
   c.time_step = s.numerics.time_step > 0.0 ? s.numerics.time_step
                                            : s.numerics.rayleigh_fraction * c.rayleigh_time;
-
-  const double hertz = std::min(c.hertz_time_impact, c.hertz_time_grains);
   const double fraction = c.time_step / c.rayleigh_time;
   const double steps_per_collision = hertz / c.time_step;
   std::ostringstream why;
   if (fraction > kMaxRayleighFraction || steps_per_collision < kMinStepsPerCollision) {
     why << "numerics.time_step: " << c.time_step << " s is beyond the stable limit: it is "
         << fraction << " of the Rayleigh time " << c.rayleigh_time << " s (limit "
-        << kMaxRayleighFraction << ") and resolves a collision at the impact speed in "
+        << kMaxRayleighFraction << ") and resolves " << collision << " in "
         << steps_per_collision << " steps (need at least " << kMinStepsPerCollision
         << "); use at most "
         << std::min(kMaxRayleighFraction * c.rayleigh_time, hertz / kMinStepsPerCollision) << " s";
@@ -55,11 +46,48 @@ TimeStepChoice choose_time_step(const SceneConfig& s, double impact_speed) {
   }
   if (steps_per_collision < kWarnStepsPerCollision) {
     std::ostringstream w;
-    w << "a collision at the impact speed lasts only " << steps_per_collision
-      << " time steps (recommended >= " << kWarnStepsPerCollision << ")";
+    w << collision << " lasts only " << steps_per_collision << " time steps (recommended >= "
+      << kWarnStepsPerCollision << ")";
     c.warnings.push_back(w.str());
   }
   return c;
+}
+
+// The smallest grain's radius and mass.
+std::pair<double, double> smallest_grain(const SceneConfig& s) {
+  const double r = 0.5 * size_range(s.size_distribution).d_min;
+  return {r, s.grain_material.density * (4.0 / 3.0) * M_PI * r * r * r};
+}
+
+}  // namespace
+
+TimeStepChoice choose_time_step(const SceneConfig& s, double impact_speed) {
+  const auto [r, m] = smallest_grain(s);
+  const double rp = 0.5 * s.projectile.diameter;
+  const double mp = s.projectile.material.density * (4.0 / 3.0) * M_PI * rp * rp * rp;
+
+  TimeStepChoice c;
+  c.rayleigh_time = rayleigh_time(r, s.grain_material);
+  const double speed = std::max(impact_speed, 1e-3);
+  const auto gp =
+      make_contact_parameters(s.grain_material, s.projectile.material, s.grain_projectile);
+  const auto gg = make_contact_parameters(s.grain_material, s.grain_material, s.grain_grain);
+  c.hertz_time_impact =
+      hertz_contact_time(m * mp / (m + mp), r * rp / (r + rp), gp.effective_youngs, speed);
+  c.hertz_time_grains = hertz_contact_time(0.5 * m, 0.5 * r, gg.effective_youngs, speed);
+  return checked_step(s, c, std::min(c.hertz_time_impact, c.hertz_time_grains),
+                      "a collision at the impact speed");
+}
+
+TimeStepChoice choose_bed_time_step(const SceneConfig& s, double pour_speed) {
+  const auto [r, m] = smallest_grain(s);
+  TimeStepChoice c;
+  c.rayleigh_time = rayleigh_time(r, s.grain_material);
+  const auto gg = make_contact_parameters(s.grain_material, s.grain_material, s.grain_grain);
+  c.hertz_time_grains =
+      hertz_contact_time(0.5 * m, 0.5 * r, gg.effective_youngs, std::max(pour_speed, 1e-3));
+  c.hertz_time_impact = c.hertz_time_grains;  // no projectile in the pour
+  return checked_step(s, c, c.hertz_time_grains, "a grain collision at the pour's speed");
 }
 
 }  // namespace crater
