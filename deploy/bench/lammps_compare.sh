@@ -159,8 +159,11 @@ done
 # ---- table ----------------------------------------------------------------------------------------
 grains=$(cat "$work"/crater-*-1.log | sed -n 's/^bed: \([0-9]*\) grains.*/\1/p' | head -1)
 best() { sort -g | head -1; }  # the fastest round is the least disturbed one
+crater_seconds() {  # $1: crater-bench log, $2: settling|impact -> the phase's wall seconds
+  sed -n "s/^$2 phase: *\([0-9.]*\) s.*/\1/p" "$1"
+}
 crater_best() {  # $1: ranks, $2: settling|impact
-  for f in "$work"/crater-"$1"-*.log; do sed -n "s/^$2 phase: *\([0-9.]*\) s.*/\1/p" "$f"; done | best
+  for f in "$work"/crater-"$1"-*.log; do crater_seconds "$f" "$2"; done | best
 }
 lammps_best() {  # $1: ranks, $2: settle|impact
   for f in "$work"/lammps-"$2"-"$1"rank-*.log; do lammps_seconds "$f"; done | best
@@ -197,7 +200,7 @@ for ph in "${lammps_phases[@]}"; do
   name=$([ "$ph" = settle ] && echo settling || echo impact)
   for n in $ranks; do
     ratios=$(for round in $(seq 1 "$rounds"); do
-      c=$(sed -n "s/^$name phase: *\([0-9.]*\) s.*/\1/p" "$work/crater-$n-$round.log")
+      c=$(crater_seconds "$work/crater-$n-$round.log" "$name")
       l=$(lammps_seconds "$work/lammps-$ph-${n}rank-$round.log")
       awk -v c="$c" -v l="$l" 'BEGIN { printf "%.3f\n", l / c }'
     done | sort -g)

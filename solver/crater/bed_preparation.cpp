@@ -157,8 +157,9 @@ PreparedBed settle_trim_relax(const SceneConfig& scene, const ProgressCallback& 
                               BedPreparationReport& rep, const Communicator& comm) {
   const auto t0 = Clock::now();
   // Checked against the pour's collisions: the fastest grain falls the whole column.
-  const double pour_speed = std::sqrt(2.0 * scene.numerics.gravity * insertion_height(scene));
-  const TimeStepChoice dt = choose_bed_time_step(scene, pour_speed);
+  const double column = insertion_height(scene);
+  const double g = scene.numerics.gravity;
+  const TimeStepChoice dt = choose_bed_time_step(scene, std::sqrt(2.0 * g * column));
   rep.warnings = dt.warnings;
 
   if (progress) progress({"insert", 0, 0.0, 0.0, -1.0, "random insertion"});
@@ -166,7 +167,7 @@ PreparedBed settle_trim_relax(const SceneConfig& scene, const ProgressCallback& 
   Simulation sim = inserted_bed(scene, dt.time_step, comm, inserted);
 
   // 1. Fall and settle with the settling friction (it sets φ).
-  const double fall_time = std::sqrt(2.0 * insertion_height(scene) / scene.numerics.gravity);
+  const double fall_time = std::sqrt(2.0 * column / g);
   rep.settled = run_until_calm(sim, "settle", fall_time, scene.bed.max_settle_time,
                                scene.bed.settle_energy_ratio, progress, t0);
   rep.settle_time = sim.time();

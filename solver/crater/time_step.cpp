@@ -86,7 +86,6 @@ TimeStepChoice choose_bed_time_step(const SceneConfig& s, double pour_speed) {
   const auto gg = make_contact_parameters(s.grain_material, s.grain_material, s.grain_grain);
   c.hertz_time_grains =
       hertz_contact_time(0.5 * m, 0.5 * r, gg.effective_youngs, std::max(pour_speed, 1e-3));
-  c.hertz_time_impact = c.hertz_time_grains;  // no projectile in the pour
   return checked_step(s, c, c.hertz_time_grains, "a grain collision at the pour's speed");
 }
 

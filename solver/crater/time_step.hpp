@@ -26,8 +26,8 @@ class UnstableTimeStep : public std::invalid_argument {
 struct TimeStepChoice {
   double time_step = 0.0;
   double rayleigh_time = 0.0;        // of the smallest grain
-  double hertz_time_impact = 0.0;    // smallest grain against the projectile at V_p
-  double hertz_time_grains = 0.0;    // two smallest grains at V_p
+  double hertz_time_impact = 0.0;    // smallest grain against the projectile at V_p (0: bed)
+  double hertz_time_grains = 0.0;    // two smallest grains at V_p (the bed's: at the pour speed)
   std::vector<std::string> warnings;
 };
 

@@ -1,12 +1,11 @@
 // Where two bodies touch: the one description of a contact's geometry that every force loop
-// (grain pairs, the projectile, the walls) and the energy diagnostic build and the contact law
-// reads. The sphere–sphere case is built here once, so the loops differ only in their
+// (grain pairs, the projectile, the walls) builds and the contact law reads (the energy
+// diagnostic uses the same sphere test and overlap). The sphere–sphere case is built here once, so the loops differ only in their
 // bookkeeping (which pairs, which histories), as in LAMMPS' granular refactor.
 #pragma once
 
 #include <cmath>
 
-#include "crater/contact/contact_parameters.hpp"
 #include "crater/contact/hertz_normal.hpp"
 #include "crater/vec3.hpp"
 
@@ -37,6 +36,7 @@ struct SpherePair {
   double reach;    // r_i + r_j
   double dist_sq;  // |d|²
   bool touching() const { return dist_sq < reach * reach; }
+  double overlap() const { return reach - std::sqrt(dist_sq); }  // δ_n, for a touching pair
 };
 
 inline SpherePair sphere_pair(const Vec3& x_i, double r_i, const Vec3& x_j, double r_j) {
@@ -55,11 +55,6 @@ inline ContactGeometry sphere_contact_geometry(const SpherePair& s, double r_i, 
                                                double r_c, double m_c, double rolling_inertia) {
   const double dist = std::sqrt(s.dist_sq);
   return contact_geometry(s.d * (1.0 / dist), s.reach - dist, r_c, m_c, r_i, r_j, rolling_inertia);
-}
-
-// The elastic (Hertz) energy stored in the contact's normal spring.
-inline double contact_elastic_energy(const ContactGeometry& g, const ContactParameters& p) {
-  return hertz_elastic_energy(g.overlap, g.r_c, p);
 }
 
 }  // namespace crater

@@ -33,9 +33,8 @@ double local_elastic_energy(const Simulation& sim) {
       const SpherePair s = sphere_pair(g.position[i], g.radius[i], g.position[j], g.radius[j]);
       if (!s.touching()) continue;
       const double share = j < n ? 1.0 : 0.5;
-      const ContactGeometry contact = sphere_contact_geometry(
-          s, g.radius[i], g.radius[j], effective_radius(g.radius[i], g.radius[j]), 0.0, 0.0);
-      elastic += share * contact_elastic_energy(contact, model.grain_grain);
+      elastic += share * hertz_elastic_energy(
+                             s.overlap(), effective_radius(g.radius[i], g.radius[j]), model.grain_grain);
     }
   }
   const ContainerWalls& walls = sim.walls();
@@ -44,14 +43,12 @@ double local_elastic_energy(const Simulation& sim) {
     const double r = g.radius[i], m = g.mass[i];
     for (const auto& wall :
          {walls.bottom_contact(x, r, m), walls.side_contact(x, r, m), walls.lid_contact(x, r, m)}) {
-      if (wall) elastic += contact_elastic_energy(*wall, model.grain_wall);
+      if (wall) elastic += hertz_elastic_energy(wall->overlap, wall->r_c, model.grain_wall);
     }
     if (!p.active) continue;
     const SpherePair s = sphere_pair(x, r, p.position, p.radius);
     if (!s.touching()) continue;
-    const ContactGeometry contact =
-        sphere_contact_geometry(s, r, p.radius, effective_radius(r, p.radius), 0.0, 0.0);
-    elastic += contact_elastic_energy(contact, model.grain_projectile);
+    elastic += hertz_elastic_energy(s.overlap(), effective_radius(r, p.radius), model.grain_projectile);
   }
   return elastic;
 }
