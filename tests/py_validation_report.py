@@ -130,9 +130,29 @@ def synthetic_studies(collected, diameter_exponent=0.25):
     members(scale, rng, collected, diameter_exponent).to_csv(collected / "validation_scale_runs.csv", index=False)
 
 
-def run_report(tmp, diameter_exponent):
+def keep_only(collected, stem, keep):
+    """Drops the rows of a study's runs CSV for which keep(row table) is false: members not yet run."""
+    path = collected / f"{stem}_runs.csv"
+    table = pd.read_csv(path)
+    table[keep(table)].to_csv(path, index=False)
+
+
+def under_way(collected):
+    """The studies as they stand part way through the reproduction: the densest beds struck from
+    one height only, two friction cases at one height, one spin case, no scale member."""
+    keep_only(collected, "validation_height_packing",
+              lambda t: (t["bed.settling_friction"] != 0.02) | (t["projectile.drop_height"] == 0.01))
+    keep_only(collected, "validation_friction",
+              lambda t: (t["projectile.drop_height"] == 0.1) & t["friction"].str.startswith("mu "))
+    keep_only(collected, "validation_spin", lambda t: t["spin"] == "K_w/K_v = 0.1 about y")
+    (collected / "validation_scale_runs.csv").unlink()
+
+
+def run_report(tmp, diameter_exponent, partial=False):
     collected, docs = tmp / "collected", tmp / "docs"
     synthetic_studies(collected, diameter_exponent)
+    if partial:
+        under_way(collected)
     subprocess.run([sys.executable, str(ROOT / "deploy/validation/report.py"), "--collected", str(collected),
                     "--docs", str(docs)], check=True,
                    env={**os.environ, "PYTHONPATH": str(ROOT / "client/python"), "CRATER_SCALING_LIB": str(LIBRARY)})
@@ -179,6 +199,21 @@ class ValidationReport(unittest.TestCase):
     def test_refuses_a_wrong_crater_exponent(self):
         docs = run_report(pathlib.Path(self.tmp.name) / "steep", 0.4)
         self.assertEqual(verdicts((docs / "validation.md").read_text())[1][1], "not")
+
+
+class ReportUnderWay(unittest.TestCase):
+    """--no-wait writes the report from whatever has finished: a packing with too few heights
+    stays out of the fits and is named, the studies with nothing to compare say pending."""
+
+    def test_writes_what_has_finished(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            text = (run_report(pathlib.Path(tmp), 0.25, partial=True) / "validation.md").read_text()
+        rows = verdicts(text)
+        self.assertIn("Not yet in the figures (fewer than 3 drop heights finished): the beds settled at μ = 0.02", text)
+        crater, verdict = rows[1]
+        self.assertEqual(verdict, "reproduced", crater)
+        self.assertEqual(crater.count("φ = "), 2, "only the two packings with every height are fitted")
+        self.assertEqual(rows[8][1], "pending")
 
 
 if __name__ == "__main__":

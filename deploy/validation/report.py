@@ -19,11 +19,14 @@ import figures_dynamics as dyn  # noqa: E402
 import figures_friction_spin as fs  # noqa: E402
 import figures_morphology as morph  # noqa: E402
 from report_text import Report, pm, verdict_exponent, verdict_ratio, worst  # noqa: E402
-from validation_data import HEIGHT, SETTLING_FRICTION, Collected, first_replica, loosest, point_stats  # noqa: E402
+from validation_data import HEIGHT, SETTLING_FRICTION, Collected, first_replica, loosest, point_stats, \
+    with_enough_heights  # noqa: E402
 
 # μ_rep when the engine's own angle of repose has not been measured: the value the paper's
 # Katsuragi constants imply (PHYSICS.md, "Correlations").
 PAPER_MU_REP = 0.6
+# The largest spin of the paper's figure 12 (K_ω/K_v about y), where result 8's changes are read.
+PAPER_TOP_SPIN = 2.0
 SUMMARY_COLUMNS = ["penetration_depth_m", "crater_diameter_m", "crater_diameter_zero_m", "stopping_time_s",
                    "stopping_time_90_s", "peak_acceleration_g", "rebound_m", "packing_fraction", "H_m",
                    "impact_speed_m_s"]
@@ -123,10 +126,12 @@ def spin(report, collected, spin_runs, height_runs):
     fs.crater_top_views(collected, runs, report.figures)
     base, top = about_y.iloc[0], about_y.iloc[-1]
     change = {n: fs.ratio(top, base, n) for n in ("penetration_depth_m", "crater_diameter_m")}
+    # The paper's figures are for K_ω/K_v = 2: a smaller spin is no test of them yet.
+    verdict = "pending" if top["ratio"] < PAPER_TOP_SPIN else worst(
+        [verdict_ratio(*change["penetration_depth_m"], 1.4, 0.1), verdict_ratio(*change["crater_diameter_m"], 1.2, 0.1)])
     report.row(8, "spin (ω_y), K_ω/K_v 0 → 2: δ +40 %, D_c +20 %; rebound gone at 0.1", "+40 %, +20 %",
                f"K = {top['ratio']:g}: δ ×{pm(*change['penetration_depth_m'])}, D_c ×{pm(*change['crater_diameter_m'])}",
-               worst([verdict_ratio(*change["penetration_depth_m"], 1.4, 0.1),
-                      verdict_ratio(*change["crater_diameter_m"], 1.2, 0.1)]))
+               verdict)
     report.section("8. Spin", "spin.png", "K_ω/K_v = 0 is the height study's h = 0.1 m point on the same beds.")
     report.section("", "crater_top_views.png", "")
     report.table("spin_about_y", about_y)
@@ -157,7 +162,11 @@ def main():
     height = collected.runs("validation_height_packing")
     report.progress({stem: collected.members(stem) for stem in
                      ("validation_height_packing", "validation_spin", "validation_friction", "validation_scale")})
-    if len(height) and height[HEIGHT].nunique() > 2:
+    height, under_way = with_enough_heights(height)
+    if under_way:
+        report.note("Not yet in the figures (fewer than 3 drop heights finished): the beds settled at "
+                    + ", ".join(f"μ = {mu:g}" for mu in under_way) + ".")
+    if len(height):
         report.table("height_packing_points", point_stats(height, [SETTLING_FRICTION, HEIGHT], SUMMARY_COLUMNS))
         morphology(report, height, mu_rep)
         curves = dynamics(report, collected, height)

@@ -70,6 +70,15 @@ def by_packing(runs):
         yield packing_label(runs, mu), runs[runs[SETTLING_FRICTION] == mu]
 
 
+def with_enough_heights(runs, min_heights=3):
+    """(the runs of the packings with at least `min_heights` drop heights finished, the settling
+    frictions left out): a packing still under way enters no figure or fit until a power law
+    in H can be fitted to it."""
+    heights = runs.groupby(SETTLING_FRICTION)[HEIGHT].nunique()
+    kept = heights[heights >= min_heights].index
+    return runs[runs[SETTLING_FRICTION].isin(kept)], sorted(heights[heights < min_heights].index)
+
+
 def loosest(runs):
     """The runs on the loosest beds (the highest settling friction), the paper's φ = 0.554 figures."""
     return runs[runs[SETTLING_FRICTION] == runs[SETTLING_FRICTION].max()]
