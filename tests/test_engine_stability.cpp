@@ -175,6 +175,35 @@ TEST(BedTimeStep, TheSoftPourIsCheckedAgainstItsOwnCollisionsNotTheProjectiles) 
   }
 }
 
+// bed.rayleigh_fraction sets the bed's step alone: that fraction of the smallest grain's
+// Rayleigh time, whatever numerics says, while the impact keeps numerics' step; the check names
+// the bed's field.
+TEST(BedTimeStep, TheBedsOwnFractionSetsItsStepAndNotTheImpacts) {
+  SceneConfig scene =
+      resolve(load_scene_file(std::string(CRATER_SOURCE_DIR) + "/deploy/scenes/paper_3x.json")).scene;
+  scene.bed.rayleigh_fraction = 0.25;
+  const double pour_speed = std::sqrt(2.0 * scene.numerics.gravity * insertion_height(scene));
+  const TimeStepChoice bed = choose_bed_time_step(scene, pour_speed);
+  const TimeStepChoice impact = plan_for(scene).time_step;
+  const double r = 0.5 * size_range(scene.size_distribution).d_min;
+  EXPECT_DOUBLE_EQ(bed.time_step, 0.25 * rayleigh_time(r, scene.grain_material));
+  EXPECT_DOUBLE_EQ(impact.time_step, scene.numerics.rayleigh_fraction * impact.rayleigh_time);
+  EXPECT_LT(impact.time_step, bed.time_step);
+  bool warned = false;  // 0.25 is above the recommended 0.2 of T_R
+  for (const std::string& w : bed.warnings) warned = warned || contains(w, "Rayleigh time");
+  EXPECT_TRUE(warned);
+
+  // Allowed by validation, but too coarse for grains meeting at 1 km/s (the Hertz time falls as
+  // v^(-1/5)): the refusal names the bed's field, not numerics'.
+  scene.bed.rayleigh_fraction = 0.5;
+  try {
+    choose_bed_time_step(scene, 1000.0);
+    ADD_FAILURE() << "a step resolving the pour's collision in under 5 steps was accepted";
+  } catch (const UnstableTimeStep& e) {
+    EXPECT_TRUE(contains(e.what(), "bed.rayleigh_fraction")) << e.what();
+  }
+}
+
 // Sand of 10⁶ Pa struck at 10 m/s would overlap by more than its radius (δ_max ≈ 1.1 r): no
 // time step helps. The paper's sand at 1 m/s overlaps by 3 % of r.
 TEST(StabilityMap, TooSoftIsAPropertyOfStiffnessAndSpeed) {

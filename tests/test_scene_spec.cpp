@@ -257,6 +257,10 @@ const BadSpec kBadSpecs[] = {
      "bed.insertion_diameter"},
     {"InsertionNarrowerThanAGrain", Spec().set("bed", R"({"insertion_diameter": 0.0015})").json(),
      "bed.insertion_diameter"},
+    {"BedStepBeyondTheStableLimit", Spec().set("bed", R"({"rayleigh_fraction": 0.6})").json(),
+     "bed.rayleigh_fraction"},
+    {"NegativeBedStep", Spec().set("bed", R"({"rayleigh_fraction": -0.1})").json(),
+     "bed.rayleigh_fraction"},
     {"SettleEnergyRatioOne", Spec().set("bed", R"({"settle_energy_ratio": 1})").json(),
      "bed.settle_energy_ratio"},
     {"ZeroInterval", Spec().set("outputs", R"({"field_interval": 0})").json(),
@@ -426,6 +430,18 @@ TEST(SceneSpec, BedHashChangesWithTheInsertionColumnOnly) {
   EXPECT_NE(bed_spec_hash(a), bed_spec_hash(b));
   EXPECT_EQ(bed_spec_hash(a), bed_spec_hash(c));
   EXPECT_EQ(bed_spec_key(a).find("insertion_diameter"), std::string::npos) << bed_spec_key(a);
+}
+
+// A bed prepared at another step is another bed (a coarser step packs denser,
+// docs/performance.md); beds prepared before the field existed keep their hash.
+TEST(SceneSpec, BedHashChangesWithTheBedsOwnStepOnly) {
+  const SceneConfig a = scene_from_json(Spec().json());
+  const SceneConfig b = scene_from_json(Spec().set("bed", R"({"rayleigh_fraction": 0.25})").json());
+  const SceneConfig c = scene_from_json(Spec().set("bed", R"({"rayleigh_fraction": 0})").json());
+  EXPECT_NE(bed_spec_hash(a), bed_spec_hash(b));
+  EXPECT_EQ(bed_spec_hash(a), bed_spec_hash(c));
+  EXPECT_EQ(bed_spec_key(a).find("\"rayleigh_fraction\":0.25"), std::string::npos);
+  EXPECT_NE(bed_spec_key(b).find("\"rayleigh_fraction\":0.25"), std::string::npos) << bed_spec_key(b);
 }
 
 // A bed settled with one contact law is another bed than one settled with another.

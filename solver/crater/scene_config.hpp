@@ -54,6 +54,9 @@ struct BedPreparation {
   double settling_stiffness_scale = 1.0;
   // Diameter of the central insertion column (m); 0: the container's (a pour when narrower).
   double insertion_diameter = 0.0;
+  // The pour's, settle's, trim's and relaxations' step over the smallest grain's Rayleigh time;
+  // 0: the scene's numerics (the impact's step).
+  double rayleigh_fraction = 0.0;
 };
 
 struct Projectile {

@@ -7,6 +7,8 @@
 #include <numbers>
 #include <string_view>
 
+#include "crater/time_step.hpp"
+
 namespace crater {
 namespace {
 
@@ -134,6 +136,10 @@ void validate_bed(const BedPreparation& bed) {
         "0: none");
   check("bed.settling_stiffness_scale", bed.settling_stiffness_scale, Interval::closed(0.01, 1), "",
         "1: settle at the true moduli");
+  if (bed.rayleigh_fraction != 0.0) {
+    check("bed.rayleigh_fraction", bed.rayleigh_fraction,
+          Interval::left_open(0, kMaxRayleighFraction), "", "absent: numerics' step");
+  }
   if (bed.settling_stiffness_scale < 1.0 && bed.relax_time <= 0.0) {
     fail("bed.relax_time",
          "must be > 0 when bed.settling_stiffness_scale < 1 (the bed relaxes at "

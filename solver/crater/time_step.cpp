@@ -20,18 +20,17 @@ double hertz_contact_time(double m_c, double r_c, double e_c, double speed) {
 
 namespace {
 
-// The scene's step (numerics.time_step, or numerics.rayleigh_fraction of T_R) checked against
-// T_R and against the shortest collision that can happen, `hertz` s long (`collision` names it
-// in the messages).
-TimeStepChoice checked_step(const SceneConfig& s, TimeStepChoice c, double hertz,
+// The step of `n` (its time_step, or its rayleigh_fraction of T_R) checked against T_R and
+// against the shortest collision that can happen, `hertz` s long (`collision` names it in the
+// messages, `field` the setting to change).
+TimeStepChoice checked_step(const Numerics& n, const char* field, TimeStepChoice c, double hertz,
                             const char* collision) {
-  c.time_step = s.numerics.time_step > 0.0 ? s.numerics.time_step
-                                           : s.numerics.rayleigh_fraction * c.rayleigh_time;
+  c.time_step = n.time_step > 0.0 ? n.time_step : n.rayleigh_fraction * c.rayleigh_time;
   const double fraction = c.time_step / c.rayleigh_time;
   const double steps_per_collision = hertz / c.time_step;
   std::ostringstream why;
   if (fraction > kMaxRayleighFraction || steps_per_collision < kMinStepsPerCollision) {
-    why << "numerics.time_step: " << c.time_step << " s is beyond the stable limit: it is "
+    why << field << ": " << c.time_step << " s is beyond the stable limit: it is "
         << fraction << " of the Rayleigh time " << c.rayleigh_time << " s (limit "
         << kMaxRayleighFraction << ") and resolves " << collision << " in "
         << steps_per_collision << " steps (need at least " << kMinStepsPerCollision
@@ -75,7 +74,8 @@ TimeStepChoice choose_time_step(const SceneConfig& s, double impact_speed) {
   c.hertz_time_impact =
       hertz_contact_time(m * mp / (m + mp), r * rp / (r + rp), gp.effective_youngs, speed);
   c.hertz_time_grains = hertz_contact_time(0.5 * m, 0.5 * r, gg.effective_youngs, speed);
-  return checked_step(s, c, std::min(c.hertz_time_impact, c.hertz_time_grains),
+  return checked_step(s.numerics, "numerics.time_step", c,
+                      std::min(c.hertz_time_impact, c.hertz_time_grains),
                       "a collision at the impact speed");
 }
 
@@ -86,7 +86,15 @@ TimeStepChoice choose_bed_time_step(const SceneConfig& s, double pour_speed) {
   const auto gg = make_contact_parameters(s.grain_material, s.grain_material, s.grain_grain);
   c.hertz_time_grains =
       hertz_contact_time(0.5 * m, 0.5 * r, gg.effective_youngs, std::max(pour_speed, 1e-3));
-  return checked_step(s, c, c.hertz_time_grains, "a grain collision at the pour's speed");
+  if (s.bed.rayleigh_fraction <= 0.0) {
+    return checked_step(s.numerics, "numerics.time_step", c, c.hertz_time_grains,
+                        "a grain collision at the pour's speed");
+  }
+  Numerics bed_step = s.numerics;
+  bed_step.time_step = 0.0;
+  bed_step.rayleigh_fraction = s.bed.rayleigh_fraction;
+  return checked_step(bed_step, "bed.rayleigh_fraction", c, c.hertz_time_grains,
+                      "a grain collision at the pour's speed");
 }
 
 }  // namespace crater

@@ -44,8 +44,9 @@ inline constexpr double kWarnStepsPerCollision = 25.0;
 
 TimeStepChoice choose_time_step(const SceneConfig& scene, double impact_speed);
 
-// The same step, checked for the bed's preparation: only grain–grain collisions, at the speed a
-// grain reaches falling the insertion column (no projectile is there; with
+// The bed's preparation's step (bed.rayleigh_fraction of T_R when set, else the scene's), checked
+// for the bed's preparation: only grain–grain collisions, at the speed a grain reaches falling
+// the insertion column (no projectile is there; with
 // bed.settling_stiffness_scale < 1 the projectile's collision at the softened moduli would warn
 // about a collision that never happens).
 TimeStepChoice choose_bed_time_step(const SceneConfig& scene, double pour_speed);

@@ -209,6 +209,7 @@ void read_bed(const v1::BedPreparation& in, BedPreparation& out) {
   take(in.has_settling_stiffness_scale(), in.settling_stiffness_scale(),
        out.settling_stiffness_scale);
   take(in.has_insertion_diameter(), in.insertion_diameter(), out.insertion_diameter);
+  take(in.has_rayleigh_fraction(), in.rayleigh_fraction(), out.rayleigh_fraction);
 }
 
 void read_projectile(const v1::Projectile& in, Projectile& out) {
@@ -342,6 +343,7 @@ void write_bed(const BedPreparation& in, v1::BedPreparation& out) {
   // Only when set: 0 is no default that could change (it means the container's column), and
   // leaving it out keeps the hashes of every bed prepared before the field existed.
   if (in.insertion_diameter > 0.0) out.set_insertion_diameter(in.insertion_diameter);
+  if (in.rayleigh_fraction > 0.0) out.set_rayleigh_fraction(in.rayleigh_fraction);
 }
 
 v1::SceneSpec bed_spec(const SceneConfig& config) {
