@@ -61,16 +61,16 @@ void AddPageRoutes(httplib::Server& server, const StaticPages& pages, Access& ac
     Page(pages, access, "studies.html", req, res);
   });
   const Check job = [&access](const auto& user, const std::string& id) {
-    crater::v1::Job job;
+    crater::v1::Job found;
     LiveStatus live;
-    return access.VisibleJob(user, id, &job, &live);
+    return access.VisibleJob(user, id, &found, &live);
   };
   server.Get("/jobs/([^/]+)", [&pages, &access, job](const Request& req, Response& res) {
     ItemPage(pages, access, "job.html", job, req, res);
   });
   const Check study = [&access](const auto& user, const std::string& id) {
-    crater::v1::Study study;
-    return access.VisibleStudy(user, id, &study);
+    crater::v1::Study found;
+    return access.VisibleStudy(user, id, &found);
   };
   server.Get("/studies/([^/]+)", [&pages, &access, study](const Request& req, Response& res) {
     ItemPage(pages, access, "study.html", study, req, res);
