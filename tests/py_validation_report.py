@@ -153,8 +153,10 @@ def run_report(tmp, diameter_exponent, partial=False):
     synthetic_studies(collected, diameter_exponent)
     if partial:
         under_way(collected)
+    readings = tmp / "readings.md"  # the hand-written part: result 1 read, result 7 left empty
+    readings.write_text("Readings of the synthetic study.\n\n## 1\n\nThe synthetic crater grows as H^(1/4).\n\n## 7\n\n")
     subprocess.run([sys.executable, str(ROOT / "deploy/validation/report.py"), "--collected", str(collected),
-                    "--docs", str(docs)], check=True,
+                    "--docs", str(docs), "--readings", str(readings)], check=True,
                    env={**os.environ, "PYTHONPATH": str(ROOT / "client/python"), "CRATER_SCALING_LIB": str(LIBRARY)})
     return docs
 
@@ -195,6 +197,13 @@ class ValidationReport(unittest.TestCase):
             self.assertTrue((self.docs / "validation" / f"{name}.png").exists(), name)
         for name in ("height_packing_points", "spin_about_y", "scale"):
             self.assertTrue((self.docs / "validation" / f"{name}.csv").exists(), name)
+
+    def test_quotes_the_hand_written_readings(self):
+        text = (self.docs / "validation.md").read_text()
+        self.assertIn("## Reading the verdicts", text)
+        self.assertRegex(text, r"\*\*1\. [^*]+\*\* The synthetic crater grows as H\^\(1/4\)\.")
+        self.assertNotIn("**7.", text, "an empty reading is left out")
+        self.assertNotIn("Readings of the synthetic study", text, "text before the first result is not a reading")
 
     def test_refuses_a_wrong_crater_exponent(self):
         docs = run_report(pathlib.Path(self.tmp.name) / "steep", 0.4)

@@ -18,7 +18,7 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import figures_dynamics as dyn  # noqa: E402
 import figures_friction_spin as fs  # noqa: E402
 import figures_morphology as morph  # noqa: E402
-from report_text import Report, pm, verdict_exponent, verdict_ratio, worst  # noqa: E402
+from report_text import Report, pm, readings, verdict_exponent, verdict_ratio, worst  # noqa: E402
 from validation_data import HEIGHT, SETTLING_FRICTION, Collected, first_replica, loosest, point_stats, \
     with_enough_heights  # noqa: E402
 
@@ -154,9 +154,11 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--collected", type=pathlib.Path, required=True)
     parser.add_argument("--docs", type=pathlib.Path, required=True)
+    parser.add_argument("--readings", type=pathlib.Path, default=pathlib.Path(__file__).resolve().parent / "readings.md",
+                        help="the hand-written reading of each result (default: readings.md beside this script)")
     args = parser.parse_args()
     collected = Collected(args.collected)
-    report = Report(args.docs)
+    report = Report(args.docs, readings=readings(args.readings))
     mu_rep, source = repose_friction(args.docs)
     report.note(f"μ_rep = {mu_rep:.2f} in the correlations, from {source}.")
     height = collected.runs("validation_height_packing")

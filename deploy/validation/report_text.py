@@ -3,6 +3,7 @@ top, then one section per result with its figure, then the tables (CSV) it quote
 import dataclasses
 import math
 import pathlib
+import re
 
 RESULTS = {  # PHYSICS.md, "Results the paper reports"
     1: "D_c ∝ H^{1/4}, independent of φ",
@@ -32,6 +33,23 @@ Fit uncertainties are bootstrap standard
 deviations over replicas (resampled within each point) unless said otherwise; the scaling
 laws and fits are `crater_client.scaling` (docs/scaling_laws.md).
 """
+
+
+def readings(path):
+    """The hand-written reading of each result ({number: text}) from `path`, a Markdown file with
+    one "## N" heading per result; empty if there is none. The figures, numbers and verdicts are
+    computed; why crater differs from the paper where it does is a person's reading of them."""
+    if not path.exists():
+        return {}
+    found, number = {}, None
+    for line in path.read_text().splitlines():
+        heading = re.match(r"^## (\d+)\s*$", line)
+        if heading:
+            number = int(heading.group(1))
+            found[number] = []
+        elif number is not None:
+            found[number].append(line)
+    return {n: "\n".join(lines).strip() for n, lines in found.items() if "\n".join(lines).strip()}
 
 
 def fmt(value, digits=3):
@@ -77,6 +95,7 @@ class Report:
     rows: dict = dataclasses.field(default_factory=dict)
     parts: list = dataclasses.field(default_factory=list)
     notes: list = dataclasses.field(default_factory=list)
+    readings: dict = dataclasses.field(default_factory=dict)
 
     def __post_init__(self):
         self.figures = self.docs / "validation"
@@ -118,7 +137,17 @@ class Report:
             lines.append(f"| {number} | {result} | {paper} | {crater} | {verdict} |")
         return "\n".join(lines)
 
+    def readings_part(self):
+        """The hand-written readings, result by result (deploy/validation/readings.md)."""
+        if not self.readings:
+            return []
+        lines = ["## Reading the verdicts",
+                 "Written by hand from the figures below (deploy/validation/readings.md); the numbers in the "
+                 "table above are recomputed each time the report is."]
+        lines += [f"**{n}. {RESULTS.get(n, '')}** {text}" for n, text in sorted(self.readings.items())]
+        return ["\n\n".join(lines)]
+
     def write(self):
         text = ["# Validation: the paper's study reproduced (Carvalho, Lima & Franklin, PRE 107, 044901)",
-                "\n\n".join(self.notes), self.summary_table(), HOW] + self.parts
+                "\n\n".join(self.notes), self.summary_table()] + self.readings_part() + [HOW] + self.parts
         self.path.write_text("\n\n".join(text) + "\n")
