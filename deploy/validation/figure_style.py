@@ -10,6 +10,7 @@ def errorbar(ax, x, stats, y, label=None, y_scale=1.0):
 
 
 def save(fig, out, name, dpi=130):
-    fig.tight_layout()
+    if not fig.get_constrained_layout():  # a figure laid out by constraints (a shared colour bar) keeps it
+        fig.tight_layout()
     fig.savefig(out / name, dpi=dpi)
     plt.close(fig)

@@ -112,7 +112,8 @@ def crater_top_views(collected, runs, out):
     picks = [(a, collected.result(job)) for a, job in picks if collected.result(job) is not None]
     if not picks:
         return
-    fig, axes = plt.subplots(1, len(picks), figsize=(4.5 * len(picks), 4.2), squeeze=False)
+    fig, axes = plt.subplots(1, len(picks), figsize=(4.5 * len(picks) + 1.2, 4.2), squeeze=False,
+                             layout="constrained")
     for ax, (axis, path) in zip(axes[0], picks):
         image = top_view(ax, path, f"spin about {axis}, $K_\\omega/K_v$ = 1")
     fig.colorbar(image, ax=list(axes[0]), label="height of the grain tops (mm; surface at 0)")
