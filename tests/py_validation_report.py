@@ -139,11 +139,17 @@ def keep_only(collected, stem, keep):
 
 def under_way(collected):
     """The studies as they stand part way through the reproduction: the densest beds struck from
-    one height only, two friction cases at one height, one spin case, no scale member."""
+    one height only, two friction cases at two heights (no crater without friction), one spin
+    case, no scale member."""
     keep_only(collected, "validation_height_packing",
               lambda t: (t["bed.settling_friction"] != 0.02) | (t["projectile.drop_height"] == 0.01))
     keep_only(collected, "validation_friction",
-              lambda t: (t["projectile.drop_height"] == 0.1) & t["friction"].str.startswith("mu "))
+              lambda t: t["projectile.drop_height"].isin([0.1, 0.5]) & t["friction"].str.startswith("mu "))
+    # Without friction the engine finds no crater rim (D_c = 0): nothing to fit, no ratio to form.
+    path = collected / "validation_friction_runs.csv"
+    table = pd.read_csv(path)
+    table.loc[table["friction"] == "mu = 0 (all off, rolling too)", "crater_diameter_m"] = 0.0
+    table.to_csv(path, index=False)
     keep_only(collected, "validation_spin", lambda t: t["spin"] == "K_w/K_v = 0.1 about y")
     (collected / "validation_scale_runs.csv").unlink()
 
@@ -223,6 +229,8 @@ class ReportUnderWay(unittest.TestCase):
         self.assertEqual(verdict, "reproduced", crater)
         self.assertEqual(crater.count("φ = "), 2, "only the two packings with every height are fitted")
         self.assertEqual(rows[8][1], "pending")
+        self.assertIn("D_c: no crater found", rows[7][0])
+        self.assertIn("t_90 ×", rows[7][0])
 
 
 if __name__ == "__main__":

@@ -13,12 +13,17 @@ from validation_data import GRAVITY, HEIGHT, first_replica, point_stats, read_se
 FRICTION = "friction"  # the case axis of deploy/studies/validation_friction.json
 SPIN = "spin"          # the case axis of deploy/studies/validation_spin.json
 ALL_ON, ALL_OFF = "mu != 0 (all on)", "mu = 0 (all off, rolling too)"
-OBSERVABLES = ["penetration_depth_m", "crater_diameter_m", "stopping_time_s", "rebound_m", "H_m"]
+OBSERVABLES = ["penetration_depth_m", "crater_diameter_m", "stopping_time_s", "stopping_time_90_s", "rebound_m", "H_m"]
+# Without friction the projectile creeps on (~1 cm/s after 0.1 s) and never reaches V_y = 0, so
+# t_c is the stop rule's max_time; the cases are compared by t_90 (90 % of the final depth).
+FRICTION_TIMES = "stopping_time_90_s"
 
 
 def ratio(stats_off, stats_on, name):
     """mean_off / mean_on and its standard error (first-order propagation of both se)."""
     a, b = stats_off[f"{name}_mean"], stats_on[f"{name}_mean"]
+    if a == 0.0:  # e.g. no crater rim found without friction
+        return 0.0, math.nan
     se = abs(a / b) * math.hypot(stats_off[f"{name}_se"] / a, stats_on[f"{name}_se"] / b)
     return a / b, se
 
@@ -48,10 +53,11 @@ def friction_cases(collected, runs, out):
         on, off = group[group[FRICTION] == ALL_ON], group[group[FRICTION] == ALL_OFF]
         if len(on) and len(off):
             ratios[h] = {name: ratio(off.iloc[0], on.iloc[0], name)
-                         for name in ("penetration_depth_m", "crater_diameter_m", "stopping_time_s")}
+                         for name in ("penetration_depth_m", "crater_diameter_m", FRICTION_TIMES)}
     off = runs[runs[FRICTION] == ALL_OFF]
-    fit = fits.fit_power_law(off["H_m"], off["crater_diameter_m"], groups=off[HEIGHT]) \
-        if off[HEIGHT].nunique() > 1 else None
+    found = off[off["crater_diameter_m"] > 0]  # D_c = 0: no rim found, nothing to fit
+    fit = fits.fit_power_law(found["H_m"], found["crater_diameter_m"], groups=found[HEIGHT]) \
+        if found[HEIGHT].nunique() > 1 else None
     rebound = (off["rebound_m"].mean(), off["rebound_m"].std(ddof=1) / math.sqrt(len(off))) if len(off) > 1 else None
     return ratios, fit, rebound
 

@@ -106,17 +106,25 @@ def temperature(report, collected, runs, curves):
 
 def friction(report, collected, runs):
     ratios, fit, rebound = fs.friction_cases(collected, runs, report.figures)
-    text = "; ".join(f"h = {h:g} m: δ ×{pm(*r['penetration_depth_m'])}, D_c ×{pm(*r['crater_diameter_m'])}, "
-                     f"t_c ×{pm(*r['stopping_time_s'])}" for h, r in ratios.items())
+
+    def crater(r):
+        value = r["crater_diameter_m"]
+        return "D_c: no crater found" if value[0] == 0.0 else f"D_c ×{pm(*value)}"
+
+    text = "; ".join(f"h = {h:g} m: δ ×{pm(*r['penetration_depth_m'])}, {crater(r)}, "
+                     f"t_90 ×{pm(*r[fs.FRICTION_TIMES])}" for h, r in ratios.items())
     if rebound:
         text += f"; rebound without friction {pm(1e3 * rebound[0], 1e3 * rebound[1])} mm"
     at = ratios.get(0.1) or next(iter(ratios.values()), None)
     verdict = "pending" if at is None else worst(
         [verdict_ratio(*at[name], paper, 0.35) for name, paper in
-         (("penetration_depth_m", 4.0), ("crater_diameter_m", 1.5), ("stopping_time_s", 4.0))])
-    report.row(7, "frictionless: δ ~4×, D_c ~1.5×, t_c ~4×, no rebound", "~4×, ~1.5×, ~4×", text or "pending", verdict)
+         (("penetration_depth_m", 4.0), ("crater_diameter_m", 1.5), (fs.FRICTION_TIMES, 4.0))])
+    report.row(7, "frictionless: δ ~4×, D_c ~1.5×, t_c ~4×, no rebound", "~4×, ~1.5×, ~4× (t_c; here t_90, see §7)",
+               text or "pending", verdict)
     report.section("7. Friction cases", "friction_cases.png",
-                   text + (f". Without friction D_c ∝ H^{pm(fit.exponent, fit.exponent_sigma)}" if fit else ""))
+                   text + (f". Without friction D_c ∝ H^{pm(fit.exponent, fit.exponent_sigma)}" if fit else "") +
+                   ". Stopping is compared by t_90 (90 % of the final depth): without friction the projectile creeps on "
+                   "and does not reach V_y = 0 before the stop rule's max_time, which t_c then is.")
 
 
 def spin(report, collected, spin_runs, height_runs):
