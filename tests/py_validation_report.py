@@ -130,11 +130,21 @@ def synthetic_studies(collected, diameter_exponent=0.25):
     members(scale, rng, collected, diameter_exponent).to_csv(collected / "validation_scale_runs.csv", index=False)
 
 
+def edit_runs(collected, stem, edit):
+    """Replaces a study's runs CSV by edit(its table)."""
+    path = collected / f"{stem}_runs.csv"
+    edit(pd.read_csv(path)).to_csv(path, index=False)
+
+
 def keep_only(collected, stem, keep):
     """Drops the rows of a study's runs CSV for which keep(row table) is false: members not yet run."""
-    path = collected / f"{stem}_runs.csv"
-    table = pd.read_csv(path)
-    table[keep(table)].to_csv(path, index=False)
+    edit_runs(collected, stem, lambda table: table[keep(table)])
+
+
+def without_craters(table, case):
+    """The table with D_c = 0 (no crater rim found) for every run of friction case `case`."""
+    table.loc[table["friction"] == case, "crater_diameter_m"] = 0.0
+    return table
 
 
 def under_way(collected):
@@ -146,10 +156,7 @@ def under_way(collected):
     keep_only(collected, "validation_friction",
               lambda t: t["projectile.drop_height"].isin([0.1, 0.5]) & t["friction"].str.startswith("mu "))
     # Without friction the engine finds no crater rim (D_c = 0): nothing to fit, no ratio to form.
-    path = collected / "validation_friction_runs.csv"
-    table = pd.read_csv(path)
-    table.loc[table["friction"] == "mu = 0 (all off, rolling too)", "crater_diameter_m"] = 0.0
-    table.to_csv(path, index=False)
+    edit_runs(collected, "validation_friction", lambda t: without_craters(t, "mu = 0 (all off, rolling too)"))
     keep_only(collected, "validation_spin", lambda t: t["spin"] == "K_w/K_v = 0.1 about y")
     (collected / "validation_scale_runs.csv").unlink()
 

@@ -49,7 +49,8 @@ def readings(path):
             found[number] = []
         elif number is not None:
             found[number].append(line)
-    return {n: "\n".join(lines).strip() for n, lines in found.items() if "\n".join(lines).strip()}
+    texts = {n: "\n".join(lines).strip() for n, lines in found.items()}
+    return {n: text for n, text in texts.items() if text}
 
 
 def fmt(value, digits=3):
