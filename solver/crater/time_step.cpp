@@ -86,15 +86,15 @@ TimeStepChoice choose_bed_time_step(const SceneConfig& s, double pour_speed) {
   const auto gg = make_contact_parameters(s.grain_material, s.grain_material, s.grain_grain);
   c.hertz_time_grains =
       hertz_contact_time(0.5 * m, 0.5 * r, gg.effective_youngs, std::max(pour_speed, 1e-3));
-  if (s.bed.rayleigh_fraction <= 0.0) {
-    return checked_step(s.numerics, "numerics.time_step", c, c.hertz_time_grains,
-                        "a grain collision at the pour's speed");
+  // The bed's own fraction, when set, replaces numerics' step for the preparation alone.
+  const bool own_step = s.bed.rayleigh_fraction > 0.0;
+  Numerics step = s.numerics;
+  if (own_step) {
+    step.time_step = 0.0;
+    step.rayleigh_fraction = s.bed.rayleigh_fraction;
   }
-  Numerics bed_step = s.numerics;
-  bed_step.time_step = 0.0;
-  bed_step.rayleigh_fraction = s.bed.rayleigh_fraction;
-  return checked_step(bed_step, "bed.rayleigh_fraction", c, c.hertz_time_grains,
-                      "a grain collision at the pour's speed");
+  return checked_step(step, own_step ? "bed.rayleigh_fraction" : "numerics.time_step", c,
+                      c.hertz_time_grains, "a grain collision at the pour's speed");
 }
 
 }  // namespace crater
