@@ -6,9 +6,23 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 namespace crater {
+
+// One message of an exchange whose sizes both ends already know (the ghost refresh, whose plan
+// fixes them): `send_bytes` from `send` go to rank `to`, `receive_bytes` from rank `from` land
+// in `receive`. Either rank may be −1 (none). `tag` tells apart messages between the same ranks.
+struct KnownSizeTransfer {
+  const void* send = nullptr;
+  std::size_t send_bytes = 0;
+  int to = -1;
+  void* receive = nullptr;
+  std::size_t receive_bytes = 0;
+  int from = -1;
+  int tag = 0;
+};
 
 class Communicator {
  public:
@@ -23,6 +37,10 @@ class Communicator {
 
   // Sends `outgoing` to rank `to` while receiving from rank `from` (either may be −1: none).
   virtual std::vector<char> send_receive(const std::vector<char>& outgoing, int to, int from) const = 0;
+
+  // Runs the transfers together: every receive and send is posted before any is waited for, so
+  // the messages of one stage cost one round trip, and no sizes are exchanged.
+  virtual void exchange(const std::vector<KnownSizeTransfer>& transfers) const = 0;
 
   // Gathers every rank's bytes on rank 0 (others get an empty result), in rank order.
   virtual std::vector<std::vector<char>> gather(const std::vector<char>& mine) const = 0;
@@ -42,6 +60,11 @@ class SerialCommunicator final : public Communicator {
   void sum(std::int64_t*, std::size_t) const override {}
   std::vector<char> send_receive(const std::vector<char>& outgoing, int to, int from) const override {
     return (to == 0 && from == 0) ? outgoing : std::vector<char>{};
+  }
+  void exchange(const std::vector<KnownSizeTransfer>& transfers) const override {
+    for (const KnownSizeTransfer& t : transfers) {
+      if (t.to == 0 && t.from == 0 && t.send_bytes > 0) std::memcpy(t.receive, t.send, t.send_bytes);
+    }
   }
   std::vector<std::vector<char>> gather(const std::vector<char>& mine) const override { return {mine}; }
   using Communicator::max;

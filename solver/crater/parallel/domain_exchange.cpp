@@ -1,6 +1,7 @@
 #include "crater/parallel/domain_exchange.hpp"
 
 #include <array>
+#include <cstring>
 #include <unordered_set>
 
 #include "crater/parallel/byte_buffer.hpp"
@@ -107,6 +108,8 @@ void DomainExchange::build_ghosts(Particles& grains, double cutoff) {
     const std::size_t stage_entries = grains.size();
     for (int direction : {-1, +1}) {
       Leg leg;
+      leg.axis = axis;
+      leg.direction = direction;
       leg.to = neighbor_along(domain_, axis, direction);
       leg.from = neighbor_along(domain_, axis, -direction);
       if (leg.to < 0 && leg.from < 0) continue;
@@ -146,21 +149,60 @@ void DomainExchange::build_ghosts(Particles& grains, double cutoff) {
   }
 }
 
+// The legs of one stage are independent (each sends entries from before the stage), so they go
+// in one exchange; the z stage forwards ghosts of the x stage, so it waits for it.
 void DomainExchange::update_ghosts(Particles& grains) const {
-  for (const Leg& leg : legs_) {
-    ByteWriter w;
+  for (std::size_t first = 0; first < legs_.size();) {
+    std::size_t last = first;
+    while (last < legs_.size() && legs_[last].axis == legs_[first].axis) ++last;
+    refresh_stage(grains, first, last);
+    first = last;
+  }
+}
+
+namespace {
+
+// A ghost refresh carries, per grain, its position, velocity and angular velocity.
+constexpr std::size_t kRefreshValues = 9;
+
+double* put_three(double* out, const Vec3& v) {
+  std::memcpy(out, v.data(), 3 * sizeof(double));
+  return out + 3;
+}
+const double* get_three(const double* in, Vec3& v) {
+  std::memcpy(v.data(), in, 3 * sizeof(double));
+  return in + 3;
+}
+
+}  // namespace
+
+void DomainExchange::refresh_stage(Particles& grains, std::size_t first, std::size_t last) const {
+  std::vector<KnownSizeTransfer> transfers;
+  for (std::size_t l = first; l < last; ++l) {
+    const Leg& leg = legs_[l];
+    leg.send_values.resize(kRefreshValues * leg.send.size());
+    double* out = leg.send_values.data();
     for (std::uint32_t i : leg.send) {
-      put_vec(w, grains.position[i]);
-      put_vec(w, grains.velocity[i]);
-      put_vec(w, grains.angular_velocity[i]);
+      out = put_three(out, grains.position[i]);
+      out = put_three(out, grains.velocity[i]);
+      out = put_three(out, grains.angular_velocity[i]);
     }
-    const std::vector<char> received = comm_.send_receive(w.bytes(), leg.to, leg.from);
-    ByteReader r(received);
+    leg.receive_values.resize(kRefreshValues * leg.receive_count);
+    // A message sent in direction d is received in the neighbour's leg of direction d.
+    const int tag = leg.axis + (leg.direction > 0 ? 1 : 0);
+    transfers.push_back({leg.send_values.data(), sizeof(double) * leg.send_values.size(), leg.to,
+                         leg.receive_values.data(), sizeof(double) * leg.receive_values.size(),
+                         leg.from, tag});
+  }
+  comm_.exchange(transfers);
+  for (std::size_t l = first; l < last; ++l) {
+    const Leg& leg = legs_[l];
+    const double* in = leg.receive_values.data();
     for (std::size_t k = 0; k < leg.receive_count; ++k) {
       const std::size_t i = leg.receive_begin + k;
-      grains.position[i] = get_vec(r);
-      grains.velocity[i] = get_vec(r);
-      grains.angular_velocity[i] = get_vec(r);
+      in = get_three(in, grains.position[i]);
+      in = get_three(in, grains.velocity[i]);
+      in = get_three(in, grains.angular_velocity[i]);
     }
   }
 }

@@ -40,11 +40,16 @@ class DomainExchange {
   // One message of the ghost plan: which local entries go to `to`, and where the entries
   // received from `from` are stored.
   struct Leg {
+    int axis = 0, direction = 0;  // the stage (0: x, 2: z) and the way the sends go (−1, +1)
     int to = -1, from = -1;
     std::vector<std::uint32_t> send;
     std::size_t receive_begin = 0, receive_count = 0;
+    // The refresh's message buffers, kept between steps so no step allocates them.
+    mutable std::vector<double> send_values, receive_values;
   };
 
+  // Refreshes the ghosts of legs_[first, last), the legs of one stage, in one exchange.
+  void refresh_stage(Particles& grains, std::size_t first, std::size_t last) const;
   // Moves the cuts when the work is out of balance (every rebalance_every() calls).
   void rebalance(const Particles& grains, const NeighborList& last_list);
 

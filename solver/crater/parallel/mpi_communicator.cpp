@@ -38,6 +38,26 @@ std::vector<char> MpiCommunicator::send_receive(const std::vector<char>& outgoin
   return incoming;
 }
 
+void MpiCommunicator::exchange(const std::vector<KnownSizeTransfer>& transfers) const {
+  // Tags 0 and 1 are send_receive's; these start above them.
+  constexpr int kFirstTag = 16;
+  std::vector<MPI_Request> requests;
+  requests.reserve(2 * transfers.size());
+  for (const KnownSizeTransfer& t : transfers) {
+    if (t.from < 0) continue;
+    requests.emplace_back();
+    MPI_Irecv(t.receive, static_cast<int>(t.receive_bytes), MPI_BYTE, t.from, kFirstTag + t.tag,
+              comm_, &requests.back());
+  }
+  for (const KnownSizeTransfer& t : transfers) {
+    if (t.to < 0) continue;
+    requests.emplace_back();
+    MPI_Isend(t.send, static_cast<int>(t.send_bytes), MPI_BYTE, t.to, kFirstTag + t.tag, comm_,
+              &requests.back());
+  }
+  MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+}
+
 std::vector<std::vector<char>> MpiCommunicator::gather(const std::vector<char>& mine) const {
   const auto my_size = static_cast<std::int64_t>(mine.size());
   std::vector<std::int64_t> sizes(rank_ == 0 ? size_ : 0);

@@ -25,6 +25,7 @@ class MpiCommunicator final : public Communicator {
   void max(double* values, std::size_t count) const override;
   void sum(std::int64_t* values, std::size_t count) const override;
   std::vector<char> send_receive(const std::vector<char>& outgoing, int to, int from) const override;
+  void exchange(const std::vector<KnownSizeTransfer>& transfers) const override;
   std::vector<std::vector<char>> gather(const std::vector<char>& mine) const override;
   using Communicator::max;
   using Communicator::sum;
