@@ -205,7 +205,7 @@ class ValidationReport(unittest.TestCase):
 
     def test_writes_every_figure_and_table(self):
         for name in ("crater_diameter_vs_H", "depth_vs_H_and_Vp", "depth_collapse", "deceleration", "inertial_drag",
-                     "stopping_time", "velocity_rebound", "temperature_slices", "friction_cases", "spin",
+                     "stopping_time", "velocity_rebound", "temperature_slices", "friction_cases", "spin", "spin_by_axis",
                      "crater_top_views"):
             self.assertTrue((self.docs / "validation" / f"{name}.png").exists(), name)
         for name in ("height_packing_points", "spin_about_y", "scale"):

@@ -29,23 +29,32 @@ def ratio(stats_off, stats_on, name):
 
 
 def friction_cases(collected, runs, out):
-    """Result 7: δ and D_c against h per case, D_c ∝ H^b without friction, a_y(t) with and
-    without friction at h = 0.1 m. Returns (ratios per h, fit of b for μ = 0, rebound at μ = 0)."""
+    """Result 7: δ, D_c, t_c and t_90, and the rebound against h per case; a_y(t) and V_y(t)
+    with and without friction at h = 0.1 m. Returns (ratios per h, fit of b for μ = 0, rebound
+    at μ = 0)."""
     stats = point_stats(runs, [HEIGHT, FRICTION], OBSERVABLES)
-    fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
+    fig, axes = plt.subplots(2, 3, figsize=(15, 8.4))
+    by_h = [("penetration_depth_m", "δ (mm)"), ("crater_diameter_m", "$D_c$ (mm)"),
+            ("stopping_time_s", "$t_c$ (ms; dotted: $t_{90}$)"), ("rebound_m", r"$Δy_{rebound}$ (mm)")]
+    panels = [axes[0, 0], axes[0, 1], axes[0, 2], axes[1, 2]]
     for case, group in stats.groupby(FRICTION, sort=False):
-        for ax, name in zip(axes[:2], ("penetration_depth_m", "crater_diameter_m")):
+        for ax, (name, _) in zip(panels, by_h):
             errorbar(ax, group[HEIGHT], group, name, case, 1e3)
-    axes[0].set(xscale="log", xlabel="h (m)", ylabel="δ (mm)")
-    axes[1].set(xscale="log", xlabel="h (m)", ylabel="$D_c$ (mm)")
+        line = panels[2].get_lines()[-1] if panels[2].get_lines() else None
+        panels[2].plot(group[HEIGHT], 1e3 * group[f"{FRICTION_TIMES}_mean"], "x:", lw=0.8,
+                       color=line.get_color() if line is not None else None)
+    for ax, (_, label) in zip(panels, by_h):
+        ax.set(xscale="log", xlabel="h (m)", ylabel=label)
     for case in (ALL_ON, ALL_OFF):
         row = first_replica(runs[(runs[FRICTION] == case) & (runs[HEIGHT] == 0.1)])
         path = collected.result(row["job_id"].iloc[0]) if len(row) else None
         if path is not None:
             s = read_series(path)
-            axes[2].plot(1e3 * s.t, s.a / GRAVITY, lw=0.7, label=case)
-    axes[2].set(xlabel="t (ms)", ylabel="$a_y/g$ (h = 0.1 m)")
-    for ax in axes:
+            axes[1, 0].plot(1e3 * s.t, s.a / GRAVITY, lw=0.7, label=case)
+            axes[1, 1].plot(1e3 * s.t, s.v, lw=0.8, label=case)
+    axes[1, 0].set(xlabel="t (ms)", ylabel="$a_y/g$ (h = 0.1 m)")
+    axes[1, 1].set(xlabel="t (ms)", ylabel="$V_y$ (m/s, h = 0.1 m)")
+    for ax in axes.flat:
         ax.legend(fontsize=7)
     save(fig, out, "friction_cases.png")
     ratios = {}
@@ -89,7 +98,19 @@ def spin(collected, runs, out):
         ax.set(xlabel=r"$K_\omega/K_v$ (%), spin about y", ylabel=label)
     save(fig, out, "spin.png")
     by_axis = point_stats(runs[runs["ratio"] == 1.0], ["axis"], OBSERVABLES)
+    if len(by_axis):  # part way through a study there may be no K_w/K_v = 1 runs yet
+        spin_by_axis(by_axis, out)
     return about_y, by_axis
+
+
+def spin_by_axis(by_axis, out):
+    """δ and D_c at K_w/K_v = 1 for spin about x, y and z (the paper: ω_x, ω_z give lower δ)."""
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.8))
+    for ax, (name, label) in zip(axes, [("penetration_depth_m", "δ (mm)"), ("crater_diameter_m", "$D_c$ (mm)")]):
+        ax.bar(by_axis["axis"], 1e3 * by_axis[f"{name}_mean"], yerr=1e3 * by_axis[f"{name}_se"], capsize=4,
+               color="tab:blue", alpha=0.7)
+        ax.set(xlabel=r"spin axis ($K_\omega/K_v$ = 1)", ylabel=label)
+    save(fig, out, "spin_by_axis.png")
 
 
 def top_view(ax, path, title):

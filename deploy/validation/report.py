@@ -141,6 +141,7 @@ def spin(report, collected, spin_runs, height_runs):
                f"K = {top['ratio']:g}: δ ×{pm(*change['penetration_depth_m'])}, D_c ×{pm(*change['crater_diameter_m'])}",
                verdict)
     report.section("8. Spin", "spin.png", "K_ω/K_v = 0 is the height study's h = 0.1 m point on the same beds.")
+    report.section("", "spin_by_axis.png", "δ and D_c at K_ω/K_v = 1 for spin about x, y and z.")
     report.section("", "crater_top_views.png", "")
     report.table("spin_about_y", about_y)
     report.table("spin_by_axis", by_axis)
