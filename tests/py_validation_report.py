@@ -198,6 +198,15 @@ class ValidationReport(unittest.TestCase):
         self.assertLess(abs(n - N_COLLAPSE), 3 * sigma)
         self.assertEqual(verdict, "reproduced")
 
+    def test_reads_the_stopping_time_per_packing(self):
+        # The synthetic t_c is 35 ms ± 5 % on every bed, within 30 % of t_o = 36.5 ms.
+        crater, verdict = self.rows[5]
+        means = [float(m) for m in re.findall(r"t_c = ([\d.]+) ±", crater)]
+        self.assertGreater(len(means), 1, crater)
+        for mean in means:
+            self.assertAlmostEqual(mean, 35.0, delta=3.0)
+        self.assertEqual(verdict, "reproduced")
+
     def test_finds_katsuragi_drag_and_the_defluidised_region(self):
         d1 = float(re.match(r"d₁ = ([\d.]+)", self.rows[4][0]).group(1))
         self.assertAlmostEqual(d1, D1, delta=0.05 * D1)

@@ -72,7 +72,8 @@ def inertial_drag(curves, m_p, out):
 
 def stopping_time(runs, d_p, out):
     """Result 5: t_c against V_p by φ with Goldman & Umbanhowar's t_o; the spread of t_c over
-    V_p ≥ 1 m/s (the paper: nearly independent of V_p, close to t_o)."""
+    V_p ≥ 1 m/s (the paper: nearly independent of V_p, close to t_o). Returns t_o and, per
+    packing, (label, mean t_c, its standard error, runs) over V_p ≥ 1 m/s."""
     t_o = scaling.goldman_umbanhowar_time(PROJECTILE_DENSITY, GRAIN_DENSITY, d_p, GRAVITY)
     fig, ax = plt.subplots(figsize=(6, 4.2))
     for label, group in by_packing(runs):
@@ -85,7 +86,10 @@ def stopping_time(runs, d_p, out):
     ax.legend(fontsize=7)
     save(fig, out, "stopping_time.png")
     fast = runs[runs["impact_speed_m_s"] >= 0.99]
-    return t_o, fast["stopping_time_s"].mean(), fast["stopping_time_s"].std(ddof=1), len(fast)
+    per_packing = [(label, group["stopping_time_s"].mean(),
+                    group["stopping_time_s"].std(ddof=1) / math.sqrt(len(group)), len(group))
+                   for label, group in by_packing(fast) if len(group) > 1]
+    return t_o, per_packing
 
 
 def velocity_and_rebound(curves, runs, out):
