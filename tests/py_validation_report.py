@@ -161,11 +161,15 @@ def under_way(collected):
     (collected / "validation_scale_runs.csv").unlink()
 
 
-def run_report(tmp, diameter_exponent, partial=False):
+def run_report(tmp, diameter_exponent, partial=False, edit=None):
+    """Writes the report of the synthetic studies (part way through if `partial`; `edit`, if
+    given, changes the collected studies first) and returns its docs directory."""
     collected, docs = tmp / "collected", tmp / "docs"
     synthetic_studies(collected, diameter_exponent)
     if partial:
         under_way(collected)
+    if edit:
+        edit(collected)
     readings = tmp / "readings.md"  # the hand-written part: result 1 read, result 7 left empty
     readings.write_text("Readings of the synthetic study.\n\n## 1\n\nThe synthetic crater grows as H^(1/4).\n\n## 7\n\n")
     subprocess.run([sys.executable, str(ROOT / "deploy/validation/report.py"), "--collected", str(collected),
@@ -201,11 +205,22 @@ class ValidationReport(unittest.TestCase):
     def test_reads_the_stopping_time_per_packing(self):
         # The synthetic t_c is 35 ms ± 5 % on every bed, within 30 % of t_o = 36.5 ms.
         crater, verdict = self.rows[5]
-        means = [float(m) for m in re.findall(r"t_c = ([\d.]+) ±", crater)]
-        self.assertGreater(len(means), 1, crater)
-        for mean in means:
-            self.assertAlmostEqual(mean, 35.0, delta=3.0)
         self.assertEqual(verdict, "reproduced")
+        means = [float(m) for m in re.findall(r"t_c = ([\d.]+) ±", crater)]
+        self.assertEqual(len(means), 3, crater)
+        for mean in means:  # 16 runs of 5 % noise each: the mean's sd is 0.4 ms
+            self.assertAlmostEqual(mean, 35.0, delta=1.5)
+
+    def test_a_packing_far_from_t_o_at_one_height_makes_result_5_partly(self):
+        def densest_bounces_at_half_a_metre(table):  # t_c = 5 ms there, 35 ms elsewhere
+            rows = (table["bed.settling_friction"] == 0.02) & (table["projectile.drop_height"] == 0.5)
+            table.loc[rows, "stopping_time_s"] = 0.005
+            return table
+        docs = run_report(pathlib.Path(self.tmp.name) / "bounce", 0.25,
+                          edit=lambda c: edit_runs(c, "validation_height_packing", densest_bounces_at_half_a_metre))
+        crater, verdict = verdicts((docs / "validation.md").read_text())[5]
+        self.assertEqual(verdict, "partly", crater)
+        self.assertIn("by height 5–", crater)
 
     def test_finds_katsuragi_drag_and_the_defluidised_region(self):
         d1 = float(re.match(r"d₁ = ([\d.]+)", self.rows[4][0]).group(1))

@@ -4,9 +4,10 @@ import matplotlib.pyplot as plt
 
 
 def errorbar(ax, x, stats, y, label=None, y_scale=1.0):
-    """Means of observable `y` (point_stats columns <y>_mean, <y>_se) against `x`, ± se."""
-    ax.errorbar(x, y_scale * stats[f"{y}_mean"], yerr=y_scale * stats[f"{y}_se"], marker="o", ms=4,
-                capsize=3, lw=1, label=label)
+    """Means of observable `y` (point_stats columns <y>_mean, <y>_se) against `x`, ± se; returns
+    matplotlib's ErrorbarContainer (its .lines[0] is the line of the means)."""
+    return ax.errorbar(x, y_scale * stats[f"{y}_mean"], yerr=y_scale * stats[f"{y}_se"], marker="o", ms=4,
+                       capsize=3, lw=1, label=label)
 
 
 def save(fig, out, name, dpi=130):

@@ -1,6 +1,7 @@
 """The paper's results 3-6: the projectile's deceleration (a_y(t), its peak against V_p², the
 inertial part against Katsuragi's drag), the stopping time against t_o, V_y(t) and the rebound,
 and the granular temperature below and above the projectile before the rebound."""
+import dataclasses
 import math
 
 import h5py
@@ -70,10 +71,25 @@ def inertial_drag(curves, m_p, out):
     return fits.fit_katsuragi_drag(a, y, -v, mass=m_p, g=GRAVITY, runs=run)
 
 
+# The paper's result 5 holds for V_p ≥ 0.99 m/s (here h ≥ 0.05 m).
+FAST_IMPACT = 0.99
+
+
+@dataclasses.dataclass
+class StoppingTimes:
+    """t_c of one packing over its impacts at V_p ≥ FAST_IMPACT: mean, standard error, runs, and
+    the mean of each drop height (s)."""
+    label: str
+    mean: float
+    se: float
+    runs: int
+    by_height: list
+
+
 def stopping_time(runs, d_p, out):
     """Result 5: t_c against V_p by φ with Goldman & Umbanhowar's t_o; the spread of t_c over
-    V_p ≥ 1 m/s (the paper: nearly independent of V_p, close to t_o). Returns t_o and, per
-    packing, (label, mean t_c, its standard error, runs) over V_p ≥ 1 m/s."""
+    V_p ≥ 0.99 m/s (the paper: nearly independent of V_p, close to t_o). Returns t_o and a
+    StoppingTimes per packing."""
     t_o = scaling.goldman_umbanhowar_time(PROJECTILE_DENSITY, GRAIN_DENSITY, d_p, GRAVITY)
     fig, ax = plt.subplots(figsize=(6, 4.2))
     for label, group in by_packing(runs):
@@ -85,10 +101,11 @@ def stopping_time(runs, d_p, out):
     ax.set(xlabel="$V_p$ (m/s)", ylabel="time (ms)")
     ax.legend(fontsize=7)
     save(fig, out, "stopping_time.png")
-    fast = runs[runs["impact_speed_m_s"] >= 0.99]
-    per_packing = [(label, group["stopping_time_s"].mean(),
-                    group["stopping_time_s"].std(ddof=1) / math.sqrt(len(group)), len(group))
-                   for label, group in by_packing(fast) if len(group) > 1]
+    fast = runs[runs["impact_speed_m_s"] >= FAST_IMPACT]
+    per_packing = [StoppingTimes(label, group["stopping_time_s"].mean(),
+                                 group["stopping_time_s"].std(ddof=1) / math.sqrt(len(group)), len(group),
+                                 list(group.groupby(HEIGHT)["stopping_time_s"].mean()))
+                   for label, group in by_packing(fast)]
     return t_o, per_packing
 
 

@@ -38,11 +38,9 @@ def friction_cases(collected, runs, out):
             ("stopping_time_s", "$t_c$ (ms; dotted: $t_{90}$)"), ("rebound_m", r"$Δy_{rebound}$ (mm)")]
     panels = [axes[0, 0], axes[0, 1], axes[0, 2], axes[1, 2]]
     for case, group in stats.groupby(FRICTION, sort=False):
-        for ax, (name, _) in zip(panels, by_h):
-            errorbar(ax, group[HEIGHT], group, name, case, 1e3)
-        line = panels[2].get_lines()[-1] if panels[2].get_lines() else None
+        drawn = [errorbar(ax, group[HEIGHT], group, name, case, 1e3) for ax, (name, _) in zip(panels, by_h)]
         panels[2].plot(group[HEIGHT], 1e3 * group[f"{FRICTION_TIMES}_mean"], "x:", lw=0.8,
-                       color=line.get_color() if line is not None else None)
+                       color=drawn[2].lines[0].get_color())
     for ax, (_, label) in zip(panels, by_h):
         ax.set(xscale="log", xlabel="h (m)", ylabel=label)
     for case in (ALL_ON, ALL_OFF):
@@ -98,8 +96,10 @@ def spin(collected, runs, out):
         ax.set(xlabel=r"$K_\omega/K_v$ (%), spin about y", ylabel=label)
     save(fig, out, "spin.png")
     by_axis = point_stats(runs[runs["ratio"] == 1.0], ["axis"], OBSERVABLES)
-    if len(by_axis):  # part way through a study there may be no K_w/K_v = 1 runs yet
+    if len(by_axis):
         spin_by_axis(by_axis, out)
+    else:  # part way through the study there may be no K_w/K_v = 1 runs yet: no stale figure
+        (out / "spin_by_axis.png").unlink(missing_ok=True)
     return about_y, by_axis
 
 

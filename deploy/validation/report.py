@@ -78,12 +78,13 @@ def dynamics(report, collected, runs):
                    "reproduced" if abs(drag.d1 - dyn.PAPER_D1) < 2 * drag.d1_sigma_boot + 0.1 * dyn.PAPER_D1 else "partly")
     report.section("4. Inertial drag", "inertial_drag.png", "Our loosest beds; the paper's κ in a_y,inertial.")
     t_o, per_packing = dyn.stopping_time(runs, runs["projectile_diameter_m"].iloc[0], report.figures)
-    # Within 30 % of t_o for every packing: reproduced; for some: partly; for none: not.
-    close = [abs(mean - t_o) < 0.3 * t_o for _, mean, _, _ in per_packing]
-    report.row(5, "t_c nearly independent of V_p (≥ 1 m/s), ≈ t_o", f"t_o = {1e3 * t_o:.1f} ms",
-               "; ".join(f"{label}: t_c = {pm(1e3 * mean, 1e3 * se)} ms ({n} runs)"
-                         for label, mean, se, n in per_packing),
-               "reproduced" if close and all(close) else "partly" if any(close) else "not")
+    # "Nearly independent of V_p, close to t_o": every height's mean t_c within 30 % of t_o.
+    close = [all(abs(t - t_o) < 0.3 * t_o for t in p.by_height) for p in per_packing]
+    report.row(5, "t_c nearly independent of V_p (≥ 0.99 m/s), ≈ t_o", f"t_o = {1e3 * t_o:.1f} ms",
+               "; ".join(f"{p.label}: t_c = {pm(1e3 * p.mean, 1e3 * p.se)} ms ({p.runs} runs; by height "
+                         f"{min(p.by_height) * 1e3:.0f}–{max(p.by_height) * 1e3:.0f} ms)" for p in per_packing)
+               or "pending",
+               "pending" if not close else "reproduced" if all(close) else "partly" if any(close) else "not")
     report.section("5. Stopping time", "stopping_time.png", "t_c: first zero of V_y; t_90: 90 % of the final depth.")
     dyn.velocity_and_rebound(curves, runs, report.figures)
     report.section("5-6. V_y and the rebound", "velocity_rebound.png", "")
