@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <algorithm>
 #include <cstring>
 #include <vector>
 
@@ -63,7 +64,7 @@ class SerialCommunicator final : public Communicator {
   }
   void exchange(const std::vector<KnownSizeTransfer>& transfers) const override {
     for (const KnownSizeTransfer& t : transfers) {
-      if (t.to == 0 && t.from == 0 && t.send_bytes > 0) std::memcpy(t.receive, t.send, t.send_bytes);
+      if (t.to == 0 && t.from == 0) std::memcpy(t.receive, t.send, std::min(t.send_bytes, t.receive_bytes));
     }
   }
   std::vector<std::vector<char>> gather(const std::vector<char>& mine) const override { return {mine}; }

@@ -44,7 +44,7 @@ class DomainExchange {
     int to = -1, from = -1;
     std::vector<std::uint32_t> send;
     std::size_t receive_begin = 0, receive_count = 0;
-    // The refresh's message buffers, kept between steps so no step allocates them.
+    // The refresh's message buffers, kept from step to step until the next build_ghosts.
     mutable std::vector<double> send_values, receive_values;
   };
 
