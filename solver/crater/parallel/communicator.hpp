@@ -4,9 +4,9 @@
 // (mpi_communicator.hpp, library crater_mpi) the Open MPI one.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
-#include <algorithm>
 #include <cstring>
 #include <vector>
 
@@ -64,7 +64,9 @@ class SerialCommunicator final : public Communicator {
   }
   void exchange(const std::vector<KnownSizeTransfer>& transfers) const override {
     for (const KnownSizeTransfer& t : transfers) {
-      if (t.to == 0 && t.from == 0) std::memcpy(t.receive, t.send, std::min(t.send_bytes, t.receive_bytes));
+      if (t.to == 0 && t.from == 0) {
+        std::memcpy(t.receive, t.send, std::min(t.send_bytes, t.receive_bytes));
+      }
     }
   }
   std::vector<std::vector<char>> gather(const std::vector<char>& mine) const override { return {mine}; }

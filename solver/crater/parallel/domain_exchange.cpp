@@ -25,6 +25,18 @@ double upper_bound(const DomainDecomposition& d, int axis) {
   return axis == 0 ? d.hi_x() : d.hi_z();
 }
 
+// A ghost refresh carries, per grain, its position, velocity and angular velocity.
+constexpr std::size_t kRefreshValues = 9;
+
+double* put_three(double* out, const Vec3& v) {
+  std::memcpy(out, v.data(), 3 * sizeof(double));
+  return out + 3;
+}
+const double* get_three(const double* in, Vec3& v) {
+  std::memcpy(v.data(), in, 3 * sizeof(double));
+  return in + 3;
+}
+
 // A migration message: the leaving grains, then the pair records that involve them.
 // Few grains leave at a time, so the records are scanned once against the leavers' ids rather
 // than indexed by every id.
@@ -159,22 +171,6 @@ void DomainExchange::update_ghosts(Particles& grains) const {
     first = last;
   }
 }
-
-namespace {
-
-// A ghost refresh carries, per grain, its position, velocity and angular velocity.
-constexpr std::size_t kRefreshValues = 9;
-
-double* put_three(double* out, const Vec3& v) {
-  std::memcpy(out, v.data(), 3 * sizeof(double));
-  return out + 3;
-}
-const double* get_three(const double* in, Vec3& v) {
-  std::memcpy(v.data(), in, 3 * sizeof(double));
-  return in + 3;
-}
-
-}  // namespace
 
 void DomainExchange::refresh_stage(Particles& grains, std::size_t first, std::size_t last) const {
   std::vector<KnownSizeTransfer> transfers;
