@@ -230,6 +230,7 @@ inline crater::RunResult make_result() {
   r.engine_version = "0.1.0-test";
   r.spec_json = "{\"name\": \"unit \\u00e9\", \"bed\": {\"grains\": 5}}";
   r.packing_fraction = 0.61;
+  r.packing_fraction_surface = 0.585;
   r.bed_height = 0.05;
   r.container_diameter = 0.125;
   r.projectile_diameter = 0.015;
@@ -294,6 +295,14 @@ inline crater::RunResult make_result() {
   o.revolution_angle = Vec3(0.0, 0.1, 2.5);
   o.revolution_angle_total = 2.6;
   o.came_to_rest = true;
+  o.crater_diameter_bounded = 0.058;
+  o.surface_settlement = -0.0007;
+  o.crater_diameter_zero_far_field = 0.055;
+  o.crater_diameter_far_field = 0.063;
+  o.stopping_time_censored = true;
+  o.peak_acceleration_50us_g = 33.5;
+  o.peak_acceleration_100us_g = 31.5;
+  o.peak_acceleration_200us_g = 28.25;
 
   crater::RunStatistics& s = r.statistics;
   s.grains = kGrains;

@@ -9,10 +9,12 @@
 #include <string>
 
 #include "crater/bed_preparation.hpp"
+#include "crater/diagnostics/crater_size.hpp"
 #include "crater/diagnostics/granular_temperature.hpp"
 #include "crater/diagnostics/height_map.hpp"
 #include "crater/diagnostics/projectile_probe.hpp"
 #include "crater/diagnostics/run_accounting.hpp"
+#include "crater/diagnostics/solid_fraction.hpp"
 #include "crater/observers/observer_list.hpp"
 #include "crater/observers/particle_frames.hpp"
 #include "crater/observers/progress_reporter.hpp"
@@ -145,6 +147,12 @@ double record_initial_state(RunResult& result, const Simulation& sim, const Scen
       surface_height_map(sim.grains(), result.height_maps.grid, map_radius, comm);
   result.temperature.grid = temperature_grid(scene, bed, field_cell);
   result.snapshots.push_back(gather_snapshot(comm, sim.grains(), 0, 0.0));
+  // Within 2 D_p of the surface, but not below the bottom of a shallow bed.
+  const double d_p = scene.projectile.diameter;
+  const double depth = std::min(2.0 * d_p, -bed.bottom_height);
+  result.packing_fraction_surface = near_surface_packing_fraction(
+      sim.grains(), scene.projectile.impact_x, scene.projectile.impact_z, d_p, 0.0, depth,
+      0.1 * sizes.d_min, comm);
   return map_radius;
 }
 
@@ -166,6 +174,8 @@ void record_final_state(RunResult& result, const Simulation& sim, const SceneCon
   result.observables.came_to_rest = reason != StopReason::kTimeLimit;
   result.crater_profile = azimuthal_profile(result.height_maps, x.x(), x.z(), map_radius);
   crater_diameters(result.crater_profile, map_radius, result.observables);
+  bounded_crater_diameters(result.crater_profile, 0.5 * scene.container.diameter,
+                           result.observables);
 }
 
 // Grains and work per rank: the largest over the mean (1 is perfect balance); collective.

@@ -61,11 +61,21 @@ struct ImpactObservables {
   double max_depth = 0.0;             // deepest point of the projectile's bottom
   double crater_diameter = 0.0;       // D_c, rim-to-rim of the azimuthal profile
   double crater_diameter_zero = 0.0;  // D_0, where the height change crosses zero
+  // The validation report's stated rules (diagnostics/crater_size.hpp, docs/engine.md):
+  double crater_diameter_bounded = 0.0;         // D_c with the rim searched near the crater only
+  double surface_settlement = 0.0;              // far-field height change (< 0: the surface sank)
+  double crater_diameter_zero_far_field = 0.0;  // D_0 of the profile minus the settlement
+  double crater_diameter_far_field = 0.0;       // bounded D_c of the profile minus the settlement
   double stopping_time = 0.0;         // t_c: first touch to the first zero of V_y
+  bool stopping_time_censored = false;  // V_y never reached zero: t_c is the record's end
   double stopping_time_90 = 0.0;      // robust: time to 90 % of the final depth
   double rest_time = 0.0;             // robust: time until |V| < 1 % of V_p for good
   double rebound = 0.0;               // Δy_rebound: rise from the deepest point to rest
   double peak_acceleration_g = 0.0;   // max of window-averaged a_y / g
+  // The same for fixed windows, so that the window's effect on a_y,peak can be stated.
+  double peak_acceleration_50us_g = 0.0;
+  double peak_acceleration_100us_g = 0.0;
+  double peak_acceleration_200us_g = 0.0;
   Vec3 revolution_angle = Vec3::Zero();  // ∫ω dt after touch, rad
   double revolution_angle_total = 0.0;   // ∫|ω| dt, rad
   bool came_to_rest = false;
@@ -117,7 +127,10 @@ struct ParticleSnapshot {
 struct RunResult {
   std::string engine_version;
   std::string spec_json;
-  double packing_fraction = 0.0;
+  double packing_fraction = 0.0;  // bulk φ of the bed (central region, away from the surface)
+  // φ under the impact point within two projectile diameters of the surface, top layer included
+  // (diagnostics/solid_fraction.hpp, near_surface_packing_fraction), at the start of the impact.
+  double packing_fraction_surface = 0.0;
   double bed_height = 0.0;        // surface minus bottom, m
   double container_diameter = 0.0;
   double projectile_diameter = 0.0;

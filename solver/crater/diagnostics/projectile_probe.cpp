@@ -61,11 +61,13 @@ ImpactObservables projectile_observables(const ProjectileProbe& probe, double im
   o.max_depth = -*deepest;
   o.rebound = y_final - *deepest;
 
-  // t_c: first zero of V_y after touch (interpolated between steps).
+  // t_c: first zero of V_y after touch (interpolated between steps); censored when there is none.
   o.stopping_time = t.back();
+  o.stopping_time_censored = true;
   for (std::size_t k = 1; k < t.size(); ++k) {
     if (vy[k - 1] < 0.0 && vy[k] >= 0.0) {
       o.stopping_time = t[k - 1] + (t[k] - t[k - 1]) * (-vy[k - 1]) / (vy[k] - vy[k - 1]);
+      o.stopping_time_censored = false;
       break;
     }
   }
@@ -88,41 +90,17 @@ ImpactObservables projectile_observables(const ProjectileProbe& probe, double im
     }
   }
   const double dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
-  const auto window = static_cast<std::size_t>(std::llround(acceleration_window / dt));
-  o.peak_acceleration_g = peak_of_moving_average(probe.vertical_acceleration(), window) / gravity;
+  const auto peak_g = [&](double window) {
+    const auto samples = static_cast<std::size_t>(std::llround(window / dt));
+    return peak_of_moving_average(probe.vertical_acceleration(), samples) / gravity;
+  };
+  o.peak_acceleration_g = peak_g(acceleration_window);
+  o.peak_acceleration_50us_g = peak_g(50e-6);
+  o.peak_acceleration_100us_g = peak_g(100e-6);
+  o.peak_acceleration_200us_g = peak_g(200e-6);
   o.revolution_angle = probe.revolution_angle();
   o.revolution_angle_total = probe.revolution_angle_total();
   return o;
-}
-
-void crater_diameters(const CraterProfile& p, double max_radius, ImpactObservables& out) {
-  out.crater_diameter = out.crater_diameter_zero = 0.0;
-  std::size_t zero = p.radius.size();
-  for (std::size_t k = 1; k < p.radius.size(); ++k) {
-    const double h0 = p.height_change[k - 1], h1 = p.height_change[k];
-    if (h0 < 0.0 && h1 >= 0.0) {
-      out.crater_diameter_zero = 2.0 * (p.radius[k - 1] + (p.radius[k] - p.radius[k - 1]) * (-h0) / (h1 - h0));
-      zero = k;
-      break;
-    }
-  }
-  if (zero == p.radius.size()) return;  // no crater: the surface never dipped
-  std::size_t rim = zero;
-  for (std::size_t k = zero; k < p.radius.size() && p.radius[k] <= max_radius; ++k) {
-    if (p.height_change[k] > p.height_change[rim]) rim = k;
-  }
-  // The rings are a cell wide: place the crest between them by a parabola through the highest
-  // ring and its neighbours, so that D_c is not quantised to two cells.
-  double crest = p.radius[rim];
-  if (rim > 0 && rim + 1 < p.radius.size()) {
-    const double h0 = p.height_change[rim - 1], h1 = p.height_change[rim], h2 = p.height_change[rim + 1];
-    const double curvature = h0 - 2.0 * h1 + h2;
-    if (curvature < 0.0) {
-      const double shift = std::clamp(0.5 * (h0 - h2) / curvature, -0.5, 0.5);
-      crest += shift * (p.radius[rim + 1] - p.radius[rim - 1]) / 2.0;
-    }
-  }
-  out.crater_diameter = 2.0 * crest;
 }
 
 }  // namespace crater

@@ -42,9 +42,4 @@ class ProjectileProbe {
 ImpactObservables projectile_observables(const ProjectileProbe& probe, double impact_speed,
                                          double gravity, double acceleration_window);
 
-// D_c (rim-to-rim: twice the radius of the crest of the profile outside the zero crossing, placed
-// between rings by a parabola through the highest ring and its neighbours) and D_0 (twice
-// the radius where the height change first crosses zero outwards) from the azimuthal profile.
-void crater_diameters(const CraterProfile& profile, double max_radius, ImpactObservables& out);
-
 }  // namespace crater

@@ -8,6 +8,12 @@ namespace crater {
 SolidFractionProfile solid_fraction_profile(const Particles& grains, double region_radius,
                                             double y_low, double y_high, double dy,
                                             const Communicator& comm) {
+  return solid_fraction_profile_about(grains, 0.0, 0.0, region_radius, y_low, y_high, dy, comm);
+}
+
+SolidFractionProfile solid_fraction_profile_about(const Particles& grains, double cx, double cz,
+                                                  double region_radius, double y_low, double y_high,
+                                                  double dy, const Communicator& comm) {
   SolidFractionProfile p;
   p.y0 = y_low;
   p.dy = dy;
@@ -16,7 +22,8 @@ SolidFractionProfile solid_fraction_profile(const Particles& grains, double regi
   const double region_area = M_PI * region_radius * region_radius;
   for (std::size_t i = 0; i < grains.owned(); ++i) {
     const Vec3& x = grains.position[i];
-    if (x.x() * x.x() + x.z() * x.z() > region_radius * region_radius) continue;
+    const double du = x.x() - cx, dv = x.z() - cz;  // exact for a centre at 0: φ is unchanged
+    if (du * du + dv * dv > region_radius * region_radius) continue;
     const double r = grains.radius[i];
     const double first = std::ceil((x.y() - r - y_low) / dy);
     const double last = std::floor((x.y() + r - y_low) / dy);
@@ -51,6 +58,14 @@ double half_bulk_surface(const SolidFractionProfile& p, double bulk_fraction, do
     }
   }
   return p.height(p.fraction.size() - 1);
+}
+
+double near_surface_packing_fraction(const Particles& grains, double cx, double cz,
+                                     double region_radius, double surface, double depth, double dy,
+                                     const Communicator& comm) {
+  const SolidFractionProfile p = solid_fraction_profile_about(grains, cx, cz, region_radius,
+                                                              surface - depth, surface, dy, comm);
+  return mean_solid_fraction(p, surface - depth, surface);
 }
 
 }  // namespace crater

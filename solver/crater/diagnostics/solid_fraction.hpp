@@ -23,6 +23,20 @@ SolidFractionProfile solid_fraction_profile(const Particles& grains, double regi
                                             double y_low, double y_high, double dy,
                                             const Communicator& comm = serial_communicator());
 
+// The same about a vertical axis through (cx, cz) instead of the container's.
+SolidFractionProfile solid_fraction_profile_about(const Particles& grains, double cx, double cz,
+                                                  double region_radius, double y_low, double y_high,
+                                                  double dy,
+                                                  const Communicator& comm = serial_communicator());
+
+// φ that a projectile striking at (cx, cz) meets: the mean of φ(y) over [surface − depth,
+// surface] within region_radius of that axis, the rough top layer included (the bulk φ leaves
+// out the top two large grains). The validation report takes depth = 2 D_p and region_radius = D_p
+// (issue 26: the dense beds' δ lies inside the layers the bulk value excludes).
+double near_surface_packing_fraction(const Particles& grains, double cx, double cz,
+                                     double region_radius, double surface, double depth, double dy,
+                                     const Communicator& comm = serial_communicator());
+
 // Mean of the profile over [y_low, y_high].
 double mean_solid_fraction(const SolidFractionProfile& p, double y_low, double y_high);
 

@@ -24,6 +24,15 @@ void add_observables(const ImpactObservables& o, std::vector<SummaryEntry>& out)
                  kRadian});
   out.push_back({"revolution_angle_total_rad", o.revolution_angle_total, kRadian});
   out.push_back({"came_to_rest", o.came_to_rest, nullptr});
+  // The validation report's stated rules (issue 26); the fields above keep their meaning.
+  out.push_back({"crater_diameter_bounded_m", o.crater_diameter_bounded, kMetre});
+  out.push_back({"surface_settlement_m", o.surface_settlement, kMetre});
+  out.push_back({"crater_diameter_zero_far_field_m", o.crater_diameter_zero_far_field, kMetre});
+  out.push_back({"crater_diameter_far_field_m", o.crater_diameter_far_field, kMetre});
+  out.push_back({"stopping_time_censored", o.stopping_time_censored, nullptr});
+  out.push_back({"peak_acceleration_50us_g", o.peak_acceleration_50us_g, nullptr});
+  out.push_back({"peak_acceleration_100us_g", o.peak_acceleration_100us_g, nullptr});
+  out.push_back({"peak_acceleration_200us_g", o.peak_acceleration_200us_g, nullptr});
 }
 
 void add_statistics(const RunStatistics& s, std::vector<SummaryEntry>& out) {
@@ -75,6 +84,7 @@ std::vector<SummaryEntry> summary_entries(const RunResult& result) {
   out.push_back({"compute_imbalance", s.compute_imbalance, nullptr});
   add_model(result.model, out);
   out.push_back({"cpu_seconds", s.cpu_seconds, kSecond});
+  out.push_back({"packing_fraction_surface", result.packing_fraction_surface, nullptr});
   return out;
 }
 
