@@ -191,7 +191,7 @@ void add_projectile_forces(Particles& grains, ProjectileState& projectile,
       continue;
     }
     // d / dist here against the pairs' d * (1 / dist): the two differ in the last bit, and
-    // results are kept bit-identical until that change is made on purpose (docs/NOTES.md).
+    // results are kept bit-identical until that change is made on purpose (docs/decisions.md).
     const double dist = std::sqrt(s.dist_sq);
     const ContactGeometry g = contact_geometry(
         s.d / dist, s.reach - dist, effective_radius(ri, rp), effective_mass(mi, projectile.mass),
