@@ -28,14 +28,21 @@ _ARGS, _rest = _parser.parse_known_args()
 sys.argv[1:] = _rest
 ROOT = pathlib.Path(_ARGS.source_dir).resolve()
 LIBRARY = pathlib.Path(_ARGS.binary_dir).resolve() / "solver" / "libcrater_scaling.so"
+sys.path.insert(0, str(ROOT / "deploy" / "validation"))
+import verdicts as V  # noqa: E402 (the rule under test)
 G, D_P, RHO_P = 9.81, 0.015, 7865.0
 M_P = RHO_P * math.pi / 6 * D_P ** 3
 D1, KAPPA = 0.0189, 37.6287
 HEIGHTS = [0.01, 0.05, 0.1, 0.5, 1.0]
 PACKINGS = {0.52: 0.56, 0.2: 0.58, 0.02: 0.60}  # settling friction → φ
 N_COLLAPSE = 4.5
-REPLICAS = [(1, 0.0), (1, 0.006), (2, 0.0), (2, 0.006)]
+SEEDS = (1, 2, 3)
+REPLICAS = [(seed, x) for seed in SEEDS for x in (0.0, 0.006)]  # 3 beds × 2 impact points
 JOB_IDS = itertools.count()  # unique over all synthetic studies, as the daemon's job ids
+MAX_TIME = 0.2  # the stop rule's max_time: a censored t_c reads this
+NEW_FIELDS = ["crater_diameter_bounded_m", "crater_diameter_far_field_m", "crater_diameter_zero_far_field_m",
+              "surface_settlement_m", "stopping_time_censored", "peak_acceleration_50us_g", "peak_acceleration_100us_g",
+              "peak_acceleration_200us_g", "packing_fraction_surface"]
 
 
 def katsuragi_motion(speed, dt=1e-5):
@@ -85,49 +92,89 @@ def write_result(path, speed, spin_y=0.0):
         hm["initial"], hm["final"] = np.zeros((8, 8)), -np.eye(8) * 0.001
 
 
-def summary_row(h, phi, rng, diameter_exponent, scale=1.0):
+def summary_row(h, phi, rng, o):
+    """One member's summary.json fields; `o` the point's options (see synthetic_studies)."""
     delta = 0.0
     for _ in range(50):  # δ = c (D_p² H)^{1/3} φ^{-n}, H = h + δ: fixed point
-        delta = 0.05 * (D_P ** 2 * (h + delta)) ** (1 / 3) * phi ** -N_COLLAPSE * 0.56 ** N_COLLAPSE * scale
-    delta *= 1 + 0.03 * rng.standard_normal()
+        delta = 0.05 * (D_P ** 2 * (h + delta)) ** (1 / 3) * phi ** -N_COLLAPSE * 0.56 ** N_COLLAPSE * o.get("scale", 1.0)
+    delta *= o.get("delta_factor", 1.0) * (1 + 0.03 * rng.standard_normal())
     big_h = h + delta
-    return {"penetration_depth_m": delta, "crater_diameter_m": 0.06 * big_h ** diameter_exponent * (1 + 0.03 * rng.standard_normal()),
-            "crater_diameter_zero_m": 0.05 * big_h ** 0.25, "stopping_time_s": 0.035 * (1 + 0.05 * rng.standard_normal()),
-            "stopping_time_90_s": 0.025, "peak_acceleration_g": (10 + 30 * 2 * G * h) * (phi / 0.56) ** 3 * (1 + 0.03 * rng.standard_normal()),
-            "rebound_m": 0.0005 * (1 + 0.1 * rng.standard_normal()), "packing_fraction": phi + 0.001 * rng.standard_normal(),
-            "impact_speed_m_s": math.sqrt(2 * G * h), "projectile_diameter_m": D_P, "projectile_mass_kg": M_P}
+    d_c = 0.06 * big_h ** o.get("diameter_exponent", 0.25) * o.get("d_factor", 1.0) * (1 + 0.03 * rng.standard_normal())
+    v2 = 2 * G * h
+    # a_y,peak ∝ (V_p²)^p (p = 1 is the paper's), higher on denser beds; the 50/200 µs windows
+    # read 10 % higher and lower than the 100 µs one.
+    peak = 30 * v2 ** o.get("peak_exponent", 1.0) * (phi / 0.56) ** 3 * (1 + 0.03 * rng.standard_normal())
+    censored = o.get("censored", False)
+    t_c = MAX_TIME if censored else 0.035 * o.get("t_factor", 1.0) * (1 + 0.05 * rng.standard_normal())
+    no_crater = o.get("no_crater", False)  # against the initial surface: the whole surface sank
+    far = d_c * o.get("far_factor", 1.0)
+    return {"penetration_depth_m": delta, "crater_diameter_m": 0.0 if no_crater else d_c,
+            "crater_diameter_bounded_m": 0.0 if no_crater else d_c, "crater_diameter_far_field_m": far,
+            "crater_diameter_zero_far_field_m": 0.8 * far, "surface_settlement_m": -0.0025 if no_crater else -0.0002,
+            "crater_diameter_zero_m": 0.05 * big_h ** 0.25, "stopping_time_s": t_c, "stopping_time_censored": censored,
+            "simulated_time_s": MAX_TIME if censored else t_c + 0.02,
+            "stopping_time_90_s": 0.025 * o.get("t_factor", 1.0), "peak_acceleration_g": peak,
+            "peak_acceleration_100us_g": peak, "peak_acceleration_50us_g": 1.1 * peak, "peak_acceleration_200us_g": 0.9 * peak,
+            "rebound_m": o.get("rebound", 0.0005 * (1 + 5 * h)) * (1 + 0.1 * rng.standard_normal()),
+            "packing_fraction": phi + 0.001 * rng.standard_normal(), "packing_fraction_surface": phi - 0.01,
+            "impact_speed_m_s": math.sqrt(v2), "projectile_diameter_m": o.get("d_p", D_P),
+            "projectile_mass_kg": RHO_P * math.pi / 6 * o.get("d_p", D_P) ** 3}
 
 
-def members(points, rng, collected, diameter_exponent):
-    """Rows of a study's runs CSV: each point (dict of axes, φ, scale) with every replica, and
-    their result files."""
+def members(points, rng, collected, results=True):
+    """Rows of a study's runs CSV: each point (dict of axes, φ, h, options) with every replica,
+    and their result files (none if not `results`: a study whose files are absent)."""
     rows = []
-    for i, (axes, phi, h, scale) in enumerate(points):
+    for i, (axes, phi, h, options) in enumerate(points):
         for r, (seed, x) in enumerate(REPLICAS):
             job = f"{next(JOB_IDS):016x}"
+            o = dict(options)
+            o.update(options.get("per_seed", {}).get(seed, {}))
             row = {"member": len(rows), "point": i, "replica": r, "job_id": job, "state": "SUCCEEDED", **axes,
-                   "seed": seed, "impact_x_m": x, "impact_z_m": 0.0,
-                   **summary_row(h, phi, rng, diameter_exponent, scale)}
+                   "seed": seed, "impact_x_m": x, "impact_z_m": 0.0, **summary_row(h, phi, rng, o)}
             rows.append(row)
-            write_result(collected / "results" / f"{job}.h5", math.sqrt(2 * G * h), axes.get("_spin", 0.0))
-    return pd.DataFrame(rows).drop(columns=["_spin"], errors="ignore")
+            if results:
+                write_result(collected / "results" / f"{job}.h5", math.sqrt(2 * G * h), o.get("spin", 0.0))
+    return pd.DataFrame(rows)
 
 
-def synthetic_studies(collected, diameter_exponent=0.25):
+OFF = "mu = 0 (all off, rolling too)"
+
+
+def synthetic_studies(collected, **o):
+    """The five studies with the paper's answers; `o` changes them: diameter_exponent (D_c ∝
+    H^b), peak_exponent (a_y,peak ∝ (V_p²)^p), spin_rebound (Δy_rebound with spin, m),
+    frictionless_censored (t_c without friction cut off at MAX_TIME)."""
     rng = np.random.default_rng(1)
     (collected / "results").mkdir(parents=True)
-    height = [({"bed.settling_friction": mu, "projectile.drop_height": h}, phi, h, 1.0)
-              for mu, phi in PACKINGS.items() for h in HEIGHTS]
-    members(height, rng, collected, diameter_exponent).to_csv(collected / "validation_height_packing_runs.csv", index=False)
-    cases = ["mu != 0 (all on)", "mu = 0 (all off, rolling too)", "mu_gp != 0 only", "mu_gp, mu_gw != 0 (mu_gg = 0)"]
-    friction = [({"projectile.drop_height": h, "friction": c, "bed.settling_friction": 0.52}, 0.56, h, 4.0 if k else 1.0)
-                for h in (0.02, 0.1, 0.5) for k, c in enumerate(cases)]
-    members(friction, rng, collected, diameter_exponent).to_csv(collected / "validation_friction_runs.csv", index=False)
-    spin = [({"spin": f"K_w/K_v = {r:g} about {a}", "projectile.drop_height": 0.1, "bed.settling_friction": 0.52,
-              "_spin": 100 * r}, 0.56, 0.1, 1 + 0.2 * r) for r, a in ((0.1, "y"), (0.5, "y"), (1, "y"), (2, "y"), (1, "x"), (1, "z"))]
-    members(spin, rng, collected, diameter_exponent).to_csv(collected / "validation_spin_runs.csv", index=False)
-    scale = [({"projectile.drop_height": 0.1, "bed.settling_friction": 0.52}, 0.56, 0.1, 1.05)]
-    members(scale, rng, collected, diameter_exponent).to_csv(collected / "validation_scale_runs.csv", index=False)
+    base = {k: o[k] for k in ("diameter_exponent", "peak_exponent") if k in o}
+    # One bed's t_c at (φ = 0.56, h = 0.5 m) is censored (max_time ended the run): no data.
+    censor = {"per_seed": {1: {"censored": True}}}
+    height = [({"bed.settling_friction": mu, "projectile.drop_height": h}, phi, h,
+               {**base, **(censor if (mu, h) == (0.52, 0.5) else {})}) for mu, phi in PACKINGS.items() for h in HEIGHTS]
+    members(height, rng, collected).to_csv(collected / "validation_height_packing_runs.csv", index=False)
+    # Without friction: δ 4×, no crater against the initial surface but 1.5× against the far
+    # field, t_c censored (t_90 4×), no rebound.
+    cases = ["mu != 0 (all on)", OFF, "mu_gp != 0 only", "mu_gp, mu_gw != 0 (mu_gg = 0)"]
+    frictionless = {"scale": 4.0, "no_crater": True, "far_factor": 1.5, "t_factor": 4.0, "rebound": 2e-6,
+                    "censored": o.get("frictionless_censored", False)}
+    friction = [({"projectile.drop_height": h, "friction": c, "bed.settling_friction": 0.52}, 0.56, h,
+                 {**base, **(frictionless if k else {})}) for h in (0.02, 0.1, 0.5) for k, c in enumerate(cases)]
+    members(friction, rng, collected).to_csv(collected / "validation_friction_runs.csv", index=False)
+    # Spin about y: δ × (1 + 0.2 K), D_c × (1 + 0.1 K), t_c × (1 + 0.05 K), rebound gone.
+    spin = [({"spin": f"K_w/K_v = {r:g} about {a}", "projectile.drop_height": 0.1, "bed.settling_friction": 0.52}, 0.56, 0.1,
+             {**base, "spin": 100 * r, "delta_factor": (1 + 0.2 * r) if a == "y" else 1.0, "d_factor": 1 + 0.1 * r,
+              "t_factor": 1 + 0.05 * r, "rebound": o.get("spin_rebound", 5e-6)})
+            for r, a in ((0.1, "y"), (0.5, "y"), (1, "y"), (2, "y"), (1, "x"), (1, "z"))]
+    members(spin, rng, collected).to_csv(collected / "validation_spin_runs.csv", index=False)
+    scale = [({"projectile.drop_height": 0.1, "bed.settling_friction": 0.52}, 0.56, 0.1, {**base, "scale": 1.05})]
+    members(scale, rng, collected).to_csv(collected / "validation_scale_runs.csv", index=False)
+    # The projectile series on the loosest beds at h = 0.1 m, without result files.
+    projectile = [({"projectile.material.density": rho, "projectile.diameter": d, "bed.settling_friction": 0.52}, 0.56,
+                   0.1, {**base, "d_p": d, "delta_factor": (rho / RHO_P) ** 0.5 * (d / D_P) ** (2 / 3),
+                         "d_factor": (rho / RHO_P) ** 0.25 * (d / D_P) ** 0.75})
+                  for rho, d in ((2685, 0.015), (7865, 0.015), (11865, 0.015), (7865, 0.005), (7865, 0.03))]
+    members(projectile, rng, collected, results=False).to_csv(collected / "validation_projectile_runs.csv", index=False)
 
 
 def edit_runs(collected, stem, edit):
@@ -141,31 +188,32 @@ def keep_only(collected, stem, keep):
     edit_runs(collected, stem, lambda table: table[keep(table)])
 
 
-def without_craters(table, case):
-    """The table with D_c = 0 (no crater rim found) for every run of friction case `case`."""
-    table.loc[table["friction"] == case, "crater_diameter_m"] = 0.0
-    return table
+def old_results(table):
+    """The table as results written before the engine's newer summary fields: none of them."""
+    return table.drop(columns=[c for c in NEW_FIELDS + ["simulated_time_s"] if c in table])
 
 
 def under_way(collected):
-    """The studies as they stand part way through the reproduction: the densest beds struck from
-    one height only, two friction cases at two heights (no crater without friction), one spin
-    case, no scale member."""
+    """The studies as they stand part way through the reproduction, from older results (none of
+    the newer summary fields): the densest beds struck from one height only, two friction cases
+    at two heights (no crater without friction), one spin case, no scale or projectile member."""
     keep_only(collected, "validation_height_packing",
               lambda t: (t["bed.settling_friction"] != 0.02) | (t["projectile.drop_height"] == 0.01))
     keep_only(collected, "validation_friction",
               lambda t: t["projectile.drop_height"].isin([0.1, 0.5]) & t["friction"].str.startswith("mu "))
-    # Without friction the engine finds no crater rim (D_c = 0): nothing to fit, no ratio to form.
-    edit_runs(collected, "validation_friction", lambda t: without_craters(t, "mu = 0 (all off, rolling too)"))
     keep_only(collected, "validation_spin", lambda t: t["spin"] == "K_w/K_v = 0.1 about y")
+    for stem in ("validation_height_packing", "validation_friction", "validation_spin"):
+        edit_runs(collected, stem, old_results)
     (collected / "validation_scale_runs.csv").unlink()
+    (collected / "validation_projectile_runs.csv").unlink()
 
 
-def run_report(tmp, diameter_exponent, partial=False, edit=None):
+def run_report(tmp, partial=False, edit=None, **options):
     """Writes the report of the synthetic studies (part way through if `partial`; `edit`, if
-    given, changes the collected studies first) and returns its docs directory."""
+    given, changes the collected studies first; `options` go to synthetic_studies) and returns
+    its docs directory."""
     collected, docs = tmp / "collected", tmp / "docs"
-    synthetic_studies(collected, diameter_exponent)
+    synthetic_studies(collected, **options)
     if partial:
         under_way(collected)
     if edit:
@@ -179,89 +227,200 @@ def run_report(tmp, diameter_exponent, partial=False, edit=None):
 
 
 def verdicts(markdown):
-    return {int(m.group(1)): (m.group(2), m.group(3).strip()) for m in
-            re.finditer(r"^\| (\d) \| [^|]* \| [^|]* \| ([^|]*) \| ([^|]*) \|$", markdown, re.M)}
+    """{result: (crater's numbers, clause summary, verdict)} from the summary table."""
+    return {int(m.group(1)): (m.group(2).strip(), m.group(3).strip(), m.group(4).strip()) for m in
+            re.finditer(r"^\| (\d) \| [^|]* \| [^|]* \| ([^|]*) \| ([^|]*) \| ([^|]*) \|$", markdown, re.M)}
+
+
+def clause(markdown, text):
+    """The state of the clause whose paper text starts with `text` (first match)."""
+    m = re.search(r"^- " + re.escape(text) + r".*→ \*\*(\w+)\*\*", markdown, re.M)
+    return m.group(1) if m else None
+
+
+class Rule(unittest.TestCase):
+    """The verdict rule itself (verdicts.py), on numbers whose answer is known."""
+
+    def test_t_factor_for_the_beds(self):
+        self.assertAlmostEqual(V.t_factor(3), 4.303, places=3)
+        self.assertAlmostEqual(V.t_factor(2), 12.706, places=3)
+        self.assertAlmostEqual(V.t_factor(5), 2.776, places=3)
+        self.assertTrue(math.isnan(V.t_factor(1)))
+
+    def test_replicas_of_a_bed_are_averaged_before_the_error(self):
+        # bed 1 struck twice (1.0, 3.0 → 2.0), beds 2 and 3 once (4.0, 6.0): three samples.
+        runs = pd.DataFrame({"seed": [1, 1, 2, 3], "impact_x_m": [0, 0.006, 0, 0], "impact_z_m": 0.0,
+                             "y": [1.0, 3.0, 4.0, 6.0]})
+        e = V.over_beds(runs, "y")
+        self.assertEqual(e.n, 3)
+        self.assertAlmostEqual(e.value, 4.0)
+        self.assertAlmostEqual(e.se, 2.0 / math.sqrt(3))
+        self.assertAlmostEqual(e.half, 4.303 * 2.0 / math.sqrt(3), places=3)
+        self.assertIn("3 beds × 2 impact points", e.what)
+
+    def test_value_clause(self):
+        self.assertEqual(V.in_band("", "", V.Estimate(0.27, 0.01, 3), 0.2, 0.3, "").state, V.HOLDS)
+        # 0.33 is 0.03 out of the band, within t·se = 4.30 × 0.01: holds on 3 beds ...
+        self.assertEqual(V.in_band("", "", V.Estimate(0.33, 0.01, 3), 0.2, 0.3, "").state, V.HOLDS)
+        # ... but not 5.7 se out, and not on 2 beds on its error bar alone.
+        self.assertEqual(V.in_band("", "", V.Estimate(0.357, 0.01, 3), 0.2, 0.3, "").state, V.FAILS)
+        self.assertEqual(V.in_band("", "", V.Estimate(0.33, 0.01, 2), 0.2, 0.3, "").state, V.PENDING)
+        self.assertEqual(V.in_band("", "", V.Estimate(0.33, math.nan, 1), 0.2, 0.3, "").state, V.FAILS)
+
+    def test_direction_clause(self):
+        self.assertEqual(V.positive("", "", V.Estimate(1.0, 0.1, 3), "").state, V.HOLDS)
+        self.assertEqual(V.positive("", "", V.Estimate(0.3, 0.1, 3), "").state, V.PENDING)  # 0.3 − 0.43 < 0
+        self.assertEqual(V.positive("", "", V.Estimate(-0.1, 0.1, 3), "").state, V.FAILS)
+
+    def test_verdict_from_clauses(self):
+        c = {s: V.Clause("", "", "", s) for s in (V.HOLDS, V.FAILS, V.PENDING)}
+        self.assertEqual(V.verdict([c["holds"]] * 3), "reproduced")
+        self.assertEqual(V.verdict([c["holds"], c["holds"], c["fails"]]), "partly")
+        self.assertEqual(V.verdict([c["fails"], c["fails"]]), "not")
+        self.assertEqual(V.verdict([c["holds"], c["pending"]]), "pending")
+        self.assertEqual(V.verdict([c["holds"], c["pending"], c["fails"]]), "partly")
+        self.assertEqual(V.verdict([]), "pending")
 
 
 class ValidationReport(unittest.TestCase):
+    """The synthetic studies with the paper's answers: every result reproduced."""
+
     @classmethod
     def setUpClass(cls):
         cls.tmp = tempfile.TemporaryDirectory()
-        cls.docs = run_report(pathlib.Path(cls.tmp.name) / "quarter", 0.25)
-        cls.rows = verdicts((cls.docs / "validation.md").read_text())
+        cls.docs = run_report(pathlib.Path(cls.tmp.name) / "paper")
+        cls.text = (cls.docs / "validation.md").read_text()
+        cls.rows = verdicts(cls.text)
+
+    def test_every_result_reproduced(self):
+        for number in range(1, 9):
+            crater, clauses, verdict = self.rows[number]
+            self.assertEqual(verdict, "reproduced", f"result {number}: {crater} ({clauses})")
+            self.assertRegex(clauses, r"^(\d) of \1 hold$")
 
     def test_finds_the_crater_exponent(self):
-        crater, verdict = self.rows[1]
-        b, sigma = map(float, re.match(r"b = ([\d.]+) ± ([\d.]+)", crater).groups())
-        self.assertLess(abs(b - 0.25), 3 * sigma)
-        self.assertEqual(verdict, "reproduced")
+        b, half = map(float, re.match(r"b = ([\d.]+) ± ([\d.]+)", self.rows[1][0]).groups())
+        self.assertLess(abs(b - 0.25), max(half, 0.01))
 
     def test_finds_the_collapse_exponent(self):
-        crater, verdict = self.rows[2]
-        n, sigma = map(float, re.match(r"n = ([\d.]+) ± ([\d.]+)", crater).groups())
-        self.assertLess(abs(n - N_COLLAPSE), 3 * sigma)
-        self.assertEqual(verdict, "reproduced")
+        n, half = map(float, re.match(r"n = ([\d.]+) ± ([\d.]+)", self.rows[2][0]).groups())
+        self.assertLess(abs(n - N_COLLAPSE), max(half, 0.1))
 
-    def test_reads_the_stopping_time_per_packing(self):
-        # The synthetic t_c is 35 ms ± 5 % on every bed, within 30 % of t_o = 36.5 ms.
-        crater, verdict = self.rows[5]
-        self.assertEqual(verdict, "reproduced")
-        means = [float(m) for m in re.findall(r"t_c = ([\d.]+) ±", crater)]
-        self.assertEqual(len(means), 3, crater)
-        for mean in means:  # 16 runs of 5 % noise each: the mean's sd is 0.4 ms
-            self.assertAlmostEqual(mean, 35.0, delta=1.5)
+    def test_result_3_fits_the_exponent_and_the_windows(self):
+        exponents = [float(m) for m in re.findall(r"∝ \(V_p²\)\^([\d.]+)", self.rows[3][0])]
+        self.assertEqual(len(exponents), 3)
+        for e in exponents:
+            self.assertAlmostEqual(e, 1.0, delta=0.03)
+        for window in ("50 µs", "100 µs", "200 µs"):
+            self.assertIn(f"{window} window", self.text)
 
-    def test_a_packing_far_from_t_o_at_one_height_makes_result_5_partly(self):
-        def densest_bounces_at_half_a_metre(table):  # t_c = 5 ms there, 35 ms elsewhere
-            rows = (table["bed.settling_friction"] == 0.02) & (table["projectile.drop_height"] == 0.5)
-            table.loc[rows, "stopping_time_s"] = 0.005
-            return table
-        docs = run_report(pathlib.Path(self.tmp.name) / "bounce", 0.25,
-                          edit=lambda c: edit_runs(c, "validation_height_packing", densest_bounces_at_half_a_metre))
-        crater, verdict = verdicts((docs / "validation.md").read_text())[5]
-        self.assertEqual(verdict, "partly", crater)
-        self.assertIn("by height 5–", crater)
+    def test_the_t_factor_and_the_sampling_are_stated(self):
+        self.assertIn("(95 %, 3 beds × 2 impact points)", self.text)
+        self.assertIn("t = 12.71, 4.30", self.text)
+        self.assertIn("## The verdict rule", self.text.replace("**The verdict rule**", "## The verdict rule"))
+
+    def test_censored_stopping_time_is_not_data(self):
+        # Bed 1's t_c at (φ = 0.56, h = 0.5 m) is censored at 0.2 s: taken as data it would put
+        # that point's mean at 90 ms; left out, the point keeps the other beds' 35 ms.
+        points = pd.read_csv(self.docs / "validation" / "height_packing_points.csv")
+        at = points[(points["bed.settling_friction"] == 0.52) & (points["projectile.drop_height"] == 0.5)].iloc[0]
+        self.assertAlmostEqual(at["stopping_time_s_mean"], 0.035, delta=0.004)
+        self.assertIn("Censored t_c (stopping_time_censored", self.text)
+
+    def test_frictionless_crater_against_the_far_field(self):
+        self.assertIn("D_c of the profile minus the far-field settlement", self.text)
+        r = float(re.search(r"D_c ×([\d.]+)", self.rows[7][0]).group(1))
+        self.assertAlmostEqual(r, 1.5, delta=0.1)
+
+    def test_new_field_definitions_are_named(self):
+        self.assertIn("D_c here: D_c, rim searched from r_0 to min(2 r_0, 0.8 R)", self.text)
+        self.assertIn("surface φ (within 2 D_p below it) = 0.550", self.text)
 
     def test_finds_katsuragi_drag_and_the_defluidised_region(self):
         d1 = float(re.match(r"d₁ = ([\d.]+)", self.rows[4][0]).group(1))
         self.assertAlmostEqual(d1, D1, delta=0.05 * D1)
-        self.assertEqual(self.rows[6][1], "reproduced")
 
     def test_writes_every_figure_and_table(self):
-        for name in ("crater_diameter_vs_H", "depth_vs_H_and_Vp", "depth_collapse", "deceleration", "inertial_drag",
-                     "stopping_time", "velocity_rebound", "temperature_slices", "friction_cases", "spin", "spin_by_axis",
-                     "crater_top_views"):
+        for name in ("crater_diameter_vs_H", "depth_vs_H_and_Vp", "depth_crater_vs_Vp", "depth_collapse", "deceleration",
+                     "inertial_drag", "stopping_time", "velocity_rebound", "temperature_slices", "temperature_below_above",
+                     "friction_cases", "spin", "spin_depth_fit", "spin_by_axis", "crater_top_views", "projectile_series"):
             self.assertTrue((self.docs / "validation" / f"{name}.png").exists(), name)
-        for name in ("height_packing_points", "spin_about_y", "scale"):
+        for name in ("height_packing_points", "spin_about_y", "scale", "projectile_points"):
             self.assertTrue((self.docs / "validation" / f"{name}.csv").exists(), name)
 
     def test_quotes_the_hand_written_readings(self):
-        text = (self.docs / "validation.md").read_text()
-        self.assertIn("## Reading the verdicts", text)
-        self.assertRegex(text, r"\*\*1\. [^*]+\*\* The synthetic crater grows as H\^\(1/4\)\.")
-        self.assertNotIn("**7.", text, "an empty reading is left out")
-        self.assertNotIn("Readings of the synthetic study", text, "text before the first result is not a reading")
+        self.assertIn("## Reading the verdicts", self.text)
+        self.assertRegex(self.text, r"\*\*1\. [^*]+\*\* The synthetic crater grows as H\^\(1/4\)\.")
+        self.assertNotIn("**7.", self.text, "an empty reading is left out")
+        self.assertNotIn("Readings of the synthetic study", self.text, "text before the first result is not a reading")
 
-    def test_refuses_a_wrong_crater_exponent(self):
-        docs = run_report(pathlib.Path(self.tmp.name) / "steep", 0.4)
-        self.assertEqual(verdicts((docs / "validation.md").read_text())[1][1], "not")
+
+class BrokenClauses(unittest.TestCase):
+    """One clause broken per result: D_c ∝ H^0.4, a_y,peak ∝ (V_p²)^0.75 (the issue's case), the
+    rebound not suppressed by spin, the densest beds bouncing at h = 0.5 m. Each result with
+    other clauses holding is "partly", never "reproduced"."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+
+        def densest_bounces_at_half_a_metre(table):  # t_c = 5 ms there, 35 ms elsewhere
+            rows = (table["bed.settling_friction"] == 0.02) & (table["projectile.drop_height"] == 0.5)
+            table.loc[rows, "stopping_time_s"] = 0.005
+            return table
+        cls.docs = run_report(pathlib.Path(cls.tmp.name) / "broken", diameter_exponent=0.4, peak_exponent=0.75,
+                              spin_rebound=5e-4, frictionless_censored=True,
+                              edit=lambda c: edit_runs(c, "validation_height_packing", densest_bounces_at_half_a_metre))
+        cls.text = (cls.docs / "validation.md").read_text()
+        cls.rows = verdicts(cls.text)
+
+    def test_a_wrong_crater_exponent_fails_its_clause(self):
+        self.assertEqual(clause(self.text, "D_c ∝ H^b, b = 1/4"), "fails")
+        self.assertEqual(self.rows[1][2], "partly", self.rows[1])
+
+    def test_a_sublinear_peak_is_not_reproduced(self):
+        self.assertEqual(clause(self.text, "a_y,peak ∝ V_p² (φ = 0.560"), "fails")
+        self.assertEqual(clause(self.text, "a_y,peak higher for denser beds"), "holds")
+        self.assertEqual(self.rows[3][2], "partly")
+
+    def test_spin_that_keeps_the_rebound_is_partly(self):
+        self.assertEqual(clause(self.text, "rebound suppressed at every K ≥ 0.1"), "fails")
+        self.assertEqual(clause(self.text, "δ +40 % at K = 2"), "holds")
+        self.assertEqual(self.rows[8][2], "partly")
+        self.assertIn("4 of 5 hold, 1 fails", self.rows[8][1])
+
+    def test_a_censored_stopping_time_is_a_bound_not_a_value(self):
+        # t_c without friction cut off at 0.2 s: a ratio ≥ 5.7 to the frictional 35 ms, above
+        # the ~4× band (within 35 %) whatever the true t_c: the clause fails on its bound.
+        self.assertIn("t_c ~4× (h = 0.1 m) [within 35 % of 4]: ×≥5.", self.text)
+        self.assertEqual(clause(self.text, "t_c ~4× (h = 0.1 m)"), "fails")
+        self.assertEqual(self.rows[7][2], "partly")
+
+    def test_a_packing_far_from_t_o_at_one_height_makes_result_5_partly(self):
+        crater, _, verdict = self.rows[5]
+        self.assertEqual(verdict, "partly", crater)
+        self.assertIn("by height 5–", crater)
 
 
 class ReportUnderWay(unittest.TestCase):
-    """--no-wait writes the report from whatever has finished: a packing with too few heights
-    stays out of the fits and is named, the studies with nothing to compare say pending."""
+    """--no-wait writes the report from whatever has finished, here from older results: a
+    packing with too few heights stays out of the fits and is named, the studies with nothing to
+    compare say pending, the older fields are used and named."""
 
     def test_writes_what_has_finished(self):
         with tempfile.TemporaryDirectory() as tmp:
-            text = (run_report(pathlib.Path(tmp), 0.25, partial=True) / "validation.md").read_text()
+            text = (run_report(pathlib.Path(tmp), partial=True) / "validation.md").read_text()
         rows = verdicts(text)
         self.assertIn("Not yet in the figures (fewer than 3 drop heights finished): the beds settled at μ = 0.02", text)
-        crater, verdict = rows[1]
+        crater, _, verdict = rows[1]
         self.assertEqual(verdict, "reproduced", crater)
         self.assertEqual(crater.count("φ = "), 2, "only the two packings with every height are fitted")
-        self.assertEqual(rows[8][1], "pending")
+        self.assertEqual(rows[8][2], "pending")
         self.assertIn("D_c: no crater found", rows[7][0])
         self.assertIn("t_90 ×", rows[7][0])
+        self.assertIn("rim searched out to the wall (older field)", text)
+        self.assertIn("the surface φ is not in these results", text)
+        self.assertIn("only one window in these results", text)
 
 
 if __name__ == "__main__":

@@ -2,71 +2,83 @@
 import math
 
 import h5py
+import matplotlib.colors
 import matplotlib.pyplot as plt
+import matplotlib.transforms
 import numpy as np
 import pandas as pd
 
-from crater_client import fits
-from figure_style import errorbar, save
+from figure_style import errorbar, log_ticks, save
 from validation_data import GRAVITY, HEIGHT, first_replica, point_stats, read_series
+from verdicts import per_bed_power_law
 
 FRICTION = "friction"  # the case axis of deploy/studies/validation_friction.json
 SPIN = "spin"          # the case axis of deploy/studies/validation_spin.json
 ALL_ON, ALL_OFF = "mu != 0 (all on)", "mu = 0 (all off, rolling too)"
-OBSERVABLES = ["penetration_depth_m", "crater_diameter_m", "stopping_time_s", "stopping_time_90_s", "rebound_m", "H_m"]
-# Without friction the projectile creeps on (~1 cm/s after 0.1 s) and never reaches V_y = 0, so
-# t_c is the stop rule's max_time; the cases are compared by t_90 (90 % of the final depth).
+CASE_COLOURS = ["tab:blue", "tab:red", "tab:olive", "tab:cyan"]
+# Without friction the projectile creeps on (~1 cm/s after 0.1 s) and may never reach V_y = 0,
+# so t_c is then censored; t_90 (90 % of the final depth) is shown beside it.
 FRICTION_TIMES = "stopping_time_90_s"
+TOP_VIEW_CAPTION = ("The final bed from above, each grain coloured by the height of its top on a two-slope scale: "
+                    "blue below the initial surface down to the crater's bottom, red above it up to the rim's height "
+                    "(the 99.5th percentile of the grain tops), so the rim and any corona piled to one side show. "
+                    "Spin about x, y and z at K_ω/K_v = 1, the first bed struck on the axis.")
 
 
-def ratio(stats_off, stats_on, name):
-    """mean_off / mean_on and its standard error (first-order propagation of both se)."""
-    a, b = stats_off[f"{name}_mean"], stats_on[f"{name}_mean"]
-    if a == 0.0:  # e.g. no crater rim found without friction
-        return 0.0, math.nan
-    se = abs(a / b) * math.hypot(stats_off[f"{name}_se"] / a, stats_on[f"{name}_se"] / b)
-    return a / b, se
+def missing_marks(ax, x, label):
+    """Crosses on the axis's bottom edge at `x`: a point where nothing was found (no crater), not
+    a value of 0."""
+    if len(x):
+        blend = matplotlib.transforms.blended_transform_factory(ax.transData, ax.transAxes)
+        ax.plot(x, np.full(len(x), 0.03), "x", color="k", ms=8, transform=blend, clip_on=False, label=label)
 
 
-def friction_cases(collected, runs, out):
-    """Result 7: δ, D_c, t_c and t_90, and the rebound against h per case; a_y(t) and V_y(t)
-    with and without friction at h = 0.1 m. Returns (ratios per h, fit of b for μ = 0, rebound
-    at μ = 0)."""
-    stats = point_stats(runs, [HEIGHT, FRICTION], OBSERVABLES)
+def friction_cases(collected, runs, d_col, censored_flag, out):
+    """Result 7: δ, D_c (no crater: a cross on the axis), t_c (censored: open triangles at the
+    bound, not data) with t_90, and Δy_rebound/D_p against h per case; a_y(t) and V_y(t) with and
+    without friction at h = 0.1 m (the first bed, on the axis). Returns the frictionless b of
+    D_c ∝ H^b fitted per bed (an Estimate), or None with fewer than 3 heights."""
+    clean = runs.assign(stopping_time_s=runs["stopping_time_s"].where(~censored_flag))
+    d_p = runs["projectile_diameter_m"].iloc[0]
+    observables = ["penetration_depth_m", d_col, "stopping_time_s", FRICTION_TIMES, "rebound_m", "H_m"]
     fig, axes = plt.subplots(2, 3, figsize=(15, 8.4))
-    by_h = [("penetration_depth_m", "δ (mm)"), ("crater_diameter_m", "$D_c$ (mm)"),
-            ("stopping_time_s", "$t_c$ (ms; dotted: $t_{90}$)"), ("rebound_m", r"$Δy_{rebound}$ (mm)")]
-    panels = [axes[0, 0], axes[0, 1], axes[0, 2], axes[1, 2]]
-    for case, group in stats.groupby(FRICTION, sort=False):
-        drawn = [errorbar(ax, group[HEIGHT], group, name, case, 1e3) for ax, (name, _) in zip(panels, by_h)]
-        panels[2].plot(group[HEIGHT], 1e3 * group[f"{FRICTION_TIMES}_mean"], "x:", lw=0.8,
-                       color=drawn[2].lines[0].get_color())
-    for ax, (_, label) in zip(panels, by_h):
+    panels = [(axes[0, 0], "penetration_depth_m", 1e3, "δ (mm)"), (axes[0, 1], d_col, 1e3, "$D_c$ (mm)"),
+              (axes[0, 2], "stopping_time_s", 1e3, "$t_c$ (ms; x dotted: $t_{90}$; ▵: censored)"),
+              (axes[1, 2], "rebound_m", 1 / d_p, r"$Δy_{rebound}/D_p$")]
+    for k, (case, group) in enumerate(clean.groupby(FRICTION, sort=False)):
+        colour = CASE_COLOURS[k % len(CASE_COLOURS)]
+        stats = point_stats(group, [HEIGHT], observables)
+        for ax, name, scale, _ in panels:
+            errorbar(ax, stats[HEIGHT], stats, name, case, scale, color=colour)
+        errorbar(axes[0, 2], stats[HEIGHT], stats, FRICTION_TIMES, None, 1e3, color=colour, marker="x", ls=":", lw=0.8)
+        missing_marks(axes[0, 1], stats.loc[stats[f"{d_col}_mean"].isna(), HEIGHT], None)
+        cut = runs.loc[group.index][censored_flag.loc[group.index]]
+        axes[0, 2].plot(cut[HEIGHT], 1e3 * cut["stopping_time_s"], "^", mfc="none", color=colour)
+    axes[0, 1].plot([], [], "kx", label="no crater found")
+    off = clean[(clean[FRICTION] == ALL_OFF)].dropna(subset=[d_col])
+    fit = per_bed_power_law(off, HEIGHT, "H_m", d_col)[0] if off[HEIGHT].nunique() >= 3 else None
+    if fit is not None and fit.n:
+        prefactor = per_bed_power_law(off, HEIGHT, "H_m", d_col)[1].value
+        at = off.groupby(HEIGHT)["H_m"].mean().sort_index()  # the fit is in H; the panel's axis is h
+        axes[0, 1].plot(at.index, 1e3 * prefactor * at.to_numpy() ** fit.value, "k-", lw=1,
+                        label=f"no friction, fit: $D_c \\propto H^{{{fit.value:.2f}}}$")
+    for ax, _, _, label in panels:
         ax.set(xscale="log", xlabel="h (m)", ylabel=label)
-    for case in (ALL_ON, ALL_OFF):
+    for k, case in enumerate((ALL_ON, ALL_OFF)):
         row = first_replica(runs[(runs[FRICTION] == case) & (runs[HEIGHT] == 0.1)])
         path = collected.result(row["job_id"].iloc[0]) if len(row) else None
         if path is not None:
             s = read_series(path)
-            axes[1, 0].plot(1e3 * s.t, s.a / GRAVITY, lw=0.7, label=case)
-            axes[1, 1].plot(1e3 * s.t, s.v, lw=0.8, label=case)
-    axes[1, 0].set(xlabel="t (ms)", ylabel="$a_y/g$ (h = 0.1 m)")
-    axes[1, 1].set(xlabel="t (ms)", ylabel="$V_y$ (m/s, h = 0.1 m)")
+            colour = CASE_COLOURS[list(clean[FRICTION].drop_duplicates()).index(case) % len(CASE_COLOURS)]
+            axes[1, 0].plot(1e3 * s.t, s.a / GRAVITY, lw=0.7, label=case, color=colour)
+            axes[1, 1].plot(1e3 * s.t, s.v, lw=0.8, label=case, color=colour)
+    axes[1, 0].set(xlabel="t (ms)", ylabel="$a_y/g$ (h = 0.1 m, first bed, on the axis)")
+    axes[1, 1].set(xlabel="t (ms)", ylabel="$V_y$ (m/s, h = 0.1 m, first bed, on the axis)")
     for ax in axes.flat:
-        ax.legend(fontsize=7)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=7)
     save(fig, out, "friction_cases.png")
-    ratios = {}
-    for h, group in stats.groupby(HEIGHT):
-        on, off = group[group[FRICTION] == ALL_ON], group[group[FRICTION] == ALL_OFF]
-        if len(on) and len(off):
-            ratios[h] = {name: ratio(off.iloc[0], on.iloc[0], name)
-                         for name in ("penetration_depth_m", "crater_diameter_m", FRICTION_TIMES)}
-    off = runs[runs[FRICTION] == ALL_OFF]
-    found = off[off["crater_diameter_m"] > 0]  # D_c = 0: no rim found, nothing to fit
-    fit = fits.fit_power_law(found["H_m"], found["crater_diameter_m"], groups=found[HEIGHT]) \
-        if found[HEIGHT].nunique() > 1 else None
-    rebound = (off["rebound_m"].mean(), off["rebound_m"].std(ddof=1) / math.sqrt(len(off))) if len(off) > 1 else None
-    return ratios, fit, rebound
+    return fit
 
 
 def spin_table(spin_runs, no_spin_runs):
@@ -83,65 +95,96 @@ def revolution_y_degrees(collected, job_id):
     return math.degrees(read_series(path).spin_angle[1]) if path is not None else math.nan
 
 
-def spin(collected, runs, out):
-    """Result 8: D_c, δ, α_y and the rebound against K_w/K_v (about y); δ about x, y, z at
-    K_w/K_v = 1. Returns the point statistics."""
+def spin(collected, runs, d_col, out):
+    """Result 8: D_c, δ, α_y and Δy_rebound/D_p against K_ω/K_v (about y); δ and D_c by spin
+    axis; δ ∝ (K_ω/K_v)^n fitted per bed over K > 0 about y. Returns (the point statistics
+    about y, by axis, n's Estimate, the by-axis figure's caption)."""
     runs = runs.assign(alpha_y_deg=[revolution_y_degrees(collected, j) for j in runs["job_id"]])
-    about_y = point_stats(runs[runs["axis"] == "y"], ["ratio"], OBSERVABLES + ["alpha_y_deg"])
+    observables = ["penetration_depth_m", d_col, "stopping_time_s", "rebound_m", "H_m", "alpha_y_deg"]
+    about_y = point_stats(runs[runs["axis"] == "y"], ["ratio"], observables)
+    d_p = runs["projectile_diameter_m"].iloc[0]
     fig, axes = plt.subplots(1, 4, figsize=(18, 4))
-    panels = [("crater_diameter_m", 1e3, "$D_c$ (mm)"), ("penetration_depth_m", 1e3, "δ (mm)"),
-              ("alpha_y_deg", 1.0, r"$\alpha_y$ (°)"), ("rebound_m", 1e3, r"$Δy_{rebound}$ (mm)")]
+    panels = [(d_col, 1e3, "$D_c$ (mm)"), ("penetration_depth_m", 1e3, "δ (mm)"),
+              ("alpha_y_deg", 1.0, r"$\alpha_y$ (°)"), ("rebound_m", 1 / d_p, r"$Δy_{rebound}/D_p$")]
     for ax, (name, scale, label) in zip(axes, panels):
-        errorbar(ax, 100 * about_y["ratio"], about_y, name, y_scale=scale)
-        ax.set(xlabel=r"$K_\omega/K_v$ (%), spin about y", ylabel=label)
+        errorbar(ax, about_y["ratio"], about_y, name, y_scale=scale)
+        ax.set(xlabel=r"$K_\omega/K_v$, spin about y", ylabel=label)
     save(fig, out, "spin.png")
-    by_axis = point_stats(runs[runs["ratio"] == 1.0], ["axis"], OBSERVABLES)
-    if len(by_axis):
-        spin_by_axis(by_axis, out)
-    else:  # part way through the study there may be no K_w/K_v = 1 runs yet: no stale figure
-        (out / "spin_by_axis.png").unlink(missing_ok=True)
-    return about_y, by_axis
+    spinning = runs[(runs["axis"] == "y") & (runs["ratio"] > 0)]
+    n_fit = per_bed_power_law(spinning, "ratio", "ratio", "penetration_depth_m")[0]
+    spin_fit(spinning, n_fit, out)
+    by_axis = point_stats(runs[runs["ratio"] > 0], ["axis", "ratio"], observables)
+    caption = spin_by_axis(by_axis, d_col, out)
+    return about_y, by_axis, n_fit, caption
 
 
-def spin_by_axis(by_axis, out):
-    """δ and D_c at K_w/K_v = 1 for spin about x, y and z (the paper: ω_x, ω_z give lower δ)."""
+def spin_fit(spinning, n_fit, out):
+    """δ against K_ω/K_v > 0 about y on log axes with δ ∝ K^n at the per-bed fits' mean n."""
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    stats = point_stats(spinning, ["ratio"], ["penetration_depth_m"])
+    errorbar(ax, stats["ratio"], stats, "penetration_depth_m", "crater", 1e3)
+    if n_fit.n:
+        k = stats["ratio"].to_numpy()
+        y0 = np.exp(np.mean(np.log(stats["penetration_depth_m_mean"]))) * 1e3
+        k0 = np.exp(np.mean(np.log(k)))
+        ax.plot(k, y0 * (k / k0) ** n_fit.value, "k--", lw=1, label=f"δ ∝ $(K_ω/K_v)^n$, n = {n_fit.text()}")
+    ax.set(xscale="log", yscale="log", xlabel=r"$K_\omega/K_v$ (spin about y)", ylabel="δ (mm)")
+    log_ticks(ax)
+    ax.legend(fontsize=7)
+    save(fig, out, "spin_depth_fit.png")
+
+
+def spin_by_axis(by_axis, d_col, out):
+    """δ and D_c against K_ω/K_v per spin axis where an axis has several K, else at K = 1 (the
+    paper: ω_x, ω_z give lower δ than ω_y). Returns the caption."""
+    several = by_axis.groupby("axis")["ratio"].nunique()
+    several = several[(several > 1) & (several.index != "y")]
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.8))
-    for ax, (name, label) in zip(axes, [("penetration_depth_m", "δ (mm)"), ("crater_diameter_m", "$D_c$ (mm)")]):
-        ax.bar(by_axis["axis"], 1e3 * by_axis[f"{name}_mean"], yerr=1e3 * by_axis[f"{name}_se"], capsize=4,
-               color="tab:blue", alpha=0.7)
-        ax.set(xlabel=r"spin axis ($K_\omega/K_v$ = 1)", ylabel=label)
+    for ax, (name, label) in zip(axes, [("penetration_depth_m", "δ (mm)"), (d_col, "$D_c$ (mm)")]):
+        if len(several):
+            for axis, group in by_axis.groupby("axis"):
+                errorbar(ax, group["ratio"], group, name, f"about {axis}", 1e3)
+            ax.set(xlabel=r"$K_\omega/K_v$", ylabel=label)
+            ax.legend(fontsize=8)
+        else:
+            at1 = by_axis[by_axis["ratio"] == 1.0]
+            ax.bar(at1["axis"], 1e3 * at1[f"{name}_mean"], yerr=1e3 * at1[f"{name}_ci"], capsize=4, color="tab:blue", alpha=0.7)
+            ax.set(xlabel=r"spin axis ($K_\omega/K_v$ = 1)", ylabel=label)
     save(fig, out, "spin_by_axis.png")
+    if len(several):
+        return "δ and D_c against K_ω/K_v for each spin axis (95 % intervals over beds)."
+    return ("δ and D_c at K_ω/K_v = 1 for spin about x, y and z: the study has one K for x and z, so each axis cannot "
+            "be drawn against K as in the paper.")
 
 
-def top_view(ax, path, title):
-    """The final bed seen from above, every grain drawn lowest first and coloured by the height of
-    its top, so that what shows is the surface: the crater, its rim and the corona (the paper's
-    top views). Returns the colour mapping."""
+def _final_bed(path):
     with h5py.File(path, "r") as f:
         x = f["particles/bed/position/value"][-1]
         r = f["particles/bed/radius"][-1] if f["particles/bed/radius"].ndim > 1 else f["particles/bed/radius"][:]
         centre = f["observables/projectile/position/value"][0]
-    top = x[:, 1] + r
-    order = np.argsort(top)
-    dots_per_m = ax.figure.dpi * ax.get_position().width * ax.figure.get_figwidth() / np.ptp(x[:, 0])
-    image = ax.scatter(1e3 * x[order, 0], 1e3 * x[order, 2], s=(2 * r[order] * dots_per_m) ** 2 * 0.8,
-                       c=1e3 * top[order], cmap="terrain", vmin=-25, vmax=15, linewidths=0)
-    ax.plot(1e3 * centre[0], 1e3 * centre[2], "k+", ms=10)
-    ax.set(aspect="equal", title=title, xlabel="x (mm)", ylabel="z (mm)")
-    return image
+    return x, r, centre
 
 
 def crater_top_views(collected, runs, out):
-    """Top views of the final bed for spin about x, y and z at K_w/K_v = 1 (first replica, on
-    the axis)."""
+    """Top views of the final bed for spin about x, y and z at K_w/K_v = 1 (first bed, on the
+    axis), on one two-slope colour scale: crater bottom → 0 → rim height."""
     picks = [first_replica(runs[(runs["ratio"] == 1.0) & (runs["axis"] == a)]) for a in ("x", "y", "z")]
-    picks = [(a, p["job_id"].iloc[0]) for a, p in zip("xyz", picks) if len(p)]
-    picks = [(a, collected.result(job)) for a, job in picks if collected.result(job) is not None]
-    if not picks:
+    picks = [(a, collected.result(p["job_id"].iloc[0])) for a, p in zip("xyz", picks) if len(p)]
+    beds = [(a, _final_bed(path)) for a, path in picks if path is not None]
+    if not beds:
         return
-    fig, axes = plt.subplots(1, len(picks), figsize=(4.5 * len(picks) + 1.2, 4.2), squeeze=False,
-                             layout="constrained")
-    for ax, (axis, path) in zip(axes[0], picks):
-        image = top_view(ax, path, f"spin about {axis}, $K_\\omega/K_v$ = 1")
-    fig.colorbar(image, ax=list(axes[0]), label="height of the grain tops (mm; surface at 0)")
+    tops = np.concatenate([x[:, 1] + r for _, (x, r, _) in beds])
+    rim = max(float(np.percentile(tops, 99.5)), 1e-4)
+    bottom = min(float(tops.min()), -rim)
+    norm = matplotlib.colors.TwoSlopeNorm(vmin=1e3 * bottom, vcenter=0.0, vmax=1e3 * rim)
+    fig, axes = plt.subplots(1, len(beds), figsize=(4.5 * len(beds) + 1.2, 4.2), squeeze=False, layout="constrained")
+    for ax, (axis, (x, r, centre)) in zip(axes[0], beds):
+        top = x[:, 1] + r
+        order = np.argsort(top)
+        dots_per_m = ax.figure.dpi * ax.get_position().width * ax.figure.get_figwidth() / np.ptp(x[:, 0])
+        image = ax.scatter(1e3 * x[order, 0], 1e3 * x[order, 2], s=(2 * r[order] * dots_per_m) ** 2 * 0.8,
+                           c=1e3 * top[order], cmap="RdBu_r", norm=norm, linewidths=0)
+        ax.plot(1e3 * centre[0], 1e3 * centre[2], "k+", ms=10)
+        ax.set(aspect="equal", title=f"spin about {axis}, $K_\\omega/K_v$ = 1", xlabel="x (mm)", ylabel="z (mm)")
+    fig.colorbar(image, ax=list(axes[0]), label="height of the grain tops (mm; initial surface at 0)")
     save(fig, out, "crater_top_views.png")

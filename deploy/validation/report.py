@@ -2,12 +2,15 @@
 """Writes docs/validation.md, its figures (PNG) and tables (CSV) under docs/validation/ from the
 runs run_studies.py collected. Whatever has not finished yet is marked pending, so the report
 can be written at any point of the reproduction (deploy/validation/reproduce.sh --no-wait).
+Every verdict is the rule of verdicts.py applied to the result's clauses.
 
 usage: report.py --collected out/validation/collected --docs docs
 """
 import argparse
+import math
 import pathlib
 import sys
+import warnings
 
 import matplotlib
 import pandas as pd
@@ -16,20 +19,23 @@ matplotlib.use("Agg")
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import figures_dynamics as dyn  # noqa: E402
-import figures_friction_spin as fs  # noqa: E402
 import figures_morphology as morph  # noqa: E402
-from report_text import Report, pm, readings, verdict_exponent, verdict_ratio, worst  # noqa: E402
-from validation_data import HEIGHT, SETTLING_FRICTION, Collected, first_replica, loosest, point_stats, \
-    with_enough_heights  # noqa: E402
+import report_series  # noqa: E402
+from crater_client import fits  # noqa: E402
+from figure_style import ERROR_BARS, register_packings  # noqa: E402
+from report_text import Report, pm, readings  # noqa: E402
+from validation_data import HEIGHT, SETTLING_FRICTION, Collected, by_packing, censored, definition, \
+    loosest, packing_label, peak_column, point_stats, uncensored_times, with_enough_heights  # noqa: E402
+from verdicts import FAILS, PENDING, Clause, Estimate, difference, in_band, over_beds, per_bed, per_bed_power_law, positive, ratio, \
+    worst_of  # noqa: E402
 
 # μ_rep when the engine's own angle of repose has not been measured: the value the paper's
 # Katsuragi constants imply (PHYSICS.md, "Correlations").
 PAPER_MU_REP = 0.6
-# The largest spin of the paper's figure 12 (K_ω/K_v about y), where result 8's changes are read.
-PAPER_TOP_SPIN = 2.0
 SUMMARY_COLUMNS = ["penetration_depth_m", "crater_diameter_m", "crater_diameter_zero_m", "stopping_time_s",
                    "stopping_time_90_s", "peak_acceleration_g", "rebound_m", "packing_fraction", "H_m",
                    "impact_speed_m_s"]
+POINT = [SETTLING_FRICTION, HEIGHT]
 
 
 def repose_friction(docs):
@@ -41,126 +47,189 @@ def repose_friction(docs):
     return PAPER_MU_REP, "the paper's Katsuragi constants (the engine's angle of repose not measured yet)"
 
 
+def extremes(runs):
+    """(loosest, densest) packings' runs at the drop heights both have, and their labels."""
+    packings = list(by_packing(runs))
+    (l_label, loose), (d_label, dense) = packings[0], packings[-1]
+    common = set(loose[HEIGHT]) & set(dense[HEIGHT])
+    return (l_label, loose[loose[HEIGHT].isin(common)]), (d_label, dense[dense[HEIGHT].isin(common)])
+
+
 def morphology(report, runs, mu_rep):
-    fits_d = morph.crater_diameter(runs, mu_rep, report.figures)
-    fits_delta = morph.depth(runs, mu_rep, report.figures)
-    pooled = fits_d["all φ"]
-    per_phi = "; ".join(f"{label}: b = {pm(f.exponent, f.exponent_sigma)}" for label, f in fits_d.items())
-    report.row(1, "D_c ∝ H^b, independent of φ", "b = 1/4, one curve for all φ", f"b = {pm(pooled.exponent, pooled.exponent_sigma)} ({per_phi})",
-               verdict_exponent(pooled.exponent, pooled.exponent_sigma, 0.25))
+    d_col, d_words = definition(runs, "crater_diameter")
+    morph.crater_diameter(runs, d_col, mu_rep, report.figures)
+    b_all, _ = per_bed_power_law(runs, POINT, "H_m", d_col)
+    per_phi = {label: per_bed_power_law(g, HEIGHT, "H_m", d_col)[0] for label, g in by_packing(runs)}
+    clauses = [in_band("D_c ∝ H^b, b = 1/4", "b within ±0.05 of 0.25", b_all, 0.20, 0.30,
+                       f"b = {b_all.text()} (each bed index fitted over all φ)")]
+    if len(per_phi) >= 2:
+        (l_label, loose), (d_label, dense) = extremes(runs)
+        db = difference(per_phi[d_label], per_phi[l_label])
+        clauses.append(in_band("b independent of φ", "densest − loosest b within ±0.05", db, -0.05, 0.05,
+                               f"Δb = {db.text()}"))
+        r = ratio(over_beds(dense, d_col), over_beds(loose, d_col))
+        clauses.append(in_band("one curve for all φ", "D_c densest/loosest at the same h within 10 % of 1", r, 0.9, 1.1,
+                               f"ratio {r.text()}"))
+    text = "; ".join(f"{label}: b = {e.text()}" for label, e in per_phi.items())
+    report.row(1, "D_c ∝ H^b, independent of φ", "b = 1/4, one curve for all φ",
+               f"b = {pm(b_all.value, b_all.half)} ({'; '.join(f'{k}: {pm(e.value, e.half)}' for k, e in per_phi.items())})",
+               clauses)
     report.section("1. Crater diameter against the drop distance", "crater_diameter_vs_H.png",
-                   f"Fits D_c = A H^b per φ and over all beds: {per_phi}. Uehara's line uses μ_rep = {mu_rep:.2f}.")
-    collapse = morph.collapse(runs, report.figures)
-    per_phi = "; ".join(f"{label}: δ ∝ H^{pm(f.exponent, f.exponent_sigma)}" for label, f in fits_delta.items())
+                   f"D_c here: {d_words}. Fits D_c = A H^b, one per bed: {text}. Uehara's line uses μ_rep = {mu_rep:.2f}; "
+                   f"the grey line is H^{{1/4}} through the data's middle. {ERROR_BARS}.\n\n" + report.clause_list(1))
+    morph.depth_and_crater_vs_speed(runs, d_col, report.figures)
+    report.section("", "depth_crater_vs_Vp.png", "δ and D_c against V_p on log axes over every drop height; the "
+                   "dotted lines are δ ∝ V_p and D_c ∝ V_p^{1/2} (H^{1/4}) through the loosest beds' lowest point, so a "
+                   "bend in δ(V_p) shows against them.")
+
+
+def collapse_per_bed(runs):
+    """The collapse exponent n fitted to each bed index (one bed per packing, impact points
+    averaged): its spread over the bed indices is n's uncertainty."""
+    values = []
+    for _, bed in runs.groupby("seed"):
+        pts = bed.groupby(POINT)[["penetration_depth_m", "packing_fraction", "H_m"]].mean().dropna()
+        if pts.index.get_level_values(0).nunique() >= 2 and len(pts) >= 4:
+            with warnings.catch_warnings():  # one value per point: no bootstrap wanted here
+                warnings.simplefilter("ignore")
+                values.append(fits.fit_collapse_exponent(pts["penetration_depth_m"], pts["packing_fraction"],
+                                                         pts["H_m"], n_boot=2).n)
+    return per_bed(values, f"{len(values)} bed indices, one fit each")
+
+
+def depth(report, runs, mu_rep):
+    morph.depth(runs, mu_rep, report.figures)
+    clauses = []
+    per_phi = {}
+    for label, g in by_packing(runs):
+        per_phi[label] = per_bed_power_law(g, HEIGHT, "H_m", "penetration_depth_m")[0]
+        clauses.append(positive(f"δ grows with H ({label})", "exponent of δ ∝ H^b above 0", per_phi[label],
+                                f"b = {per_phi[label].text()}"))
+    if len(per_phi) >= 2:
+        (_, loose), (_, dense) = extremes(runs)
+        d = difference(over_beds(loose, "penetration_depth_m"), over_beds(dense, "penetration_depth_m"))
+        clauses.append(positive("δ depends on φ: smaller on denser beds", "loosest − densest δ above 0", d,
+                                f"Δδ = {d.text(unit=' mm', scale=1e3)}"))
+    n = collapse_per_bed(runs)
+    clauses.append(in_band("δ φ^n collapses with n = 9/2", "n within ±0.5 of 4.5 (the paper: 4.74 slightly better)",
+                           n, 4.0, 5.0, f"n = {n.text()}"))
+    morph.collapse(runs, n.value, report.figures)
     report.row(2, "δ grows with H, depends on φ; δ φ^n collapses", "n = 9/2 (4.74 slightly better)",
-               f"n = {pm(collapse.n, collapse.n_sigma)}; {per_phi}",
-               verdict_exponent(collapse.n, collapse.n_sigma, 4.5))
-    report.section("2. Penetration depth, and the δ φ^n collapse", "depth_vs_H_and_Vp.png",
-                   f"{per_phi}.")
-    report.section("", "depth_collapse.png", f"n = {pm(collapse.n, collapse.n_sigma)} minimises the scatter of "
-                   "δ φ^n about one power law in H (uncertainty: bootstrap over replicas).")
+               f"n = {pm(n.value, n.half)}; " + "; ".join(f"{k}: δ ∝ H^{pm(e.value, e.half)}" for k, e in per_phi.items()),
+               clauses)
+    report.section("2. Penetration depth, and the δ φ^n collapse", "depth_vs_H_and_Vp.png", f"{ERROR_BARS}.")
+    report.section("", "depth_collapse.png", f"Left δ φ^{{9/2}} (the paper's n), right δ φ^n at the fitted n = "
+                   f"{n.text()}, which minimises the scatter about one power law in H.\n\n" + report.clause_list(2))
 
 
-def dynamics(report, collected, runs):
+def deceleration(report, collected, runs):
+    """Result 3: a_y,peak against V_p², linear and higher for denser beds; its window sensitivity."""
     curves = dyn.series_by_height(collected, runs)
-    slopes = dyn.deceleration(curves, runs, report.figures)
-    grows = all(s > 2 * e for s, e in slopes.values()) if slopes else False
-    report.row(3, "a_y,peak grows with V_p² and with φ", "peak ∝ V_p², higher for denser beds",
-               "; ".join(f"{k}: slope {pm(s, e)} g s²/m²" for k, (s, e) in slopes.items()),
-               "reproduced" if grows else "pending" if not slopes else "partly")
-    report.section("3. Deceleration", "deceleration.png", "a_y,peak: window-averaged peak (outputs.acceleration_window).")
-    m_p = runs["projectile_mass_kg"].iloc[0]
-    drag = dyn.inertial_drag(curves, m_p, report.figures)
-    if drag is not None:
-        report.row(4, "a_y,inertial against V² follows Katsuragi (φ = 0.554)", "d₁ = 0.0189 m, κ = 37.6 kg/s²",
-                   f"d₁ = {pm(drag.d1, drag.d1_sigma_boot)} m, κ = {pm(drag.kappa, drag.kappa_sigma_boot)} kg/s² "
-                   f"(bootstrap over {drag.n_runs} runs)",
-                   "reproduced" if abs(drag.d1 - dyn.PAPER_D1) < 2 * drag.d1_sigma_boot + 0.1 * dyn.PAPER_D1 else "partly")
-    report.section("4. Inertial drag", "inertial_drag.png", "Our loosest beds; the paper's κ in a_y,inertial.")
-    t_o, per_packing = dyn.stopping_time(runs, runs["projectile_diameter_m"].iloc[0], report.figures)
-    # "Nearly independent of V_p, close to t_o": every height's mean t_c within 30 % of t_o.
-    close = [all(abs(t - t_o) < 0.3 * t_o for t in p.by_height) for p in per_packing]
-    report.row(5, "t_c nearly independent of V_p (≥ 0.99 m/s), ≈ t_o", f"t_o = {1e3 * t_o:.1f} ms",
-               "; ".join(f"{p.label}: t_c = {pm(1e3 * p.mean, 1e3 * p.se)} ms ({p.runs} runs; by height "
-                         f"{min(p.by_height) * 1e3:.0f}–{max(p.by_height) * 1e3:.0f} ms)" for p in per_packing)
-               or "pending",
-               "pending" if not close else "reproduced" if all(close) else "partly" if any(close) else "not")
-    report.section("5. Stopping time", "stopping_time.png", "t_c: first zero of V_y; t_90: 90 % of the final depth.")
-    dyn.velocity_and_rebound(curves, runs, report.figures)
-    report.section("5-6. V_y and the rebound", "velocity_rebound.png", "")
+    peak = peak_column(runs, 100)
+    runs = runs.assign(v2=runs["impact_speed_m_s"] ** 2)
+    clauses, text = [], []
+    for label, g in by_packing(runs):
+        e = per_bed_power_law(g, HEIGHT, "v2", peak)[0]
+        clauses.append(in_band(f"a_y,peak ∝ V_p² ({label})", "exponent of a_y,peak against V_p² within ±0.1 of 1",
+                               e, 0.9, 1.1, f"exponent {e.text()}"))
+        text.append(f"{label}: ∝ (V_p²)^{pm(e.value, e.half)}")
+    if len(clauses) >= 2:
+        (_, loose), (_, dense) = extremes(runs)
+        d = difference(over_beds(dense, peak), over_beds(loose, peak))
+        clauses.append(positive("a_y,peak higher for denser beds", "densest − loosest a_y,peak above 0", d,
+                                f"Δa_y,peak = {d.text(unit=' g')}"))
+    sensitivity = []
+    for window in (50, 100, 200):
+        column = peak_column(runs, window)
+        if column:
+            e = "; ".join(f"{label}: {pm(x.value, x.half)}" for label, g in by_packing(runs)
+                          for x in [per_bed_power_law(g, HEIGHT, "v2", column)[0]])
+            sensitivity.append(f"{window} µs window (`{column}`): exponent {e}")
+    dyn.deceleration(curves, runs, peak, report.figures)
+    report.row(3, "a_y,peak grows with V_p² and with φ", "peak ∝ V_p², higher for denser beds", "; ".join(text), clauses)
+    report.section("3. Deceleration", "deceleration.png",
+                   f"a_y(t) on a symmetric-log axis (linear within ±2 g, so the stop and the sign inversion show), one "
+                   f"curve per h: the loosest beds' first bed, struck on the axis. a_y,peak: `{peak}`. {ERROR_BARS}.\n\n"
+                   "Sensitivity to the averaging window: " + ("; ".join(sensitivity) if len(sensitivity) > 1 else
+                   "only one window in these results (the 50/100/200 µs fields are newer)") + ".\n\n" + report.clause_list(3))
     return curves
 
 
+def drag(report, collected, runs):
+    """Result 4: d₁ of Katsuragi's drag fitted to each loosest bed's runs."""
+    loose = loosest(runs)
+    m_p = runs["projectile_mass_kg"].iloc[0]
+    per_bed_fits, drawn = dyn.inertial_drag_per_bed(collected, loose, m_p, report.figures)
+    d1 = per_bed([f.d1 for f in per_bed_fits.values()], f"{len(per_bed_fits)} beds, one fit each")
+    kappa = per_bed([f.kappa for f in per_bed_fits.values()], d1.what)
+    clause = in_band("a_y,inertial = V²/d₁ with Katsuragi's d₁ = 0.0189 m", "d₁ within 10 % of 0.0189 m",
+                     d1, 0.9 * dyn.PAPER_D1, 1.1 * dyn.PAPER_D1, f"d₁ = {d1.text(unit=' m', digits=2)}")
+    report.row(4, "a_y,inertial against V² follows Katsuragi (φ = 0.554)", "d₁ = 0.0189 m, κ = 37.6 kg/s²",
+               f"d₁ = {pm(d1.value, d1.half)} m, κ = {pm(kappa.value, kappa.half)} kg/s² (not a clause: the paper "
+               "used Katsuragi's κ)", [clause])
+    report.section("4. Inertial drag", "inertial_drag.png",
+                   f"The loosest beds; a_y,inertial with the paper's κ; the dots are {drawn}; the solid line is "
+                   f"V²/d₁ at the fitted d₁ (mean of the per-bed fits), the dashed Katsuragi's.\n\n" + report.clause_list(4))
+
+
+def stopping(report, runs):
+    """Result 5: t_c ≈ t_o at every V_p ≥ 0.99 m/s, per packing; censored t_c left out."""
+    flag, rule = censored(runs)
+    clean = uncensored_times(runs)
+    t_o = dyn.stopping_time(runs, flag, runs["projectile_diameter_m"].iloc[0], report.figures)
+    clauses, lines = [], []
+    for _, g in by_packing(clean[clean["impact_speed_m_s"] >= dyn.FAST_IMPACT]):
+        label = packing_label(runs, g[SETTLING_FRICTION].iloc[0])  # the label of all the packing's beds
+        checks = []
+        for h, at in g.groupby(HEIGHT):
+            e = over_beds(at, "stopping_time_s")
+            if e.n == 0:  # every run censored: t_c ≥ the shortest bound, which can only fail the clause
+                bound = runs.loc[at.index, "stopping_time_s"].min()
+                measured = f"h = {h:g}: t_c ≥ {1e3 * bound:.0f} ms (censored)"
+                checks.append(Clause("", "", measured, FAILS, "its lower bound exceeds the band") if bound > 1.3 * t_o
+                              else Clause("", "", measured, PENDING, "censored: a lower bound inside the band"))
+            else:
+                checks.append(in_band("", "", e, 0.7 * t_o, 1.3 * t_o, f"h = {h:g}: {e.text(unit=' ms', scale=1e3)}"))
+        clauses.append(worst_of(f"t_c ≈ t_o at every V_p ≥ 0.99 m/s ({label})", "each height's t_c within 30 % of t_o",
+                                checks))
+        means = g.groupby(HEIGHT)["stopping_time_s"].mean().dropna()
+        lines.append(f"{label}: t_c by height {means.min() * 1e3:.0f}–{means.max() * 1e3:.0f} ms" if len(means) else
+                     f"{label}: every t_c censored")
+    report.row(5, "t_c nearly independent of V_p (≥ 0.99 m/s), ≈ t_o", f"t_o = {1e3 * t_o:.1f} ms",
+               "; ".join(lines) or "pending", clauses)
+    n_censored = int(flag.sum())
+    report.section("5. Stopping time", "stopping_time.png",
+                   f"t_c: first zero of V_y; t_90: 90 % of the final depth. Censored t_c ({rule}): {n_censored} of "
+                   f"{len(runs)} runs, drawn as open triangles at their lower bound and left out of every mean. "
+                   f"{ERROR_BARS}.\n\n" + report.clause_list(5))
+
+
 def temperature(report, collected, runs, curves):
-    top = max(curves) if curves else None
-    if top is None:
-        return
-    row = first_replica(loosest(runs))
-    job = row[row[HEIGHT] == top]["job_id"].iloc[0]
-    late = dyn.temperature(collected.result(job), curves[top], runs["projectile_diameter_m"].iloc[0], report.figures)
-    below_first = len(late) > 0 and (late[:, 1] < late[:, 2]).mean() > 0.5
-    report.row(6, "θ → 0 below the projectile before above it (rebound)", "de-fluidised region below first",
-               f"θ below < θ behind in {int((late[:, 1] < late[:, 2]).sum())} of {len(late)} frames of 0.6–1 t_c" if len(late) else "no late frames",
-               "reproduced" if below_first else "not")
-    report.section(f"6. Granular temperature (h = {top:g} m, loosest beds)", "temperature_slices.png", "")
-    report.section("", "temperature_below_above.png", "Mean θ of the slice cells in front of the projectile (within one D_p below its bottom, D_p/2 of its axis) "
-                   "and behind it (above its centre, within 1.5 D_p of its axis: the crater's walls, as the crater stays open "
-                   "above the projectile), cells with ≥ 3 grains.")
-
-
-def friction(report, collected, runs):
-    ratios, fit, rebound = fs.friction_cases(collected, runs, report.figures)
-
-    def crater(r):
-        value = r["crater_diameter_m"]
-        return "D_c: no crater found" if value[0] == 0.0 else f"D_c ×{pm(*value)}"
-
-    text = "; ".join(f"h = {h:g} m: δ ×{pm(*r['penetration_depth_m'])}, {crater(r)}, "
-                     f"t_90 ×{pm(*r[fs.FRICTION_TIMES])}" for h, r in ratios.items())
-    if rebound:
-        text += f"; rebound without friction {pm(1e3 * rebound[0], 1e3 * rebound[1])} mm"
-    at = ratios.get(0.1) or next(iter(ratios.values()), None)
-    verdict = "pending" if at is None else worst(
-        [verdict_ratio(*at[name], paper, 0.35) for name, paper in
-         (("penetration_depth_m", 4.0), ("crater_diameter_m", 1.5), (fs.FRICTION_TIMES, 4.0))])
-    report.row(7, "frictionless: δ ~4×, D_c ~1.5×, t_c ~4×, no rebound", "~4×, ~1.5×, ~4× (t_c; here t_90, see §7)",
-               text or "pending", verdict)
-    report.section("7. Friction cases", "friction_cases.png",
-                   text + (f". Without friction D_c ∝ H^{pm(fit.exponent, fit.exponent_sigma)}" if fit else "") +
-                   ". Stopping is compared by t_90 (90 % of the final depth): without friction the projectile creeps on "
-                   "and does not reach V_y = 0 before the stop rule's max_time, which t_c then is.")
-
-
-def spin(report, collected, spin_runs, height_runs):
-    no_spin = loosest(height_runs)[lambda r: r[HEIGHT] == 0.1]
-    runs = fs.spin_table(spin_runs, no_spin)
-    about_y, by_axis = fs.spin(collected, runs, report.figures)
-    fs.crater_top_views(collected, runs, report.figures)
-    base, top = about_y.iloc[0], about_y.iloc[-1]
-    change = {n: fs.ratio(top, base, n) for n in ("penetration_depth_m", "crater_diameter_m")}
-    # The paper's figures are for K_ω/K_v = 2: a smaller spin is no test of them yet.
-    verdict = "pending" if top["ratio"] < PAPER_TOP_SPIN else worst(
-        [verdict_ratio(*change["penetration_depth_m"], 1.4, 0.1), verdict_ratio(*change["crater_diameter_m"], 1.2, 0.1)])
-    report.row(8, "spin (ω_y), K_ω/K_v 0 → 2: δ +40 %, D_c +20 %; rebound gone at 0.1", "+40 %, +20 %",
-               f"K = {top['ratio']:g}: δ ×{pm(*change['penetration_depth_m'])}, D_c ×{pm(*change['crater_diameter_m'])}",
-               verdict)
-    report.section("8. Spin", "spin.png", "K_ω/K_v = 0 is the height study's h = 0.1 m point on the same beds.")
-    report.section("", "spin_by_axis.png", "δ and D_c at K_ω/K_v = 1 for spin about x, y and z.")
-    report.section("", "crater_top_views.png", "")
-    report.table("spin_about_y", about_y)
-    report.table("spin_by_axis", by_axis)
-
-
-def scale(report, k3, k4):
-    """What the grain scale costs: δ, D_c and a_y,peak at h = 0.1 m for k = 3 and k = 4."""
-    loose3 = loosest(k3)[lambda r: r[HEIGHT] == 0.1].assign(k=3)
-    both = point_stats(pd.concat([loose3, k4.assign(k=4)]), ["k"], SUMMARY_COLUMNS)
-    report.table("scale", both)
-    lines = [f"- k = {int(r['k'])} (n = {int(r['n'])}): δ = {pm(1e3 * r['penetration_depth_m_mean'], 1e3 * r['penetration_depth_m_se'])} mm, "
-             f"D_c = {pm(1e3 * r['crater_diameter_m_mean'], 1e3 * r['crater_diameter_m_se'])} mm, "
-             f"a_y,peak = {pm(r['peak_acceleration_g_mean'], r['peak_acceleration_g_se'])} g"
-             for _, r in both.iterrows()]
-    report.section("Scale: what coarser grains cost", None, "\n".join(lines))
+    """Result 6: θ dies below the projectile first (each loosest bed at the top height); the
+    rebound grows with H."""
+    dyn.velocity_and_rebound(curves, runs, report.figures)
+    report.section("5-6. V_y and the rebound", "velocity_rebound.png",
+                   f"V_y(t): the loosest beds' first bed, on the axis. {ERROR_BARS}.")
+    loose = loosest(runs)
+    top = loose[HEIGHT].max()
+    fractions, picked = dyn.temperature_per_bed(collected, loose[loose[HEIGHT] == top],
+                                                runs["projectile_diameter_m"].iloc[0], report.figures)
+    f = per_bed(list(fractions.values()), f"{len(fractions)} beds, on the axis")
+    c1 = positive("θ → 0 below the projectile before above it", "fraction of frames of 0.6–1 t_c with θ below < θ "
+                  "behind, minus 1/2, above 0", Estimate(f.value - 0.5, f.se, f.n, f.what), f"fraction {f.text()}")
+    low = loose[HEIGHT].min()
+    bed_rise = [bed.loc[bed[HEIGHT] == top, "rebound_m"].mean() - bed.loc[bed[HEIGHT] == low, "rebound_m"].mean()
+                for _, bed in loose.groupby("seed")]
+    rise = per_bed(bed_rise, f"{len(bed_rise)} beds")
+    c2 = positive("Δy_rebound grows with H (loosest beds)", f"Δy_rebound at h = {top:g} m minus at {low:g} m above 0",
+                  rise, f"rise {rise.text(unit=' mm', scale=1e3)}")
+    report.row(6, "θ → 0 below the projectile before above it; Δy_rebound grows with H", "de-fluidised region below first",
+               f"θ below < θ behind in {pm(100 * f.value, 100 * f.half)} % of late frames", [c1, c2])
+    if picked:
+        report.section(f"6. Granular temperature (h = {top:g} m, loosest beds)", "temperature_slices.png", picked)
+    report.section("", "temperature_below_above.png", "Mean θ of the slice cells in front of the projectile (within one D_p "
+                   "below its bottom, D_p/2 of its axis) and behind it (above its centre, within 1.5 D_p of its axis: the "
+                   "crater's walls), cells with ≥ 3 grains; the first bed.\n\n" + report.clause_list(6))
 
 
 def main():
@@ -175,26 +244,30 @@ def main():
     mu_rep, source = repose_friction(args.docs)
     report.note(f"μ_rep = {mu_rep:.2f} in the correlations, from {source}.")
     height = collected.runs("validation_height_packing")
-    report.progress({stem: collected.members(stem) for stem in
-                     ("validation_height_packing", "validation_spin", "validation_friction", "validation_scale")})
+    report.progress({stem: collected.members(stem) for stem in report_series.STEMS})
+    if len(height):
+        register_packings(height[SETTLING_FRICTION])
     height, under_way = with_enough_heights(height)
     if under_way:
         report.note("Not yet in the figures (fewer than 3 drop heights finished): the beds settled at "
                     + ", ".join(f"μ = {mu:g}" for mu in under_way) + ".")
     if len(height):
-        report.table("height_packing_points", point_stats(height, [SETTLING_FRICTION, HEIGHT], SUMMARY_COLUMNS))
+        report.note(report_series.packing_note(height))
+        report.table("height_packing_points", point_stats(uncensored_times(height), POINT, SUMMARY_COLUMNS))
         morphology(report, height, mu_rep)
-        curves = dynamics(report, collected, height)
+        depth(report, height, mu_rep)
+        curves = deceleration(report, collected, height)
+        drag(report, collected, height)
+        stopping(report, height)
         temperature(report, collected, height, curves)
-    friction_runs = collected.runs("validation_friction")
-    if len(friction_runs):
-        friction(report, collected, friction_runs)
+    report_series.friction(report, collected, collected.runs("validation_friction"))
     spin_runs = collected.runs("validation_spin")
     if len(spin_runs) and len(height):
-        spin(report, collected, spin_runs, height)
+        report_series.spin(report, collected, spin_runs, height)
+    report_series.projectile(report, collected.runs("validation_projectile"), mu_rep)
     k4 = collected.runs("validation_scale")
     if len(k4) and len(height):
-        scale(report, height, k4)
+        report_series.scale(report, height, k4, SUMMARY_COLUMNS)
     report.write()
     print(f"wrote {report.path}")
 

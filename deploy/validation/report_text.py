@@ -5,6 +5,8 @@ import math
 import pathlib
 import re
 
+import verdicts
+
 RESULTS = {  # PHYSICS.md, "Results the paper reports"
     1: "D_c ∝ H^{1/4}, independent of φ",
     2: "δ grows with H, depends on φ; δ φ^{9/2} collapses",
@@ -17,21 +19,39 @@ RESULTS = {  # PHYSICS.md, "Results the paper reports"
 }
 
 HOW = """## How the figures were made
-`deploy/validation/reproduce.sh` (see the README) submits the four study files
+`deploy/validation/reproduce.sh` (see the README) submits the study files
 `deploy/studies/validation_*.json` to a local craterd, waits, collects every finished member's
 summary and result file (`deploy/validation/run_studies.py`) and writes this page
 (`deploy/validation/report.py`). The study files are written by
 `deploy/validation/make_studies.py` from the scaled scenes `deploy/scenes/paper_k3.json` (the
 figures) and `paper_k4.json` (the scale check): the paper's Table I sizes and counts scaled by
 k (d × k, counts / k³), its 125 mm container and bed height, sand 1e8 Pa and a 2e10 Pa steel
-projectile as the paper, D_p = 15 mm. Every point has 4 replicas (beds of seeds 1 and 2, each
-struck on the axis and 6 mm off it), so error bars (standard errors of the mean over
-replicas) include the bed-to-bed spread. φ is set as in the paper by the friction while
-settling (bed.settling_friction 0.52, 0.2, 0.02). The time step is 0.25 T_R, within noise of
-0.09 T_R at h = 0.1 and 1 m on the same beds ([validation/time_step.md](validation/time_step.md)).
-Fit uncertainties are bootstrap standard
-deviations over replicas (resampled within each point) unless said otherwise; the scaling
-laws and fits are `crater_client.scaling` (docs/scaling_laws.md).
+projectile as the paper. φ is set as in the paper by the friction while settling
+(bed.settling_friction); the figures' φ is the bulk value (away from the surface) unless said
+otherwise. The laws and fits are `crater_client.scaling` and `crater_client.fits`
+(docs/scaling_laws.md).
+
+**Sampling and uncertainty.** Every study point is struck on several beds (bed seeds), each at
+several impact points. Impact points on one bed share that bed and are not independent, so the
+independent samples are the beds: the replicas of a bed are averaged first, then the mean and
+its standard error se are taken over the n beds, and every interval quoted or drawn is the 95 %
+interval ± t·se with Student's t for n − 1 degrees of freedom (t = 12.71, 4.30, 3.18, 2.78 for
+n = 2, 3, 4, 5 beds). A fitted exponent or constant is fitted to each bed on its own and its
+interval taken over the beds in the same way. Each number says what it includes
+("3 beds × 2 impact points").
+
+**The verdict rule** (`deploy/validation/verdicts.py`, applied by the report itself). Each of
+the paper's results is a list of clauses, each with a tolerance stated in words (the paper's
+"~"). A value clause holds when its 95 % interval reaches the tolerance band and fails when it
+does not; with fewer than 3 beds an interval is not relied on: the value itself must be in the
+band to hold, and one outside it that only its interval reaches is pending. A direction clause
+("grows", "lower") holds when the whole 95 % interval is on the paper's side, fails when the
+mean is on the other side, and is pending when the interval includes zero. A stopping time cut
+off by the stop rule's max_time (censored) is a lower bound, never a data point: it is left out
+of means and figures (drawn as an open marker) and can only fail a clause it already exceeds.
+A result is **reproduced** when every clause holds, **partly** when some hold and some fail,
+**not** when one fails and none holds, **pending** when none fails but some clause still lacks
+data.
 """
 
 
@@ -67,29 +87,6 @@ def pm(value, error, digits=2):
     return f"{value:.{place}f} ± {error:.{place}f}"
 
 
-def verdict_ratio(measured, error, paper, tolerance):
-    """reproduced when the measured factor is within `tolerance` (relative, the paper's "~")
-    of the paper's, allowing 2 standard errors; partly when it is on the same side of 1."""
-    if math.isnan(measured):
-        return "pending"
-    if abs(measured - paper) <= tolerance * paper + 2 * error:
-        return "reproduced"
-    return "partly" if (measured - 1) * (paper - 1) > 0 else "not"
-
-
-def verdict_exponent(value, sigma, expected, width=2.0):
-    """reproduced / partly / not, from |value − expected| in units of σ."""
-    if math.isnan(value) or math.isnan(sigma):
-        return "pending"
-    z = abs(value - expected) / sigma if sigma > 0 else math.inf
-    return "reproduced" if z <= width else ("partly" if z <= 2 * width else "not")
-
-
-def worst(verdicts):
-    order = ["not", "partly", "pending", "reproduced"]
-    return min(verdicts, key=order.index) if verdicts else "pending"
-
-
 @dataclasses.dataclass
 class Report:
     docs: pathlib.Path
@@ -97,14 +94,26 @@ class Report:
     parts: list = dataclasses.field(default_factory=list)
     notes: list = dataclasses.field(default_factory=list)
     readings: dict = dataclasses.field(default_factory=dict)
+    clauses: dict = dataclasses.field(default_factory=dict)
 
     def __post_init__(self):
         self.figures = self.docs / "validation"
         self.figures.mkdir(parents=True, exist_ok=True)
         self.path = self.docs / "validation.md"
 
-    def row(self, number, result, paper, crater, verdict):
-        self.rows[number] = (result, paper, crater, verdict)
+    def row(self, number, result, paper, crater, clauses):
+        """Result `number`'s row; its verdict is the rule's (verdicts.verdict) on `clauses`,
+        which the result's section lists one by one."""
+        self.rows[number] = (result, paper, crater, verdicts.summary(clauses), verdicts.verdict(clauses))
+        self.clauses[number] = clauses
+
+    def clause_list(self, number):
+        """The clauses of result `number` as a Markdown list (for its section)."""
+        clauses = self.clauses.get(number, [])
+        if not clauses:
+            return ""
+        return (f"Clauses of result {number} (verdict: **{verdicts.verdict(clauses)}**):\n\n"
+                + "\n".join(f"- {c.line()}" for c in clauses))
 
     def section(self, title, figure, text):
         lines = [f"## {title}"] if title else []
@@ -132,10 +141,10 @@ class Report:
         self.notes.append("Progress: " + "; ".join(lines) + ".")
 
     def summary_table(self):
-        lines = ["| # | result (paper) | paper | crater | verdict |", "|---|---|---|---|---|"]
+        lines = ["| # | result (paper) | paper | crater | clauses | verdict |", "|---|---|---|---|---|---|"]
         for number, text in RESULTS.items():
-            result, paper, crater, verdict = self.rows.get(number, (text, "", "pending", "pending"))
-            lines.append(f"| {number} | {result} | {paper} | {crater} | {verdict} |")
+            result, paper, crater, clauses, verdict = self.rows.get(number, (text, "", "pending", "no data", "pending"))
+            lines.append(f"| {number} | {result} | {paper} | {crater} | {clauses} | {verdict} |")
         return "\n".join(lines)
 
     def readings_part(self):

@@ -41,17 +41,84 @@ class Collected:
         return path if path.exists() else None
 
 
+# Which definition of an observable a table uses: the first column of each list that every run
+# has (the engine's newer fields first; results written before them fall back to the older
+# field, and the report says which it used). Never mixed within one table.
+DEFINITIONS = {
+    "crater_diameter": [
+        ("crater_diameter_bounded_m", "D_c, rim searched from r_0 to min(2 r_0, 0.8 R)"),
+        ("crater_diameter_m", "D_c, rim searched out to the container wall (older field)")],
+    "crater_diameter_far_field": [
+        ("crater_diameter_far_field_m", "D_c of the profile minus the far-field settlement (0.7–0.9 R)"),
+        ("crater_diameter_bounded_m", "D_c, rim searched from r_0 to min(2 r_0, 0.8 R), initial surface"),
+        ("crater_diameter_m", "D_c against the initial surface, rim searched out to the wall (older field)")],
+    "packing_fraction": [("packing_fraction", "bulk φ, away from the surface")],
+    "packing_fraction_surface": [
+        ("packing_fraction_surface", "φ within 2 D_p below the surface under the impact point"),
+        ("packing_fraction", "bulk φ (the surface φ not in these results)")],
+}
+PEAK_WINDOWS = {50: "peak_acceleration_50us_g", 100: "peak_acceleration_100us_g", 200: "peak_acceleration_200us_g"}
+
+
+def has_column(runs, column):
+    return column in runs and len(runs) > 0 and bool(runs[column].notna().all())
+
+
+def definition(runs, quantity):
+    """(column, the definition in words) of `quantity` (a DEFINITIONS key) that `runs` supports."""
+    for column, words in DEFINITIONS[quantity]:
+        if has_column(runs, column):
+            return column, words
+    column, words = DEFINITIONS[quantity][-1]
+    return column, words
+
+
+def peak_column(runs, window_us):
+    """a_y,peak's column for a 50/100/200 µs window, or None; the 100 µs one falls back to the
+    older peak_acceleration_g (its window, outputs.acceleration_window, was 100 µs)."""
+    column = PEAK_WINDOWS[window_us]
+    if has_column(runs, column):
+        return column
+    return "peak_acceleration_g" if window_us == 100 and has_column(runs, "peak_acceleration_g") else None
+
+
+def censored(runs):
+    """(a boolean Series: t_c is a lower bound, the rule in words). stopping_time_censored when
+    the results have it; older results: t_c within 0.1 % of the simulated time (the stop rule's
+    max_time ended the run before V_y reached zero)."""
+    if has_column(runs, "stopping_time_censored"):
+        flag = runs["stopping_time_censored"]
+        flag = flag.astype(str).str.lower().isin(["true", "1", "1.0"]) if flag.dtype != bool else flag
+        return flag, "stopping_time_censored (V_y never reached zero)"
+    if has_column(runs, "simulated_time_s"):
+        return runs["stopping_time_s"] >= 0.999 * runs["simulated_time_s"], \
+            "older results: t_c within 0.1 % of the simulated time, i.e. cut off by max_time"
+    return pd.Series(False, index=runs.index), "censoring not recorded in these results"
+
+
+def uncensored_times(runs):
+    """runs with t_c set to NaN where it is censored (a lower bound is no measurement)."""
+    flag, _ = censored(runs)
+    return runs.assign(stopping_time_s=runs["stopping_time_s"].where(~flag))
+
+
 def point_stats(runs, keys, observables):
-    """mean, sd, se and n of each observable per group of `keys` (se = sd/√n, NaN for n = 1)."""
+    """Per group of `keys`: each observable's mean over the beds (the replicas of a bed, its
+    impact points, averaged first: they are not independent), sd and se over the beds, and
+    ci = t·se, the 95 % half-interval with Student's t for n − 1 (NaN for one bed). n: the beds,
+    n_runs: the members. NaN values (censored, not measured) are left out."""
+    from verdicts import t_factor
     rows = []
     for key, group in runs.groupby(keys if len(keys) > 1 else keys[0], sort=True):
         row = dict(zip(keys, key if len(keys) > 1 else (key,)))
-        row["n"] = len(group)
+        row["n"], row["n_runs"] = group["seed"].nunique(), len(group)
         for name in observables:
-            values = group[name].to_numpy(dtype=float)
-            sd = float(np.std(values, ddof=1)) if len(values) > 1 else math.nan
-            row.update({f"{name}_mean": float(np.mean(values)), f"{name}_sd": sd,
-                        f"{name}_se": sd / math.sqrt(len(values)) if len(values) > 1 else math.nan})
+            per_bed = group.groupby("seed")[name].mean().dropna().to_numpy(dtype=float)
+            n = len(per_bed)
+            sd = float(np.std(per_bed, ddof=1)) if n > 1 else math.nan
+            se = sd / math.sqrt(n) if n > 1 else math.nan
+            row.update({f"{name}_mean": float(np.mean(per_bed)) if n else math.nan, f"{name}_sd": sd,
+                        f"{name}_se": se, f"{name}_ci": t_factor(n) * se if n > 1 else math.nan})
         rows.append(row)
     return pd.DataFrame(rows)
 
