@@ -40,10 +40,10 @@ def errorbar(ax, x, stats, y, label=None, y_scale=1.0, color=None, **kwargs):
 
 
 def log_ticks(ax, axis="both"):
-    """Plain-number ticks (1, 2, 5 × 10^k) on log axes instead of matplotlib's 10^k only."""
+    """Plain-number ticks (1, 2, 3, 5 × 10^k) on log axes instead of matplotlib's 10^k only."""
     for which in (["x", "y"] if axis == "both" else [axis]):
         target = ax.xaxis if which == "x" else ax.yaxis
-        target.set_major_locator(matplotlib.ticker.LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+        target.set_major_locator(matplotlib.ticker.LogLocator(base=10, subs=(1.0, 2.0, 3.0, 5.0)))
         target.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:g}"))
         target.set_minor_formatter(matplotlib.ticker.NullFormatter())
 

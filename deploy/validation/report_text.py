@@ -26,9 +26,11 @@ summary and result file (`deploy/validation/run_studies.py`) and writes this pag
 `deploy/validation/make_studies.py` from the scaled scenes `deploy/scenes/paper_k3.json` (the
 figures) and `paper_k4.json` (the scale check): the paper's Table I sizes and counts scaled by
 k (d × k, counts / k³), its 125 mm container and bed height, sand 1e8 Pa and a 2e10 Pa steel
-projectile as the paper. φ is set as in the paper by the friction while settling
-(bed.settling_friction); the figures' φ is the bulk value (away from the surface) unless said
-otherwise. The laws and fits are `crater_client.scaling` and `crater_client.fits`
+projectile as the paper, D_p = 15 mm (the projectile series varies ρ_p and D_p). φ is set as in
+the paper by the friction while settling (bed.settling_friction); the figures' φ is the bulk
+value (away from the surface) unless said otherwise. The time step is 0.25 T_R, within noise of
+0.09 T_R at h = 0.1 and 1 m on the same beds ([validation/time_step.md](validation/time_step.md)).
+The laws and fits are `crater_client.scaling` and `crater_client.fits`
 (docs/scaling_laws.md).
 
 **Sampling and uncertainty.** Every study point is struck on several beds (bed seeds), each at
