@@ -152,7 +152,12 @@ def synthetic_studies(collected, **o):
     censor = {"per_seed": {1: {"censored": True}}}
     height = [({"bed.settling_friction": mu, "projectile.drop_height": h}, phi, h,
                {**base, **(censor if (mu, h) == (0.52, 0.5) else {})}) for mu, phi in PACKINGS.items() for h in HEIGHTS]
-    members(height, rng, collected).to_csv(collected / "validation_height_packing_runs.csv", index=False)
+    table = members(height, rng, collected)
+    table.to_csv(collected / "validation_height_packing_runs.csv", index=False)
+    # Some result files are absent (the report must cope): bed 3's at h = 0.05 m, loosest beds.
+    lost = table[(table["seed"] == 3) & (table["projectile.drop_height"] == 0.05) & (table["bed.settling_friction"] == 0.52)]
+    for job in lost["job_id"]:
+        (collected / "results" / f"{job}.h5").unlink()
     # Without friction: δ 4×, no crater against the initial surface but 1.5× against the far
     # field, t_c censored (t_90 4×), no rebound.
     cases = ["mu != 0 (all on)", OFF, "mu_gp != 0 only", "mu_gp, mu_gw != 0 (mu_gg = 0)"]

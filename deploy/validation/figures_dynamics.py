@@ -8,7 +8,6 @@ from crater_client import fits, scaling
 from figure_style import errorbar, packing_colour, save
 from validation_data import GRAIN_DENSITY, GRAVITY, HEIGHT, PROJECTILE_DENSITY, SETTLING_FRICTION, \
     by_packing, first_replica, loosest, packing_label, point_stats, read_series
-from figures_temperature import temperature_per_bed  # noqa: F401 (the report calls it through this module)
 
 # The paper's Katsuragi constants (its figure 7c): κ = 37.6287 kg/s², d₁ = 0.0189 m.
 PAPER_KAPPA, PAPER_D1 = 37.6287, 0.0189

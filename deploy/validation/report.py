@@ -7,7 +7,6 @@ Every verdict is the rule of verdicts.py applied to the result's clauses.
 usage: report.py --collected out/validation/collected --docs docs
 """
 import argparse
-import math
 import pathlib
 import sys
 import warnings
@@ -20,6 +19,7 @@ matplotlib.use("Agg")
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import figures_dynamics as dyn  # noqa: E402
 import figures_morphology as morph  # noqa: E402
+import figures_temperature  # noqa: E402
 import report_series  # noqa: E402
 from crater_client import fits  # noqa: E402
 from figure_style import ERROR_BARS, register_packings  # noqa: E402
@@ -212,7 +212,7 @@ def temperature(report, collected, runs, curves):
                    f"V_y(t): the loosest beds' first bed, on the axis. {ERROR_BARS}.")
     loose = loosest(runs)
     top = loose[HEIGHT].max()
-    fractions, picked = dyn.temperature_per_bed(collected, loose[loose[HEIGHT] == top],
+    fractions, picked = figures_temperature.temperature_per_bed(collected, loose[loose[HEIGHT] == top],
                                                 runs["projectile_diameter_m"].iloc[0], report.figures)
     f = per_bed(list(fractions.values()), f"{len(fractions)} beds, on the axis")
     c1 = positive("θ → 0 below the projectile before above it", "fraction of frames of 0.6–1 t_c with θ below < θ "

@@ -51,6 +51,16 @@ band to hold, and one outside it that only its interval reaches is pending. A di
 mean is on the other side, and is pending when the interval includes zero. A stopping time cut
 off by the stop rule's max_time (censored) is a lower bound, never a data point: it is left out
 of means and figures (drawn as an open marker) and can only fail a clause it already exceeds.
+**How the figures are drawn.** One colour per packing fraction in every figure (the palette of
+`deploy/validation/figure_style.py`, keyed by the packing's rank, loosest first); every plotted
+mean has its 95 % interval over beds; a time series is one replica, named in its caption or
+title (the first bed, struck on the axis, unless said otherwise); a censored t_c is an open
+triangle at its lower bound, a point without a crater a cross on the axis, never D_c = 0; log
+axes where the paper's laws are power laws, with the literature's line or a guide of the law's
+exponent (H^{1/4}, V_p², the paper's n = 9/2 beside the fitted n); a_y(t) on a symmetric-log
+axis; Δy_rebound as Δy/D_p; the top views on a colour scale two-sloped about the initial
+surface, up to the rim's height.
+
 A result is **reproduced** when every clause holds, **partly** when some hold and some fail,
 **not** when one fails and none holds, **pending** when none fails but some clause still lacks
 data.
