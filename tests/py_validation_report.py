@@ -28,7 +28,9 @@ _ARGS, _rest = _parser.parse_known_args()
 sys.argv[1:] = _rest
 ROOT = pathlib.Path(_ARGS.source_dir).resolve()
 LIBRARY = pathlib.Path(_ARGS.binary_dir).resolve() / "solver" / "libcrater_scaling.so"
-sys.path.insert(0, str(ROOT / "deploy" / "validation"))
+os.environ.setdefault("CRATER_SCALING_LIB", str(LIBRARY))
+sys.path[:0] = [str(ROOT / "client" / "python"), str(ROOT / "deploy" / "validation")]
+import validation_data as D  # noqa: E402 (the definitions under test)
 import verdicts as V  # noqa: E402 (the rule under test)
 G, D_P, RHO_P = 9.81, 0.015, 7865.0
 M_P = RHO_P * math.pi / 6 * D_P ** 3
@@ -271,6 +273,8 @@ class Rule(unittest.TestCase):
         self.assertEqual(V.in_band("", "", V.Estimate(0.357, 0.01, 3), 0.2, 0.3, "").state, V.FAILS)
         self.assertEqual(V.in_band("", "", V.Estimate(0.33, 0.01, 2), 0.2, 0.3, "").state, V.PENDING)
         self.assertEqual(V.in_band("", "", V.Estimate(0.33, math.nan, 1), 0.2, 0.3, "").state, V.FAILS)
+        # An interval wider than the band (0.1 wide) cannot make a value outside it hold.
+        self.assertEqual(V.in_band("", "", V.Estimate(0.5, 0.1, 3), 0.2, 0.3, "").state, V.PENDING)
 
     def test_direction_clause(self):
         self.assertEqual(V.positive("", "", V.Estimate(1.0, 0.1, 3), "").state, V.HOLDS)
@@ -285,6 +289,30 @@ class Rule(unittest.TestCase):
         self.assertEqual(V.verdict([c["holds"], c["pending"]]), "pending")
         self.assertEqual(V.verdict([c["holds"], c["pending"], c["fails"]]), "partly")
         self.assertEqual(V.verdict([]), "pending")
+
+
+class Definitions(unittest.TestCase):
+    """Which definition a table uses (validation_data.py): the newer field when every run has it,
+    else the older one, named; censoring from the flag, else from the simulated time."""
+
+    def test_falls_back_to_the_older_field_and_says_so(self):
+        new = pd.DataFrame({"crater_diameter_bounded_m": [0.03, 0.04], "crater_diameter_m": [0.05, 0.04]})
+        self.assertEqual(D.definition(new, "crater_diameter")[0], "crater_diameter_bounded_m")
+        mixed = new.assign(crater_diameter_bounded_m=[0.03, math.nan])  # one older result: no mixing
+        column, words = D.definition(mixed, "crater_diameter")
+        self.assertEqual(column, "crater_diameter_m")
+        self.assertIn("older field", words)
+        self.assertEqual(D.peak_column(pd.DataFrame({"peak_acceleration_g": [1.0]}), 100), "peak_acceleration_g")
+        self.assertIsNone(D.peak_column(pd.DataFrame({"peak_acceleration_g": [1.0]}), 50))
+
+    def test_censoring_from_the_flag_or_the_simulated_time(self):
+        flagged = pd.DataFrame({"stopping_time_s": [0.03, 0.2], "stopping_time_censored": [False, True]})
+        self.assertEqual(list(D.censored(flagged)[0]), [False, True])
+        older = pd.DataFrame({"stopping_time_s": [0.03, 0.2], "simulated_time_s": [0.05, 0.2]})
+        flag, words = D.censored(older)
+        self.assertEqual(list(flag), [False, True])
+        self.assertIn("older results", words)
+        self.assertTrue(math.isnan(D.uncensored_times(older)["stopping_time_s"].iloc[1]))
 
 
 class ValidationReport(unittest.TestCase):

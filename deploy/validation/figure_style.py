@@ -10,7 +10,7 @@ import matplotlib.ticker
 # figure and another φ in the next).
 PHI_PALETTE = ["tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple"]
 _PACKINGS = []  # settling frictions, loosest bed (highest friction) first
-ERROR_BARS = "error bars: 95 % intervals over beds (t·se, replicas of a bed averaged first)"
+ERROR_BARS = "Error bars: 95 % intervals over beds (t·se, replicas of a bed averaged first)"
 
 
 def register_packings(settling_frictions):

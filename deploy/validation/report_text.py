@@ -44,13 +44,18 @@ interval taken over the beds in the same way. Each number says what it includes
 
 **The verdict rule** (`deploy/validation/verdicts.py`, applied by the report itself). Each of
 the paper's results is a list of clauses, each with a tolerance stated in words (the paper's
-"~"). A value clause holds when its 95 % interval reaches the tolerance band and fails when it
-does not; with fewer than 3 beds an interval is not relied on: the value itself must be in the
+"~"). A value clause holds when its value or 95 % interval reaches the tolerance band and fails
+when it does not; a value outside the band whose interval is wider than the band is pending
+(the data cannot resolve the band yet); with fewer than 3 beds an interval is not relied on: the value itself must be in the
 band to hold, and one outside it that only its interval reaches is pending. A direction clause
 ("grows", "lower") holds when the whole 95 % interval is on the paper's side, fails when the
 mean is on the other side, and is pending when the interval includes zero. A stopping time cut
 off by the stop rule's max_time (censored) is a lower bound, never a data point: it is left out
 of means and figures (drawn as an open marker) and can only fail a clause it already exceeds.
+A result is **reproduced** when every clause holds, **partly** when some hold and some fail,
+**not** when one fails and none holds, **pending** when none fails but some clause is pending (data
+missing, or an interval too wide to decide yet).
+
 **How the figures are drawn.** One colour per packing fraction in every figure (the palette of
 `deploy/validation/figure_style.py`, keyed by the packing's rank, loosest first); every plotted
 mean has its 95 % interval over beds; a time series is one replica, named in its caption or
@@ -60,10 +65,6 @@ axes where the paper's laws are power laws, with the literature's line or a guid
 exponent (H^{1/4}, V_p², the paper's n = 9/2 beside the fitted n); a_y(t) on a symmetric-log
 axis; Δy_rebound as Δy/D_p; the top views on a colour scale two-sloped about the initial
 surface, up to the rim's height.
-
-A result is **reproduced** when every clause holds, **partly** when some hold and some fail,
-**not** when one fails and none holds, **pending** when none fails but some clause still lacks
-data.
 """
 
 

@@ -10,9 +10,10 @@ holds / fails / pending with the numbers it was decided on:
   ± t·se with Student's t for n − 1 degrees of freedom (n = 3 beds: t = 4.30).
   A fitted exponent or constant is fitted to each bed on its own and treated the same way.
 - A value clause (the paper's "~4×", "b = 1/4") states a tolerance band in words; it holds when
-  the 95 % interval reaches the band, fails when it does not. With fewer than 3 beds the
-  interval is not relied on: the value itself must lie in the band to hold, and a value outside
-  it whose interval reaches the band is pending (more beds needed).
+  the value or its 95 % interval reaches the band, fails when it does not. An interval wider
+  than the band itself decides nothing: a value outside the band with such an interval is
+  pending. With fewer than 3 beds the interval is not relied on: the value itself must lie in
+  the band to hold, and a value outside it whose interval reaches the band is pending.
 - A direction clause ("grows with H", "lower than about y") holds when the whole 95 % interval
   of the difference is on the paper's side, fails when the mean is on the other side, and is
   pending when the interval straddles zero (the data cannot tell yet).
@@ -145,6 +146,8 @@ def in_band(paper, tolerance, estimate, low, high, measured):
                           f"outside the band, only its interval from {n} bed{'s' if n != 1 else ''} reaches it: "
                           f"fewer than {MIN_BEDS} beds decide nothing on an error bar")
         return Clause(paper, tolerance, measured, FAILS, "outside the band")
+    if h > high - low:  # an interval wider than the band itself resolves nothing
+        return Clause(paper, tolerance, measured, PENDING, "outside the band, with a 95 % interval wider than the band")
     if distance <= h:
         return Clause(paper, tolerance, measured, HOLDS, "its 95 % interval reaches the band")
     return Clause(paper, tolerance, measured, FAILS,
