@@ -172,7 +172,7 @@ def synthetic_studies(collected, **o):
     spin = [({"spin": f"K_w/K_v = {r:g} about {a}", "projectile.drop_height": 0.1, "bed.settling_friction": 0.52}, 0.56, 0.1,
              {**base, "spin": 100 * r, "delta_factor": (1 + 0.2 * r) if a == "y" else 1.0, "d_factor": 1 + 0.1 * r,
               "t_factor": 1 + 0.05 * r, "rebound": o.get("spin_rebound", 5e-6)})
-            for r, a in ((0.1, "y"), (0.5, "y"), (1, "y"), (2, "y"), (1, "x"), (1, "z"))]
+            for r, a in ((0.1, "y"), (0.5, "y"), (1, "y"), (2, "y"), (1, "x"), (2, "x"), (1, "z"))]
     members(spin, rng, collected).to_csv(collected / "validation_spin_runs.csv", index=False)
     scale = [({"projectile.drop_height": 0.1, "bed.settling_friction": 0.52}, 0.56, 0.1, {**base, "scale": 1.05})]
     members(scale, rng, collected).to_csv(collected / "validation_scale_runs.csv", index=False)

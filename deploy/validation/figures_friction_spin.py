@@ -113,7 +113,9 @@ def spin(collected, runs, d_col, out):
     spinning = runs[(runs["axis"] == "y") & (runs["ratio"] > 0)]
     n_fit = per_bed_power_law(spinning, "ratio", "ratio", "penetration_depth_m")[0]
     spin_fit(spinning, n_fit, out)
-    by_axis = point_stats(runs[runs["ratio"] > 0], ["axis", "ratio"], observables)
+    spun = runs[runs["ratio"] > 0]
+    no_spin = [runs[runs["ratio"] == 0].assign(axis=a) for a in sorted(spun["axis"].unique())]  # K = 0: every axis's
+    by_axis = point_stats(pd.concat([*no_spin, spun]), ["axis", "ratio"], observables)
     caption = spin_by_axis(by_axis, d_col, out)
     return about_y, by_axis, n_fit, caption
 
