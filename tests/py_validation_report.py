@@ -311,8 +311,16 @@ class Definitions(unittest.TestCase):
         older = pd.DataFrame({"stopping_time_s": [0.03, 0.2], "simulated_time_s": [0.05, 0.2]})
         flag, words = D.censored(older)
         self.assertEqual(list(flag), [False, True])
-        self.assertIn("older results", words)
+        self.assertIn("for older results", words)
         self.assertTrue(math.isnan(D.uncensored_times(older)["stopping_time_s"].iloc[1]))
+        # An older result read through the current RunSummary: the flag's default False, but
+        # t_c at the simulated time still marks it.
+        served = older.assign(stopping_time_censored=[False, False])
+        self.assertEqual(list(D.censored(served)[0]), [False, True])
+
+    def test_a_newer_field_all_zero_is_not_in_the_results(self):
+        served = pd.DataFrame({"packing_fraction_surface": [0.0, 0.0], "packing_fraction": [0.56, 0.56]})
+        self.assertEqual(D.definition(served, "packing_fraction_surface")[0], "packing_fraction")
 
 
 class ValidationReport(unittest.TestCase):

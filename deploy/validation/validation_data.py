@@ -60,8 +60,19 @@ DEFINITIONS = {
 PEAK_WINDOWS = {50: "peak_acceleration_50us_g", 100: "peak_acceleration_100us_g", 200: "peak_acceleration_200us_g"}
 
 
+# The engine's newer summary fields. A result written before them, read through the current
+# RunSummary, may carry proto3's default 0 instead of NaN: a newer field that is 0 in every run
+# of a table is taken as not in those results.
+NEWER_FIELDS = {"crater_diameter_bounded_m", "crater_diameter_far_field_m", "crater_diameter_zero_far_field_m",
+                "surface_settlement_m", "peak_acceleration_50us_g", "peak_acceleration_100us_g",
+                "peak_acceleration_200us_g", "packing_fraction_surface"}
+
+
 def has_column(runs, column):
-    return column in runs and len(runs) > 0 and bool(runs[column].notna().all())
+    """Every run of `runs` has `column` (a newer field all 0 counts as absent, see NEWER_FIELDS)."""
+    if column not in runs or len(runs) == 0 or not bool(runs[column].notna().all()):
+        return False
+    return column not in NEWER_FIELDS or bool((runs[column].astype(float) != 0.0).any())
 
 
 def definition(runs, quantity):
@@ -83,17 +94,19 @@ def peak_column(runs, window_us):
 
 
 def censored(runs):
-    """(a boolean Series: t_c is a lower bound, the rule in words). stopping_time_censored when
-    the results have it; older results: t_c within 0.1 % of the simulated time (the stop rule's
-    max_time ended the run before V_y reached zero)."""
+    """(a boolean Series: t_c is a lower bound, the rule in words). stopping_time_censored where
+    the results have it, or else (older results, whose flag reads False) t_c within 0.1 % of
+    the simulated time: the stop rule's max_time ended the run before V_y reached zero."""
+    flag = pd.Series(False, index=runs.index)
+    rules = []
     if has_column(runs, "stopping_time_censored"):
-        flag = runs["stopping_time_censored"]
-        flag = flag.astype(str).str.lower().isin(["true", "1", "1.0"]) if flag.dtype != bool else flag
-        return flag, "stopping_time_censored (V_y never reached zero)"
+        given = runs["stopping_time_censored"]
+        flag |= given.astype(str).str.lower().isin(["true", "1", "1.0"]) if given.dtype != bool else given
+        rules.append("stopping_time_censored (V_y never reached zero)")
     if has_column(runs, "simulated_time_s"):
-        return runs["stopping_time_s"] >= 0.999 * runs["simulated_time_s"], \
-            "older results: t_c within 0.1 % of the simulated time, i.e. cut off by max_time"
-    return pd.Series(False, index=runs.index), "censoring not recorded in these results"
+        flag |= runs["stopping_time_s"] >= 0.999 * runs["simulated_time_s"]
+        rules.append("t_c within 0.1 % of the simulated time, i.e. cut off by max_time (for older results)")
+    return flag, " or ".join(rules) or "censoring not recorded in these results"
 
 
 def uncensored_times(runs):
