@@ -137,15 +137,16 @@ def in_band(paper, tolerance, estimate, low, high, measured):
     v, h, n = estimate.value, estimate.half, estimate.n
     if n == 0 or math.isnan(v):
         return pending(paper, tolerance, "no data")
+    few = f"; only {n} bed{'s' if n != 1 else ''}: fewer than {MIN_BEDS}" if n < MIN_BEDS else ""
     if low <= v <= high:
-        return Clause(paper, tolerance, measured, HOLDS, "the value lies in the band")
+        return Clause(paper, tolerance, measured, HOLDS, "the value lies in the band" + few)
     distance = low - v if v < low else v - high
     if n < MIN_BEDS:
         if not math.isnan(h) and distance <= h:
             return Clause(paper, tolerance, measured, PENDING,
                           f"outside the band, only its interval from {n} bed{'s' if n != 1 else ''} reaches it: "
                           f"fewer than {MIN_BEDS} beds decide nothing on an error bar")
-        return Clause(paper, tolerance, measured, FAILS, "outside the band")
+        return Clause(paper, tolerance, measured, FAILS, "outside the band" + few)
     if h > high - low:  # an interval wider than the band itself resolves nothing
         return Clause(paper, tolerance, measured, PENDING, "outside the band, with a 95 % interval wider than the band")
     if distance <= h:
@@ -162,7 +163,8 @@ def positive(paper, tolerance, estimate, measured):
     if v <= 0:
         return Clause(paper, tolerance, measured, FAILS, "the mean is on the other side")
     if not math.isnan(h) and v - h > 0:
-        return Clause(paper, tolerance, measured, HOLDS, "the whole 95 % interval is on the paper's side")
+        few = f" (only {n} beds: t = {estimate.t:.1f})" if n < MIN_BEDS else ""
+        return Clause(paper, tolerance, measured, HOLDS, "the whole 95 % interval is on the paper's side" + few)
     return Clause(paper, tolerance, measured, PENDING,
                   "the 95 % interval includes zero" if n >= 2 else "one bed: no interval")
 
