@@ -47,7 +47,8 @@ def run_report(tmp, partial=False, edit=None, **options):
     if edit:
         edit(collected)
     readings = tmp / "readings.md"  # the hand-written part: result 1 read, result 7 left empty
-    readings.write_text("Readings of the synthetic study.\n\n## 1\n\nThe synthetic crater grows as H^(1/4).\n\n## 7\n\n")
+    readings.write_text("Readings of the synthetic study.\n\n## 1\n\nThe synthetic crater grows as H^(1/4).\n\n## 7\n\n"
+                        "## 8\n\nOne thing is not reproduced: the rebound.\n")
     subprocess.run([sys.executable, str(ROOT / "deploy/validation/report.py"), "--collected", str(collected),
                     "--docs", str(docs), "--readings", str(readings)], check=True,
                    env={**os.environ, "PYTHONPATH": str(ROOT / "client/python"), "CRATER_SCALING_LIB": str(LIBRARY)})
@@ -209,6 +210,10 @@ class ValidationReport(unittest.TestCase):
             self.assertTrue((self.docs / "validation" / f"{name}.png").exists(), name)
         for name in ("height_packing_points", "spin_about_y", "scale", "projectile_points"):
             self.assertTrue((self.docs / "validation" / f"{name}.csv").exists(), name)
+
+    def test_a_reading_that_disagrees_with_the_rule_is_marked(self):
+        # Result 8 is reproduced here, clause by clause; its reading says something is not.
+        self.assertRegex(self.text, r"\*\*8\. [^*]+\*\* One thing is not reproduced: the rebound\. \*\(This reading")
 
     def test_quotes_the_hand_written_readings(self):
         self.assertIn("## Reading the verdicts", self.text)

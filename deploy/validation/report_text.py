@@ -167,8 +167,23 @@ class Report:
         lines = ["## Reading the verdicts",
                  "Written by hand from the figures below (deploy/validation/readings.md); the numbers in the "
                  "table above are recomputed each time the report is."]
-        lines += [f"**{n}. {RESULTS.get(n, '')}** {text}" for n, text in sorted(self.readings.items())]
+        lines += [f"**{n}. {RESULTS.get(n, '')}** {text}{self.disagreement(n, text)}"
+                  for n, text in sorted(self.readings.items())]
         return ["\n\n".join(lines)]
+
+    def disagreement(self, number, text):
+        """A note when a reading names something not reproduced while the rule finds every clause
+        holding (issue 26: result 8's table said "reproduced" beside such a reading), or calls
+        the result reproduced while a clause fails: then the reading predates these numbers."""
+        verdict = self.rows.get(number, (None,) * 5)[4]
+        says_not = re.search(r"\bnot reproduced\b", text) is not None
+        if verdict == "reproduced" and says_not:
+            return (" *(This reading names something not reproduced, yet every clause above holds: the reading "
+                    "predates these numbers.)*")
+        if verdict in ("partly", "not") and not says_not and re.search(r"\breproduces\b|\breproduced\b", text):
+            return (f" *(The rule's verdict is \"{verdict}\": see the failed clauses in section {number}; the reading "
+                    "predates these numbers or reads them more kindly.)*")
+        return ""
 
     def write(self):
         text = ["# Validation: the paper's study reproduced (Carvalho, Lima & Franklin, PRE 107, 044901)",
