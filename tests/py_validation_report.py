@@ -133,7 +133,7 @@ class Definitions(unittest.TestCase):
         older = pd.DataFrame({"stopping_time_s": [0.03, 0.2], "simulated_time_s": [0.05, 0.2]})
         flag, words = D.censored(older)
         self.assertEqual(list(flag), [False, True])
-        self.assertIn("for older results", words)
+        self.assertIn("how older results are told", words)
         self.assertTrue(math.isnan(D.uncensored_times(older)["stopping_time_s"].iloc[1]))
         # An older result read through the current RunSummary: the flag's default False, but
         # t_c at the simulated time still marks it.
@@ -188,7 +188,7 @@ class ValidationReport(unittest.TestCase):
         points = pd.read_csv(self.docs / "validation" / "height_packing_points.csv")
         at = points[(points["bed.settling_friction"] == 0.52) & (points["projectile.drop_height"] == 0.5)].iloc[0]
         self.assertAlmostEqual(at["stopping_time_s_mean"], 0.035, delta=0.004)
-        self.assertIn("Censored t_c (stopping_time_censored", self.text)
+        self.assertIn("Censored t_c (flagged by stopping_time_censored", self.text)
 
     def test_frictionless_crater_against_the_far_field(self):
         self.assertIn("D_c of the profile minus the far-field settlement", self.text)

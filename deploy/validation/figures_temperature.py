@@ -98,7 +98,7 @@ def temperature_per_bed(collected, top_runs, d_p, out):
             cell = slices(path, series, d_p, out, f"bed seed {seed}, on the axis")
             caption = (f"θ slices of bed seed {seed} struck on the axis, the projectile drawn (cyan) where it is; "
                        f"below, its a_y/g with the slices' instants. The slice cells are {1e3 * cell:g} mm, the run's "
-                       "own output grid (coarser than the paper's).")
+                       "own output grid (outputs of the scene), not the paper's.")
             below_above(rows, series.summary["stopping_time_s"], out)
     return fractions, caption
 

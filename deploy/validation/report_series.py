@@ -142,7 +142,7 @@ def spin(report, collected, spin_runs, height_runs):
                    clauses)
     fit_text = f"δ ∝ (K_ω/K_v)^n over K > 0 about y: n = {n_fit.text()}." if n_fit.n else ""
     report.section("8. Spin", "spin.png", f"K_ω/K_v = 0 is the height study's h = 0.1 m point on the same beds. D_c here: "
-                   f"{d_words}. {ERROR_BARS}. {fit_text}")
+                   f"{d_words}. {ERROR_BARS}.")
     report.section("", "spin_depth_fit.png", fit_text)
     report.section("", "spin_by_axis.png", by_axis_caption)
     report.section("", "crater_top_views.png", fs.TOP_VIEW_CAPTION + "\n\n" + report.clause_list(8))
@@ -173,5 +173,6 @@ def scale(report, k3, k4, columns):
              f"D_c = {pm(1e3 * r['crater_diameter_m_mean'], 1e3 * r['crater_diameter_m_ci'])} mm, "
              f"a_y,peak = {pm(r['peak_acceleration_g_mean'], r['peak_acceleration_g_ci'])} g"
              for _, r in both.iterrows()]
-    report.section("Scale: what coarser grains cost", None, "\n".join(lines) + f"\n\n{ERROR_BARS}.")
+    report.section("Scale: what coarser grains cost", None,
+                   "\n".join(lines) + "\n\n± : 95 % intervals over beds (t·se, replicas of a bed averaged first).")
 

@@ -102,10 +102,10 @@ def censored(runs):
     if has_column(runs, "stopping_time_censored"):
         given = runs["stopping_time_censored"]
         flag |= given.astype(str).str.lower().isin(["true", "1", "1.0"]) if given.dtype != bool else given
-        rules.append("stopping_time_censored (V_y never reached zero)")
+        rules.append("flagged by stopping_time_censored: V_y never reached zero")
     if has_column(runs, "simulated_time_s"):
         flag |= runs["stopping_time_s"] >= 0.999 * runs["simulated_time_s"]
-        rules.append("t_c within 0.1 % of the simulated time, i.e. cut off by max_time (for older results)")
+        rules.append("t_c within 0.1 % of the simulated time, cut off by max_time (how older results are told)")
     return flag, " or ".join(rules) or "censoring not recorded in these results"
 
 
