@@ -247,7 +247,7 @@ def main():
     report.progress({stem: collected.members(stem) for stem in report_series.STEMS})
     if len(height):
         register_packings(height[SETTLING_FRICTION])
-    height, under_way = with_enough_heights(height)
+    height, under_way = with_enough_heights(height) if len(height) else (height, [])
     if under_way:
         report.note("Not yet in the figures (fewer than 3 drop heights finished): the beds settled at "
                     + ", ".join(f"μ = {mu:g}" for mu in under_way) + ".")
