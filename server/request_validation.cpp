@@ -65,12 +65,13 @@ grpc::Status AdmitSpec(const std::string& spec_json, const crater::server::User&
   try {
     plan = crater::resolve(crater::scene_from_json(spec_json));
   } catch (const crater::SpecError& e) {
-    // what() starts with the field's path, so this reads "spec_json.projectile.diameter: ...".
-    return Invalid(std::string(e.field().empty() ? "spec_json: " : "spec_json.") + e.what());
+    // what() starts with the field's path within the spec ("projectile.diameter: ..."), the
+    // user's own terms; only a refusal of the text as a whole names the request's spec_json.
+    return Invalid(e.field().empty() ? std::string("spec_json: ") + e.what() : e.what());
   }
   admitted->grains = crater::size_range(plan.scene.size_distribution).count;
   if (admitted->grains > user.max_grains_per_job()) {
-    return Invalid("spec_json.size_distribution: " + std::to_string(admitted->grains) +
+    return Invalid("size_distribution: " + std::to_string(admitted->grains) +
                    " grains exceed the limit of " + std::to_string(user.max_grains_per_job()) +
                    " per job for user " + user.name());
   }

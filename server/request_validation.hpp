@@ -1,5 +1,5 @@
 // Checks of everything a client sends, each failing with INVALID_ARGUMENT and a message that
-// starts with the offending field ("spec_json.projectile.diameter: ...", "job_id: ...").
+// starts with the offending field ("projectile.diameter: ..." within the spec, "job_id: ...").
 #pragma once
 
 #include <grpcpp/support/status.h>

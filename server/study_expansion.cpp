@@ -4,6 +4,7 @@
 
 #include <set>
 
+#include "crater/spec/field_suggestion.hpp"
 #include "crater/v1/scene.pb.h"
 
 namespace craterd {
@@ -50,8 +51,9 @@ std::vector<const pb::FieldDescriptor*> ResolvePath(const std::string& path,
     const pb::FieldDescriptor* f = message->FindFieldByName(part);
     if (f == nullptr) f = message->FindFieldByCamelcaseName(part);
     if (f == nullptr) {
-      throw StudyError(field, field + ": \"" + path + "\" names no SceneSpec field: " +
-                                  message->full_name() + " has no field \"" + part + "\"");
+      throw StudyError(
+          field, field + ": \"" + path + "\" names no SceneSpec field: " + message->full_name() +
+                     " has no field \"" + part + "\"" + crater::did_you_mean(*message, part));
     }
     fields.push_back(f);
     message = f->is_repeated() || f->type() != pb::FieldDescriptor::TYPE_MESSAGE

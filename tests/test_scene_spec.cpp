@@ -308,7 +308,7 @@ TEST(SceneSpec, MessageNamesFieldBoundAndValue) {
 TEST(SceneSpec, UnknownFieldMessageStartsWithTheField) {
   const std::string message =
       refusal_message(Spec().set("projectile", R"({"diamter": 0.01})").json());
-  EXPECT_EQ(message, "projectile.diamter: unknown field");
+  EXPECT_EQ(message, "projectile.diamter: unknown field (did you mean diameter?)");
 }
 
 TEST(SceneSpec, MalformedJsonMessageSaysWhere) {

@@ -31,7 +31,7 @@ TEST_F(ServiceAdmissionTest, AProjectileWithoutMaterialIsRefusedAtSubmit) {
   StartDaemon();
   const std::string message = Refusal(
       TinySpec([](crater::v1::SceneSpec& s) { s.mutable_materials()->clear_projectile(); }));
-  EXPECT_EQ(message.rfind("spec_json.materials.projectile: required", 0), 0u) << message;
+  EXPECT_EQ(message.rfind("materials.projectile: required", 0), 0u) << message;
   EXPECT_EQ(ListedJobs(), 0);
 }
 
@@ -41,38 +41,42 @@ TEST_F(ServiceAdmissionTest, ImpactsTheSceneCannotResolveAreRefusedAtSubmit) {
   StartDaemon();
   const std::string high =
       Refusal(TinySpec([](auto& s) { s.mutable_projectile()->set_drop_height(1e4); }));
-  EXPECT_EQ(high.rfind("spec_json.projectile.drop_height: 10000 m", 0), 0u) << high;
+  EXPECT_EQ(high.rfind("projectile.drop_height: 10000 m", 0), 0u) << high;
   EXPECT_TRUE(std::regex_search(high, std::regex(R"(at most [0-9.]+ m \(V_p at most [0-9.]+ m/s)")))
       << high;
   const std::string fast =
       Refusal(TinySpec([](auto& s) { s.mutable_projectile()->set_impact_speed(999); }));
-  EXPECT_EQ(fast.rfind("spec_json.projectile.impact_speed: 999 m/s", 0), 0u) << fast;
+  EXPECT_EQ(fast.rfind("projectile.impact_speed: 999 m/s", 0), 0u) << fast;
   const std::string soft = Refusal(
       TinySpec([](auto& s) { s.mutable_materials()->mutable_grain()->set_youngs_modulus(1e3); }));
-  EXPECT_EQ(soft.rfind("spec_json.materials.grain.youngs_modulus: 1000 Pa is too soft", 0), 0u)
-      << soft;
+  EXPECT_EQ(soft.rfind("materials.grain.youngs_modulus: 1000 Pa is too soft", 0), 0u) << soft;
   EXPECT_TRUE(std::regex_search(soft, std::regex(R"(at least [0-9.e+]+ Pa)"))) << soft;
   EXPECT_EQ(ListedJobs(), 0) << "no job, no bed for a refused impact";
   EXPECT_FALSE(fs::exists(data_dir_ / "beds") && !fs::is_empty(data_dir_ / "beds"));
 }
 
-// service.proto: "a message that starts with the field". Each of these used to start
-// "spec_json.spec: (name):" or "spec_json: spec: ...", or was accepted (duplicates, "yes").
+// service.proto: "a message that starts with the field", as the user wrote it within the spec
+// (no "spec_json." before it). Each of these used to start "spec_json.spec: (name):" or
+// "spec_json: spec: ...", or was accepted (duplicates, "yes").
 TEST_F(ServiceAdmissionTest, EveryRefusalStartsWithItsField) {
   StartDaemon();
   const std::string tiny = TinySpec();
   const auto with = [&](const std::string& extra) { return "{" + extra + ", " + tiny.substr(1); };
   const std::pair<std::string, std::string> cases[] = {
-      {R"({"name": 123})", "spec_json.name: must be a string, got 123"},
-      {with(R"("name": "a", "name": "b")"), "spec_json.name: given twice"},
-      {with(R"("bed": {"trim": "yes"})"), "spec_json.bed.trim: must be true or false, got \"yes\""},
-      {with(R"("dropHeight": 1)"), "spec_json.dropHeight: unknown field"},
-      {with(R"("projectile": {"diamter": 0.01})"), "spec_json.projectile.diamter: unknown field"},
-      {with(R"("bed": {"seed": -1})"), "spec_json.bed.seed: must be a non-negative integer"},
-      {with(R"("total_count": 1.5)"), "spec_json.total_count: must be an integer"},
+      {R"({"name": 123})", "name: must be a string, got 123"},
+      {with(R"("name": "a", "name": "b")"), "name: given twice"},
+      {with(R"("bed": {"trim": "yes"})"), "bed.trim: must be true or false, got \"yes\""},
+      {with(R"("dropHeight": 1)"), "dropHeight: unknown field"},
+      {with(R"("projectile": {"diamter": 0.01})"),
+       "projectile.diamter: unknown field (did you mean diameter?)"},
+      {with(R"("projectile": {"drop_heigth": 0.1})"),
+       "projectile.drop_heigth: unknown field (did you mean drop_height?)"},
+      {with(R"("bed": {"seed": -1})"), "bed.seed: must be a non-negative integer"},
+      {with(R"("total_count": 1.5)"), "total_count: must be an integer"},
       {"{ not json", "spec_json: not valid JSON at line 1, column 3"},
   };
-  const std::regex starts_with_field(R"(^spec_json(\.[A-Za-z_]+(\[\d+\])?)*: )");
+  const std::regex starts_with_field(
+      R"(^(spec_json|[A-Za-z_]+(\[\d+\])?(\.[A-Za-z_]+(\[\d+\])?)*): )");
   for (const auto& [spec, expected] : cases) {
     const std::string message = Refusal(spec);
     EXPECT_EQ(message.rfind(expected, 0), 0u) << spec << "\n -> " << message;

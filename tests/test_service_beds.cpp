@@ -182,7 +182,7 @@ TEST_F(ServiceBedTest, BadBedRequestsGetTheRightStatus) {
   };
   expect(
       Prepare(kAlice, TinySpec([](auto& s) { s.mutable_projectile()->set_diameter(0.2); }), &job),
-      StatusCode::INVALID_ARGUMENT, "spec_json.projectile.diameter");
+      StatusCode::INVALID_ARGUMENT, "projectile.diameter");
   expect(Prepare(kAlice, "{\"container\": ", &job), StatusCode::INVALID_ARGUMENT, "spec_json");
   expect(Prepare(kAlice, "", &job), StatusCode::INVALID_ARGUMENT, "spec_json: required");
   expect(Prepare(kBob, TinySpec([](auto& s) {
@@ -190,7 +190,7 @@ TEST_F(ServiceBedTest, BadBedRequestsGetTheRightStatus) {
                    s.mutable_container()->set_height(2.0);
                  }),
                  &job),
-         StatusCode::INVALID_ARGUMENT, "spec_json.size_distribution");
+         StatusCode::INVALID_ARGUMENT, "size_distribution");
   expect(Prepare(kAlice, TinySpec(), &job, "a/b"), StatusCode::INVALID_ARGUMENT, "request_id");
   expect(Prepare(nullptr, TinySpec(), &job), StatusCode::UNAUTHENTICATED, "authorization");
   crater::v1::ListBedsResponse beds;

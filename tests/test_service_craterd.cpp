@@ -211,16 +211,16 @@ TEST_F(ServiceTest, BadInputsGetTheRightStatus) {
   expect(Submit(kAlice, "{\"projectile\": ", &job), StatusCode::INVALID_ARGUMENT, "spec_json");
   expect(Submit(kAlice, "", &job), StatusCode::INVALID_ARGUMENT, "spec_json: required");
   expect(Submit(kAlice, TinySpec([](auto& s) { s.mutable_projectile()->set_diameter(0.2); }), &job),
-         StatusCode::INVALID_ARGUMENT, "spec_json.projectile.diameter");
+         StatusCode::INVALID_ARGUMENT, "projectile.diameter");
   expect(Submit(kAlice, TinySpec([](auto& s) { s.mutable_size_distribution(2)->set_count(60'000'000); }), &job),
-         StatusCode::INVALID_ARGUMENT, "spec_json");
+         StatusCode::INVALID_ARGUMENT, "size_distribution");
   // 150 000 grains is within the spec rules but above bob's limit.
   expect(Submit(kBob, TinySpec([](auto& s) {
                 s.mutable_size_distribution(2)->set_count(150'000);
                 s.mutable_container()->set_height(2.0);  // room for the insertion cloud
               }),
                 &job),
-         StatusCode::INVALID_ARGUMENT, "spec_json.size_distribution");
+         StatusCode::INVALID_ARGUMENT, "size_distribution");
   expect(Submit(kAlice, std::string(300 * 1024, ' '), &job), StatusCode::INVALID_ARGUMENT, "spec_json");
   expect(Submit(kAlice, TinySpec(), &job, "../etc"), StatusCode::INVALID_ARGUMENT, "request_id");
   expect(Submit(nullptr, TinySpec(), &job), StatusCode::UNAUTHENTICATED, "authorization");

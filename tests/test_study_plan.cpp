@@ -132,7 +132,7 @@ TEST(StudyPlan, BadStudiesAreRefusedNamingTheField) {
   EXPECT_EQ(Refusal(Study(R"("axes": [{"path": "projectile.drop_hieght", "values": [0.1]}])")),
             "study.axes[0].path: \"projectile.drop_hieght\" names no SceneSpec field: "
             "crater.v1.Projectile has no "
-            "field \"drop_hieght\"");
+            "field \"drop_hieght\" (did you mean drop_height?)");
   EXPECT_EQ(Refusal(Study(R"("axes": [{"path": "projectile.drop_height", "values": []}])")),
             "study.axes[0]: is empty (an axis needs at least one value or case)");
   const std::string range =

@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "crater/scene_validation.hpp"
+#include "crater/spec/field_suggestion.hpp"
 
 namespace crater {
 namespace {
@@ -176,7 +177,7 @@ class ShapeReader {
       const std::string key = string_literal();
       expect(':', "':' after a key");
       const Field* f = field_named(message, key);
-      if (!f) refuse(join(path, key), "unknown field");
+      if (!f) refuse(join(path, key), "unknown field" + did_you_mean(message, key));
       const std::string field_path = join(path, f->name());
       if (auto [it, added] = seen.emplace(f->number(), key); !added) {
         refuse(field_path, "given twice (as \"" + it->second + "\" and \"" + key + "\")");
