@@ -24,16 +24,21 @@ add_custom_command(
   COMMENT "Generating the Python client's stubs"
   VERBATIM)
 add_custom_target(crater_python_client ALL DEPENDS ${CRATER_PY_OUTPUTS})
+# The project's version (project(VERSION) in the top CMakeLists.txt) for crater_client.__version__
+# and pyproject.toml's dynamic version: the one version of every binary, the package and
+# summary.json's engine_version.
+file(CONFIGURE OUTPUT ${CRATER_PY_STUBS}/VERSION CONTENT "${PROJECT_VERSION}\n")
 
 # The command-line client.
 # It checks downloads with the daemon's own SHA-256 wrapper (server/sha256.cpp, OpenSSL).
 find_package(OpenSSL REQUIRED)
-add_executable(crater cli/crater_cli.cpp cli/crater_study.cpp cli/download.cpp cli/live_view.cpp
+add_executable(crater cli/command_args.cpp cli/crater_cli.cpp cli/crater_study.cpp cli/download.cpp cli/live_view.cpp
                cli/session.cpp cli/watch.cpp ${PROJECT_SOURCE_DIR}/server/sha256.cpp)
 target_include_directories(crater PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(crater PRIVATE crater_grpc_proto OpenSSL::Crypto)
 # `crater plot` runs the Python plots from the source tree (or, installed, share/crater/python).
-target_compile_definitions(crater PRIVATE CRATER_PYTHON_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python")
+target_compile_definitions(crater PRIVATE CRATER_PYTHON_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python"
+                           CRATER_VERSION="${PROJECT_VERSION}")
 target_compile_options(crater PRIVATE ${CRATER_WARNINGS})
 
 install(TARGETS crater RUNTIME DESTINATION bin)

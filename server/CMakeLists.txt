@@ -42,7 +42,7 @@ target_link_libraries(craterd_core PUBLIC
 target_compile_options(craterd_core PRIVATE ${CRATER_WARNINGS})
 
 add_executable(craterd craterd_main.cpp)
-target_link_libraries(craterd PRIVATE craterd_core)
+target_link_libraries(craterd PRIVATE craterd_core crater_command_line)
 # DownloadStudy's file is made by crater-study-pack next to crater-solve (study_pack.hpp).
 add_dependencies(craterd crater-study-pack)
 target_compile_options(craterd PRIVATE ${CRATER_WARNINGS})

@@ -1,12 +1,13 @@
 #include "server/config.hpp"
 
+#include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/text_format.h>
+
+#include <cctype>
 #include <fstream>
 #include <regex>
 #include <set>
 #include <sstream>
-
-#include <google/protobuf/io/tokenizer.h>
-#include <google/protobuf/text_format.h>
 
 namespace craterd {
 namespace {
@@ -17,7 +18,8 @@ namespace fs = std::filesystem;
 class ErrorCollector : public google::protobuf::io::ErrorCollector {
  public:
   void AddError(int line, int column, const std::string& message) override {
-    if (text_.empty()) text_ = std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " + message;
+    if (text_.empty())
+      text_ = std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " + message;
   }
   const std::string& text() const { return text_; }
 
@@ -41,11 +43,13 @@ void FillSlurmDefaults(crater::server::Config& c, const fs::path& base_dir) {
   s.set_bin_dir(Resolve(s.bin_dir(), base_dir));
 }
 
-void FillDashboardDefaults(crater::server::Config& c, const fs::path& base_dir, const fs::path& exe_dir) {
+void FillDashboardDefaults(crater::server::Config& c, const fs::path& base_dir,
+                           const fs::path& exe_dir) {
   auto& d = *c.mutable_dashboard();
-  d.set_static_dir(d.static_dir().empty()
-                       ? (exe_dir / ".." / "share" / "crater" / "dashboard").lexically_normal().string()
-                       : Resolve(d.static_dir(), base_dir));
+  d.set_static_dir(
+      d.static_dir().empty()
+          ? (exe_dir / ".." / "share" / "crater" / "dashboard").lexically_normal().string()
+          : Resolve(d.static_dir(), base_dir));
   d.set_chart_js(d.chart_js().empty() ? "/usr/share/javascript/chart.js/chart.min.js"
                                       : Resolve(d.chart_js(), base_dir));
   if (d.max_event_streams() == 0) d.set_max_event_streams(32);
@@ -59,7 +63,11 @@ void FillDefaults(crater::server::Config& c, const fs::path& base_dir, const fs:
   if (c.ranks_per_job() == 0) c.set_ranks_per_job(1);
   if (c.max_concurrent_jobs() == 0) c.set_max_concurrent_jobs(1);
   if (c.solver_path().empty()) {
-    c.set_solver_path((exe_dir / ".." / "solver" / "crater-solve").lexically_normal().string());
+    // The build tree's build/solver/, else beside craterd (an installed bin/), so that the
+    // example config works unchanged in both layouts.
+    const fs::path built = (exe_dir / ".." / "solver" / "crater-solve").lexically_normal();
+    const fs::path beside = exe_dir / "crater-solve";
+    c.set_solver_path((!fs::exists(built) && fs::exists(beside) ? beside : built).string());
   } else {
     c.set_solver_path(Resolve(c.solver_path(), base_dir));
   }
@@ -87,12 +95,23 @@ void FillDefaults(crater::server::Config& c, const fs::path& base_dir, const fs:
       user.set_max_submissions_per_minute(c.default_max_submissions_per_minute());
     }
     if (user.max_study_members() == 0) user.set_max_study_members(c.default_max_study_members());
-    if (user.max_study_grain_steps() == 0) user.set_max_study_grain_steps(c.default_max_study_grain_steps());
+    if (user.max_study_grain_steps() == 0)
+      user.set_max_study_grain_steps(c.default_max_study_grain_steps());
   }
 }
 
 void Require(bool ok, const std::string& field, const std::string& rule) {
   if (!ok) throw ConfigError(field + ": " + rule);
+}
+
+// The example config's "change-me-..." tokens pass the length check; a daemon started with
+// them unchanged would let anyone who read the example in.
+bool IsPlaceholderToken(std::string token) {
+  for (char& ch : token) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  for (const char* word : {"change-me", "changeme", "change_me", "replace-me", "placeholder"}) {
+    if (token.find(word) != std::string::npos) return true;
+  }
+  return false;
 }
 
 void CheckUsers(const crater::server::Config& c) {
@@ -105,10 +124,14 @@ void CheckUsers(const crater::server::Config& c) {
     Require(std::regex_match(u.name(), kName), field + ".name", "must match [A-Za-z0-9._-]{1,64}");
     Require(names.insert(u.name()).second, field + ".name", "duplicate user " + u.name());
     Require(u.token().size() >= 16, field + ".token", "must be at least 16 characters");
+    Require(!IsPlaceholderToken(u.token()), field + ".token",
+            "is a placeholder (\"" + u.token().substr(0, 10) +
+                "...\"); generate a token with `openssl rand -hex 24`");
     Require(tokens.insert(u.token()).second, field + ".token", "duplicate token");
     Require(u.max_active_jobs() > 0, field + ".max_active_jobs", "must be positive");
     Require(u.max_grains_per_job() > 0, field + ".max_grains_per_job", "must be positive");
-    Require(u.max_submissions_per_minute() > 0, field + ".max_submissions_per_minute", "must be positive");
+    Require(u.max_submissions_per_minute() > 0, field + ".max_submissions_per_minute",
+            "must be positive");
     Require(u.max_study_members() > 0, field + ".max_study_members", "must be positive");
     Require(u.max_study_grain_steps() > 0, field + ".max_study_grain_steps", "must be positive");
   }
@@ -121,12 +144,14 @@ void Check(const crater::server::Config& c) {
   Require(c.heartbeat_seconds() > 0, "heartbeat_seconds", "must be positive");
   Require(c.cancel_grace_seconds() > 0, "cancel_grace_seconds", "must be positive");
   Require(c.max_spec_bytes() > 0, "max_spec_bytes", "must be positive");
-  Require(c.launcher() == "local" || c.launcher() == "slurm", "launcher", "must be \"local\" or \"slurm\"");
+  Require(c.launcher() == "local" || c.launcher() == "slurm", "launcher",
+          "must be \"local\" or \"slurm\"");
   const auto& s = c.slurm();
   Require(s.time_limit_minutes() > 0, "slurm.time_limit_minutes", "must be positive");
   Require(s.max_time_limit_minutes() >= s.time_limit_minutes(), "slurm.max_time_limit_minutes",
           "must be at least slurm.time_limit_minutes");
-  Require(s.particle_steps_per_second() >= 0, "slurm.particle_steps_per_second", "must not be negative");
+  Require(s.particle_steps_per_second() >= 0, "slurm.particle_steps_per_second",
+          "must not be negative");
   Require(s.poll_seconds() > 0, "slurm.poll_seconds", "must be positive");
   const auto& d = c.dashboard();
   Require(d.max_event_streams() > 0, "dashboard.max_event_streams", "must be positive");

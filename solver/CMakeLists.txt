@@ -64,11 +64,19 @@ add_library(crater_spec STATIC ${CRATER_SPEC_SOURCES})
 target_link_libraries(crater_spec PUBLIC crater_core crater_proto crater_validation crater_io)
 target_compile_options(crater_spec PRIVATE ${CRATER_WARNINGS})
 
+# The executables' one command-line parser (--help, --version, unknown options refused); craterd
+# uses it too.
+add_library(crater_command_line STATIC apps/command_line.cpp)
+target_include_directories(crater_command_line PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/apps)
+target_link_libraries(crater_command_line PUBLIC crater_core)
+target_compile_options(crater_command_line PRIVATE ${CRATER_WARNINGS})
+
 foreach(app crater-solve crater-bench crater-stability-map crater-study-pack crater-insert)
   string(REPLACE "-" "_" app_source ${app})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/${app_source}.cpp)
     add_executable(${app} apps/${app_source}.cpp)
-    target_link_libraries(${app} PRIVATE crater_engine crater_io crater_spec crater_mpi)
+    target_link_libraries(${app} PRIVATE crater_engine crater_io crater_spec crater_mpi
+                          crater_command_line)
     target_compile_options(${app} PRIVATE ${CRATER_WARNINGS})
   endif()
 endforeach()

@@ -1,7 +1,8 @@
 """The crater CLI against a real craterd on loopback: submit --watch to the end, list, get,
 fetch (read back with h5py, SHA-256 checked, resumed after a broken download), plot into a path
 with a quote (no shell), and the exit codes scripts rely on for a bad spec, a wrong token
-and a missing job."""
+and a missing job; --json output parsed, unknown options refused, and what to do when the
+server is down, the token missing or a field misspelt (issue 33)."""
 import hashlib
 import json
 import os
@@ -45,6 +46,15 @@ class CliServiceTest(CraterTestCase):
                 self.expect(listed.returncode == 0 and job_id in listed.stdout, "list shows the job")
                 got = crater("get", job_id)
                 self.expect(got.returncode == 0 and "delta =" in got.stdout, f"get prints the summary: {got.stdout.strip()}")
+                as_json = json.loads(crater("list", "--json").stdout)
+                self.expect([j["id"] for j in as_json["jobs"]] == [job_id] and as_json["jobs"][0]["state"] == "SUCCEEDED",
+                            "list --json parses: the job, SUCCEEDED")
+                finished = json.loads(crater("list", "--json", "--state", "QUEUED").stdout)
+                self.expect(finished == {"jobs": []}, "list --json --state QUEUED: no jobs, still JSON")
+                got_json = json.loads(crater("get", job_id, "--json").stdout)
+                self.expect(got_json["job"]["id"] == job_id and got_json["summary"]["penetration_depth_m"] > 0
+                            and got_json["summary"]["engine_version"] and "grains" in got_json["summary"],
+                            "get --json parses: the job and its summary in metres, defaults included")
                 out = work / "fetched.h5"
                 fetched = crater("fetch", job_id, "-o", str(out))
                 self.expect(fetched.returncode == 0 and out.exists(), "fetch writes the file")
@@ -92,8 +102,24 @@ class CliServiceTest(CraterTestCase):
                 self.expect(missing.returncode == 5, f"a missing job exits 5: {missing.stderr.strip()}")
                 usage = crater("frobnicate")
                 self.expect(usage.returncode == 2, "an unknown command exits 2")
+                ignored = crater("list", "--jsonn")
+                self.expect(ignored.returncode == 2 and "--jsonn" in ignored.stderr, "an unknown option is not ignored")
+                tokenless = subprocess.run([cli, "list"], capture_output=True, text=True, timeout=60,
+                                           env=dict(bare, CRATER_SERVER=f"127.0.0.1:{port}", HOME=str(work)))
+                self.expect(tokenless.returncode == 4 and "no token given" in tokenless.stderr and "CRATER_TOKEN" in tokenless.stderr,
+                            f"no token: exit 4 saying how to set one: {tokenless.stderr.strip()}")
+                typo = dict(spec, projectile={**spec["projectile"], "drop_heigth": 0.05})
+                typo_path = work / "typo.json"
+                typo_path.write_text(json.dumps(typo))
+                refused = crater("submit", str(typo_path))
+                self.expect(refused.returncode == 3 and "crater: projectile.drop_heigth: unknown field (did you mean drop_height?)"
+                            in refused.stderr, f"a misspelt field: {refused.stderr.strip()}")
             finally:
                 stop_daemon(daemon)
+            down = crater("list")
+            self.expect(down.returncode == 7 and f"cannot reach craterd at 127.0.0.1:{port}" in down.stderr
+                        and "is it running?" in down.stderr and "failed to connect" not in down.stderr,
+                        f"the server down: exit 7 and what to do: {down.stderr.strip()}")
 
 
 if __name__ == "__main__":

@@ -3,6 +3,7 @@
 #include <google/protobuf/util/json_util.h>
 #include <grpcpp/grpcpp.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -167,7 +168,10 @@ void print_csv_points(const v1::StudyTable& t) {
       std::printf(",\"%s\"", p.parameters().count(a) ? p.parameters().at(a).c_str() : "");
     for (const auto& o : t.observable_names()) {
       const auto& st = p.observables().count(o) ? p.observables().at(o) : v1::Statistic();
-      std::printf(",%.17g,%.17g,%.17g", st.mean(), st.sd(), st.se());
+      // Undefined statistics as nan (n < 2), as the Python client and study.h5 give them.
+      const double nan = std::nan("");
+      std::printf(",%.17g,%.17g,%.17g", st.n() > 0 ? st.mean() : nan, st.n() > 1 ? st.sd() : nan,
+                  st.n() > 1 ? st.se() : nan);
     }
     std::printf("\n");
   }
@@ -226,11 +230,15 @@ v1::StudyDefinition read_definition(const std::string& path) {
   return study;
 }
 
-int get(Studies& s, const std::string& id) {
+int get(Studies& s, const std::string& id, bool json) {
   v1::GetStudyRequest request;
   request.set_study_id(id);
   v1::Study study;
   check(s.stub().GetStudy(s.context().get(), request, &study));
+  if (json) {
+    std::printf("%s\n", to_json(study).c_str());
+    return 0;
+  }
   print_study(study);
   for (const auto& m : study.members()) print_member(m);
   return 0;
@@ -271,49 +279,78 @@ int table(Studies& s, const std::string& id, bool csv, bool points) {
   return 0;
 }
 
-int run(const std::vector<std::string>& a, Studies& s) {
-  auto arg = [&](std::size_t k) -> const std::string& {
-    if (k >= a.size())
-      throw StudyCliError{2, "study " + (a.empty() ? std::string() : a[0]) + ": missing argument"};
-    return a[k];
-  };
-  auto option = [&](const std::string& name) -> std::string {
-    for (std::size_t k = 1; k + 1 < a.size(); ++k)
-      if (a[k] == name) return a[k + 1];
-    return "";
-  };
-  auto flag = [&](const std::string& name) {
-    for (const auto& x : a)
-      if (x == name) return true;
-    return false;
-  };
-  const std::string& command = arg(0);
-  if (command == "submit") {
+int run(const StudyCommand& c, Studies& s) {
+  const CommandArgs& a = c.args;
+  const std::string id = a.positional.empty() ? "" : a.positional[0];
+  if (c.name == "submit") {
     v1::SubmitStudyRequest request;
-    *request.mutable_study() = read_definition(arg(1));
-    request.set_request_id(option("--request-id"));
+    *request.mutable_study() = read_definition(id);
+    request.set_request_id(a.value("--request-id"));
     v1::Study study;
     check(s.stub().SubmitStudy(s.context().get(), request, &study));
     print_study(study);
-    return flag("--watch") ? watch(s, study.id()) : 0;
+    return a.has("--watch") ? watch(s, study.id()) : 0;
   }
-  if (command == "watch") return watch(s, arg(1));
-  if (command == "get") return get(s, arg(1));
-  if (command == "list") return list(s);
-  if (command == "cancel") return cancel(s, arg(1));
-  if (command == "table") return table(s, arg(1), flag("--csv"), flag("--points"));
-  if (command == "fetch") return fetch(s, arg(1), option("-o"));
-  throw StudyCliError{
-      2, "study: unknown command " + command + " (submit, watch, get, list, cancel, table, fetch)"};
+  if (c.name == "watch") return watch(s, id);
+  if (c.name == "get") return get(s, id, a.has("--json"));
+  if (c.name == "list") return list(s);
+  if (c.name == "cancel") return cancel(s, id);
+  if (c.name == "table") return table(s, id, a.has("--csv"), a.has("--points"));
+  if (c.name == "fetch") return fetch(s, id, a.value("-o"));
+  throw StudyCliError{1, "study " + c.name + " is listed but not implemented"};
+}
+
+std::string study_usage() {
+  return "usage: crater study COMMAND ... (crater study COMMAND --help for one)\n" +
+         command_list(study_commands());
 }
 
 }  // namespace
 
-int run_study_command(const std::vector<std::string>& args,
-                      const std::shared_ptr<grpc::Channel>& channel, const std::string& token) {
+const std::vector<CommandSpec>& study_commands() {
+  static const std::vector<CommandSpec> commands = {
+      {"study submit",
+       {"STUDY.json"},
+       {"--request-id ID"},
+       {"--watch"},
+       "expand, validate and queue a study (and follow it live with --watch)"},
+      {"study watch", {"STUDY"}, {}, {}, "follow it live: members' states, rows as they land"},
+      {"study get", {"STUDY"}, {}, {"--json"}, "its state, counts and members"},
+      {"study list", {}, {}, {}, "your studies, newest first"},
+      {"study cancel", {"STUDY"}, {}, {}, "cancel every member still queued or running"},
+      {"study table",
+       {"STUDY"},
+       {},
+       {"--csv", "--points"},
+       "the runs (or, with --points, the aggregated rows)"},
+      {"study fetch",
+       {"STUDY"},
+       {"-o FILE"},
+       {},
+       "one HDF5 file: the table and every member's projectile series"},
+  };
+  return commands;
+}
+
+std::optional<StudyCommand> parse_study_command(const std::vector<std::string>& words) {
+  if (words.empty()) throw CliError{2, "study: which command?\n" + study_usage()};
+  if (words[0] == "--help" || words[0] == "-h") {
+    std::fputs(study_usage().c_str(), stdout);
+    return std::nullopt;
+  }
+  const CommandSpec* spec = find_command(study_commands(), "study " + words[0]);
+  if (spec == nullptr)
+    throw CliError{2, "study: unknown command " + words[0] + "\n" + study_usage()};
+  auto args = parse_command(*spec, std::vector<std::string>(words.begin() + 1, words.end()));
+  if (!args) return std::nullopt;
+  return StudyCommand{words[0], *args};
+}
+
+int run_study_command(const StudyCommand& command, const std::shared_ptr<grpc::Channel>& channel,
+                      const std::string& token) {
   try {
     Studies studies(channel, token);
-    return run(args, studies);
+    return run(command, studies);
   } catch (const StudyCliError& e) {
     std::fprintf(stderr, "crater: %s\n", e.message.c_str());
     return e.code;

@@ -1,7 +1,7 @@
 // `crater study ...`: the command-line side of crater.v1.StudyService.
 //   study submit STUDY.json [--request-id ID] [--watch]   expand, validate and queue a study
 //   study watch STUDY     follow it live: members' state changes, rows as they land, counts
-//   study get STUDY       its state, counts and members
+//   study get STUDY [--json]   its state, counts and members
 //   study list            your studies, newest first
 //   study cancel STUDY    cancel every member still queued or running
 //   study table STUDY [--csv] [--points]   the runs (or, with --points, the aggregated rows)
@@ -13,13 +13,26 @@
 #include <grpcpp/channel.h>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "command_args.hpp"
+
 namespace crater_cli {
 
-// args: what follows "study". Prints errors itself ("crater: ...") and returns the exit code.
-int run_study_command(const std::vector<std::string>& args,
-                      const std::shared_ptr<grpc::Channel>& channel, const std::string& token);
+struct StudyCommand {
+  std::string name;  // "submit", "watch", ...
+  CommandArgs args;
+};
+
+// The study commands, in the order `crater study --help` lists them.
+const std::vector<CommandSpec>& study_commands();
+// words: what follows "study". std::nullopt after printing help; throws CliError{2, ...} with
+// the usage for no command, an unknown one, or a word the command does not know.
+std::optional<StudyCommand> parse_study_command(const std::vector<std::string>& words);
+// Prints errors itself ("crater: ...") and returns the exit code.
+int run_study_command(const StudyCommand& command, const std::shared_ptr<grpc::Channel>& channel,
+                      const std::string& token);
 
 }  // namespace crater_cli

@@ -1,10 +1,36 @@
 #include "session.hpp"
 
+#include <google/protobuf/util/json_util.h>
+
 #include <fstream>
 #include <sstream>
 
 namespace crater_cli {
 namespace {
+
+// What the messages of check() name: the last Session's server, and whether it has a token.
+std::string g_server = "127.0.0.1:50151";
+bool g_has_token = false;
+
+constexpr const char* kTokenHint =
+    "set CRATER_TOKEN, pass --token TOKEN, or put \"token\" in ~/.config/crater/client.json "
+    "(the service's operator gives out tokens)";
+
+std::string unreachable(const grpc::Status& status) {
+  std::string message = "cannot reach craterd at " + g_server +
+                        " \u2014 is it running? Start it with `craterd --config FILE` "
+                        "(docs/operations.md), or name another server with --server or "
+                        "CRATER_SERVER";
+  const std::string& detail = status.error_message();
+  if (status.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED) {
+    message = "craterd at " + g_server + " did not answer in time (is it overloaded or stuck?)";
+  } else if (detail.find("Connection refused") == std::string::npos && !detail.empty()) {
+    // Something else than nobody listening (a TLS mismatch, a name that does not resolve):
+    // keep gRPC's words after the advice.
+    message += " (gRPC: " + detail + ")";
+  }
+  return message;
+}
 
 std::shared_ptr<grpc::ChannelCredentials> CredentialsFor(const Connection& c) {
   if (!c.tls && c.ca_file.empty()) return grpc::InsecureChannelCredentials();
@@ -46,14 +72,33 @@ int exit_code_of(grpc::StatusCode code) {
 void check(const grpc::Status& status) {
   if (status.ok()) return;
   const int code = exit_code_of(status.error_code());
-  throw CliError{
-      code, code == 7 ? "server unreachable: " + status.error_message() : status.error_message()};
+  if (code == 7) throw CliError{code, unreachable(status)};
+  if (code == 4) {
+    throw CliError{code, g_has_token ? status.error_message() +
+                                           " (check the token: " + std::string(kTokenHint) + ")"
+                                     : "no token given: " + std::string(kTokenHint)};
+  }
+  throw CliError{code, status.error_message()};
+}
+
+std::string to_json(const google::protobuf::Message& message) {
+  google::protobuf::util::JsonPrintOptions options;
+  options.always_print_primitive_fields = true;
+  options.preserve_proto_field_names = true;
+  std::string json;
+  if (!google::protobuf::util::MessageToJsonString(message, &json, options).ok()) {
+    throw CliError{1, "cannot print a " + message.GetTypeName() + " as JSON"};
+  }
+  return json;
 }
 
 Session::Session(const Connection& connection)
     : channel_(grpc::CreateChannel(connection.server, CredentialsFor(connection))),
       stub_(crater::v1::ImpactService::NewStub(channel_)),
-      token_(connection.token) {}
+      token_(connection.token) {
+  g_server = connection.server;
+  g_has_token = !connection.token.empty();
+}
 
 std::unique_ptr<grpc::ClientContext> Session::stream_context() const {
   auto c = std::make_unique<grpc::ClientContext>();

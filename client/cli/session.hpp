@@ -19,8 +19,12 @@ struct CliError {
 // Exit codes (for scripts): 0 ok, 2 usage, 3 invalid input, 4 not authenticated, 5 no such job,
 // 6 not allowed, 7 server unreachable, 8 the job FAILED, 9 the job was CANCELLED, 1 other.
 int exit_code_of(grpc::StatusCode code);
-// Throws CliError with the status's exit code and the server's message.
+// Throws CliError with the status's exit code and the server's message; for an unreachable
+// server and a refused token, what to do about it instead of gRPC's words.
 void check(const grpc::Status& status);
+// A message as one line of JSON: proto field names, fields at their defaults included (so that
+// scripts always find the same keys).
+std::string to_json(const google::protobuf::Message& message);
 
 struct Connection {
   std::string server;

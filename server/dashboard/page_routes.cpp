@@ -1,6 +1,7 @@
 #include "server/dashboard/page_routes.hpp"
 
 #include <functional>
+#include <string>
 
 #include "server/dashboard/views.hpp"
 
@@ -74,6 +75,12 @@ void AddPageRoutes(httplib::Server& server, const StaticPages& pages, Access& ac
   };
   server.Get("/studies/([^/]+)", [&pages, &access, study](const Request& req, Response& res) {
     ItemPage(pages, access, "study.html", study, req, res);
+  });
+  // For load balancers and monitoring: public, no data, answered while the daemon serves.
+  server.Get("/healthz", [](const Request&, Response& res) {
+    res.set_content(std::string("{\"status\": \"ok\", \"version\": \"") + CRATER_VERSION + "\"}\n",
+                    "application/json");
+    res.set_header("Cache-Control", "no-store");
   });
   // Scripts and styles are public (they hold no data), so the login page can use them.
   server.Get("/static/([^/]+)", [&pages](const Request& req, Response& res) {

@@ -17,10 +17,12 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "command_line.hpp"
 #include "crater/bed_preparation.hpp"
 #include "crater/diagnostics/run_accounting.hpp"
 #include "crater/impact_run.hpp"
@@ -45,29 +47,47 @@ struct Options {
   int rebalance = crater::kImpactRebalanceEvery;
 };
 
-Options parse(int argc, char** argv) {
-  Options o;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string flag = argv[i], value = argv[i + 1];
-    if (flag == "--spec")
-      o.spec = value;
-    else if (flag == "--steps")
-      o.steps = std::stoll(value);
-    else if (flag == "--repeat")
-      o.repeat = std::stoi(value);
-    else if (flag == "--bed")
-      o.bed = value;
-    else if (flag == "--rebalance")
-      o.rebalance = std::stoi(value);
-    else if (flag == "--phase") {
-      if (value != "both" && value != "settle" && value != "impact")
-        throw std::invalid_argument("--phase takes both, settle or impact");
-      o.settle = value != "impact";
-      o.impact = value != "settle";
-    } else
-      throw std::invalid_argument("unknown option " + flag);
+constexpr const char* kHelp =
+    "Speed of the engine on a fixed settled bed: particle-steps per second per core in the\n"
+    "settling and the impact phase, their ratio, memory per grain and the ranks' balance.\n"
+    "  --spec SCENE.json    the scene (default deploy/scenes/small.json)\n"
+    "  --steps N            steps per phase and round (default 2000)\n"
+    "  --repeat R           rounds, alternating the phases (default 3)\n"
+    "  --bed BED.h5         the bed (default: prepared and saved as bench-bed-<hash>.h5)\n"
+    "  --phase P            both, settle or impact (default both)\n"
+    "  --rebalance EVERY    the impact's cut rebalancing interval in list builds (0: fixed)\n"
+    "  --help, -h           this text;  --version  the version\n"
+    "exit codes: 0 done, 1 failure (a bad spec, a missing file), 2 bad arguments\n";
+
+// Returns the exit code when there is nothing to run (help, version, a usage mistake).
+std::optional<int> parse(int argc, char** argv, Options* o) {
+  crater::apps::CommandLine cli("crater-bench",
+                                "[--spec SCENE.json] [--steps N] [--bed BED.h5] [--repeat R] "
+                                "[--phase both|settle|impact] [--rebalance EVERY]",
+                                kHelp);
+  std::string steps, repeat, phase, rebalance;
+  cli.value("--spec", &o->spec);
+  cli.value("--steps", &steps);
+  cli.value("--repeat", &repeat);
+  cli.value("--bed", &o->bed);
+  cli.value("--phase", &phase);
+  cli.value("--rebalance", &rebalance);
+  cli.set_quiet(!crater::apps::first_rank_of_launch());
+  if (const auto code = cli.parse(argc, argv)) return code;
+  try {
+    if (!steps.empty()) o->steps = crater::apps::integer_option("--steps", steps, 1);
+    if (!repeat.empty())
+      o->repeat = static_cast<int>(crater::apps::integer_option("--repeat", repeat, 1));
+    if (!rebalance.empty())
+      o->rebalance = static_cast<int>(crater::apps::integer_option("--rebalance", rebalance, 0));
+    if (!phase.empty() && phase != "both" && phase != "settle" && phase != "impact")
+      throw crater::apps::UsageError("--phase takes both, settle or impact, got " + phase);
+  } catch (const crater::apps::UsageError& e) {
+    return cli.usage_error(e.what());
   }
-  return o;
+  o->settle = phase != "impact";
+  o->impact = phase != "settle";
+  return std::nullopt;
 }
 
 // The whole bed, on every rank.
@@ -230,11 +250,13 @@ void report_phase(const char* name, const std::vector<double>& seconds, const Ph
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The command line before MPI: --help and --version answer at once and start nothing.
+  Options o;
+  if (const auto code = parse(argc, argv, &o)) return *code;
   crater::MpiSession mpi(&argc, &argv);
   const crater::MpiCommunicator comm;
   const bool root = comm.is_root();
   try {
-    const Options o = parse(argc, argv);
     const crater::RunPlan plan = crater::resolve(crater::load_scene_file(o.spec));
     const crater::SceneConfig& scene = plan.scene;  // the phases below are built from it
     const crater::PreparedBed bed = bench_bed(o, scene, comm);

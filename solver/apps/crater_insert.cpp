@@ -8,6 +8,7 @@
 #include <exception>
 #include <string>
 
+#include "command_line.hpp"
 #include "crater/io/bed_file.hpp"
 #include "crater/random_insertion.hpp"
 #include "crater/run_plan.hpp"
@@ -15,17 +16,18 @@
 
 int main(int argc, char** argv) {
   std::string spec, out;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string flag = argv[i];
-    if (flag == "--spec")
-      spec = argv[i + 1];
-    else if (flag == "--out")
-      out = argv[i + 1];
-  }
-  if (spec.empty() || out.empty() || argc != 5) {
-    std::fprintf(stderr, "usage: crater-insert --spec SCENE.json --out INSERTION.h5\n");
-    return 2;
-  }
+  crater::apps::CommandLine cli(
+      "crater-insert", "--spec SCENE.json --out INSERTION.h5",
+      "Writes the scene's random insertion (bed preparation's first step, before anything\n"
+      "falls) as a prepared-bed file.\n"
+      "  --spec SCENE.json    the scene\n"
+      "  --out INSERTION.h5   the file to write\n"
+      "  --help, -h           this text;  --version  the version\n"
+      "exit codes: 0 done, 1 failure (a bad spec, an unwritable file), 2 bad arguments\n");
+  cli.value("--spec", &spec);
+  cli.value("--out", &out);
+  if (const auto code = cli.parse(argc, argv)) return *code;
+  if (spec.empty() || out.empty()) return cli.usage_error("--spec and --out are required");
   try {
     // The scene as run (model reductions applied), as crater-solve inserts it.
     const crater::SceneConfig scene = crater::resolve(crater::load_scene_file(spec)).scene;

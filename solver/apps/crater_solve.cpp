@@ -25,6 +25,7 @@
 #include <optional>
 #include <string>
 
+#include "command_line.hpp"
 #include "crater/bed_preparation.hpp"
 #include "crater/impact_run.hpp"
 #include "crater/io/atomic_output.hpp"
@@ -57,38 +58,41 @@ struct Arguments {
   bool bed_only = false;
 };
 
-constexpr const char* kUsage =
-    "usage: crater-solve --spec SCENE.json --out DIR [--bed BED.h5] [--bed-cache DIR] [--events "
-    "LOG]\n"
-    "                    [--bed-only]\n";
+constexpr const char* kHelp =
+    "Prepares the bed (or loads one), runs the impact and writes DIR/result.h5, result.xmf,\n"
+    "summary.json and crater.json. On several ranks: mpirun -n K crater-solve ...\n"
+    "  --spec SCENE.json   the scene (crater.v1.SceneSpec as JSON; deploy/scenes/)\n"
+    "  --out DIR           where the results go (created)\n"
+    "  --bed BED.h5        use this prepared bed instead of preparing one\n"
+    "  --bed-cache DIR     keep prepared beds in DIR by bed hash, and reuse them\n"
+    "  --events LOG        append the run's events to LOG (for craterd)\n"
+    "  --bed-only          stop once the bed is prepared (or found in the cache)\n"
+    "  --help, -h          this text;  --version  the version\n"
+    "exit codes: 0 done, 1 other failure, 2 bad arguments or spec, 3 numerical instability,\n"
+    "4 stopped by SIGTERM or SIGINT (a cancelled job)\n";
 
-std::optional<Arguments> parse_arguments(int argc, char** argv) {
-  Arguments a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    if (flag == "--help" || flag == "-h") return std::nullopt;
-    if (flag == "--bed-only") {
-      a.bed_only = true;
-      continue;
-    }
-    if (i + 1 >= argc) throw std::invalid_argument(flag + " needs a value");
-    const std::string value = argv[++i];
-    if (flag == "--spec") {
-      a.spec = value;
-    } else if (flag == "--out") {
-      a.out = value;
-    } else if (flag == "--bed") {
-      a.bed = value;
-    } else if (flag == "--bed-cache") {
-      a.bed_cache = value;
-    } else if (flag == "--events") {
-      a.events = value;
-    } else {
-      throw std::invalid_argument("unknown option " + flag);
-    }
-  }
-  if (a.spec.empty() || a.out.empty()) throw std::invalid_argument("--spec and --out are required");
-  return a;
+// Returns the exit code when there is nothing to run (help, version, a usage mistake); only the
+// first rank of a launch speaks, as MPI is not started yet.
+std::optional<int> parse_arguments(int argc, char** argv, Arguments* a) {
+  crater::apps::CommandLine cli(
+      "crater-solve",
+      "--spec SCENE.json --out DIR [--bed BED.h5] [--bed-cache DIR] [--events LOG] [--bed-only]",
+      kHelp);
+  std::string out, bed, bed_cache, events;
+  cli.value("--spec", &a->spec);
+  cli.value("--out", &out);
+  cli.value("--bed", &bed);
+  cli.value("--bed-cache", &bed_cache);
+  cli.value("--events", &events);
+  cli.flag("--bed-only", &a->bed_only);
+  cli.set_quiet(!crater::apps::first_rank_of_launch());
+  if (const auto code = cli.parse(argc, argv)) return code;
+  if (a->spec.empty() || out.empty()) return cli.usage_error("--spec and --out are required");
+  a->out = out;
+  if (!bed.empty()) a->bed = bed;
+  if (!bed_cache.empty()) a->bed_cache = bed_cache;
+  if (!events.empty()) a->events = events;
+  return std::nullopt;
 }
 
 const crater::Communicator* g_comm = nullptr;      // for the progress printer
@@ -333,22 +337,15 @@ int fail(const crater::Communicator& comm, bool same_on_all_ranks, int code,
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The command line before MPI: --help and --version answer at once and start nothing.
+  Arguments args;
+  if (const auto code = parse_arguments(argc, argv, &args)) return *code;
   crater::MpiSession mpi(&argc, &argv);
   const crater::MpiCommunicator comm;
   g_comm = &comm;
   crater::install_stop_signal_handlers();
-  std::optional<Arguments> args;
   try {
-    args = parse_arguments(argc, argv);
-    if (!args) {
-      if (comm.is_root()) std::fputs(kUsage, stdout);
-      return 0;
-    }
-  } catch (const std::invalid_argument& e) {
-    return fail(comm, true, 2, std::string(e.what()) + "\n" + kUsage);
-  }
-  try {
-    return run(*args, comm);
+    return run(args, comm);
   } catch (const crater::SpecError& e) {
     return fail(comm, true, 2, std::string("invalid spec: ") + e.what());
   } catch (const crater::UnstableTimeStep& e) {

@@ -11,10 +11,12 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "command_line.hpp"
 #include "crater/analysis/stability_probe.hpp"
 #include "crater/time_step.hpp"
 
@@ -26,21 +28,29 @@ struct Options {
   bool quick = false;
 };
 
-Options parse(int argc, char** argv) {
-  Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    if (flag == "--quick") {
-      o.quick = true;
-    } else if (i + 1 < argc && flag == "--out") {
-      o.out = argv[++i];
-    } else if (i + 1 < argc && flag == "--diameter") {
-      o.diameter = std::stod(argv[++i]);
-    } else {
-      throw std::invalid_argument("unknown option " + flag);
-    }
+// Returns the exit code when there is nothing to run (help, version, a usage mistake).
+std::optional<int> parse(int argc, char** argv, Options* o) {
+  crater::apps::CommandLine cli(
+      "crater-stability-map", "[--out FILE.csv] [--diameter D] [--quick]",
+      "Sweeps the time step against the grains' Young's modulus and the impact speed and\n"
+      "writes where each step is stable, inaccurate or unstable (docs/stability.md).\n"
+      "  --out FILE.csv   the map (default stability_map.csv)\n"
+      "  --diameter D     the grain diameter in m (default 6e-4)\n"
+      "  --quick          a coarse grid\n"
+      "  --help, -h       this text;  --version  the version\n"
+      "exit codes: 0 done, 1 failure, 2 bad arguments\n");
+  std::string diameter;
+  cli.value("--out", &o->out);
+  cli.value("--diameter", &diameter);
+  cli.flag("--quick", &o->quick);
+  if (const auto code = cli.parse(argc, argv)) return code;
+  try {
+    if (!diameter.empty()) o->diameter = crater::apps::number_option("--diameter", diameter);
+    if (!(o->diameter > 0.0)) throw crater::apps::UsageError("--diameter must be > 0 m");
+  } catch (const crater::apps::UsageError& e) {
+    return cli.usage_error(e.what());
   }
-  return o;
+  return std::nullopt;
 }
 
 // n values from a to b, evenly spaced in log.
@@ -136,8 +146,10 @@ void sweep(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  Options o;
+  if (const auto code = parse(argc, argv, &o)) return *code;
   try {
-    sweep(parse(argc, argv));
+    sweep(o);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "crater-stability-map: " << e.what() << "\n";

@@ -8,6 +8,7 @@
 //                impact_x_m, impact_z_m, parameters/<axis>, and every RunSummary number
 //                (NaN unless the member SUCCEEDED)
 //   /points      one entry per point: point, n, parameters/<axis>, <observable>/{mean,sd,se}
+//                (sd and se NaN where n < 2, mean NaN where n = 0)
 //   /members/<member index>/projectile   the member's /observables/projectile, copied whole
 //                (time series of position, velocity, acceleration, ... with their units)
 // Written to <out>.tmp and renamed, so a reader never sees half a file.
@@ -18,11 +19,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "command_line.hpp"
 #include "crater/io/atomic_output.hpp"
 #include "crater/io/hdf5_error.hpp"
 #include "crater/io/hdf5_file.hpp"
@@ -40,22 +43,29 @@ struct Options {
   fs::path study, table, jobs, out;
 };
 
-Options parse(int argc, char** argv) {
-  Options o;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string flag = argv[i];
-    fs::path* target = flag == "--study"   ? &o.study
-                       : flag == "--table" ? &o.table
-                       : flag == "--jobs"  ? &o.jobs
-                       : flag == "--out"   ? &o.out
-                                           : nullptr;
-    if (target == nullptr) throw std::invalid_argument("unknown option " + flag);
-    *target = argv[i + 1];
+// Returns the exit code when there is nothing to run (help, version, a usage mistake).
+std::optional<int> parse(int argc, char** argv, Options* o) {
+  crater::apps::CommandLine cli(
+      "crater-study-pack", "--study STUDY.json --table TABLE.json --jobs DIR --out study.h5",
+      "Packs a study's table and its members' projectile series into one HDF5 file (what\n"
+      "craterd's DownloadStudy streams).\n"
+      "  --study STUDY.json   the crater.v1.Study as JSON\n"
+      "  --table TABLE.json   the crater.v1.StudyTable as JSON\n"
+      "  --jobs DIR           the members' results, DIR/<job id>/result.h5\n"
+      "  --out study.h5       the file to write\n"
+      "  --help, -h           this text;  --version  the version\n"
+      "exit codes: 0 done, 1 failure (an unreadable input, an unwritable file), 2 bad arguments\n");
+  std::string study, table, jobs, out;
+  cli.value("--study", &study);
+  cli.value("--table", &table);
+  cli.value("--jobs", &jobs);
+  cli.value("--out", &out);
+  if (const auto code = cli.parse(argc, argv)) return code;
+  if (study.empty() || table.empty() || jobs.empty() || out.empty()) {
+    return cli.usage_error("--study, --table, --jobs and --out are required");
   }
-  if (o.study.empty() || o.table.empty() || o.jobs.empty() || o.out.empty()) {
-    throw std::invalid_argument("--study, --table, --jobs and --out are required");
-  }
-  return o;
+  *o = {study, table, jobs, out};
+  return std::nullopt;
 }
 
 template <class Message>
@@ -145,9 +155,10 @@ void write_points(hid_t file, const v1::StudyTable& t) {
     for (const auto& p : t.points()) {
       const v1::Statistic s =
           p.observables().count(name) ? p.observables().at(name) : v1::Statistic();
-      mean.push_back(s.mean());
-      sd.push_back(s.sd());
-      se.push_back(s.se());
+      // Undefined statistics are NaN, not the message's 0: no zero error bars from one run.
+      mean.push_back(s.n() > 0 ? s.mean() : std::nan(""));
+      sd.push_back(s.n() > 1 ? s.sd() : std::nan(""));
+      se.push_back(s.n() > 1 ? s.se() : std::nan(""));
     }
     write_vector(group.get(), "mean", mean);
     write_vector(group.get(), "sd", sd);
@@ -194,16 +205,11 @@ void pack(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  Options o;
+  if (const auto code = parse(argc, argv, &o)) return *code;
   try {
-    pack(parse(argc, argv));
+    pack(o);
     return 0;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(
-        stderr,
-        "crater-study-pack: %s\nusage: crater-study-pack --study STUDY.json --table TABLE.json "
-        "--jobs DIR --out study.h5\n",
-        e.what());
-    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "crater-study-pack: %s\n", e.what());
     return 1;

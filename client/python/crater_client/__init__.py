@@ -1,7 +1,8 @@
 """Python client of the crater impact service (crater.v1.ImpactService over gRPC).
 
     from crater_client import Client
-    client = Client("127.0.0.1:50151", token="...")
+    client = Client("127.0.0.1:50151", token="...")   # or Client(): as the crater CLI, from
+                                       # CRATER_SERVER/CRATER_TOKEN or ~/.config/crater/client.json
     job = client.submit("deploy/scenes/tiny.json")
     for event in job.watch():          # live; resumes by sequence number after a disconnect
         if event.kind == "kinematics":
@@ -20,7 +21,21 @@ The gRPC stubs are generated from proto/ at build time (the build writes them to
 crater_client/_generated/); Debian's python3-grpcio, python3-protobuf and python3-numpy are
 all it needs.
 """
-__all__ = ["Client", "CraterError", "Event", "Job", "Study"]
+import pathlib as _pathlib
+
+__all__ = ["Client", "CraterError", "Event", "Job", "Study", "__version__"]
+
+
+def _project_version() -> str:
+    """The project's version (CMake's project(VERSION)), which the build writes beside the stubs:
+    the same as every executable's --version and summary.json's engine_version."""
+    try:
+        return (_pathlib.Path(__file__).parent / "_generated" / "VERSION").read_text().strip()
+    except OSError:
+        return "0+unbuilt"
+
+
+__version__ = _project_version()
 
 
 def __getattr__(name):
@@ -28,7 +43,7 @@ def __getattr__(name):
     if name == "Study":
         from . import study
         return study.Study
-    if name in __all__:
+    if name in ("Client", "CraterError", "Event", "Job"):
         from . import client
         return getattr(client, name)
     raise AttributeError(f"module 'crater_client' has no attribute {name!r}")
