@@ -2,7 +2,9 @@
 plots keeps the caller's matplotlib backend, plot functions draw into given axes and return the
 Figure (a_y in units of the spec's own gravity), wait(timeout) gives up while the job is still
 queued (heartbeats only), summary() is the typed message, result() works with Debian's
-protobuf, and watch(progress=True) draws a tqdm bar."""
+protobuf, and watch(progress=True) draws a tqdm bar. The plot functions take paths too and all
+return Figures, no module of the package chooses a backend, and Client() finds its server and
+token as the CLI does (issue 33)."""
 import contextlib
 import io
 import json
@@ -22,6 +24,57 @@ from crater_test_support import CraterTestCase, TOKENS, run_tests, start_daemon,
 
 
 class ClientNotebookTest(CraterTestCase):
+    def test_no_backend_choice_in_the_library(self):
+        package = pathlib.Path(self.source_dir) / "client" / "python" / "crater_client"
+        choosing = [p.name for p in package.glob("*.py") if "matplotlib.use(" in p.read_text()
+                    or "switch_backend(" in p.read_text()]
+        self.expect(choosing == [], f"no module of crater_client chooses a matplotlib backend: {choosing}")
+
+    def check_configuration(self, port, job_id, work):
+        """Client() finds the server and token as the CLI does: arguments, then CRATER_SERVER and
+        CRATER_TOKEN, then the config file (CRATER_CONFIG or ~/.config/crater/client.json)."""
+        from crater_client import Client
+        saved = {k: os.environ.get(k) for k in ("CRATER_SERVER", "CRATER_TOKEN", "CRATER_CONFIG", "HOME")}
+        try:
+            home = work / "home"
+            (home / ".config" / "crater").mkdir(parents=True)
+            (home / ".config" / "crater" / "client.json").write_text(
+                json.dumps({"server": f"127.0.0.1:{port}", "token": TOKENS["alice"]}))
+            for k in ("CRATER_SERVER", "CRATER_TOKEN", "CRATER_CONFIG"):
+                os.environ.pop(k, None)
+            os.environ["HOME"] = str(home)
+            self.expect(Client().job(job_id).state == "SUCCEEDED", "Client() reads ~/.config/crater/client.json")
+            os.environ["CRATER_SERVER"] = "127.0.0.1:1"
+            try:
+                Client().job(job_id)
+                self.expect(False, "CRATER_SERVER was ignored")
+            except Exception as e:
+                self.expect("cannot reach craterd at 127.0.0.1:1" in str(e), f"CRATER_SERVER beats the config file: {e}")
+            self.expect(Client(f"127.0.0.1:{port}").job(job_id).id == job_id, "an argument beats CRATER_SERVER")
+            os.environ["CRATER_SERVER"] = f"127.0.0.1:{port}"
+            os.environ["CRATER_TOKEN"] = TOKENS["bob"]
+            try:
+                Client().job(job_id)
+                self.expect(False, "CRATER_TOKEN was ignored")
+            except Exception as e:
+                self.expect(getattr(e, "code", "") == "PERMISSION_DENIED", f"CRATER_TOKEN beats the config file: {e}")
+            other = work / "other.json"
+            other.write_text(json.dumps({"server": f"127.0.0.1:{port}", "token": TOKENS["alice"]}))
+            os.environ.pop("CRATER_TOKEN")
+            os.environ["CRATER_CONFIG"] = str(work / "missing.json")
+            try:
+                Client()
+                self.expect(False, "a missing CRATER_CONFIG file was ignored")
+            except ValueError as e:
+                self.expect("missing.json" in str(e), f"a named config file must exist: {e}")
+            self.expect(Client(config=other).job(job_id).id == job_id, "Client(config=FILE)")
+        finally:
+            for k, v in saved.items():
+                if v is None:
+                    os.environ.pop(k, None)
+                else:
+                    os.environ[k] = v
+
     def test_client_notebook(self):
         sys.path.insert(0, str(pathlib.Path(self.source_dir) / "client" / "python"))
         from crater_client import Client
@@ -71,6 +124,13 @@ class ClientNotebookTest(CraterTestCase):
                     fig2, row = plt.subplots(1, 2)
                     self.expect(plots.plot_temperature(f, ax=list(row)) is fig2, "plot_temperature draws into given axes")
                 self.expect(set(os.listdir(work)) == before, "nothing is written without out=")
+                figures = [plots.plot_kinematics(path), plots.plot_kinematics([str(path), path]),
+                           plots.plot_temperature(str(path)), plots.plot_crater(path)]
+                self.expect(all(isinstance(f, matplotlib.figure.Figure) for f in figures),
+                            "the plot functions take a path (or a list of them) as well and return a Figure")
+                self.expect(len(figures[1].axes[0].get_legend().get_texts()) == 2, "two paths, two overlaid runs")
+                self.expect(matplotlib.get_backend() == "svg", "drawing kept the caller's backend")
+                self.check_configuration(port, running.id, work)
             finally:
                 stop_daemon(daemon)
 

@@ -1,7 +1,8 @@
 """The Python client against a real craterd on a loopback port with real crater-solve runs:
 submit, watch live (numpy arrays, contiguous sequence numbers), resume a watch, wait, result,
 fetch and read the HDF5 file with h5py; the right errors for a wrong token, another user's job
-and a bad spec."""
+and a bad spec; what to do when the server is down or the token missing, "did you mean" for a
+misspelt field, and the one version in summary.json and the package (issue 33)."""
 import json
 import pathlib
 import sys
@@ -65,12 +66,34 @@ class ClientServiceTest(CraterTestCase):
                     self.expect(False, "another user's job was reachable")
                 except CraterError as e:
                     self.expect(e.code == "PERMISSION_DENIED", f"another user's job: {e}")
+                import crater_client
+                self.expect(result["engine_version"] == crater_client.__version__,
+                            f"summary.json's engine_version is the package's version {crater_client.__version__}")
+                try:
+                    Client(address, "").job(job.id)
+                    self.expect(False, "a call without a token was accepted")
+                except CraterError as e:
+                    self.expect(e.code == "UNAUTHENTICATED" and "CRATER_TOKEN" in e.details, f"no token says how to set one: {e}")
+                try:
+                    Client("127.0.0.1:1", TOKENS["alice"]).job(job.id)
+                    self.expect(False, "a closed port answered")
+                except CraterError as e:
+                    self.expect(e.code == "UNAVAILABLE" and "cannot reach craterd at 127.0.0.1:1" in e.details
+                                and "is it running?" in e.details and "failed to connect" not in e.details,
+                                f"a server that is down: {e}")
+                typo = dict(spec, projectile={**spec["projectile"], "drop_heigth": 0.05})
+                try:
+                    alice.submit(typo)
+                    self.expect(False, "a misspelt field was accepted")
+                except CraterError as e:
+                    self.expect(e.details.startswith("projectile.drop_heigth: unknown field (did you mean drop_height?)"),
+                                f"a misspelt field gets a suggestion, without spec_json.: {e.details}")
                 bad = dict(spec, projectile=dict(spec["projectile"], diameter=-1))
                 try:
                     alice.submit(bad)
                     self.expect(False, "a bad spec was accepted")
                 except CraterError as e:
-                    self.expect(e.code == "INVALID_ARGUMENT" and "projectile.diameter" in e.details, f"bad spec: {e}")
+                    self.expect(e.code == "INVALID_ARGUMENT" and e.details.startswith("projectile.diameter"), f"bad spec: {e}")
                 # The job store records the solver's exit shortly after its last event: allow 10 s.
                 deadline = time.monotonic() + 10
                 while not alice.jobs(state="SUCCEEDED") and time.monotonic() < deadline:

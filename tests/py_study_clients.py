@@ -55,12 +55,14 @@ class StudyClientsTest(CraterTestCase):
         for row in rows:
             h = json.loads(row["projectile.drop_height"])
             self.check_close(float(row["penetration_depth_m_mean"]), mean[h], f"CLI mean delta at h = {h}")
-        ax = study.plot(x="projectile.drop_height", y="penetration_depth_m")
+        import matplotlib.figure
+        fig = study.plot(x="projectile.drop_height", y="penetration_depth_m")
+        self.expect(isinstance(fig, matplotlib.figure.Figure), "plot() returns the Figure, as the plots module does")
         png = pathlib.Path(tmp) / "delta.png"
-        ax.figure.savefig(png)
+        fig.savefig(png)
         import matplotlib.image
         pixels = matplotlib.image.imread(png)
-        self.expect(pixels[..., :3].std() > 0.05 and len(ax.lines) >= 1, "plot() draws the means with error bars")
+        self.expect(pixels[..., :3].std() > 0.05 and len(fig.axes[0].lines) >= 1, "plot() draws the means with error bars")
 
     def check_download(self, client, study, runs_csv, crater, tmp):
         """DownloadStudy: one HDF5 file with the table and every member's projectile series."""
@@ -83,6 +85,19 @@ class StudyClientsTest(CraterTestCase):
                 mine = f["members/3/projectile/position/value"][:]
                 self.expect(np.array_equal(mine, r["observables/projectile/position/value"][:]) and mine.shape[0] > 10,
                             f"member 3's position series ({mine.shape[0]} samples) equals its own result's")
+
+    def check_single_run(self, client, base, crater):
+        """A point of one run has no spread: sd and se are NaN (no zero error bar), in Python and
+        in the CLI's CSV."""
+        import math
+        single = client.submit_study(base, axes=[{"path": "projectile.drop_height", "values": [0.02]}], name="one")
+        single.wait(timeout=600)
+        points = single.summary()
+        self.expect(list(points["n"]) == [1] and math.isnan(points["penetration_depth_m_sd"][0])
+                    and math.isnan(points["penetration_depth_m_se"][0]) and points["penetration_depth_m_mean"][0] > 0,
+                    f"n = 1: sd and se are NaN, the mean a number\n{points.filter(like='penetration')}")
+        rows = list(csv.DictReader(io.StringIO(crater("table", single.id, "--csv", "--points").stdout)))
+        self.expect(rows and rows[0]["penetration_depth_m_sd"] == "nan", "the CLI's CSV says nan too")
 
     def test_study_clients(self):
         sys.path.insert(0, str(pathlib.Path(self.source_dir) / "client" / "python"))
@@ -110,12 +125,21 @@ class StudyClientsTest(CraterTestCase):
                     self.expect(run.stdout.count("row: member") == 4, "the live view shows each run's row as it lands")
                     events = list(study.watch())
                     self.expect([e.seq for e in events] == list(range(1, len(events) + 1)), "Python watch: seqs 1..N")
+                    members = [e.data for e in events if e.kind == "member"]
+                    self.expect(members and all({"index", "point", "replica"} <= set(m) for m in members)
+                                and any(m["index"] == 0 and m["point"] == 0 for m in members),
+                                "every member event carries index, point and replica, member 0's zeros too")
                     self.expect(sum(e.kind == "row" for e in events) == 4, "Python watch: 4 rows")
                     listed = crater("list")
                     self.expect(listed.returncode == 0 and study.id in listed.stdout and "SUCCEEDED" in listed.stdout,
                                 "CLI list shows the study")
                     got = crater("get", study.id)
                     self.expect(got.stdout.count("  member ") == 4, "CLI get lists the 4 members")
+                    as_json = crater("get", study.id, "--json")
+                    parsed = json.loads(as_json.stdout)
+                    self.expect(as_json.returncode == 0 and parsed["id"] == study.id and parsed["state"] == "SUCCEEDED"
+                                and [m["index"] for m in parsed["members"]] == [0, 1, 2, 3],
+                                "CLI study get --json parses, every member with its index")
                     runs_csv = crater("table", study.id, "--csv")
                     rows = list(csv.DictReader(io.StringIO(runs_csv.stdout)))
                     self.expect(len(rows) == 4 and "penetration_depth_m" in rows[0], "CLI table --csv: 4 runs")
@@ -123,6 +147,7 @@ class StudyClientsTest(CraterTestCase):
                     self.check_tables(study, points.stdout, tmp)
                     self.expect(len(client.studies()) == 1, "client.studies() lists it")
                     self.check_download(client, study, runs_csv.stdout, crater, tmp)
+                    self.check_single_run(client, base, crater)
             finally:
                 stop_daemon(daemon)
 

@@ -2,6 +2,7 @@
 import dataclasses
 import hashlib
 import json
+import os
 import pathlib
 import time
 from typing import Any, Iterator, Optional
@@ -23,11 +24,63 @@ class CraterError(Exception):
         self.code, self.details = code, details
 
 
-def _call(fn, *args, **kwargs):
+DEFAULT_SERVER = "127.0.0.1:50151"
+TOKEN_HINT = ("set CRATER_TOKEN, pass Client(token=...), or put \"token\" in "
+              "~/.config/crater/client.json (the service's operator gives out tokens)")
+
+
+def _error(err, client=None) -> CraterError:
+    """A gRPC error as a CraterError; for an unreachable server and a missing or refused token,
+    what to do about it instead of gRPC's words (the code stays the gRPC status name)."""
+    code, details = err.code().name, err.details() or ""
+    address = getattr(client, "address", None) or "the server"
+    if code == "UNAVAILABLE":
+        text = (f"cannot reach craterd at {address} \u2014 is it running? Start it with "
+                "`craterd --config FILE` (docs/operations.md), or name another server with "
+                "Client(address) or CRATER_SERVER")
+        if details and "Connection refused" not in details:
+            # Something else than nobody listening (a TLS mismatch, a name that does not
+            # resolve): keep gRPC's words after the advice.
+            text += f" (gRPC: {details})"
+        return CraterError(code, text)
+    if code == "UNAUTHENTICATED" and client is not None:
+        if not client._metadata:
+            return CraterError(code, f"no token given: {TOKEN_HINT}")
+        return CraterError(code, f"{details} (check the token: {TOKEN_HINT})")
+    return CraterError(code, details)
+
+
+def _call(fn, *args, client=None, **kwargs):
     try:
         return fn(*args, **kwargs)
     except grpc.RpcError as e:
-        raise CraterError(e.code().name, e.details()) from None
+        raise _error(e, client) from None
+
+
+def connection_settings(address: Optional[str] = None, token: Optional[str] = None,
+                        config=None) -> dict:
+    """The server, token and CA file as the crater CLI finds them: the arguments, else the
+    environment (CRATER_SERVER, CRATER_TOKEN), else a JSON config file {"server", "token",
+    "ca"} (`config`, else CRATER_CONFIG, else ~/.config/crater/client.json if it exists), else
+    the default server 127.0.0.1:50151 and no token."""
+    settings = {"server": DEFAULT_SERVER, "token": "", "ca": ""}
+    explicit = config or os.environ.get("CRATER_CONFIG")
+    path = pathlib.Path(explicit) if explicit else pathlib.Path.home() / ".config" / "crater" / "client.json"
+    if explicit or path.exists():
+        try:
+            found = json.loads(path.read_text())
+        except (OSError, ValueError) as e:
+            raise ValueError(f"the config file {path}: {e}") from None
+        if not isinstance(found, dict):
+            raise ValueError(f"the config file {path}: not a JSON object")
+        settings.update({k: str(found[k]) for k in ("server", "token", "ca") if k in found})
+    settings["server"] = os.environ.get("CRATER_SERVER", settings["server"])
+    settings["token"] = os.environ.get("CRATER_TOKEN", settings["token"])
+    if address is not None:
+        settings["server"] = address
+    if token is not None:
+        settings["token"] = token
+    return settings
 
 
 @dataclasses.dataclass
@@ -65,7 +118,7 @@ def _event_data(e) -> Any:
                 "grain_count": np.asarray(t.grain_count).reshape(t.ny, t.nx),
                 "x": t.origin_x_m + (np.arange(t.nx) + 0.5) * t.cell_m,
                 "y": t.origin_y_m + (np.arange(t.ny) + 0.5) * t.cell_m}
-    return json_format.MessageToDict(getattr(e, kind), preserving_proto_field_name=True)
+    return _message_dict(getattr(e, kind))
 
 
 def _message_dict(message) -> dict:
@@ -143,10 +196,10 @@ class Job:
                 if err.code() == grpc.StatusCode.DEADLINE_EXCEEDED and deadline is not None:
                     raise TimeoutError(f"job {self.id} still running after {timeout} s") from None
                 if err.code() not in (grpc.StatusCode.UNAVAILABLE, grpc.StatusCode.DEADLINE_EXCEEDED):
-                    raise CraterError(err.code().name, err.details()) from None
+                    raise _error(err, self._client) from None
                 failures += 1
                 if failures > retries:
-                    raise CraterError(err.code().name, err.details()) from None
+                    raise _error(err, self._client) from None
                 time.sleep(min(2.0 ** failures * 0.1, 5.0))
 
     def watch(self, after_seq: int = 0, retries: int = 5, progress: bool = False) -> Iterator[Event]:
@@ -200,7 +253,8 @@ class Job:
         digest, expected = hashlib.sha256(), ""
         with open(partial, "wb") as out:
             request = service_pb2.DownloadResultRequest(job_id=self.id, file=which)
-            for chunk in _call(self._client._stub.DownloadResult, request, metadata=self._client._metadata):
+            for chunk in _call(self._client._stub.DownloadResult, request, client=self._client,
+                               metadata=self._client._metadata):
                 out.write(chunk.data)
                 digest.update(chunk.data)
                 expected = chunk.sha256 or expected
@@ -219,23 +273,32 @@ class Job:
 
 
 class Client:
-    """A connection to craterd. `token` is the user's bearer token from the server's config;
-    `root_certificates` (PEM bytes of the server's certificate or its CA) makes it a TLS
+    """A connection to craterd. The server and token are found as the crater CLI finds them
+    (connection_settings): the arguments, else CRATER_SERVER and CRATER_TOKEN, else the JSON
+    config file (`config`, CRATER_CONFIG or ~/.config/crater/client.json), else 127.0.0.1:50151.
+    `token` is the user's bearer token from the server's config; `root_certificates` (PEM bytes
+    of the server's certificate or its CA, or the config file's "ca" path) makes it a TLS
     connection, as a server with a `tls` section in its config requires."""
 
-    def __init__(self, address: str = "127.0.0.1:50151", token: str = "", timeout: float = 60.0,
-                 root_certificates: Optional[bytes] = None):
+    def __init__(self, address: Optional[str] = None, token: Optional[str] = None,
+                 timeout: float = 60.0, root_certificates: Optional[bytes] = None, config=None):
+        settings = connection_settings(address, token, config)
+        self.address = settings["server"]
+        if root_certificates is None and settings["ca"]:
+            root_certificates = pathlib.Path(settings["ca"]).expanduser().read_bytes()
         if root_certificates is None:
-            self._channel = grpc.insecure_channel(address)
+            self._channel = grpc.insecure_channel(self.address)
         else:
             credentials = grpc.ssl_channel_credentials(root_certificates=root_certificates)
-            self._channel = grpc.secure_channel(address, credentials)
+            self._channel = grpc.secure_channel(self.address, credentials)
         self._stub = service_pb2_grpc.ImpactServiceStub(self._channel)
+        token = settings["token"]
         self._metadata = [("authorization", f"Bearer {token}")] if token else []
         self._timeout = timeout
 
     def _rpc(self, name: str, request):
-        return _call(getattr(self._stub, name), request, metadata=self._metadata, timeout=self._timeout)
+        return _call(getattr(self._stub, name), request, client=self, metadata=self._metadata,
+                     timeout=self._timeout)
 
     def submit(self, spec, request_id: str = "") -> Job:
         """Submits a scene: a dict, a JSON string, or the path of a JSON file."""

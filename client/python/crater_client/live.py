@@ -3,11 +3,11 @@ V_y so far) and live_temperature.png (the newest θ slice), rewritten at most ev
 seconds and once more at the end. Open them in an image viewer that reloads on change.
 
 usage: python3 -m crater_client.live JOB [--server HOST:PORT] [--token TOKEN] [--out DIR]
-       [--interval SECONDS]   (server and token also from CRATER_SERVER and CRATER_TOKEN)
+       [--interval SECONDS]   (server and token also from CRATER_SERVER and CRATER_TOKEN, or
+       ~/.config/crater/client.json, as the crater CLI finds them)
 """
 import argparse
 import json
-import os
 import pathlib
 import time
 
@@ -79,12 +79,12 @@ def watch_and_plot(job, out, interval=2.0):
 
 
 def main():
-    import matplotlib
-    matplotlib.use("Agg")  # files only, no display; chosen here, not at import
+    # No backend is chosen (matplotlib falls back to Agg without a display; `crater plot` sets
+    # MPLBACKEND=Agg): the library never overrides the caller's.
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("job")
-    parser.add_argument("--server", default=os.environ.get("CRATER_SERVER", "127.0.0.1:50151"))
-    parser.add_argument("--token", default=os.environ.get("CRATER_TOKEN", ""))
+    parser.add_argument("--server", default=None, help="else CRATER_SERVER, the config file, 127.0.0.1:50151")
+    parser.add_argument("--token", default=None, help="else CRATER_TOKEN, the config file")
     parser.add_argument("--out", default=".")
     parser.add_argument("--interval", type=float, default=2.0)
     args = parser.parse_args()

@@ -1,6 +1,7 @@
-"""Plots of impact results (the pictures the paper shows). Each plot_* function draws into the
-axes it is given (ax=..., e.g. in a notebook) or into a new figure, returns the Figure, and
-writes a PNG only when given `out`; the command line writes them all:
+"""Plots of impact results (the pictures the paper shows). Each plot_* function takes a result
+as a path or an open h5py file, draws into the axes it is given (ax=..., e.g. in a notebook) or
+into a new figure, returns the Figure, and writes a PNG only when given `out`; the command line
+writes them all:
   kinematics.png   a_y/g and V_y against t (t = 0 at first touch), several runs overlaid
   temperature.png  granular temperature θ on the vertical slice through the projectile axis
   crater.png       surface height change seen from above, and its azimuthal profile with D_c, D_0
@@ -11,7 +12,9 @@ usage: python3 -m crater_client.plots RESULT.h5 [MORE.h5 ...] [--out DIR] [--no-
 (the first result is drawn in full; the others are overlaid on its kinematics)
 """
 import argparse
+import contextlib
 import json
+import os
 import pathlib
 
 import h5py
@@ -19,7 +22,7 @@ import matplotlib.colors
 import matplotlib.pyplot as plt
 import numpy as np
 
-# No backend is chosen here (that would break Jupyter's): the command line (main) picks Agg.
+# No backend is chosen anywhere in the package (that would break Jupyter's inline one).
 DEFAULT_GRAVITY = 9.81  # m/s², the spec's default numerics.gravity
 
 
@@ -42,6 +45,25 @@ def _figure(ax, nrows=1, ncols=1, **kwargs):
         return ax.figure, ax
     fig, axes = plt.subplots(nrows, ncols, **kwargs)
     return fig, axes
+
+
+@contextlib.contextmanager
+def _opened(result):
+    """An h5py file for a result given as a path (opened here and closed after) or as an open
+    h5py file (used as it is)."""
+    if isinstance(result, (str, os.PathLike)):
+        with h5py.File(result, "r") as f:
+            yield f
+    else:
+        yield result
+
+
+def _each_opened(results):
+    """_opened for one result or a list of them: a context giving the list of open files."""
+    if isinstance(results, (str, os.PathLike, h5py.File)):
+        results = [results]
+    stack = contextlib.ExitStack()
+    return stack, [stack.enter_context(_opened(r)) for r in results]
 
 
 def _save(fig, out, name, **kwargs):
@@ -97,9 +119,15 @@ def theta_figure(theta, extent_mm, vmax):
     return fig, ax, image, ax.set_title("")
 
 
-def plot_kinematics(files, out=None, labels=None, ax=None):
-    """a_y/g and V_y against t for one or several results (h5py files), overlaid. ax: a pair of
-    axes (a_y/g, V_y) to draw into. Writes kinematics.png into `out` when given."""
+def plot_kinematics(results, out=None, labels=None, ax=None):
+    """a_y/g and V_y against t for one or several results (paths or h5py files), overlaid. ax: a
+    pair of axes (a_y/g, V_y) to draw into. Writes kinematics.png into `out` when given."""
+    stack, files = _each_opened(results)
+    with stack:
+        return _plot_kinematics(files, out, labels, ax)
+
+
+def _plot_kinematics(files, out, labels, ax):
     fig, (ax1, ax2) = _figure(ax, 2, 1, figsize=(7, 6), sharex=True)
     for k, f in enumerate(files):
         t = f["observables/projectile/velocity/time"][:]
@@ -121,9 +149,15 @@ def plot_kinematics(files, out=None, labels=None, ax=None):
     return fig
 
 
-def plot_temperature(f, out=None, frames=4, times_ms=None, ax=None):
-    """θ slices: at the frames nearest `times_ms` (ms after touch), or `frames` spread over the
-    penetration. ax: a list of axes, one per slice. Writes temperature.png into `out` when given."""
+def plot_temperature(result, out=None, frames=4, times_ms=None, ax=None):
+    """θ slices of a result (a path or an h5py file): at the frames nearest `times_ms` (ms after
+    touch), or `frames` spread over the penetration. ax: a list of axes, one per slice. Writes
+    temperature.png into `out` when given."""
+    with _opened(result) as f:
+        return _plot_temperature(f, out, frames, times_ms, ax)
+
+
+def _plot_temperature(f, out, frames, times_ms, ax):
     g = f["observables/granular_temperature_slice"]
     theta, times = g["value"], g["time"][:]
     origin, cell = g.attrs["origin"], float(g.attrs["cell_size"])
@@ -156,9 +190,15 @@ def plot_temperature(f, out=None, frames=4, times_ms=None, ax=None):
     return fig
 
 
-def plot_crater(f, out=None, ax=None):
-    """The surface height change from above and its azimuthal profile with D_c and D_0. ax: a
-    pair of axes (map, profile). Writes crater.png into `out` when given."""
+def plot_crater(result, out=None, ax=None):
+    """The surface height change of a result (a path or an h5py file) from above and its
+    azimuthal profile with D_c and D_0. ax: a pair of axes (map, profile). Writes crater.png into
+    `out` when given."""
+    with _opened(result) as f:
+        return _plot_crater(f, out, ax)
+
+
+def _plot_crater(f, out, ax):
     hm = f["observables/height_map"]
     change = hm["final"][:] - hm["initial"][:]
     origin, cell = hm.attrs["origin"], float(hm.attrs["cell_size"])
@@ -230,8 +270,8 @@ def plot_results(results, out, movie=True, times_ms=None):
 
 
 def main():
-    import matplotlib
-    matplotlib.use("Agg")  # files only, no display; chosen here, not at import
+    # No backend is chosen here either (matplotlib falls back to Agg without a display, and
+    # `crater plot` sets MPLBACKEND=Agg): the library never overrides the caller's.
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("results", nargs="+")
     parser.add_argument("--out", default=None)

@@ -18,10 +18,11 @@ import pathlib
 import time
 from typing import Any, Iterator, Optional
 
+import grpc
 from google.protobuf import json_format
 
 from . import _stubs  # noqa: F401  (puts the generated modules on sys.path)
-from .client import CraterError, TERMINAL_STATES, _call, _spec_text
+from .client import CraterError, TERMINAL_STATES, _call, _error, _message_dict, _spec_text
 from crater.v1 import events_pb2, study_pb2, study_pb2_grpc  # noqa: E402
 
 
@@ -66,7 +67,7 @@ class Study:
         self._stub = study_pb2_grpc.StudyServiceStub(client._channel)
 
     def _rpc(self, name, request, **kwargs):
-        return _call(getattr(self._stub, name), request, metadata=self._client._metadata,
+        return _call(getattr(self._stub, name), request, client=self._client, metadata=self._client._metadata,
                      timeout=kwargs.get("timeout", self._client._timeout))
 
     @property
@@ -93,16 +94,16 @@ class Study:
                     e = response.event
                     after_seq, failures = e.seq, 0
                     kind = e.WhichOneof("kind")
-                    yield StudyEvent(e.seq, kind, json_format.MessageToDict(
-                        getattr(e, kind), preserving_proto_field_name=True), e)
+                    # Defaults included: the first member's index, point and replica are 0,
+                    # which proto3 would leave out.
+                    yield StudyEvent(e.seq, kind, _message_dict(getattr(e, kind)), e)
                     if kind == "state" and events_pb2.JobState.Name(e.state.state) in TERMINAL_STATES:
                         return
                 return
-            except Exception as e:  # grpc.RpcError: resume from the last seq seen
-                code = getattr(e, "code", lambda: None)()
+            except grpc.RpcError as e:  # resume from the last seq seen
                 failures += 1
-                if code is None or code.name != "UNAVAILABLE" or failures > retries:
-                    raise CraterError(code.name if code else "UNKNOWN", str(e)) from None
+                if e.code() != grpc.StatusCode.UNAVAILABLE or failures > retries:
+                    raise _error(e, self._client) from None
                 time.sleep(1.0)
 
     def wait(self, timeout: Optional[float] = None, poll: float = 1.0) -> "Study":
@@ -126,7 +127,8 @@ class Study:
         digest, expected = hashlib.sha256(), ""
         with open(partial, "wb") as out:
             request = study_pb2.DownloadStudyRequest(study_id=self.id)
-            for chunk in _call(self._stub.DownloadStudy, request, metadata=self._client._metadata):
+            for chunk in _call(self._stub.DownloadStudy, request, client=self._client,
+                               metadata=self._client._metadata):
                 out.write(chunk.data)
                 digest.update(chunk.data)
                 expected = chunk.sha256 or expected
@@ -156,7 +158,8 @@ class Study:
 
     def summary(self):
         """One row per point (pandas DataFrame): point, n, one column per axis, and
-        <observable>_mean, _sd (sample) and _se for every RunSummary number."""
+        <observable>_mean, _sd (sample) and _se for every RunSummary number; sd and se are NaN
+        where they are undefined (n < 2), not 0, so that no zero error bar is drawn."""
         import pandas as pd
         t = self.raw_table()
         rows = []
@@ -166,16 +169,18 @@ class Study:
                 row[name] = _value(p.parameters.get(name, ""))
             for name in t.observable_names:
                 s = p.observables[name]
-                row.update({f"{name}_mean": s.mean, f"{name}_sd": s.sd, f"{name}_se": s.se})
+                undefined = p.n < 2
+                row.update({f"{name}_mean": s.mean if p.n > 0 else float("nan"),
+                            f"{name}_sd": float("nan") if undefined else s.sd,
+                            f"{name}_se": float("nan") if undefined else s.se})
             rows.append(row)
         return pd.DataFrame(rows)
 
     def plot(self, x: str, y: str, hue: Optional[str] = None, ax=None):
-        """Means of observable `y` against axis `x` with standard-error bars, one line per value
-        of axis `hue`; returns the matplotlib Axes."""
-        import matplotlib
+        """Means of observable `y` against axis `x` with standard-error bars (none where n = 1),
+        one line per value of axis `hue`, into `ax` or a new figure; returns the Figure, as the
+        crater_client.plots functions do. Chooses no matplotlib backend (Jupyter's stays)."""
         if ax is None:
-            matplotlib.use("Agg", force=False)
             import matplotlib.pyplot as plt
             _, ax = plt.subplots(figsize=(6, 4))
         points = self.summary()
@@ -188,7 +193,7 @@ class Study:
         ax.set_ylabel(f"{y} (mean ± s.e.)")
         if hue:
             ax.legend()
-        return ax
+        return ax.figure
 
     def __repr__(self):
         return f"Study({self.id}, {self.state}, {self.info.members_succeeded}/{self.info.members_total} done)"
@@ -197,7 +202,8 @@ class Study:
 def submit_study(client, base, axes=(), replicas=None, name: str = "", request_id: str = "") -> Study:
     stub = study_pb2_grpc.StudyServiceStub(client._channel)
     request = study_pb2.SubmitStudyRequest(study=_definition(base, axes, replicas, name), request_id=request_id)
-    info = _call(stub.SubmitStudy, request, metadata=client._metadata, timeout=client._timeout)
+    info = _call(stub.SubmitStudy, request, client=client, metadata=client._metadata,
+                 timeout=client._timeout)
     return Study(client, info)
 
 
@@ -209,7 +215,7 @@ def list_studies(client) -> list:
     stub = study_pb2_grpc.StudyServiceStub(client._channel)
     found, token = [], ""
     while True:
-        page = _call(stub.ListStudies, study_pb2.ListStudiesRequest(page_token=token),
+        page = _call(stub.ListStudies, study_pb2.ListStudiesRequest(page_token=token), client=client,
                      metadata=client._metadata, timeout=client._timeout)
         found += [Study(client, s) for s in page.studies]
         token = page.next_page_token
