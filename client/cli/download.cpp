@@ -68,8 +68,8 @@ Downloaded download(Session& s, const std::string& job_id, v1::DownloadResultReq
     status = Receive(s, request, partial, got);
   }
   if (status.error_code() == grpc::StatusCode::UNAVAILABLE) {
-    throw CliError{7, "server unreachable during the download (" + status.error_message() + "); " +
-                          partial.string() + " is kept: run the same command to resume"};
+    throw CliError{7, "server unreachable during the download (" + unreachable_message(status) +
+                          "); " + partial.string() + " is kept: run the same command to resume"};
   }
   if (!status.ok()) fs::remove(partial, error);
   check(status);

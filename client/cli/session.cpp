@@ -16,22 +16,6 @@ constexpr const char* kTokenHint =
     "set CRATER_TOKEN, pass --token TOKEN, or put \"token\" in ~/.config/crater/client.json "
     "(the service's operator gives out tokens)";
 
-std::string unreachable(const grpc::Status& status) {
-  std::string message = "cannot reach craterd at " + g_server +
-                        " \u2014 is it running? Start it with `craterd --config FILE` "
-                        "(docs/operations.md), or name another server with --server or "
-                        "CRATER_SERVER";
-  const std::string& detail = status.error_message();
-  if (status.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED) {
-    message = "craterd at " + g_server + " did not answer in time (is it overloaded or stuck?)";
-  } else if (detail.find("Connection refused") == std::string::npos && !detail.empty()) {
-    // Something else than nobody listening (a TLS mismatch, a name that does not resolve):
-    // keep gRPC's words after the advice.
-    message += " (gRPC: " + detail + ")";
-  }
-  return message;
-}
-
 std::shared_ptr<grpc::ChannelCredentials> CredentialsFor(const Connection& c) {
   if (!c.tls && c.ca_file.empty()) return grpc::InsecureChannelCredentials();
   grpc::SslCredentialsOptions options;
@@ -72,13 +56,29 @@ int exit_code_of(grpc::StatusCode code) {
 void check(const grpc::Status& status) {
   if (status.ok()) return;
   const int code = exit_code_of(status.error_code());
-  if (code == 7) throw CliError{code, unreachable(status)};
+  if (code == 7) throw CliError{code, unreachable_message(status)};
   if (code == 4) {
     throw CliError{code, g_has_token ? status.error_message() +
                                            " (check the token: " + std::string(kTokenHint) + ")"
                                      : "no token given: " + std::string(kTokenHint)};
   }
   throw CliError{code, status.error_message()};
+}
+
+std::string unreachable_message(const grpc::Status& status) {
+  std::string message = "cannot reach craterd at " + g_server +
+                        " \u2014 is it running? Start it with `craterd --config FILE` "
+                        "(docs/operations.md), or name another server with --server or "
+                        "CRATER_SERVER";
+  const std::string& detail = status.error_message();
+  if (status.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED) {
+    message = "craterd at " + g_server + " did not answer in time (is it overloaded or stuck?)";
+  } else if (detail.find("Connection refused") == std::string::npos && !detail.empty()) {
+    // Something else than nobody listening (a TLS mismatch, a name that does not resolve):
+    // keep gRPC's words after the advice.
+    message += " (gRPC: " + detail + ")";
+  }
+  return message;
 }
 
 std::string to_json(const google::protobuf::Message& message) {

@@ -22,6 +22,8 @@ int exit_code_of(grpc::StatusCode code);
 // Throws CliError with the status's exit code and the server's message; for an unreachable
 // server and a refused token, what to do about it instead of gRPC's words.
 void check(const grpc::Status& status);
+// "cannot reach craterd at ADDRESS — is it running? ..." for an UNAVAILABLE status.
+std::string unreachable_message(const grpc::Status& status);
 // A message as one line of JSON: proto field names, fields at their defaults included (so that
 // scripts always find the same keys).
 std::string to_json(const google::protobuf::Message& message);

@@ -57,7 +57,7 @@ int watch(Session& s, const std::string& job_id) {
     if (status.error_code() != grpc::StatusCode::UNAVAILABLE) check(status);
     if (++failures >= kWatchAttempts) {
       view.end_line();
-      throw CliError{7, "server unreachable: " + status.error_message() + " (" +
+      throw CliError{7, "server unreachable: " + unreachable_message(status) + " (" +
                             std::to_string(failures) + " attempts; resume with `crater watch " +
                             job_id + "`)"};
     }
