@@ -27,7 +27,8 @@ add_custom_target(crater_python_client ALL DEPENDS ${CRATER_PY_OUTPUTS})
 # The project's version (project(VERSION) in the top CMakeLists.txt) for crater_client.__version__
 # and pyproject.toml's dynamic version: the one version of every binary, the package and
 # summary.json's engine_version.
-file(CONFIGURE OUTPUT ${CRATER_PY_STUBS}/VERSION CONTENT "${PROJECT_VERSION}\n")
+# No newline: setuptools 66 (Debian 12) reads the file into the version as it is.
+file(CONFIGURE OUTPUT ${CRATER_PY_STUBS}/VERSION CONTENT "${PROJECT_VERSION}")
 
 # The command-line client.
 # It checks downloads with the daemon's own SHA-256 wrapper (server/sha256.cpp, OpenSSL).

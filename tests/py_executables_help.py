@@ -80,6 +80,15 @@ class ExecutablesHelpTest(CraterTestCase):
         import crater_client
         self.expect(crater_client.__version__ == self.project_version(),
                     f"crater_client.__version__ is the project's: {crater_client.__version__}")
+        from setuptools.config.pyprojecttoml import read_configuration
+        package = pathlib.Path(self.source_dir) / "client" / "python"
+        cwd = os.getcwd()
+        try:
+            os.chdir(package)  # the dynamic version's file is relative to the project
+            packaged = read_configuration("pyproject.toml")["project"]["version"]
+        finally:
+            os.chdir(cwd)
+        self.expect(packaged == self.project_version(), f"pip installs it as version {packaged}")
 
     def test_bash_completion(self):
         script = pathlib.Path(self.source_dir) / "deploy" / "crater-completion.bash"
