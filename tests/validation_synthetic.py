@@ -97,7 +97,7 @@ def summary_row(h, phi, rng, o):
             "rebound_m": o.get("rebound", 0.0005 * (1 + 5 * h)) * (1 + 0.1 * rng.standard_normal()),
             "packing_fraction": phi + 0.001 * rng.standard_normal(), "packing_fraction_surface": phi - 0.01,
             "impact_speed_m_s": math.sqrt(v2), "projectile_diameter_m": o.get("d_p", D_P),
-            "projectile_mass_kg": RHO_P * math.pi / 6 * o.get("d_p", D_P) ** 3}
+            "projectile_mass_kg": o.get("rho_p", RHO_P) * math.pi / 6 * o.get("d_p", D_P) ** 3}
 
 
 def members(points, rng, collected, results=True):
@@ -153,9 +153,10 @@ def synthetic_studies(collected, **o):
     members(spin, rng, collected).to_csv(collected / "validation_spin_runs.csv", index=False)
     scale = [({"projectile.drop_height": 0.1, "bed.settling_friction": 0.52}, 0.56, 0.1, {**base, "scale": 1.05})]
     members(scale, rng, collected).to_csv(collected / "validation_scale_runs.csv", index=False)
-    # The projectile series on the loosest beds at h = 0.1 m, without result files.
-    projectile = [({"projectile.material.density": rho, "projectile.diameter": d, "bed.settling_friction": 0.52}, 0.56,
-                   0.1, {**base, "d_p": d, "delta_factor": (rho / RHO_P) ** 0.5 * (d / D_P) ** (2 / 3),
+    # The projectile series on the loosest beds at h = 0.1 m, without result files: named cases
+    # as make_studies.py writes them, so ρ_p and D_p come from each run's summary (m_p, D_p).
+    projectile = [({"projectile": f"rho_p = {rho:g} kg/m3, D_p = {1e3 * d:g} mm", "bed.settling_friction": 0.52}, 0.56,
+                   0.1, {**base, "d_p": d, "rho_p": rho, "delta_factor": (rho / RHO_P) ** 0.5 * (d / D_P) ** (2 / 3),
                          "d_factor": (rho / RHO_P) ** 0.25 * (d / D_P) ** 0.75})
                   for rho, d in ((2685, 0.015), (7865, 0.015), (11865, 0.015), (7865, 0.005), (7865, 0.03))]
     members(projectile, rng, collected, results=False).to_csv(collected / "validation_projectile_runs.csv", index=False)

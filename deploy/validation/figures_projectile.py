@@ -28,9 +28,20 @@ def _with_total_drop(runs):
     return runs.assign(H_m=runs["impact_speed_m_s"] ** 2 / (2 * GRAVITY) + runs["penetration_depth_m"])
 
 
+def with_projectile_columns(runs):
+    """ρ_p and D_p as columns: the study varies them through named cases (make_studies.py), so
+    they are read from each run's summary (D_p, and ρ_p from m_p and D_p) when not an axis."""
+    if DIAMETER not in runs:
+        runs = runs.assign(**{DIAMETER: runs["projectile_diameter_m"]})
+    if DENSITY not in runs:
+        volume = np.pi / 6 * runs["projectile_diameter_m"] ** 3
+        runs = runs.assign(**{DENSITY: (runs["projectile_mass_kg"] / volume).round(3)})
+    return runs
+
+
 def projectile_series(runs, d_col, mu_rep, out):
     """The 2 × 2 figure (δ, D_c against ρ_p, D_p) and the per-bed exponents as text lines."""
-    runs = _with_total_drop(runs)
+    runs = _with_total_drop(with_projectile_columns(runs))
     fig, axes = plt.subplots(2, 2, figsize=(11, 8))
     lines = []
     for column, (axis, other, unit, scale) in enumerate(((DENSITY, DIAMETER, "kg/m³", 1.0), (DIAMETER, DENSITY, "mm", 1e3))):

@@ -156,6 +156,7 @@ def projectile(report, runs, mu_rep):
     if not len(runs):
         return
     d_col, d_words = definition(runs, "crater_diameter")
+    runs = proj.with_projectile_columns(runs)
     lines = proj.projectile_series(runs, d_col, mu_rep, report.figures)
     report.section("The projectile series: density and diameter", "projectile_series.png",
                    f"The loosest beds at one height; D_c here: {d_words}. {ERROR_BARS}. "
