@@ -182,6 +182,10 @@ std::string with_grain(const std::string& grain) {
 }
 
 const BadSpec kBadSpecs[] = {
+    {"NegativeCheckpointInterval", Spec().set("numerics", R"({"checkpoint_interval": -1})").json(),
+     "numerics.checkpoint_interval"},
+    {"HugeCheckpointInterval", Spec().set("numerics", R"({"checkpoint_interval": 2e6})").json(),
+     "numerics.checkpoint_interval"},
     {"NegativeGrainDiameter", with_classes(R"([{"diameter": -0.001, "count": 10}])"),
      "size_distribution[0].diameter"},
     {"NegativeProjectileDiameter", Spec().set("projectile", R"({"diameter": -0.01})").json(),
@@ -412,6 +416,16 @@ TEST(SceneSpec, BedHashEqualForDropHeightOnly) {
   EXPECT_EQ(bed_spec_hash(a), bed_spec_hash(b));
 }
 
+TEST(SceneSpec, CheckpointIntervalDefaultsAndIsNotPartOfTheBed) {
+  EXPECT_DOUBLE_EQ(scene_from_json(Spec().json()).numerics.checkpoint_interval, 600.0);
+  const SceneConfig a =
+      scene_from_json(Spec().set("numerics", R"({"checkpoint_interval": 0})").json());
+  const SceneConfig b =
+      scene_from_json(Spec().set("numerics", R"({"checkpoint_interval": 5})").json());
+  EXPECT_DOUBLE_EQ(a.numerics.checkpoint_interval, 0.0);
+  EXPECT_EQ(bed_spec_hash(a), bed_spec_hash(b));
+}
+
 TEST(SceneSpec, BedHashChangesWithTheBed) {
   const SceneConfig a = scene_from_json(Spec().set("bed", R"({"seed": 1})").json());
   const SceneConfig b = scene_from_json(Spec().set("bed", R"({"seed": 2})").json());
@@ -441,7 +455,8 @@ TEST(SceneSpec, BedHashChangesWithTheBedsOwnStepOnly) {
   EXPECT_NE(bed_spec_hash(a), bed_spec_hash(b));
   EXPECT_EQ(bed_spec_hash(a), bed_spec_hash(c));
   EXPECT_EQ(bed_spec_key(a).find("\"rayleigh_fraction\":0.25"), std::string::npos);
-  EXPECT_NE(bed_spec_key(b).find("\"rayleigh_fraction\":0.25"), std::string::npos) << bed_spec_key(b);
+  EXPECT_NE(bed_spec_key(b).find("\"rayleigh_fraction\":0.25"), std::string::npos)
+      << bed_spec_key(b);
 }
 
 // A bed settled with one contact law is another bed than one settled with another.

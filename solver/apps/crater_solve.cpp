@@ -1,17 +1,21 @@
 // crater-solve: runs one impact scene, on one rank or under mpirun / srun on several.
 //   [mpirun -n K] crater-solve --spec SCENE.json --out DIR [--bed BED.h5] [--bed-cache DIR]
 //                              [--events LOG] [--bed-only]
+//   [mpirun -n K] crater-solve --resume DIR [--events LOG]
 // Prepares the bed (or loads a saved one), runs the impact, and writes DIR/result.h5 (H5MD),
 // DIR/result.xmf (ParaView), DIR/summary.json and DIR/crater.json (the crater's height-change
 // map and profile for the web dashboard). A bed it prepares is saved as DIR/bed.h5,
 // or as <bed-cache>/<bed hash>.h5 so that impacts sharing a bed spec reuse it, with a
 // <bed hash>.json beside it describing the bed (crater.v1.BedInfo). --bed-only stops once the
-// bed is prepared (or found in the cache). With --events,
-// rank 0 appends the run's events (state, progress, kinematics, θ slices, summary) to LOG in
-// the format of proto/crater/v1/events.proto, for the server to stream.
-// Exit codes: 0 done, 2 bad arguments or spec, 3 numerical instability, 4 stopped by SIGTERM or
-// SIGINT (a cancelled job: the run ends cleanly at the next poll, writing no result),
-// 1 other failure.
+// bed is prepared (or found in the cache). While the impact runs, checkpoints go to
+// DIR/checkpoint-<step>.h5 every numerics.checkpoint_interval of wall time and on SIGTERM or
+// SIGINT; --resume DIR continues from the newest good one there, with the spec it holds
+// (docs/engine.md, "Checkpoints"), and they are removed once the results are written. With
+// --events, rank 0 appends the run's events (state, progress, kinematics, θ slices, summary) to LOG
+// in the format of proto/crater/v1/events.proto, for the server to stream. Exit codes: 0 done, 2
+// bad arguments or spec, 3 numerical instability, 4 stopped by SIGTERM or SIGINT (a cancelled job:
+// the run ends cleanly at the next poll, writing no result but a checkpoint if the impact had begun
+// and checkpoints are on), 1 other failure.
 #include <google/protobuf/util/json_util.h>
 
 #include <chrono>
@@ -29,6 +33,7 @@
 #include "crater/impact_run.hpp"
 #include "crater/io/atomic_output.hpp"
 #include "crater/io/bed_file.hpp"
+#include "crater/io/checkpoint_file.hpp"
 #include "crater/io/h5md_writer.hpp"
 #include "crater/parallel/bed_distribution.hpp"
 #include "crater/parallel/mpi_communicator.hpp"
@@ -54,13 +59,15 @@ struct Arguments {
   std::optional<fs::path> bed;
   std::optional<fs::path> bed_cache;
   std::optional<fs::path> events;
+  std::optional<fs::path> resume;  // a job directory with checkpoints
   bool bed_only = false;
 };
 
 constexpr const char* kUsage =
     "usage: crater-solve --spec SCENE.json --out DIR [--bed BED.h5] [--bed-cache DIR] [--events "
     "LOG]\n"
-    "                    [--bed-only]\n";
+    "                    [--bed-only]\n"
+    "       crater-solve --resume DIR [--events LOG]\n";
 
 std::optional<Arguments> parse_arguments(int argc, char** argv) {
   Arguments a;
@@ -83,9 +90,15 @@ std::optional<Arguments> parse_arguments(int argc, char** argv) {
       a.bed_cache = value;
     } else if (flag == "--events") {
       a.events = value;
+    } else if (flag == "--resume") {
+      a.resume = value;
     } else {
       throw std::invalid_argument("unknown option " + flag);
     }
+  }
+  if (a.resume) {
+    if (a.out.empty()) a.out = *a.resume;  // results beside the checkpoints
+    return a;
   }
   if (a.spec.empty() || a.out.empty()) throw std::invalid_argument("--spec and --out are required");
   return a;
@@ -254,6 +267,7 @@ bool bed_already_cached(const Arguments& args, const crater::SceneConfig& scene,
 // are in place before the job is declared done.
 void write_results(const fs::path& out, const crater::RunResult& result) {
   crater::io::write_result_h5md(out / "result.h5", result);
+  crater::io::remove_checkpoints(out);  // the run is done: nothing to resume
   write_text_file(out / "summary.json", crater::summary_json(result));
   // The crater's shape for the web dashboard, which does not read HDF5.
   write_text_file(out / "crater.json",
@@ -263,6 +277,10 @@ void write_results(const fs::path& out, const crater::RunResult& result) {
     g_events->state(crater::v1::SUCCEEDED);
   }
 }
+
+// The run's one-paragraph account on stdout (rank 0).
+void report(const Arguments& args, const crater::RunResult& result,
+            const crater::Communicator& comm);
 
 int run(const Arguments& args, const crater::Communicator& comm) {
   if (comm.is_root() && args.events) {
@@ -293,11 +311,42 @@ int run(const Arguments& args, const crater::Communicator& comm) {
   }
 
   if (g_events) g_events->state(crater::v1::RUNNING, "", "impact");
-  crater::RunResult result = crater::run_impact(plan, bed, impact_listener(comm), comm);
+  crater::RunResult result =
+      crater::run_impact(plan, bed, impact_listener(comm), comm,
+                         crater::io::checkpoint_sink(args.out, scene.numerics.checkpoint_interval));
   if (!comm.is_root()) return 0;
   result.statistics.preparation_wall_seconds = args.bed ? 0.0 : preparation_seconds;
   write_results(args.out, result);
+  report(args, result, comm);
+  return 0;
+}
 
+// --resume: every rank reads the newest good checkpoint and takes its part.
+int resume(const Arguments& args, const crater::Communicator& comm) {
+  if (comm.is_root() && args.events) {
+    g_events = std::make_unique<crater::EventLogWriter>(*args.events);
+    g_events->state(crater::v1::RUNNING, "", "impact");
+  }
+  const crater::io::LoadedCheckpoint loaded = crater::io::load_newest_checkpoint(*args.resume);
+  const crater::ImpactCheckpoint& c = loaded.checkpoint;
+  const crater::RunPlan plan = crater::resolve(crater::scene_from_json(c.spec_json));
+  if (comm.is_root()) {
+    for (const auto& why : loaded.skipped) std::printf("warning: skipped %s\n", why.c_str());
+    std::printf("resumed from step %lld (t = %.3f ms) of %s, taken on %d rank(s)\n",
+                static_cast<long long>(c.step), 1e3 * c.time, loaded.path.string().c_str(),
+                c.ranks);
+  }
+  crater::RunResult result = crater::resume_impact(
+      plan, c, impact_listener(comm), comm,
+      crater::io::checkpoint_sink(args.out, plan.scene.numerics.checkpoint_interval));
+  if (!comm.is_root()) return 0;
+  write_results(args.out, result);
+  report(args, result, comm);
+  return 0;
+}
+
+void report(const Arguments& args, const crater::RunResult& result,
+            const crater::Communicator& comm) {
   const auto& o = result.observables;
   std::printf(
       "impact done (%s): delta = %.5f m, D_c = %.5f m, D_0 = %.5f m, t_c = %.5f s, "
@@ -310,7 +359,6 @@ int run(const Arguments& args, const crater::Communicator& comm) {
               result.statistics.wall_seconds, result.statistics.particle_steps_per_second);
   for (const auto& w : result.warnings) std::printf("warning: %s\n", w.c_str());
   std::printf("results in %s\n", args.out.string().c_str());
-  return 0;
 }
 
 // Errors that every rank meets alike (the spec) are reported once; any other error on one
@@ -348,7 +396,7 @@ int main(int argc, char** argv) {
     return fail(comm, true, 2, std::string(e.what()) + "\n" + kUsage);
   }
   try {
-    return run(*args, comm);
+    return args->resume ? resume(*args, comm) : run(*args, comm);
   } catch (const crater::SpecError& e) {
     return fail(comm, true, 2, std::string("invalid spec: ") + e.what());
   } catch (const crater::UnstableTimeStep& e) {

@@ -4,15 +4,18 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "crater/bed_preparation.hpp"
 #include "crater/diagnostics/granular_temperature.hpp"
 #include "crater/diagnostics/height_map.hpp"
 #include "crater/diagnostics/projectile_probe.hpp"
 #include "crater/diagnostics/run_accounting.hpp"
+#include "crater/impact_checkpoint.hpp"
 #include "crater/observers/observer_list.hpp"
 #include "crater/observers/particle_frames.hpp"
 #include "crater/observers/progress_reporter.hpp"
@@ -22,6 +25,7 @@
 #include "crater/parallel/bed_distribution.hpp"
 #include "crater/run_plan.hpp"
 #include "crater/simulation.hpp"
+#include "crater/stop_signal.hpp"
 
 namespace crater {
 
@@ -206,13 +210,99 @@ void record_statistics(RunResult& result, const Simulation& sim, std::int64_t gr
   }
 }
 
+// Checkpoints of a running impact (checkpoint.hpp): after a step that rebuilt the lists, when
+// the sink's interval has passed on rank 0's clock or a stop signal arrived (polled as
+// poll_stop_signal does); after the one on a signal the run stops with RunStopped.
+class Checkpointer {
+ public:
+  using Capture = std::function<ImpactRunState(const Simulation&)>;
+  Checkpointer(const CheckpointSink& sink, std::string spec_json, Capture capture)
+      : sink_(sink), spec_json_(std::move(spec_json)), capture_(std::move(capture)) {}
+  void operator()(const Simulation& sim) {
+    const Communicator& comm = sim.comm();
+    if (sim.step_count() % kStopPollSteps == 0 && stop_requested(comm)) stopping_ = true;
+    if (!sim.rebuilt_in_last_step()) return;
+    const double waited = std::chrono::duration<double>(Clock::now() - last_).count();
+    if (!stopping_ && comm.max(waited >= sink_.interval ? 1.0 : 0.0) == 0.0) return;
+    const ImpactCheckpoint c = gather_checkpoint(sim, capture_(sim), spec_json_);
+    if (comm.is_root()) sink_.save(c);
+    last_ = Clock::now();
+    if (stopping_) {
+      throw RunStopped("stopped by a signal during impact, checkpoint at step " +
+                       std::to_string(sim.step_count()));
+    }
+  }
+
+ private:
+  const CheckpointSink& sink_;
+  std::string spec_json_;
+  Capture capture_;
+  Clock::time_point last_ = Clock::now();
+  bool stopping_ = false;
+};
+
+// The impact's observers, restored from `st` when resuming, run until the stop rule holds;
+// then the final records. `st` holds the result so far and what the records need.
+RunResult observe_impact(const RunPlan& plan, Simulation& sim, ImpactRunState& st, bool resumed,
+                         const ImpactListener& listener, const CheckpointSink& sink,
+                         Clock::time_point t0, double cpu0) {
+  const SceneConfig& scene = plan.scene;
+  RunResult& result = st.result;
+  ProjectileProbe probe(scene.outputs.kinematics_interval, sim.settings().gravity);
+  StopCriterion stop(plan.stop);
+  TemperatureSampler theta(result.temperature, listener.temperature);
+  ProgressReporter progress(listener.progress, listener.kinematics, probe, scene.stop.max_time, t0);
+  const double report_every = scene.outputs.progress_interval;
+  ObserverList before, after;
+  before.add(Trigger::every_interval(scene.outputs.field_interval, 0.0, 1e-12), std::ref(theta));
+  // With checkpoints, the checkpointer polls for a stop signal (it stops after its checkpoint).
+  if (!sink.enabled()) after.add(Trigger::every_steps(kStopPollSteps), poll_stop_signal);
+  after.add(Trigger::every_step(), guard_bottom);
+  after.add(Trigger::every_step(), [&probe](const Simulation& s) {
+    probe.observe(s.projectile(), s.time(), s.step_count());
+  });
+  after.add(Trigger::every_interval(report_every, report_every), std::ref(progress));
+  add_particle_frames(after, scene.outputs.frame_interval, result.snapshots);
+  after.add(Trigger::every_step(), std::ref(stop));
+  // Taken after every other observer of its step, so their state is the step's end.
+  const auto capture = [&](const Simulation& s) {
+    ImpactRunState c = st;  // the result so far, the impact speed, map radius, grain count
+    c.counters = s.counters();
+    c.projectile = s.projectile();
+    c.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    c.cpu_seconds = s.comm().sum(process_cpu_seconds() - cpu0);
+    c.probe = probe.state();
+    c.below_since = stop.below_since();
+    c.reported_samples = progress.reported_samples();
+    c.before_triggers = before.trigger_state();
+    c.after_triggers = after.trigger_state();
+    return c;
+  };
+  if (sink.enabled()) {
+    after.add(Trigger::every_step(), Checkpointer(sink, scene.spec_json, capture));
+  }
+  if (resumed) {
+    probe.restore(st.probe);
+    stop.set_below_since(st.below_since);
+    progress.set_reported_samples(st.reported_samples);
+    before.restore_trigger_state(st.before_triggers);
+    after.restore_trigger_state(st.after_triggers);
+  }
+  run_observed(sim, before, after, [&stop] { return stop.reached(); });
+
+  record_final_state(result, sim, scene, probe, st.impact_speed, st.map_radius, stop.reason());
+  progress.finish(result.kinematics);
+  record_statistics(result, sim, st.grain_count, t0, cpu0, stop.reason());
+  return std::move(result);
+}
+
 }  // namespace
 
 // The phases: the bed (relaxed to the scene's law if needed), the projectile touching it, the
 // initial records, the steps with their observers until the stop criterion holds, the final
 // records.
 RunResult run_impact(const RunPlan& plan, const PreparedBed& bed_in, const ImpactListener& listener,
-                     const Communicator& comm) {
+                     const Communicator& comm, const CheckpointSink& checkpoints) {
   const auto t0 = Clock::now();
   const SceneConfig& scene = plan.scene;
   const double v_p = plan.impact_speed;
@@ -227,31 +317,37 @@ RunResult run_impact(const RunPlan& plan, const PreparedBed& bed_in, const Impac
                  impact_decomposition(scene, comm));
   sim.resume(bed.contacts);
   sim.set_projectile(starting_projectile(scene, bed, v_p, comm));
-  RunResult result = result_header(scene, plan, bed, relax_first, sim.projectile().mass);
+  ImpactRunState st;
+  st.result = result_header(scene, plan, bed, relax_first, sim.projectile().mass);
   const GrainStatistics sizes = grain_statistics(sim);
-  const double map_radius = record_initial_state(result, sim, scene, bed, sizes);
+  st.map_radius = record_initial_state(st.result, sim, scene, bed, sizes);
+  st.bottom_height = bed.bottom_height;
+  st.impact_speed = v_p;
+  st.grain_count = sizes.count;
+  return observe_impact(plan, sim, st, false, listener, checkpoints, t0, cpu0);
+}
 
-  ProjectileProbe probe(scene.outputs.kinematics_interval, sim.settings().gravity);
-  StopCriterion stop(plan.stop);
-  TemperatureSampler theta(result.temperature, listener.temperature);
-  ProgressReporter progress(listener.progress, listener.kinematics, probe, scene.stop.max_time, t0);
-  const double report_every = scene.outputs.progress_interval;
-  ObserverList before, after;
-  before.add(Trigger::every_interval(scene.outputs.field_interval, 0.0, 1e-12), std::ref(theta));
-  after.add(Trigger::every_steps(kStopPollSteps), poll_stop_signal);
-  after.add(Trigger::every_step(), guard_bottom);
-  after.add(Trigger::every_step(), [&probe](const Simulation& s) {
-    probe.observe(s.projectile(), s.time(), s.step_count());
-  });
-  after.add(Trigger::every_interval(report_every, report_every), std::ref(progress));
-  add_particle_frames(after, scene.outputs.frame_interval, result.snapshots);
-  after.add(Trigger::every_step(), std::ref(stop));
-  run_observed(sim, before, after, [&stop] { return stop.reached(); });
-
-  record_final_state(result, sim, scene, probe, v_p, map_radius, stop.reason());
-  progress.finish(result.kinematics);
-  record_statistics(result, sim, sizes.count, t0, cpu0, stop.reason());
-  return result;
+// The simulation as the checkpoint left it (this rank's grains and histories, the counters
+// that make its next list build the one the run would have made), then the same observers.
+RunResult resume_impact(const RunPlan& plan, const ImpactCheckpoint& checkpoint,
+                        const ImpactListener& listener, const Communicator& comm,
+                        const CheckpointSink& checkpoints) {
+  const SceneConfig& scene = plan.scene;
+  ImpactRunState st = unpack_run_state(checkpoint.run_state);
+  const auto t0 = Clock::now() - std::chrono::duration_cast<Clock::duration>(
+                                     std::chrono::duration<double>(st.wall_seconds));
+  // The CPU time before the checkpoint (summed over its ranks) counts once, on rank 0.
+  const double cpu0 = process_cpu_seconds() - (comm.is_root() ? st.cpu_seconds : 0.0);
+  const DomainDecomposition domain = impact_decomposition(scene, comm);
+  CheckpointPart part = checkpoint_part(checkpoint, comm, domain);
+  const ContainerWalls walls{st.bottom_height, 0.5 * scene.container.diameter, std::nullopt};
+  Simulation sim(std::move(part.grains), walls, ContactModel::from_scene(scene), plan.impact, comm,
+                 domain);
+  st.counters.grain_steps = part.grain_steps;
+  st.counters.awake_grain_steps = part.awake_grain_steps;
+  sim.set_projectile(st.projectile);
+  sim.resume_at_rebuild(part.contacts, st.counters, checkpoint.ranks == comm.size());
+  return observe_impact(plan, sim, st, true, listener, checkpoints, t0, cpu0);
 }
 
 }  // namespace crater

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <functional>
 
+#include "crater/checkpoint.hpp"
 #include "crater/parallel/communicator.hpp"
 #include "crater/prepared_bed.hpp"
 #include "crater/progress.hpp"
@@ -26,8 +27,19 @@ struct ImpactListener {
 
 // `bed` is this rank's part (see parallel/bed_distribution.hpp); the result is complete on
 // rank 0 (snapshots are gathered there), the other ranks hold the same observables. `plan` is
-// resolve()'s (or plan_for() of a scene built as run).
+// resolve()'s (or plan_for() of a scene built as run). With `checkpoints` enabled the run
+// sends its checkpoints there and, on a stop signal, stops after one (RunStopped).
 RunResult run_impact(const RunPlan& plan, const PreparedBed& bed, const ImpactListener& listener,
-                     const Communicator& comm = serial_communicator());
+                     const Communicator& comm = serial_communicator(),
+                     const CheckpointSink& checkpoints = {});
+
+// Continues the impact of a checkpoint (every rank is given the whole of it) with the plan of
+// its spec. On the rank count it was taken on the result is bit-identical to the uninterrupted
+// run's; on another the grains are shared out anew and the run differs by round-off, which a
+// granular impact amplifies (chaos) within its bed-to-bed spread.
+RunResult resume_impact(const RunPlan& plan, const ImpactCheckpoint& checkpoint,
+                        const ImpactListener& listener,
+                        const Communicator& comm = serial_communicator(),
+                        const CheckpointSink& checkpoints = {});
 
 }  // namespace crater

@@ -56,6 +56,16 @@ class QuiescenceTracker final : public StepHooks {
   void kicked(StepState& s) override;
   void state_reset(Particles& g) override { g.wake_all(); }
 
+  // The counts behind awake_fraction, for checkpoints.
+  void counts(std::int64_t& grain_steps, std::int64_t& awake) const {
+    grain_steps = grain_steps_;
+    awake = awake_grain_steps_;
+  }
+  void set_counts(std::int64_t grain_steps, std::int64_t awake) {
+    grain_steps_ = grain_steps;
+    awake_grain_steps_ = awake;
+  }
+
   // Share of the owned grains' steps that were integrated (not held asleep); collective.
   double awake_fraction(const Communicator& comm) const;
 

@@ -78,6 +78,8 @@ struct Numerics {
   // Blow-up when any overlap exceeds this × smaller radius. Soft (E-reduced) grains struck at
   // metres per second legitimately reach 15–20 %; unstable steps pass 100 % within a few steps.
   double max_overlap_fraction = 0.4;
+  // Wall seconds between checkpoints (taken at the next list rebuild); 0: none.
+  double checkpoint_interval = 600.0;
 };
 
 struct Outputs {

@@ -185,6 +185,8 @@ void validate_numerics(const SceneConfig& config) {
   check("numerics.rayleigh_fraction", n.rayleigh_fraction, Interval::left_open(0, 1), "");
   check("numerics.skin_fraction", n.skin_fraction, Interval::left_open(0, 1), "");
   check("numerics.max_overlap_fraction", n.max_overlap_fraction, Interval::open(0, 1), "");
+  check("numerics.checkpoint_interval", n.checkpoint_interval, Interval::closed(0, 1e6), "s",
+        "0: no checkpoints");
   // A step as long as the Rayleigh time of the smallest grain is unstable for certain.
   const double smallest = size_range(config.size_distribution).d_min;
   // Against the moduli the run will use (model.stiffness_scale, validated before).

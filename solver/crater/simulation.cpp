@@ -59,7 +59,8 @@ void Simulation::step() {
     PhaseTimer t(times_.reductions);
     grain_move = comm_.max(grain_move);
   }
-  if (lists_are_stale(grain_move)) {
+  rebuilt_in_last_step_ = lists_are_stale(grain_move);
+  if (rebuilt_in_last_step_) {
     PhaseTimer t(times_.lists);
     rebuild_lists();
   } else {
@@ -96,10 +97,20 @@ void Simulation::run(std::int64_t steps) {
 // state. A resumed state keeps its stored forces instead (they were computed with the half-step
 // velocities, which are gone), so it continues exactly.
 void Simulation::prepare() {
-  rebuild_lists();
+  if (resumed_energy_reference_) {
+    // A checkpoint's state: built as it was at its step's rebuild (resume_at_rebuild).
+    std::vector<PairContactRecord> records = std::move(handed_over_);
+    handed_over_.clear();
+    grains_.drop_ghosts();
+    exchange_.migrate(grains_, records);  // on another rank count grains may change owner
+    build_lists_after_migration(&records);
+  } else {
+    rebuild_lists();
+  }
   if (!forces_current_) compute_forces(0.0);
   forces_current_ = true;
-  energy_reference_ = mechanical_energy(*this).total();
+  energy_reference_ = resumed_energy_reference_.value_or(mechanical_energy(*this).total());
+  resumed_energy_reference_.reset();
   ready_ = true;
 }
 
@@ -131,12 +142,14 @@ void Simulation::rebuild_lists() {
   grains_.drop_ghosts();
   exchange_.migrate(grains_, records, &neighbors_);
   if (sort_now) sort_owned_grains();
+  build_lists_after_migration(order_changes ? &records : nullptr);
+}
+
+// Ghosts, the pair list (histories handed over as records, or carried row by row), the
+// projectile's and the walls' lists, then the plug-ins.
+void Simulation::build_lists_after_migration(std::vector<PairContactRecord>* records) {
   exchange_.build_ghosts(grains_, ghost_cutoff());
-  if (order_changes) {
-    neighbors_.rebuild(grains_, &records);
-  } else {
-    neighbors_.rebuild(grains_);
-  }
+  neighbors_.rebuild(grains_, records);
   projectile_neighbors_.rebuild(grains_, projectile_, projectile_skin(), 0.0);
   wall_neighbors_.rebuild(grains_, walls_, settings_.skin);
   StepState state = hook_state();
@@ -236,6 +249,34 @@ void Simulation::resume(const std::vector<PairContactRecord>& records) {
   handed_over_ = records;
   forces_current_ = true;
   ready_ = false;
+}
+
+SimulationCounters Simulation::counters() const {
+  SimulationCounters c;
+  c.time = time_;
+  c.step_count = step_count_;
+  c.rebuilds_since_sort = rebuilds_since_sort_;
+  c.list_rebuilds = list_rebuilds_;
+  c.energy_reference = energy_reference_;
+  c.largest_overlap_ratio = largest_overlap_ratio_;
+  c.migrations = exchange_.migrations();
+  c.x_cuts = exchange_.domain().interior_cuts(0);
+  c.z_cuts = exchange_.domain().interior_cuts(2);
+  if (const auto* q = hooks_of<QuiescenceTracker>()) q->counts(c.grain_steps, c.awake_grain_steps);
+  return c;
+}
+
+void Simulation::resume_at_rebuild(const std::vector<PairContactRecord>& records,
+                                   const SimulationCounters& c, bool same_ranks) {
+  resume(records);
+  time_ = c.time;
+  step_count_ = c.step_count;
+  rebuilds_since_sort_ = c.rebuilds_since_sort;
+  list_rebuilds_ = c.list_rebuilds;
+  largest_overlap_ratio_ = c.largest_overlap_ratio;
+  resumed_energy_reference_ = c.energy_reference;
+  if (same_ranks) exchange_.restore(c.x_cuts, c.z_cuts, c.migrations);
+  if (auto* q = hooks_of<QuiescenceTracker>()) q->set_counts(c.grain_steps, c.awake_grain_steps);
 }
 
 void Simulation::keep_grains(const std::vector<bool>& keep) {

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -52,6 +53,21 @@ struct StepTimes {
   double total() const { return integrate + lists + ghosts + forces + reductions; }
 };
 
+// What a run holds beyond its grains, histories and projectile, to go on from a checkpoint
+// exactly (checkpoint.hpp). The same on every rank except the quiescence counts.
+struct SimulationCounters {
+  double time = 0.0;
+  std::int64_t step_count = 0;
+  std::int64_t rebuilds_since_sort = 0;
+  std::int64_t list_rebuilds = 0;
+  double energy_reference = 0.0;
+  double largest_overlap_ratio = 0.0;
+  std::int64_t migrations = 0;         // of the domain exchange (its rebalancing period)
+  std::vector<double> x_cuts, z_cuts;  // interior cuts of the (rebalanced) decomposition
+  std::int64_t grain_steps = 0;        // quiescence: owned grain-steps of this rank
+  std::int64_t awake_grain_steps = 0;  // of which awake
+};
+
 // One rank's part of the system: the grains it owns (plus ghosts of its neighbours'), the
 // walls, and the same projectile as every other rank. With the default serial communicator
 // and decomposition it is the whole system. Energy, grain sizes, memory and the awake share
@@ -87,6 +103,8 @@ class Simulation {
   const ContactStatistics& last_contacts() const { return stats_; }
   const Communicator& comm() const { return comm_; }
   std::int64_t list_rebuilds() const { return list_rebuilds_; }
+  // Whether the last step rebuilt the lists (after its drift): a checkpoint may follow it.
+  bool rebuilt_in_last_step() const { return rebuilt_in_last_step_; }
   const StepTimes& step_times() const { return times_; }
   // Largest δ_n / (smaller radius) seen on any rank since the simulation started.
   double largest_overlap_ratio() const { return largest_overlap_ratio_; }
@@ -97,6 +115,13 @@ class Simulation {
   // Adds a plug-in; its hooks run after those added before it. Install the same on every rank.
   void add_hooks(std::unique_ptr<StepHooks> hooks) { hooks_.push_back(std::move(hooks)); }
   // The installed plug-in of type H, or null.
+  template <class H>
+  H* hooks_of() {
+    for (const auto& h : hooks_) {
+      if (auto* found = dynamic_cast<H*>(h.get())) return found;
+    }
+    return nullptr;
+  }
   template <class H>
   const H* hooks_of() const {
     for (const auto& h : hooks_) {
@@ -124,6 +149,15 @@ class Simulation {
   // restored at the next list build and its stored forces (those of its last step) start the
   // next half kick, as if the run had never stopped.
   void resume(const std::vector<PairContactRecord>& records);
+  // The counters of a checkpoint; valid right after a step that rebuilt the lists.
+  SimulationCounters counters() const;
+  // Continues a checkpoint taken right after a step that rebuilt the lists: the histories are
+  // restored as resume() does and the next step starts with a list build from the same
+  // positions that neither counts, sorts nor rebalances, so the grains' order, ghosts and
+  // lists are those the uninterrupted run had, and so is every bit that follows (on the same
+  // rank count; `same_ranks` false keeps the fresh decomposition's cuts).
+  void resume_at_rebuild(const std::vector<PairContactRecord>& records,
+                         const SimulationCounters& counters, bool same_ranks);
   // Releases every spring (pairs, walls, projectile); tests use it to show history matters.
   void clear_contact_histories();
 
@@ -131,6 +165,7 @@ class Simulation {
   void prepare();
   bool lists_are_stale(double grain_move) const;
   void rebuild_lists();
+  void build_lists_after_migration(std::vector<PairContactRecord>* records);
   double projectile_skin() const;
   void compute_forces(double history_dt);
   void check_overlaps();
@@ -156,12 +191,14 @@ class Simulation {
   std::int64_t step_count_ = 0;
   std::int64_t rebuilds_since_sort_ = 0;
   std::int64_t list_rebuilds_ = 0;
-  bool ready_ = false;           // lists built for the current state
+  bool ready_ = false;  // lists built for the current state
+  bool rebuilt_in_last_step_ = false;
   bool forces_current_ = false;  // grain forces belong to the current state
   double energy_reference_ = 0.0;
   double largest_overlap_ratio_ = 0.0;
   StepTimes times_;
-  std::vector<PairContactRecord> handed_over_;  // histories waiting for the next list build
+  std::vector<PairContactRecord> handed_over_;      // histories waiting for the next list build
+  std::optional<double> resumed_energy_reference_;  // a checkpoint's, set by prepare()
 };
 
 }  // namespace crater

@@ -12,6 +12,16 @@ namespace crater {
 
 class ProjectileProbe {
  public:
+  // Everything the probe has recorded and is waiting for (a checkpoint's state).
+  struct State {
+    double next_sample = 0.0;
+    double last_time = 0.0;
+    KinematicsSeries samples;
+    std::vector<double> time, bottom, vy, ay, speed;
+    Vec3 angle = Vec3::Zero();
+    double angle_total = 0.0;
+  };
+
   ProjectileProbe(double sample_interval, const Vec3& gravity)
       : sample_interval_(sample_interval), gravity_(gravity) {}
 
@@ -26,6 +36,22 @@ class ProjectileProbe {
   const std::vector<double>& speed() const { return speed_; }
   const Vec3& revolution_angle() const { return angle_; }
   double revolution_angle_total() const { return angle_total_; }
+  State state() const {
+    return {next_sample_, last_time_, samples_, time_,  bottom_,
+            vy_,          ay_,        speed_,   angle_, angle_total_};
+  }
+  void restore(const State& s) {
+    next_sample_ = s.next_sample;
+    last_time_ = s.last_time;
+    samples_ = s.samples;
+    time_ = s.time;
+    bottom_ = s.bottom;
+    vy_ = s.vy;
+    ay_ = s.ay;
+    speed_ = s.speed;
+    angle_ = s.angle;
+    angle_total_ = s.angle_total;
+  }
 
  private:
   double sample_interval_;

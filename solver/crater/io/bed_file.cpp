@@ -65,9 +65,8 @@ void write_histories(hid_t group, const std::vector<Record>& records, auto histo
 
 // One field's dataset(s): ids bare, numbers and vectors with their unit, a history as a group of
 // two vector datasets.
-template <class T>
-void write_field(hid_t grains, const ParticleField<T, FieldLife::kSaved>& f,
-                 const std::vector<T>& values) {
+template <class T, FieldLife Life>
+void write_field(hid_t grains, const ParticleField<T, Life>& f, const std::vector<T>& values) {
   if constexpr (std::is_same_v<T, ContactHistory>) {
     Hdf5Handle group = create_group(grains, f.name);
     write_histories(group.get(), values, [](const ContactHistory& c) { return c; });
@@ -79,12 +78,17 @@ void write_field(hid_t grains, const ParticleField<T, FieldLife::kSaved>& f,
   }
 }
 
-void write_grains(hid_t file, const Particles& g) {
+}  // namespace
+
+void write_grains_group(hid_t file, const Particles& g, bool run_state) {
   Hdf5Handle grains = create_group(file, "grains");
-  for_each_saved_field([&](const auto& f) { write_field(grains.get(), f, g.*f.member); });
+  for_each_particle_field([&](const auto& f) {
+    if (run_state || std::decay_t<decltype(f)>::life == FieldLife::kSaved)
+      write_field(grains.get(), f, g.*f.member);
+  });
 }
 
-void write_contacts(hid_t file, const std::vector<PairContactRecord>& contacts) {
+void write_contacts_group(hid_t file, const std::vector<PairContactRecord>& contacts) {
   Hdf5Handle group = create_group(file, "contacts");
   std::vector<std::int64_t> id_a;
   std::vector<std::int64_t> id_b;
@@ -98,13 +102,15 @@ void write_contacts(hid_t file, const std::vector<PairContactRecord>& contacts) 
                   [](const PairContactRecord& c) -> const ContactHistory& { return c.history; });
 }
 
+namespace {
+
 void write_bed_file(const std::filesystem::path& path, const PreparedBed& bed) {
   Hdf5Handle file = create_file(path);
   const hid_t f = file.get();
   write_fixed_string_attribute(f, "format", kFormatName);
   write_attribute(f, "format_version", kPreparedBedFormatVersion);
-  write_grains(f, bed.grains);
-  write_contacts(f, bed.contacts);
+  write_grains_group(f, bed.grains, false);
+  write_contacts_group(f, bed.contacts);
   Hdf5Handle container = create_group(f, "container");
   set_unit(write_scalar(container.get(), "diameter", bed.container.diameter).get(), "m");
   set_unit(write_scalar(container.get(), "height", bed.container.height).get(), "m");
@@ -194,7 +200,14 @@ void check_format(hid_t file) {
 }
 
 template <class T>
-std::vector<T> read_field(hid_t file, const ParticleField<T, FieldLife::kSaved>& f, std::size_t n) {
+std::vector<T> read_integers(hid_t file, const std::string& path, std::size_t n) {
+  Hdf5Array<T> array = read_array<T>(file, path);
+  require_dims(array.dims, {n}, path);
+  return std::move(array.values);
+}
+
+template <class T, FieldLife Life>
+std::vector<T> read_field(hid_t file, const ParticleField<T, Life>& f, std::size_t n) {
   const std::string path = std::string("/grains/") + f.name;
   if constexpr (std::is_same_v<T, ContactHistory>) {
     return read_histories(file, path, n);
@@ -202,23 +215,33 @@ std::vector<T> read_field(hid_t file, const ParticleField<T, FieldLife::kSaved>&
     return read_vectors(file, path, n);
   } else if constexpr (std::is_same_v<T, double>) {
     return read_doubles(file, path, {n});
-  } else {
-    static_assert(std::is_same_v<T, std::int64_t>, "a saved field of a type the bed cannot read");
+  } else if constexpr (std::is_same_v<T, std::int64_t>) {
     return read_ids(file, path);
+  } else {
+    static_assert(std::is_same_v<T, std::uint8_t> || std::is_same_v<T, std::int32_t>,
+                  "a grain field of a type the bed cannot read");
+    return read_integers<T>(file, path, n);
   }
 }
 
+}  // namespace
+
 // The ids come first in the list and fix the grain count for the other fields.
-Particles read_grains(hid_t file) {
+Particles read_grains_group(hid_t file, bool run_state) {
   Particles g;
   for_each_saved_field([&](const auto& f) { g.*f.member = read_field(file, f, g.id.size()); });
   require_positive(g.radius, "/grains/radius");
   require_positive(g.mass, "/grains/mass");
   g.wake_all();  // the run-state fields, one blank entry per grain
+  if (!run_state) return g;
+  for_each_particle_field([&](const auto& f) {
+    if constexpr (std::decay_t<decltype(f)>::life == FieldLife::kRunState)
+      g.*f.member = read_field(file, f, g.id.size());
+  });
   return g;
 }
 
-std::vector<PairContactRecord> read_contacts(hid_t file) {
+std::vector<PairContactRecord> read_contacts_group(hid_t file) {
   const std::vector<std::int64_t> id_a = read_ids(file, "/contacts/id_a");
   const std::size_t m = id_a.size();
   const std::vector<std::int64_t> id_b = read_ids(file, "/contacts/id_b");
@@ -229,6 +252,8 @@ std::vector<PairContactRecord> read_contacts(hid_t file) {
     contacts[i] = PairContactRecord{id_a[i], id_b[i], histories[i]};
   return contacts;
 }
+
+namespace {
 
 double read_finite(hid_t file, const std::string& path) {
   const double value = read_scalar<double>(file, path);
@@ -241,8 +266,8 @@ PreparedBed read_bed_file(const std::filesystem::path& path) {
   const hid_t f = file.get();
   check_format(f);
   PreparedBed bed;
-  bed.grains = read_grains(f);
-  bed.contacts = read_contacts(f);
+  bed.grains = read_grains_group(f, false);
+  bed.contacts = read_contacts_group(f);
   bed.container.diameter = read_finite(f, "/container/diameter");
   bed.container.height = read_finite(f, "/container/height");
   bed.bottom_height = read_finite(f, "/bottom_height");

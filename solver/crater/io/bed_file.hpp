@@ -13,7 +13,10 @@
 // Doubles are stored unconverted (IEEE little-endian), so a load returns bit-identical values.
 #pragma once
 
+#include <hdf5.h>
+
 #include <filesystem>
+#include <vector>
 
 #include "crater/prepared_bed.hpp"
 
@@ -30,5 +33,13 @@ void save_prepared_bed(const std::filesystem::path& path, const crater::Prepared
 // Both use serial HDF5 file access (no MPI_Init needed) and must not run while another
 // thread uses HDF5 (the parallel build is not thread-safe).
 crater::PreparedBed load_prepared_bed(const std::filesystem::path& path);
+
+// The /grains and /contacts groups of a bed file, which checkpoints (io/checkpoint_file.hpp)
+// share; with `run_state` the grains' run-state fields (quiescence) are stored as well, under
+// their names in particle_fields(). The readers validate as load_prepared_bed does.
+void write_grains_group(hid_t file, const Particles& grains, bool run_state);
+Particles read_grains_group(hid_t file, bool run_state);
+void write_contacts_group(hid_t file, const std::vector<PairContactRecord>& contacts);
+std::vector<PairContactRecord> read_contacts_group(hid_t file);
 
 }  // namespace crater::io

@@ -20,9 +20,14 @@ Hdf5Handle file_access() {
 
 }  // namespace
 
-Hdf5Handle create_file(const std::filesystem::path& path) {
+Hdf5Handle create_file(const std::filesystem::path& path, hsize_t userblock) {
   Hdf5Handle fapl = file_access();
-  return checked_handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose,
+  Hdf5Handle fcpl = checked_handle(H5Pcreate(H5P_FILE_CREATE), H5Pclose,
+                                   "cannot create a file-creation property list");
+  if (userblock > 0) {
+    check_status(H5Pset_userblock(fcpl.get(), userblock), "cannot set the user block");
+  }
+  return checked_handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), H5Fclose,
                         "cannot create HDF5 file '" + path.string() + "'");
 }
 

@@ -129,6 +129,7 @@ Hdf5Array<T> read_array(hid_t file, const std::string& path) {
 template Hdf5Array<double> read_array<double>(hid_t, const std::string&);
 template Hdf5Array<std::int64_t> read_array<std::int64_t>(hid_t, const std::string&);
 template Hdf5Array<int> read_array<int>(hid_t, const std::string&);
+template Hdf5Array<std::uint8_t> read_array<std::uint8_t>(hid_t, const std::string&);
 
 template <class T>
 T read_scalar(hid_t file, const std::string& path) {

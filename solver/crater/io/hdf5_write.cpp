@@ -93,6 +93,8 @@ template Hdf5Handle write_dataset<double>(hid_t, const std::string&, const Dims&
 template Hdf5Handle write_dataset<std::int64_t>(hid_t, const std::string&, const Dims&,
                                                 const std::int64_t*);
 template Hdf5Handle write_dataset<int>(hid_t, const std::string&, const Dims&, const int*);
+template Hdf5Handle write_dataset<std::uint8_t>(hid_t, const std::string&, const Dims&,
+                                                const std::uint8_t*);
 
 std::vector<double> flatten(const std::vector<Vec3>& vectors) {
   std::vector<double> flat;

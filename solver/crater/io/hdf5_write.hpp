@@ -16,7 +16,7 @@ namespace crater::io {
 
 using Dims = std::vector<hsize_t>;
 
-// Memory and file types of the element types crater stores (double, int64_t, int).
+// Memory and file types of the element types crater stores (double, int64_t, int, uint8_t).
 template <class T>
 struct Hdf5Type;
 template <>
@@ -28,6 +28,11 @@ template <>
 struct Hdf5Type<std::int64_t> {
   static hid_t memory() { return H5T_NATIVE_INT64; }
   static hid_t file() { return H5T_STD_I64LE; }
+};
+template <>
+struct Hdf5Type<std::uint8_t> {
+  static hid_t memory() { return H5T_NATIVE_UINT8; }
+  static hid_t file() { return H5T_STD_U8LE; }
 };
 template <>
 struct Hdf5Type<int> {

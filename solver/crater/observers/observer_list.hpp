@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -22,6 +23,17 @@ class ObserverList {
     for (Entry& e : entries_) {
       if (e.when(sim.step_count(), sim.time())) e.observer(sim);
     }
+  }
+
+  // The triggers' next instants, in order (a checkpoint's state), and their restoration.
+  std::vector<double> trigger_state() const {
+    std::vector<double> next;
+    for (const Entry& e : entries_) next.push_back(e.when.next());
+    return next;
+  }
+  void restore_trigger_state(const std::vector<double>& next) {
+    if (next.size() != entries_.size()) throw std::runtime_error("checkpoint: observers differ");
+    for (std::size_t k = 0; k < next.size(); ++k) entries_[k].when.set_next(next[k]);
   }
 
  private:

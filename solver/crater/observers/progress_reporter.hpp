@@ -28,6 +28,9 @@ class ProgressReporter {
   void operator()(const Simulation& sim);  // collective on several ranks
   // The samples not reported yet, from the whole series `final`.
   void finish(const KinematicsSeries& final) const;
+  // Samples reported so far (a checkpoint's state).
+  std::size_t reported_samples() const { return reported_samples_; }
+  void set_reported_samples(std::size_t n) { reported_samples_ = n; }
 
  private:
   ProgressCallback progress_;

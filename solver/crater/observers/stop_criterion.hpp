@@ -33,6 +33,9 @@ class StopCriterion {
   void operator()(const Simulation& sim);
   StopReason reason() const { return reason_; }
   bool reached() const { return reason_ != StopReason::kRunning; }
+  // When the projectile fell below the rest speed (−1: it is not below); a checkpoint's state.
+  double below_since() const { return below_since_; }
+  void set_below_since(double t) { below_since_ = t; }
 
  private:
   StopRule rule_;

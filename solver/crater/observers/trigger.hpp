@@ -26,6 +26,10 @@ class Trigger {
     return true;
   }
 
+  // A time trigger's next instant (a checkpoint's state).
+  double next() const { return next_; }
+  void set_next(double next) { next_ = next; }
+
  private:
   Trigger(std::int64_t steps, double interval, double first, double slack)
       : steps_(steps), interval_(interval), next_(first), slack_(slack) {}

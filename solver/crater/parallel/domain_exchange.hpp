@@ -35,6 +35,14 @@ class DomainExchange {
   void update_ghosts(Particles& grains) const;
 
   const DomainDecomposition& domain() const { return domain_; }
+  // Migrations so far (they time the rebalancing) and a checkpoint's cuts and count.
+  std::int64_t migrations() const { return migrations_; }
+  void restore(const std::vector<double>& x_cuts, const std::vector<double>& z_cuts,
+               std::int64_t migrations) {
+    domain_.set_interior_cuts(0, x_cuts);
+    domain_.set_interior_cuts(2, z_cuts);
+    migrations_ = migrations;
+  }
 
  private:
   // One message of the ghost plan: which local entries go to `to`, and where the entries

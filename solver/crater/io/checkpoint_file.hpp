@@ -1,0 +1,56 @@
+// Checkpoint files (checkpoint.hpp; docs/engine.md, "Checkpoints"): one HDF5 file per
+// checkpoint in the job's output directory, checkpoint-<step, 12 digits>.h5, of which the two
+// newest good ones are kept:
+//
+//   user block (512 B)   "crater checkpoint fnv1a64 <16 hex digits> <bytes>\n": the FNV-1a 64
+//                        checksum and length of everything after the user block
+//   /                    format = "crater checkpoint", format_version = 1
+//   /grains/, /contacts/ as in a prepared-bed file (io/bed_file.hpp), the grains with their
+//                        run-state fields too, rank 0's first, each rank's in its own order
+//   /layout/             rank_grains, rank_contacts, rank_grain_steps, rank_awake_steps [ranks]
+//   /ranks, /step, /time, /spec_json
+//   /run_state           uint8 [bytes]: counters, projectile, observers, the result so far
+//
+// Written atomically (write to "<name>.tmp", sync, rename), so a file under its real name is
+// complete unless the disk itself corrupted it, which the checksum catches.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "crater/checkpoint.hpp"
+
+namespace crater::io {
+
+inline constexpr int kCheckpointFormatVersion = 1;
+
+// Writes the checkpoint into `directory` and removes all but the two newest checkpoint files
+// there. Throws std::runtime_error naming the file when writing fails (the older ones stay).
+std::filesystem::path save_checkpoint(const std::filesystem::path& directory,
+                                      const crater::ImpactCheckpoint& checkpoint);
+
+// Reads one checkpoint file, checking its checksum first. Throws std::runtime_error naming the
+// file and what is wrong (truncated, checksum mismatch, a bad dataset).
+crater::ImpactCheckpoint load_checkpoint(const std::filesystem::path& path);
+
+// The checkpoint files in `directory`, newest (highest step) first.
+std::vector<std::filesystem::path> checkpoint_files(const std::filesystem::path& directory);
+
+struct LoadedCheckpoint {
+  crater::ImpactCheckpoint checkpoint;
+  std::filesystem::path path;
+  std::vector<std::string> skipped;  // newer files that were not good, and why
+};
+
+// The newest good checkpoint in `directory`, falling back to older ones. Throws
+// std::runtime_error saying what each file's fault was when none is good (or there is none).
+LoadedCheckpoint load_newest_checkpoint(const std::filesystem::path& directory);
+
+// A sink (checkpoint.hpp) that saves into `directory` every `interval` wall seconds.
+crater::CheckpointSink checkpoint_sink(const std::filesystem::path& directory, double interval);
+
+// Removes the checkpoint files (once the run's results are written).
+void remove_checkpoints(const std::filesystem::path& directory);
+
+}  // namespace crater::io

@@ -1,0 +1,209 @@
+"""Checkpoints and crater-solve --resume (issue 28): a tiny impact whose whole process tree is
+SIGKILLed mid-impact, after at least two checkpoints, and resumed from the directory gives the
+uninterrupted run's summary.json and result.h5 to the last bit on the same rank count (1, and 2
+under mpirun), except the fields that measure time. Resumed on 2 ranks after 1, the run differs
+by round-off, which the granular impact amplifies; its observables stay within the bed-to-bed
+spread of tiny (docs/parallel.md). A corrupt newest checkpoint is detected by its checksum and
+the previous one used (the result is again bit-identical); with both bad the resume fails,
+naming each file and its fault.
+
+usage: py_checkpoint_resume.py --source-dir REPO --binary-dir BUILD
+"""
+import json
+import os
+import pathlib
+import shutil
+import signal
+import subprocess
+import tempfile
+import time
+
+import h5py
+import numpy as np
+
+from crater_test_support import CraterTestCase, run_tests
+
+MPI_ENV = {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
+           "OMPI_MCA_rmaps_base_oversubscribe": "1"}
+INTERVAL = 0.3  # wall s between checkpoints: several during tiny's impact
+# Fields that measure time or name the build (as deploy/bench/identical_results.sh).
+TIMED = {"wall_seconds", "preparation_wall_seconds", "particle_steps_per_second", "cpu_seconds",
+         "compute_imbalance", "engine_version"}
+# tiny's bed-to-bed standard deviations over five beds (docs/parallel.md): δ, D_0 in m, a_y in g.
+SPREAD = {"penetration_depth_m": 0.41e-3, "crater_diameter_zero_m": 1.9e-3, "peak_acceleration_g": 1.3}
+
+
+def flat(d, prefix=""):
+    for k, v in d.items():
+        if isinstance(v, dict):
+            yield from flat(v, prefix + k + ".")
+        else:
+            yield prefix + k, v
+
+
+def untimed_summary(out):
+    fields = dict(flat(json.loads((out / "summary.json").read_text())))
+    return {k: v for k, v in fields.items() if k.split(".")[-1] not in TIMED}
+
+
+def datasets(out):
+    """Every dataset of result.h5 but the timed ones, as bytes (strings as text)."""
+    found = {}
+
+    def visit(name, obj):
+        if not isinstance(obj, h5py.Dataset) or name.split("/")[-1] in TIMED:
+            return
+        value = obj[()]
+        if isinstance(value, np.ndarray) and value.dtype == object:
+            found[name] = [str(v) for v in value.ravel()]
+        else:
+            found[name] = np.asarray(value).tobytes()
+
+    with h5py.File(out / "result.h5", "r") as f:
+        f.visititems(visit)
+    return found
+
+
+class CheckpointResumeTest(CraterTestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.work = pathlib.Path(cls.tmp.name)
+        cls.solver = str(pathlib.Path(cls.binary_dir) / "solver" / "crater-solve")
+        spec = json.loads((pathlib.Path(cls.source_dir) / "deploy/scenes/tiny.json").read_text())
+        spec["numerics"]["checkpoint_interval"] = INTERVAL
+        cls.spec = cls.work / "tiny.json"
+        cls.spec.write_text(json.dumps(spec))
+        bed = cls.run_solver(1, ["--spec", str(cls.spec), "--out", str(cls.work / "bed"), "--bed-only"])
+        assert bed.returncode == 0, bed.stdout + bed.stderr
+        cls.bed = cls.work / "bed" / "bed.h5"
+        cls.references = {}
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    @classmethod
+    def command(cls, ranks, args):
+        prefix = ["mpirun", "-n", str(ranks)] if ranks > 1 else []
+        return prefix + [cls.solver] + args
+
+    @classmethod
+    def run_solver(cls, ranks, args):
+        return subprocess.run(cls.command(ranks, args), capture_output=True, text=True, timeout=900,
+                              env={**os.environ, **MPI_ENV})
+
+    def reference(self, ranks):
+        """The uninterrupted run on `ranks` ranks (once per class)."""
+        if ranks not in self.references:
+            out = self.work / f"reference-{ranks}"
+            done = self.run_solver(ranks, ["--spec", str(self.spec), "--out", str(out), "--bed", str(self.bed)])
+            self.assertEqual(done.returncode, 0, done.stdout + done.stderr)
+            self.references[ranks] = out
+        return self.references[ranks]
+
+    def killed_run(self, ranks, name):
+        """A run SIGKILLed (mpirun and its ranks: the process group) once two checkpoints exist."""
+        out = self.work / name
+        out.mkdir()
+        process = subprocess.Popen(self.command(ranks, ["--spec", str(self.spec), "--out", str(out),
+                                                        "--bed", str(self.bed)]),
+                                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                   env={**os.environ, **MPI_ENV}, start_new_session=True)
+        deadline = time.monotonic() + 600
+        while len(list(out.glob("checkpoint-*.h5"))) < 2 and time.monotonic() < deadline:
+            self.assertIsNone(process.poll(), "the run ended before its second checkpoint")
+            time.sleep(0.05)
+        os.killpg(process.pid, signal.SIGKILL)
+        process.wait()
+        self.assertFalse((out / "summary.json").exists(), "killed before the end")
+        return out
+
+    def resume(self, ranks, out):
+        done = self.run_solver(ranks, ["--resume", str(out)])
+        self.assertEqual(done.returncode, 0, done.stdout + done.stderr)
+        self.assertIn("resumed from step", done.stdout)
+        return done
+
+    def expect_identical(self, reference, resumed, what):
+        ref, new = untimed_summary(reference), untimed_summary(resumed)
+        differing = sorted(k for k in set(ref) | set(new) if ref.get(k) != new.get(k))
+        self.expect(not differing, f"{what}: summary.json's {len(ref)} untimed fields identical "
+                                   f"(differing: {differing})")
+        ref_sets, new_sets = datasets(reference), datasets(resumed)
+        differing = sorted(k for k in set(ref_sets) | set(new_sets) if ref_sets.get(k) != new_sets.get(k))
+        self.expect(not differing, f"{what}: result.h5's {len(ref_sets)} untimed datasets identical "
+                                   f"(differing: {differing})")
+        self.expect(not list(resumed.glob("checkpoint-*.h5")), f"{what}: checkpoints removed at the end")
+
+    def test_same_rank_count_is_bit_identical(self):
+        for ranks in (1, 2):
+            out = self.killed_run(ranks, f"killed-{ranks}")
+            kept = sorted(out.glob("checkpoint-*.h5"))
+            self.expect(len(kept) == 2, f"{ranks} rank(s): the two newest checkpoints kept, got {len(kept)}")
+            done = self.resume(ranks, out)
+            step = int(done.stdout.split("resumed from step ")[1].split()[0])
+            steps = json.loads((out / "summary.json").read_text())["steps"]
+            self.expect(0 < step < steps, f"{ranks} rank(s): resumed mid-impact, step {step} of {steps}")
+            self.expect_identical(self.reference(ranks), out, f"{ranks} rank(s), killed and resumed")
+
+    def test_sigterm_checkpoints_then_stops(self):
+        out = self.work / "terminated"
+        out.mkdir()
+        process = subprocess.Popen([self.solver, "--spec", str(self.spec), "--out", str(out), "--bed", str(self.bed)],
+                                   stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        while not list(out.glob("checkpoint-*.h5")) and process.poll() is None:
+            time.sleep(0.05)
+        process.send_signal(signal.SIGTERM)
+        _, stderr = process.communicate(timeout=600)
+        self.expect(process.returncode == 4, f"SIGTERM: exit code 4 (stopped), got {process.returncode}")
+        self.assertIn("checkpoint at step ", stderr)
+        step = int(stderr.split("checkpoint at step ")[1].split()[0])
+        newest = sorted(out.glob("checkpoint-*.h5"))[-1]
+        self.expect(newest.name == f"checkpoint-{step:012d}.h5",
+                    f"SIGTERM: the newest checkpoint {newest.name} is the one taken on the signal (step {step})")
+        self.expect(not (out / "summary.json").exists(), "SIGTERM: no result")
+        self.resume(1, out)
+        self.expect_identical(self.reference(1), out, "stopped by SIGTERM and resumed")
+
+    def test_other_rank_count_within_bed_spread(self):
+        out = self.killed_run(1, "killed-1-resumed-on-2")
+        self.resume(2, out)
+        self.expect(untimed_summary(out) != untimed_summary(self.reference(1)),
+                    "1 rank then 2: the run differs by round-off (the grains were shared out anew)")
+        ref = json.loads((self.reference(1) / "summary.json").read_text())
+        new = json.loads((out / "summary.json").read_text())
+        for name, sigma in SPREAD.items():
+            a, b = ref[name], new[name]
+            self.expect(abs(a - b) <= 3 * sigma,
+                        f"1 rank then 2: {name} {b:.5g} within 3 bed-to-bed std. dev. ({3 * sigma:.3g}) "
+                        f"of the 1-rank run's {a:.5g}")
+
+    def test_corrupt_checkpoints(self):
+        out = self.killed_run(1, "corrupt")
+        older, newest = sorted(out.glob("checkpoint-*.h5"))
+        both_bad = self.work / "both-bad"
+        shutil.copytree(out, both_bad)
+        data = bytearray(newest.read_bytes())
+        data[len(data) // 2] ^= 0xFF  # one flipped bit pattern in the middle of the grains
+        newest.write_bytes(bytes(data))
+        done = self.resume(1, out)
+        self.expect(f"skipped cannot load checkpoint '{newest}'" in done.stdout and "checksum mismatch" in done.stdout,
+                    "the corrupt newest checkpoint is reported and skipped")
+        self.expect(f"of {older}" in done.stdout, "the previous checkpoint is used")
+        self.expect_identical(self.reference(1), out, "resumed from the older checkpoint")
+
+        files = sorted(both_bad.glob("checkpoint-*.h5"))
+        files[0].write_bytes(files[0].read_bytes()[: files[0].stat().st_size // 3])  # truncated
+        data = bytearray(files[1].read_bytes())
+        data[-100] ^= 0x01
+        files[1].write_bytes(bytes(data))
+        failed = self.run_solver(1, ["--resume", str(both_bad)])
+        self.expect(failed.returncode == 1, f"both corrupt: exit 1, got {failed.returncode}")
+        self.expect("no good checkpoint in" in failed.stderr and all(str(f) in failed.stderr for f in files),
+                    "both corrupt: the message names each file: " + failed.stderr.strip()[:300])
+        self.expect(not (both_bad / "summary.json").exists(), "both corrupt: no result")
+
+
+if __name__ == "__main__":
+    run_tests()
