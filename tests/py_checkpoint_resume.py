@@ -5,7 +5,9 @@ under mpirun), except the fields that measure time. Resumed on 2 ranks after 1, 
 by round-off, which the granular impact amplifies; its observables stay within the bed-to-bed
 spread of tiny (docs/parallel.md). A corrupt newest checkpoint is detected by its checksum and
 the previous one used (the result is again bit-identical); with both bad the resume fails,
-naming each file and its fault.
+naming each file and its fault. With --events, the resumed run appends to the job's log,
+continuing its sequence numbers, and streams only what the log lacks: the log holds the
+uninterrupted run's projectile samples, θ slices and progress steps, each once.
 
 usage: py_checkpoint_resume.py --source-dir REPO --binary-dir BUILD
 """
@@ -22,6 +24,7 @@ import h5py
 import numpy as np
 
 from crater_test_support import CraterTestCase, run_tests
+from py_tiny_end_to_end import load_event_module, read_event_log
 
 MPI_ENV = {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
            "OMPI_MCA_rmaps_base_oversubscribe": "1"}
@@ -97,17 +100,19 @@ class CheckpointResumeTest(CraterTestCase):
         """The uninterrupted run on `ranks` ranks (once per class)."""
         if ranks not in self.references:
             out = self.work / f"reference-{ranks}"
-            done = self.run_solver(ranks, ["--spec", str(self.spec), "--out", str(out), "--bed", str(self.bed)])
+            out.mkdir()
+            done = self.run_solver(ranks, ["--spec", str(self.spec), "--out", str(out), "--bed", str(self.bed),
+                                           "--events", str(out / "events.log")])
             self.assertEqual(done.returncode, 0, done.stdout + done.stderr)
             self.references[ranks] = out
         return self.references[ranks]
 
-    def killed_run(self, ranks, name):
+    def killed_run(self, ranks, name, extra=()):
         """A run SIGKILLed (mpirun and its ranks: the process group) once two checkpoints exist."""
         out = self.work / name
         out.mkdir()
         process = subprocess.Popen(self.command(ranks, ["--spec", str(self.spec), "--out", str(out),
-                                                        "--bed", str(self.bed)]),
+                                                        "--bed", str(self.bed), *extra]),
                                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                                    env={**os.environ, **MPI_ENV}, start_new_session=True)
         deadline = time.monotonic() + 600
@@ -119,8 +124,8 @@ class CheckpointResumeTest(CraterTestCase):
         self.assertFalse((out / "summary.json").exists(), "killed before the end")
         return out
 
-    def resume(self, ranks, out):
-        done = self.run_solver(ranks, ["--resume", str(out)])
+    def resume(self, ranks, out, extra=()):
+        done = self.run_solver(ranks, ["--resume", str(out), *extra])
         self.assertEqual(done.returncode, 0, done.stdout + done.stderr)
         self.assertIn("resumed from step", done.stdout)
         return done
@@ -146,6 +151,33 @@ class CheckpointResumeTest(CraterTestCase):
             steps = json.loads((out / "summary.json").read_text())["steps"]
             self.expect(0 < step < steps, f"{ranks} rank(s): resumed mid-impact, step {step} of {steps}")
             self.expect_identical(self.reference(ranks), out, f"{ranks} rank(s), killed and resumed")
+
+    def test_event_log_reads_as_one_run(self):
+        events_pb2 = load_event_module(self.source_dir, self.work / "py")
+        out = self.killed_run(1, "logged", ["--events", str(self.work / "logged.log")])
+        self.resume(1, out, ["--events", str(self.work / "logged.log")])
+        events = read_event_log(self.work / "logged.log", events_pb2)
+        self.expect([e.seq for e in events] == list(range(1, len(events) + 1)),
+                    f"seq runs 1..{len(events)} without a gap or a repeat across the resume")
+        self.expect(events[-1].state.state == events_pb2.SUCCEEDED, "the log ends SUCCEEDED")
+        resumed = [e for e in events if e.HasField("progress") and "resumed from step" in e.progress.message]
+        self.expect(len(resumed) == 1, "one progress event says where the run resumed")
+        reference = read_event_log(self.reference(1) / "events.log", events_pb2)
+
+        def samples(log):
+            return [(s, t) for e in log if e.HasField("kinematics") for s, t in zip(e.kinematics.step, e.kinematics.time_s)]
+
+        def slices(log):
+            return [(e.temperature.step, tuple(e.temperature.theta_m2_s2)) for e in log if e.HasField("temperature")]
+
+        def impact_progress(log):
+            return [e.progress.step for e in log if e.HasField("progress") and e.progress.phase == "impact"
+                    and "resumed" not in e.progress.message]
+
+        self.expect(samples(events) == samples(reference),
+                    f"the projectile samples streamed are the uninterrupted run's, each once ({len(samples(events))})")
+        self.expect(slices(events) == slices(reference), f"so are the θ slices ({len(slices(events))})")
+        self.expect(impact_progress(events) == impact_progress(reference), "and the progress steps")
 
     def test_sigterm_checkpoints_then_stops(self):
         out = self.work / "terminated"
@@ -190,7 +222,7 @@ class CheckpointResumeTest(CraterTestCase):
         done = self.resume(1, out)
         self.expect(f"skipped cannot load checkpoint '{newest}'" in done.stdout and "checksum mismatch" in done.stdout,
                     "the corrupt newest checkpoint is reported and skipped")
-        self.expect(f"of {older}" in done.stdout, "the previous checkpoint is used")
+        self.expect(f"of {older.name}" in done.stdout, "the previous checkpoint is used")
         self.expect_identical(self.reference(1), out, "resumed from the older checkpoint")
 
         files = sorted(both_bad.glob("checkpoint-*.h5"))

@@ -27,6 +27,7 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 
 #include "crater/bed_preparation.hpp"
@@ -221,16 +222,21 @@ void write_text_file(const fs::path& path, const std::string& text) {
   out.commit();
 }
 
-// Streams θ slices and projectile samples to the event log while the impact runs.
-crater::ImpactListener impact_listener(const crater::Communicator& comm) {
+// Streams θ slices and projectile samples to the event log while the impact runs; a resumed
+// run only those beyond what the log already has (`logged`, event_log.hpp).
+crater::ImpactListener impact_listener(const crater::Communicator& comm,
+                                       const crater::StreamedSteps& logged = {}) {
   crater::ImpactListener listener;
-  listener.progress = print_progress;
+  listener.progress = [logged](const crater::Progress& p) {
+    if (p.step > logged.progress) print_progress(p);
+  };
   if (comm.is_root() && g_events) {
-    listener.kinematics = [](const crater::KinematicsSeries& s, std::size_t first) {
+    listener.kinematics = [logged](const crater::KinematicsSeries& s, std::size_t first) {
+      while (first < s.step.size() && s.step[first] <= logged.kinematics) ++first;
       g_events->kinematics(s, first);
     };
-    listener.temperature = [](const crater::TemperatureSlices& s, std::size_t frame) {
-      g_events->temperature(s, frame);
+    listener.temperature = [logged](const crater::TemperatureSlices& s, std::size_t frame) {
+      if (s.step[frame] > logged.temperature) g_events->temperature(s, frame);
     };
   }
   return listener;
@@ -323,7 +329,9 @@ int run(const Arguments& args, const crater::Communicator& comm) {
 
 // --resume: every rank reads the newest good checkpoint and takes its part.
 int resume(const Arguments& args, const crater::Communicator& comm) {
+  crater::StreamedSteps logged;
   if (comm.is_root() && args.events) {
+    logged = crater::streamed_impact_steps(*args.events);
     g_events = std::make_unique<crater::EventLogWriter>(*args.events);
     g_events->state(crater::v1::RUNNING, "", "impact");
   }
@@ -332,12 +340,13 @@ int resume(const Arguments& args, const crater::Communicator& comm) {
   const crater::RunPlan plan = crater::resolve(crater::scene_from_json(c.spec_json));
   if (comm.is_root()) {
     for (const auto& why : loaded.skipped) std::printf("warning: skipped %s\n", why.c_str());
-    std::printf("resumed from step %lld (t = %.3f ms) of %s, taken on %d rank(s)\n",
-                static_cast<long long>(c.step), 1e3 * c.time, loaded.path.string().c_str(),
-                c.ranks);
+    std::ostringstream m;
+    m << "resumed from step " << c.step << " (t = " << 1e3 * c.time << " ms) of "
+      << loaded.path.filename().string() << ", taken on " << c.ranks << " rank(s)";
+    print_progress({"impact", c.step, c.time, 0.0, -1.0, m.str()});
   }
   crater::RunResult result = crater::resume_impact(
-      plan, c, impact_listener(comm), comm,
+      plan, c, impact_listener(comm, logged), comm,
       crater::io::checkpoint_sink(args.out, plan.scene.numerics.checkpoint_interval));
   if (!comm.is_root()) return 0;
   write_results(args.out, result);

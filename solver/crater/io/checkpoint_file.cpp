@@ -239,8 +239,7 @@ CheckpointSink checkpoint_sink(const fs::path& directory, double interval) {
     std::error_code ignored;
     std::printf("checkpoint %s: step %lld, %.2f MB for %zu grains, written in %.3f s\n",
                 path.filename().c_str(), static_cast<long long>(c.step),
-                1e-6 * static_cast<double>(fs::file_size(path, ignored)), c.grains.size(),
-                seconds);
+                1e-6 * static_cast<double>(fs::file_size(path, ignored)), c.grains.size(), seconds);
     std::fflush(stdout);
   };
   return sink;

@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -144,6 +145,20 @@ std::optional<JobEvent> last_event(const fs::path& path) {
   parse_records(read_from(path, last, last_span), events);
   if (events.empty()) return std::nullopt;
   return std::move(events.back());
+}
+
+StreamedSteps streamed_impact_steps(const std::filesystem::path& path) {
+  StreamedSteps steps;
+  for_each_event(path, [&steps](v1::JobEvent&& e) {
+    if (e.has_progress() && e.progress().phase() == "impact") {
+      steps.progress = std::max(steps.progress, e.progress().step());
+    } else if (e.has_kinematics()) {
+      for (const std::int64_t step : e.kinematics().step()) steps.kinematics = std::max(steps.kinematics, step);
+    } else if (e.has_temperature()) {
+      steps.temperature = std::max(steps.temperature, e.temperature().step());
+    }
+  });
+  return steps;
 }
 
 bool is_terminal(const JobEvent& event) {

@@ -47,9 +47,20 @@ class EventLogReader {
 
 // Every complete event of a log (a missing file is an empty log), in bounded chunks; all of
 // them at once; the last one (without parsing the others).
-void for_each_event(const std::filesystem::path& path, const std::function<void(v1::JobEvent&&)>& visit);
+void for_each_event(const std::filesystem::path& path,
+                    const std::function<void(v1::JobEvent&&)>& visit);
 std::vector<v1::JobEvent> read_event_log(const std::filesystem::path& path);
 std::optional<v1::JobEvent> last_event(const std::filesystem::path& path);
+
+// The last impact step that each kind of streamed event reached in a log (-1: none). A run
+// resumed from a checkpoint (crater-solve --resume) repeats the steps after its checkpoint
+// bit for bit, so it streams only events beyond these and the log reads as one run.
+struct StreamedSteps {
+  std::int64_t progress = -1;  // "impact" progress
+  std::int64_t kinematics = -1;
+  std::int64_t temperature = -1;
+};
+StreamedSteps streamed_impact_steps(const std::filesystem::path& path);
 
 // True for the state changes that end a job (SUCCEEDED, FAILED, CANCELLED).
 bool is_terminal(const v1::JobEvent& event);
