@@ -267,6 +267,14 @@ bool JobStore::MarkRunning(const std::string& id, const std::string& handle) {
   return s.Changes() == 1;
 }
 
+bool JobStore::MarkResumed(const std::string& id, const std::string& handle) {
+  std::lock_guard lock(mutex_);
+  Statement s(db_, "UPDATE jobs SET handle = ? WHERE id = ? AND state = ?");
+  s.Bind(handle).Bind(id).Bind(std::int64_t{crater::v1::RUNNING});
+  s.Step();
+  return s.Changes() == 1;
+}
+
 bool JobStore::MarkFinished(const std::string& id, JobState state, const std::string& reason,
                             std::uint64_t last_seq) {
   std::lock_guard lock(mutex_);

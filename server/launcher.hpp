@@ -24,6 +24,7 @@ struct LaunchRequest {
   bool bed_only = false;              // --bed-only: prepare the bed into the cache, no impact
   std::string bed_hash;               // its bed, which may already be in the cache ("" unknown)
   std::int64_t grains = 0;            // its size (an estimate of its run time needs it)
+  bool resume = false;                // --resume job_dir: go on from the job's newest checkpoint
 };
 
 struct ExitStatus {

@@ -100,6 +100,7 @@ std::vector<std::string> Arguments(const LocalLauncherOptions& o, const LaunchRe
   args.insert(args.end(), {o.solver_path, "--spec", r.spec.string(), "--out", r.job_dir.string(),
                            "--events", r.events.string(), "--bed-cache", r.bed_cache.string()});
   if (r.bed_only) args.emplace_back("--bed-only");
+  if (r.resume) args.insert(args.end(), {"--resume", r.job_dir.string()});
   return args;
 }
 

@@ -4,6 +4,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "crater/io/checkpoint_file.hpp"
 #include "crater/spec/bed_cache.hpp"
 #include "crater/spec/event_log.hpp"
 #include "server/fair_share.hpp"
@@ -93,11 +94,67 @@ void Scheduler::Recover() {
       if (process) {
         running_[job.id()] = RunningFor(job, std::move(process));
         running_[job.id()].started = state == crater::v1::RUNNING;
-      } else {
+      } else if (state != crater::v1::RUNNING || !Resume(job)) {
         Settle(job.id(), RunningFor(job, nullptr), ExitStatus{});
       }
     }
   }
+}
+
+namespace {
+
+constexpr const char* kResumePhase = "resume";  // the daemon's progress event before a resume
+
+int ResumesSoFar(const std::filesystem::path& events) {
+  int resumes = 0;
+  crater::for_each_event(events, [&resumes](crater::v1::JobEvent&& e) {
+    resumes += e.has_progress() && e.progress().phase() == kResumePhase ? 1 : 0;
+  });
+  return resumes;
+}
+
+}  // namespace
+
+// Relaunched here, before any queued job starts, the job keeps its place ahead of newer work.
+// Each resume is announced in the job's log first, so that a solver that dies at once still
+// counts and a job that keeps dying ends FAILED.
+bool Scheduler::Resume(const Job& job) {
+  const std::string& id = job.id();
+  if (job.kind() == crater::v1::BED || crater::io::checkpoint_files(layout_.dir(id)).empty()) {
+    return false;
+  }
+  // A solver that ended the job itself (its log says so) is settled as it ended.
+  if (const auto last = crater::last_event(layout_.events(id));
+      last && crater::is_terminal(*last)) {
+    return false;
+  }
+  const int done = ResumesSoFar(layout_.events(id));
+  if (done >= options_.max_resumes) {
+    End(id, crater::v1::FAILED,
+        "the solver ended while the daemon was down, after " + std::to_string(done) +
+            " resumes from its checkpoints; not resumed again");
+    return true;
+  }
+  crater::v1::JobEvent announce;
+  announce.mutable_progress()->set_phase(kResumePhase);
+  announce.mutable_progress()->set_fraction_done(-1.0);
+  announce.mutable_progress()->set_message(
+      "the solver ended while the daemon was down: resumed from " +
+      crater::io::checkpoint_files(layout_.dir(id)).front().filename().string() + " (resume " +
+      std::to_string(done + 1) + " of at most " + std::to_string(options_.max_resumes) + ")");
+  crater::append_event(layout_.events(id), announce);
+  LaunchRequest request = RequestFor(job);
+  request.resume = true;
+  try {
+    Running& run = running_[id] = RunningFor(job, launcher_.Launch(request));
+    run.started = run.process->Started();
+    store_.MarkResumed(id, run.process->handle());
+  } catch (const std::exception& e) {
+    running_.erase(id);
+    End(id, crater::v1::FAILED, std::string("cannot resume the job: ") + e.what());
+  }
+  relay_.Notify(id);
+  return true;
 }
 
 void Scheduler::ReapEnded() {

@@ -31,6 +31,9 @@ struct SchedulerOptions {
   std::chrono::milliseconds cancel_grace{10'000};
   std::chrono::milliseconds poll_interval{200};
   std::filesystem::path bed_cache;
+  // Times a job whose solver died while no daemon ran is resumed from its checkpoints before
+  // it is failed instead.
+  int max_resumes = 3;
 };
 
 enum class CancelOutcome { kCancelled, kStopping, kAlreadyEnded, kNotFound };
@@ -65,6 +68,9 @@ class Scheduler {
 
   void Run();
   void Recover();
+  // A RUNNING job whose solver died: relaunched from its newest checkpoint (true), or failed
+  // after max_resumes resumes (true), or neither when it has no checkpoint (false).
+  bool Resume(const crater::v1::Job& job);
   void ReapEnded();
   void StartQueued();
   void StartJob(const crater::v1::Job& job);

@@ -1,0 +1,117 @@
+// craterd resumes instead of failing (issue 28): the daemon and its solver's whole process group
+// SIGKILLed mid-impact, after the solver wrote a checkpoint; a new craterd on the same data
+// directory finds the RUNNING job's solver gone, announces the resume in the job's log and
+// relaunches the solver with --resume; the job finishes SUCCEEDED, its log is one contiguous run
+// of seqs, a watcher resuming from its last seq gets every later event once, and the projectile
+// samples and θ slices are streamed once each.
+#include <signal.h>
+
+#include <cstdio>
+#include <set>
+
+#include "crater/io/checkpoint_file.hpp"
+#include "crater/spec/event_log.hpp"
+#include "daemon_process.hpp"
+#include "service_test_support.hpp"
+
+namespace {
+
+using namespace service_test;
+
+class ServiceResumeTest : public ServiceTest {
+ protected:
+  void TearDown() override {
+    for (int i = 0; i < 50 && SolverProcesses(data_dir_ / "jobs") > 0; ++i) {
+      KillSolvers();
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    ServiceTest::TearDown();
+  }
+
+  // SIGKILL to every solver process of this test (they name the jobs directory).
+  void KillSolvers() const {
+    for (const auto& entry : fs::directory_iterator("/proc")) {
+      const std::string name = entry.path().filename().string();
+      if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+      if (ReadText(entry.path() / "cmdline").find((data_dir_ / "jobs").string()) !=
+          std::string::npos) {
+        ::kill(static_cast<pid_t>(std::stol(name)), SIGKILL);
+      }
+    }
+  }
+
+  std::unique_ptr<DaemonProcess> StartDaemon(const fs::path& config, const std::string& name) {
+    auto daemon = std::make_unique<DaemonProcess>(config, data_dir_ / name);
+    const int port = daemon->WaitForPort();
+    EXPECT_GT(port, 0) << ReadText(data_dir_ / name);
+    Connect(port);
+    return daemon;
+  }
+
+  // Kills the daemon, then the solver, once the job's impact runs and it has a checkpoint;
+  // returns the last seq a watcher saw.
+  std::uint64_t KillBothMidImpact(std::unique_ptr<DaemonProcess>& daemon, const std::string& id) {
+    const WatchResult running = Watch(kAlice, id, 0, [&](const JobEvent& e) {
+      return e.has_kinematics() && !crater::io::checkpoint_files(JobDir(id)).empty();
+    });
+    EXPECT_FALSE(running.events.empty());
+    ExpectContiguous(running.events, 1);
+    daemon->Kill(SIGKILL);
+    daemon.reset();
+    for (int i = 0; i < 50 && SolverProcesses(JobDir(id)) > 0; ++i) {
+      KillSolvers();
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    EXPECT_EQ(SolverProcesses(JobDir(id)), 0);
+    EXPECT_FALSE(fs::exists(JobDir(id) / "summary.json")) << "killed before the end";
+    return running.events.empty() ? 0 : running.events.back().seq();
+  }
+};
+
+std::string ResumableTiny() {
+  return TinySpec([](auto& s) {
+    s.mutable_stop()->set_max_time(0.04);
+    s.mutable_numerics()->set_checkpoint_interval(0.2);
+  });
+}
+
+TEST_F(ServiceResumeTest, KilledDaemonAndSolverResumeFromTheCheckpoint) {
+  const fs::path config = data_dir_ / "craterd.conf";
+  std::ofstream(config) << ConfigText(/*ranks=*/1);
+  auto first = StartDaemon(config, "craterd-1.out");
+  Job job;
+  ASSERT_TRUE(Submit(kAlice, ResumableTiny(), &job).ok());
+  const std::uint64_t last_seq = KillBothMidImpact(first, job.id());
+  ASSERT_GT(last_seq, 0u);
+
+  auto second = StartDaemon(config, "craterd-2.out");
+  const WatchResult after = Watch(kAlice, job.id(), last_seq);
+  ASSERT_TRUE(after.status.ok()) << after.status.error_message();
+  ExpectContiguous(after.events, last_seq + 1);
+  ASSERT_EQ(FinalState(after), crater::v1::SUCCEEDED) << after.events.back().DebugString();
+  EXPECT_TRUE(WaitUntilStored(job.id(), crater::v1::SUCCEEDED, std::chrono::seconds(10)));
+
+  const auto log = crater::read_event_log(JobDir(job.id()) / "events.log");
+  ExpectContiguous(log, 1);
+  int announced = 0, resumed_at = 0;
+  std::set<std::int64_t> samples, slices;
+  std::size_t sample_count = 0, slice_count = 0;
+  for (const auto& e : log) {
+    if (e.has_progress() && e.progress().phase() == "resume") ++announced;
+    if (e.has_progress() && e.progress().message().find("resumed from step") != std::string::npos)
+      ++resumed_at;
+    for (const auto step : e.kinematics().step()) samples.insert(step), ++sample_count;
+    if (e.has_temperature()) slices.insert(e.temperature().step()), ++slice_count;
+  }
+  EXPECT_EQ(announced, 1) << "the daemon announced one resume";
+  EXPECT_EQ(resumed_at, 1) << "the solver said where it resumed";
+  EXPECT_GT(sample_count, 0u);
+  EXPECT_EQ(samples.size(), sample_count) << "each projectile sample streamed once";
+  EXPECT_EQ(slices.size(), slice_count) << "each theta slice streamed once";
+  EXPECT_TRUE(crater::io::checkpoint_files(JobDir(job.id())).empty()) << "removed at the end";
+  std::printf("resumed after seq %llu: %zu events in all, %zu projectile samples, %zu slices\n",
+              static_cast<unsigned long long>(last_seq), log.size(), sample_count, slice_count);
+  second->Kill(SIGTERM);
+}
+
+}  // namespace
