@@ -334,6 +334,11 @@ RunResult resume_impact(const RunPlan& plan, const ImpactCheckpoint& checkpoint,
                         const CheckpointSink& checkpoints) {
   const SceneConfig& scene = plan.scene;
   ImpactRunState st = unpack_run_state(checkpoint.run_state);
+  // The byte record's layout and the observers' order belong to the engine that wrote them.
+  if (st.result.engine_version != CRATER_VERSION) {
+    throw std::runtime_error("the checkpoint was written by crater " + st.result.engine_version +
+                             ", this is " + CRATER_VERSION + ": it cannot be resumed here");
+  }
   const auto t0 = Clock::now() - std::chrono::duration_cast<Clock::duration>(
                                      std::chrono::duration<double>(st.wall_seconds));
   // The CPU time before the checkpoint (summed over its ranks) counts once, on rank 0.

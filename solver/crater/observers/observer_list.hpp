@@ -32,7 +32,9 @@ class ObserverList {
     return next;
   }
   void restore_trigger_state(const std::vector<double>& next) {
-    if (next.size() != entries_.size()) throw std::runtime_error("checkpoint: observers differ");
+    if (next.size() != entries_.size()) {
+      throw std::runtime_error("the checkpoint's observers differ from this run's");
+    }
     for (std::size_t k = 0; k < next.size(); ++k) entries_[k].when.set_next(next[k]);
   }
 
