@@ -1,17 +1,21 @@
 // crater-solve: runs one impact scene, on one rank or under mpirun / srun on several.
 //   [mpirun -n K] crater-solve --spec SCENE.json --out DIR [--bed BED.h5] [--bed-cache DIR]
 //                              [--events LOG] [--bed-only]
+//   [mpirun -n K] crater-solve --resume DIR [--events LOG]
 // Prepares the bed (or loads a saved one), runs the impact, and writes DIR/result.h5 (H5MD),
 // DIR/result.xmf (ParaView), DIR/summary.json and DIR/crater.json (the crater's height-change
 // map and profile for the web dashboard). A bed it prepares is saved as DIR/bed.h5,
 // or as <bed-cache>/<bed hash>.h5 so that impacts sharing a bed spec reuse it, with a
 // <bed hash>.json beside it describing the bed (crater.v1.BedInfo). --bed-only stops once the
-// bed is prepared (or found in the cache). With --events,
-// rank 0 appends the run's events (state, progress, kinematics, θ slices, summary) to LOG in
-// the format of proto/crater/v1/events.proto, for the server to stream.
-// Exit codes: 0 done, 2 bad arguments or spec, 3 numerical instability, 4 stopped by SIGTERM or
-// SIGINT (a cancelled job: the run ends cleanly at the next poll, writing no result),
-// 1 other failure.
+// bed is prepared (or found in the cache). While the impact runs, checkpoints go to
+// DIR/checkpoint-<step>.h5 every numerics.checkpoint_interval of wall time and on SIGTERM or
+// SIGINT; --resume DIR continues from the newest good one there, with the spec it holds
+// (docs/engine.md, "Checkpoints"), and they are removed once the results are written. With
+// --events, rank 0 appends the run's events (state, progress, kinematics, θ slices, summary) to LOG
+// in the format of proto/crater/v1/events.proto, for the server to stream. Exit codes: 0 done, 2
+// bad arguments or spec, 3 numerical instability, 4 stopped by SIGTERM or SIGINT (a cancelled job:
+// the run ends cleanly at the next poll, writing no result but a checkpoint if the impact had begun
+// and checkpoints are on), 1 other failure.
 #include <google/protobuf/util/json_util.h>
 
 #include <chrono>
@@ -23,6 +27,7 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 
 #include "command_line.hpp"
@@ -30,6 +35,7 @@
 #include "crater/impact_run.hpp"
 #include "crater/io/atomic_output.hpp"
 #include "crater/io/bed_file.hpp"
+#include "crater/io/checkpoint_file.hpp"
 #include "crater/io/h5md_writer.hpp"
 #include "crater/parallel/bed_distribution.hpp"
 #include "crater/parallel/mpi_communicator.hpp"
@@ -55,6 +61,7 @@ struct Arguments {
   std::optional<fs::path> bed;
   std::optional<fs::path> bed_cache;
   std::optional<fs::path> events;
+  std::optional<fs::path> resume;  // a job directory with checkpoints
   bool bed_only = false;
 };
 
@@ -67,6 +74,7 @@ constexpr const char* kHelp =
     "  --bed-cache DIR     keep prepared beds in DIR by bed hash, and reuse them\n"
     "  --events LOG        append the run's events to LOG (for craterd)\n"
     "  --bed-only          stop once the bed is prepared (or found in the cache)\n"
+    "  --resume DIR        continue the run whose checkpoints are in DIR (results go there too)\n"
     "  --help, -h          this text;  --version  the version\n"
     "exit codes: 0 done, 1 other failure, 2 bad arguments or spec, 3 numerical instability,\n"
     "4 stopped by SIGTERM or SIGINT (a cancelled job)\n";
@@ -76,22 +84,29 @@ constexpr const char* kHelp =
 std::optional<int> parse_arguments(int argc, char** argv, Arguments* a) {
   crater::apps::CommandLine cli(
       "crater-solve",
-      "--spec SCENE.json --out DIR [--bed BED.h5] [--bed-cache DIR] [--events LOG] [--bed-only]",
+      "--spec SCENE.json --out DIR [--bed BED.h5] [--bed-cache DIR] [--events LOG] [--bed-only]\n"
+      "       crater-solve --resume DIR [--events LOG]",
       kHelp);
-  std::string out, bed, bed_cache, events;
+  std::string out, bed, bed_cache, events, resume;
   cli.value("--spec", &a->spec);
   cli.value("--out", &out);
   cli.value("--bed", &bed);
   cli.value("--bed-cache", &bed_cache);
   cli.value("--events", &events);
   cli.flag("--bed-only", &a->bed_only);
+  cli.value("--resume", &resume);
   cli.set_quiet(!crater::apps::first_rank_of_launch());
   if (const auto code = cli.parse(argc, argv)) return code;
+  if (!events.empty()) a->events = events;
+  if (!resume.empty()) {  // the spec comes from the checkpoint, the results go beside it
+    a->resume = resume;
+    a->out = out.empty() ? fs::path(resume) : fs::path(out);
+    return std::nullopt;
+  }
   if (a->spec.empty() || out.empty()) return cli.usage_error("--spec and --out are required");
   a->out = out;
   if (!bed.empty()) a->bed = bed;
   if (!bed_cache.empty()) a->bed_cache = bed_cache;
-  if (!events.empty()) a->events = events;
   return std::nullopt;
 }
 
@@ -212,16 +227,21 @@ void write_text_file(const fs::path& path, const std::string& text) {
   out.commit();
 }
 
-// Streams θ slices and projectile samples to the event log while the impact runs.
-crater::ImpactListener impact_listener(const crater::Communicator& comm) {
+// Streams θ slices and projectile samples to the event log while the impact runs; a resumed
+// run only those beyond what the log already has (`logged`, event_log.hpp).
+crater::ImpactListener impact_listener(const crater::Communicator& comm,
+                                       const crater::StreamedSteps& logged = {}) {
   crater::ImpactListener listener;
-  listener.progress = print_progress;
+  listener.progress = [logged](const crater::Progress& p) {
+    if (p.step > logged.progress) print_progress(p);
+  };
   if (comm.is_root() && g_events) {
-    listener.kinematics = [](const crater::KinematicsSeries& s, std::size_t first) {
+    listener.kinematics = [logged](const crater::KinematicsSeries& s, std::size_t first) {
+      while (first < s.step.size() && s.step[first] <= logged.kinematics) ++first;
       g_events->kinematics(s, first);
     };
-    listener.temperature = [](const crater::TemperatureSlices& s, std::size_t frame) {
-      g_events->temperature(s, frame);
+    listener.temperature = [logged](const crater::TemperatureSlices& s, std::size_t frame) {
+      if (s.step[frame] > logged.temperature) g_events->temperature(s, frame);
     };
   }
   return listener;
@@ -258,6 +278,7 @@ bool bed_already_cached(const Arguments& args, const crater::SceneConfig& scene,
 // are in place before the job is declared done.
 void write_results(const fs::path& out, const crater::RunResult& result) {
   crater::io::write_result_h5md(out / "result.h5", result);
+  crater::io::remove_checkpoints(out);  // the run is done: nothing to resume
   write_text_file(out / "summary.json", crater::summary_json(result));
   // The crater's shape for the web dashboard, which does not read HDF5.
   write_text_file(out / "crater.json",
@@ -267,6 +288,10 @@ void write_results(const fs::path& out, const crater::RunResult& result) {
     g_events->state(crater::v1::SUCCEEDED);
   }
 }
+
+// The run's one-paragraph account on stdout (rank 0).
+void report(const Arguments& args, const crater::RunResult& result,
+            const crater::Communicator& comm);
 
 int run(const Arguments& args, const crater::Communicator& comm) {
   if (comm.is_root() && args.events) {
@@ -297,11 +322,45 @@ int run(const Arguments& args, const crater::Communicator& comm) {
   }
 
   if (g_events) g_events->state(crater::v1::RUNNING, "", "impact");
-  crater::RunResult result = crater::run_impact(plan, bed, impact_listener(comm), comm);
+  crater::RunResult result =
+      crater::run_impact(plan, bed, impact_listener(comm), comm,
+                         crater::io::checkpoint_sink(args.out, scene.numerics.checkpoint_interval));
   if (!comm.is_root()) return 0;
   result.statistics.preparation_wall_seconds = args.bed ? 0.0 : preparation_seconds;
   write_results(args.out, result);
+  report(args, result, comm);
+  return 0;
+}
 
+// --resume: every rank reads the newest good checkpoint and takes its part.
+int resume(const Arguments& args, const crater::Communicator& comm) {
+  crater::StreamedSteps logged;
+  if (comm.is_root() && args.events) {
+    logged = crater::streamed_impact_steps(*args.events);
+    g_events = std::make_unique<crater::EventLogWriter>(*args.events);
+    g_events->state(crater::v1::RUNNING, "", "impact");
+  }
+  const crater::io::LoadedCheckpoint loaded = crater::io::load_newest_checkpoint(*args.resume);
+  const crater::ImpactCheckpoint& c = loaded.checkpoint;
+  const crater::RunPlan plan = crater::resolve(crater::scene_from_json(c.spec_json));
+  if (comm.is_root()) {
+    for (const auto& why : loaded.skipped) std::printf("warning: skipped %s\n", why.c_str());
+    std::ostringstream m;
+    m << "resumed from step " << c.step << " (t = " << 1e3 * c.time << " ms) of "
+      << loaded.path.filename().string() << ", taken on " << c.ranks << " rank(s)";
+    print_progress({"impact", c.step, c.time, 0.0, -1.0, m.str()});
+  }
+  crater::RunResult result = crater::resume_impact(
+      plan, c, impact_listener(comm, logged), comm,
+      crater::io::checkpoint_sink(args.out, plan.scene.numerics.checkpoint_interval));
+  if (!comm.is_root()) return 0;
+  write_results(args.out, result);
+  report(args, result, comm);
+  return 0;
+}
+
+void report(const Arguments& args, const crater::RunResult& result,
+            const crater::Communicator& comm) {
   const auto& o = result.observables;
   std::printf(
       "impact done (%s): delta = %.5f m, D_c = %.5f m, D_0 = %.5f m, t_c = %.5f s, "
@@ -314,7 +373,6 @@ int run(const Arguments& args, const crater::Communicator& comm) {
               result.statistics.wall_seconds, result.statistics.particle_steps_per_second);
   for (const auto& w : result.warnings) std::printf("warning: %s\n", w.c_str());
   std::printf("results in %s\n", args.out.string().c_str());
-  return 0;
 }
 
 // Errors that every rank meets alike (the spec) are reported once; any other error on one
@@ -345,7 +403,7 @@ int main(int argc, char** argv) {
   g_comm = &comm;
   crater::install_stop_signal_handlers();
   try {
-    return run(args, comm);
+    return args.resume ? resume(args, comm) : run(args, comm);
   } catch (const crater::SpecError& e) {
     return fail(comm, true, 2, std::string("invalid spec: ") + e.what());
   } catch (const crater::UnstableTimeStep& e) {
