@@ -104,6 +104,26 @@ TEST(AutoSize, ResizesContainerAndScalesCountsToTheAdvice) {
       << "the scene read from the spec is what the user asked for";
 }
 
+// Found by the spec fuzzer (issue 32): a tiny but positive grain density, projectile density,
+// diameter or gravity put the Katsuragi-Durian depth outside the Lambert W's domain, and the
+// std::domain_error escaped admission (craterd answered INTERNAL). Now the scene is judged by
+// its own checks, or refused naming auto-sizing when it asked for it; never a bare exception.
+TEST(AutoSize, ASceneOutsideTheCorrelationsIsRefusedOrJudgedNotThrown) {
+  std::string tiny_density = scene_json(0.09, 60000, "");
+  tiny_density.replace(tiny_density.find(R"("density": 7865)"), 15, R"("density": 1e-300)");
+  for (const std::string& model :
+       {std::string(), std::string(R"({"auto_size": {"enabled": true}})")}) {
+    std::string spec = tiny_density;
+    if (!model.empty()) spec.insert(spec.size() - 1, ", \"model\": " + model);
+    try {
+      resolved(spec);
+    } catch (const SpecError& e) {
+      EXPECT_FALSE(e.field().empty()) << e.what();
+      if (!model.empty()) EXPECT_EQ(e.field(), "model.auto_size.enabled") << e.what();
+    }  // anything else escapes and fails the test
+  }
+}
+
 TEST(ModelReduction, StiffnessScaleMultipliesGrainAndProjectileModuli) {
   const RunPlan plan = resolved(scene_json(0.09, 60000, R"({"stiffness_scale": 0.1})"));
   const SceneConfig& s = plan.scene;

@@ -4,6 +4,10 @@
 #include <cmath>
 #include <numbers>
 #include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "crater/scene_validation.hpp"
 
 namespace crater {
 
@@ -40,7 +44,21 @@ SizingAdvice advise_container(const SceneConfig& scene) {
   in.drop_height = in.impact_speed * in.impact_speed / (2.0 * scene.numerics.gravity);
   in.gravity = scene.numerics.gravity;
   SizingAdvice advice;
-  advice.crater = expected_crater(in);
+  try {
+    advice.crater = expected_crater(in);
+  } catch (const std::domain_error& e) {
+    // Outside the correlations' domain (absurdly small densities, diameter or gravity): no
+    // advice, which auto-sizing needs; without it the scene's own checks judge it.
+    if (a.enabled) {
+      const std::string field = "model.auto_size.enabled";
+      throw SpecError(field, field + ": the crater correlations cannot size this scene (" +
+                                 e.what() +
+                                 "); check the densities, projectile.diameter and "
+                                 "numerics.gravity, or size the container yourself");
+    }
+    advice.estimated_bed_depth = estimated_bed_depth(scene);
+    return advice;
+  }
   advice.container_diameter = a.diameter_margin * advice.crater.diameter_uehara;
   advice.bed_depth = advice.crater.depth() + a.depth_margin * scene.projectile.diameter;
   advice.estimated_bed_depth = estimated_bed_depth(scene);
