@@ -67,6 +67,11 @@ foreach(script ${CRATER_PY_TESTS})
   crater_py_test(${name})
 endforeach()
 
+# The daemon's spec and study admission as a stdin filter, for the spec fuzzer (py_spec_fuzz).
+add_executable(crater-spec-admit spec_admit_main.cpp)
+target_link_libraries(crater-spec-admit PRIVATE craterd_core)
+target_compile_options(crater-spec-admit PRIVATE ${CRATER_WARNINGS})
+
 # Studies without a daemon: expansion, admission, the table's statistics.
 crater_test(test_study_plan craterd_core)
 # The scheduler's fair share between owners.

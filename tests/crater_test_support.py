@@ -39,13 +39,14 @@ def run_tests():
     unittest.main(module="__main__", argv=[sys.argv[0], *rest], verbosity=2)
 
 
-def start_daemon(binary_dir, work, extra_config=()):
-    """Returns (process, port). extra_config: more lines of the daemon's config."""
+def start_daemon(binary_dir, work, extra_config=(), solver_path=None):
+    """Returns (process, port). extra_config: more lines of the daemon's config; solver_path:
+    another solver than the build's crater-solve."""
     config = pathlib.Path(work) / "craterd.conf"
     config.write_text("\n".join([
         'listen_address: "127.0.0.1:0"',
         'data_dir: "data"',
-        f'solver_path: "{pathlib.Path(binary_dir) / "solver" / "crater-solve"}"',
+        f'solver_path: "{solver_path or pathlib.Path(binary_dir) / "solver" / "crater-solve"}"',
         "ranks_per_job: 1",
         "max_concurrent_jobs: 1",
         "heartbeat_seconds: 1",
