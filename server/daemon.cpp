@@ -1,5 +1,10 @@
 #include "server/daemon.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -18,10 +23,27 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// A directory craterd must write in: created when missing, and probed with a file of its own,
+// so that an unwritable one is refused at start rather than failing every job.
+void RequireWritableDir(const fs::path& dir, const std::string& field) {
+  std::error_code error;
+  fs::create_directories(dir, error);
+  const fs::path probe = dir / (".craterd-write-test-" + std::to_string(::getpid()));
+  const int fd = error ? -1 : ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (fd < 0) {
+    const std::string why = error ? error.message() : std::strerror(errno);
+    throw std::runtime_error(field + ": " + dir.string() +
+                             " is not a directory craterd can write in (" + why + ")");
+  }
+  ::close(fd);
+  fs::remove(probe, error);
+}
+
 // Creates the data directory before the store opens its file inside it.
 const crater::server::Config& WithDataDir(const crater::server::Config& config) {
-  fs::create_directories(fs::path(config.data_dir()) / "jobs");
-  fs::create_directories(config.bed_cache_dir());
+  RequireWritableDir(config.data_dir(), "data_dir");
+  RequireWritableDir(fs::path(config.data_dir()) / "jobs", "data_dir");
+  RequireWritableDir(config.bed_cache_dir(), "bed_cache_dir");
   return config;
 }
 

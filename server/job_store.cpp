@@ -6,6 +6,8 @@
 
 #include <google/protobuf/util/time_util.h>
 
+#include "server/sqlite_open.hpp"
+
 namespace craterd {
 namespace {
 
@@ -132,15 +134,10 @@ std::optional<Job> FindOne(sqlite3* db, const std::string& where, const std::str
 
 }  // namespace
 
-JobStore::JobStore(const std::filesystem::path& path) {
-  if (sqlite3_open(path.c_str(), &db_) != SQLITE_OK) {
-    const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
-    sqlite3_close(db_);
-    throw StoreError("cannot open " + path.string() + ": " + why);
-  }
-  sqlite3_busy_timeout(db_, 5000);
-  // WAL: readers do not block the writer; NORMAL sync is durable across daemon crashes.
-  Execute("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
+JobStore::JobStore(const std::filesystem::path& path) : db_(OpenStoreDatabase(path)) {
+  // WAL (OpenStoreDatabase): readers do not block the writer; NORMAL sync is durable across
+  // daemon crashes.
+  Execute("PRAGMA synchronous=NORMAL;");
   Execute(kSchema);
   if (!HasColumn("jobs", "kind")) Execute(kAddKind);
   if (!HasColumn("jobs", "handle")) {

@@ -7,6 +7,7 @@
 
 #include "server/job_state.hpp"
 #include "server/job_store.hpp"  // StoreError
+#include "server/sqlite_open.hpp"
 
 namespace craterd {
 namespace {
@@ -127,13 +128,7 @@ Message Parsed(const std::string& bytes) {
 
 }  // namespace
 
-StudyStore::StudyStore(const std::filesystem::path& path) {
-  if (sqlite3_open(path.c_str(), &db_) != SQLITE_OK) {
-    const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
-    sqlite3_close(db_);
-    throw StoreError("cannot open " + path.string() + ": " + message);
-  }
-  Execute("PRAGMA journal_mode=WAL");
+StudyStore::StudyStore(const std::filesystem::path& path) : db_(OpenStoreDatabase(path)) {
   Execute(kSchema);
 }
 
