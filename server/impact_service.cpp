@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <functional>
+#include <optional>
 #include <sstream>
 
 #include <google/protobuf/util/json_util.h>
@@ -100,7 +101,12 @@ Status ImpactServiceImpl::VisibleJob(const grpc::ServerContext& context, const s
 
 void ImpactServiceImpl::FillFromLog(Job& job) const {
   if (Ended(job.state())) return;
-  const auto last = crater::last_event(layout_.events(job.id()));
+  std::optional<crater::v1::JobEvent> last;
+  try {
+    last = crater::last_event(layout_.events(job.id()));
+  } catch (const crater::EventLogError&) {
+    return;  // a damaged log: the store's row is all there is (WatchJob says what is damaged)
+  }
   job.set_last_seq(last ? last->seq() : 0);
   // The solver's terminal event is the truth even before the scheduler noticed its exit.
   if (last && crater::is_terminal(*last)) {
@@ -244,9 +250,16 @@ Status ImpactServiceImpl::WatchJob(grpc::ServerContext* context, const crater::v
     const User* user = nullptr;
     Job job;
     if (Status s = VisibleJob(*context, request->job_id(), &user, &job); !s.ok()) return s;
-    const auto newest = crater::last_event(layout_.events(job.id()));
-    if (Status s = CheckAfterSeq(request->after_seq(), newest ? newest->seq() : 0); !s.ok()) return s;
-    return StreamEvents(*context, job, request->after_seq(), *writer);
+    try {
+      const auto newest = crater::last_event(layout_.events(job.id()));
+      if (Status s = CheckAfterSeq(request->after_seq(), newest ? newest->seq() : 0); !s.ok())
+        return s;
+      return StreamEvents(*context, job, request->after_seq(), *writer);
+    } catch (const crater::EventLogError& e) {
+      // A log damaged on disk: the events before the damage were sent, in order.
+      return Status(StatusCode::DATA_LOSS,
+                    "events.log of job " + job.id() + " is damaged: " + e.what());
+    }
   });
 }
 

@@ -97,5 +97,39 @@ TEST(EventLog, ReadsInBoundedChunksAndFindsTheLastEvent) {
   EXPECT_FALSE(last_event(fresh_log("none.log")).has_value());
 }
 
+// A record damaged on disk between good ones (issue 32, py_fault_corrupt_files): the events
+// before it are delivered; the next read throws naming its byte in the file, so a watcher gets
+// every good event and then a clear error, never an event after the damage.
+TEST(EventLog, EventsBeforeADamagedRecordAreDeliveredThenItIsNamed) {
+  const auto path = fresh_log("damaged.log");
+  {
+    EventLogWriter w(path);
+    w.state(v1::QUEUED);
+    w.state(v1::RUNNING);
+    w.state(v1::SUCCEEDED);
+  }
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto events = read_event_log(path);
+  const std::size_t first = events[0].ByteSizeLong() + 1;
+  const std::size_t second = events[1].ByteSizeLong() + 1;
+  std::fill(bytes.begin() + static_cast<std::ptrdiff_t>(first + 1),
+            bytes.begin() + static_cast<std::ptrdiff_t>(first + second), '\xff');
+  std::ofstream(path, std::ios::binary | std::ios::trunc)
+      .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  EventLogReader reader(path);
+  const auto good = reader.read_new();
+  ASSERT_EQ(good.size(), 1u);
+  EXPECT_EQ(good[0].seq(), 1u);
+  try {
+    reader.read_new();
+    FAIL() << "the damaged record is reported";
+  } catch (const EventLogError& e) {
+    EXPECT_NE(std::string(e.what()).find("at byte " + std::to_string(first)), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(last_event(path)->seq(), 3u) << "the last record is intact";
+}
+
 }  // namespace
 }  // namespace crater

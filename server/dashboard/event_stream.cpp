@@ -2,6 +2,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "crater/spec/event_log.hpp"
 #include "server/dashboard/views.hpp"
@@ -36,7 +37,16 @@ bool Send(httplib::DataSink& sink, const std::string& text) {
 bool Pump(Stream& s, const EventStreamOptions& options, const std::atomic<bool>& stopping,
           EventJsonCache& json, const std::function<bool()>& job_ended, httplib::DataSink& sink) {
   const std::uint64_t generation = s.signal->generation();
-  for (const auto& event : s.reader.read_new()) {
+  std::vector<crater::v1::JobEvent> events;
+  try {
+    events = s.reader.read_new();
+  } catch (const crater::EventLogError& e) {
+    // A log damaged on disk: the events before the damage were sent; say so and end.
+    Send(sink, "event: error\ndata: " + ErrorJson(std::string("damaged: ") + e.what()) + "\n\n");
+    sink.done();
+    return true;
+  }
+  for (const auto& event : events) {
     if (event.seq() <= s.last_sent) continue;
     const auto data = json.Json(s.job_id, event);
     if (!Send(sink, "id: " + std::to_string(event.seq()) + "\ndata: " + *data + "\n\n"))

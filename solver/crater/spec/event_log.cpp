@@ -43,24 +43,34 @@ std::size_t record_span(const std::string& bytes) {
                                             static_cast<int>(std::min<std::size_t>(bytes.size(), 10)));
   std::uint32_t size = 0;
   if (!in.ReadVarint32(&size)) return 0;
-  if (size > kMaxRecordBytes) throw EventLogError("event record of " + std::to_string(size) + " bytes");
+  if (size > kMaxRecordBytes) {
+    throw EventLogError("events.log: an event record of " + std::to_string(size) + " bytes");
+  }
   return static_cast<std::size_t>(in.CurrentPosition()) + size;
 }
 
-// Parses the complete records at the start of bytes; returns the bytes they span.
-std::size_t parse_records(const std::string& bytes, std::vector<JobEvent>& out) {
+// Parses the complete records at the start of bytes (which start at byte `at` of the file);
+// returns the bytes they span. A damaged record ends the parse after the good ones before it,
+// so that they are delivered; it throws (naming its byte in the file) when it comes first.
+std::size_t parse_records(const std::string& bytes, std::vector<JobEvent>& out,
+                          std::uint64_t at = 0) {
   const auto* data = reinterpret_cast<const std::uint8_t*>(bytes.data());
   std::size_t consumed = 0;
+  const auto damaged = [&](const std::string& what) -> std::size_t {
+    if (consumed > 0) return consumed;
+    throw EventLogError("events.log: " + what + " at byte " + std::to_string(at + consumed));
+  };
   while (consumed < bytes.size()) {
     google::protobuf::io::CodedInputStream in(data + consumed, static_cast<int>(bytes.size() - consumed));
     std::uint32_t size = 0;
     if (!in.ReadVarint32(&size)) break;  // the length itself is still being written
-    if (size > kMaxRecordBytes) throw EventLogError("event record of " + std::to_string(size) + " bytes");
+    if (size > kMaxRecordBytes)
+      return damaged("an event record of " + std::to_string(size) + " bytes");
     const auto header = static_cast<std::size_t>(in.CurrentPosition());
     if (bytes.size() - consumed - header < size) break;  // the body is still being written
     JobEvent event;
     if (!event.ParseFromArray(data + consumed + header, static_cast<int>(size))) {
-      throw EventLogError("unreadable event record at byte " + std::to_string(consumed));
+      return damaged("an unreadable event record");
     }
     out.push_back(std::move(event));
     consumed += header + size;
@@ -96,11 +106,12 @@ void add_vectors(const std::vector<Vec3>& v, std::size_t first,
 std::vector<JobEvent> EventLogReader::read_new(std::size_t max_bytes) {
   std::vector<JobEvent> events;
   std::string bytes = read_from(path_, offset_, max_bytes);
-  std::size_t consumed = parse_records(bytes, events);
+  std::size_t consumed = parse_records(bytes, events, offset_);
   // A single record longer than the chunk: read exactly that record.
   if (consumed == 0 && bytes.size() == max_bytes) {
     const std::size_t span = record_span(bytes);
-    if (span > bytes.size()) consumed = parse_records(read_from(path_, offset_, span), events);
+    if (span > bytes.size())
+      consumed = parse_records(read_from(path_, offset_, span), events, offset_);
   }
   offset_ += consumed;
   return events;
@@ -141,7 +152,7 @@ std::optional<JobEvent> last_event(const fs::path& path) {
   ::close(fd);
   if (last_span == 0) return std::nullopt;
   std::vector<JobEvent> events;
-  parse_records(read_from(path, last, last_span), events);
+  parse_records(read_from(path, last, last_span), events, last);
   if (events.empty()) return std::nullopt;
   return std::move(events.back());
 }
