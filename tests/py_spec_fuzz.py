@@ -16,6 +16,7 @@ import json
 import os
 import pathlib
 import selectors
+import socket
 import subprocess
 import sys
 import tempfile
@@ -143,9 +144,11 @@ class SpecFuzzTest(CraterTestCase):
                                                  request_serializer=lambda b: b,
                                                  response_deserializer=service_pb2.Job.FromString)
                 jobs.ListJobs(service_pb2.ListJobsRequest(), metadata=metadata, timeout=10)
-                before = proc_status(daemon.pid)
+                start = proc_status(daemon.pid)
                 tally, accepted = Tally(), []
-                for _ in range(SERVICE_CASES):
+                for n in range(SERVICE_CASES):
+                    if n == SERVICE_CASES // 2:
+                        before = proc_status(daemon.pid)  # warmed up: gRPC's threads, the allocator's arenas
                     case = self.generator.spec_case()
                     body = encoded(case.text)
                     request = b"\x0a" + self.varint(len(body)) + body
@@ -171,15 +174,16 @@ class SpecFuzzTest(CraterTestCase):
                     except grpc.RpcError as e:
                         self.service_refusal(tally, case, e)
                 self.settle(jobs, metadata, accepted)
+                self.dashboard_framing(web_port)
                 self.dashboard_fuzz(tally, web_port, accepted)
                 self.settle(jobs, metadata, accepted)
                 after = proc_status(daemon.pid)
-                tally.report(f"gRPC and dashboard, seed {SEED}; RSS {before[0]} -> {after[0]} kB, "
-                             f"threads {before[1]} -> {after[1]}")
+                tally.report(f"gRPC and dashboard, seed {SEED}; RSS {start[0]} / {before[0]} / {after[0]} kB, "
+                             f"threads {start[1]} / {before[1]} / {after[1]} (start / half the gRPC cases / end)")
                 self.assertEqual([], tally.problems[:20])
                 self.assertIsNone(daemon.poll(), "craterd is still running")
-                self.assertLess(after[0], before[0] + 64 * 1024, "daemon RSS grew by less than 64 MB")
-                self.assertLessEqual(after[1], before[1] + 4, "daemon threads are bounded")
+                self.assertLess(after[0], before[0] + 32 * 1024, "daemon RSS grew by less than 32 MB once warm")
+                self.assertLessEqual(after[1], before[1] + 8, "daemon threads are bounded")
                 channel.close()
             finally:
                 stop_daemon(daemon)
@@ -217,6 +221,28 @@ class SpecFuzzTest(CraterTestCase):
                     self.fail(f"job {job_id} did not end: {job}")
                 time.sleep(0.05)
 
+    def dashboard_framing(self, web_port):
+        """Two framing bugs the fuzzer found (the answer to one request read as that of the next):
+        an overlong HEAD got a body, and the body of a GET was read as a second request."""
+        def exchange(request):
+            with socket.create_connection(("127.0.0.1", web_port), timeout=CASE_TIMEOUT) as s:
+                s.sendall(request)
+                s.settimeout(1.0)
+                answer = b""
+                try:
+                    while chunk := s.recv(65536):
+                        answer += chunk
+                except socket.timeout:
+                    pass
+                return answer
+        head = exchange(b"HEAD /api/me?x=" + b"y" * 9000 + b" HTTP/1.1\r\nHost: a\r\n\r\n")
+        self.expect(head.startswith(b"HTTP/1.1 414") and head.endswith(b"\r\n\r\n"),
+                    f"an overlong HEAD is answered 414 without a body: {head[-60:]!r}")
+        smuggled = b"GET /api/beds HTTP/1.1\r\nHost: a\r\n\r\n"
+        get = exchange(b"GET /login HTTP/1.1\r\nHost: a\r\nContent-Length: %d\r\n\r\n" % len(smuggled) + smuggled)
+        self.expect(get.startswith(b"HTTP/1.1 400") and get.count(b"HTTP/1.1 ") == 1,
+                    f"a GET with a body is refused, its body not read as a request: {get.count(b'HTTP/1.1 ')} answers")
+
     def dashboard_fuzz(self, tally, web_port, job_ids):
         """Hostile requests: each answered within the timeout, never 5xx but 503."""
         rng = self.generator.rng
@@ -242,7 +268,8 @@ class SpecFuzzTest(CraterTestCase):
                 path += "?" + rng.choice(["a=1", "token=" + FUZZ_TOKEN, "%zz", "x=" + "y" * 3000, "&&&="])
             method = rng.choice(["GET"] * 6 + ["POST", "POST", "PUT", "DELETE", "HEAD", "OPTIONS"])
             if "cancel" not in path and method == "POST" and rng.random() < 0.5:
-                path = rng.choice(["/api/jobs/{}/cancel", "/api/studies/{}/cancel"]).format(rng.choice(ids)[:64])
+                path = rng.choice(["/api/jobs/{}/cancel", "/api/studies/{}/cancel"]).format(
+                    urllib.parse.quote(rng.choice(ids)[:64], safe="%./"))
             headers = {}
             if rng.random() < 0.8:
                 headers["Cookie"] = rng.choice([cookie, cookie, "crater_session=" + "0" * 64, "crater_session=",

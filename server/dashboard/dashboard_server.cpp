@@ -50,6 +50,18 @@ bool CrossOrigin(const httplib::Request& req) {
   return origin != "http://" + host && origin != "https://" + host;
 }
 
+// cpp-httplib reads a body only for POST, PUT, PATCH and DELETE: the body of a GET, HEAD or
+// OPTIONS would be read as the next request on the connection (request smuggling), so such a
+// request is refused and the connection closed (found by the spec fuzzer, issue 32).
+bool BodyWithoutContent(const httplib::Request& req) {
+  if (req.method == "POST" || req.method == "PUT" || req.method == "PATCH" ||
+      req.method == "DELETE") {
+    return false;
+  }
+  const std::string length = req.get_header_value("Content-Length");
+  return (!length.empty() && length != "0") || req.has_header("Transfer-Encoding");
+}
+
 std::string StatusText(int status) {
   switch (status) {
     case 400:
@@ -115,12 +127,24 @@ void DashboardServer::Parts::Configure(httplib::Server& s) {
   const auto threads = static_cast<std::size_t>(config.dashboard().max_event_streams() + 8);
   s.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
   s.set_pre_routing_handler([](const httplib::Request& req, httplib::Response& res) {
+    if (BodyWithoutContent(req)) {
+      res.status = 400;
+      res.set_header("Connection", "close");
+      res.set_content(ErrorJson(req.method + " with a body refused"), "application/json");
+      return httplib::Server::HandlerResponse::Handled;
+    }
     if (!CrossOrigin(req)) return httplib::Server::HandlerResponse::Unhandled;
     res.status = 403;
     res.set_content(ErrorJson("cross-origin POST refused"), "application/json");
     return httplib::Server::HandlerResponse::Handled;
   });
-  s.set_error_handler([](const httplib::Request&, httplib::Response& res) {
+  s.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+    // A request line httplib could not read (400, 414) leaves the method unknown: it may have
+    // been HEAD, whose answer has no body, so none is sent and the connection is closed.
+    if (req.method.empty()) {
+      res.set_header("Connection", "close");
+      return;
+    }
     if (res.body.empty()) res.set_content(ErrorJson(StatusText(res.status)), "application/json");
   });
   // A handler's exception fails its request, never the daemon.
