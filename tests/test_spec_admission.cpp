@@ -58,6 +58,19 @@ TEST(SpecAdmission, AProjectileWithoutMaterialIsRefused) {
   EXPECT_EQ(refusal(spec()).field, "<accepted>");
 }
 
+// Found by fuzz_spec_json (issue 32): a key or a value holding a NUL (JSON's \u0000) cut the
+// message at the NUL, since what() is a C string: "coefficients.grain_g" with no reason.
+// Control characters are now shown escaped and the message is whole.
+TEST(SpecAdmission, AKeyOrValueWithANulGivesAWholeMessage) {
+  const Refusal key = refusal(spec(kMaterials, kProjectile, R"(, "grain_g\u0000rain": 1)"));
+  EXPECT_EQ(key.message, "grain_g\\u0000rain: unknown field");
+  EXPECT_EQ(key.field, "grain_g\\u0000rain");
+  const Refusal value =
+      refusal(spec(kMaterials, kProjectile, R"(, "contact_law": {"rolling": "a\u0000b"})"));
+  EXPECT_EQ(value.field, "contact_law.rolling");
+  EXPECT_NE(value.message.find(R"(got "a\u0000b")"), std::string::npos) << value.message;
+}
+
 // The solver's time-step and overlap checks run at admission and name the limit they found;
 // just inside the limit is accepted, just outside refused (bisection on the same checks).
 TEST(SpecAdmission, AnImpactTooFastIsRefusedWithTheLargestSpeed) {

@@ -90,15 +90,15 @@ void read_contact_law(const v1::ContactLaw& in, ContactSubModels& out) {
     const auto model = rolling_model_from_name(in.rolling());
     if (!model) {
       fail("contact_law.rolling",
-           "must be one of " + rolling_model_names() + ", got \"" + in.rolling() + "\"");
+           "must be one of " + rolling_model_names() + ", got \"" + printable(in.rolling()) + "\"");
     }
     out.rolling = *model;
   }
   if (in.has_tangential()) {
     const auto model = tangential_model_from_name(in.tangential());
     if (!model) {
-      fail("contact_law.tangential",
-           "must be one of " + tangential_model_names() + ", got \"" + in.tangential() + "\"");
+      fail("contact_law.tangential", "must be one of " + tangential_model_names() + ", got \"" +
+                                         printable(in.tangential()) + "\"");
     }
     out.tangential = *model;
   }

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <limits>
 #include <map>
@@ -27,7 +28,7 @@ struct Scalar {
 std::string shown(const Scalar& v) {
   switch (v.kind) {
     case Scalar::kString:
-      return "\"" + v.text + "\"";
+      return "\"" + printable(v.text) + "\"";
     case Scalar::kNumber:
       return v.text;
     case Scalar::kTrue:
@@ -176,7 +177,7 @@ class ShapeReader {
       const std::string key = string_literal();
       expect(':', "':' after a key");
       const Field* f = field_named(message, key);
-      if (!f) refuse(join(path, key), "unknown field");
+      if (!f) refuse(join(path, printable(key)), "unknown field");
       const std::string field_path = join(path, f->name());
       if (auto [it, added] = seen.emplace(f->number(), key); !added) {
         refuse(field_path, "given twice (as \"" + it->second + "\" and \"" + key + "\")");
@@ -368,6 +369,21 @@ void ShapeReader::append_utf8(std::string& out) {
 
 void check_spec_json_shape(const std::string& json, const pb::Descriptor& message) {
   ShapeReader(json).document(message);
+}
+
+std::string printable(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte >= 0x20 && byte != 0x7f) {
+      out += c;
+      continue;
+    }
+    char escaped[8];
+    std::snprintf(escaped, sizeof escaped, "\\u%04x", byte);
+    out += escaped;
+  }
+  return out;
 }
 
 }  // namespace crater

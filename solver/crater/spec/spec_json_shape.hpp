@@ -25,4 +25,8 @@ namespace crater {
 // ("size_distribution[1].count"), or "" for text that is not JSON.
 void check_spec_json_shape(const std::string& json, const google::protobuf::Descriptor& message);
 
+// text with its control characters as \uXXXX, for messages: an exception's what() would end at
+// a NUL a key or a value held (found by fuzz_spec_json, issue 32), and a message should show it.
+std::string printable(const std::string& text);
+
 }  // namespace crater
