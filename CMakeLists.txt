@@ -35,6 +35,18 @@ if(NOT HDF5_IS_PARALLEL)
   message(FATAL_ERROR "crater needs the parallel (Open MPI) HDF5 build: install libhdf5-openmpi-dev")
 endif()
 
+# libFuzzer harnesses (tests/fuzz, deploy/fuzz.sh): clang only, every target built with
+# AddressSanitizer and UBSan. Off by default; the default (gcc) build does not change.
+option(CRATER_FUZZ "Build the libFuzzer harnesses with ASan and UBSan (needs clang)" OFF)
+if(CRATER_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CRATER_FUZZ needs clang (CC=clang CXX=clang++)")
+  endif()
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 enable_testing()
 
 add_subdirectory(proto)
@@ -42,3 +54,6 @@ add_subdirectory(solver)
 add_subdirectory(server)
 add_subdirectory(client)
 add_subdirectory(tests)
+if(CRATER_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
