@@ -25,13 +25,17 @@ using v1::JobEvent;
 // A record longer than this is corruption, not an event (a θ slice is at most a few MB).
 constexpr std::uint32_t kMaxRecordBytes = 64u << 20;
 
-// At most max_bytes of the file from offset ("" past its end or when it does not exist).
+// At most max_bytes of the file from offset ("" past its end or when it does not exist). The
+// buffer is what is there, not max_bytes: a watcher polling a small log allocates little.
 std::string read_from(const fs::path& path, std::uint64_t offset, std::size_t max_bytes) {
-  std::ifstream file(path, std::ios::binary);
+  std::ifstream file(path, std::ios::binary | std::ios::ate);
   if (!file) return {};
+  const auto end = static_cast<std::uint64_t>(std::max<std::streamoff>(file.tellg(), 0));
+  if (end <= offset) return {};
   file.seekg(static_cast<std::streamoff>(offset));
-  std::string bytes(max_bytes, '\0');
-  file.read(bytes.data(), static_cast<std::streamsize>(max_bytes));
+  std::string bytes(static_cast<std::size_t>(std::min<std::uint64_t>(max_bytes, end - offset)),
+                    '\0');
+  file.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   bytes.resize(static_cast<std::size_t>(std::max<std::streamsize>(file.gcount(), 0)));
   return bytes;
 }
