@@ -126,6 +126,11 @@ void DashboardServer::Parts::Configure(httplib::Server& s) {
   // Each open event stream holds a thread; these many more keep pages and JSON answering.
   const auto threads = static_cast<std::size_t>(config.dashboard().max_event_streams() + 8);
   s.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  // One request per connection. A request refused before httplib read its body (a cross-origin
+  // POST, a GET or HEAD with a body) leaves that body in the connection, where it was read as
+  // the start of the next request (found by py_spec_fuzz, issue 32); httplib cannot be told
+  // to close one connection, so none is kept alive. Event streams are one request each anyway.
+  s.set_keep_alive_max_count(1);
   s.set_pre_routing_handler([](const httplib::Request& req, httplib::Response& res) {
     if (BodyWithoutContent(req)) {
       res.status = 400;
