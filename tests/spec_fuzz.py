@@ -380,6 +380,8 @@ def judge_refusal(case, code, message, descriptor):
             return "other", "a study refusal does not start with a study field"
         return ("whole text" if match.group(1) == "study" else "study field"), None
     path = named_path(message)
+    if path is None and case.field is None and message.strip():
+        return "whole text", None  # text that is not a spec has no field (wordings vary)
     if path is None:
         return "other", "the message does not start with a field path"
     if path == "spec_json":
