@@ -119,7 +119,9 @@ TEST(AutoSize, ASceneOutsideTheCorrelationsIsRefusedOrJudgedNotThrown) {
       resolved(spec);
     } catch (const SpecError& e) {
       EXPECT_FALSE(e.field().empty()) << e.what();
-      if (!model.empty()) EXPECT_EQ(e.field(), "model.auto_size.enabled") << e.what();
+      if (!model.empty()) {
+        EXPECT_EQ(e.field(), "model.auto_size.enabled") << e.what();
+      }
     }  // anything else escapes and fails the test
   }
 }

@@ -27,8 +27,11 @@ struct Scalar {
 
 std::string shown(const Scalar& v) {
   switch (v.kind) {
-    case Scalar::kString:
-      return "\"" + printable(v.text) + "\"";
+    case Scalar::kString: {
+      std::string quoted(1, '"');  // appended, not `"\"" + ...`: GCC 12's -Wrestrict misfires
+      quoted += printable(v.text);
+      return quoted += '"';
+    }
     case Scalar::kNumber:
       return v.text;
     case Scalar::kTrue:
