@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Reproduces the paper's study (issue 17): submits the study files deploy/studies/validation_*.json
+# Reproduces the paper's study (issues 17, 26): submits the study files deploy/studies/validation_*.json
 # to a local craterd, waits for them, then writes docs/validation.md with its figures and tables
 # under docs/validation/. Hours on 2 cores; safe to stop at any point and run again: the daemon's
 # data (job store, prepared beds, finished members) persists in out/validation/data, a study is
@@ -58,6 +58,10 @@ echo "== craterd on 127.0.0.1:$port (pid $(cat "$pidfile"))"
 
 export PYTHONPATH="client/python${PYTHONPATH:+:$PYTHONPATH}"
 export CRATER_SCALING_LIB="${CRATER_SCALING_LIB:-$(pwd)/build/solver/libcrater_scaling.so}"
+# In the order of the verdicts that need them (the daemon's queue is first in, first out). Each
+# finished member's summary and cut result file go to docs/validation/data (small, committed), and
+# the report is written from there, so it can be regenerated from the repository alone.
 /usr/bin/python3 deploy/validation/run_studies.py --server "127.0.0.1:$port" --token "$token" \
-  --collect "$state/collected" "$@" deploy/studies/validation_{height_packing,spin,scale,friction}.json
-/usr/bin/python3 deploy/validation/report.py --collected "$state/collected" --docs docs
+  --collect "$state/collected" --archive docs/validation/data "$@" \
+  deploy/studies/validation_{height_packing,friction,spin,projectile,scale}.json
+/usr/bin/python3 deploy/validation/report.py --collected docs/validation/data --docs docs

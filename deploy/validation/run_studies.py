@@ -11,8 +11,12 @@
 - Collected into --collect: <stem>_runs.csv (one row per member: axes, seed, impact point, job,
   state, every RunSummary number) and results/<job id>.h5 of every finished run (the time series
   the figures need), each fetched once.
+- With --archive DIR (the repository's docs/validation/data), the same layout again with each
+  result file cut to what the report reads (everything but the grains' frames under /particles,
+  compressed): small enough to commit as members finish, so the report can be written from the
+  repository alone when the machine that ran the study is gone.
 
-usage: run_studies.py --server HOST:PORT --token T --collect DIR [--no-wait] STUDY.json ...
+usage: run_studies.py --server HOST:PORT --token T --collect DIR [--archive DIR] [--no-wait] STUDY.json ...
 """
 import argparse
 import hashlib
@@ -89,11 +93,48 @@ def fetch_results(client, table, results):
             client.job(job_id).fetch(target)
 
 
+def archive_result(source, target):
+    """Copies result file `source` to `target` without /particles (the grains' frames: megabytes per
+    run, which no figure reads), every dataset gzip-compressed, attributes kept."""
+    import h5py
+    tmp = target.with_suffix(".tmp")
+    with h5py.File(source, "r") as src, h5py.File(tmp, "w") as dst:
+        for key, value in src.attrs.items():
+            dst.attrs[key] = value
+
+        def copy(name, item):
+            if name == "particles" or name.startswith("particles/"):
+                return
+            if isinstance(item, h5py.Group):
+                group = dst.require_group(name)
+                for key, value in item.attrs.items():
+                    group.attrs[key] = value
+                return
+            compress = {"compression": "gzip", "shuffle": True} if item.shape and item.size > 16 else {}
+            data = dst.create_dataset(name, data=item[()], **compress)
+            for key, value in item.attrs.items():
+                data.attrs[key] = value
+        src.visititems(copy)
+    tmp.replace(target)
+
+
+def archive(table, stem, collect, archive_dir):
+    """The study's runs table and its finished members' cut result files, each written once."""
+    results = archive_dir / "results"
+    results.mkdir(parents=True, exist_ok=True)
+    table.to_csv(archive_dir / f"{stem}_runs.csv", index=False)
+    for job_id in table.loc[table["state"] == "SUCCEEDED", "job_id"]:
+        target = results / f"{job_id}.h5"
+        if not target.exists():
+            archive_result(collect / "results" / f"{job_id}.h5", target)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--server", required=True)
     parser.add_argument("--token", required=True)
     parser.add_argument("--collect", required=True, type=pathlib.Path)
+    parser.add_argument("--archive", type=pathlib.Path, help="also keep the runs and cut results here (to commit)")
     parser.add_argument("--retries", type=int, default=2)
     parser.add_argument("--no-wait", action="store_true", help="collect what has finished and return")
     parser.add_argument("studies", nargs="+", type=pathlib.Path)
@@ -111,6 +152,8 @@ def main():
             all_ended = all_ended and ended
             table.to_csv(args.collect / f"{stem}_runs.csv", index=False)
             fetch_results(client, table, args.collect / "results")
+            if args.archive:
+                archive(table, stem, args.collect, args.archive)
             done = int((table["state"] == "SUCCEEDED").sum())
             print(f"{stem}: {done}/{len(table)} members done ({study.id})", flush=True)
         if all_ended or args.no_wait:
