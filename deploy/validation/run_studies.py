@@ -12,9 +12,10 @@
   state, every RunSummary number) and results/<job id>.h5 of every finished run (the time series
   the figures need), each fetched once.
 - With --archive DIR (the repository's docs/validation/data), the same layout again with each
-  result file cut to what the report reads (everything but the grains' frames under /particles,
-  compressed): small enough to commit as members finish, so the report can be written from the
-  repository alone when the machine that ran the study is gone.
+  result file cut to what the report reads (the summary, the crater profile and height maps, and
+  for each point's first replica the time series and θ slices the figures draw; never the grains'
+  frames), compressed: small enough to commit as members finish, so the report can be written
+  from the repository alone when the machine that ran the study is gone.
 
 usage: run_studies.py --server HOST:PORT --token T --collect DIR [--archive DIR] [--no-wait] STUDY.json ...
 """
@@ -93,29 +94,63 @@ def fetch_results(client, table, results):
             client.job(job_id).fetch(target)
 
 
-def archive_result(source, target):
-    """Copies result file `source` to `target` without /particles (the grains' frames: megabytes per
-    run, which no figure reads), every dataset gzip-compressed, attributes kept."""
+# What every archived member keeps, and what only the first replica of each point keeps (the one
+# the figures draw as curves: validation_data.first_replica).
+ARCHIVED = ("h5md", "parameters", "observables/summary", "observables/crater_profile", "observables/height_map")
+SERIES = ("observables/projectile", "observables/granular_temperature_slice")
+
+
+def _copy_tree(src, dst, name, seen):
+    """Copies object `name` of file `src` into `dst`, gzip-compressing datasets; an object reached
+    again through another hard link (H5MD shares one time dataset between series) is linked, not
+    copied twice."""
+    item = src[name]
+    address = h5py_address(item)
+    if address in seen:
+        dst[name] = dst[seen[address]]
+        return
+    seen[address] = name
+    if hasattr(item, "keys"):
+        group = dst.require_group(name)
+        for key, value in item.attrs.items():
+            group.attrs[key] = value
+        for child in item:
+            _copy_tree(src, dst, f"{name}/{child}", seen)
+        return
+    compress = {"compression": "gzip", "shuffle": True} if item.shape and item.size > 16 else {}
+    data = dst.create_dataset(name, data=item[()], maxshape=item.maxshape, **compress)
+    for key, value in item.attrs.items():
+        data.attrs[key] = value
+
+
+def h5py_address(item):
+    import h5py
+    return h5py.h5o.get_info(item.id).addr
+
+
+def archive_result(source, target, series=True):
+    """Copies what the report reads of result file `source` to `target`: the summary, the crater's
+    profile and height maps and, with `series`, the projectile's time series and the θ slices;
+    never the grains' frames (/particles, /xdmf: megabytes per run, which no figure reads)."""
     import h5py
     tmp = target.with_suffix(".tmp")
     with h5py.File(source, "r") as src, h5py.File(tmp, "w") as dst:
         for key, value in src.attrs.items():
             dst.attrs[key] = value
-
-        def copy(name, item):
-            if name == "particles" or name.startswith("particles/"):
-                return
-            if isinstance(item, h5py.Group):
-                group = dst.require_group(name)
-                for key, value in item.attrs.items():
-                    group.attrs[key] = value
-                return
-            compress = {"compression": "gzip", "shuffle": True} if item.shape and item.size > 16 else {}
-            data = dst.create_dataset(name, data=item[()], **compress)
-            for key, value in item.attrs.items():
-                data.attrs[key] = value
-        src.visititems(copy)
+        seen = {}
+        for name in ARCHIVED + (SERIES if series else ()):
+            if name in src:
+                _copy_tree(src, dst, name, seen)
     tmp.replace(target)
+
+
+def first_replicas(table):
+    """Job ids of each point's first replica: the lowest seed, struck on the axis."""
+    on_axis = table[(table["impact_x_m"].abs() < 1e-9) & (table["impact_z_m"].abs() < 1e-9)]
+    if "point" not in on_axis or not len(on_axis):
+        return set()
+    first = on_axis.loc[on_axis.groupby("point")["seed"].idxmin()]
+    return set(first["job_id"])
 
 
 def archive(table, stem, collect, archive_dir):
@@ -123,10 +158,11 @@ def archive(table, stem, collect, archive_dir):
     results = archive_dir / "results"
     results.mkdir(parents=True, exist_ok=True)
     table.to_csv(archive_dir / f"{stem}_runs.csv", index=False)
+    with_series = first_replicas(table)
     for job_id in table.loc[table["state"] == "SUCCEEDED", "job_id"]:
         target = results / f"{job_id}.h5"
         if not target.exists():
-            archive_result(collect / "results" / f"{job_id}.h5", target)
+            archive_result(collect / "results" / f"{job_id}.h5", target, series=job_id in with_series)
 
 
 def main():
