@@ -5,14 +5,19 @@ import json
 import os
 
 
-def write_data(path, bed_path, x, v, w, r, density, box, projectile):
-    """atom_style sphere data file: the grains (type 1) and, if given, the projectile (type 2)."""
+def write_data(path, bed_path, x, v, w, r, density, box, projectile, atom_types=None):
+    """atom_style sphere data file: the grains (type 1) and, if given, the projectile (type 2).
+
+    atom_types: how many types to declare (LIGGGHTS gives the walls a material type of their
+    own, 3, that no atom has); default 1 or 2."""
     n = len(r)
     atoms = n + (1 if projectile else 0)
+    if atom_types is None:
+        atom_types = 2 if projectile else 1
     with open(path, "w") as f:
         f.write(f"crater bed {os.path.basename(bed_path)}: {n} grains"
                 f"{' and the projectile' if projectile else ''}, crater (x,y,z) -> (x,-z,y)\n\n")
-        f.write(f"{atoms} atoms\n{2 if projectile else 1} atom types\n\n")
+        f.write(f"{atoms} atoms\n{atom_types} atom types\n\n")
         f.write(f"{box[0]:.12g} {box[1]:.12g} xlo xhi\n{box[2]:.12g} {box[3]:.12g} ylo yhi\n")
         f.write(f"{box[4]:.12g} {box[5]:.12g} zlo zhi\n\nAtoms # sphere\n\n")
         for i in range(n):  # id type diameter density x y z
