@@ -2,10 +2,12 @@
 """crater beside LIGGGHTS on the same bed: the helpers of liggghts_compare.sh.
 
   liggghts_compare.py spec --spec SCENE.json --out SPEC.json [--rayleigh-fraction F]
-                           [--height H] [--impact-point X,Z]
+                           [--height H] [--impact-point X,Z] [--max-time T]
       a copy of the scene for the comparison: the time step's fraction, the drop height, the
-      impact point, and the projectile recorded every step (outputs.kinematics_interval), so
-      that both codes' records have the same resolution.
+      impact point, a run of exactly T (0.04 s), and the projectile recorded every step
+      (outputs.kinematics_interval), so that both codes' records have the same resolution.
+  liggghts_compare.py steps --spec SPEC.json
+      crater's time step for that spec and the number of steps of its max_time.
   liggghts_compare.py clear-histories --bed BED.h5 --out CLEARED.h5
       a copy of the bed whose contact histories (tangential and rolling springs, grain-grain
       and grain-wall) are zero, as LIGGGHTS starts from its data file.
@@ -28,7 +30,7 @@ import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from bed_to_lammps import field, load_bed  # noqa: E402  (beside this file)
+from bed_to_lammps import DEFAULT_GRAIN, field, load_bed, material, rayleigh_time  # noqa: E402
 
 PROBE_TIMES = (1e-3, 2.5e-3, 5e-3, 10e-3, 20e-3)  # s after touch: V_y(t), a_y(t) columns
 CURVE_WINDOW = 1e-3  # s: a_y(t) is compared boxcar-averaged over 1 ms (docs/model.md's a_y curve)
@@ -52,8 +54,34 @@ def write_spec(args):
         proj["impact_point"] = {"x": x, "z": z}
     # Every step: the observables then come from records of the same resolution in both codes.
     spec.setdefault("outputs", {})["kinematics_interval"] = 1e-9
+    # Both codes run for exactly max_time: crater's rest rule could otherwise end its run first
+    # (a rest as long as the run is never reached: the projectile moves at first).
+    stop = spec.setdefault("stop", {})
+    stop["max_time"] = args.max_time
+    stop["rest_duration"] = args.max_time
     with open(args.out, "w") as f:
         json.dump(spec, f, indent=1)
+
+
+def time_step(spec):
+    """crater's dt: rayleigh_fraction x T_R of the smallest grain (time_step.cpp), the grain
+    modulus scaled by model.stiffness_scale; numerics.time_step when given."""
+    numerics = field(spec, "numerics", {})
+    given = float(field(numerics, "time_step", 0.0) or 0.0)
+    if given > 0.0:
+        return given
+    grain = dict(material(spec, "grain", DEFAULT_GRAIN))
+    grain["youngs_modulus"] *= float(field(field(spec, "model", {}), "stiffness_scale", 1.0) or 1.0)
+    d_min = min(float(field(c, "diameter")) for c in field(spec, "size_distribution", []))
+    return float(field(numerics, "rayleigh_fraction", 0.1)) * rayleigh_time(0.5 * d_min, grain)
+
+
+def print_steps(args):
+    with open(args.spec) as f:
+        spec = json.load(f)
+    dt = time_step(spec)
+    # crater steps until its time reaches max_time: the last step ends at or just past it.
+    print(repr(dt), math.ceil(float(field(field(spec, "stop", {}), "max_time")) / dt - 1e-9))
 
 
 def clear_histories(args):
@@ -262,6 +290,9 @@ def report(args):
     for run in args.crater:
         rec, summary, spec = read_crater(run)
         o = observables(rec, scene_of(spec))
+        if abs(summary["time_step_s"] / time_step(spec) - 1.0) > 1e-9:
+            sys.exit(f"liggghts_compare: crater ran at dt = {summary['time_step_s']} s, not "
+                     f"{time_step(spec)} s as LIGGGHTS did")
         o["wall_s"] = float(summary["wall_seconds"])  # the impact phase, as LIGGGHTS' Loop time
         o["cpu_s"] = float(summary["cpu_seconds"])
         o["steps"] = len(rec["t"])
@@ -305,6 +336,9 @@ def main():
     s.add_argument("--rayleigh-fraction", type=float, default=0.0)
     s.add_argument("--height", type=float, default=0.0)
     s.add_argument("--impact-point", default="")
+    s.add_argument("--max-time", type=float, default=0.04)
+    t = sub.add_parser("steps")
+    t.add_argument("--spec", required=True)
     c = sub.add_parser("clear-histories")
     c.add_argument("--bed", required=True)
     c.add_argument("--out", required=True)
@@ -314,7 +348,7 @@ def main():
     r.add_argument("--bed", required=True)
     r.add_argument("--json")
     args = parser.parse_args()
-    {"spec": write_spec, "clear-histories": clear_histories, "report": report}[args.command](args)
+    {"spec": write_spec, "steps": print_steps, "clear-histories": clear_histories, "report": report}[args.command](args)
 
 
 if __name__ == "__main__":

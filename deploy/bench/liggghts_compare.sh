@@ -1,18 +1,19 @@
 #!/usr/bin/env bash
 # crater beside LIGGGHTS 3.8 (the paper's engine) on the same prepared bed, the same impact:
 #   deploy/bench/liggghts_compare.sh [--spec SCENE.json] [--rayleigh-fraction F] [--bed BED.h5]
-#       [--bed-cache DIR] [--height H] [--impact-point X,Z] [--neighbor bin|multi]
-#       [--bin-size B] [--cleared] [--out DIR] [--solver CRATER_SOLVE]
+#       [--bed-cache DIR] [--height H] [--impact-point X,Z] [--max-time T] [--cleared]
+#       [--neighbor bin|multi] [--bin-size B] [--jobs N] [--out DIR] [--solver CRATER_SOLVE]
 # Defaults: deploy/scenes/paper_k3.json at rayleigh_fraction 0.25 (the validation studies'),
-# the spec's drop height and impact point, `neighbor <skin> bin`. The bed is --bed, or the
-# spec's bed prepared by crater-solve into --bed-cache (default out/bench/beds; ~9 min of one
-# core for paper_k3). crater-solve strikes it (histories kept, as every crater run); with
-# --cleared also a copy of the bed with its contact histories zeroed (how LIGGGHTS starts: its
-# data file cannot carry them). LIGGGHTS runs the same number of steps at crater's time step
-# from the same projectile state (bed_to_liggghts.py), and liggghts_compare.py reports δ, D_c,
-# D_0, t_c, t_90, a_y,peak, V_y(t), a_y(t), wall and CPU seconds of every run, computed by the
-# same code from both codes' records, and crater − LIGGGHTS. Output in --out (default
-# out/bench/liggghts-<hash>). Installs Debian's liggghts when missing; builds crater-solve.
+# the spec's drop height and impact point, runs of T = 0.04 s, `neighbor <skin> bin`. The bed
+# is --bed, or the spec's bed prepared by crater-solve into --bed-cache (default
+# out/bench/beds; ~9 min of one core for paper_k3). crater-solve strikes it (histories kept, as
+# every crater run); with --cleared also a copy of the bed with its contact histories zeroed
+# (how LIGGGHTS starts: its data file cannot carry them). LIGGGHTS runs the same steps at
+# crater's time step from the same projectile state (bed_to_liggghts.py). liggghts_compare.py
+# then reports δ, D_c, D_0, t_c, t_90, a_y,peak, V_y(t), a_y(t), wall and CPU seconds of every
+# run, computed by the same code from both codes' records, and crater − LIGGGHTS. --jobs N runs
+# up to N of the runs side by side. Output in --out (default out/bench/liggghts-<hash>).
+# Installs Debian's liggghts when missing; builds crater-solve when missing.
 set -euo pipefail
 cd "$(dirname "$0")/../.."  # repo root: every path below is relative to it
 
@@ -25,6 +26,8 @@ point=""
 neighbor=bin
 bin_size=0
 cleared=0
+max_time=0.04
+jobs=1
 out=""
 SOLVER=build/solver/crater-solve
 while [ $# -gt 0 ]; do
@@ -38,9 +41,11 @@ while [ $# -gt 0 ]; do
     --neighbor) neighbor="$2"; shift 2 ;;
     --bin-size) bin_size="$2"; shift 2 ;;
     --cleared) cleared=1; shift ;;
+    --max-time) max_time="$2"; shift 2 ;;
+    --jobs) jobs="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
     --solver) SOLVER="$2"; shift 2 ;;
-    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
     *) echo "liggghts_compare: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -73,11 +78,11 @@ fi
 export OMP_NUM_THREADS=1
 
 # ---- the scene and the bed --------------------------------------------------------------------------
-key=$( (cat "$spec"; echo "$rayleigh $height $point ${bed:+$(sha256sum "$bed")}") | sha256sum | cut -c1-16)
+key=$( (cat "$spec"; echo "$rayleigh $max_time $height $point ${bed:+$(sha256sum "$bed")}") | sha256sum | cut -c1-16)
 work=${out:-out/bench/liggghts-$key}
 mkdir -p "$work"
 "$PY" deploy/bench/liggghts_compare.py spec --spec "$spec" --out "$work/spec.json" \
-  --rayleigh-fraction "$rayleigh" ${height:+--height "$height"} ${point:+--impact-point "$point"}
+  --rayleigh-fraction "$rayleigh" --max-time "$max_time" ${height:+--height "$height"} ${point:+--impact-point "$point"}
 if [ -z "$bed" ]; then
   echo "liggghts_compare: the bed of $spec (crater-solve --bed-only, cached in $cache)"
   "$SOLVER" --spec "$work/spec.json" --out "$work/bed" --bed-only --bed-cache "$cache" > "$work/bed.log"
@@ -89,35 +94,52 @@ fi
 echo "bed: $bed"
 
 # ---- the runs ------------------------------------------------------------------------------------------
-cpu_of() {  # /usr/bin/time -f output -> user+system seconds
-  awk '/^cpu/ { print $2 + $3 }' "$1"
-}
+# LIGGGHTS runs max_time / dt steps at crater's dt (the spec's Rayleigh fraction, computed as
+# time_step.cpp does and checked against crater's summary below), so the three runs need not
+# wait for each other: with --jobs 2 or 3 they run side by side.
+read -r dt steps < <("$PY" deploy/bench/liggghts_compare.py steps --spec "$work/spec.json")
+"$PY" deploy/bench/bed_to_liggghts.py --bed "$bed" --spec "$work/spec.json" --out "$work/liggghts" \
+  --time-step "$dt" --steps "$steps" --neighbor "$neighbor" --bin-size "$bin_size"
 run_crater() {  # $1: bed file, $2: run directory
   /usr/bin/time -f "cpu %U %S wall %e" -o "$2.time" \
     "$SOLVER" --spec "$work/spec.json" --out "$2" --bed "$1" > "$2.log" 2>&1 ||
-    { echo "liggghts_compare: crater-solve failed, see $2.log" >&2; exit 1; }
+    { echo "liggghts_compare: crater-solve failed, see $2.log" >&2; return 1; }
 }
-echo "crater-solve on the bed (histories kept)"
-run_crater "$bed" "$work/crater-kept"
+run_liggghts() {
+  (cd "$work/liggghts" && /usr/bin/time -f "cpu %U %S wall %e" -o time.txt \
+     "$LIGGGHTS" -in in.impact -log log.liggghts -screen none -echo none) ||
+    { echo "liggghts_compare: LIGGGHTS failed, see $work/liggghts/log.liggghts" >&2; return 1; }
+  # `neighbor multi` (LAMMPS' answer to mixed sizes) builds empty granular lists in 3.8: the
+  # projectile then falls through the bed without a word from LIGGGHTS.
+  if grep -q "^Ave neighs/atom = 0$" "$work/liggghts/log.liggghts"; then
+    echo "liggghts_compare: LIGGGHTS' neighbour list is empty (neighbor $neighbor): no contacts" >&2
+    return 1
+  fi
+  # LIGGGHTS' own timing is its Loop time (no set-up); the process's CPU includes reading the data.
+  awk '/^Loop time of/ { loop = $4 } /^cpu/ { cpu = $2 + $3; wall = $5 }
+       END { printf "{\"wall_s\": %s, \"cpu_s\": %s, \"process_wall_s\": %s}\n", loop, cpu, wall }' \
+    "$work/liggghts/log.liggghts" "$work/liggghts/time.txt" > "$work/liggghts/time.json"
+}
+jobs_run=()
+launch() {  # run "$@" now, or in the background when --jobs allows; wait for a slot
+  if [ "$jobs" -gt 1 ]; then
+    "$@" & jobs_run+=($!)
+    while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do sleep 1; done
+  else
+    "$@"
+  fi
+}
 crater_runs=(--crater "$work/crater-kept")
+echo "crater-solve on the bed (histories kept); LIGGGHTS: $steps steps of $dt s"
+launch run_crater "$bed" "$work/crater-kept"
 if [ "$cleared" -eq 1 ]; then
   "$PY" deploy/bench/liggghts_compare.py clear-histories --bed "$bed" --out "$work/bed-cleared.h5"
   echo "crater-solve on the bed with its contact histories zeroed"
-  run_crater "$work/bed-cleared.h5" "$work/crater-cleared"
+  launch run_crater "$work/bed-cleared.h5" "$work/crater-cleared"
   crater_runs+=(--crater "$work/crater-cleared")
 fi
-read -r dt steps < <("$PY" -c 'import json,sys; s=json.load(open(sys.argv[1])); print(repr(s["time_step_s"]), s["steps"])' \
-  "$work/crater-kept/summary.json")
-"$PY" deploy/bench/bed_to_liggghts.py --bed "$bed" --spec "$work/spec.json" --out "$work/liggghts" \
-  --time-step "$dt" --steps "$steps" --neighbor "$neighbor" --bin-size "$bin_size"
-echo "LIGGGHTS: $steps steps"
-(cd "$work/liggghts" && /usr/bin/time -f "cpu %U %S wall %e" -o time.txt \
-   "$LIGGGHTS" -in in.impact -log log.liggghts -screen none -echo none) ||
-  { echo "liggghts_compare: LIGGGHTS failed, see $work/liggghts/log.liggghts" >&2; exit 1; }
-# LIGGGHTS' own timing is its Loop time (no set-up); the process's CPU includes reading the data.
-awk '/^Loop time of/ { loop = $4 } /^cpu/ { cpu = $2 + $3; wall = $5 }
-     END { printf "{\"wall_s\": %s, \"cpu_s\": %s, \"process_wall_s\": %s}\n", loop, cpu, wall }' \
-  "$work/liggghts/log.liggghts" "$work/liggghts/time.txt" > "$work/liggghts/time.json"
+launch run_liggghts
+for pid in "${jobs_run[@]}"; do wait "$pid" || exit 1; done
 
 echo
 echo "machine: $(getconf _NPROCESSORS_ONLN) cores, $(lscpu | sed -n 's/^Model name:\s*//p' | head -1), load $(cut -d' ' -f1-3 /proc/loadavg)"
