@@ -5,8 +5,8 @@
 #       [--neighbor bin|multi] [--bin-size B] [--jobs N] [--out DIR] [--solver CRATER_SOLVE]
 # Defaults: deploy/scenes/paper_k3.json at rayleigh_fraction 0.25 (the validation studies'),
 # the spec's drop height and impact point, runs of T = 0.04 s, `neighbor <skin> bin`. The bed
-# is --bed, or the spec's bed prepared by crater-solve into --bed-cache (default
-# out/bench/beds; ~9 min of one core for paper_k3). crater-solve strikes it (histories kept, as
+# is --bed, or the spec's bed prepared by crater-solve once and kept in --bed-cache (default
+# out/bench/beds; 3-9 min of one core for paper_k3). crater-solve strikes it (histories kept, as
 # every crater run); with --cleared also a copy of the bed with its contact histories zeroed
 # (how LIGGGHTS starts: its data file cannot carry them). LIGGGHTS runs the same steps at
 # crater's time step from the same projectile state (bed_to_liggghts.py). liggghts_compare.py
@@ -84,11 +84,15 @@ mkdir -p "$work"
 "$PY" deploy/bench/liggghts_compare.py spec --spec "$spec" --out "$work/spec.json" \
   --rayleigh-fraction "$rayleigh" --max-time "$max_time" ${height:+--height "$height"} ${point:+--impact-point "$point"}
 if [ -z "$bed" ]; then
-  echo "liggghts_compare: the bed of $spec (crater-solve --bed-only, cached in $cache)"
-  "$SOLVER" --spec "$work/spec.json" --out "$work/bed" --bed-only --bed-cache "$cache" > "$work/bed.log"
-  # The cache holds <bed hash>.h5 with <bed hash>.json; the newest description is this bed's
-  # unless it was cached already, when crater-solve says so (the hash is the bed spec's).
-  bed=$(ls -t "$cache"/*.h5 | head -1)
+  # Keyed by what the bed depends on here (the spec file and the time step's fraction), not by
+  # the impact's height or point: every impact of a scene strikes the same bed.
+  bed="$cache/bed-$( (cat "$spec"; echo "$rayleigh") | sha256sum | cut -c1-16).h5"
+  if [ ! -f "$bed" ]; then
+    echo "liggghts_compare: preparing the bed of $spec into $bed (crater-solve --bed-only)"
+    "$SOLVER" --spec "$work/spec.json" --out "$work/bed" --bed-only > "$work/bed.log"
+    mkdir -p "$cache"
+    mv "$work/bed/bed.h5" "$bed"
+  fi
 fi
 [ -f "$bed" ] || { echo "liggghts_compare: no bed file $bed" >&2; exit 2; }
 echo "bed: $bed"
