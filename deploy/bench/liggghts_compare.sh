@@ -67,7 +67,7 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 LIGGGHTS=$(command -v liggghts || true)
 [ -n "$LIGGGHTS" ] || { echo "liggghts_compare: no liggghts binary after installing liggghts" >&2; exit 1; }
-liggghts_help=$("$LIGGGHTS" -h || true)  # captured first: a pipe closed early fails under pipefail
+liggghts_help=$("$LIGGGHTS" -log none -h || true)  # captured first (pipefail); -log none: no log.liggghts here
 liggghts_version=$(sed -n 's/^LIGGGHTS (Version \([^,]*\),.*/\1/p' <<< "$liggghts_help")
 if [ ! -x "$SOLVER" ]; then
   [ "$SOLVER" = build/solver/crater-solve ] || { echo "liggghts_compare: no executable $SOLVER" >&2; exit 2; }
