@@ -26,7 +26,7 @@ SETTLING_FRICTIONS = [0.52, 0.2, 0.02]
 # bed.settling_friction giving the paper's end packings on paper_k3 at RAYLEIGH_FRACTION, seeds 1
 # and 2 within ± 0.003 (docs/validation/paper_packings.md; scenes paper_k3_phi554/632.json).
 # Not used by the committed study files, which were made with SETTLING_FRICTIONS.
-PAPER_PACKING_FRICTIONS = {0.554: 0.65, 0.632: 0.03}
+PAPER_PACKING_FRICTIONS = {0.554: 0.60, 0.632: 0.03}
 LOOSE = SETTLING_FRICTIONS[0]
 RAYLEIGH_FRACTION = 0.25
 SPIN_HEIGHT = 0.1
