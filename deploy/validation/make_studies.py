@@ -30,7 +30,8 @@ import pathlib
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 # bed.settling_friction giving the paper's loosest and densest packings on paper_k3 at 0.25 T_R
 # (bulk φ of the prepared beds, session 10's bisection: 0.6 → 0.5542 on seed 1, 0.65 → 0.5519 and
-# 0.5526, 0.7 → 0.5501; 0.03 → 0.6317 and 0.6311 on seeds 1 and 2, 0.04 → 0.6302 and 0.6284).
+# 0.5526, 0.7 → 0.5501; 0.03 → 0.6317 and 0.6311 on seeds 1 and 2, 0.04 → 0.6302 and 0.6284;
+# 0.6 → 0.5540 on seed 2; docs/validation/paper_packings.md; scenes paper_k3_phi554/632.json).
 LOOSE_SETTLING_FRICTION = 0.6    # φ = 0.554
 DENSE_SETTLING_FRICTION = 0.03   # φ = 0.632
 REPLICAS = {"seeds": [1, 2, 3], "impact_points": [{"x": 0.0, "z": 0.0}, {"x": 0.006, "z": 0.0}]}
