@@ -169,11 +169,12 @@ TEST(StudyPlan, EveryDeployedStudyIsAdmitted) {
   std::map<std::string, std::pair<std::size_t, std::size_t>> expected = {
       {"tiny_height_packing.json", {8, 2}},    // 2 heights x 2 packings x 2 points: 2 beds
       {"paper_friction_cases.json", {72, 8}},  // 3 heights x 4 cases x 2 seeds x 3 points
-      // The reproduction (deploy/validation/make_studies.py): 4 replicas = 2 seeds x 2 points.
-      {"validation_height_packing.json", {60, 6}},  // 3 packings x 5 heights: 3 x 2 beds
-      {"validation_spin.json", {24, 2}},            // 6 spins on the loosest beds
-      {"validation_friction.json", {48, 6}},  // 3 heights x 4 cases: 3 coefficient sets x 2 beds
-      {"validation_scale.json", {4, 2}}};
+      // The reproduction (deploy/validation/make_studies.py): 6 replicas = 3 seeds x 2 points.
+      {"validation_height_packing.json", {96, 6}},  // 2 packings x 8 heights: 2 x 3 beds
+      {"validation_spin.json", {48, 3}},            // 8 spins on the loosest beds
+      {"validation_friction.json", {48, 6}},  // 4 heights x 2 cases: 2 coefficient sets x 3 beds
+      {"validation_projectile.json", {42, 3}},  // 7 projectiles on the loosest beds
+      {"validation_scale.json", {6, 3}}};
   for (const auto& entry : fs::directory_iterator(fs::path(CRATER_SOURCE_DIR) / "deploy/studies")) {
     std::ifstream file(entry.path());
     std::ostringstream text;

@@ -261,6 +261,7 @@ crater::RunPlan resolve_scene_file(const fs::path& path) {
 // describes it if it has no description yet).
 bool bed_already_cached(const Arguments& args, const crater::SceneConfig& scene,
                         const crater::Communicator& comm) {
+  if (!args.bed_cache) return false;  // --bed-only without a cache: the bed is prepared anew
   const std::string hash = crater::bed_spec_hash(scene);
   const fs::path cached = crater::cached_bed_file(*args.bed_cache, hash);
   if (!fs::exists(cached)) return false;
