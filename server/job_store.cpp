@@ -31,7 +31,9 @@ CREATE TABLE IF NOT EXISTS jobs (
   bed_hash TEXT NOT NULL DEFAULT '',
   last_seq INTEGER NOT NULL DEFAULT 0,
   kind TEXT NOT NULL DEFAULT 'impact',  -- 'impact' or 'bed'
-  handle TEXT NOT NULL DEFAULT ''  -- the launcher's id of its solver (process group, Slurm job)
+  handle TEXT NOT NULL DEFAULT '',  -- the launcher's id of its solver (process group, Slurm job)
+  resumes INTEGER NOT NULL DEFAULT 0,  -- times the daemon resumed it from a checkpoint
+  resumed_from TEXT NOT NULL DEFAULT ''  -- where the last resume started ("step N")
 );
 CREATE UNIQUE INDEX IF NOT EXISTS jobs_request ON jobs(owner, request_id) WHERE request_id <> '';
 CREATE INDEX IF NOT EXISTS jobs_owner ON jobs(owner, num);
@@ -39,7 +41,7 @@ CREATE INDEX IF NOT EXISTS jobs_owner ON jobs(owner, num);
 
 constexpr const char* kColumns =
     "id, owner, state, reason, create_ns, start_ns, finish_ns, request_id, spec_json, grains, "
-    "bed_hash, last_seq, num, kind";
+    "bed_hash, last_seq, num, kind, resumes, resumed_from";
 
 // Data directories of daemons from before the kind column (every job an impact).
 constexpr const char* kAddKind = "ALTER TABLE jobs ADD COLUMN kind TEXT NOT NULL DEFAULT 'impact'";
@@ -47,6 +49,9 @@ constexpr const char* kAddKind = "ALTER TABLE jobs ADD COLUMN kind TEXT NOT NULL
 // Data directories from before the handle column kept a process group number instead (the
 // local launcher's handle, which is that number in decimal).
 constexpr const char* kAddHandle = "ALTER TABLE jobs ADD COLUMN handle TEXT NOT NULL DEFAULT ''";
+// Data directories from before resuming (issue 28): no job was ever resumed.
+constexpr const char* kAddResumes = "ALTER TABLE jobs ADD COLUMN resumes INTEGER NOT NULL DEFAULT 0";
+constexpr const char* kAddResumedFrom = "ALTER TABLE jobs ADD COLUMN resumed_from TEXT NOT NULL DEFAULT ''";
 constexpr const char* kHandleFromProcessGroup =
     "UPDATE jobs SET handle = CAST(process_group AS TEXT) WHERE process_group <> 0";
 
@@ -118,6 +123,8 @@ std::int64_t ReadJob(const Statement& s, Job& job) {
   job.set_bed_hash(s.Text(10));
   job.set_last_seq(static_cast<std::uint64_t>(s.Int(11)));
   job.set_kind(KindOf(s.Text(13)));
+  job.set_resumes(static_cast<std::int32_t>(s.Int(14)));
+  job.set_resumed_from(s.Text(15));
   return s.Int(12);
 }
 
@@ -146,6 +153,8 @@ JobStore::JobStore(const std::filesystem::path& path) : db_(OpenStoreDatabase(pa
     if (HasColumn("jobs", "process_group")) Execute(kHandleFromProcessGroup);
     Execute("COMMIT");
   }
+  if (!HasColumn("jobs", "resumes")) Execute(kAddResumes);
+  if (!HasColumn("jobs", "resumed_from")) Execute(kAddResumedFrom);
 }
 
 bool JobStore::HasColumn(const std::string& table, const std::string& column) {
@@ -264,10 +273,13 @@ bool JobStore::MarkRunning(const std::string& id, const std::string& handle) {
   return s.Changes() == 1;
 }
 
-bool JobStore::MarkResumed(const std::string& id, const std::string& handle) {
+bool JobStore::MarkResumed(const std::string& id, const std::string& handle,
+                           const std::string& resumed_from) {
   std::lock_guard lock(mutex_);
-  Statement s(db_, "UPDATE jobs SET handle = ? WHERE id = ? AND state = ?");
-  s.Bind(handle).Bind(id).Bind(std::int64_t{crater::v1::RUNNING});
+  Statement s(db_,
+              "UPDATE jobs SET handle = ?, resumes = resumes + 1, resumed_from = ? "
+              "WHERE id = ? AND state = ?");
+  s.Bind(handle).Bind(resumed_from).Bind(id).Bind(std::int64_t{crater::v1::RUNNING});
   s.Step();
   return s.Changes() == 1;
 }

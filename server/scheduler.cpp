@@ -113,6 +113,17 @@ int ResumesSoFar(const std::filesystem::path& events) {
   return resumes;
 }
 
+// "step N (checkpoint-N.h5)" from a checkpoint's file name (io/checkpoint_file.hpp names them
+// checkpoint-<step>.h5); the solver's own log event adds the simulated time.
+std::string ResumedFrom(const std::string& checkpoint) {
+  const std::string prefix = "checkpoint-", suffix = ".h5";
+  const bool named = checkpoint.size() > prefix.size() + suffix.size() &&
+                     checkpoint.compare(0, prefix.size(), prefix) == 0;
+  if (!named) return checkpoint;
+  const std::string step = checkpoint.substr(prefix.size(), checkpoint.size() - prefix.size() - suffix.size());
+  return "step " + step + " (" + checkpoint + ")";
+}
+
 }  // namespace
 
 // Relaunched here, before any queued job starts, the job keeps its place ahead of newer work.
@@ -135,20 +146,20 @@ bool Scheduler::Resume(const Job& job) {
             " resumes from its checkpoints; not resumed again");
     return true;
   }
+  const std::string checkpoint = crater::io::checkpoint_files(layout_.dir(id)).front().filename().string();
   crater::v1::JobEvent announce;
   announce.mutable_progress()->set_phase(kResumePhase);
   announce.mutable_progress()->set_fraction_done(-1.0);
-  announce.mutable_progress()->set_message(
-      "the solver ended while the daemon was down: resumed from " +
-      crater::io::checkpoint_files(layout_.dir(id)).front().filename().string() + " (resume " +
-      std::to_string(done + 1) + " of at most " + std::to_string(options_.max_resumes) + ")");
+  announce.mutable_progress()->set_message("the solver ended while the daemon was down: resumed from " +
+                                           checkpoint + " (resume " + std::to_string(done + 1) +
+                                           " of at most " + std::to_string(options_.max_resumes) + ")");
   crater::append_event(layout_.events(id), announce);
   LaunchRequest request = RequestFor(job);
   request.resume = true;
   try {
     Running& run = running_[id] = RunningFor(job, launcher_.Launch(request));
     run.started = run.process->Started();
-    store_.MarkResumed(id, run.process->handle());
+    store_.MarkResumed(id, run.process->handle(), ResumedFrom(checkpoint));
   } catch (const std::exception& e) {
     running_.erase(id);
     End(id, crater::v1::FAILED, std::string("cannot resume the job: ") + e.what());

@@ -90,6 +90,10 @@ TEST_F(ServiceResumeTest, KilledDaemonAndSolverResumeFromTheCheckpoint) {
   ExpectContiguous(after.events, last_seq + 1);
   ASSERT_EQ(FinalState(after), crater::v1::SUCCEEDED) << after.events.back().DebugString();
   EXPECT_TRUE(WaitUntilStored(job.id(), crater::v1::SUCCEEDED, std::chrono::seconds(10)));
+  Job resumed;
+  ASSERT_TRUE(GetJob(kAlice, job.id(), &resumed).ok());
+  EXPECT_EQ(resumed.resumes(), 1) << "the job says it was resumed once";
+  EXPECT_NE(resumed.resumed_from().find("step "), std::string::npos) << resumed.resumed_from();
 
   const auto log = crater::read_event_log(JobDir(job.id()) / "events.log");
   ExpectContiguous(log, 1);

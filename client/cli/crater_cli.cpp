@@ -73,6 +73,10 @@ int get(Session& s, const std::string& job_id, bool json) {
     return 0;
   }
   print_job(job);
+  if (job.resumes() > 0) {  // issue 28: a run that survived its solver's death says so
+    std::printf("resumed %d time(s) from a checkpoint, last from %s\n", job.resumes(),
+                job.resumed_from().c_str());
+  }
   if (job.state() != v1::SUCCEEDED) return 0;
   std::printf("delta = %.2f mm, D_c = %.1f mm, t_c = %.1f ms, %d grains, %.3g particle-steps/s\n",
               1e3 * summary.penetration_depth_m(), 1e3 * summary.crater_diameter_m(),

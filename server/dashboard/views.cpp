@@ -76,6 +76,8 @@ Struct JobRow(const crater::v1::Job& job, const LiveStatus& live, bool with_spec
   f["finish_time"] = Number(Seconds(job.finish_time()));
   f["last_seq"] = Number(static_cast<double>(job.last_seq()));
   f["bed_hash"] = Text(job.bed_hash());
+  f["resumes"] = Number(job.resumes());
+  f["resumed_from"] = Text(job.resumed_from());
   AddProgress(live, row);
   if (with_spec) f["spec_json"] = Text(job.spec_json());
   return row;

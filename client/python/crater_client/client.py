@@ -165,6 +165,16 @@ class Job:
     def state(self) -> str:
         return events_pb2.JobState.Name(self.info.state)
 
+    @property
+    def resumes(self) -> int:
+        """Times the daemon resumed this job from a checkpoint (its solver died with the daemon)."""
+        return self.info.resumes
+
+    @property
+    def resumed_from(self) -> str:
+        """Where the last resume started, "step N (checkpoint-N.h5)"; "" if never resumed."""
+        return self.info.resumed_from
+
     def refresh(self) -> "Job":
         self.info = self._client._rpc("GetJob", service_pb2.GetJobRequest(job_id=self.id))
         return self

@@ -181,6 +181,10 @@ async function start() {
     text("job-owner", job.owner);
     text("job-grains", job.grains.toLocaleString());
     showState(job.state, job.reason);
+    if (job.resumes > 0) {  // the daemon resumed it from a checkpoint (issue 28)
+      text("job-resumed", `resumed ${job.resumes}× from a checkpoint, last from ${job.resumed_from}`);
+      document.getElementById("job-resumed").hidden = false;
+    }
     connect();
   } catch (error) {
     crater.showError(error);
