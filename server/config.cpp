@@ -62,6 +62,7 @@ void FillDefaults(crater::server::Config& c, const fs::path& base_dir, const fs:
   c.set_data_dir(Resolve(c.data_dir(), base_dir));
   if (c.ranks_per_job() == 0) c.set_ranks_per_job(1);
   if (c.max_concurrent_jobs() == 0) c.set_max_concurrent_jobs(1);
+  if (c.max_resumes() == 0) c.set_max_resumes(3);
   if (c.solver_path().empty()) {
     // The build tree's build/solver/, else beside craterd (an installed bin/), so that the
     // example config works unchanged in both layouts.
@@ -141,6 +142,7 @@ void CheckUsers(const crater::server::Config& c) {
 void Check(const crater::server::Config& c) {
   Require(c.ranks_per_job() > 0, "ranks_per_job", "must be positive");
   Require(c.max_concurrent_jobs() > 0, "max_concurrent_jobs", "must be positive");
+  Require(c.max_resumes() > 0, "max_resumes", "must be positive");
   Require(c.heartbeat_seconds() > 0, "heartbeat_seconds", "must be positive");
   Require(c.cancel_grace_seconds() > 0, "cancel_grace_seconds", "must be positive");
   Require(c.max_spec_bytes() > 0, "max_spec_bytes", "must be positive");

@@ -1,6 +1,10 @@
 #include "server/daemon.hpp"
 
 #include <fcntl.h>
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/health_check_service_interface.h>
+#include <grpcpp/security/server_credentials.h>
+#include <grpcpp/server_builder.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -8,11 +12,6 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
-
-#include <grpcpp/ext/proto_server_reflection_plugin.h>
-#include <grpcpp/health_check_service_interface.h>
-#include <grpcpp/security/server_credentials.h>
-#include <grpcpp/server_builder.h>
 
 #include "server/local_launcher.hpp"
 #include "server/parse_failure_interceptor.hpp"
@@ -65,7 +64,8 @@ std::unique_ptr<Launcher> SlurmLauncherFor(const crater::server::Config& c) {
   o.account = s.account();
   o.sbatch_options.assign(s.sbatch_options().begin(), s.sbatch_options().end());
   o.srun_options.assign(s.srun_options().begin(), s.srun_options().end());
-  o.time_limit = TimeLimitPolicy{s.time_limit_minutes(), s.max_time_limit_minutes(), s.particle_steps_per_second()};
+  o.time_limit = TimeLimitPolicy{s.time_limit_minutes(), s.max_time_limit_minutes(),
+                                 s.particle_steps_per_second()};
   o.environment.insert(c.solver_environment().begin(), c.solver_environment().end());
   o.bin_dir = s.bin_dir();
   o.poll_interval = std::chrono::milliseconds(static_cast<std::int64_t>(s.poll_seconds() * 1000.0));
@@ -79,7 +79,9 @@ std::unique_ptr<Launcher> LauncherFor(const crater::server::Config& c) {
 SchedulerOptions SchedulerOptionsFor(const crater::server::Config& c) {
   SchedulerOptions o;
   o.max_concurrent_jobs = c.max_concurrent_jobs();
-  o.cancel_grace = std::chrono::milliseconds(static_cast<std::int64_t>(c.cancel_grace_seconds() * 1000.0));
+  o.max_resumes = c.max_resumes();
+  o.cancel_grace =
+      std::chrono::milliseconds(static_cast<std::int64_t>(c.cancel_grace_seconds() * 1000.0));
   o.bed_cache = c.bed_cache_dir();
   return o;
 }
@@ -95,7 +97,8 @@ std::string ReadFile(const std::string& path) {
 std::shared_ptr<grpc::ServerCredentials> Credentials(const crater::server::Config& c) {
   if (!c.has_tls()) return grpc::InsecureServerCredentials();
   grpc::SslServerCredentialsOptions options;
-  options.pem_key_cert_pairs.push_back({ReadFile(c.tls().key_file()), ReadFile(c.tls().cert_file())});
+  options.pem_key_cert_pairs.push_back(
+      {ReadFile(c.tls().key_file()), ReadFile(c.tls().cert_file())});
   return grpc::SslServerCredentials(options);
 }
 
@@ -124,7 +127,8 @@ void Daemon::Start() {
   builder.RegisterService(&study_service_);
   builder.experimental().SetInterceptorCreators(ParseFailureInterceptors());
   server_ = builder.BuildAndStart();
-  if (!server_ || port_ == 0) throw std::runtime_error("cannot listen on " + config_.listen_address());
+  if (!server_ || port_ == 0)
+    throw std::runtime_error("cannot listen on " + config_.listen_address());
   if (!config_.dashboard().listen_address().empty()) {
     dashboard_ = std::make_unique<dashboard::DashboardServer>(
         config_, store_, scheduler_, relay_, layout_, study_store_, study_monitor_);

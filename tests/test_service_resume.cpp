@@ -118,4 +118,31 @@ TEST_F(ServiceResumeTest, KilledDaemonAndSolverResumeFromTheCheckpoint) {
   second->Kill(SIGTERM);
 }
 
+// A job whose solver keeps dying with the daemon is resumed at most max_resumes times, then ends
+// FAILED saying why, and the store keeps the count.
+TEST_F(ServiceResumeTest, AJobThatKeepsDyingIsFailedAfterItsResumes) {
+  const fs::path config = data_dir_ / "craterd.conf";
+  std::ofstream(config) << ConfigText(/*ranks=*/1) << "max_resumes: 1\n";
+  auto first = StartDaemon(config, "craterd-1.out");
+  Job job;
+  ASSERT_TRUE(Submit(kAlice, ResumableTiny(), &job).ok());
+  const std::uint64_t last_seq = KillBothMidImpact(first, job.id());
+  ASSERT_GT(last_seq, 0u);
+
+  auto second = StartDaemon(config, "craterd-2.out");  // resume 1 of 1
+  const WatchResult resumed = Watch(kAlice, job.id(), last_seq, [](const JobEvent& e) {
+    return e.has_progress() && e.progress().phase() == "resume";
+  });
+  ASSERT_FALSE(resumed.events.empty());
+  KillBothMidImpact(second, job.id());
+
+  auto third = StartDaemon(config, "craterd-3.out");  // no resume left
+  EXPECT_TRUE(WaitUntilStored(job.id(), crater::v1::FAILED, std::chrono::seconds(30)));
+  Job failed;
+  ASSERT_TRUE(GetJob(kAlice, job.id(), &failed).ok());
+  EXPECT_EQ(failed.state(), crater::v1::FAILED);
+  EXPECT_NE(failed.reason().find("not resumed again"), std::string::npos) << failed.reason();
+  EXPECT_EQ(failed.resumes(), 1);
+}
+
 }  // namespace
