@@ -1,12 +1,12 @@
 #include "server/impact_service.hpp"
 
+#include <google/protobuf/util/json_util.h>
+#include <google/protobuf/util/time_util.h>
+
 #include <fstream>
 #include <functional>
 #include <optional>
 #include <sstream>
-
-#include <google/protobuf/util/json_util.h>
-#include <google/protobuf/util/time_util.h>
 
 #include "crater/spec/event_log.hpp"
 #include "server/bed_catalog.hpp"
@@ -38,8 +38,9 @@ Status Guarded(const std::function<Status()>& body) {
 }
 
 Status NotSucceeded(const Job& job) {
-  return Status(StatusCode::FAILED_PRECONDITION,
-                "job " + job.id() + " is " + crater::v1::JobState_Name(job.state()) + ", not SUCCEEDED");
+  return Status(
+      StatusCode::FAILED_PRECONDITION,
+      "job " + job.id() + " is " + crater::v1::JobState_Name(job.state()) + ", not SUCCEEDED");
 }
 
 // Why GetResult/DownloadResult have nothing: only a SUCCEEDED impact has a result.
@@ -82,7 +83,8 @@ ImpactServiceImpl::ImpactServiceImpl(const crater::server::Config& config, JobSt
 Status ImpactServiceImpl::Caller(const grpc::ServerContext& context, const User** user) const {
   *user = auth_.Authenticate(context);
   if (*user) return Status::OK;
-  return Status(StatusCode::UNAUTHENTICATED, "authorization: expected \"Bearer <token>\" of a known user");
+  return Status(StatusCode::UNAUTHENTICATED,
+                "authorization: expected \"Bearer <token>\" of a known user");
 }
 
 Status ImpactServiceImpl::VisibleJob(const grpc::ServerContext& context, const std::string& job_id,
@@ -92,7 +94,8 @@ Status ImpactServiceImpl::VisibleJob(const grpc::ServerContext& context, const s
   auto found = store_.Get(job_id);
   if (!found) return Status(StatusCode::NOT_FOUND, "job_id: no job " + job_id);
   if (!MayAccess(**user, found->owner())) {
-    return Status(StatusCode::PERMISSION_DENIED, "job_id: job " + job_id + " belongs to another user");
+    return Status(StatusCode::PERMISSION_DENIED,
+                  "job_id: job " + job_id + " belongs to another user");
   }
   *job = std::move(*found);
   FillFromLog(*job);
@@ -117,16 +120,19 @@ void ImpactServiceImpl::FillFromLog(Job& job) const {
   }
 }
 
-Status ImpactServiceImpl::SubmitImpact(grpc::ServerContext* context, const crater::v1::SubmitImpactRequest* request,
-                                       Job* job) {
-  return Guarded(
-      [&] { return CreateJob(*context, crater::v1::IMPACT, request->spec_json(), request->request_id(), job); });
+Status ImpactServiceImpl::SubmitImpact(grpc::ServerContext* context,
+                                       const crater::v1::SubmitImpactRequest* request, Job* job) {
+  return Guarded([&] {
+    return CreateJob(*context, crater::v1::IMPACT, request->spec_json(), request->request_id(),
+                     job);
+  });
 }
 
-Status ImpactServiceImpl::PrepareBed(grpc::ServerContext* context, const crater::v1::PrepareBedRequest* request,
-                                     Job* job) {
-  return Guarded(
-      [&] { return CreateJob(*context, crater::v1::BED, request->spec_json(), request->request_id(), job); });
+Status ImpactServiceImpl::PrepareBed(grpc::ServerContext* context,
+                                     const crater::v1::PrepareBedRequest* request, Job* job) {
+  return Guarded([&] {
+    return CreateJob(*context, crater::v1::BED, request->spec_json(), request->request_id(), job);
+  });
 }
 
 Status ImpactServiceImpl::ListBeds(grpc::ServerContext* context, const crater::v1::ListBedsRequest*,
@@ -134,26 +140,28 @@ Status ImpactServiceImpl::ListBeds(grpc::ServerContext* context, const crater::v
   return Guarded([&] {
     const User* user = nullptr;
     if (Status s = Caller(*context, &user); !s.ok()) return s;
-    for (auto& bed : ListPreparedBeds(config_.bed_cache_dir())) *response->add_beds() = std::move(bed);
+    for (auto& bed : ListPreparedBeds(config_.bed_cache_dir()))
+      *response->add_beds() = std::move(bed);
     return Status::OK;
   });
 }
 
 // Accepted and refused submissions are counted apart: refusals cost no solver time and have
 // their own, higher limit, so a user fixing typos is not locked out of submitting.
-Status ImpactServiceImpl::Admit(const User& user, const std::string& spec_json, const std::string& request_id,
-                                AdmittedSpec* admitted) {
+Status ImpactServiceImpl::Admit(const User& user, const std::string& spec_json,
+                                const std::string& request_id, AdmittedSpec* admitted) {
   const int limit = user.max_submissions_per_minute();
   const int refusal_limit = kRefusalsPerSubmission * limit;
   if (!refused_.HasRoom(user.name(), refusal_limit)) {
-    return Status(StatusCode::RESOURCE_EXHAUSTED, "submissions: " + std::to_string(refusal_limit) +
-                                                      " refused submissions in the last minute for user " +
-                                                      user.name() + " (at most " + std::to_string(refusal_limit) +
-                                                      " per minute); retry later");
+    return Status(StatusCode::RESOURCE_EXHAUSTED,
+                  "submissions: " + std::to_string(refusal_limit) +
+                      " refused submissions in the last minute for user " + user.name() +
+                      " (at most " + std::to_string(refusal_limit) + " per minute); retry later");
   }
   const auto too_many = [&] {
     return Status(StatusCode::RESOURCE_EXHAUSTED, "submissions: at most " + std::to_string(limit) +
-                                                      " per minute for user " + user.name() + "; retry later");
+                                                      " per minute for user " + user.name() +
+                                                      "; retry later");
   };
   if (!accepted_.HasRoom(user.name(), limit)) return too_many();
   Status s = CheckRequestId(request_id);
@@ -168,7 +176,8 @@ Status ImpactServiceImpl::Admit(const User& user, const std::string& spec_json, 
 // The directory and its QUEUED event exist before the row does, so the scheduler never sees
 // a job without its files; a refused or duplicate submission removes them again.
 Status ImpactServiceImpl::CreateJob(grpc::ServerContext& context, crater::v1::JobKind kind,
-                                    const std::string& spec_json, const std::string& request_id, Job* job) {
+                                    const std::string& spec_json, const std::string& request_id,
+                                    Job* job) {
   const User* caller = nullptr;
   if (Status s = Caller(context, &caller); !s.ok()) return s;
   const User& user = *caller;
@@ -191,7 +200,8 @@ Status ImpactServiceImpl::CreateJob(grpc::ServerContext& context, crater::v1::Jo
   switch (result.outcome) {
     case CreateOutcome::kRequestIdConflict:
       return Status(StatusCode::ALREADY_EXISTS, "request_id: " + request_id + " was used for job " +
-                                                    result.job.id() + " with a different spec or kind");
+                                                    result.job.id() +
+                                                    " with a different spec or kind");
     case CreateOutcome::kTooManyActive:
       return Status(StatusCode::RESOURCE_EXHAUSTED, "user " + user.name() + " already has " +
                                                         std::to_string(user.max_active_jobs()) +
@@ -207,14 +217,16 @@ Status ImpactServiceImpl::CreateJob(grpc::ServerContext& context, crater::v1::Jo
   return Status::OK;
 }
 
-Status ImpactServiceImpl::GetJob(grpc::ServerContext* context, const crater::v1::GetJobRequest* request, Job* job) {
+Status ImpactServiceImpl::GetJob(grpc::ServerContext* context,
+                                 const crater::v1::GetJobRequest* request, Job* job) {
   return Guarded([&] {
     const User* user = nullptr;
     return VisibleJob(*context, request->job_id(), &user, job);
   });
 }
 
-Status ImpactServiceImpl::ListJobs(grpc::ServerContext* context, const crater::v1::ListJobsRequest* request,
+Status ImpactServiceImpl::ListJobs(grpc::ServerContext* context,
+                                   const crater::v1::ListJobsRequest* request,
                                    crater::v1::ListJobsResponse* response) {
   return Guarded([&] {
     const User* user = nullptr;
@@ -236,7 +248,8 @@ Status ImpactServiceImpl::ListJobs(grpc::ServerContext* context, const crater::v
     ListPage page = store_.List(query);
     for (auto& job : page.jobs) {
       FillFromLog(job);
-      if (request->state() != crater::v1::JOB_STATE_UNSPECIFIED && job.state() != request->state()) continue;
+      if (request->state() != crater::v1::JOB_STATE_UNSPECIFIED && job.state() != request->state())
+        continue;
       *response->add_jobs() = std::move(job);
     }
     if (page.next_before > 0) response->set_next_page_token(std::to_string(page.next_before));
@@ -244,7 +257,8 @@ Status ImpactServiceImpl::ListJobs(grpc::ServerContext* context, const crater::v
   });
 }
 
-Status ImpactServiceImpl::WatchJob(grpc::ServerContext* context, const crater::v1::WatchJobRequest* request,
+Status ImpactServiceImpl::WatchJob(grpc::ServerContext* context,
+                                   const crater::v1::WatchJobRequest* request,
                                    grpc::ServerWriter<crater::v1::WatchJobResponse>* writer) {
   return Guarded([&] {
     const User* user = nullptr;
@@ -265,7 +279,8 @@ Status ImpactServiceImpl::WatchJob(grpc::ServerContext* context, const crater::v
 
 // Reads the log with this stream's own reader and sends what is new; in between it sleeps on
 // the relay's signal. Nothing here holds a lock while writing to the client.
-Status ImpactServiceImpl::StreamEvents(grpc::ServerContext& context, const Job& job, std::uint64_t after_seq,
+Status ImpactServiceImpl::StreamEvents(grpc::ServerContext& context, const Job& job,
+                                       std::uint64_t after_seq,
                                        grpc::ServerWriter<crater::v1::WatchJobResponse>& writer) {
   const auto signal = relay_.Signal(job.id(), layout_.events(job.id()));
   crater::EventLogReader reader(layout_.events(job.id()));
@@ -289,12 +304,14 @@ Status ImpactServiceImpl::StreamEvents(grpc::ServerContext& context, const Job& 
     // A job that had ended before the call and has nothing newer than after_seq.
     if (ended) return Status::OK;
     if (context.IsCancelled()) return Status(StatusCode::CANCELLED, "the watcher went away");
-    if (signal->closed()) return Status(StatusCode::UNAVAILABLE, "craterd is shutting down; resume with after_seq");
+    if (signal->closed())
+      return Status(StatusCode::UNAVAILABLE, "craterd is shutting down; resume with after_seq");
     const auto now = std::chrono::steady_clock::now();
     if (now >= next_heartbeat) {
       const auto current = store_.Get(job.id());
       const auto state = current ? current->state() : job.state();
-      if (!writer.Write(HeartbeatFor(last_sent, state))) return Status(StatusCode::CANCELLED, "the watcher went away");
+      if (!writer.Write(HeartbeatFor(last_sent, state)))
+        return Status(StatusCode::CANCELLED, "the watcher went away");
       next_heartbeat = now + heartbeat_;
       ended = Ended(state);  // read the log once more, then stop
       continue;
@@ -304,15 +321,16 @@ Status ImpactServiceImpl::StreamEvents(grpc::ServerContext& context, const Job& 
   }
 }
 
-Status ImpactServiceImpl::CancelJob(grpc::ServerContext* context, const crater::v1::CancelJobRequest* request,
-                                    Job* job) {
+Status ImpactServiceImpl::CancelJob(grpc::ServerContext* context,
+                                    const crater::v1::CancelJobRequest* request, Job* job) {
   return Guarded([&] {
     const User* user = nullptr;
     if (Status s = VisibleJob(*context, request->job_id(), &user, job); !s.ok()) return s;
     switch (scheduler_.Cancel(job->id(), user->name())) {
       case CancelOutcome::kAlreadyEnded:
-        return Status(StatusCode::FAILED_PRECONDITION,
-                      "job " + job->id() + " has already ended (" + crater::v1::JobState_Name(job->state()) + ")");
+        return Status(StatusCode::FAILED_PRECONDITION, "job " + job->id() + " has already ended (" +
+                                                           crater::v1::JobState_Name(job->state()) +
+                                                           ")");
       case CancelOutcome::kNotFound:
         return Status(StatusCode::NOT_FOUND, "job_id: no job " + job->id());
       case CancelOutcome::kCancelled:
@@ -326,7 +344,8 @@ Status ImpactServiceImpl::CancelJob(grpc::ServerContext* context, const crater::
   });
 }
 
-Status ImpactServiceImpl::GetResult(grpc::ServerContext* context, const crater::v1::GetResultRequest* request,
+Status ImpactServiceImpl::GetResult(grpc::ServerContext* context,
+                                    const crater::v1::GetResultRequest* request,
                                     crater::v1::RunSummary* summary) {
   return Guarded([&] {
     const User* user = nullptr;
@@ -339,7 +358,8 @@ Status ImpactServiceImpl::GetResult(grpc::ServerContext* context, const crater::
     google::protobuf::util::JsonParseOptions options;
     options.ignore_unknown_fields = true;
     if (!file || !google::protobuf::util::JsonStringToMessage(text.str(), summary, options).ok()) {
-      return Status(StatusCode::DATA_LOSS, "summary.json of job " + job.id() + " is missing or unreadable");
+      return Status(StatusCode::DATA_LOSS,
+                    "summary.json of job " + job.id() + " is missing or unreadable");
     }
     return Status::OK;
   });

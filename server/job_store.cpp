@@ -1,10 +1,9 @@
 #include "server/job_store.hpp"
 
+#include <google/protobuf/util/time_util.h>
 #include <sqlite3.h>
 
 #include <chrono>
-
-#include <google/protobuf/util/time_util.h>
 
 #include "server/sqlite_open.hpp"
 
@@ -50,13 +49,19 @@ constexpr const char* kAddKind = "ALTER TABLE jobs ADD COLUMN kind TEXT NOT NULL
 // local launcher's handle, which is that number in decimal).
 constexpr const char* kAddHandle = "ALTER TABLE jobs ADD COLUMN handle TEXT NOT NULL DEFAULT ''";
 // Data directories from before resuming (issue 28): no job was ever resumed.
-constexpr const char* kAddResumes = "ALTER TABLE jobs ADD COLUMN resumes INTEGER NOT NULL DEFAULT 0";
-constexpr const char* kAddResumedFrom = "ALTER TABLE jobs ADD COLUMN resumed_from TEXT NOT NULL DEFAULT ''";
+constexpr const char* kAddResumes =
+    "ALTER TABLE jobs ADD COLUMN resumes INTEGER NOT NULL DEFAULT 0";
+constexpr const char* kAddResumedFrom =
+    "ALTER TABLE jobs ADD COLUMN resumed_from TEXT NOT NULL DEFAULT ''";
 constexpr const char* kHandleFromProcessGroup =
     "UPDATE jobs SET handle = CAST(process_group AS TEXT) WHERE process_group <> 0";
 
-std::string KindName(crater::v1::JobKind kind) { return kind == crater::v1::BED ? "bed" : "impact"; }
-crater::v1::JobKind KindOf(const std::string& name) { return name == "bed" ? crater::v1::BED : crater::v1::IMPACT; }
+std::string KindName(crater::v1::JobKind kind) {
+  return kind == crater::v1::BED ? "bed" : "impact";
+}
+crater::v1::JobKind KindOf(const std::string& name) {
+  return name == "bed" ? crater::v1::BED : crater::v1::IMPACT;
+}
 
 std::int64_t NowNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -92,12 +97,15 @@ class Statement {
   std::int64_t Int(int column) const { return sqlite3_column_int64(stmt_, column); }
   std::string Text(int column) const {
     const auto* text = reinterpret_cast<const char*>(sqlite3_column_text(stmt_, column));
-    return text ? std::string(text, static_cast<std::size_t>(sqlite3_column_bytes(stmt_, column))) : "";
+    return text ? std::string(text, static_cast<std::size_t>(sqlite3_column_bytes(stmt_, column)))
+                : "";
   }
   int Changes() const { return sqlite3_changes(db_); }
 
  private:
-  [[noreturn]] void Fail() const { throw StoreError(std::string("sqlite: ") + sqlite3_errmsg(db_)); }
+  [[noreturn]] void Fail() const {
+    throw StoreError(std::string("sqlite: ") + sqlite3_errmsg(db_));
+  }
 
   sqlite3* db_;
   sqlite3_stmt* stmt_ = nullptr;
@@ -180,8 +188,10 @@ CreateResult JobStore::Create(const Job& job, int max_active) {
   try {
     CreateResult result{CreateOutcome::kCreated, job};
     if (!job.request_id().empty()) {
-      if (auto existing = FindOne(db_, "owner = ? AND request_id = ?", job.owner(), job.request_id())) {
-        const bool same = existing->spec_json() == job.spec_json() && existing->kind() == job.kind();
+      if (auto existing =
+              FindOne(db_, "owner = ? AND request_id = ?", job.owner(), job.request_id())) {
+        const bool same =
+            existing->spec_json() == job.spec_json() && existing->kind() == job.kind();
         result.outcome = same ? CreateOutcome::kExisting : CreateOutcome::kRequestIdConflict;
         result.job = std::move(*existing);
         Execute("COMMIT");
@@ -189,16 +199,19 @@ CreateResult JobStore::Create(const Job& job, int max_active) {
       }
     }
     Statement count(db_, "SELECT COUNT(*) FROM jobs WHERE owner = ? AND state IN (?, ?)");
-    count.Bind(job.owner()).Bind(std::int64_t{crater::v1::QUEUED}).Bind(std::int64_t{crater::v1::RUNNING});
+    count.Bind(job.owner())
+        .Bind(std::int64_t{crater::v1::QUEUED})
+        .Bind(std::int64_t{crater::v1::RUNNING});
     count.Step();
     if (count.Int(0) >= max_active) {
       Execute("COMMIT");
       return {CreateOutcome::kTooManyActive, job};
     }
     const std::int64_t now = NowNs();
-    Statement insert(db_,
-                     "INSERT INTO jobs (id, owner, state, create_ns, request_id, spec_json, grains, "
-                     "bed_hash, kind) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    Statement insert(
+        db_,
+        "INSERT INTO jobs (id, owner, state, create_ns, request_id, spec_json, grains, "
+        "bed_hash, kind) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
     insert.Bind(job.id()).Bind(job.owner()).Bind(std::int64_t{crater::v1::QUEUED}).Bind(now);
     insert.Bind(job.request_id()).Bind(job.spec_json()).Bind(job.grains()).Bind(job.bed_hash());
     insert.Bind(KindName(job.kind()));
@@ -266,7 +279,8 @@ bool JobStore::MarkLaunched(const std::string& id, const std::string& handle) {
 
 bool JobStore::MarkRunning(const std::string& id, const std::string& handle) {
   std::lock_guard lock(mutex_);
-  Statement s(db_, "UPDATE jobs SET state = ?, start_ns = ?, handle = ? WHERE id = ? AND state = ?");
+  Statement s(db_,
+              "UPDATE jobs SET state = ?, start_ns = ?, handle = ? WHERE id = ? AND state = ?");
   s.Bind(std::int64_t{crater::v1::RUNNING}).Bind(NowNs()).Bind(handle);
   s.Bind(id).Bind(std::int64_t{crater::v1::QUEUED});
   s.Step();

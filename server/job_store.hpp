@@ -66,7 +66,8 @@ class JobStore {
   // QUEUED → RUNNING with the launcher's handle; false when the job is no longer QUEUED.
   bool MarkRunning(const std::string& id, const std::string& handle);
   // A RUNNING job's new solver (resumed from a checkpoint); false when it is not RUNNING.
-  bool MarkResumed(const std::string& id, const std::string& handle, const std::string& resumed_from);
+  bool MarkResumed(const std::string& id, const std::string& handle,
+                   const std::string& resumed_from);
   // Ends a job that has not ended yet; false when it already had.
   bool MarkFinished(const std::string& id, crater::v1::JobState state, const std::string& reason,
                     std::uint64_t last_seq);

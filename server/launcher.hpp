@@ -3,8 +3,8 @@
 // (slurm_launcher.hpp) submits it to a batch queue.
 #pragma once
 
-#include <filesystem>
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -60,7 +60,8 @@ class Launcher {
   virtual std::unique_ptr<SolverProcess> Launch(const LaunchRequest& request) = 0;
   // Re-attaches to a solver a previous daemon started; nullptr when it is gone or the handle
   // is not this backend's.
-  virtual std::unique_ptr<SolverProcess> Adopt(const LaunchRequest& request, const std::string& handle) = 0;
+  virtual std::unique_ptr<SolverProcess> Adopt(const LaunchRequest& request,
+                                               const std::string& handle) = 0;
 };
 
 }  // namespace craterd

@@ -74,7 +74,8 @@ class AdoptedGroup : public SolverProcess {
   static bool GroupAlive(pid_t pgid) {
     if (::kill(-pgid, 0) != 0 && errno == ESRCH) return false;
     std::error_code error;
-    for (std::filesystem::directory_iterator it("/proc", error), end; !error && it != end; it.increment(error)) {
+    for (std::filesystem::directory_iterator it("/proc", error), end; !error && it != end;
+         it.increment(error)) {
       const std::string name = it->path().filename().string();
       if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
       std::ifstream file(it->path() / "stat");
@@ -86,7 +87,8 @@ class AdoptedGroup : public SolverProcess {
       std::string state;
       long ppid = 0;
       long pgrp = 0;
-      if (fields >> state >> ppid >> pgrp && pgrp == pgid && state != "Z" && state != "X") return true;
+      if (fields >> state >> ppid >> pgrp && pgrp == pgid && state != "Z" && state != "X")
+        return true;
     }
     return false;
   }
@@ -111,8 +113,10 @@ class SpawnSetup {
     posix_spawn_file_actions_init(&actions_);
     posix_spawnattr_init(&attr_);
     posix_spawn_file_actions_addopen(&actions_, 0, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&actions_, 1, r.stdout_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    posix_spawn_file_actions_addopen(&actions_, 2, r.stderr_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    posix_spawn_file_actions_addopen(&actions_, 1, r.stdout_path.c_str(),
+                                     O_WRONLY | O_CREAT | O_APPEND, 0644);
+    posix_spawn_file_actions_addopen(&actions_, 2, r.stderr_path.c_str(),
+                                     O_WRONLY | O_CREAT | O_APPEND, 0644);
     // The daemon's sockets and SQLite file are none of the solver's business.
     posix_spawn_file_actions_addclosefrom_np(&actions_, 3);
     // Own process group (for group-wide signals); clean signal state, since the daemon blocks
@@ -122,7 +126,8 @@ class SpawnSetup {
     sigemptyset(&empty);
     sigemptyset(&defaults);
     for (const int sig : {SIGTERM, SIGINT, SIGPIPE, SIGHUP}) sigaddset(&defaults, sig);
-    posix_spawnattr_setflags(&attr_, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+    posix_spawnattr_setflags(
+        &attr_, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
     posix_spawnattr_setpgroup(&attr_, 0);
     posix_spawnattr_setsigmask(&attr_, &empty);
     posix_spawnattr_setsigdefault(&attr_, &defaults);
@@ -158,12 +163,14 @@ std::unique_ptr<SolverProcess> LocalLauncher::Launch(const LaunchRequest& reques
   const SpawnSetup setup(request);
   pid_t pid = 0;
   // posix_spawnp: mpirun is usually found on PATH; the solver path is absolute.
-  const int rc = ::posix_spawnp(&pid, argv[0], setup.actions(), setup.attr(), argv.data(), envp.data());
+  const int rc =
+      ::posix_spawnp(&pid, argv[0], setup.actions(), setup.attr(), argv.data(), envp.data());
   if (rc != 0) throw std::runtime_error("cannot start " + args[0] + ": " + std::strerror(rc));
   return std::make_unique<ChildGroup>(pid);
 }
 
-std::unique_ptr<SolverProcess> LocalLauncher::Adopt(const LaunchRequest& request, const std::string& handle) {
+std::unique_ptr<SolverProcess> LocalLauncher::Adopt(const LaunchRequest& request,
+                                                    const std::string& handle) {
   // Our handles are plain process group numbers; anything else is another backend's.
   pid_t pgid = 0;
   const auto [end, error] = std::from_chars(handle.data(), handle.data() + handle.size(), pgid);

@@ -120,7 +120,8 @@ std::string ResumedFrom(const std::string& checkpoint) {
   const bool named = checkpoint.size() > prefix.size() + suffix.size() &&
                      checkpoint.compare(0, prefix.size(), prefix) == 0;
   if (!named) return checkpoint;
-  const std::string step = checkpoint.substr(prefix.size(), checkpoint.size() - prefix.size() - suffix.size());
+  const std::string step =
+      checkpoint.substr(prefix.size(), checkpoint.size() - prefix.size() - suffix.size());
   return "step " + step + " (" + checkpoint + ")";
 }
 
@@ -146,13 +147,14 @@ bool Scheduler::Resume(const Job& job) {
             " resumes from its checkpoints; not resumed again");
     return true;
   }
-  const std::string checkpoint = crater::io::checkpoint_files(layout_.dir(id)).front().filename().string();
+  const std::string checkpoint =
+      crater::io::checkpoint_files(layout_.dir(id)).front().filename().string();
   crater::v1::JobEvent announce;
   announce.mutable_progress()->set_phase(kResumePhase);
   announce.mutable_progress()->set_fraction_done(-1.0);
-  announce.mutable_progress()->set_message("the solver ended while the daemon was down: resumed from " +
-                                           checkpoint + " (resume " + std::to_string(done + 1) +
-                                           " of at most " + std::to_string(options_.max_resumes) + ")");
+  announce.mutable_progress()->set_message(
+      "the solver ended while the daemon was down: resumed from " + checkpoint + " (resume " +
+      std::to_string(done + 1) + " of at most " + std::to_string(options_.max_resumes) + ")");
   crater::append_event(layout_.events(id), announce);
   LaunchRequest request = RequestFor(job);
   request.resume = true;

@@ -60,7 +60,7 @@ class Scheduler {
     std::unique_ptr<SolverProcess> process;
     std::string cancelled_by;  // non-empty once a cancel was asked for
     std::chrono::steady_clock::time_point kill_at;
-    std::string bed_hash;  // the prepared bed it uses or prepares ("" when unknown)
+    std::string bed_hash;   // the prepared bed it uses or prepares ("" when unknown)
     bool bed_only = false;  // a BED job
     bool started = false;   // RUNNING in the store (false while it waits in a batch queue)
     std::string owner;      // for the fair share between owners

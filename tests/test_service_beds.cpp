@@ -157,7 +157,8 @@ TEST_F(ServiceBedTest, PreparedBedIsListedAndReused) {
   ASSERT_TRUE(Prepare(kBob, TinySpec(), &repeat).ok());
   ASSERT_EQ(FinalState(Watch(kBob, repeat.id(), 0)), crater::v1::SUCCEEDED);
   WaitForSolverExit(repeat.id());
-  EXPECT_NE(ReadText(JobDir(repeat.id()) / "solver.log").find("already prepared"), std::string::npos);
+  EXPECT_NE(ReadText(JobDir(repeat.id()) / "solver.log").find("already prepared"),
+            std::string::npos);
   EXPECT_EQ(ReadText(JobDir(repeat.id()) / "solver.log").find("bed prepared"), std::string::npos);
   ASSERT_TRUE(Beds(kAlice, &listed).ok());
   EXPECT_EQ(listed.beds_size(), 1);
@@ -245,7 +246,8 @@ INSERT INTO jobs (id, owner, state, reason, create_ns, finish_ns, spec_json, gra
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open((data_dir_ / "jobs.sqlite").c_str(), &db), SQLITE_OK);
     sqlite3_stmt* select = nullptr;
-    ASSERT_EQ(sqlite3_prepare_v2(db, "SELECT handle FROM jobs WHERE id = '00000000000000aa'", -1, &select, nullptr),
+    ASSERT_EQ(sqlite3_prepare_v2(db, "SELECT handle FROM jobs WHERE id = '00000000000000aa'", -1,
+                                 &select, nullptr),
               SQLITE_OK);
     ASSERT_EQ(sqlite3_step(select), SQLITE_ROW);
     EXPECT_STREQ(reinterpret_cast<const char*>(sqlite3_column_text(select, 0)), "4242");

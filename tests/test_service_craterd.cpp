@@ -9,7 +9,8 @@ using namespace service_test;
 
 // Each test body runs with both launchers.
 using LauncherServiceTest = WithLauncher<ServiceTest>;
-INSTANTIATE_TEST_SUITE_P(Launchers, LauncherServiceTest, ::testing::Values("local", "slurm"), LauncherName);
+INSTANTIATE_TEST_SUITE_P(Launchers, LauncherServiceTest, ::testing::Values("local", "slurm"),
+                         LauncherName);
 
 // The whole story of one impact on 2 ranks (mpirun, or srun in a Slurm job): submit, watch
 // live to the end, resume a watch, fetch the summary and the HDF5 file.
@@ -24,7 +25,8 @@ TEST_P(LauncherServiceTest, SubmitWatchToTheEndAndDownload) {
 
   const auto start = std::chrono::steady_clock::now();
   const WatchResult watch = Watch(kAlice, job.id(), 0);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_TRUE(watch.status.ok()) << watch.status.error_message();
   ASSERT_EQ(FinalState(watch), crater::v1::SUCCEEDED) << watch.events.back().DebugString();
   ExpectContiguous(watch.events, 1);
@@ -33,7 +35,8 @@ TEST_P(LauncherServiceTest, SubmitWatchToTheEndAndDownload) {
   int kinematics = 0, slices = 0, progress = 0, summary_at = -1, running_at = -1;
   for (std::size_t i = 0; i < watch.events.size(); ++i) {
     const JobEvent& e = watch.events[i];
-    if (e.has_state() && e.state().state() == crater::v1::RUNNING && running_at < 0) running_at = static_cast<int>(i);
+    if (e.has_state() && e.state().state() == crater::v1::RUNNING && running_at < 0)
+      running_at = static_cast<int>(i);
     if (e.has_kinematics()) kinematics += summary_at < 0 ? 1 : 0;
     if (e.has_temperature()) slices += summary_at < 0 ? 1 : 0;
     if (e.has_progress()) ++progress;
@@ -44,11 +47,15 @@ TEST_P(LauncherServiceTest, SubmitWatchToTheEndAndDownload) {
   EXPECT_GT(kinematics, 0) << "kinematics batches before the summary";
   EXPECT_GT(slices, 0) << "temperature slices before the summary";
   ASSERT_GE(summary_at, 0);
-  EXPECT_EQ(summary_at, static_cast<int>(watch.events.size()) - 2) << "summary right before SUCCEEDED";
-  EXPECT_GT(watch.events[static_cast<std::size_t>(summary_at)].summary().penetration_depth_m(), 0.0);
+  EXPECT_EQ(summary_at, static_cast<int>(watch.events.size()) - 2)
+      << "summary right before SUCCEEDED";
+  EXPECT_GT(watch.events[static_cast<std::size_t>(summary_at)].summary().penetration_depth_m(),
+            0.0);
   EXPECT_EQ(watch.events[static_cast<std::size_t>(summary_at)].summary().ranks(), 2);
-  std::printf("watched %zu events (%d kinematics batches, %d θ slices, %d progress, %d heartbeats) in %.1f s\n",
-              watch.events.size(), kinematics, slices, progress, watch.heartbeats, seconds);
+  std::printf(
+      "watched %zu events (%d kinematics batches, %d θ slices, %d progress, %d heartbeats) in %.1f "
+      "s\n",
+      watch.events.size(), kinematics, slices, progress, watch.heartbeats, seconds);
 
   // The job, listed and with its final seq; a resumed watch gets exactly the rest.
   Job done;
@@ -68,8 +75,9 @@ TEST_P(LauncherServiceTest, SubmitWatchToTheEndAndDownload) {
   result_request.set_job_id(job.id());
   crater::v1::RunSummary summary;
   ASSERT_TRUE(stub_->GetResult(As(kAlice).get(), result_request, &summary).ok());
-  EXPECT_DOUBLE_EQ(summary.penetration_depth_m(),
-                   watch.events[static_cast<std::size_t>(summary_at)].summary().penetration_depth_m());
+  EXPECT_DOUBLE_EQ(
+      summary.penetration_depth_m(),
+      watch.events[static_cast<std::size_t>(summary_at)].summary().penetration_depth_m());
 
   // Download in chunks of at most 1 MiB; byte-identical to the stored file.
   crater::v1::DownloadResultRequest download;
@@ -90,12 +98,14 @@ TEST_P(LauncherServiceTest, SubmitWatchToTheEndAndDownload) {
   const std::string stored = ReadText(JobDir(job.id()) / "result.h5");
   EXPECT_EQ(chunks, static_cast<int>((stored.size() + (1u << 20) - 1) >> 20));
   EXPECT_EQ(chunk.total_size(), stored.size());
-  EXPECT_TRUE(bytes == stored) << "downloaded " << bytes.size() << " bytes, stored " << stored.size();
+  EXPECT_TRUE(bytes == stored) << "downloaded " << bytes.size() << " bytes, stored "
+                               << stored.size();
   craterd::Sha256 hash;
   hash.Update(bytes);
   EXPECT_EQ(sha, hash.HexDigest());
   EXPECT_EQ(bytes.substr(0, 8), std::string("\x89HDF\r\n\x1a\n", 8)) << "an HDF5 file";
-  std::printf("downloaded result.h5: %zu bytes in %d chunk(s), sha256 %s\n", bytes.size(), chunks, sha.c_str());
+  std::printf("downloaded result.h5: %zu bytes in %d chunk(s), sha256 %s\n", bytes.size(), chunks,
+              sha.c_str());
 
   // A broken download resumes from a byte offset.
   download.set_offset(stored.size() / 2);
@@ -113,7 +123,8 @@ TEST_P(LauncherServiceTest, SubmitWatchToTheEndAndDownload) {
   EXPECT_EQ(listed.jobs(0).id(), job.id());
   EXPECT_TRUE(Serving());
   if (launcher_ == "slurm") {  // Slurm agrees, and the batch script left the exit code
-    ASSERT_TRUE(WaitUntilStored(job.id(), crater::v1::SUCCEEDED)) << "craterd saw the Slurm job end";
+    ASSERT_TRUE(WaitUntilStored(job.id(), crater::v1::SUCCEEDED))
+        << "craterd saw the Slurm job end";
     const SlurmJobView slurm = SlurmJobOf(job.id());
     EXPECT_EQ(slurm.state, "COMPLETED") << "Slurm job " << slurm.slurm_id;
     EXPECT_EQ(ReadText(JobDir(job.id()) / "exit_code"), "0\n");
@@ -128,8 +139,9 @@ TEST_F(ServiceTest, IdempotentSubmit) {
   ASSERT_TRUE(Submit(kAlice, TinySpec(), &first, "sweep-h-0.05").ok());
   ASSERT_TRUE(Submit(kAlice, TinySpec(), &again, "sweep-h-0.05").ok());
   EXPECT_EQ(again.id(), first.id());
-  const auto status = Submit(kAlice, TinySpec([](auto& s) { s.mutable_projectile()->set_drop_height(0.1); }),
-                             &other, "sweep-h-0.05");
+  const auto status =
+      Submit(kAlice, TinySpec([](auto& s) { s.mutable_projectile()->set_drop_height(0.1); }),
+             &other, "sweep-h-0.05");
   EXPECT_EQ(status.error_code(), StatusCode::ALREADY_EXISTS);
   EXPECT_NE(status.error_message().find(first.id()), std::string::npos) << status.error_message();
   // Another owner's request ids are their own.
@@ -154,7 +166,8 @@ TEST_P(LauncherServiceTest, CancelRunningJob) {
   StartDaemon(/*ranks=*/2);
   Job job;
   ASSERT_TRUE(Submit(kAlice, TinySpec(), &job).ok());
-  const WatchResult until_progress = Watch(kAlice, job.id(), 0, [](const JobEvent& e) { return e.has_progress(); });
+  const WatchResult until_progress =
+      Watch(kAlice, job.id(), 0, [](const JobEvent& e) { return e.has_progress(); });
   ASSERT_FALSE(until_progress.events.empty());
   ASSERT_TRUE(until_progress.events.back().has_progress()) << "the solver is running";
   EXPECT_GT(SolverProcesses(JobDir(job.id())), 0);
@@ -212,26 +225,31 @@ TEST_F(ServiceTest, BadInputsGetTheRightStatus) {
   expect(Submit(kAlice, "", &job), StatusCode::INVALID_ARGUMENT, "spec_json: required");
   expect(Submit(kAlice, TinySpec([](auto& s) { s.mutable_projectile()->set_diameter(0.2); }), &job),
          StatusCode::INVALID_ARGUMENT, "projectile.diameter");
-  expect(Submit(kAlice, TinySpec([](auto& s) { s.mutable_size_distribution(2)->set_count(60'000'000); }), &job),
+  expect(Submit(kAlice,
+                TinySpec([](auto& s) { s.mutable_size_distribution(2)->set_count(60'000'000); }),
+                &job),
          StatusCode::INVALID_ARGUMENT, "size_distribution");
   // 150 000 grains is within the spec rules but above bob's limit.
   expect(Submit(kBob, TinySpec([](auto& s) {
-                s.mutable_size_distribution(2)->set_count(150'000);
-                s.mutable_container()->set_height(2.0);  // room for the insertion cloud
-              }),
+                  s.mutable_size_distribution(2)->set_count(150'000);
+                  s.mutable_container()->set_height(2.0);  // room for the insertion cloud
+                }),
                 &job),
          StatusCode::INVALID_ARGUMENT, "size_distribution");
-  expect(Submit(kAlice, std::string(300 * 1024, ' '), &job), StatusCode::INVALID_ARGUMENT, "spec_json");
+  expect(Submit(kAlice, std::string(300 * 1024, ' '), &job), StatusCode::INVALID_ARGUMENT,
+         "spec_json");
   expect(Submit(kAlice, TinySpec(), &job, "../etc"), StatusCode::INVALID_ARGUMENT, "request_id");
   expect(Submit(nullptr, TinySpec(), &job), StatusCode::UNAUTHENTICATED, "authorization");
-  expect(Submit("not-a-known-token-at-all", TinySpec(), &job), StatusCode::UNAUTHENTICATED, "authorization");
+  expect(Submit("not-a-known-token-at-all", TinySpec(), &job), StatusCode::UNAUTHENTICATED,
+         "authorization");
   auto no_scheme = As(nullptr);
   no_scheme->AddMetadata("authorization", kAlice);
   crater::v1::GetJobRequest get;
   get.set_job_id("0123456789abcdef");
   expect(stub_->GetJob(no_scheme.get(), get, &job), StatusCode::UNAUTHENTICATED, "authorization");
 
-  for (const std::string id : {"../../etc/passwd", "0123456789ABCDEF", "0123456789abcde/", "", "jobs"}) {
+  for (const std::string id :
+       {"../../etc/passwd", "0123456789ABCDEF", "0123456789abcde/", "", "jobs"}) {
     expect(GetJob(kAlice, id, &job), StatusCode::INVALID_ARGUMENT, "job_id");
   }
   expect(GetJob(kAlice, "0123456789abcdef", &job), StatusCode::NOT_FOUND, "job_id");
@@ -250,10 +268,12 @@ TEST_F(ServiceTest, BadInputsGetTheRightStatus) {
   EXPECT_EQ(listed.jobs_size(), 1);
   list.set_owner("");
   list.set_page_token("abc");
-  expect(stub_->ListJobs(As(kAlice).get(), list, &listed), StatusCode::INVALID_ARGUMENT, "page_token");
+  expect(stub_->ListJobs(As(kAlice).get(), list, &listed), StatusCode::INVALID_ARGUMENT,
+         "page_token");
   list.set_page_token("");
   list.set_page_size(-1);
-  expect(stub_->ListJobs(As(kAlice).get(), list, &listed), StatusCode::INVALID_ARGUMENT, "page_size");
+  expect(stub_->ListJobs(As(kAlice).get(), list, &listed), StatusCode::INVALID_ARGUMENT,
+         "page_size");
   crater::v1::WatchJobRequest watch;
   watch.set_job_id("../" + bobs.id());
   auto context = As(kBob);

@@ -172,7 +172,7 @@ TEST(StudyPlan, EveryDeployedStudyIsAdmitted) {
       // The reproduction (deploy/validation/make_studies.py): 6 replicas = 3 seeds x 2 points.
       {"validation_height_packing.json", {96, 6}},  // 2 packings x 8 heights: 2 x 3 beds
       {"validation_spin.json", {48, 3}},            // 8 spins on the loosest beds
-      {"validation_friction.json", {48, 6}},  // 4 heights x 2 cases: 2 coefficient sets x 3 beds
+      {"validation_friction.json", {48, 6}},    // 4 heights x 2 cases: 2 coefficient sets x 3 beds
       {"validation_projectile.json", {42, 3}},  // 7 projectiles on the loosest beds
       {"validation_scale.json", {6, 3}}};
   for (const auto& entry : fs::directory_iterator(fs::path(CRATER_SOURCE_DIR) / "deploy/studies")) {

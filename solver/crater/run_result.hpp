@@ -42,15 +42,15 @@ struct TemperatureSlices {
 
 // Free-surface height seen from above (top of the highest grain per column cell).
 struct HeightMaps {
-  Grid2D grid;  // first axis x, second axis z
+  Grid2D grid;                  // first axis x, second axis z
   std::vector<double> initial;  // m; NaN where a cell holds no grain
   std::vector<double> final;
 };
 
 // Azimuthal average of the final minus the initial height about the projectile axis.
 struct CraterProfile {
-  std::vector<double> radius;        // bin centres, m
-  std::vector<double> height_change; // m
+  std::vector<double> radius;         // bin centres, m
+  std::vector<double> height_change;  // m
   double centre_x = 0.0;  // the axis the rings are taken about: the projectile's final x, z (m)
   double centre_z = 0.0;
 };
@@ -66,12 +66,12 @@ struct ImpactObservables {
   double surface_settlement = 0.0;              // far-field height change (< 0: the surface sank)
   double crater_diameter_zero_far_field = 0.0;  // D_0 of the profile minus the settlement
   double crater_diameter_far_field = 0.0;       // bounded D_c of the profile minus the settlement
-  double stopping_time = 0.0;         // t_c: first touch to the first zero of V_y
-  bool stopping_time_censored = false;  // V_y never reached zero: t_c is the record's end
-  double stopping_time_90 = 0.0;      // robust: time to 90 % of the final depth
-  double rest_time = 0.0;             // robust: time until |V| < 1 % of V_p for good
-  double rebound = 0.0;               // Δy_rebound: rise from the deepest point to rest
-  double peak_acceleration_g = 0.0;   // max of window-averaged a_y / g
+  double stopping_time = 0.0;                   // t_c: first touch to the first zero of V_y
+  bool stopping_time_censored = false;          // V_y never reached zero: t_c is the record's end
+  double stopping_time_90 = 0.0;                // robust: time to 90 % of the final depth
+  double rest_time = 0.0;                       // robust: time until |V| < 1 % of V_p for good
+  double rebound = 0.0;                         // Δy_rebound: rise from the deepest point to rest
+  double peak_acceleration_g = 0.0;             // max of window-averaged a_y / g
   // The same for fixed windows, so that the window's effect on a_y,peak can be stated.
   double peak_acceleration_50us_g = 0.0;
   double peak_acceleration_100us_g = 0.0;
@@ -83,18 +83,18 @@ struct ImpactObservables {
 
 struct RunStatistics {
   std::int64_t grains = 0;
-  std::int64_t steps = 0;            // impact steps
+  std::int64_t steps = 0;  // impact steps
   double time_step = 0.0;
   double simulated_time = 0.0;
-  double wall_seconds = 0.0;         // impact phase
+  double wall_seconds = 0.0;  // impact phase
   double particle_steps_per_second = 0.0;
   double preparation_wall_seconds = 0.0;  // 0 when the bed was loaded
   std::int64_t neighbor_rebuilds = 0;
-  double max_overlap_ratio = 0.0;    // largest δ_n / (smaller radius) during the impact
+  double max_overlap_ratio = 0.0;  // largest δ_n / (smaller radius) during the impact
   int ranks = 1;
-  double grain_imbalance = 1.0;      // largest rank's grain count over the mean, at the end
-  double compute_imbalance = 1.0;    // largest rank's force + list time over the mean
-  double cpu_seconds = 0.0;          // impact phase, summed over ranks
+  double grain_imbalance = 1.0;    // largest rank's grain count over the mean, at the end
+  double compute_imbalance = 1.0;  // largest rank's force + list time over the mean
+  double cpu_seconds = 0.0;        // impact phase, summed over ranks
   std::string stop_reason;
 };
 
@@ -131,7 +131,7 @@ struct RunResult {
   // φ under the impact point within two projectile diameters of the surface, top layer included
   // (diagnostics/solid_fraction.hpp, near_surface_packing_fraction), at the start of the impact.
   double packing_fraction_surface = 0.0;
-  double bed_height = 0.0;        // surface minus bottom, m
+  double bed_height = 0.0;  // surface minus bottom, m
   double container_diameter = 0.0;
   double projectile_diameter = 0.0;
   double projectile_mass = 0.0;

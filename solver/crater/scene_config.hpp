@@ -83,13 +83,13 @@ struct Numerics {
 };
 
 struct Outputs {
-  double kinematics_interval = 1e-5;   // s between stored projectile samples
-  double field_interval = 1e-3;        // s between granular-temperature slices
-  double field_cell_size = 0.0;        // m; 0: 3 mean grain diameters
-  double height_map_cell_size = 0.0;   // m; 0: 2 mean grain diameters
-  double acceleration_window = 5e-5;   // s; boxcar window for a_y,peak
-  double progress_interval = 5e-3;     // s of simulated time between progress lines
-  double frame_interval = 0.0;         // s between particle frames; 0: first and last only
+  double kinematics_interval = 1e-5;  // s between stored projectile samples
+  double field_interval = 1e-3;       // s between granular-temperature slices
+  double field_cell_size = 0.0;       // m; 0: 3 mean grain diameters
+  double height_map_cell_size = 0.0;  // m; 0: 2 mean grain diameters
+  double acceleration_window = 5e-5;  // s; boxcar window for a_y,peak
+  double progress_interval = 5e-3;    // s of simulated time between progress lines
+  double frame_interval = 0.0;        // s between particle frames; 0: first and last only
 };
 
 struct StopCriteria {

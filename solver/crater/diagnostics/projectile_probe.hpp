@@ -30,9 +30,9 @@ class ProjectileProbe {
 
   const KinematicsSeries& samples() const { return samples_; }
   const std::vector<double>& time() const { return time_; }
-  const std::vector<double>& bottom_height() const { return bottom_; }      // y_p − R_p
+  const std::vector<double>& bottom_height() const { return bottom_; }  // y_p − R_p
   const std::vector<double>& vertical_velocity() const { return vy_; }
-  const std::vector<double>& vertical_acceleration() const { return ay_; } // F_p,y / m_p
+  const std::vector<double>& vertical_acceleration() const { return ay_; }  // F_p,y / m_p
   const std::vector<double>& speed() const { return speed_; }
   const Vec3& revolution_angle() const { return angle_; }
   double revolution_angle_total() const { return angle_total_; }

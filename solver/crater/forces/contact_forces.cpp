@@ -70,7 +70,8 @@ void grain_grain_loop(Particles& grains, NeighborList& list, const ContactParame
     for (const TouchingPair& pair : row) {
       const std::uint32_t j = pair.j;
       const BodyMotion mj{grains.velocity[j], grains.angular_velocity[j]};
-      const ContactOutcome out = evaluate_contact(pair.geometry, mi, mj, p, list.history[pair.k], dt);
+      const ContactOutcome out =
+          evaluate_contact(pair.geometry, mi, mj, p, list.history[pair.k], dt);
       fi += out.force_on_i;
       ti += out.torque_on_i;
       if (j < n) {
@@ -193,9 +194,9 @@ void add_projectile_forces(Particles& grains, ProjectileState& projectile,
     // d / dist here against the pairs' d * (1 / dist): the two differ in the last bit, and
     // results are kept bit-identical until that change is made on purpose (docs/decisions.md).
     const double dist = std::sqrt(s.dist_sq);
-    const ContactGeometry g = contact_geometry(
-        s.d / dist, s.reach - dist, effective_radius(ri, rp), effective_mass(mi, projectile.mass),
-        ri, rp, rolling_inertia(mi, ri, projectile.mass, rp));
+    const ContactGeometry g = contact_geometry(s.d / dist, s.reach - dist, effective_radius(ri, rp),
+                                               effective_mass(mi, projectile.mass), ri, rp,
+                                               rolling_inertia(mi, ri, projectile.mass, rp));
     const ContactOutcome out =
         evaluate_contact(g, {grains.velocity[i], grains.angular_velocity[i]}, mp, p, history, dt);
     grains.force[i] += out.force_on_i;

@@ -20,8 +20,8 @@ void add_observables(const ImpactObservables& o, std::vector<SummaryEntry>& out)
   out.push_back({"max_depth_m", o.max_depth, kMetre});
   out.push_back({"impact_speed_m_s", o.impact_speed, kSpeed});
   const Vec3& angle = o.revolution_angle;
-  out.push_back({"revolution_angle_rad", std::vector<double>{angle.x(), angle.y(), angle.z()},
-                 kRadian});
+  out.push_back(
+      {"revolution_angle_rad", std::vector<double>{angle.x(), angle.y(), angle.z()}, kRadian});
   out.push_back({"revolution_angle_total_rad", o.revolution_angle_total, kRadian});
   out.push_back({"came_to_rest", o.came_to_rest, nullptr});
   // The validation report's stated rules (issue 26); the fields above keep their meaning.

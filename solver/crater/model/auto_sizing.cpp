@@ -30,7 +30,8 @@ std::string mm(double metres) {
 }  // namespace
 
 double estimated_bed_depth(const SceneConfig& scene) {
-  return total_grain_volume(scene) / settled_fraction(scene) / cross_section(scene.container.diameter);
+  return total_grain_volume(scene) / settled_fraction(scene) /
+         cross_section(scene.container.diameter);
 }
 
 SizingAdvice advise_container(const SceneConfig& scene) {

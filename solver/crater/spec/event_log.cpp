@@ -11,7 +11,6 @@
 #include <chrono>
 #include <cstring>
 #include <fstream>
-#include <algorithm>
 #include <iterator>
 
 #include "crater/spec/summary_json.hpp"
@@ -44,8 +43,9 @@ std::string read_from(const fs::path& path, std::uint64_t offset, std::size_t ma
 // The bytes (length prefix + body) of the record starting at bytes[0]; 0 while its length is
 // still being written.
 std::size_t record_span(const std::string& bytes) {
-  google::protobuf::io::CodedInputStream in(reinterpret_cast<const std::uint8_t*>(bytes.data()),
-                                            static_cast<int>(std::min<std::size_t>(bytes.size(), 10)));
+  google::protobuf::io::CodedInputStream in(
+      reinterpret_cast<const std::uint8_t*>(bytes.data()),
+      static_cast<int>(std::min<std::size_t>(bytes.size(), 10)));
   std::uint32_t size = 0;
   if (!in.ReadVarint32(&size)) return 0;
   if (size > kMaxRecordBytes) {
@@ -66,7 +66,8 @@ std::size_t parse_records(const std::string& bytes, std::vector<JobEvent>& out,
     throw EventLogError("events.log: " + what + " at byte " + std::to_string(at + consumed));
   };
   while (consumed < bytes.size()) {
-    google::protobuf::io::CodedInputStream in(data + consumed, static_cast<int>(bytes.size() - consumed));
+    google::protobuf::io::CodedInputStream in(data + consumed,
+                                              static_cast<int>(bytes.size() - consumed));
     std::uint32_t size = 0;
     if (!in.ReadVarint32(&size)) break;  // the length itself is still being written
     if (size > kMaxRecordBytes)
@@ -92,7 +93,8 @@ void write_all(int fd, const std::string& bytes, const fs::path& path) {
   while (done < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
     if (n < 0 && errno == EINTR) continue;
-    if (n < 0) throw EventLogError("cannot append to " + path.string() + ": " + std::strerror(errno));
+    if (n < 0)
+      throw EventLogError("cannot append to " + path.string() + ": " + std::strerror(errno));
     done += static_cast<std::size_t>(n);
   }
 }
@@ -168,7 +170,8 @@ StreamedSteps streamed_impact_steps(const std::filesystem::path& path) {
     if (e.has_progress() && e.progress().phase() == "impact") {
       steps.progress = std::max(steps.progress, e.progress().step());
     } else if (e.has_kinematics()) {
-      for (const std::int64_t step : e.kinematics().step()) steps.kinematics = std::max(steps.kinematics, step);
+      for (const std::int64_t step : e.kinematics().step())
+        steps.kinematics = std::max(steps.kinematics, step);
     } else if (e.has_temperature()) {
       steps.temperature = std::max(steps.temperature, e.temperature().step());
     }
@@ -192,7 +195,8 @@ JobEvent state_event(v1::JobState state, const std::string& reason, const std::s
 
 EventLogWriter::EventLogWriter(const fs::path& path) : path_(path) {
   EventLogReader reader(path);
-  for (auto events = reader.read_new(); !events.empty(); events = reader.read_new()) seq_ = events.back().seq();
+  for (auto events = reader.read_new(); !events.empty(); events = reader.read_new())
+    seq_ = events.back().seq();
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) throw EventLogError("cannot open " + path.string() + ": " + std::strerror(errno));
   const auto end = static_cast<off_t>(reader.offset());
@@ -222,7 +226,8 @@ std::uint64_t EventLogWriter::append(JobEvent event) {
   return ++seq_;
 }
 
-void EventLogWriter::state(v1::JobState state, const std::string& reason, const std::string& phase) {
+void EventLogWriter::state(v1::JobState state, const std::string& reason,
+                           const std::string& phase) {
   append(state_event(state, reason, phase));
 }
 
@@ -236,7 +241,8 @@ void EventLogWriter::progress(const Progress& p) {
   out->set_fraction_done(p.fraction_done);
   const bool known = p.fraction_done > 0.0 && p.fraction_done <= 1.0;
   out->set_eta_seconds(known ? p.wall_seconds * (1.0 - p.fraction_done) / p.fraction_done : -1.0);
-  out->set_steps_per_second(p.wall_seconds > 0.0 ? static_cast<double>(p.step) / p.wall_seconds : 0.0);
+  out->set_steps_per_second(p.wall_seconds > 0.0 ? static_cast<double>(p.step) / p.wall_seconds
+                                                 : 0.0);
   out->set_message(p.message);
   append(std::move(e));
 }
@@ -269,7 +275,8 @@ void EventLogWriter::temperature(const TemperatureSlices& slices, std::size_t fr
   out->set_cell_m(slices.grid.cell);
   out->set_plane_z_m(slices.plane_z);
   out->mutable_theta_m2_s2()->Add(slices.theta[frame].begin(), slices.theta[frame].end());
-  out->mutable_grain_count()->Add(slices.grain_count[frame].begin(), slices.grain_count[frame].end());
+  out->mutable_grain_count()->Add(slices.grain_count[frame].begin(),
+                                  slices.grain_count[frame].end());
   append(std::move(e));
 }
 
