@@ -23,7 +23,12 @@ from google.protobuf import json_format
 
 from . import _stubs  # noqa: F401  (puts the generated modules on sys.path)
 from .client import CraterError, TERMINAL_STATES, _call, _error, _message_dict, _spec_text
-from crater.v1 import events_pb2, study_pb2, study_pb2_grpc  # noqa: E402
+from crater.v1 import events_pb2, study_pb2, study_pb2_grpc, summary_pb2  # noqa: E402
+
+# The RunSummary's yes/no fields: not in the study's numeric table (no mean of a flag), but a
+# column of table() each, so that e.g. a censored t_c can be told from a measured one.
+_FLAGS = [f.name for f in summary_pb2.RunSummary.DESCRIPTOR.fields
+          if f.type == f.TYPE_BOOL and f.label != f.LABEL_REPEATED]
 
 
 @dataclasses.dataclass
@@ -153,6 +158,8 @@ class Study:
             done = run.member.state == events_pb2.SUCCEEDED
             for name in t.observable_names:
                 row[name] = getattr(run.summary, name) if done else float("nan")
+            for name in _FLAGS:  # yes/no observables (came_to_rest, stopping_time_censored)
+                row[name] = bool(getattr(run.summary, name)) if done else None
             rows.append(row)
         return pd.DataFrame(rows)
 
