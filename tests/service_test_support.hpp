@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -94,6 +95,21 @@ inline int SolverProcesses(const fs::path& job_dir) {
     if (state != "Z" && cmdline.find(job_dir.string()) != std::string::npos) ++count;
   }
   return count;
+}
+
+// SIGKILL to every process whose command line names `dir` (a test's solvers and their ranks,
+// never a craterd, whose command line names only its config), until none is left (5 s at most).
+inline void KillSolversUnder(const fs::path& dir) {
+  for (int i = 0; i < 50 && SolverProcesses(dir) > 0; ++i) {
+    for (const auto& entry : fs::directory_iterator("/proc")) {
+      const std::string name = entry.path().filename().string();
+      if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+      if (ReadText(entry.path() / "cmdline").find(dir.string()) != std::string::npos) {
+        ::kill(static_cast<pid_t>(std::stol(name)), SIGKILL);
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
 }
 
 struct WatchResult {

@@ -24,22 +24,8 @@ class ServiceFaultTest : public ServiceTest {
   void TearDown() override {
     daemon_.reset();
     // Nothing a failed test started may outlive it: solvers are in their own process groups.
-    for (int i = 0; i < 50 && SolverProcesses(data_dir_ / "jobs") > 0; ++i) {
-      KillSolvers();
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
+    KillSolversUnder(data_dir_ / "jobs");
     ServiceTest::TearDown();
-  }
-
-  void KillSolvers() const {
-    for (const auto& entry : fs::directory_iterator("/proc")) {
-      const std::string name = entry.path().filename().string();
-      if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-      std::string cmdline = ReadText(entry.path() / "cmdline");
-      if (cmdline.find((data_dir_ / "jobs").string()) != std::string::npos) {  // a solver, not a craterd
-        ::kill(static_cast<pid_t>(std::stol(name)), SIGKILL);
-      }
-    }
   }
 
   // Polls GetJob (no watch stream) until the job has ended.
@@ -79,7 +65,8 @@ std::vector<std::uint64_t> Seqs(const std::vector<JobEvent>& events) {
 }
 
 using LauncherFaultTest = WithLauncher<ServiceFaultTest>;
-INSTANTIATE_TEST_SUITE_P(Launchers, LauncherFaultTest, ::testing::Values("local", "slurm"), LauncherName);
+INSTANTIATE_TEST_SUITE_P(Launchers, LauncherFaultTest, ::testing::Values("local", "slurm"),
+                         LauncherName);
 
 // kill -9 of craterd while its solver runs: the solver (own process group, or a Slurm job)
 // survives, a new craterd on the same data directory re-attaches to it (by process group, or
@@ -97,8 +84,10 @@ TEST_P(LauncherFaultTest, SigkilledDaemonRestartsAndReattaches) {
   Connect(first_port);
 
   Job job;
-  ASSERT_TRUE(Submit(kAlice, TinySpec([](auto& s) { s.mutable_stop()->set_max_time(0.08); }), &job).ok());
-  const WatchResult before = Watch(kAlice, job.id(), 0, [](const JobEvent& e) { return e.has_kinematics(); });
+  ASSERT_TRUE(
+      Submit(kAlice, TinySpec([](auto& s) { s.mutable_stop()->set_max_time(0.08); }), &job).ok());
+  const WatchResult before =
+      Watch(kAlice, job.id(), 0, [](const JobEvent& e) { return e.has_kinematics(); });
   ASSERT_FALSE(before.events.empty());
   ASSERT_TRUE(before.events.back().has_kinematics()) << "the impact is running";
   ExpectContiguous(before.events, 1);
@@ -121,7 +110,8 @@ TEST_P(LauncherFaultTest, SigkilledDaemonRestartsAndReattaches) {
   Job during;
   ASSERT_TRUE(GetJob(kAlice, job.id(), &during).ok());
   std::printf("after the restart: job %s, last_seq %llu (watcher stopped at %llu), solver %s\n",
-              crater::v1::JobState_Name(during.state()).c_str(), static_cast<unsigned long long>(during.last_seq()),
+              crater::v1::JobState_Name(during.state()).c_str(),
+              static_cast<unsigned long long>(during.last_seq()),
               static_cast<unsigned long long>(last_seq),
               SolverProcesses(JobDir(job.id())) > 0 ? "still running" : "already done");
 
@@ -160,19 +150,23 @@ TEST_P(LauncherFaultTest, SigkilledDaemonRestartsAndReattaches) {
   ASSERT_TRUE(Result(job.id(), &summary).ok());
   EXPECT_GT(summary.penetration_depth_m(), 0.0);
   const std::string bytes = Download(job.id());
-  EXPECT_TRUE(bytes == ReadText(JobDir(job.id()) / "result.h5")) << "downloaded " << bytes.size() << " bytes";
+  EXPECT_TRUE(bytes == ReadText(JobDir(job.id()) / "result.h5"))
+      << "downloaded " << bytes.size() << " bytes";
   EXPECT_EQ(bytes.substr(0, 8), std::string("\x89HDF\r\n\x1a\n", 8));
-  std::printf("resumed after seq %llu: %zu more events (%d kinematics batches), SUCCEEDED %.1f s after the kill, "
-              "settled in the store %.2f s after its last event\n",
-              static_cast<unsigned long long>(last_seq), after.events.size(), kinematics_after, resumed_seconds,
-              settle_seconds);
+  std::printf(
+      "resumed after seq %llu: %zu more events (%d kinematics batches), SUCCEEDED %.1f s after the "
+      "kill, "
+      "settled in the store %.2f s after its last event\n",
+      static_cast<unsigned long long>(last_seq), after.events.size(), kinematics_after,
+      resumed_seconds, settle_seconds);
 
   // The restarted daemon also takes new work.
   Job next;
   ASSERT_TRUE(Submit(kAlice, FailingSpec(data_dir_), &next).ok());
   EXPECT_EQ(FinalState(Watch(kAlice, next.id(), 0)), crater::v1::FAILED);
   const int stopped = second.Kill(SIGTERM);
-  EXPECT_TRUE(WIFEXITED(stopped) && WEXITSTATUS(stopped) == 0) << ReadText(data_dir_ / "craterd-2.out");
+  EXPECT_TRUE(WIFEXITED(stopped) && WEXITSTATUS(stopped) == 0)
+      << ReadText(data_dir_ / "craterd-2.out");
 }
 
 // 20 watchers and one stalled stream on one job: each of the 20 gets every event, in order,
@@ -198,8 +192,9 @@ TEST_F(ServiceFaultTest, TwentyWatchersAndAStalledOne) {
   stalled_args.SetInt(GRPC_ARG_HTTP2_BDP_PROBE, 0);
   stalled_args.SetInt(GRPC_ARG_HTTP2_STREAM_LOOKAHEAD_BYTES, 1024);
   stalled_args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
-  auto stalled_stub = ImpactService::NewStub(grpc::CreateCustomChannel(
-      "127.0.0.1:" + std::to_string(daemon_->port()), grpc::InsecureChannelCredentials(), stalled_args));
+  auto stalled_stub = ImpactService::NewStub(
+      grpc::CreateCustomChannel("127.0.0.1:" + std::to_string(daemon_->port()),
+                                grpc::InsecureChannelCredentials(), stalled_args));
   auto stalled_context = As(kAlice);
   crater::v1::WatchJobRequest stalled_request;
   stalled_request.set_job_id(job.id());
@@ -211,7 +206,8 @@ TEST_F(ServiceFaultTest, TwentyWatchersAndAStalledOne) {
   std::vector<WatchResult> results(kWatchers);
   std::vector<std::thread> watchers;
   for (int i = 0; i < kWatchers; ++i) {
-    watchers.emplace_back([&, i] { results[static_cast<std::size_t>(i)] = Watch(kAlice, job.id(), 0); });
+    watchers.emplace_back(
+        [&, i] { results[static_cast<std::size_t>(i)] = Watch(kAlice, job.id(), 0); });
   }
   for (auto& t : watchers) t.join();
   const Job done = WaitUntilEnded(job.id());
@@ -241,15 +237,20 @@ TEST_F(ServiceFaultTest, TwentyWatchersAndAStalledOne) {
   crater::v1::RunSummary watched;
   ASSERT_TRUE(Result(job.id(), &watched).ok());
   const double ratio = unwatched.particle_steps_per_second() / watched.particle_steps_per_second();
-  RecordProperty("unwatched_particle_steps_per_second", std::to_string(unwatched.particle_steps_per_second()));
-  RecordProperty("watched_particle_steps_per_second", std::to_string(watched.particle_steps_per_second()));
+  RecordProperty("unwatched_particle_steps_per_second",
+                 std::to_string(unwatched.particle_steps_per_second()));
+  RecordProperty("watched_particle_steps_per_second",
+                 std::to_string(watched.particle_steps_per_second()));
   RecordProperty("unwatched_wall_seconds", std::to_string(unwatched.wall_seconds()));
   RecordProperty("watched_wall_seconds", std::to_string(watched.wall_seconds()));
   RecordProperty("slowdown_ratio", std::to_string(ratio));
-  std::printf("%zu events (%ju bytes) to each of %d watchers (+1 stalled); impact phase: unwatched %.3g particle-steps/s "
-              "in %.2f s, watched %.3g particle-steps/s in %.2f s, slowdown %.3f\n",
-              expected.size(), static_cast<std::uintmax_t>(log_bytes), kWatchers, unwatched.particle_steps_per_second(), unwatched.wall_seconds(),
-              watched.particle_steps_per_second(), watched.wall_seconds(), ratio);
+  std::printf(
+      "%zu events (%ju bytes) to each of %d watchers (+1 stalled); impact phase: unwatched %.3g "
+      "particle-steps/s "
+      "in %.2f s, watched %.3g particle-steps/s in %.2f s, slowdown %.3f\n",
+      expected.size(), static_cast<std::uintmax_t>(log_bytes), kWatchers,
+      unwatched.particle_steps_per_second(), unwatched.wall_seconds(),
+      watched.particle_steps_per_second(), watched.wall_seconds(), ratio);
   EXPECT_LT(ratio, 2.0) << "timing on a shared machine is noisy; only a gross slowdown fails";
 }
 
@@ -258,8 +259,12 @@ TEST_F(ServiceFaultTest, TwentyWatchersAndAStalledOne) {
 TEST_F(ServiceFaultTest, SameBedSpecIsPreparedOnce) {
   StartDaemon(/*ranks=*/1, /*concurrent=*/2);
   Job high, low;
-  ASSERT_TRUE(Submit(kAlice, TinySpec([](auto& s) { s.mutable_projectile()->set_drop_height(0.1); }), &high).ok());
-  ASSERT_TRUE(Submit(kAlice, TinySpec([](auto& s) { s.mutable_projectile()->set_drop_height(0.05); }), &low).ok());
+  ASSERT_TRUE(
+      Submit(kAlice, TinySpec([](auto& s) { s.mutable_projectile()->set_drop_height(0.1); }), &high)
+          .ok());
+  ASSERT_TRUE(
+      Submit(kAlice, TinySpec([](auto& s) { s.mutable_projectile()->set_drop_height(0.05); }), &low)
+          .ok());
   ASSERT_FALSE(high.bed_hash().empty());
   EXPECT_EQ(high.bed_hash(), low.bed_hash());
   const fs::path bed = crater::cached_bed_file(data_dir_ / "beds", high.bed_hash());
@@ -293,7 +298,8 @@ TEST_F(ServiceFaultTest, SameBedSpecIsPreparedOnce) {
   EXPECT_EQ(low_log.find("bed prepared"), std::string::npos) << low_log;
   EXPECT_NE(low_log.find("reusing the prepared bed"), std::string::npos) << low_log;
   int beds = 0;
-  for (const auto& entry : fs::directory_iterator(data_dir_ / "beds")) beds += entry.path().extension() == ".h5";
+  for (const auto& entry : fs::directory_iterator(data_dir_ / "beds"))
+    beds += entry.path().extension() == ".h5";
   EXPECT_EQ(beds, 1);
   crater::v1::RunSummary high_summary, low_summary;
   ASSERT_TRUE(Result(high.id(), &high_summary).ok());
@@ -304,7 +310,8 @@ TEST_F(ServiceFaultTest, SameBedSpecIsPreparedOnce) {
   // Overlap of the two impact phases (informational: the rule waits only for the bed).
   const bool overlapped = low_done.start_time().seconds() < high_done.finish_time().seconds();
   std::printf("bed %s prepared once (%.1f s); the second impact started %s the first ended\n",
-              high.bed_hash().c_str(), high_summary.preparation_wall_seconds(), overlapped ? "before" : "after");
+              high.bed_hash().c_str(), high_summary.preparation_wall_seconds(),
+              overlapped ? "before" : "after");
 }
 
 }  // namespace

@@ -21,23 +21,8 @@ using namespace service_test;
 class ServiceResumeTest : public ServiceTest {
  protected:
   void TearDown() override {
-    for (int i = 0; i < 50 && SolverProcesses(data_dir_ / "jobs") > 0; ++i) {
-      KillSolvers();
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
+    KillSolversUnder(data_dir_ / "jobs");
     ServiceTest::TearDown();
-  }
-
-  // SIGKILL to every solver process of this test (they name the jobs directory).
-  void KillSolvers() const {
-    for (const auto& entry : fs::directory_iterator("/proc")) {
-      const std::string name = entry.path().filename().string();
-      if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-      if (ReadText(entry.path() / "cmdline").find((data_dir_ / "jobs").string()) !=
-          std::string::npos) {
-        ::kill(static_cast<pid_t>(std::stol(name)), SIGKILL);
-      }
-    }
   }
 
   std::unique_ptr<DaemonProcess> StartDaemon(const fs::path& config, const std::string& name) {
@@ -58,10 +43,7 @@ class ServiceResumeTest : public ServiceTest {
     ExpectContiguous(running.events, 1);
     daemon->Kill(SIGKILL);
     daemon.reset();
-    for (int i = 0; i < 50 && SolverProcesses(JobDir(id)) > 0; ++i) {
-      KillSolvers();
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
+    KillSolversUnder(data_dir_ / "jobs");
     EXPECT_EQ(SolverProcesses(JobDir(id)), 0);
     EXPECT_FALSE(fs::exists(JobDir(id) / "summary.json")) << "killed before the end";
     return running.events.empty() ? 0 : running.events.back().seq();
