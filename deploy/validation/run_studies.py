@@ -12,10 +12,10 @@
   state, every RunSummary number) and results/<job id>.h5 of every finished run (the time series
   the figures need), each fetched once.
 - With --archive DIR (the repository's docs/validation/data), the same layout again with each
-  result file cut to what the report reads (the summary, the crater profile and height maps, and
-  for each point's first replica the time series and θ slices the figures draw; never the grains'
-  frames), compressed: small enough to commit as members finish, so the report can be written
-  from the repository alone when the machine that ran the study is gone.
+  result file cut to what the report reads (the summary, the crater profile and height maps, the
+  projectile's motion and, for runs struck on the axis, the θ slices; never the grains' frames),
+  compressed: small enough to commit as members finish, so the report can be written from the
+  repository alone when the machine that ran the study is gone.
 
 usage: run_studies.py --server HOST:PORT --token T --collect DIR [--archive DIR] [--no-wait] STUDY.json ...
 """
@@ -94,10 +94,21 @@ def fetch_results(client, table, results):
             client.job(job_id).fetch(target)
 
 
-# What every archived member keeps, and what only the first replica of each point keeps (the one
-# the figures draw as curves: validation_data.first_replica).
-ARCHIVED = ("h5md", "parameters", "observables/summary", "observables/crater_profile", "observables/height_map")
-SERIES = ("observables/projectile", "observables/granular_temperature_slice")
+# What every archived member keeps: the summary, the crater's profile and maps, and the
+# projectile's vertical motion (the per-bed fits read every run's), its values as float32 (7
+# digits, half the bytes); the θ slices only for runs struck on the axis (the temperature figure
+# and the per-bed fraction read those).
+ARCHIVED = ("h5md", "parameters", "observables/summary", "observables/crater_profile",
+            "observables/height_map", "observables/projectile/position",
+            "observables/projectile/velocity", "observables/projectile/acceleration")
+ON_AXIS_ONLY = ("observables/granular_temperature_slice",)
+NARROWED = ("observables/projectile/position/value", "observables/projectile/velocity/value",
+            "observables/projectile/acceleration/value")
+
+
+def h5py_address(item):
+    import h5py
+    return h5py.h5o.get_info(item.id).addr
 
 
 def _copy_tree(src, dst, name, seen):
@@ -118,39 +129,25 @@ def _copy_tree(src, dst, name, seen):
             _copy_tree(src, dst, f"{name}/{child}", seen)
         return
     compress = {"compression": "gzip", "shuffle": True} if item.shape and item.size > 16 else {}
-    data = dst.create_dataset(name, data=item[()], maxshape=item.maxshape, **compress)
+    data = item[()].astype("float32") if name in NARROWED else item[()]
+    out = dst.create_dataset(name, data=data, maxshape=item.maxshape, **compress)
     for key, value in item.attrs.items():
-        data.attrs[key] = value
+        out.attrs[key] = value
 
 
-def h5py_address(item):
-    import h5py
-    return h5py.h5o.get_info(item.id).addr
-
-
-def archive_result(source, target, series=True):
-    """Copies what the report reads of result file `source` to `target`: the summary, the crater's
-    profile and height maps and, with `series`, the projectile's time series and the θ slices;
-    never the grains' frames (/particles, /xdmf: megabytes per run, which no figure reads)."""
+def archive_result(source, target, on_axis=True):
+    """Copies what the report reads of result file `source` to `target` (ARCHIVED, and with
+    `on_axis` the θ slices); never the grains' frames (/particles, /xdmf: megabytes per run)."""
     import h5py
     tmp = target.with_suffix(".tmp")
     with h5py.File(source, "r") as src, h5py.File(tmp, "w") as dst:
         for key, value in src.attrs.items():
             dst.attrs[key] = value
         seen = {}
-        for name in ARCHIVED + (SERIES if series else ()):
+        for name in ARCHIVED + (ON_AXIS_ONLY if on_axis else ()):
             if name in src:
                 _copy_tree(src, dst, name, seen)
     tmp.replace(target)
-
-
-def first_replicas(table):
-    """Job ids of each point's first replica: the lowest seed, struck on the axis."""
-    on_axis = table[(table["impact_x_m"].abs() < 1e-9) & (table["impact_z_m"].abs() < 1e-9)]
-    if "point" not in on_axis or not len(on_axis):
-        return set()
-    first = on_axis.loc[on_axis.groupby("point")["seed"].idxmin()]
-    return set(first["job_id"])
 
 
 def archive(table, stem, collect, archive_dir):
@@ -158,11 +155,12 @@ def archive(table, stem, collect, archive_dir):
     results = archive_dir / "results"
     results.mkdir(parents=True, exist_ok=True)
     table.to_csv(archive_dir / f"{stem}_runs.csv", index=False)
-    with_series = first_replicas(table)
-    for job_id in table.loc[table["state"] == "SUCCEEDED", "job_id"]:
-        target = results / f"{job_id}.h5"
+    done = table[table["state"] == "SUCCEEDED"]
+    for _, row in done.iterrows():
+        target = results / f"{row['job_id']}.h5"
         if not target.exists():
-            archive_result(collect / "results" / f"{job_id}.h5", target, series=job_id in with_series)
+            on_axis = abs(row["impact_x_m"]) < 1e-9 and abs(row["impact_z_m"]) < 1e-9
+            archive_result(collect / "results" / f"{row['job_id']}.h5", target, on_axis=on_axis)
 
 
 def main():
