@@ -20,11 +20,13 @@ Particles random_polydisperse_cloud(int n, unsigned seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> pos(0.0, 0.01), diameter(6e-4, 1.4e-3);
   Particles g;
-  for (int i = 0; i < n; ++i) g.add(i, Vec3(pos(rng), pos(rng), pos(rng)), 0.5 * diameter(rng), 2600);
+  for (int i = 0; i < n; ++i)
+    g.add(i, Vec3(pos(rng), pos(rng), pos(rng)), 0.5 * diameter(rng), 2600);
   return g;
 }
 
-std::set<std::pair<std::int64_t, std::int64_t>> pairs_of(const NeighborList& list, const Particles& g) {
+std::set<std::pair<std::int64_t, std::int64_t>> pairs_of(const NeighborList& list,
+                                                         const Particles& g) {
   std::set<std::pair<std::int64_t, std::int64_t>> pairs;
   for (std::size_t i = 0; i < g.size(); ++i) {
     for (std::size_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
@@ -107,6 +109,22 @@ TEST(ContactHistory, SurvivesRebuildsAndResorting) {
   EXPECT_LT(largest_difference(packed.grains(), by_skin.grains()), tolerance);
   EXPECT_LT(largest_difference(packed.grains(), every_step.grains()), tolerance);
   EXPECT_LT(largest_difference(packed.grains(), brute.grains()), tolerance);
+}
+
+// The Morton storage order (spatial_order.hpp) only changes the order of summation too.
+TEST(ContactHistory, MortonOrderGivesTheSameTrajectory) {
+  Simulation packed = pour(PairSearch::kCellList, false, 20);
+  packed.run(10000);
+  SimulationSettings s = packed.settings();
+  s.sort_every_rebuilds = 1;  // re-sorted at every build
+  s.spatial_order = SpatialOrder::kMorton;
+  Simulation resorted(packed.grains(), packed.walls(), packed.model(), s);
+  resorted.resume(packed.active_contacts());
+  const int steps = 400;
+  packed.run(steps);
+  resorted.run(steps);
+  ASSERT_GT(resorted.list_rebuilds(), 2);
+  EXPECT_LT(largest_difference(packed.grains(), resorted.grains()), 1e-12 * 5e-4);
 }
 
 // Dropping the histories changes the trajectory by far more: the comparison above can fail.

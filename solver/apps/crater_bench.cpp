@@ -1,6 +1,7 @@
 // crater-bench: speed of the engine on a fixed settled bed.
 //   [mpirun -n K] crater-bench [--spec SCENE.json] [--steps N] [--bed BED.h5] [--repeat R]
 //                              [--phase both|settle|impact] [--rebalance EVERY]
+//                              [--order rows|morton]
 // Runs the bed for N steps as in the settling phase (settling friction, no projectile) and as
 // in the impact phase (projectile striking at V_p above the spec's impact point), alternating R
 // times so that both phases see the same machine load, and prints particle-steps per second per
@@ -45,6 +46,7 @@ struct Options {
   std::string bed;
   bool settle = true, impact = true;  // --phase
   int rebalance = crater::kImpactRebalanceEvery;
+  crater::SpatialOrder order = crater::SimulationSettings{}.spatial_order;
 };
 
 constexpr const char* kHelp =
@@ -56,22 +58,25 @@ constexpr const char* kHelp =
     "  --bed BED.h5         the bed (default: prepared and saved as bench-bed-<hash>.h5)\n"
     "  --phase P            both, settle or impact (default both)\n"
     "  --rebalance EVERY    the impact's cut rebalancing interval in list builds (0: fixed)\n"
+    "  --order rows|morton  the grains' storage order (spatial_order.hpp; default the engine's)\n"
     "  --help, -h           this text;  --version  the version\n"
     "exit codes: 0 done, 1 failure (a bad spec, a missing file), 2 bad arguments\n";
 
 // Returns the exit code when there is nothing to run (help, version, a usage mistake).
 std::optional<int> parse(int argc, char** argv, Options* o) {
-  crater::apps::CommandLine cli("crater-bench",
-                                "[--spec SCENE.json] [--steps N] [--bed BED.h5] [--repeat R] "
-                                "[--phase both|settle|impact] [--rebalance EVERY]",
-                                kHelp);
-  std::string steps, repeat, phase, rebalance;
+  crater::apps::CommandLine cli(
+      "crater-bench",
+      "[--spec SCENE.json] [--steps N] [--bed BED.h5] [--repeat R] "
+      "[--phase both|settle|impact] [--rebalance EVERY] [--order rows|morton]",
+      kHelp);
+  std::string steps, repeat, phase, rebalance, order;
   cli.value("--spec", &o->spec);
   cli.value("--steps", &steps);
   cli.value("--repeat", &repeat);
   cli.value("--bed", &o->bed);
   cli.value("--phase", &phase);
   cli.value("--rebalance", &rebalance);
+  cli.value("--order", &order);
   cli.set_quiet(!crater::apps::first_rank_of_launch());
   if (const auto code = cli.parse(argc, argv)) return code;
   try {
@@ -80,6 +85,10 @@ std::optional<int> parse(int argc, char** argv, Options* o) {
       o->repeat = static_cast<int>(crater::apps::integer_option("--repeat", repeat, 1));
     if (!rebalance.empty())
       o->rebalance = static_cast<int>(crater::apps::integer_option("--rebalance", rebalance, 0));
+    if (order == "rows") o->order = crater::SpatialOrder::kCellRows;
+    if (order == "morton") o->order = crater::SpatialOrder::kMorton;
+    if (!order.empty() && order != "rows" && order != "morton")
+      throw crater::apps::UsageError("--order takes rows or morton, got " + order);
     if (!phase.empty() && phase != "both" && phase != "settle" && phase != "impact")
       throw crater::apps::UsageError("--phase takes both, settle or impact, got " + phase);
   } catch (const crater::apps::UsageError& e) {
@@ -113,7 +122,7 @@ crater::PreparedBed bench_bed(const Options& o, const crater::SceneConfig& scene
 // rebalance: the impact's interval of cut moves (0: fixed); the settling phase keeps them fixed.
 crater::Simulation make_simulation(const crater::SceneConfig& scene,
                                    const crater::PreparedBed& whole, bool impact, int rebalance,
-                                   const crater::Communicator& comm) {
+                                   crater::SpatialOrder order, const crater::Communicator& comm) {
   crater::DomainDecomposition domain = crater::scene_decomposition(scene, comm);
   if (impact) domain.with_rebalancing(rebalance);
   const crater::PreparedBed bed = crater::select_owned(whole, domain);
@@ -122,8 +131,9 @@ crater::Simulation make_simulation(const crater::SceneConfig& scene,
   crater::ContactModel model = crater::ContactModel::from_scene(scene);
   if (!impact) model.grain_grain.friction = scene.bed.settling_friction;
   crater::ContainerWalls walls{bed.bottom_height, 0.5 * scene.container.diameter, std::nullopt};
-  crater::Simulation sim(bed.grains, walls, model, crater::simulation_settings(scene, dt), comm,
-                         domain);
+  crater::SimulationSettings settings = crater::simulation_settings(scene, dt);
+  settings.spatial_order = order;
+  crater::Simulation sim(bed.grains, walls, model, settings, comm, domain);
   sim.resume(bed.contacts);
   if (impact) {
     auto p =
@@ -163,7 +173,7 @@ double process_cpu_seconds() {
 double time_phase(const crater::SceneConfig& scene, const crater::PreparedBed& bed, bool impact,
                   const Options& o, const crater::Communicator& comm, PhaseRecord* record) {
   const std::int64_t steps = o.steps;
-  crater::Simulation sim = make_simulation(scene, bed, impact, o.rebalance, comm);
+  crater::Simulation sim = make_simulation(scene, bed, impact, o.rebalance, o.order, comm);
   double contacts = 0.0;
   const double cpu0 = process_cpu_seconds();
   const auto t0 = std::chrono::steady_clock::now();

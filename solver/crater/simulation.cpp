@@ -156,15 +156,13 @@ void Simulation::build_lists_after_migration(std::vector<PairContactRecord>* rec
   for (auto& h : hooks_) h->lists_rebuilt(state);
 }
 
-// Cell order keeps neighbours close in memory.
+// Spatial order keeps neighbours close in memory (spatial_order.hpp).
 void Simulation::sort_owned_grains() {
   if (grains_.size() < 2) return;
   double r_max = 0.0;
   for (double r : grains_.radius) r_max = std::max(r_max, r);
-  CellGrid grid;
-  grid.build(grains_.position, grains_.size(), 2.0 * r_max + settings_.skin);
-  const auto& sorted = grid.sorted_points();
-  grains_.permute(std::vector<std::size_t>(sorted.begin(), sorted.end()));
+  grains_.permute(spatial_order(grains_.position, grains_.size(), 2.0 * r_max + settings_.skin,
+                                settings_.spatial_order));
 }
 
 // Ghosts are needed out to the longest pair reach, 2 r_max + skin, over all ranks' grains.

@@ -14,6 +14,7 @@
 #include "crater/forces/contact_forces.hpp"
 #include "crater/forces/contact_model.hpp"
 #include "crater/neighbor/neighbor_list.hpp"
+#include "crater/neighbor/spatial_order.hpp"
 #include "crater/parallel/communicator.hpp"
 #include "crater/parallel/domain_exchange.hpp"
 #include "crater/particles.hpp"
@@ -34,7 +35,8 @@ struct SimulationSettings {
   Vec3 gravity = Vec3(0.0, -9.81, 0.0);
   double skin = 1e-4;
   PairSearch search = PairSearch::kCellList;
-  int sort_every_rebuilds = 20;           // spatial re-sort of the grains (0: never)
+  int sort_every_rebuilds = 20;                          // spatial re-sort of the grains (0: never)
+  SpatialOrder spatial_order = SpatialOrder::kCellRows;  // the re-sort's order (spatial_order.hpp)
   bool rebuild_every_step = false;        // for tests: lists rebuilt each step (same physics)
   double max_overlap_fraction = 0.4;      // blow-up when an overlap exceeds this × smaller radius
   int health_check_interval = 200;        // steps between NaN and energy checks

@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <stdexcept>
-#include <unordered_map>
+
+#include "crater/neighbor/pair_record_index.hpp"
 
 namespace crater {
 
@@ -149,14 +150,12 @@ std::vector<PairContactRecord> NeighborList::active_contacts(const Particles& gr
 void NeighborList::restore_contacts(const Particles& grains,
                                     const std::vector<PairContactRecord>& records) {
   if (records.empty()) return;
-  std::unordered_map<std::uint64_t, const PairContactRecord*> by_pair;
-  by_pair.reserve(records.size() * 2);
-  for (const auto& r : records) by_pair.emplace(pair_key(r.id_a, r.id_b), &r);
+  const PairRecordIndex by_pair(records);
   for (std::size_t i = 0; i + 1 < offset.size(); ++i) {
     for (std::size_t k = offset[i]; k < offset[i + 1]; ++k) {
-      const auto found = by_pair.find(pair_key(grains.id[i], grains.id[partner[k]]));
-      if (found == by_pair.end()) continue;
-      history[k] = as_seen_from(grains.id[i] <= grains.id[partner[k]], found->second->history);
+      const PairContactRecord* found = by_pair.find(grains.id[i], grains.id[partner[k]]);
+      if (found == nullptr) continue;
+      history[k] = as_seen_from(grains.id[i] <= grains.id[partner[k]], found->history);
       touching[k] = 1;
     }
   }
