@@ -128,21 +128,45 @@ double Simulation::projectile_skin() const {
 // Lists are rebuilt together with the parallel layout: grains that left this rank's domain
 // migrate (carrying their histories), owned grains are re-sorted now and then, ghosts are
 // rebuilt, and the pair list takes the histories over.
+//
+// Histories handed over (a resumed or trimmed state) go in as records, with every contact the
+// list holds. Otherwise the list carries its own histories over by the grains' ids
+// (NeighborList::rebuild_carrying), and records are made only for the contacts of grains that
+// leave this rank, against the cuts they leave by: at 10⁶ grains on 2 ranks a record per
+// contact at every build (≈ 1.5 × 10⁶ per rank, all hashed) had made list builds the step's
+// largest cost while a bed settles (docs/performance.md, "A paper-scale bed").
 void Simulation::rebuild_lists() {
   ++list_rebuilds_;
   const bool sort_now = settings_.sort_every_rebuilds > 0 &&
                         rebuilds_since_sort_++ % settings_.sort_every_rebuilds == 0;
-  const bool order_changes = sort_now || comm_.size() > 1 || !handed_over_.empty();
   std::vector<PairContactRecord> records = std::move(handed_over_);
   handed_over_.clear();
-  if (order_changes) {
+  const bool handed = !records.empty();
+  if (handed) {
     const auto current = neighbors_.active_contacts(grains_);
     records.insert(records.end(), current.begin(), current.end());
   }
   grains_.drop_ghosts();
-  exchange_.migrate(grains_, records, &neighbors_);
+  if (comm_.size() > 1) {
+    exchange_.rebalance_if_due(grains_, neighbors_);
+    if (!handed) records = neighbors_.active_contacts_of(grains_, leaving_grains());
+  }
+  exchange_.migrate(grains_, records);
   if (sort_now) sort_owned_grains();
-  build_lists_after_migration(order_changes ? &records : nullptr);
+  if (handed) {
+    build_lists_after_migration(&records);
+  } else {
+    build_lists_carrying(records);
+  }
+}
+
+// One flag per owned grain: outside this rank's domain (it migrates at the next exchange).
+std::vector<std::uint8_t> Simulation::leaving_grains() const {
+  std::vector<std::uint8_t> leaving(grains_.owned());
+  for (std::size_t i = 0; i < leaving.size(); ++i) {
+    leaving[i] = !exchange_.domain().owns(grains_.position[i]);
+  }
+  return leaving;
 }
 
 // Ghosts, the pair list (histories handed over as records, or carried row by row), the
@@ -150,6 +174,17 @@ void Simulation::rebuild_lists() {
 void Simulation::build_lists_after_migration(std::vector<PairContactRecord>* records) {
   exchange_.build_ghosts(grains_, ghost_cutoff());
   neighbors_.rebuild(grains_, records);
+  build_other_lists();
+}
+
+void Simulation::build_lists_carrying(const std::vector<PairContactRecord>& arrived) {
+  exchange_.build_ghosts(grains_, ghost_cutoff());
+  neighbors_.rebuild_carrying(grains_, arrived);
+  build_other_lists();
+}
+
+// The projectile's and the walls' lists, then the plug-ins (after the pair list).
+void Simulation::build_other_lists() {
   projectile_neighbors_.rebuild(grains_, projectile_, projectile_skin(), 0.0);
   wall_neighbors_.rebuild(grains_, walls_, settings_.skin);
   StepState state = hook_state();

@@ -167,6 +167,9 @@ class Simulation {
   void prepare();
   bool lists_are_stale(double grain_move) const;
   void rebuild_lists();
+  std::vector<std::uint8_t> leaving_grains() const;
+  void build_lists_carrying(const std::vector<PairContactRecord>& arrived);
+  void build_other_lists();
   void build_lists_after_migration(std::vector<PairContactRecord>* records);
   double projectile_skin() const;
   void compute_forces(double history_dt);

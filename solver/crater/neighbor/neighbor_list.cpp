@@ -32,12 +32,7 @@ void NeighborList::rebuild(const Particles& grains,
     throw std::logic_error("neighbour list: grains were reordered; hand their histories over");
   }
   NeighborList old(skin_, search_);
-  if (carry_rows) {
-    old.offset.swap(offset);
-    old.partner.swap(partner);
-    old.history.swap(history);
-    old.touching.swap(touching);
-  }
+  if (carry_rows) swap_pairs_into(old);
   if (search_ == PairSearch::kCellList) {
     build_cell_list(grains);
   } else {
@@ -52,6 +47,40 @@ void NeighborList::rebuild(const Particles& grains,
                              grains.position.begin() + static_cast<std::ptrdiff_t>(grains.owned()));
   built_ids_ = grains.id;
   built_owned_ = grains.owned();
+}
+
+void NeighborList::rebuild_carrying(const Particles& grains,
+                                    const std::vector<PairContactRecord>& arrived) {
+  const bool same_order = same_owned_order(grains);
+  const std::vector<std::int64_t> old_ids = std::move(built_ids_);
+  const std::size_t old_owned = built_owned_;
+  NeighborList old(skin_, search_);
+  swap_pairs_into(old);
+  if (search_ == PairSearch::kCellList) {
+    build_cell_list(grains);
+  } else {
+    build_brute_force(grains);
+  }
+  history.assign(partner.size(), ContactHistory{});
+  touching.assign(partner.size(), 0);
+  compute_constants(grains);
+  if (same_order) {
+    carry_over_histories(old, old_ids, grains);
+  } else if (old.offset.size() == old_owned + 1) {
+    carry_over_by_ids(old, old_ids, old_owned, grains);
+  }
+  fill_from_records(grains, arrived);
+  reference_position_.assign(grains.position.begin(),
+                             grains.position.begin() + static_cast<std::ptrdiff_t>(grains.owned()));
+  built_ids_ = grains.id;
+  built_owned_ = grains.owned();
+}
+
+void NeighborList::swap_pairs_into(NeighborList& old) {
+  old.offset.swap(offset);
+  old.partner.swap(partner);
+  old.history.swap(history);
+  old.touching.swap(touching);
 }
 
 void NeighborList::compute_constants(const Particles& grains) {
@@ -85,6 +114,72 @@ void NeighborList::carry_over_histories(const NeighborList& old,
         touching[k] = old.touching[o];
         break;
       }
+    }
+  }
+}
+
+namespace {
+
+// Index in `list`'s row `row` of the partner whose id (by `ids`) is `id`, or SIZE_MAX.
+std::size_t find_partner(const NeighborList& list, const std::vector<std::int64_t>& ids,
+                         std::size_t row, std::int64_t id) {
+  for (std::size_t o = list.offset[row]; o < list.offset[row + 1]; ++o) {
+    if (ids[list.partner[o]] == id) return o;
+  }
+  return SIZE_MAX;
+}
+
+}  // namespace
+
+// A pair of grains a, b lives in the row of one of them (the one earlier in storage, or the
+// owned one of an owned–ghost pair), so it is looked for in a's old row, then in b's. Its
+// history is stored as seen from the row's grain: from the other row it is flipped, exactly as
+// a record taken from one row and restored into the other would be (as_seen_from twice), and it
+// is marked touching as a restored record is. Rows are short, so a linear search per entry.
+void NeighborList::carry_over_by_ids(const NeighborList& old,
+                                     const std::vector<std::int64_t>& old_ids,
+                                     std::size_t old_owned, const Particles& grains) {
+  std::int64_t max_id = -1;
+  for (std::size_t o = 0; o < old_owned; ++o) max_id = std::max(max_id, old_ids[o]);
+  old_row_of_id_.assign(static_cast<std::size_t>(max_id + 1), -1);
+  for (std::size_t o = 0; o < old_owned; ++o) {
+    old_row_of_id_[static_cast<std::size_t>(old_ids[o])] = static_cast<std::int64_t>(o);
+  }
+  const auto old_row = [&](std::int64_t id) {
+    return id <= max_id ? old_row_of_id_[static_cast<std::size_t>(id)] : std::int64_t{-1};
+  };
+  for (std::size_t i = 0; i + 1 < offset.size(); ++i) {
+    const std::int64_t a = grains.id[i], row_a = old_row(a);
+    for (std::size_t k = offset[i]; k < offset[i + 1]; ++k) {
+      const std::int64_t b = grains.id[partner[k]];
+      std::size_t o = SIZE_MAX;
+      bool flipped = false;
+      if (row_a >= 0) o = find_partner(old, old_ids, static_cast<std::size_t>(row_a), b);
+      if (o == SIZE_MAX) {
+        const std::int64_t row_b = old_row(b);
+        if (row_b >= 0) o = find_partner(old, old_ids, static_cast<std::size_t>(row_b), a);
+        flipped = true;
+      }
+      if (o == SIZE_MAX || (!old.touching[o] && !old.history[o].is_active())) continue;
+      history[k] = flipped ? as_seen_from(false, old.history[o]) : old.history[o];
+      touching[k] = 1;
+    }
+  }
+}
+
+// Records for the pairs the carried-over list left empty (restore_contacts' rule otherwise: the
+// first record of a pair wins).
+void NeighborList::fill_from_records(const Particles& grains,
+                                     const std::vector<PairContactRecord>& records) {
+  if (records.empty()) return;
+  const PairRecordIndex by_pair(records);
+  for (std::size_t i = 0; i + 1 < offset.size(); ++i) {
+    for (std::size_t k = offset[i]; k < offset[i + 1]; ++k) {
+      if (touching[k] || history[k].is_active()) continue;
+      const PairContactRecord* found = by_pair.find(grains.id[i], grains.id[partner[k]]);
+      if (found == nullptr) continue;
+      history[k] = as_seen_from(grains.id[i] <= grains.id[partner[k]], found->history);
+      touching[k] = 1;
     }
   }
 }
@@ -141,6 +236,23 @@ std::vector<PairContactRecord> NeighborList::active_contacts(const Particles& gr
     for (std::size_t k = offset[i]; k < offset[i + 1]; ++k) {
       if (!touching[k] && !history[k].is_active()) continue;
       const std::int64_t a = grains.id[i], b = grains.id[partner[k]];
+      records.push_back({std::min(a, b), std::max(a, b), as_seen_from(a <= b, history[k])});
+    }
+  }
+  return records;
+}
+
+std::vector<PairContactRecord> NeighborList::active_contacts_of(
+    const Particles& grains, const std::vector<std::uint8_t>& leaving) const {
+  std::vector<PairContactRecord> records;
+  if (offset.size() != grains.owned() + 1) return records;
+  const std::size_t owned = grains.owned();
+  for (std::size_t i = 0; i < owned; ++i) {
+    for (std::size_t k = offset[i]; k < offset[i + 1]; ++k) {
+      if (!touching[k] && !history[k].is_active()) continue;
+      const std::uint32_t j = partner[k];
+      if (!leaving[i] && !(j < owned && leaving[j])) continue;
+      const std::int64_t a = grains.id[i], b = grains.id[j];
       records.push_back({std::min(a, b), std::max(a, b), as_seen_from(a <= b, history[k])});
     }
   }

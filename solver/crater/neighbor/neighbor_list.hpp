@@ -44,6 +44,12 @@ class NeighborList {
   // must be handed over as records (keyed by global ids) taken before the grains moved.
   void rebuild(const Particles& grains,
                const std::vector<PairContactRecord>* handed_over = nullptr);
+  // Rebuilds after any reordering of the grains (a spatial sort, grains migrating in or out),
+  // carrying every history the last list holds over by the pairs' global ids: a pair found in
+  // the row of either of its grains (its history flipped when it changed rows) keeps it, as if
+  // handed over as a record, without building one per contact. Pairs the last list did not
+  // hold (grains that arrived) take theirs from `arrived` (the records migration brought).
+  void rebuild_carrying(const Particles& grains, const std::vector<PairContactRecord>& arrived);
 
   // Largest displacement of an owned grain since the last build. A pair the list lacks can
   // touch once twice this exceeds the skin.
@@ -51,6 +57,10 @@ class NeighborList {
 
   // Histories of touching pairs, keyed by global ids (for saving a bed or migrating grains).
   std::vector<PairContactRecord> active_contacts(const Particles& grains) const;
+  // The same, only of the pairs with an owned grain flagged in `leaving` (one per owned grain):
+  // what migration must carry, in active_contacts' order.
+  std::vector<PairContactRecord> active_contacts_of(const Particles& grains,
+                                                    const std::vector<std::uint8_t>& leaving) const;
   // Puts saved histories onto the matching pairs of the current list.
   void restore_contacts(const Particles& grains, const std::vector<PairContactRecord>& records);
 
@@ -74,6 +84,10 @@ class NeighborList {
   void build_brute_force(const Particles& grains);
   void carry_over_histories(const NeighborList& old, const std::vector<std::int64_t>& old_ids,
                             const Particles& grains);
+  void carry_over_by_ids(const NeighborList& old, const std::vector<std::int64_t>& old_ids,
+                         std::size_t old_owned, const Particles& grains);
+  void fill_from_records(const Particles& grains, const std::vector<PairContactRecord>& records);
+  void swap_pairs_into(NeighborList& old);
   bool same_owned_order(const Particles& grains) const;
   void compute_constants(const Particles& grains);
 
@@ -83,6 +97,7 @@ class NeighborList {
   std::vector<Vec3> reference_position_;
   std::vector<std::int64_t> built_ids_;  // ids of owned grains and ghosts at the last build
   std::size_t built_owned_ = 0;
+  std::vector<std::int64_t> old_row_of_id_;  // carry_over_by_ids' map, kept between builds
 };
 
 // Key of an unordered grain pair by global ids.

@@ -26,6 +26,12 @@ class DomainExchange {
   // grains), the cuts are first moved by the work counted in it (column_balance.hpp).
   void migrate(Particles& grains, std::vector<PairContactRecord>& records,
                const NeighborList* last_list = nullptr);
+  // The rebalancing step of migrate alone (moves the cuts when it is due): for a caller that
+  // gathers the leaving grains' records itself, against the cuts they will leave by, and then
+  // calls migrate without a list.
+  void rebalance_if_due(const Particles& grains, const NeighborList& last_list) {
+    if (domain_.ranks() > 1) rebalance(grains, last_list);
+  }
 
   // Appends ghost copies of the neighbours' grains within `cutoff` of this domain and remembers
   // the plan for update_ghosts(). Replaces any previous ghosts.
