@@ -31,6 +31,7 @@
 #include <string>
 
 #include "command_line.hpp"
+#include "crater/bed_checkpoint.hpp"
 #include "crater/bed_preparation.hpp"
 #include "crater/impact_run.hpp"
 #include "crater/io/atomic_output.hpp"
@@ -186,34 +187,60 @@ void write_bed_info(const fs::path& bed_path, const crater::PreparedBed& whole,
   out.commit();
 }
 
+// The prepared bed gathered on rank 0 and saved at `path` with its description, so that any
+// number of ranks can load it later; then its bed checkpoints are done with.
+void save_bed(const crater::PreparedBed& part, const crater::BedPreparationReport& report,
+              const crater::SceneConfig& scene, const fs::path& path, const Arguments& args,
+              const crater::Communicator& comm) {
+  const crater::PreparedBed whole = crater::gather_bed(comm, part);
+  if (!comm.is_root()) return;
+  std::printf(
+      "bed prepared: %zu grains (%lld inserted, %lld trimmed), phi = %.4f, height %.4f m, "
+      "%.1f s wall\n",
+      whole.grains.size(), static_cast<long long>(whole.inserted_grains),
+      static_cast<long long>(report.trimmed_grains), whole.packing_fraction, -whole.bottom_height,
+      report.wall_seconds);
+  for (const auto& w : report.warnings) std::printf("warning: %s\n", w.c_str());
+  fs::create_directories(path.parent_path());
+  crater::io::save_prepared_bed(path, whole);
+  write_bed_info(path, whole, scene);  // after the bed itself: a listed bed exists
+  // An impact keeps them until its own first checkpoint: resumed before it, the run prepares
+  // the bed's last stretch again (at most one checkpoint interval) and goes on to the impact.
+  if (args.bed_only) crater::io::remove_checkpoints(args.out);
+}
+
+// Where a prepared bed goes: the cache by bed hash, or DIR/bed.h5.
+fs::path bed_destination(const Arguments& args, const crater::SceneConfig& scene) {
+  return args.bed_cache ? crater::cached_bed_file(*args.bed_cache, crater::bed_spec_hash(scene))
+                        : args.out / "bed.h5";
+}
+
+// The preparation's checkpoints: into DIR, labelled with what --resume needs to go on.
+crater::BedCheckpoints bed_checkpoints(const Arguments& args, const crater::SceneConfig& scene) {
+  crater::BedCheckpoints c;
+  c.sink = crater::io::checkpoint_sink(args.out, scene.numerics.checkpoint_interval);
+  c.label.bed_hash = crater::bed_spec_hash(scene);
+  c.label.bed_file = bed_destination(args, scene).string();
+  c.label.bed_only = args.bed_only;
+  return c;
+}
+
 // This rank's part of the bed: loaded (every rank reads the file and keeps its grains) or
-// prepared (then gathered on rank 0 and saved, so any number of ranks can load it later).
+// prepared (then saved by save_bed).
 crater::PreparedBed obtain_bed(const Arguments& args, const crater::SceneConfig& scene,
                                const crater::Communicator& comm) {
   if (args.bed) return load_bed_part(*args.bed, scene, comm);
-  const fs::path cached =
-      args.bed_cache ? crater::cached_bed_file(*args.bed_cache, crater::bed_spec_hash(scene))
-                     : args.out / "bed.h5";
+  const fs::path cached = bed_destination(args, scene);
   if (args.bed_cache && fs::exists(cached)) {
     if (comm.is_root()) std::printf("reusing the prepared bed %s\n", cached.string().c_str());
     return load_bed_part(cached, scene, comm);
   }
   crater::BedPreparationReport report;
-  crater::PreparedBed part = crater::prepare_bed(scene, print_progress, &report, comm);
+  const crater::BedCheckpoints checkpoints = bed_checkpoints(args, scene);
+  crater::PreparedBed part =
+      crater::prepare_bed(scene, print_progress, &report, comm, &checkpoints);
   part.bed_spec_json = crater::bed_spec_key(scene);
-  const crater::PreparedBed whole = crater::gather_bed(comm, part);
-  if (comm.is_root()) {
-    std::printf(
-        "bed prepared: %zu grains (%lld inserted, %lld trimmed), phi = %.4f, height %.4f m, "
-        "%.1f s wall\n",
-        whole.grains.size(), static_cast<long long>(whole.inserted_grains),
-        static_cast<long long>(report.trimmed_grains), whole.packing_fraction, -whole.bottom_height,
-        report.wall_seconds);
-    for (const auto& w : report.warnings) std::printf("warning: %s\n", w.c_str());
-    fs::create_directories(cached.parent_path());
-    crater::io::save_prepared_bed(cached, whole);
-    write_bed_info(cached, whole, scene);  // after the bed itself: a listed bed exists
-  }
+  save_bed(part, report, scene, cached, args, comm);
   return part;
 }
 
@@ -294,6 +321,26 @@ void write_results(const fs::path& out, const crater::RunResult& result) {
 void report(const Arguments& args, const crater::RunResult& result,
             const crater::Communicator& comm);
 
+// The impact on the bed just obtained, unless the run stops at the bed.
+int impact_after_bed(const Arguments& args, const crater::RunPlan& plan,
+                     const crater::PreparedBed& bed, double preparation_seconds,
+                     const crater::Communicator& comm) {
+  if (args.bed_only) {
+    if (g_events) g_events->state(crater::v1::SUCCEEDED);
+    if (comm.is_root()) std::printf("bed ready (%.1f s)\n", preparation_seconds);
+    return 0;
+  }
+  if (g_events) g_events->state(crater::v1::RUNNING, "", "impact");
+  crater::RunResult result = crater::run_impact(
+      plan, bed, impact_listener(comm), comm,
+      crater::io::checkpoint_sink(args.out, plan.scene.numerics.checkpoint_interval));
+  if (!comm.is_root()) return 0;
+  result.statistics.preparation_wall_seconds = preparation_seconds;
+  write_results(args.out, result);
+  report(args, result, comm);
+  return 0;
+}
+
 int run(const Arguments& args, const crater::Communicator& comm) {
   if (comm.is_root() && args.events) {
     g_events = std::make_unique<crater::EventLogWriter>(*args.events);
@@ -316,25 +363,75 @@ int run(const Arguments& args, const crater::Communicator& comm) {
   const crater::PreparedBed bed = obtain_bed(args, scene, comm);
   const double preparation_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  if (args.bed_only) {
-    if (g_events) g_events->state(crater::v1::SUCCEEDED);
-    if (comm.is_root()) std::printf("bed ready (%.1f s)\n", preparation_seconds);
-    return 0;
-  }
-
-  if (g_events) g_events->state(crater::v1::RUNNING, "", "impact");
-  crater::RunResult result =
-      crater::run_impact(plan, bed, impact_listener(comm), comm,
-                         crater::io::checkpoint_sink(args.out, scene.numerics.checkpoint_interval));
-  if (!comm.is_root()) return 0;
-  result.statistics.preparation_wall_seconds = args.bed ? 0.0 : preparation_seconds;
-  write_results(args.out, result);
-  report(args, result, comm);
-  return 0;
+  return impact_after_bed(args, plan, bed, args.bed ? 0.0 : preparation_seconds, comm);
 }
 
-// --resume: every rank reads the newest good checkpoint and takes its part.
+// A bed checkpoint is resumed only as the bed its label names: the one its own spec resolves to
+// here, and --spec's when given (craterd passes the job's).
+void check_same_bed(const Arguments& args, const fs::path& checkpoint,
+                    const crater::BedRunState& st, const crater::SceneConfig& scene) {
+  const std::string here = crater::bed_spec_hash(scene);
+  if (here != st.label.bed_hash) {
+    throw crater::SpecError("spec", "the bed checkpoint " + checkpoint.string() + " is of bed " +
+                                        st.label.bed_hash + ", but its spec resolves to bed " +
+                                        here + " in this build: it cannot be resumed");
+  }
+  if (args.spec.empty()) return;
+  const std::string asked = crater::bed_spec_hash(resolve_scene_file(args.spec).scene);
+  if (asked != st.label.bed_hash) {
+    throw crater::SpecError("spec", "the bed checkpoint " + checkpoint.string() +
+                                        " is of another scene's bed (bed hash " +
+                                        st.label.bed_hash + ") than " + args.spec + "'s (" + asked +
+                                        "): refusing to resume it");
+  }
+}
+
+// --resume of a run interrupted while it prepared its bed: the preparation goes on from the
+// newest good bed checkpoint, the bed is saved where the run would have saved it, and the impact
+// follows unless the run was --bed-only.
+int resume_bed_preparation(const Arguments& args, const crater::Communicator& comm) {
+  if (comm.is_root() && args.events) {
+    g_events = std::make_unique<crater::EventLogWriter>(*args.events);
+    g_events->state(crater::v1::RUNNING, "", "bed");
+  }
+  const crater::io::LoadedCheckpoint loaded = crater::io::load_newest_bed_checkpoint(*args.resume);
+  const crater::ImpactCheckpoint& c = loaded.checkpoint;
+  const crater::BedRunState st = crater::bed_checkpoint_state(c);
+  const crater::RunPlan plan = crater::resolve(crater::scene_from_json(c.spec_json));
+  check_same_bed(args, loaded.path, st, plan.scene);
+  Arguments run_args = args;
+  run_args.bed_only = st.label.bed_only;
+  if (comm.is_root()) {
+    for (const auto& why : loaded.skipped) std::printf("warning: skipped %s\n", why.c_str());
+    std::ostringstream m;
+    m << "resumed from step " << c.step << " (t = " << 1e3 * c.time << " ms) of the bed's "
+      << c.phase << ", " << loaded.path.filename().string() << ", taken on " << c.ranks
+      << " rank(s)";
+    print_progress({c.phase, c.step, c.time, 0.0, -1.0, m.str()});
+    if (c.ranks != comm.size()) {
+      std::printf(
+          "warning: the bed checkpoint was taken on %d rank(s), resumed on %d: the bed differs "
+          "from the uninterrupted preparation's by round-off\n",
+          c.ranks, comm.size());
+    }
+  }
+  crater::BedCheckpoints checkpoints = bed_checkpoints(run_args, plan.scene);
+  checkpoints.label = st.label;
+  crater::BedPreparationReport report;
+  crater::PreparedBed bed =
+      crater::resume_bed(plan.scene, c, print_progress, &report, comm, &checkpoints);
+  bed.bed_spec_json = crater::bed_spec_key(plan.scene);
+  save_bed(bed, report, plan.scene, st.label.bed_file, run_args, comm);
+  return impact_after_bed(run_args, plan, bed, report.wall_seconds, comm);
+}
+
+// --resume: every rank reads the newest good checkpoint and takes its part; with no impact
+// checkpoint yet, the bed preparation's.
 int resume(const Arguments& args, const crater::Communicator& comm) {
+  if (crater::io::checkpoint_files(*args.resume).empty() &&
+      !crater::io::bed_checkpoint_files(*args.resume).empty()) {
+    return resume_bed_preparation(args, comm);
+  }
   crater::StreamedSteps logged;
   if (comm.is_root() && args.events) {
     logged = crater::streamed_impact_steps(*args.events);

@@ -5,11 +5,16 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 
+#include "crater/bed_checkpoint.hpp"
 #include "crater/diagnostics/energy.hpp"
 #include "crater/diagnostics/height_map.hpp"
 #include "crater/diagnostics/run_accounting.hpp"
 #include "crater/diagnostics/solid_fraction.hpp"
+#include "crater/impact_checkpoint.hpp"
+#include "crater/observers/run_guards.hpp"
 #include "crater/random_insertion.hpp"
 #include "crater/stop_signal.hpp"
 #include "crater/time_step.hpp"
@@ -23,28 +28,107 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// The preparation's steps, and its checkpoints (bed_checkpoint.hpp) when it has a sink: after a
+// step that rebuilt the lists, when the interval has passed on rank 0's clock or a stop signal
+// arrived (polled every kStopPollSteps steps); after the one on a signal it throws RunStopped.
+// `st` is kept current by the stages, so that a checkpoint holds where they stand.
+class BedStepper {
+ public:
+  BedStepper(const BedCheckpoints* checkpoints, const SceneConfig& scene, BedRunState& st,
+             BedPreparationReport& rep, Clock::time_point t0)
+      : checkpoints_(checkpoints && checkpoints->sink.enabled() ? checkpoints : nullptr),
+        spec_json_(scene.spec_json),
+        st_(st),
+        rep_(rep),
+        t0_(t0) {
+    if (checkpoints_) st_.label = checkpoints_->label;
+  }
+
+  // Steps `sim` until its step count is `end`.
+  void run_to(Simulation& sim, std::int64_t end) {
+    if (!checkpoints_) return sim.run(end - sim.step_count());
+    while (sim.step_count() < end) {
+      sim.step();
+      after_step(sim);
+    }
+  }
+
+  // Without checkpoints a stop signal ends the preparation between its blocks of steps, as it
+  // always did; with them, run_to stops after a checkpoint.
+  void poll(const Communicator& comm, const char* where) const {
+    if (!checkpoints_) throw_if_stop_requested(comm, where);
+  }
+
+  BedRunState& state() { return st_; }
+  BedPreparationReport& report() { return rep_; }
+  Clock::time_point t0() const { return t0_; }
+
+ private:
+  void after_step(const Simulation& sim) {
+    const Communicator& comm = sim.comm();
+    if (sim.step_count() % kStopPollSteps == 0 && stop_requested(comm)) stopping_ = true;
+    if (!sim.rebuilt_in_last_step()) return;
+    const double waited = seconds_since(last_);
+    if (!stopping_ && comm.max(waited >= checkpoints_->sink.interval ? 1.0 : 0.0) == 0.0) return;
+    BedRunState c = st_;
+    c.counters = sim.counters();
+    c.bottom_height = sim.walls().bottom;
+    c.settle_time = rep_.settle_time, c.settled = rep_.settled;
+    c.trim_height = rep_.trim_height, c.trimmed_grains = rep_.trimmed_grains;
+    c.steps = rep_.steps, c.warnings = rep_.warnings;
+    c.wall_seconds = seconds_since(t0_);
+    const ImpactCheckpoint checkpoint = gather_bed_checkpoint(sim, c, spec_json_);
+    if (comm.is_root()) checkpoints_->sink.save(checkpoint);
+    last_ = Clock::now();
+    if (stopping_) {
+      throw RunStopped(std::string("stopped by a signal during bed preparation (") +
+                       bed_stage_name(st_.stage) + "), checkpoint at step " +
+                       std::to_string(sim.step_count()));
+    }
+  }
+
+  const BedCheckpoints* checkpoints_;
+  std::string spec_json_;
+  BedRunState& st_;
+  BedPreparationReport& rep_;
+  Clock::time_point t0_;
+  Clock::time_point last_ = Clock::now();
+  bool stopping_ = false;
+};
+
 // Runs until the mean kinetic energy per grain drops below ratio × m̄ g d̄ (checked every
 // millisecond of simulated time, not before min_time) or max_time passes. Returns whether it did.
-bool run_until_calm(Simulation& sim, const std::string& phase, double min_time, double max_time,
-                    double ratio, const ProgressCallback& progress, Clock::time_point t0) {
-  const GrainStatistics s = grain_statistics(sim);
-  const double threshold =
-      ratio * s.m_mean * (-sim.settings().gravity.y()) * s.d_mean * static_cast<double>(s.count);
+// The loop's start, threshold and current block's end live in the stepper's state, so that a
+// resumed loop (`resumed`) finishes the block its checkpoint was taken in, then checks as the
+// uninterrupted one did.
+bool run_until_calm(Simulation& sim, BedStepper& run, const std::string& phase, double min_time,
+                    double max_time, double ratio, const ProgressCallback& progress, bool resumed) {
+  BedRunState& st = run.state();
+  if (!resumed) {
+    const GrainStatistics s = grain_statistics(sim);
+    st.calm_threshold =
+        ratio * s.m_mean * (-sim.settings().gravity.y()) * s.d_mean * static_cast<double>(s.count);
+    st.stage_start = sim.time();
+  }
+  const double threshold = st.calm_threshold;
   const auto check_every = std::max<std::int64_t>(1, std::llround(1e-3 / sim.time_step()));
-  const double start = sim.time();
-  while (sim.time() - start < max_time) {
-    sim.run(check_every);
-    throw_if_stop_requested(sim.comm(), phase.c_str());
-    const double elapsed = sim.time() - start;
+  for (bool mid_block = resumed;; mid_block = false) {
+    if (!mid_block) {
+      if (!(sim.time() - st.stage_start < max_time)) return false;
+      st.stage_end = sim.step_count() + check_every;
+    }
+    run.run_to(sim, st.stage_end);
+    run.poll(sim.comm(), phase.c_str());
+    const double elapsed = sim.time() - st.stage_start;
     const double ke = grain_kinetic_energy(sim);
     if (progress && sim.step_count() % (50 * check_every) == 0) {
       std::ostringstream m;
       m << "kinetic energy " << ke << " J (calm below " << threshold << " J)";
-      progress({phase, sim.step_count(), elapsed, seconds_since(t0), elapsed / max_time, m.str()});
+      progress(
+          {phase, sim.step_count(), elapsed, seconds_since(run.t0()), elapsed / max_time, m.str()});
     }
     if (elapsed >= min_time && ke < threshold) return true;
   }
-  return false;
 }
 
 // The lowest top of the grain columns that cover the bed away from the wall: above it the
@@ -115,12 +199,12 @@ Simulation inserted_bed(const SceneConfig& scene, double dt, const Communicator&
   return Simulation(std::move(grains), walls, model, simulation_settings(scene, dt), comm, domain);
 }
 
-// Step 3: trim above the lowest flat height, then relax again.
-void trim_and_relax(Simulation& sim, const SceneConfig& scene, double dt,
-                    const ProgressCallback& progress, Clock::time_point t0,
-                    BedPreparationReport& rep) {
+// Step 3: trim above the lowest flat height (the relaxation after it is the caller's).
+void trim(Simulation& sim, const SceneConfig& scene, const ProgressCallback& progress,
+          Clock::time_point t0, BedPreparationReport& rep) {
   const GrainStatistics s = grain_statistics(sim);
-  rep.trim_height = lowest_flat_height(sim, 0.5 * scene.container.diameter, 2.0 * s.d_mean, s.d_max);
+  rep.trim_height =
+      lowest_flat_height(sim, 0.5 * scene.container.diameter, 2.0 * s.d_mean, s.d_max);
   std::vector<bool> keep(sim.grains().owned());
   for (std::size_t i = 0; i < keep.size(); ++i)
     keep[i] = sim.grains().position[i].y() <= rep.trim_height;
@@ -132,7 +216,6 @@ void trim_and_relax(Simulation& sim, const SceneConfig& scene, double dt,
     m << "trimmed " << rep.trimmed_grains << " grains above y = " << rep.trim_height << " m";
     progress({"trim", sim.step_count(), sim.time(), seconds_since(t0), -1.0, m.str()});
   }
-  sim.run(std::llround(scene.bed.relax_time / dt));
 }
 
 // The bed as it stands, with its levels measured and its surface already at y = 0.
@@ -152,36 +235,49 @@ PreparedBed bed_as_prepared(const Simulation& sim, const SceneConfig& scene,
   return bed;
 }
 
-// The paper's preparation at the scene's own moduli (steps 1–4 of the header).
-PreparedBed settle_trim_relax(const SceneConfig& scene, const ProgressCallback& progress,
-                              BedPreparationReport& rep, const Communicator& comm) {
-  const auto t0 = Clock::now();
-  // Checked against the pour's collisions: the fastest grain falls the whole column.
+// The time step of a preparation at `scene`'s moduli, checked against the pour's collisions:
+// the fastest grain falls the whole column.
+TimeStepChoice pour_time_step(const SceneConfig& scene) {
   const double column = insertion_height(scene);
-  const double g = scene.numerics.gravity;
-  const TimeStepChoice dt = choose_bed_time_step(scene, std::sqrt(2.0 * g * column));
-  rep.warnings = dt.warnings;
+  return choose_bed_time_step(scene, std::sqrt(2.0 * scene.numerics.gravity * column));
+}
 
-  if (progress) progress({"insert", 0, 0.0, 0.0, -1.0, "random insertion"});
-  std::int64_t inserted = 0;
-  Simulation sim = inserted_bed(scene, dt.time_step, comm, inserted);
-
-  // 1. Fall and settle with the settling friction (it sets φ).
-  const double fall_time = std::sqrt(2.0 * column / g);
-  rep.settled = run_until_calm(sim, "settle", fall_time, scene.bed.max_settle_time,
-                               scene.bed.settle_energy_ratio, progress, t0);
-  rep.settle_time = sim.time();
-  if (!rep.settled) {
-    rep.warnings.push_back("bed did not reach the settle criterion within bed.max_settle_time");
+// The paper's preparation at the scene's own moduli (steps 1–4 of the header), from the stage of
+// the stepper's state on: a fresh preparation's inserted bed at settle, or a resumed one where
+// its checkpoint was taken (`resumed`).
+PreparedBed settle_trim_relax(const SceneConfig& scene, Simulation& sim, double dt, BedStepper& run,
+                              const ProgressCallback& progress, bool resumed) {
+  BedRunState& st = run.state();
+  BedPreparationReport& rep = run.report();
+  const std::int64_t relax_steps = std::llround(scene.bed.relax_time / dt);
+  if (st.stage == BedStage::settle) {
+    // 1. Fall and settle with the settling friction (it sets φ).
+    const double fall_time = std::sqrt(2.0 * insertion_height(scene) / scene.numerics.gravity);
+    rep.settled = run_until_calm(sim, run, "settle", fall_time, scene.bed.max_settle_time,
+                                 scene.bed.settle_energy_ratio, progress, resumed);
+    rep.settle_time = sim.time();
+    if (!rep.settled) {
+      rep.warnings.push_back("bed did not reach the settle criterion within bed.max_settle_time");
+    }
+    // 2. Restore the true friction and relax.
+    sim.model().grain_grain.friction = scene.grain_grain.friction;
+    if (progress) {
+      progress({"relax", sim.step_count(), sim.time(), seconds_since(run.t0()), -1.0,
+                "friction restored"});
+    }
+    st.stage = BedStage::relax;
+    st.stage_end = sim.step_count() + relax_steps;
   }
-  // 2. Restore the true friction and relax.
-  sim.model().grain_grain.friction = scene.grain_grain.friction;
-  if (progress)
-    progress({"relax", sim.step_count(), sim.time(), seconds_since(t0), -1.0, "friction restored"});
-  sim.run(std::llround(scene.bed.relax_time / dt.time_step));
-  throw_if_stop_requested(comm, "relax");
-
-  if (scene.bed.trim) trim_and_relax(sim, scene, dt.time_step, progress, t0, rep);
+  if (st.stage == BedStage::relax) {
+    run.run_to(sim, st.stage_end);
+    run.poll(sim.comm(), "relax");
+    if (scene.bed.trim) {
+      trim(sim, scene, progress, run.t0(), rep);
+      st.stage = BedStage::trim_relax;
+      st.stage_end = sim.step_count() + relax_steps;
+    }
+  }
+  if (st.stage == BedStage::trim_relax) run.run_to(sim, st.stage_end);
 
   // 4. Measure the surface and φ; put the surface at y = 0.
   const BedLevels levels = levels_now(sim, 0.5 * scene.container.diameter);
@@ -194,7 +290,7 @@ PreparedBed settle_trim_relax(const SceneConfig& scene, const ProgressCallback& 
     rep.warnings.push_back(w.str());
   }
   rep.steps = sim.step_count();
-  return bed_as_prepared(sim, scene, levels, inserted);
+  return bed_as_prepared(sim, scene, levels, st.inserted);
 }
 
 // The scene with its grains' and projectile's moduli × factor: bed.settling_stiffness_scale
@@ -241,6 +337,21 @@ PreparedBed bed_from(const Simulation& sim, const PreparedBed& bed, const SceneC
   return out;
 }
 
+// The stiffening's stages: the moduli rise at most ×2 per stage (stiffened, below).
+int stiffening_stages(const SceneConfig& scene) {
+  const double scale = scene.bed.settling_stiffness_scale;
+  return std::max(1, static_cast<int>(std::ceil(-std::log2(scale) - 1e-9)));
+}
+
+// The model of stiffening stage k (1 … stiffening_stages): the moduli × a geometric factor from
+// the settling scale up to exactly 1 at the last stage.
+ContactModel stiffening_model(const SceneConfig& scene, int k) {
+  const double scale = scene.bed.settling_stiffness_scale;
+  const int stages = stiffening_stages(scene);
+  const double factor = k == stages ? 1.0 : scale * std::pow(1.0 / scale, double(k) / stages);
+  return ContactModel::from_scene(with_moduli_scaled(scene, factor));
+}
+
 // A bed settled softer, brought to the true moduli (it expands a little as its overlaps shrink),
 // its surface put back at y = 0 and its φ measured again. Raising the moduli by 1/s at fixed
 // overlaps multiplies every contact force by 1/s at once: the elastic energy set free (for
@@ -249,52 +360,159 @@ PreparedBed bed_from(const Simulation& sim, const PreparedBed& bed, const SceneC
 // 0.5 mm during the impact and no crater rim was found). So the moduli rise geometrically, at
 // most ×2 per stage, over bed.relax_time at the true moduli' time step, and the bed then relaxes
 // until calm by the settle's own criterion.
-PreparedBed stiffened(const SceneConfig& scene, const PreparedBed& soft, double dt,
-                      const ProgressCallback& progress, Clock::time_point t0,
-                      const Communicator& comm) {
-  const double scale = scene.bed.settling_stiffness_scale;
-  Simulation sim = simulation_of(
-      scene, soft, ContactModel::from_scene(with_moduli_scaled(scene, scale)), dt, comm);
-  const int stages = std::max(1, static_cast<int>(std::ceil(-std::log2(scale) - 1e-9)));
+PreparedBed stiffened(const SceneConfig& scene, Simulation& sim, BedStepper& run,
+                      const ProgressCallback& progress, bool resumed) {
+  BedRunState& st = run.state();
+  const int stages = stiffening_stages(scene);
   const auto steps_per_stage =
-      std::max<std::int64_t>(1, std::llround(scene.bed.relax_time / dt / stages));
-  for (int k = 1; k <= stages; ++k) {
-    const double factor = k == stages ? 1.0 : scale * std::pow(1.0 / scale, double(k) / stages);
-    sim.model() = ContactModel::from_scene(with_moduli_scaled(scene, factor));
-    sim.run(steps_per_stage);
-    throw_if_stop_requested(comm, "stiffen");
+      std::max<std::int64_t>(1, std::llround(scene.bed.relax_time / sim.time_step() / stages));
+  if (st.stage == BedStage::stiffen) {
+    // A resumed stage has its model and its end already.
+    for (int k = resumed ? st.stiffen_stage : 1; k <= stages; ++k, resumed = false) {
+      if (!resumed) {
+        sim.model() = stiffening_model(scene, k);
+        st.stiffen_stage = k;
+        st.stage_end = sim.step_count() + steps_per_stage;
+      }
+      run.run_to(sim, st.stage_end);
+      run.poll(sim.comm(), "stiffen");
+    }
+    st.stage = BedStage::stiffen_calm;
   }
-  run_until_calm(sim, "stiffen", 0.0, scene.bed.max_settle_time, scene.bed.settle_energy_ratio,
-                 progress, t0);
+  run_until_calm(sim, run, "stiffen", 0.0, scene.bed.max_settle_time, scene.bed.settle_energy_ratio,
+                 progress, resumed);
   const BedLevels levels = levels_now(sim, 0.5 * scene.container.diameter);
   sim.shift_vertically(-levels.surface);
+  // What bed_from keeps of the soft bed: the rest is the simulation's or the scene's.
+  PreparedBed soft;
+  soft.container = scene.container;
+  soft.inserted_grains = st.inserted;
   PreparedBed bed = bed_from(sim, soft, scene);
   bed.packing_fraction = levels.packing_fraction;
-  bed.settled_time = soft.settled_time + sim.time();
+  bed.settled_time = st.soft_settled_time + sim.time();
   return bed;
+}
+
+// The stiffening to its end, and the report's steps and wall time with it.
+PreparedBed finish_stiffened(const SceneConfig& scene, Simulation& sim, BedStepper& run,
+                             const ProgressCallback& progress, bool resumed) {
+  PreparedBed bed = stiffened(scene, sim, run, progress, resumed);
+  BedPreparationReport& rep = run.report();
+  rep.steps += std::llround((bed.settled_time - run.state().soft_settled_time) / sim.time_step());
+  rep.wall_seconds = seconds_since(run.t0());
+  return bed;
+}
+
+// The soft bed settled by settle_trim_relax, stiffened to the scene's moduli.
+PreparedBed stiffen_from(const SceneConfig& scene, const PreparedBed& soft, BedStepper& run,
+                         const ProgressCallback& progress, const Communicator& comm) {
+  const TimeStepChoice dt = plan_for(scene).time_step;
+  if (progress) {
+    progress({"stiffen", run.report().steps, soft.settled_time, seconds_since(run.t0()), -1.0,
+              "to the true moduli"});
+  }
+  BedRunState& st = run.state();
+  st.stage = BedStage::stiffen;
+  st.stiffen_stage = 0;
+  st.soft_settled_time = soft.settled_time;
+  const double scale = scene.bed.settling_stiffness_scale;
+  Simulation sim = simulation_of(
+      scene, soft, ContactModel::from_scene(with_moduli_scaled(scene, scale)), dt.time_step, comm);
+  return finish_stiffened(scene, sim, run, progress, false);
+}
+
+// The scene the grains settle with: the scene itself, or its softer version.
+SceneConfig settling_scene(const SceneConfig& scene) {
+  const double scale = scene.bed.settling_stiffness_scale;
+  return scale >= 1.0 ? scene : with_moduli_scaled(scene, scale);
+}
+
+// The contact model in force at the checkpoint's stage (`scene` the stage's own: the settling
+// scene before the stiffening), set as the uninterrupted preparation had set it.
+ContactModel model_at(const SceneConfig& scene, const BedRunState& st) {
+  if (st.stage == BedStage::stiffen) return stiffening_model(scene, st.stiffen_stage);
+  if (st.stage == BedStage::stiffen_calm) return stiffening_model(scene, stiffening_stages(scene));
+  ContactModel model = ContactModel::from_scene(scene);
+  model.grain_grain.friction = scene.bed.settling_friction;
+  if (st.stage != BedStage::settle) model.grain_grain.friction = scene.grain_grain.friction;
+  return model;
+}
+
+// This rank's part of the checkpoint's simulation, built as it was at its step's rebuild.
+Simulation restored_simulation(const ImpactCheckpoint& c, const BedRunState& st,
+                               const SceneConfig& scene, double dt, const Communicator& comm) {
+  const DomainDecomposition domain = scene_decomposition(scene, comm);
+  CheckpointPart part = checkpoint_part(c, comm, domain);
+  const ContainerWalls walls{st.bottom_height, 0.5 * scene.container.diameter, std::nullopt};
+  Simulation sim(std::move(part.grains), walls, model_at(scene, st), simulation_settings(scene, dt),
+                 comm, domain);
+  SimulationCounters counters = st.counters;
+  counters.grain_steps = part.grain_steps;
+  counters.awake_grain_steps = part.awake_grain_steps;
+  sim.resume_at_rebuild(part.contacts, counters, c.ranks == comm.size());
+  return sim;
+}
+
+void restore_report(const BedRunState& st, BedPreparationReport& rep) {
+  rep.settle_time = st.settle_time, rep.settled = st.settled;
+  rep.trim_height = st.trim_height, rep.trimmed_grains = st.trimmed_grains;
+  rep.steps = st.steps, rep.warnings = st.warnings;
 }
 
 }  // namespace
 
 PreparedBed prepare_bed(const SceneConfig& scene, const ProgressCallback& progress,
-                        BedPreparationReport* report, const Communicator& comm) {
-  const auto t0 = Clock::now();
+                        BedPreparationReport* report, const Communicator& comm,
+                        const BedCheckpoints* checkpoints) {
   BedPreparationReport local;
   BedPreparationReport& rep = report ? *report : local;
-  if (scene.bed.settling_stiffness_scale >= 1.0) {
-    PreparedBed bed = settle_trim_relax(scene, progress, rep, comm);
-    rep.wall_seconds = seconds_since(t0);
-    return bed;
+  BedRunState st;
+  BedStepper run(checkpoints, scene, st, rep, Clock::now());
+  const SceneConfig settling = settling_scene(scene);
+  const TimeStepChoice dt = pour_time_step(settling);
+  rep.warnings = dt.warnings;
+  if (progress) progress({"insert", 0, 0.0, 0.0, -1.0, "random insertion"});
+  Simulation sim = inserted_bed(settling, dt.time_step, comm, st.inserted);
+  const PreparedBed bed = settle_trim_relax(settling, sim, dt.time_step, run, progress, false);
+  if (scene.bed.settling_stiffness_scale < 1.0)
+    return stiffen_from(scene, bed, run, progress, comm);
+  rep.wall_seconds = seconds_since(run.t0());
+  return bed;
+}
+
+BedRunState bed_checkpoint_state(const ImpactCheckpoint& checkpoint) {
+  if (checkpoint.phase == "impact") throw std::runtime_error("an impact's checkpoint, not a bed's");
+  BedRunState st = unpack_bed_state(checkpoint.run_state);
+  // The byte record's layout and the stages belong to the engine that wrote them.
+  if (st.engine_version != CRATER_VERSION) {
+    throw std::runtime_error("the bed checkpoint was written by crater " + st.engine_version +
+                             ", this is " + CRATER_VERSION + ": it cannot be resumed here");
   }
-  const PreparedBed soft = settle_trim_relax(
-      with_moduli_scaled(scene, scene.bed.settling_stiffness_scale), progress, rep, comm);
-  const TimeStepChoice dt = plan_for(scene).time_step;
-  if (progress)
-    progress(
-        {"stiffen", rep.steps, soft.settled_time, seconds_since(t0), -1.0, "to the true moduli"});
-  PreparedBed bed = stiffened(scene, soft, dt.time_step, progress, t0, comm);
-  rep.steps += std::llround((bed.settled_time - soft.settled_time) / dt.time_step);
-  rep.wall_seconds = seconds_since(t0);
+  return st;
+}
+
+PreparedBed resume_bed(const SceneConfig& scene, const ImpactCheckpoint& checkpoint,
+                       const ProgressCallback& progress, BedPreparationReport* report,
+                       const Communicator& comm, const BedCheckpoints* checkpoints) {
+  BedRunState st = bed_checkpoint_state(checkpoint);
+  BedPreparationReport local;
+  BedPreparationReport& rep = report ? *report : local;
+  restore_report(st, rep);
+  const auto t0 = Clock::now() - std::chrono::duration_cast<Clock::duration>(
+                                     std::chrono::duration<double>(st.wall_seconds));
+  BedStepper run(checkpoints, scene, st, rep, t0);
+  if (st.stage == BedStage::stiffen || st.stage == BedStage::stiffen_calm) {
+    Simulation sim =
+        restored_simulation(checkpoint, st, scene, plan_for(scene).time_step.time_step, comm);
+    return finish_stiffened(scene, sim, run, progress, true);
+  }
+  const SceneConfig settling = settling_scene(scene);
+  const double dt = pour_time_step(settling).time_step;
+  Simulation sim = restored_simulation(checkpoint, st, settling, dt, comm);
+  const PreparedBed bed = settle_trim_relax(settling, sim, dt, run, progress, true);
+  if (scene.bed.settling_stiffness_scale < 1.0)
+    return stiffen_from(scene, bed, run, progress, comm);
+  rep.wall_seconds = seconds_since(run.t0());
   return bed;
 }
 

@@ -4,6 +4,7 @@
 // The returned bed has its free surface (half-bulk solid fraction) at y = 0.
 #pragma once
 
+#include "crater/bed_checkpoint.hpp"
 #include "crater/diagnostics/run_accounting.hpp"
 #include "crater/prepared_bed.hpp"
 #include "crater/progress.hpp"
@@ -25,9 +26,23 @@ struct BedPreparationReport {
 
 // Returns this rank's part of the bed (select_owned / gather_bed convert to and from the whole).
 // `scene` is a scene as run (RunPlan::scene: its model reductions already applied).
+// With `checkpoints` (and its sink enabled) it checkpoints as bed_checkpoint.hpp says; the bed
+// is the same with or without them.
 PreparedBed prepare_bed(const SceneConfig& scene, const ProgressCallback& progress,
                         BedPreparationReport* report = nullptr,
-                        const Communicator& comm = serial_communicator());
+                        const Communicator& comm = serial_communicator(),
+                        const BedCheckpoints* checkpoints = nullptr);
+
+// The preparation continued from one of its checkpoints (`scene` as run, from the checkpoint's
+// spec): on the rank count it was taken on, the very bed prepare_bed makes; the report is the
+// whole preparation's. Throws std::runtime_error for an impact's checkpoint or another build's.
+PreparedBed resume_bed(const SceneConfig& scene, const ImpactCheckpoint& checkpoint,
+                       const ProgressCallback& progress, BedPreparationReport* report = nullptr,
+                       const Communicator& comm = serial_communicator(),
+                       const BedCheckpoints* checkpoints = nullptr);
+
+// The preparation's state in a bed checkpoint (its label for the caller); throws as resume_bed.
+BedRunState bed_checkpoint_state(const ImpactCheckpoint& checkpoint);
 
 // The bed relaxed with the scene's moduli and contact law for bed.relax_time (without the
 // projectile), so that its static overlaps and springs belong to the model that strikes it: for

@@ -1,4 +1,5 @@
-// A checkpoint of a running impact (docs/engine.md, "Checkpoints"): everything the run needs
+// A checkpoint of a running impact or bed preparation (bed_checkpoint.hpp; docs/engine.md,
+// "Checkpoints"): everything the run needs
 // to go on as if it had never stopped, taken right after a step that rebuilt the neighbour
 // lists. The grains and the pair histories are kept rank by rank, each rank's grains in its own
 // storage order, so that a resume on the same rank count rebuilds the very lists, ghosts and
@@ -17,6 +18,9 @@
 namespace crater {
 
 struct ImpactCheckpoint {
+  // "impact", or the stage of a bed preparation (bed_checkpoint.hpp), whose run_state is a
+  // BedRunState's.
+  std::string phase = "impact";
   std::string spec_json;  // the scene, verbatim: crater-solve --resume runs it again
   int ranks = 1;
   std::int64_t step = 0;                    // impact steps done

@@ -4,70 +4,16 @@
 #include <type_traits>
 #include <unordered_set>
 
-#include "crater/parallel/byte_buffer.hpp"
 #include "crater/parallel/grain_packing.hpp"
+#include "crater/state_packing.hpp"
 
 namespace crater {
 
 namespace {
 
-template <class Io, class F>
-void snapshot_fields(Io& io, F& f) {
-  io(f.step), io(f.time), io(f.id), io(f.position), io(f.velocity), io(f.radius);
-}
-
-// One list of the state's fields serves both directions: Io is a Packer (const values) or an
-// Unpacker (values to fill). Numbers go as their bytes, so every double comes back bit for bit.
-class Packer {
- public:
-  template <class T>
-  requires std::is_arithmetic_v<T>
-  void operator()(const T& v) { w_.put(v); }
-  void operator()(const Vec3& v) { put_vec(w_, v); }
-  void operator()(const ParticleSnapshot& f) { snapshot_fields(*this, f); }
-  void operator()(const std::string& s) {
-    w_.put(static_cast<std::uint64_t>(s.size()));
-    for (char c : s) w_.put(c);
-  }
-  template <class T>
-  void operator()(const std::vector<T>& values) {
-    w_.put(static_cast<std::uint64_t>(values.size()));
-    for (const T& v : values) (*this)(v);
-  }
-  std::vector<char>& bytes() { return w_.bytes(); }
-
- private:
-  ByteWriter w_;
-};
-
-class Unpacker {
- public:
-  explicit Unpacker(const std::vector<char>& bytes) : r_(bytes), size_(bytes.size()) {}
-  template <class T>
-  requires std::is_arithmetic_v<T>
-  void operator()(T& v) { v = r_.get<T>(); }
-  void operator()(Vec3& v) { v = get_vec(r_); }
-  void operator()(ParticleSnapshot& f) { snapshot_fields(*this, f); }
-  void operator()(std::string& s) {
-    s.resize(length());
-    for (char& c : s) c = r_.get<char>();
-  }
-  template <class T>
-  void operator()(std::vector<T>& values) {
-    values.resize(length());
-    for (T& v : values) (*this)(v);
-  }
-  bool done() const { return r_.done(); }
-
- private:
-  std::size_t length() {
-    const auto n = r_.get<std::uint64_t>();
-    if (n > size_) throw std::runtime_error("a length beyond the record's end");
-    return static_cast<std::size_t>(n);
-  }
-  ByteReader r_;
-  std::size_t size_;
-};
+using state_packing::counter_fields;
+using state_packing::Packer;
+using state_packing::Unpacker;
 
 template <class Io, class G>
 void grid_fields(Io& io, G& g) {
@@ -101,13 +47,6 @@ void partial_result_fields(Io& io, R& r) {
   io(r.height_maps.initial), io(r.snapshots);
   model_fields(io, r.model);
   io(r.warnings);
-}
-
-template <class Io, class C>
-void counter_fields(Io& io, C& c) {
-  io(c.time), io(c.step_count), io(c.rebuilds_since_sort), io(c.list_rebuilds);
-  io(c.energy_reference), io(c.largest_overlap_ratio), io(c.migrations), io(c.x_cuts);
-  io(c.z_cuts);
 }
 
 template <class Io, class P>
@@ -146,8 +85,7 @@ ImpactRunState unpack_run_state(const std::vector<char>& bytes) {
   return state;
 }
 
-ImpactCheckpoint gather_checkpoint(const Simulation& sim, const ImpactRunState& state,
-                                   const std::string& spec_json) {
+ImpactCheckpoint gather_simulation_state(const Simulation& sim, const std::string& spec_json) {
   const Communicator& comm = sim.comm();
   const Particles& g = sim.grains();
   const std::vector<PairContactRecord> records = sim.active_contacts();
@@ -177,7 +115,13 @@ ImpactCheckpoint gather_checkpoint(const Simulation& sim, const ImpactRunState& 
     c.rank_grain_steps.push_back(r.get<std::int64_t>());
     c.rank_awake_steps.push_back(r.get<std::int64_t>());
   }
-  c.run_state = pack_run_state(state);
+  return c;
+}
+
+ImpactCheckpoint gather_checkpoint(const Simulation& sim, const ImpactRunState& state,
+                                   const std::string& spec_json) {
+  ImpactCheckpoint c = gather_simulation_state(sim, spec_json);
+  if (sim.comm().is_root()) c.run_state = pack_run_state(state);
   return c;
 }
 

@@ -37,6 +37,10 @@ std::vector<char> pack_run_state(const ImpactRunState& state);
 // Throws std::runtime_error when the bytes end early or run over.
 ImpactRunState unpack_run_state(const std::vector<char>& bytes);
 
+// Collective: the simulation's part of a checkpoint (everything but run_state and phase),
+// complete on rank 0; an impact's and a bed preparation's alike.
+ImpactCheckpoint gather_simulation_state(const Simulation& sim, const std::string& spec_json);
+
 // Collective: the checkpoint of the simulation's current state, complete on rank 0 (the other
 // ranks get an empty one). `state` is rank 0's.
 ImpactCheckpoint gather_checkpoint(const Simulation& sim, const ImpactRunState& state,

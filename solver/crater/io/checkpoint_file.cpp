@@ -23,6 +23,7 @@ namespace fs = std::filesystem;
 constexpr const char* kFormatName = "crater checkpoint";
 constexpr hsize_t kUserBlock = 512;
 constexpr const char* kPrefix = "checkpoint-";
+constexpr const char* kBedPrefix = "bed-checkpoint-";  // a bed preparation's
 constexpr std::size_t kKept = 2;
 
 // FNV-1a 64 of the file's bytes after the user block, and their count.
@@ -99,6 +100,7 @@ void write_file(const fs::path& path, const ImpactCheckpoint& c) {
   write_scalar(f, "step", c.step);
   set_unit(write_scalar(f, "time", c.time).get(), "s");
   write_string(f, "spec_json", c.spec_json);
+  write_string(f, "phase", c.phase);
   std::vector<std::uint8_t> state(c.run_state.begin(), c.run_state.end());
   write_vector(f, "run_state", state);
   check_status(file.close(), "cannot close (flush) '" + path.string() + "'");
@@ -138,6 +140,8 @@ ImpactCheckpoint read_file(const fs::path& path) {
   c.step = read_scalar<std::int64_t>(f, "/step");
   c.time = read_scalar<double>(f, "/time");
   c.spec_json = read_string(f, "/spec_json");
+  // Written since bed preparations checkpoint; an older file is an impact's.
+  if (H5Lexists(f, "phase", H5P_DEFAULT) > 0) c.phase = read_string(f, "/phase");
   c.grains = read_grains_group(f, true);
   c.contacts = read_contacts_group(f);
   c.rank_grains = read_per_rank(f, "/layout/rank_grains", c.ranks);
@@ -155,16 +159,59 @@ ImpactCheckpoint read_file(const fs::path& path) {
   return c;
 }
 
-std::string checkpoint_name(std::int64_t step) {
+bool is_bed(const ImpactCheckpoint& c) { return c.phase != "impact"; }
+
+std::string checkpoint_name(const ImpactCheckpoint& c) {
   char name[64];
-  std::snprintf(name, sizeof name, "%s%012lld.h5", kPrefix, static_cast<long long>(step));
+  std::snprintf(name, sizeof name, "%s%012lld.h5", is_bed(c) ? kBedPrefix : kPrefix,
+                static_cast<long long>(c.step));
   return name;
+}
+
+std::vector<fs::path> files_named(const fs::path& directory, const std::string& prefix) {
+  std::vector<fs::path> files;
+  std::error_code error;
+  for (const auto& entry : fs::directory_iterator(directory, error)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) == 0 && entry.path().extension() == ".h5") {
+      files.push_back(entry.path());
+    }
+  }
+  // The step is zero-padded: the names sort as the steps do.
+  std::sort(files.begin(), files.end(), std::greater<>());
+  return files;
+}
+
+void remove_all(const std::vector<fs::path>& files, std::size_t from = 0) {
+  for (std::size_t k = from; k < files.size(); ++k) {
+    std::error_code ignored;  // an old file that cannot go only costs space
+    fs::remove(files[k], ignored);
+  }
+}
+
+LoadedCheckpoint load_newest(const fs::path& directory, const std::vector<fs::path>& files,
+                             const char* prefix) {
+  LoadedCheckpoint loaded;
+  for (const fs::path& path : files) {
+    try {
+      loaded.checkpoint = load_checkpoint(path);
+      loaded.path = path;
+      return loaded;
+    } catch (const std::exception& error) {
+      loaded.skipped.push_back(error.what());
+    }
+  }
+  std::ostringstream message;
+  message << "no good checkpoint in '" << directory.string() << "'";
+  if (loaded.skipped.empty()) message << " (no " << prefix << "*.h5 file there)";
+  for (const std::string& why : loaded.skipped) message << "; " << why;
+  throw std::runtime_error(message.str());
 }
 
 }  // namespace
 
 fs::path save_checkpoint(const fs::path& directory, const ImpactCheckpoint& checkpoint) {
-  const fs::path path = directory / checkpoint_name(checkpoint.step);
+  const fs::path path = directory / checkpoint_name(checkpoint);
   try {
     AtomicOutput output(path);
     {
@@ -177,10 +224,12 @@ fs::path save_checkpoint(const fs::path& directory, const ImpactCheckpoint& chec
   } catch (const std::exception& error) {
     throw std::runtime_error("cannot save checkpoint '" + path.string() + "': " + error.what());
   }
-  const std::vector<fs::path> files = checkpoint_files(directory);
-  for (std::size_t k = kKept; k < files.size(); ++k) {
-    std::error_code ignored;  // an old file that cannot go only costs space
-    fs::remove(files[k], ignored);
+  if (is_bed(checkpoint)) {
+    remove_all(bed_checkpoint_files(directory), kKept);
+  } else {
+    remove_all(checkpoint_files(directory), kKept);
+    // The impact has a checkpoint of its own: its bed's are done with.
+    remove_all(bed_checkpoint_files(directory));
   }
   return path;
 }
@@ -196,35 +245,19 @@ ImpactCheckpoint load_checkpoint(const fs::path& path) {
 }
 
 std::vector<fs::path> checkpoint_files(const fs::path& directory) {
-  std::vector<fs::path> files;
-  std::error_code error;
-  for (const auto& entry : fs::directory_iterator(directory, error)) {
-    const std::string name = entry.path().filename().string();
-    if (name.rfind(kPrefix, 0) == 0 && entry.path().extension() == ".h5") {
-      files.push_back(entry.path());
-    }
-  }
-  // The step is zero-padded: the names sort as the steps do.
-  std::sort(files.begin(), files.end(), std::greater<>());
-  return files;
+  return files_named(directory, kPrefix);
+}
+
+std::vector<fs::path> bed_checkpoint_files(const fs::path& directory) {
+  return files_named(directory, kBedPrefix);
 }
 
 LoadedCheckpoint load_newest_checkpoint(const fs::path& directory) {
-  LoadedCheckpoint loaded;
-  for (const fs::path& path : checkpoint_files(directory)) {
-    try {
-      loaded.checkpoint = load_checkpoint(path);
-      loaded.path = path;
-      return loaded;
-    } catch (const std::exception& error) {
-      loaded.skipped.push_back(error.what());
-    }
-  }
-  std::ostringstream message;
-  message << "no good checkpoint in '" << directory.string() << "'";
-  if (loaded.skipped.empty()) message << " (no " << kPrefix << "*.h5 file there)";
-  for (const std::string& why : loaded.skipped) message << "; " << why;
-  throw std::runtime_error(message.str());
+  return load_newest(directory, checkpoint_files(directory), kPrefix);
+}
+
+LoadedCheckpoint load_newest_bed_checkpoint(const fs::path& directory) {
+  return load_newest(directory, bed_checkpoint_files(directory), kBedPrefix);
 }
 
 CheckpointSink checkpoint_sink(const fs::path& directory, double interval) {
@@ -237,8 +270,8 @@ CheckpointSink checkpoint_sink(const fs::path& directory, double interval) {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::error_code ignored;
-    std::printf("checkpoint %s: step %lld, %.2f MB for %zu grains, written in %.3f s\n",
-                path.filename().c_str(), static_cast<long long>(c.step),
+    std::printf("checkpoint %s (%s): step %lld, %.2f MB for %zu grains, written in %.3f s\n",
+                path.filename().c_str(), c.phase.c_str(), static_cast<long long>(c.step),
                 1e-6 * static_cast<double>(fs::file_size(path, ignored)), c.grains.size(), seconds);
     std::fflush(stdout);
   };
@@ -246,10 +279,8 @@ CheckpointSink checkpoint_sink(const fs::path& directory, double interval) {
 }
 
 void remove_checkpoints(const fs::path& directory) {
-  for (const fs::path& path : checkpoint_files(directory)) {
-    std::error_code ignored;
-    fs::remove(path, ignored);
-  }
+  remove_all(checkpoint_files(directory));
+  remove_all(bed_checkpoint_files(directory));
 }
 
 }  // namespace crater::io

@@ -1,6 +1,8 @@
 // Checkpoint files (checkpoint.hpp; docs/engine.md, "Checkpoints"): one HDF5 file per
-// checkpoint in the job's output directory, checkpoint-<step, 12 digits>.h5, of which the two
-// newest good ones are kept:
+// checkpoint in the job's output directory, checkpoint-<step, 12 digits>.h5 for an impact and
+// bed-checkpoint-<step>.h5 for a bed preparation (bed_checkpoint.hpp; its step counts the
+// preparation's steps), of which the two newest good ones of each kind are kept; an impact's
+// first checkpoint removes the bed's:
 //
 //   user block (512 B)   "crater checkpoint fnv1a64 <16 hex digits> <bytes>\n": the FNV-1a 64
 //                        checksum and length of everything after the user block
@@ -9,7 +11,10 @@
 //                        run-state fields too, rank 0's first, each rank's in its own order
 //   /layout/             rank_grains, rank_contacts, rank_grain_steps, rank_awake_steps [ranks]
 //   /ranks, /step, /time, /spec_json
-//   /run_state           uint8 [bytes]: counters, projectile, observers, the result so far
+//   /phase               "impact", or the bed preparation's stage ("settle", "relax", ...;
+//                        absent in files written before bed checkpoints: an impact's)
+//   /run_state           uint8 [bytes]: counters, projectile, observers, the result so far (a
+//                        bed's: its stage, the stage's loop, the report so far)
 //
 // Written atomically (write to "<name>.tmp", sync, rename), so a file under its real name is
 // complete unless the disk itself corrupted it, which the checksum catches.
@@ -25,8 +30,9 @@ namespace crater::io {
 
 inline constexpr int kCheckpointFormatVersion = 1;
 
-// Writes the checkpoint into `directory` and removes all but the two newest checkpoint files
-// there. Throws std::runtime_error naming the file when writing fails (the older ones stay).
+// Writes the checkpoint into `directory` and removes all but the two newest checkpoint files of
+// its kind there (and, for an impact's, every bed checkpoint). Throws std::runtime_error naming the
+// file when writing fails (the older ones stay).
 std::filesystem::path save_checkpoint(const std::filesystem::path& directory,
                                       const crater::ImpactCheckpoint& checkpoint);
 
@@ -34,8 +40,10 @@ std::filesystem::path save_checkpoint(const std::filesystem::path& directory,
 // file and what is wrong (truncated, checksum mismatch, a bad dataset).
 crater::ImpactCheckpoint load_checkpoint(const std::filesystem::path& path);
 
-// The checkpoint files in `directory`, newest (highest step) first.
+// The impact's checkpoint files in `directory`, newest (highest step) first; the bed
+// preparation's.
 std::vector<std::filesystem::path> checkpoint_files(const std::filesystem::path& directory);
+std::vector<std::filesystem::path> bed_checkpoint_files(const std::filesystem::path& directory);
 
 struct LoadedCheckpoint {
   crater::ImpactCheckpoint checkpoint;
@@ -46,11 +54,13 @@ struct LoadedCheckpoint {
 // The newest good checkpoint in `directory`, falling back to older ones. Throws
 // std::runtime_error saying what each file's fault was when none is good (or there is none).
 LoadedCheckpoint load_newest_checkpoint(const std::filesystem::path& directory);
+// The same among the bed preparation's checkpoint files.
+LoadedCheckpoint load_newest_bed_checkpoint(const std::filesystem::path& directory);
 
 // A sink (checkpoint.hpp) that saves into `directory` every `interval` wall seconds.
 crater::CheckpointSink checkpoint_sink(const std::filesystem::path& directory, double interval);
 
-// Removes the checkpoint files (once the run's results are written).
+// Removes the checkpoint files of both kinds (once the run's results, or its bed, are written).
 void remove_checkpoints(const std::filesystem::path& directory);
 
 }  // namespace crater::io
