@@ -75,6 +75,12 @@ ImpactCheckpoint gather_bed_checkpoint(const Simulation& sim, const BedRunState&
   ImpactCheckpoint c = gather_simulation_state(sim, spec_json);
   if (!sim.comm().is_root()) return c;
   c.phase = bed_stage_name(state.stage);
+  // The stiffening runs in a simulation of its own, counted from 0: the file's step and time
+  // are the whole preparation's, so that the names sort as the checkpoints were taken.
+  if (state.stage == BedStage::stiffen || state.stage == BedStage::stiffen_calm) {
+    c.step += state.steps;
+    c.time += state.soft_settled_time;
+  }
   c.run_state = pack_bed_state(state);
   return c;
 }

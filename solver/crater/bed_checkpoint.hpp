@@ -69,7 +69,8 @@ std::vector<char> pack_bed_state(const BedRunState& state);
 // Throws std::runtime_error when the bytes end early or run over.
 BedRunState unpack_bed_state(const std::vector<char>& bytes);
 
-// Collective: the checkpoint of the preparation's simulation, complete on rank 0.
+// Collective: the checkpoint of the preparation's simulation, complete on rank 0; its step and
+// time count from the preparation's start (the stiffening's simulation starts again at 0).
 ImpactCheckpoint gather_bed_checkpoint(const Simulation& sim, const BedRunState& state,
                                        const std::string& spec_json);
 
