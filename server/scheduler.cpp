@@ -114,15 +114,29 @@ int ResumesSoFar(const std::filesystem::path& events) {
 }
 
 // "step N (checkpoint-N.h5)" from a checkpoint's file name (io/checkpoint_file.hpp names them
-// checkpoint-<step>.h5); the solver's own log event adds the simulated time.
+// checkpoint-<step>.h5), "bed step N (bed-checkpoint-N.h5)" for a bed preparation's; the
+// solver's own log event adds the simulated time.
 std::string ResumedFrom(const std::string& checkpoint) {
-  const std::string prefix = "checkpoint-", suffix = ".h5";
-  const bool named = checkpoint.size() > prefix.size() + suffix.size() &&
-                     checkpoint.compare(0, prefix.size(), prefix) == 0;
-  if (!named) return checkpoint;
-  const std::string step =
-      checkpoint.substr(prefix.size(), checkpoint.size() - prefix.size() - suffix.size());
-  return "step " + step + " (" + checkpoint + ")";
+  const std::string suffix = ".h5";
+  for (const std::string prefix : {"checkpoint-", "bed-checkpoint-"}) {
+    const bool named = checkpoint.size() > prefix.size() + suffix.size() &&
+                       checkpoint.compare(0, prefix.size(), prefix) == 0;
+    if (!named) continue;
+    const std::string step =
+        checkpoint.substr(prefix.size(), checkpoint.size() - prefix.size() - suffix.size());
+    return (prefix[0] == 'b' ? "bed step " : "step ") + step + " (" + checkpoint + ")";
+  }
+  return checkpoint;
+}
+
+// The checkpoint crater-solve --resume would start from: the impact's newest, else (the job
+// died while it prepared its bed) the bed preparation's; empty when there is none.
+std::string NewestCheckpoint(const std::filesystem::path& job_dir) {
+  for (const auto& files :
+       {crater::io::checkpoint_files(job_dir), crater::io::bed_checkpoint_files(job_dir)}) {
+    if (!files.empty()) return files.front().filename().string();
+  }
+  return "";
 }
 
 }  // namespace
@@ -132,9 +146,9 @@ std::string ResumedFrom(const std::string& checkpoint) {
 // counts and a job that keeps dying ends FAILED.
 bool Scheduler::Resume(const Job& job) {
   const std::string& id = job.id();
-  if (job.kind() == crater::v1::BED || crater::io::checkpoint_files(layout_.dir(id)).empty()) {
-    return false;
-  }
+  // A bed job (PrepareBed) and an impact job alike, as long as the solver left a checkpoint.
+  const std::string checkpoint = NewestCheckpoint(layout_.dir(id));
+  if (checkpoint.empty()) return false;
   // A solver that ended the job itself (its log says so) is settled as it ended.
   if (const auto last = crater::last_event(layout_.events(id));
       last && crater::is_terminal(*last)) {
@@ -147,8 +161,6 @@ bool Scheduler::Resume(const Job& job) {
             " resumes from its checkpoints; not resumed again");
     return true;
   }
-  const std::string checkpoint =
-      crater::io::checkpoint_files(layout_.dir(id)).front().filename().string();
   crater::v1::JobEvent announce;
   announce.mutable_progress()->set_phase(kResumePhase);
   announce.mutable_progress()->set_fraction_done(-1.0);

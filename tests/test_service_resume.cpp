@@ -3,10 +3,13 @@
 // directory finds the RUNNING job's solver gone, announces the resume in the job's log and
 // relaunches the solver with --resume; the job finishes SUCCEEDED, its log is one contiguous run
 // of seqs, a watcher resuming from its last seq gets every later event once, and the projectile
-// samples and θ slices are streamed once each.
+// samples and θ slices are streamed once each. The same for a job killed while it prepares its
+// bed (an impact job, which then runs its impact, and a PrepareBed job): it resumes from its bed
+// checkpoint and its bed lands in the cache.
 #include <signal.h>
 
 #include <cstdio>
+#include <functional>
 #include <set>
 
 #include "crater/io/checkpoint_file.hpp"
@@ -36,9 +39,22 @@ class ServiceResumeTest : public ServiceTest {
   // Kills the daemon, then the solver, once the job's impact runs and it has a checkpoint;
   // returns the last seq a watcher saw.
   std::uint64_t KillBothMidImpact(std::unique_ptr<DaemonProcess>& daemon, const std::string& id) {
-    const WatchResult running = Watch(kAlice, id, 0, [&](const JobEvent& e) {
+    return KillBothOnceSeen(daemon, id, [&](const JobEvent& e) {
       return e.has_kinematics() && !crater::io::checkpoint_files(JobDir(id)).empty();
     });
+  }
+
+  // The same once the job settles its bed and has a bed checkpoint.
+  std::uint64_t KillBothMidBed(std::unique_ptr<DaemonProcess>& daemon, const std::string& id) {
+    return KillBothOnceSeen(daemon, id, [&](const JobEvent& e) {
+      return e.has_progress() && e.progress().phase() == "settle" &&
+             !crater::io::bed_checkpoint_files(JobDir(id)).empty();
+    });
+  }
+
+  std::uint64_t KillBothOnceSeen(std::unique_ptr<DaemonProcess>& daemon, const std::string& id,
+                                 const std::function<bool(const JobEvent&)>& seen) {
+    const WatchResult running = Watch(kAlice, id, 0, seen);
     EXPECT_FALSE(running.events.empty());
     ExpectContiguous(running.events, 1);
     daemon->Kill(SIGKILL);
@@ -47,6 +63,55 @@ class ServiceResumeTest : public ServiceTest {
     EXPECT_EQ(SolverProcesses(JobDir(id)), 0);
     EXPECT_FALSE(fs::exists(JobDir(id) / "summary.json")) << "killed before the end";
     return running.events.empty() ? 0 : running.events.back().seq();
+  }
+
+  grpc::Status PrepareBed(const std::string& spec, Job* job) {
+    crater::v1::PrepareBedRequest request;
+    request.set_spec_json(spec);
+    return stub_->PrepareBed(As(kAlice).get(), request, job);
+  }
+
+  // A job killed with its daemon mid-settle (after a bed checkpoint) and resumed by the next
+  // daemon: it ends SUCCEEDED, resumed once from its bed checkpoint, its log contiguous, with no
+  // checkpoint left and its bed in the cache. Returns the log.
+  std::vector<JobEvent> ExpectResumedMidBed(const fs::path& config, const Job& job,
+                                            std::unique_ptr<DaemonProcess>& first) {
+    const std::uint64_t last_seq = KillBothMidBed(first, job.id());
+    EXPECT_GT(last_seq, 0u);
+    EXPECT_FALSE(crater::io::bed_checkpoint_files(JobDir(job.id())).empty());
+    auto second = StartDaemon(config, "craterd-2.out");
+    const WatchResult after = Watch(kAlice, job.id(), last_seq);
+    EXPECT_TRUE(after.status.ok()) << after.status.error_message();
+    ExpectContiguous(after.events, last_seq + 1);
+    EXPECT_EQ(FinalState(after), crater::v1::SUCCEEDED);
+    EXPECT_TRUE(WaitUntilStored(job.id(), crater::v1::SUCCEEDED, std::chrono::seconds(10)));
+    Job resumed;
+    EXPECT_TRUE(GetJob(kAlice, job.id(), &resumed).ok());
+    EXPECT_EQ(resumed.resumes(), 1) << "the job says it was resumed once";
+    EXPECT_EQ(resumed.resumed_from().rfind("bed step ", 0), 0u) << resumed.resumed_from();
+    const auto log = crater::read_event_log(JobDir(job.id()) / "events.log");
+    ExpectContiguous(log, 1);
+    int announced = 0, resumed_at = 0;
+    for (const auto& e : log) {
+      if (e.has_progress() && e.progress().phase() == "resume") ++announced;
+      if (e.has_progress() &&
+          e.progress().message().find("resumed from step") != std::string::npos) {
+        ++resumed_at;
+        EXPECT_NE(e.progress().message().find("of the bed's settle"), std::string::npos)
+            << e.progress().message();
+      }
+    }
+    EXPECT_EQ(announced, 1) << "the daemon announced one resume";
+    EXPECT_EQ(resumed_at, 1) << "the solver said where it resumed";
+    EXPECT_TRUE(crater::io::checkpoint_files(JobDir(job.id())).empty());
+    EXPECT_TRUE(crater::io::bed_checkpoint_files(JobDir(job.id())).empty()) << "removed at the end";
+    const crater::SceneConfig scene =
+        crater::resolve(crater::scene_from_json(ReadText(JobDir(job.id()) / "spec.json"))).scene;
+    EXPECT_TRUE(
+        fs::exists(crater::cached_bed_file(data_dir_ / "beds", crater::bed_spec_hash(scene))))
+        << "the bed is in the cache";
+    second->Kill(SIGTERM);
+    return log;
   }
 };
 
@@ -125,6 +190,32 @@ TEST_F(ServiceResumeTest, AJobThatKeepsDyingIsFailedAfterItsResumes) {
   EXPECT_EQ(failed.state(), crater::v1::FAILED);
   EXPECT_NE(failed.reason().find("not resumed again"), std::string::npos) << failed.reason();
   EXPECT_EQ(failed.resumes(), 1);
+}
+
+// An impact job killed while it prepares its bed resumes from the bed checkpoint, saves the bed
+// and runs its impact.
+TEST_F(ServiceResumeTest, AJobKilledWhilePreparingItsBedResumesFromTheBedCheckpoint) {
+  const fs::path config = data_dir_ / "craterd.conf";
+  std::ofstream(config) << ConfigText(/*ranks=*/1);
+  auto first = StartDaemon(config, "craterd-1.out");
+  Job job;
+  ASSERT_TRUE(Submit(kAlice, ResumableTiny(), &job).ok());
+  const auto log = ExpectResumedMidBed(config, job, first);
+  std::size_t samples = 0;
+  for (const auto& e : log) samples += static_cast<std::size_t>(e.kinematics().step_size());
+  EXPECT_GT(samples, 0u) << "the impact ran after the resumed bed";
+  EXPECT_TRUE(fs::exists(JobDir(job.id()) / "summary.json"));
+}
+
+// A PrepareBed job (kind BED, --bed-only) likewise.
+TEST_F(ServiceResumeTest, ABedJobKilledWhilePreparingResumesFromTheBedCheckpoint) {
+  const fs::path config = data_dir_ / "craterd.conf";
+  std::ofstream(config) << ConfigText(/*ranks=*/1);
+  auto first = StartDaemon(config, "craterd-1.out");
+  Job job;
+  ASSERT_TRUE(PrepareBed(ResumableTiny(), &job).ok());
+  ExpectResumedMidBed(config, job, first);
+  EXPECT_FALSE(fs::exists(JobDir(job.id()) / "summary.json")) << "a bed job runs no impact";
 }
 
 }  // namespace
