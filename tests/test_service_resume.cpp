@@ -11,6 +11,8 @@
 #include <cstdio>
 #include <functional>
 #include <set>
+#include <string>
+#include <utility>
 
 #include "crater/io/checkpoint_file.hpp"
 #include "crater/spec/event_log.hpp"
@@ -92,8 +94,15 @@ class ServiceResumeTest : public ServiceTest {
     const auto log = crater::read_event_log(JobDir(job.id()) / "events.log");
     ExpectContiguous(log, 1);
     int announced = 0, resumed_at = 0;
+    std::set<std::pair<std::string, std::int64_t>> progress;  // each (phase, step) once
     for (const auto& e : log) {
       if (e.has_progress() && e.progress().phase() == "resume") ++announced;
+      if (e.has_progress() && e.progress().phase() != "resume" &&
+          e.progress().message().find("resumed from step") == std::string::npos) {
+        EXPECT_TRUE(progress.emplace(e.progress().phase(), e.progress().step()).second)
+            << "progress streamed twice: " << e.progress().phase() << " step "
+            << e.progress().step();
+      }
       if (e.has_progress() &&
           e.progress().message().find("resumed from step") != std::string::npos) {
         ++resumed_at;

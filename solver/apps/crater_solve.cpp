@@ -7,15 +7,16 @@
 // map and profile for the web dashboard). A bed it prepares is saved as DIR/bed.h5,
 // or as <bed-cache>/<bed hash>.h5 so that impacts sharing a bed spec reuse it, with a
 // <bed hash>.json beside it describing the bed (crater.v1.BedInfo). --bed-only stops once the
-// bed is prepared (or found in the cache). While the impact runs, checkpoints go to
-// DIR/checkpoint-<step>.h5 every numerics.checkpoint_interval of wall time and on SIGTERM or
-// SIGINT; --resume DIR continues from the newest good one there, with the spec it holds
+// bed is prepared (or found in the cache). While the bed is prepared and while the impact runs,
+// checkpoints go to DIR/bed-checkpoint-<step>.h5 and DIR/checkpoint-<step>.h5 every
+// numerics.checkpoint_interval of wall time and on SIGTERM or SIGINT; --resume DIR continues
+// from the newest good one there (the impact's, else the bed's), with the spec it holds
 // (docs/engine.md, "Checkpoints"), and they are removed once the results are written. With
 // --events, rank 0 appends the run's events (state, progress, kinematics, θ slices, summary) to LOG
 // in the format of proto/crater/v1/events.proto, for the server to stream. Exit codes: 0 done, 2
 // bad arguments or spec, 3 numerical instability, 4 stopped by SIGTERM or SIGINT (a cancelled job:
-// the run ends cleanly at the next poll, writing no result but a checkpoint if the impact had begun
-// and checkpoints are on), 1 other failure.
+// the run ends cleanly at the next poll, writing no result but a checkpoint of the bed or impact
+// when checkpoints are on), 1 other failure.
 #include <google/protobuf/util/json_util.h>
 
 #include <chrono>
@@ -27,8 +28,10 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "command_line.hpp"
 #include "crater/bed_checkpoint.hpp"
@@ -386,10 +389,27 @@ void check_same_bed(const Arguments& args, const fs::path& checkpoint,
   }
 }
 
+// The progress a resumed preparation reports: not the (phase, step) events the job's log already
+// has, which it repeats after its checkpoint, so that the log holds each once.
+crater::ProgressCallback bed_progress_after(const std::optional<fs::path>& events,
+                                            const crater::Communicator& comm) {
+  using Seen = std::set<std::pair<std::string, std::int64_t>>;
+  auto seen = std::make_shared<Seen>();
+  if (comm.is_root() && events) {
+    crater::for_each_event(*events, [&seen](crater::v1::JobEvent&& e) {
+      if (e.has_progress()) seen->emplace(e.progress().phase(), e.progress().step());
+    });
+  }
+  return [seen](const crater::Progress& p) {
+    if (!seen->count({p.phase, p.step})) print_progress(p);
+  };
+}
+
 // --resume of a run interrupted while it prepared its bed: the preparation goes on from the
 // newest good bed checkpoint, the bed is saved where the run would have saved it, and the impact
 // follows unless the run was --bed-only.
 int resume_bed_preparation(const Arguments& args, const crater::Communicator& comm) {
+  const crater::ProgressCallback progress = bed_progress_after(args.events, comm);
   if (comm.is_root() && args.events) {
     g_events = std::make_unique<crater::EventLogWriter>(*args.events);
     g_events->state(crater::v1::RUNNING, "", "bed");
@@ -419,7 +439,7 @@ int resume_bed_preparation(const Arguments& args, const crater::Communicator& co
   checkpoints.label = st.label;
   crater::BedPreparationReport report;
   crater::PreparedBed bed =
-      crater::resume_bed(plan.scene, c, print_progress, &report, comm, &checkpoints);
+      crater::resume_bed(plan.scene, c, progress, &report, comm, &checkpoints);
   bed.bed_spec_json = crater::bed_spec_key(plan.scene);
   save_bed(bed, report, plan.scene, st.label.bed_file, run_args, comm);
   return impact_after_bed(run_args, plan, bed, report.wall_seconds, comm);
