@@ -1,9 +1,10 @@
 // A checkpoint of a running impact or bed preparation (bed_checkpoint.hpp; docs/engine.md,
 // "Checkpoints"): everything the run needs to go on as if it had never stopped, taken right
-// after a step that rebuilt the neighbour lists. The grains and the pair histories are kept rank by rank, each rank's grains in its own
-// storage order, so that a resume on the same rank count rebuilds the very lists, ghosts and
-// summation orders of the uninterrupted run; on another rank count the grains are shared out by
-// position like a prepared bed's. io/checkpoint_file.hpp writes and reads it.
+// after a step that rebuilt the neighbour lists. The grains and the pair histories are kept rank by
+// rank, each rank's grains in its own storage order, so that a resume on the same rank count
+// rebuilds the very lists, ghosts and summation orders of the uninterrupted run; on another rank
+// count the grains are shared out by position like a prepared bed's. io/checkpoint_file.hpp writes
+// and reads it.
 #pragma once
 
 #include <cstdint>
