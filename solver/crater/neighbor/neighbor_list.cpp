@@ -33,20 +33,10 @@ void NeighborList::rebuild(const Particles& grains,
   }
   NeighborList old(skin_, search_);
   if (carry_rows) swap_pairs_into(old);
-  if (search_ == PairSearch::kCellList) {
-    build_cell_list(grains);
-  } else {
-    build_brute_force(grains);
-  }
-  history.assign(partner.size(), ContactHistory{});
-  touching.assign(partner.size(), 0);
-  compute_constants(grains);
+  build_pairs(grains);
   if (carry_rows) carry_over_histories(old, built_ids_, grains);
   if (handed_over != nullptr) restore_contacts(grains, *handed_over);
-  reference_position_.assign(grains.position.begin(),
-                             grains.position.begin() + static_cast<std::ptrdiff_t>(grains.owned()));
-  built_ids_ = grains.id;
-  built_owned_ = grains.owned();
+  remember_build(grains);
 }
 
 void NeighborList::rebuild_carrying(const Particles& grains,
@@ -56,6 +46,18 @@ void NeighborList::rebuild_carrying(const Particles& grains,
   const std::size_t old_owned = built_owned_;
   NeighborList old(skin_, search_);
   swap_pairs_into(old);
+  build_pairs(grains);
+  if (same_order) {
+    carry_over_histories(old, old_ids, grains);
+  } else if (old.offset.size() == old_owned + 1) {
+    carry_over_by_ids(old, old_ids, old_owned, grains);
+  }
+  fill_from_records(grains, arrived);
+  remember_build(grains);
+}
+
+// The pairs of the grains as they stand, with empty histories and their constants.
+void NeighborList::build_pairs(const Particles& grains) {
   if (search_ == PairSearch::kCellList) {
     build_cell_list(grains);
   } else {
@@ -64,12 +66,10 @@ void NeighborList::rebuild_carrying(const Particles& grains,
   history.assign(partner.size(), ContactHistory{});
   touching.assign(partner.size(), 0);
   compute_constants(grains);
-  if (same_order) {
-    carry_over_histories(old, old_ids, grains);
-  } else if (old.offset.size() == old_owned + 1) {
-    carry_over_by_ids(old, old_ids, old_owned, grains);
-  }
-  fill_from_records(grains, arrived);
+}
+
+// What the next build compares against: the owned grains' positions and every entry's id.
+void NeighborList::remember_build(const Particles& grains) {
   reference_position_.assign(grains.position.begin(),
                              grains.position.begin() + static_cast<std::ptrdiff_t>(grains.owned()));
   built_ids_ = grains.id;

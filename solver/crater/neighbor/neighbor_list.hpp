@@ -88,6 +88,8 @@ class NeighborList {
                          std::size_t old_owned, const Particles& grains);
   void fill_from_records(const Particles& grains, const std::vector<PairContactRecord>& records);
   void swap_pairs_into(NeighborList& old);
+  void build_pairs(const Particles& grains);
+  void remember_build(const Particles& grains);
   bool same_owned_order(const Particles& grains) const;
   void compute_constants(const Particles& grains);
 

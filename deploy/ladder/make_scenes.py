@@ -1,0 +1,69 @@
+#!/usr/bin/python3
+"""Writes the grain-size ladder's scenes (issues 29, 30): the paper's bed (deploy/scenes/paper.json,
+Table I) with every grain k times larger and k³ times fewer, for k = 2, 1.5 and 1, at the two
+packings of the paper (φ = 0.554 and 0.632), each a copy of the k = 3 recipe scene
+(deploy/scenes/paper_k3_phi554.json, paper_k3_phi632.json: the settling friction that gives that φ
+at k = 3, rayleigh_fraction 0.25) with the size distribution changed and the bed prepared at
+bed.rayleigh_fraction 0.4 (the impact stays at 0.25): at k = 3 that bed has the same φ
+(0.5547 and 0.5542 against 0.5542 and 0.5540 on seeds 1, 2) for 1.45× less CPU
+(docs/performance.md, "A paper-scale bed"), and at k = 1 it is what fits the hour. Whether the k = 3
+settling friction still gives the same φ at finer grains is what the ladder's beds measure
+(docs/validation/paper_packings.md); a rung whose φ misses gets its own friction here.
+
+  deploy/ladder/make_scenes.py            writes deploy/scenes/paper_k{2,1.5,1}_phi{554,632}.json
+  deploy/ladder/make_scenes.py --check    fails if a written scene differs from what it would write
+"""
+import json
+import pathlib
+import sys
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+SCENES = ROOT / "deploy" / "scenes"
+RUNGS = (2, 1.5, 1)
+PACKINGS = ("554", "632")
+BED_RAYLEIGH_FRACTION = 0.4
+
+
+def label(k):
+    return f"{k:g}"
+
+
+def scaled_sizes(paper, k):
+    """Table I's classes with diameters × k and counts / k³ (rounded; k = 1 is Table I itself)."""
+    return [{"diameter": round(c["diameter"] * k, 10), "count": round(c["count"] / k**3)}
+            for c in paper["size_distribution"]]
+
+
+def rung_scene(recipe, paper, k, packing):
+    scene = json.loads(json.dumps(recipe))
+    scene["size_distribution"] = scaled_sizes(paper, k)
+    scene["bed"]["rayleigh_fraction"] = BED_RAYLEIGH_FRACTION
+    grains = sum(c["count"] for c in scene["size_distribution"])
+    d_mean = 1e-3 * k
+    scene["name"] = (f"paper_k{label(k)} at phi = 0.{packing} (ladder rung): Table I grains x {k:g} "
+                     f"({grains} grains, d = {0.6 * k:g}-{1.4 * k:g} mm, D_p/d = "
+                     f"{scene['projectile']['diameter'] / d_mean:.3g}), paper_k3_phi{packing}'s recipe, "
+                     f"bed at {BED_RAYLEIGH_FRACTION} T_R")
+    return scene
+
+
+def main():
+    paper = json.loads((SCENES / "paper.json").read_text())
+    stale = []
+    for packing in PACKINGS:
+        recipe = json.loads((SCENES / f"paper_k3_phi{packing}.json").read_text())
+        for k in RUNGS:
+            path = SCENES / f"paper_k{label(k)}_phi{packing}.json"
+            text = json.dumps(rung_scene(recipe, paper, k, packing), indent=1) + "\n"
+            if "--check" in sys.argv:
+                if not path.exists() or path.read_text() != text:
+                    stale.append(path.name)
+            else:
+                path.write_text(text)
+                print(f"wrote {path.relative_to(ROOT)}")
+    if stale:
+        sys.exit(f"stale ladder scenes (run deploy/ladder/make_scenes.py): {', '.join(stale)}")
+
+
+if __name__ == "__main__":
+    main()
