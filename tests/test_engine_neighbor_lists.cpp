@@ -2,8 +2,11 @@
 // finds, and histories survive rebuilds and re-sorting (the same trajectory either way).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <numeric>
 #include <random>
 #include <set>
+#include <tuple>
 #include <utility>
 
 #include "crater/neighbor/neighbor_list.hpp"
@@ -125,6 +128,43 @@ TEST(ContactHistory, MortonOrderGivesTheSameTrajectory) {
   resorted.run(steps);
   ASSERT_GT(resorted.list_rebuilds(), 2);
   EXPECT_LT(largest_difference(packed.grains(), resorted.grains()), 1e-12 * 5e-4);
+}
+
+// A rebuild after the grains were shuffled (as a sort or a migration reorders them) carries every
+// history over by the grains' ids, each pair's exactly as a record would hand it over: taken as
+// seen from the smaller id, the records before and after must be equal, bit for bit. Each pair
+// gets a distinct history, so a lost, swapped or unflipped one shows.
+TEST(NeighborList, RebuildCarryingKeepsEveryHistoryAcrossAShuffle) {
+  Particles g = random_polydisperse_cloud(800, 5);
+  NeighborList list(1e-4);
+  list.rebuild(g);
+  ASSERT_GT(list.pair_count(), 1000u);
+  for (std::size_t k = 0; k < list.pair_count(); ++k) {
+    const double tag = static_cast<double>(k);
+    list.history[k].shear = Vec3(1.0 + tag, -2.0 * tag, 0.5);
+    list.history[k].rolling = Vec3(0.0, 3.0 + tag, -1.0);
+    list.touching[k] = k % 3 != 0;  // inactive-looking ones still carry (their history is set)
+  }
+  const auto before = list.active_contacts(g);
+  std::vector<std::size_t> order(g.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), std::mt19937_64(9));
+  g.permute(order);
+  list.rebuild_carrying(g, {});
+  auto after = list.active_contacts(g);
+  const auto by_pair = [](const PairContactRecord& a, const PairContactRecord& b) {
+    return std::tie(a.id_a, a.id_b) < std::tie(b.id_a, b.id_b);
+  };
+  auto expected = before;
+  std::sort(expected.begin(), expected.end(), by_pair);
+  std::sort(after.begin(), after.end(), by_pair);
+  ASSERT_EQ(after.size(), expected.size());
+  for (std::size_t r = 0; r < after.size(); ++r) {
+    ASSERT_EQ(after[r].id_a, expected[r].id_a);
+    ASSERT_EQ(after[r].id_b, expected[r].id_b);
+    EXPECT_EQ(after[r].history.shear, expected[r].history.shear) << r;
+    EXPECT_EQ(after[r].history.rolling, expected[r].history.rolling) << r;
+  }
 }
 
 // Dropping the histories changes the trajectory by far more: the comparison above can fail.
