@@ -1,151 +1,26 @@
 #include "crater/bed_preparation.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <limits>
 #include <sstream>
 #include <stdexcept>
-#include <string>
 
 #include "crater/bed_checkpoint.hpp"
-#include "crater/diagnostics/energy.hpp"
+#include "crater/bed_stepper.hpp"
 #include "crater/diagnostics/height_map.hpp"
 #include "crater/diagnostics/run_accounting.hpp"
 #include "crater/diagnostics/solid_fraction.hpp"
 #include "crater/impact_checkpoint.hpp"
-#include "crater/observers/run_guards.hpp"
 #include "crater/random_insertion.hpp"
 #include "crater/stop_signal.hpp"
 #include "crater/time_step.hpp"
 
 namespace crater {
 
-namespace {
-
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-// The preparation's steps, and its checkpoints (bed_checkpoint.hpp) when it has a sink: after a
-// step that rebuilt the lists, when the interval has passed on rank 0's clock or a stop signal
-// arrived (polled every kStopPollSteps steps); after the one on a signal it throws RunStopped.
-// `st` is kept current by the stages, so that a checkpoint holds where they stand.
-class BedStepper {
- public:
-  BedStepper(const BedCheckpoints* checkpoints, const SceneConfig& scene, BedRunState& st,
-             BedPreparationReport& rep, Clock::time_point t0)
-      : checkpoints_(checkpoints && checkpoints->sink.enabled() ? checkpoints : nullptr),
-        spec_json_(scene.spec_json),
-        st_(st),
-        rep_(rep),
-        t0_(t0) {
-    if (checkpoints_) st_.label = checkpoints_->label;
-  }
-
-  // Steps `sim` until its step count is `end`.
-  void run_to(Simulation& sim, std::int64_t end) {
-    if (!checkpoints_) return sim.run(end - sim.step_count());
-    while (sim.step_count() < end) {
-      sim.step();
-      after_step(sim);
-    }
-  }
-
-  // Without checkpoints a stop signal ends the preparation between its blocks of steps, as it
-  // always did; with them, run_to stops after a checkpoint.
-  void poll(const Communicator& comm, const char* where) const {
-    if (!checkpoints_) throw_if_stop_requested(comm, where);
-  }
-
-  BedRunState& state() { return st_; }
-  BedPreparationReport& report() { return rep_; }
-  Clock::time_point t0() const { return t0_; }
-
- private:
-  void after_step(const Simulation& sim) {
-    const Communicator& comm = sim.comm();
-    if (sim.step_count() % kStopPollSteps == 0 && stop_requested(comm)) stopping_ = true;
-    if (!sim.rebuilt_in_last_step()) return;
-    const double waited = seconds_since(last_);
-    if (!stopping_ && comm.max(waited >= checkpoints_->sink.interval ? 1.0 : 0.0) == 0.0) return;
-    BedRunState c = st_;
-    c.counters = sim.counters();
-    c.bottom_height = sim.walls().bottom;
-    c.settle_time = rep_.settle_time, c.settled = rep_.settled;
-    c.trim_height = rep_.trim_height, c.trimmed_grains = rep_.trimmed_grains;
-    c.steps = rep_.steps, c.warnings = rep_.warnings;
-    c.wall_seconds = seconds_since(t0_);
-    const ImpactCheckpoint checkpoint = gather_bed_checkpoint(sim, c, spec_json_);
-    if (comm.is_root()) checkpoints_->sink.save(checkpoint);
-    last_ = Clock::now();
-    if (stopping_) {
-      throw RunStopped(std::string("stopped by a signal during bed preparation (") +
-                       bed_stage_name(st_.stage) + "), checkpoint at step " +
-                       std::to_string(sim.step_count()));
-    }
-  }
-
-  const BedCheckpoints* checkpoints_;
-  std::string spec_json_;
-  BedRunState& st_;
-  BedPreparationReport& rep_;
-  Clock::time_point t0_;
-  Clock::time_point last_ = Clock::now();
-  bool stopping_ = false;
-};
-
-// Runs until the mean kinetic energy per grain drops below ratio × m̄ g d̄ (checked every
-// millisecond of simulated time, not before min_time) or max_time passes. Returns whether it did.
-// The loop's start, threshold and current block's end live in the stepper's state, so that a
-// resumed loop (`resumed`) finishes the block its checkpoint was taken in, then checks as the
-// uninterrupted one did.
-bool run_until_calm(Simulation& sim, BedStepper& run, const std::string& phase, double min_time,
-                    double max_time, double ratio, const ProgressCallback& progress, bool resumed) {
-  BedRunState& st = run.state();
-  if (!resumed) {
-    const GrainStatistics s = grain_statistics(sim);
-    st.calm_threshold =
-        ratio * s.m_mean * (-sim.settings().gravity.y()) * s.d_mean * static_cast<double>(s.count);
-    st.stage_start = sim.time();
-  }
-  const double threshold = st.calm_threshold;
-  const auto check_every = std::max<std::int64_t>(1, std::llround(1e-3 / sim.time_step()));
-  for (bool mid_block = resumed;; mid_block = false) {
-    if (!mid_block) {
-      if (!(sim.time() - st.stage_start < max_time)) return false;
-      st.stage_end = sim.step_count() + check_every;
-    }
-    run.run_to(sim, st.stage_end);
-    run.poll(sim.comm(), phase.c_str());
-    const double elapsed = sim.time() - st.stage_start;
-    const double ke = grain_kinetic_energy(sim);
-    if (progress && sim.step_count() % (50 * check_every) == 0) {
-      std::ostringstream m;
-      m << "kinetic energy " << ke << " J (calm below " << threshold << " J)";
-      progress(
-          {phase, sim.step_count(), elapsed, seconds_since(run.t0()), elapsed / max_time, m.str()});
-    }
-    if (elapsed >= min_time && ke < threshold) return true;
-  }
-}
-
-// The lowest top of the grain columns that cover the bed away from the wall: above it the
-// surface is not flat, so grains with centres above it are deleted.
-double lowest_flat_height(const Simulation& sim, double container_radius, double cell,
-                          double wall_margin) {
-  const Grid2D grid = column_grid(container_radius, cell);
-  const std::vector<double> tops =
-      surface_height_map(sim.grains(), grid, container_radius - wall_margin, sim.comm());
-  double lowest = std::numeric_limits<double>::infinity();
-  for (double t : tops) {
-    if (!std::isnan(t)) lowest = std::min(lowest, t);
-  }
-  return lowest;
-}
-
-}  // namespace
+using bed_steps::BedStepper;
+using bed_steps::Clock;
+using bed_steps::run_until_calm;
+using bed_steps::seconds_since;
 
 BedLevels measure_bed_levels(const Particles& grains, double bottom, double container_radius,
                              double top_guess, const GrainStatistics& s, const Communicator& comm) {
@@ -203,8 +78,8 @@ Simulation inserted_bed(const SceneConfig& scene, double dt, const Communicator&
 void trim(Simulation& sim, const SceneConfig& scene, const ProgressCallback& progress,
           Clock::time_point t0, BedPreparationReport& rep) {
   const GrainStatistics s = grain_statistics(sim);
-  rep.trim_height =
-      lowest_flat_height(sim, 0.5 * scene.container.diameter, 2.0 * s.d_mean, s.d_max);
+  rep.trim_height = lowest_column_top(sim.grains(), 0.5 * scene.container.diameter, 2.0 * s.d_mean,
+                                      s.d_max, sim.comm());
   std::vector<bool> keep(sim.grains().owned());
   for (std::size_t i = 0; i < keep.size(); ++i)
     keep[i] = sim.grains().position[i].y() <= rep.trim_height;

@@ -65,4 +65,16 @@ CraterProfile azimuthal_profile(const HeightMaps& maps, double cx, double cz, do
   return p;
 }
 
+double lowest_column_top(const Particles& grains, double container_radius, double cell,
+                         double wall_margin, const Communicator& comm) {
+  const Grid2D grid = column_grid(container_radius, cell);
+  const std::vector<double> tops =
+      surface_height_map(grains, grid, container_radius - wall_margin, comm);
+  double lowest = std::numeric_limits<double>::infinity();
+  for (double t : tops) {
+    if (!std::isnan(t)) lowest = std::min(lowest, t);
+  }
+  return lowest;
+}
+
 }  // namespace crater

@@ -1,0 +1,73 @@
+#include "crater/bed_stepper.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "crater/diagnostics/energy.hpp"
+#include "crater/diagnostics/run_accounting.hpp"
+#include "crater/observers/run_guards.hpp"
+#include "crater/stop_signal.hpp"
+
+namespace crater::bed_steps {
+
+void BedStepper::after_step(const Simulation& sim) {
+  const Communicator& comm = sim.comm();
+  if (sim.step_count() % kStopPollSteps == 0 && stop_requested(comm)) stopping_ = true;
+  if (!sim.rebuilt_in_last_step()) return;
+  const double waited = seconds_since(last_);
+  if (!stopping_ && comm.max(waited >= checkpoints_->sink.interval ? 1.0 : 0.0) == 0.0) return;
+  BedRunState c = st_;
+  c.counters = sim.counters();
+  c.bottom_height = sim.walls().bottom;
+  c.settle_time = rep_.settle_time, c.settled = rep_.settled;
+  c.trim_height = rep_.trim_height, c.trimmed_grains = rep_.trimmed_grains;
+  c.steps = rep_.steps, c.warnings = rep_.warnings;
+  c.wall_seconds = seconds_since(t0_);
+  const ImpactCheckpoint checkpoint = gather_bed_checkpoint(sim, c, spec_json_);
+  if (comm.is_root()) checkpoints_->sink.save(checkpoint);
+  last_ = Clock::now();
+  if (stopping_) {
+    throw RunStopped(std::string("stopped by a signal during bed preparation (") +
+                     bed_stage_name(st_.stage) + "), checkpoint at step " +
+                     std::to_string(sim.step_count()));
+  }
+}
+
+// Runs until the mean kinetic energy per grain drops below ratio × m̄ g d̄ (checked every
+// millisecond of simulated time, not before min_time) or max_time passes. Returns whether it did.
+// The loop's start, threshold and current block's end live in the stepper's state, so that a
+// resumed loop (`resumed`) finishes the block its checkpoint was taken in, then checks as the
+// uninterrupted one did.
+bool run_until_calm(Simulation& sim, BedStepper& run, const std::string& phase, double min_time,
+                    double max_time, double ratio, const ProgressCallback& progress, bool resumed) {
+  BedRunState& st = run.state();
+  if (!resumed) {
+    const GrainStatistics s = grain_statistics(sim);
+    st.calm_threshold =
+        ratio * s.m_mean * (-sim.settings().gravity.y()) * s.d_mean * static_cast<double>(s.count);
+    st.stage_start = sim.time();
+  }
+  const double threshold = st.calm_threshold;
+  const auto check_every = std::max<std::int64_t>(1, std::llround(1e-3 / sim.time_step()));
+  for (bool mid_block = resumed;; mid_block = false) {
+    if (!mid_block) {
+      if (!(sim.time() - st.stage_start < max_time)) return false;
+      st.stage_end = sim.step_count() + check_every;
+    }
+    run.run_to(sim, st.stage_end);
+    run.poll(sim.comm(), phase.c_str());
+    const double elapsed = sim.time() - st.stage_start;
+    const double ke = grain_kinetic_energy(sim);
+    if (progress && sim.step_count() % (50 * check_every) == 0) {
+      std::ostringstream m;
+      m << "kinetic energy " << ke << " J (calm below " << threshold << " J)";
+      progress(
+          {phase, sim.step_count(), elapsed, seconds_since(run.t0()), elapsed / max_time, m.str()});
+    }
+    if (elapsed >= min_time && ke < threshold) return true;
+  }
+}
+
+}  // namespace crater::bed_steps
