@@ -167,21 +167,10 @@ void NeighborList::carry_over_by_ids(const NeighborList& old,
   }
 }
 
-// Records for the pairs the carried-over list left empty (restore_contacts' rule otherwise: the
-// first record of a pair wins).
+// Records for the pairs the carried-over list left empty.
 void NeighborList::fill_from_records(const Particles& grains,
                                      const std::vector<PairContactRecord>& records) {
-  if (records.empty()) return;
-  const PairRecordIndex by_pair(records);
-  for (std::size_t i = 0; i + 1 < offset.size(); ++i) {
-    for (std::size_t k = offset[i]; k < offset[i + 1]; ++k) {
-      if (touching[k] || history[k].is_active()) continue;
-      const PairContactRecord* found = by_pair.find(grains.id[i], grains.id[partner[k]]);
-      if (found == nullptr) continue;
-      history[k] = as_seen_from(grains.id[i] <= grains.id[partner[k]], found->history);
-      touching[k] = 1;
-    }
-  }
+  apply_records(grains, records, true);
 }
 
 // Rows exist for owned grains only. Ghosts come after the owned grains, so "j > i" takes every
@@ -229,42 +218,37 @@ double NeighborList::max_displacement(const Particles& grains) const {
   return std::sqrt(max_sq);
 }
 
+ContactHistory NeighborList::history_seen_from_smaller_id(std::int64_t a, std::int64_t b,
+                                                          std::size_t k) const {
+  return as_seen_from(a <= b, history[k]);
+}
+
 std::vector<PairContactRecord> NeighborList::active_contacts(const Particles& grains) const {
-  std::vector<PairContactRecord> records;
-  if (offset.size() != grains.owned() + 1) return records;
-  for (std::size_t i = 0; i < grains.owned(); ++i) {
-    for (std::size_t k = offset[i]; k < offset[i + 1]; ++k) {
-      if (!touching[k] && !history[k].is_active()) continue;
-      const std::int64_t a = grains.id[i], b = grains.id[partner[k]];
-      records.push_back({std::min(a, b), std::max(a, b), as_seen_from(a <= b, history[k])});
-    }
-  }
-  return records;
+  return contacts_where(grains, [](std::size_t, std::uint32_t) { return true; });
 }
 
 std::vector<PairContactRecord> NeighborList::active_contacts_of(
     const Particles& grains, const std::vector<std::uint8_t>& leaving) const {
-  std::vector<PairContactRecord> records;
-  if (offset.size() != grains.owned() + 1) return records;
   const std::size_t owned = grains.owned();
-  for (std::size_t i = 0; i < owned; ++i) {
-    for (std::size_t k = offset[i]; k < offset[i + 1]; ++k) {
-      if (!touching[k] && !history[k].is_active()) continue;
-      const std::uint32_t j = partner[k];
-      if (!leaving[i] && !(j < owned && leaving[j])) continue;
-      const std::int64_t a = grains.id[i], b = grains.id[j];
-      records.push_back({std::min(a, b), std::max(a, b), as_seen_from(a <= b, history[k])});
-    }
-  }
-  return records;
+  return contacts_where(grains, [&](std::size_t i, std::uint32_t j) {
+    return leaving[i] || (j < owned && leaving[j]);
+  });
 }
 
 void NeighborList::restore_contacts(const Particles& grains,
                                     const std::vector<PairContactRecord>& records) {
+  apply_records(grains, records, false);
+}
+
+// Puts each pair's record (the first, of duplicates) onto its entry, or with `only_empty` onto
+// the entries that hold no contact yet.
+void NeighborList::apply_records(const Particles& grains,
+                                 const std::vector<PairContactRecord>& records, bool only_empty) {
   if (records.empty()) return;
   const PairRecordIndex by_pair(records);
   for (std::size_t i = 0; i + 1 < offset.size(); ++i) {
     for (std::size_t k = offset[i]; k < offset[i + 1]; ++k) {
+      if (only_empty && (touching[k] || history[k].is_active())) continue;
       const PairContactRecord* found = by_pair.find(grains.id[i], grains.id[partner[k]]);
       if (found == nullptr) continue;
       history[k] = as_seen_from(grains.id[i] <= grains.id[partner[k]], found->history);

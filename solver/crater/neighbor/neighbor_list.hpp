@@ -87,6 +87,24 @@ class NeighborList {
   void carry_over_by_ids(const NeighborList& old, const std::vector<std::int64_t>& old_ids,
                          std::size_t old_owned, const Particles& grains);
   void fill_from_records(const Particles& grains, const std::vector<PairContactRecord>& records);
+  void apply_records(const Particles& grains, const std::vector<PairContactRecord>& records,
+                     bool only_empty);
+  // Records of the touching pairs (row i, partner j) for which keep(i, j) holds, in row order.
+  template <class Keep>
+  std::vector<PairContactRecord> contacts_where(const Particles& grains, Keep&& keep) const {
+    std::vector<PairContactRecord> records;
+    if (offset.size() != grains.owned() + 1) return records;
+    for (std::size_t i = 0; i < grains.owned(); ++i) {
+      for (std::size_t k = offset[i]; k < offset[i + 1]; ++k) {
+        if (!touching[k] && !history[k].is_active()) continue;
+        if (!keep(i, partner[k])) continue;
+        const std::int64_t a = grains.id[i], b = grains.id[partner[k]];
+        records.push_back({std::min(a, b), std::max(a, b), history_seen_from_smaller_id(a, b, k)});
+      }
+    }
+    return records;
+  }
+  ContactHistory history_seen_from_smaller_id(std::int64_t a, std::int64_t b, std::size_t k) const;
   void swap_pairs_into(NeighborList& old);
   void build_pairs(const Particles& grains);
   void remember_build(const Particles& grains);

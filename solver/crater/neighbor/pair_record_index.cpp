@@ -5,12 +5,6 @@
 
 namespace crater {
 
-// (smaller id, larger id) packed as NeighborList's pair_key does; never 0 for two distinct ids.
-std::uint64_t PairRecordIndex::key_of(std::int64_t a, std::int64_t b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(a) << 32) ^ static_cast<std::uint64_t>(b);
-}
-
 // Fibonacci hashing: the key's high product bits, spread over the table.
 std::size_t PairRecordIndex::slot_of(std::uint64_t key) const {
   return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> 32) & mask_;
@@ -25,7 +19,7 @@ PairRecordIndex::PairRecordIndex(const std::vector<PairContactRecord>& records)
   position_.assign(capacity, 0);
   mask_ = capacity - 1;
   for (std::size_t r = 0; r < records.size(); ++r) {
-    const std::uint64_t key = key_of(records[r].id_a, records[r].id_b);
+    const std::uint64_t key = pair_key(records[r].id_a, records[r].id_b);
     std::size_t s = slot_of(key);
     while (keys_[s] != 0 && keys_[s] != key) s = (s + 1) & mask_;
     if (keys_[s] == key) continue;  // a later duplicate: the first is kept
@@ -35,7 +29,7 @@ PairRecordIndex::PairRecordIndex(const std::vector<PairContactRecord>& records)
 }
 
 const PairContactRecord* PairRecordIndex::find(std::int64_t a, std::int64_t b) const {
-  const std::uint64_t key = key_of(a, b);
+  const std::uint64_t key = pair_key(a, b);
   for (std::size_t s = slot_of(key); keys_[s] != 0; s = (s + 1) & mask_) {
     if (keys_[s] == key) return &records_[position_[s]];
   }

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "crater/neighbor/neighbor_list.hpp"
 #include "crater/prepared_bed.hpp"
 
 namespace crater {
@@ -23,11 +24,10 @@ class PairRecordIndex {
   const PairContactRecord* find(std::int64_t a, std::int64_t b) const;
 
  private:
-  static std::uint64_t key_of(std::int64_t a, std::int64_t b);
   std::size_t slot_of(std::uint64_t key) const;
 
   const std::vector<PairContactRecord>& records_;
-  std::vector<std::uint64_t> keys_;      // 0: empty (no pair has key 0: its ids differ)
+  std::vector<std::uint64_t> keys_;      // pair_key; 0: empty (no pair has key 0: its ids differ)
   std::vector<std::uint32_t> position_;  // index into records_ of the slot's record
   std::size_t mask_ = 0;
 };
