@@ -174,7 +174,15 @@ TEST(StudyPlan, EveryDeployedStudyIsAdmitted) {
       {"validation_spin.json", {48, 3}},            // 8 spins on the loosest beds
       {"validation_friction.json", {48, 6}},    // 4 heights x 2 cases: 2 coefficient sets x 3 beds
       {"validation_projectile.json", {42, 3}},  // 7 projectiles on the loosest beds
-      {"validation_scale.json", {6, 3}}};
+      {"validation_scale.json", {6, 3}},
+      // The grain-size ladder (deploy/ladder/make_studies.py): 2 packings per height, beds shared
+      // by a rung's two studies; 3 seeds x 2 points at k = 2 and 1.5, 2 seeds x 1 point at k = 1.
+      {"ladder_k2_h0.1.json", {12, 6}},
+      {"ladder_k2_h0.01_1.json", {24, 6}},
+      {"ladder_k1.5_h0.1.json", {12, 6}},
+      {"ladder_k1.5_h0.01_1.json", {24, 6}},
+      {"ladder_k1_h0.1.json", {4, 4}},
+      {"ladder_k1_h0.01_1.json", {8, 4}}};
   for (const auto& entry : fs::directory_iterator(fs::path(CRATER_SOURCE_DIR) / "deploy/studies")) {
     std::ifstream file(entry.path());
     std::ostringstream text;

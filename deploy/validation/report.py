@@ -4,7 +4,7 @@ runs run_studies.py collected. Whatever has not finished yet is marked pending, 
 can be written at any point of the reproduction (deploy/validation/reproduce.sh --no-wait).
 Every verdict is the rule of verdicts.py applied to the result's clauses.
 
-usage: report.py --collected out/validation/collected --docs docs
+usage: report.py --collected out/validation/collected --docs docs [--ladder docs/validation/ladder/data]
 """
 import argparse
 import pathlib
@@ -20,6 +20,7 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import figures_dynamics as dyn  # noqa: E402
 import figures_morphology as morph  # noqa: E402
 import figures_temperature  # noqa: E402
+import report_scale  # noqa: E402
 import report_series  # noqa: E402
 from crater_client import fits  # noqa: E402
 from figure_style import ERROR_BARS, register_packings  # noqa: E402
@@ -232,12 +233,25 @@ def temperature(report, collected, runs, curves):
                    "crater's walls), cells with ≥ 3 grains; the first bed.\n\n" + report.clause_list(6))
 
 
+def ladder_runs(collected, ladder_dir, k3, k4):
+    """The ladder's runs: k = 3's from the height study, k = 4's scale check, and the finer rungs'
+    studies (deploy/studies/ladder_*.json) when `ladder_dir` has them."""
+    parts = [k3, k4]
+    if ladder_dir is not None and ladder_dir.exists():
+        rungs = Collected(ladder_dir)
+        parts += [rungs.runs(path.name[:-len("_runs.csv")]) for path in sorted(ladder_dir.glob("ladder_*_runs.csv"))]
+    parts = [p for p in parts if len(p)]
+    return pd.concat(parts, ignore_index=True) if parts else pd.DataFrame()
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--collected", type=pathlib.Path, required=True)
     parser.add_argument("--docs", type=pathlib.Path, required=True)
     parser.add_argument("--readings", type=pathlib.Path, default=pathlib.Path(__file__).resolve().parent / "readings.md",
                         help="the hand-written reading of each result (default: readings.md beside this script)")
+    parser.add_argument("--ladder", type=pathlib.Path, default=None,
+                        help="the grain-size ladder's collected runs (deploy/ladder/run_ladder.sh's archive)")
     args = parser.parse_args()
     collected = Collected(args.collected)
     report = Report(args.docs, readings=readings(args.readings))
@@ -268,6 +282,9 @@ def main():
     k4 = collected.runs("validation_scale")
     if len(k4) and len(height):
         report_series.scale(report, height, k4, SUMMARY_COLUMNS)
+    ladder = ladder_runs(collected, args.ladder, height, k4)
+    if len(ladder) and ladder["grains"].map(report_scale.grain_scale).nunique() > 1:
+        report_scale.scale_section(report, ladder, float(ladder["projectile_diameter_m"].iloc[0]))
     report.write()
     print(f"wrote {report.path}")
 

@@ -1,0 +1,77 @@
+#!/usr/bin/python3
+"""Writes the grain-size ladder's study files (issue 30) into deploy/studies/ from the ladder's
+scenes (deploy/ladder/make_scenes.py): at every rung k = 2, 1.5 and 1 the paper's two end
+packings (φ = 0.554 and 0.632, by the settling friction) at drop heights 0.01, 0.1 and 1 m, on
+3 independent beds (seeds 1-3) at k ≥ 1.5 and 2 at k = 1, each struck on the axis and, at k ≥ 1.5,
+6 mm off it too (the k = 3 study's design, deploy/validation/make_studies.py). The impacts run at
+the studies' step (0.25 T_R); the beds at the ladder's 0.4 T_R (make_scenes.py says why).
+
+Each rung is split so that the queue (first in, first out) gives the most needed members first:
+  ladder_k<k>_h0.1.json     both packings at h = 0.1 m (the k = 1 one's first member, the loose
+                            bed of seed 1, is the paper's scene struck as in its Fig. 3)
+  ladder_k<k>_h0.01_1.json  both packings at h = 0.01 and 1 m, on the same beds
+A rung's beds are prepared once and shared by its members (the daemon's bed cache).
+
+The settling frictions are k = 3's until a rung's own beds show that they miss φ ± 0.003 (the
+bulk φ of each member's bed is in its summary); a miss gets the rung its own value in
+SETTLING_FRICTIONS, and the study files written again are new studies (new request ids).
+
+  deploy/ladder/make_studies.py            writes deploy/studies/ladder_k*.json
+  deploy/ladder/make_studies.py --check    fails if a written study differs from what it would write
+"""
+import json
+import pathlib
+import sys
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+SCENES = ROOT / "deploy" / "scenes"
+STUDIES = ROOT / "deploy" / "studies"
+# (loose, dense) bed.settling_friction per rung: k = 3's (docs/validation/paper_packings.md)
+# until the rung's beds are measured.
+SETTLING_FRICTIONS = {2: (0.6, 0.03), 1.5: (0.6, 0.03), 1: (0.6, 0.03)}
+SEEDS = {2: [1, 2, 3], 1.5: [1, 2, 3], 1: [1, 2]}
+ON_AXIS, OFF_AXIS = {"x": 0.0, "z": 0.0}, {"x": 0.006, "z": 0.0}
+IMPACT_POINTS = {2: [ON_AXIS, OFF_AXIS], 1.5: [ON_AXIS, OFF_AXIS], 1: [ON_AXIS]}
+FIRST_HEIGHTS = [0.1]
+LATER_HEIGHTS = [0.01, 1.0]
+
+
+def label(k):
+    return f"{k:g}"
+
+
+def study(k, heights, part):
+    base = json.loads((SCENES / f"paper_k{label(k)}_phi554.json").read_text())
+    grains = sum(c["count"] for c in base["size_distribution"])
+    return {"name": f"ladder k = {label(k)} ({grains} grains), h = {part} m: packing x drop height",
+            "base": base,
+            "axes": [{"path": "projectile.drop_height", "values": heights},
+                     {"path": "bed.settling_friction", "values": list(SETTLING_FRICTIONS[k])}],
+            "replicas": {"seeds": SEEDS[k], "impact_points": IMPACT_POINTS[k]}}
+
+
+def studies():
+    out = {}
+    for k in SETTLING_FRICTIONS:
+        out[f"ladder_k{label(k)}_h0.1"] = study(k, FIRST_HEIGHTS, "0.1")
+        out[f"ladder_k{label(k)}_h0.01_1"] = study(k, LATER_HEIGHTS, "0.01 and 1")
+    return out
+
+
+def main():
+    stale = []
+    for stem, definition in studies().items():
+        path = STUDIES / f"{stem}.json"
+        text = json.dumps(definition, indent=1) + "\n"
+        if "--check" in sys.argv:
+            if not path.exists() or path.read_text() != text:
+                stale.append(path.name)
+        else:
+            path.write_text(text)
+            print(f"wrote {path.relative_to(ROOT)}")
+    if stale:
+        sys.exit(f"stale ladder studies (run deploy/ladder/make_studies.py): {', '.join(stale)}")
+
+
+if __name__ == "__main__":
+    main()

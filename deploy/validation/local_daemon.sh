@@ -1,0 +1,52 @@
+# Sourced, not run: a long-lived local craterd for a campaign of studies (deploy/validation/
+# reproduce.sh, deploy/ladder/run_ladder.sh). The daemon outlives the script that started it and
+# keeps working through its queue; its state (job store, prepared beds, finished members) stays
+# in the campaign's directory, so a later call finds the same daemon, or starts it again on the
+# same data after an interruption.
+#
+#   start_local_daemon STATE USER RANKS_PER_JOB CONCURRENT_JOBS [BED_CACHE]
+#     sets DAEMON_PORT and DAEMON_TOKEN; BED_CACHE (default STATE/data/beds) may be shared with
+#     `crater-solve --bed-cache` runs, whose beds the daemon's jobs then use.
+#   stop_local_daemon STATE
+#
+# Every job of a campaign runs the same solver: the first start copies the build's into STATE,
+# later builds (a change in summation order moves t_c, PHYSICS.md) do not reach a campaign under
+# way. Delete STATE/crater-solve to take a new build, and the finished members with it.
+
+local_daemon_alive() { [ -f "$1/craterd.pid" ] && kill -0 "$(cat "$1/craterd.pid")" 2>/dev/null; }
+
+stop_local_daemon() {
+  if local_daemon_alive "$1"; then kill -TERM "$(cat "$1/craterd.pid")" && echo "craterd stopped"; fi
+}
+
+start_local_daemon() {
+  local state=$1 user=$2 ranks=$3 jobs=$4 beds=${5:-}
+  mkdir -p "$state"
+  [ -x "$state/crater-solve" ] || cp build/solver/crater-solve "$state/crater-solve"
+  [ -f "$state/token" ] || od -An -N12 -tx1 /dev/urandom | tr -d ' \n' > "$state/token"
+  DAEMON_TOKEN="$user-$(cat "$state/token")"
+  if ! local_daemon_alive "$state"; then
+    cat > "$state/craterd.conf" <<CONF
+listen_address: "127.0.0.1:0"
+data_dir: "data"
+${beds:+bed_cache_dir: \"$(realpath -m "$beds")\"}
+solver_path: "$(pwd)/$state/crater-solve"
+ranks_per_job: $ranks
+max_concurrent_jobs: $jobs
+solver_environment { key: "OMPI_ALLOW_RUN_AS_ROOT" value: "1" }
+solver_environment { key: "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM" value: "1" }
+users { name: "$user" token: "$DAEMON_TOKEN" max_active_jobs: 400 max_study_members: 400 max_study_grain_steps: 1e15 }
+CONF
+    echo "== starting craterd (log: $state/craterd.log)"
+    nohup ./build/server/craterd --config "$state/craterd.conf" > "$state/craterd.log" 2>&1 &
+    echo $! > "$state/craterd.pid"
+    for _ in $(seq 100); do
+      grep -q "^craterd: listening on port" "$state/craterd.log" && break
+      local_daemon_alive "$state" || { cat "$state/craterd.log"; return 1; }
+      sleep 0.1
+    done
+  fi
+  DAEMON_PORT=$(sed -n 's/^craterd: listening on port \([0-9]*\)$/\1/p' "$state/craterd.log" | tail -n 1)
+  [ -n "$DAEMON_PORT" ] || { echo "craterd did not start"; cat "$state/craterd.log"; return 1; }
+  echo "== craterd on 127.0.0.1:$DAEMON_PORT (pid $(cat "$state/craterd.pid"))"
+}
