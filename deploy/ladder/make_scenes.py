@@ -4,9 +4,11 @@ Table I) with every grain k times larger and k³ times fewer, for k = 2, 1.5 and
 packings of the paper (φ = 0.554 and 0.632), each a copy of the k = 3 recipe scene
 (deploy/scenes/paper_k3_phi554.json, paper_k3_phi632.json: the settling friction that gives that φ
 at k = 3, rayleigh_fraction 0.25) with the size distribution changed and the bed prepared at
-bed.rayleigh_fraction 0.4 (the impact stays at 0.25): at k = 3 that bed has the same φ
-(0.5547 and 0.5542 against 0.5542 and 0.5540 on seeds 1, 2) for 1.45× less CPU
-(docs/performance.md, "A paper-scale bed"), and at k = 1 it is what fits the hour. Whether the k = 3
+bed.rayleigh_fraction 0.4 (the impact stays at 0.25) and calm at bed.settle_energy_ratio 10⁻³
+instead of 10⁻⁴: at k = 3, paired on seeds 1-4 with an impact at h = 0.1 m on every bed, the
+same φ (−0.0004 ± 0.0004) and the same impact (δ, D_c, t_90, a_y,peak each within 1.3 se of the
+recipe's, and well inside its bed-to-bed sd) in 0.49 of the steps (docs/performance.md, "A
+paper-scale bed"); at k = 1 it is what comes near the hour. Whether the k = 3
 settling friction still gives the same φ at finer grains is what the ladder's beds measure
 (docs/validation/paper_packings.md); a rung whose φ misses gets its own friction here.
 
@@ -22,6 +24,9 @@ SCENES = ROOT / "deploy" / "scenes"
 RUNGS = (2, 1.5, 1)
 PACKINGS = ("554", "632")
 BED_RAYLEIGH_FRACTION = 0.4
+# The bed's calm criterion (mean kinetic energy per grain / m̄ g d̄): at 10⁻³ it holds by the time
+# the column's free fall ends (the settle's lower bound), so the bound decides.
+BED_SETTLE_ENERGY_RATIO = 1e-3
 
 
 def label(k):
@@ -38,12 +43,13 @@ def rung_scene(recipe, paper, k, packing):
     scene = json.loads(json.dumps(recipe))
     scene["size_distribution"] = scaled_sizes(paper, k)
     scene["bed"]["rayleigh_fraction"] = BED_RAYLEIGH_FRACTION
+    scene["bed"]["settle_energy_ratio"] = BED_SETTLE_ENERGY_RATIO
     grains = sum(c["count"] for c in scene["size_distribution"])
     d_mean = 1e-3 * k
     scene["name"] = (f"paper_k{label(k)} at phi = 0.{packing} (ladder rung): Table I grains x {k:g} "
                      f"({grains} grains, d = {0.6 * k:g}-{1.4 * k:g} mm, D_p/d = "
                      f"{scene['projectile']['diameter'] / d_mean:.3g}), paper_k3_phi{packing}'s recipe, "
-                     f"bed at {BED_RAYLEIGH_FRACTION} T_R")
+                     f"bed at {BED_RAYLEIGH_FRACTION} T_R, calm at {BED_SETTLE_ENERGY_RATIO:g}")
     return scene
 
 
