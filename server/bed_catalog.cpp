@@ -45,6 +45,7 @@ std::optional<crater::v1::Bed> ReadBedSidecar(const fs::path& sidecar) {
   *bed.mutable_prepared_time() = google::protobuf::util::TimeUtil::NanosecondsToTimestamp(
       static_cast<std::int64_t>(info.prepared_unix_time_s() * 1e9));
   bed.set_bed_spec_json(info.bed_spec());
+  bed.set_sha256(info.sha256());
   return bed;
 }
 

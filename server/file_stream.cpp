@@ -26,7 +26,8 @@ std::string HashOf(const fs::path& path) {
 
 grpc::Status StreamFileChunks(grpc::ServerContext& context, const fs::path& path,
                               std::uint64_t offset,
-                              grpc::ServerWriter<crater::v1::ResultChunk>& writer) {
+                              grpc::ServerWriter<crater::v1::ResultChunk>& writer,
+                              const DigestCheck& check) {
   std::error_code error;
   const std::uint64_t size = fs::file_size(path, error);
   if (error)
@@ -39,6 +40,9 @@ grpc::Status StreamFileChunks(grpc::ServerContext& context, const fs::path& path
   // The file is complete and never rewritten once streamed (a finished result or study file),
   // so hashing first and streaming second see the same bytes.
   const std::string digest = HashOf(path);
+  if (check) {
+    if (grpc::Status refused = check(digest); !refused.ok()) return refused;
+  }
   std::ifstream file(path, std::ios::binary);
   file.seekg(static_cast<std::streamoff>(offset));
   std::string buffer(kChunkBytes, '\0');

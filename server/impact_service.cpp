@@ -14,6 +14,7 @@
 #include "server/job_id.hpp"
 #include "server/job_state.hpp"
 #include "server/request_validation.hpp"
+#include "server/result_integrity.hpp"
 
 namespace craterd {
 namespace {
@@ -376,10 +377,18 @@ Status ImpactServiceImpl::DownloadResult(grpc::ServerContext* context,
       return Status(StatusCode::INVALID_ARGUMENT, "file: unknown result file");
     }
     if (job.kind() == crater::v1::BED || job.state() != crater::v1::SUCCEEDED) return NoResult(job);
-    const fs::path path = request->file() == crater::v1::DownloadResultRequest::RESULT_XMF
-                              ? layout_.result_xmf(job.id())
-                              : layout_.result_h5(job.id());
-    return StreamFileChunks(*context, path, request->offset(), *writer);
+    if (request->file() == crater::v1::DownloadResultRequest::RESULT_XMF)
+      return StreamFileChunks(*context, layout_.result_xmf(job.id()), request->offset(), *writer);
+    // The stored checksum, as the store has it now (VisibleJob's state may be ahead of it).
+    const auto stored = store_.Get(job.id());
+    const bool settled = stored && Ended(stored->state());
+    if (stored) job.set_result_sha256(stored->result_sha256());
+    return StreamFileChunks(*context, layout_.result_h5(job.id()), request->offset(), *writer,
+                            [&](const std::string& sha256) {
+                              const std::string damage = ResultDamage(job, sha256, settled);
+                              return damage.empty() ? Status::OK
+                                                    : Status(StatusCode::DATA_LOSS, damage);
+                            });
   });
 }
 

@@ -32,7 +32,8 @@ CREATE TABLE IF NOT EXISTS jobs (
   kind TEXT NOT NULL DEFAULT 'impact',  -- 'impact' or 'bed'
   handle TEXT NOT NULL DEFAULT '',  -- the launcher's id of its solver (process group, Slurm job)
   resumes INTEGER NOT NULL DEFAULT 0,  -- times the daemon resumed it from a checkpoint
-  resumed_from TEXT NOT NULL DEFAULT ''  -- where the last resume started ("step N")
+  resumed_from TEXT NOT NULL DEFAULT '',  -- where the last resume started ("step N")
+  result_sha256 TEXT NOT NULL DEFAULT ''  -- of result.h5 when the job ended SUCCEEDED
 );
 CREATE UNIQUE INDEX IF NOT EXISTS jobs_request ON jobs(owner, request_id) WHERE request_id <> '';
 CREATE INDEX IF NOT EXISTS jobs_owner ON jobs(owner, num);
@@ -40,7 +41,7 @@ CREATE INDEX IF NOT EXISTS jobs_owner ON jobs(owner, num);
 
 constexpr const char* kColumns =
     "id, owner, state, reason, create_ns, start_ns, finish_ns, request_id, spec_json, grains, "
-    "bed_hash, last_seq, num, kind, resumes, resumed_from";
+    "bed_hash, last_seq, num, kind, resumes, resumed_from, result_sha256";
 
 // Data directories of daemons from before the kind column (every job an impact).
 constexpr const char* kAddKind = "ALTER TABLE jobs ADD COLUMN kind TEXT NOT NULL DEFAULT 'impact'";
@@ -53,6 +54,10 @@ constexpr const char* kAddResumes =
     "ALTER TABLE jobs ADD COLUMN resumes INTEGER NOT NULL DEFAULT 0";
 constexpr const char* kAddResumedFrom =
     "ALTER TABLE jobs ADD COLUMN resumed_from TEXT NOT NULL DEFAULT ''";
+// Data directories from before result checksums: their jobs keep none (downloads of them are
+// served unverified, as before).
+constexpr const char* kAddResultSha256 =
+    "ALTER TABLE jobs ADD COLUMN result_sha256 TEXT NOT NULL DEFAULT ''";
 constexpr const char* kHandleFromProcessGroup =
     "UPDATE jobs SET handle = CAST(process_group AS TEXT) WHERE process_group <> 0";
 
@@ -133,6 +138,7 @@ std::int64_t ReadJob(const Statement& s, Job& job) {
   job.set_kind(KindOf(s.Text(13)));
   job.set_resumes(static_cast<std::int32_t>(s.Int(14)));
   job.set_resumed_from(s.Text(15));
+  job.set_result_sha256(s.Text(16));
   return s.Int(12);
 }
 
@@ -163,6 +169,7 @@ JobStore::JobStore(const std::filesystem::path& path) : db_(OpenStoreDatabase(pa
   }
   if (!HasColumn("jobs", "resumes")) Execute(kAddResumes);
   if (!HasColumn("jobs", "resumed_from")) Execute(kAddResumedFrom);
+  if (!HasColumn("jobs", "result_sha256")) Execute(kAddResultSha256);
 }
 
 bool JobStore::HasColumn(const std::string& table, const std::string& column) {
@@ -299,12 +306,13 @@ bool JobStore::MarkResumed(const std::string& id, const std::string& handle,
 }
 
 bool JobStore::MarkFinished(const std::string& id, JobState state, const std::string& reason,
-                            std::uint64_t last_seq) {
+                            std::uint64_t last_seq, const std::string& result_sha256) {
   std::lock_guard lock(mutex_);
   Statement s(db_,
-              "UPDATE jobs SET state = ?, reason = ?, finish_ns = ?, last_seq = ? "
-              "WHERE id = ? AND state IN (?, ?)");
+              "UPDATE jobs SET state = ?, reason = ?, finish_ns = ?, last_seq = ?, "
+              "result_sha256 = ? WHERE id = ? AND state IN (?, ?)");
   s.Bind(std::int64_t{state}).Bind(reason).Bind(NowNs()).Bind(static_cast<std::int64_t>(last_seq));
+  s.Bind(result_sha256);
   s.Bind(id).Bind(std::int64_t{crater::v1::QUEUED}).Bind(std::int64_t{crater::v1::RUNNING});
   s.Step();
   return s.Changes() == 1;

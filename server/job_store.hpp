@@ -68,9 +68,10 @@ class JobStore {
   // A RUNNING job's new solver (resumed from a checkpoint); false when it is not RUNNING.
   bool MarkResumed(const std::string& id, const std::string& handle,
                    const std::string& resumed_from);
-  // Ends a job that has not ended yet; false when it already had.
+  // Ends a job that has not ended yet, with result.h5's checksum when it SUCCEEDED ("" for
+  // none); false when it already had.
   bool MarkFinished(const std::string& id, crater::v1::JobState state, const std::string& reason,
-                    std::uint64_t last_seq);
+                    std::uint64_t last_seq, const std::string& result_sha256 = "");
   // The handle recorded by MarkLaunched or MarkRunning ("" when none).
   std::string Handle(const std::string& id);
 

@@ -9,6 +9,7 @@
 #include "crater/spec/event_log.hpp"
 #include "server/fair_share.hpp"
 #include "server/job_outcome.hpp"
+#include "server/result_integrity.hpp"
 
 namespace craterd {
 
@@ -273,7 +274,9 @@ void Scheduler::Settle(const std::string& id, const Running& run, const ExitStat
                              bed_json, layout_.solver_stderr(id)});
   for (const auto& event : outcome.to_append) crater::append_event(layout_.events(id), event);
   const auto last = crater::last_event(layout_.events(id));
-  store_.MarkFinished(id, outcome.state, outcome.reason, last ? last->seq() : 0);
+  const bool result = outcome.state == crater::v1::SUCCEEDED && !run.bed_only;
+  store_.MarkFinished(id, outcome.state, outcome.reason, last ? last->seq() : 0,
+                      result ? ResultChecksum(layout_.result_h5(id)) : "");
   relay_.Notify(id);
 }
 

@@ -23,10 +23,12 @@ add_library(crater_mpi STATIC ${CMAKE_CURRENT_SOURCE_DIR}/crater/parallel/mpi_co
 target_link_libraries(crater_mpi PUBLIC crater_core MPI::MPI_CXX)
 target_compile_options(crater_mpi PRIVATE ${CRATER_WARNINGS})
 
-# HDF5 results (H5MD + XDMF) and prepared-bed files.
+# HDF5 results (H5MD + XDMF), prepared-bed files and their checksums.
 file(GLOB CRATER_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crater/io/*.cpp)
 add_library(crater_io STATIC ${CRATER_IO_SOURCES})
-target_link_libraries(crater_io PUBLIC crater_core HDF5::HDF5 MPI::MPI_C)
+# OpenSSL for the SHA-256 of prepared beds (io/file_sha256.hpp).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+target_link_libraries(crater_io PUBLIC crater_core HDF5::HDF5 MPI::MPI_C OpenSSL::Crypto)
 target_compile_options(crater_io PRIVATE ${CRATER_WARNINGS})
 
 # The literature's scaling laws (PHYSICS.md, "Correlations from the literature"): one

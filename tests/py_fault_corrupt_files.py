@@ -200,7 +200,9 @@ class CorruptFilesTest(CraterTestCase):
 
     def test_damaged_prepared_bed(self):
         """A bed in the cache that is not a readable bed (garbage; an HDF5 signature and zeros; a
-        cut-off file): the real crater-solve finds it at use and the job fails naming it."""
+        cut-off file) and has no description with a checksum: the real crater-solve finds it at
+        use and the job fails naming it and saying how to have it prepared again (a bed with a
+        checksum that no longer matches is prepared again: test_service_integrity)."""
         from crater.v1 import service_pb2, events_pb2
         spec = json.loads(self.spec)
         spec["stop"]["max_time"] = 0.002
@@ -228,6 +230,8 @@ class CorruptFilesTest(CraterTestCase):
                 self.expect(job.state == events_pb2.FAILED and bed_hash in job.reason,
                             f"{name}: the job fails at use, naming the bed: {events_pb2.JobState.Name(job.state)} "
                             f"{job.reason[:300]!r}")
+                self.expect("Remove it (" in job.reason and "prepares it again" in job.reason,
+                            f"{name}: the reason says how to have the bed prepared again: {job.reason[-300:]!r}")
                 channel.close()
             finally:
                 stop_daemon(daemon)

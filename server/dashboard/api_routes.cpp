@@ -8,6 +8,8 @@
 #include "server/bed_catalog.hpp"
 #include "server/dashboard/responses.hpp"
 #include "server/dashboard/views.hpp"
+#include "server/job_state.hpp"
+#include "server/result_integrity.hpp"
 
 namespace craterd::dashboard {
 namespace {
@@ -122,6 +124,14 @@ void ServeResultFile(const ApiContext& c, const Request& req, Response& res) {
   std::error_code error;
   const auto size = fs::file_size(path, error);
   if (error) return Refuse(res, 404, name + " of job " + job.id() + " is missing");
+  if (name == "result.h5") {
+    // Checked against the checksum stored when the job ended, before anything is sent.
+    const auto stored = c.store.Get(job.id());
+    if (stored) job.set_result_sha256(stored->result_sha256());
+    const std::string damage =
+        ResultDamage(job, ResultChecksum(path), stored && Ended(stored->state()));
+    if (!damage.empty()) return Refuse(res, 500, damage);
+  }
   // Streamed from the file in pieces: a 1 GB result never sits in memory.
   auto file = std::make_shared<std::ifstream>(path, std::ios::binary);
   const bool json = name.size() > 5 && name.compare(name.size() - 5, 5, ".json") == 0;

@@ -40,6 +40,7 @@
 #include "crater/io/atomic_output.hpp"
 #include "crater/io/bed_file.hpp"
 #include "crater/io/checkpoint_file.hpp"
+#include "crater/io/file_sha256.hpp"
 #include "crater/io/h5md_writer.hpp"
 #include "crater/parallel/bed_distribution.hpp"
 #include "crater/parallel/mpi_communicator.hpp"
@@ -47,6 +48,7 @@
 #include "crater/scene_validation.hpp"
 #include "crater/simulation.hpp"
 #include "crater/spec/bed_cache.hpp"
+#include "crater/spec/bed_cache_files.hpp"
 #include "crater/spec/crater_map_json.hpp"
 #include "crater/spec/event_log.hpp"
 #include "crater/spec/spec_adapter.hpp"
@@ -158,38 +160,6 @@ crater::PreparedBed load_bed_part(const fs::path& path, const crater::SceneConfi
   return crater::select_owned(whole, crater::scene_decomposition(scene, comm));
 }
 
-// <bed>.json beside <bed>.h5: what the bed is, for listings that do not read HDF5.
-void write_bed_info(const fs::path& bed_path, const crater::PreparedBed& whole,
-                    const crater::SceneConfig& scene) {
-  crater::v1::BedInfo info;
-  info.set_bed_hash(crater::bed_spec_hash(scene));
-  info.set_grains(static_cast<std::int32_t>(whole.grains.size()));
-  info.set_inserted_grains(static_cast<std::int32_t>(whole.inserted_grains));
-  info.set_packing_fraction(whole.packing_fraction);
-  info.set_bed_height_m(-whole.bottom_height);
-  info.set_container_diameter_m(whole.container.diameter);
-  info.set_prepared_unix_time_s(
-      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count());
-  info.set_bed_spec(whole.bed_spec_json);
-  google::protobuf::util::JsonPrintOptions options;
-  options.add_whitespace = true;
-  options.always_print_primitive_fields = true;
-  options.preserve_proto_field_names = true;
-  std::string json;
-  if (!google::protobuf::util::MessageToJsonString(info, &json, options).ok()) {
-    throw std::runtime_error("cannot describe the bed " + bed_path.string());
-  }
-  fs::path info_path = bed_path;
-  info_path.replace_extension(".json");
-  crater::io::AtomicOutput out(info_path);
-  {
-    std::ofstream file(out.temporary_path());
-    file << json;
-    if (!file) throw std::runtime_error("cannot write " + out.temporary_path().string());
-  }
-  out.commit();
-}
-
 // The prepared bed gathered on rank 0 and saved at `path` with its description, so that any
 // number of ranks can load it later; then its bed checkpoints are done with.
 void save_bed(const crater::PreparedBed& part, const crater::BedPreparationReport& report,
@@ -206,7 +176,9 @@ void save_bed(const crater::PreparedBed& part, const crater::BedPreparationRepor
   for (const auto& w : report.warnings) std::printf("warning: %s\n", w.c_str());
   fs::create_directories(path.parent_path());
   crater::io::save_prepared_bed(path, whole);
-  write_bed_info(path, whole, scene);  // after the bed itself: a listed bed exists
+  // After the bed itself: a listed bed exists. Its checksum is of the file as written, so that
+  // the next solver to use it can tell a bed damaged since.
+  crater::write_bed_info(path, whole, scene, crater::io::file_sha256(path));
   // An impact keeps them until its own first checkpoint: resumed before it, the run prepares
   // the bed's last stretch again (at most one checkpoint interval) and goes on to the impact.
   if (args.bed_only) crater::io::remove_checkpoints(args.out);
@@ -228,6 +200,42 @@ crater::BedCheckpoints bed_checkpoints(const Arguments& args, const crater::Scen
   return c;
 }
 
+// Said in the job's log and on stdout: a cached bed found damaged is prepared again.
+void announce_bed(const std::string& message) {
+  crater::Progress warning;
+  warning.phase = "bed";
+  warning.message = message;
+  print_progress(warning);
+}
+
+// A bed without a recorded checksum that cannot be loaded may be damaged or of another build:
+// the job fails, saying how to have it prepared again.
+[[noreturn]] void unloadable_cached_bed(const fs::path& cached, const std::exception& error) {
+  fs::path info = cached;
+  info.replace_extension(".json");
+  throw std::runtime_error(std::string(error.what()) +
+                           "; it has no recorded checksum to tell damage by. Remove it (" +
+                           cached.string() + " and " + info.string() +
+                           ") and the next job with this bed prepares it again");
+}
+
+// A cached bed checked against its recorded checksum, then loaded; nullopt when it was damaged
+// and set aside, for the caller to prepare it again (bed_cache_files.hpp).
+std::optional<crater::PreparedBed> load_cached_bed(const fs::path& cache, const fs::path& cached,
+                                                   const crater::SceneConfig& scene,
+                                                   const crater::Communicator& comm) {
+  const std::string hash = crater::bed_spec_hash(scene);
+  if (!crater::cached_bed_usable(cache, hash, comm, announce_bed)) return std::nullopt;
+  if (comm.is_root()) std::printf("reusing the prepared bed %s\n", cached.string().c_str());
+  try {
+    return load_bed_part(cached, scene, comm);
+  } catch (const crater::SpecError&) {
+    throw;  // a bed that does not fit the spec is the spec's error
+  } catch (const std::exception& error) {
+    unloadable_cached_bed(cached, error);
+  }
+}
+
 // This rank's part of the bed: loaded (every rank reads the file and keeps its grains) or
 // prepared (then saved by save_bed).
 crater::PreparedBed obtain_bed(const Arguments& args, const crater::SceneConfig& scene,
@@ -235,8 +243,7 @@ crater::PreparedBed obtain_bed(const Arguments& args, const crater::SceneConfig&
   if (args.bed) return load_bed_part(*args.bed, scene, comm);
   const fs::path cached = bed_destination(args, scene);
   if (args.bed_cache && fs::exists(cached)) {
-    if (comm.is_root()) std::printf("reusing the prepared bed %s\n", cached.string().c_str());
-    return load_bed_part(cached, scene, comm);
+    if (auto part = load_cached_bed(*args.bed_cache, cached, scene, comm)) return std::move(*part);
   }
   crater::BedPreparationReport report;
   const crater::BedCheckpoints checkpoints = bed_checkpoints(args, scene);
@@ -294,12 +301,17 @@ bool bed_already_cached(const Arguments& args, const crater::SceneConfig& scene,
   if (!args.bed_cache) return false;  // --bed-only without a cache: the bed is prepared anew
   const std::string hash = crater::bed_spec_hash(scene);
   const fs::path cached = crater::cached_bed_file(*args.bed_cache, hash);
-  if (!fs::exists(cached)) return false;
-  if (comm.is_root()) {
-    std::printf("the bed is already prepared in %s\n", args.bed_cache->string().c_str());
-    // A bed cached before beds were described gets its description now.
-    if (!fs::exists(crater::cached_bed_info_file(*args.bed_cache, hash))) {
-      write_bed_info(cached, crater::io::load_prepared_bed(cached), scene);
+  if (!fs::exists(cached) || !crater::cached_bed_usable(*args.bed_cache, hash, comm, announce_bed))
+    return false;
+  if (!comm.is_root()) return true;
+  std::printf("the bed is already prepared in %s\n", args.bed_cache->string().c_str());
+  // A bed cached before beds were described gets its description now, without a checksum: the
+  // file may have been damaged before.
+  if (!fs::exists(crater::cached_bed_info_file(*args.bed_cache, hash))) {
+    try {
+      crater::write_bed_info(cached, crater::io::load_prepared_bed(cached), scene, "");
+    } catch (const std::exception& error) {
+      unloadable_cached_bed(cached, error);
     }
   }
   return true;
