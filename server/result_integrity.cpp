@@ -16,7 +16,7 @@ std::string ResultChecksum(const std::filesystem::path& result_h5) {
   try {
     return crater::io::file_sha256(result_h5);
   } catch (const std::exception& e) {
-    LogProblem(std::string("no checksum stored for a finished job: ") + e.what());
+    LogProblem(std::string("cannot take the SHA-256 of a result: ") + e.what());
     return "";
   }
 }
