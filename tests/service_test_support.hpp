@@ -70,14 +70,18 @@ inline std::string TinySpec(const std::function<void(crater::v1::SceneSpec&)>& e
 }
 
 // A spec that passes admission but whose solver fails: its bed is "in the cache" as a file that
-// is not HDF5. (A too-long time step, the failure the tests used before, is refused at submit
-// since issue 12.)
+// is not HDF5, without a description (a bed with one whose checksum no longer matches would be
+// prepared again instead: test_service_integrity). tiny's bed: a bed tiny prepared before is
+// replaced. (A too-long time step, the failure the tests used before, is refused at submit since
+// issue 12.)
 inline std::string FailingSpec(const fs::path& data_dir) {
   const std::string spec = TinySpec([](auto& s) { s.set_name("unreadable bed"); });
   fs::create_directories(data_dir / "beds");
   const crater::SceneConfig scene = crater::resolve(crater::scene_from_json(spec)).scene;
-  std::ofstream(crater::cached_bed_file(data_dir / "beds", crater::bed_spec_hash(scene)))
-      << "not HDF5";
+  const std::string hash = crater::bed_spec_hash(scene);
+  std::error_code ignored;
+  fs::remove(crater::cached_bed_info_file(data_dir / "beds", hash), ignored);
+  std::ofstream(crater::cached_bed_file(data_dir / "beds", hash)) << "not HDF5";
   return spec;
 }
 
