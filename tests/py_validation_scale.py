@@ -64,6 +64,13 @@ class Rungs(unittest.TestCase):
             self.assertEqual(S.grain_scale(round(TRIMMED * S.PAPER_GRAINS / k**3)), k, "a trimmed bed")
         self.assertEqual(S.grain_scale(34315), 3)  # paper_k3_phi554's trimmed bed, seed 1
 
+    def test_a_section_needs_two_rungs_with_their_grain_counts(self):
+        runs = ladder(np.random.default_rng(5))
+        self.assertTrue(S.has_rungs(runs))
+        self.assertFalse(S.has_rungs(runs[runs["grains"] == runs["grains"].max()]), "one rung")
+        self.assertFalse(S.has_rungs(runs.drop(columns=["grains"])), "results without a grain count")
+        self.assertFalse(S.has_rungs(pd.DataFrame()))
+
     def test_the_packing_from_the_rung_frictions(self):
         runs = S.with_rungs(ladder(np.random.default_rng(1)), D_P)
         self.assertEqual(set(runs["packing"]), {"loose", "dense"})

@@ -283,7 +283,7 @@ def main():
     if len(k4) and len(height):
         report_series.scale(report, height, k4, SUMMARY_COLUMNS)
     ladder = ladder_runs(collected, args.ladder, height, k4)
-    if len(ladder) and ladder["grains"].map(report_scale.grain_scale).nunique() > 1:
+    if report_scale.has_rungs(ladder):
         report_scale.scale_section(report, ladder, float(ladder["projectile_diameter_m"].iloc[0]))
     report.write()
     print(f"wrote {report.path}")

@@ -31,6 +31,14 @@ def grain_scale(grains):
     return round(2.0 * (PAPER_GRAINS / float(grains)) ** (1.0 / 3.0)) / 2.0
 
 
+def has_rungs(runs):
+    """Whether `runs` span two rungs or more (each run with its grain count and projectile)."""
+    needed = {"grains", "projectile_diameter_m", SETTLING_FRICTION, HEIGHT}
+    if len(runs) == 0 or not needed <= set(runs.columns) or runs["grains"].isna().any():
+        return False
+    return runs["grains"].map(grain_scale).nunique() > 1
+
+
 def with_rungs(runs, projectile_diameter):
     """`runs` with k, d̄/D_p and the packing ("loose" or "dense") of each run."""
     out = runs.copy()
