@@ -36,7 +36,7 @@ for round in $(seq 1 "$rounds"); do
     done
   done
 done
-grains=$(sed -n 's/^bed: \([0-9]*\) grains.*/\1/p' "$work/rows-1-1.log")
+grains=$(sed -n 's/^bed: \([0-9]*\) grains.*/\1/p' "$work/rows-${ranks%% *}-1.log")
 echo "bed: $grains grains, $steps steps per phase, $rounds rounds"
 seconds() { sed -n "s/^$2 phase: *\([0-9.]*\) s.*/\1/p" "$1"; }
 for n in $ranks; do
