@@ -12,9 +12,10 @@ Each rung is split so that the queue (first in, first out) gives the most needed
   ladder_k<k>_h0.01_1.json  both packings at h = 0.01 and 1 m, on the same beds
 A rung's beds are prepared once and shared by its members (the daemon's bed cache).
 
-The settling frictions are k = 3's until a rung's own beds show that they miss φ ± 0.003 (the
-bulk φ of each member's bed is in its summary); a miss gets the rung its own value in
-SETTLING_FRICTIONS, and the study files written again are new studies (new request ids).
+The loose beds' settling frictions are estimates from k = 3's and the k = 1 bed's φ (below) until
+a rung's own beds show them within φ ± 0.003 (the bulk φ of each member's bed is in its summary);
+a miss gets the rung a new value in SETTLING_FRICTIONS, and the study files written again are new
+studies (new request ids).
 
   deploy/ladder/make_studies.py            writes deploy/studies/ladder_k*.json
   deploy/ladder/make_studies.py --check    fails if a written study differs from what it would write
@@ -26,9 +27,13 @@ import sys
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 SCENES = ROOT / "deploy" / "scenes"
 STUDIES = ROOT / "deploy" / "studies"
-# (loose, dense) bed.settling_friction per rung: k = 3's (docs/validation/paper_packings.md)
-# until the rung's beds are measured.
-SETTLING_FRICTIONS = {2: (0.6, 0.03), 1.5: (0.6, 0.03), 1: (0.6, 0.03)}
+# (loose, dense) bed.settling_friction per rung. Loose: k = 3's 0.6 gave φ 0.5545 ± 0.0009 there
+# and 0.5572 on the k = 1 bed (seed 1, docs/performance.md): finer grains pack denser by about
+# 0.00135 per unit of k (taken as linear in k between the two), and at k = 3 each +0.05 of
+# friction packs 0.002 looser (paper_packings.md), so each rung gets the friction that should
+# bring it back to 0.554 (estimates, to be checked on the rung's first beds). Dense: k = 3's
+# 0.03, not measured at finer grains yet.
+SETTLING_FRICTIONS = {2: (0.645, 0.03), 1.5: (0.66, 0.03), 1: (0.68, 0.03)}
 SEEDS = {2: [1, 2, 3], 1.5: [1, 2, 3], 1: [1, 2]}
 ON_AXIS, OFF_AXIS = {"x": 0.0, "z": 0.0}, {"x": 0.006, "z": 0.0}
 IMPACT_POINTS = {2: [ON_AXIS, OFF_AXIS], 1.5: [ON_AXIS, OFF_AXIS], 1: [ON_AXIS]}
