@@ -25,8 +25,9 @@ void BedStepper::after_step(const Simulation& sim) {
   c.trim_height = rep_.trim_height, c.trimmed_grains = rep_.trimmed_grains;
   c.steps = rep_.steps, c.warnings = rep_.warnings;
   c.wall_seconds = seconds_since(t0_);
+  const auto gather_start = Clock::now();
   const ImpactCheckpoint checkpoint = gather_bed_checkpoint(sim, c, spec_json_);
-  if (comm.is_root()) checkpoints_->sink.save(checkpoint);
+  if (comm.is_root()) checkpoints_->sink.save(checkpoint, seconds_since(gather_start));
   last_ = Clock::now();
   if (stopping_) {
     throw RunStopped(std::string("stopped by a signal during bed preparation (") +

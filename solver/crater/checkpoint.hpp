@@ -42,7 +42,9 @@ struct ImpactCheckpoint {
 // ends the run at once).
 struct CheckpointSink {
   double interval = 0.0;
-  std::function<void(const ImpactCheckpoint&)> save;
+  // Writes a gathered checkpoint (on the root rank); gather_seconds is what collecting it from
+  // the ranks took, reported with the write's own time.
+  std::function<void(const ImpactCheckpoint&, double gather_seconds)> save;
   bool enabled() const { return interval > 0.0 && save != nullptr; }
 };
 

@@ -234,8 +234,10 @@ class Checkpointer {
     if (!sim.rebuilt_in_last_step()) return;
     const double waited = std::chrono::duration<double>(Clock::now() - last_).count();
     if (!stopping_ && comm.max(waited >= sink_.interval ? 1.0 : 0.0) == 0.0) return;
+    const auto gather_start = Clock::now();
     const ImpactCheckpoint c = gather_checkpoint(sim, capture_(sim), spec_json_);
-    if (comm.is_root()) sink_.save(c);
+    const double gathered = std::chrono::duration<double>(Clock::now() - gather_start).count();
+    if (comm.is_root()) sink_.save(c, gathered);
     last_ = Clock::now();
     if (stopping_) {
       throw RunStopped("stopped by a signal during impact, checkpoint at step " +

@@ -264,15 +264,18 @@ CheckpointSink checkpoint_sink(const fs::path& directory, double interval) {
   CheckpointSink sink;
   sink.interval = interval;
   // One line per checkpoint in the solver's log: what it costs (docs/performance.md).
-  sink.save = [directory](const ImpactCheckpoint& c) {
+  sink.save = [directory](const ImpactCheckpoint& c, double gather_seconds) {
     const auto start = std::chrono::steady_clock::now();
     const fs::path path = save_checkpoint(directory, c);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::error_code ignored;
-    std::printf("checkpoint %s (%s): step %lld, %.2f MB for %zu grains, written in %.3f s\n",
-                path.filename().c_str(), c.phase.c_str(), static_cast<long long>(c.step),
-                1e-6 * static_cast<double>(fs::file_size(path, ignored)), c.grains.size(), seconds);
+    std::printf(
+        "checkpoint %s (%s): step %lld, %.2f MB for %zu grains, gathered in %.3f s, written in "
+        "%.3f s\n",
+        path.filename().c_str(), c.phase.c_str(), static_cast<long long>(c.step),
+        1e-6 * static_cast<double>(fs::file_size(path, ignored)), c.grains.size(), gather_seconds,
+        seconds);
     std::fflush(stdout);
   };
   return sink;
