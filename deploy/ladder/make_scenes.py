@@ -19,7 +19,8 @@ settling friction still gives the same φ at finer grains is what the ladder's b
 """
 import json
 import pathlib
-import sys
+
+from generated_files import write_or_check
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 SCENES = ROOT / "deploy" / "scenes"
@@ -60,20 +61,13 @@ def rung_scene(recipe, paper, k, packing):
 
 def main():
     paper = json.loads((SCENES / "paper.json").read_text())
-    stale = []
+    files = {}
     for packing in PACKINGS:
         recipe = json.loads((SCENES / f"paper_k3_phi{packing}.json").read_text())
         for k in RUNGS:
-            path = SCENES / f"paper_k{label(k)}_phi{packing}.json"
-            text = json.dumps(rung_scene(recipe, paper, k, packing), indent=1) + "\n"
-            if "--check" in sys.argv:
-                if not path.exists() or path.read_text() != text:
-                    stale.append(path.name)
-            else:
-                path.write_text(text)
-                print(f"wrote {path.relative_to(ROOT)}")
-    if stale:
-        sys.exit(f"stale ladder scenes (run deploy/ladder/make_scenes.py): {', '.join(stale)}")
+            scene = rung_scene(recipe, paper, k, packing)
+            files[SCENES / f"paper_k{label(k)}_phi{packing}.json"] = json.dumps(scene, indent=1) + "\n"
+    write_or_check(files, "ladder scenes", "deploy/ladder/make_scenes.py")
 
 
 if __name__ == "__main__":

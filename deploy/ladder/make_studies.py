@@ -22,7 +22,8 @@ studies (new request ids).
 """
 import json
 import pathlib
-import sys
+
+from generated_files import write_or_check
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 SCENES = ROOT / "deploy" / "scenes"
@@ -64,18 +65,9 @@ def studies():
 
 
 def main():
-    stale = []
-    for stem, definition in studies().items():
-        path = STUDIES / f"{stem}.json"
-        text = json.dumps(definition, indent=1) + "\n"
-        if "--check" in sys.argv:
-            if not path.exists() or path.read_text() != text:
-                stale.append(path.name)
-        else:
-            path.write_text(text)
-            print(f"wrote {path.relative_to(ROOT)}")
-    if stale:
-        sys.exit(f"stale ladder studies (run deploy/ladder/make_studies.py): {', '.join(stale)}")
+    files = {STUDIES / f"{stem}.json": json.dumps(definition, indent=1) + "\n"
+             for stem, definition in studies().items()}
+    write_or_check(files, "ladder studies", "deploy/ladder/make_studies.py")
 
 
 if __name__ == "__main__":
