@@ -46,7 +46,8 @@ def bed_for(scene, log):
         subprocess.run(cmd, check=True, stdout=f, stderr=subprocess.STDOUT,
                        env={**os.environ, **MPI_ENV})
     text = log.read_text()
-    found = re.findall(r"reusing the prepared bed (\S+)", text)
+    found = re.findall(r"reusing the prepared bed (\S+)", text) + re.findall(
+        r"the bed is already prepared: (\S+)", text)
     if found:
         return pathlib.Path(found[-1])
     new = sorted(set(BED_CACHE.glob("*.h5")) - before)
@@ -114,6 +115,13 @@ def time_rung(k, packing, args, logs):
     return rows
 
 
+def typed(row):
+    """A table row read back: numbers as numbers."""
+    return {key: value if key in ("k", "phase") else
+            int(value) if key in ("grains", "ranks", "steps") else float(value)
+            for key, value in row.items()}
+
+
 def plot(rows, path):
     import matplotlib
     matplotlib.use("Agg")
@@ -151,9 +159,16 @@ def main():
     args.beds = {f"{float(k):g}": pathlib.Path(v) for k, v in (b.split("=", 1) for b in args.bed)}
     logs = ROOT / "out" / "bench" / "cost_vs_n"
     logs.mkdir(parents=True, exist_ok=True)
+    # Rows of rungs not timed in this run are kept from the table (each run's figures are
+    # comparable within that run only: the table says which run gave which rung by its log).
+    timed = {f"{k:g}" for k in args.rungs}
     rows = []
+    if args.csv.exists():
+        with open(args.csv, newline="") as f:
+            rows = [typed(r) for r in csv.DictReader(f) if r["k"] not in timed]
     for k in args.rungs:
         rows += time_rung(k, args.packing, args, logs)
+        rows.sort(key=lambda r: (r["grains"], r["ranks"], r["phase"]))
         args.csv.parent.mkdir(parents=True, exist_ok=True)
         with open(args.csv, "w", newline="") as f:  # after every rung: a stopped run keeps its rungs
             w = csv.DictWriter(f, fieldnames=list(rows[0]))

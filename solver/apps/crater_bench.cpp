@@ -155,7 +155,7 @@ crater::Simulation make_simulation(const crater::SceneConfig& scene,
 // What one timed phase measured on this rank.
 struct PhaseRecord {
   std::int64_t rebuilds = 0;
-  std::size_t engine_bytes = 0;  // largest over the steps' ends sampled (start and end)
+  crater::EngineMemory memory;  // at the end of the round that allocated most
   std::size_t owned = 0;
   double contacts = 0.0;  // Σ over the steps of the contacts evaluated (pairs, walls, projectile)
   double projectile_speed = 0.0;  // its vertical velocity after the steps (m/s), for sanity
@@ -187,7 +187,8 @@ double time_phase(const crater::SceneConfig& scene, const crater::PreparedBed& b
   // The least disturbed round's (like the wall time's best, below).
   if (record->cpu_seconds == 0.0 || cpu < record->cpu_seconds) record->cpu_seconds = cpu;
   record->rebuilds = sim.list_rebuilds();
-  record->engine_bytes = std::max(record->engine_bytes, engine_memory_bytes(sim));
+  const crater::EngineMemory memory = crater::engine_memory(sim);
+  if (memory.total().allocated >= record->memory.total().allocated) record->memory = memory;
   record->owned = sim.grains().owned();
   record->contacts = contacts;
   record->projectile_speed = sim.projectile().velocity.y();
@@ -228,14 +229,34 @@ double peak_rss_bytes() {
   return static_cast<double>(usage.ru_maxrss) * 1024.0;
 }
 
+// Every rank's engine memory summed, per grain of the whole bed: allocated, in use, then in use
+// by part (grain arrays, ghost entries per grain, pair arrays, pairs per grain, bookkeeping,
+// contact lists).
+std::vector<double> memory_per_grain(const crater::EngineMemory& m,
+                                     const crater::Communicator& comm) {
+  std::vector<double> v = {static_cast<double>(m.total().allocated),
+                           static_cast<double>(m.total().used),
+                           static_cast<double>(m.grain_fields.used),
+                           static_cast<double>(m.ghosts),
+                           static_cast<double>(m.pair_arrays.used),
+                           static_cast<double>(m.pairs),
+                           static_cast<double>(m.list_bookkeeping.used),
+                           static_cast<double>(m.contact_lists.used),
+                           static_cast<double>(m.owned)};
+  comm.sum(v.data(), v.size());
+  const double grains = v.back();
+  v.pop_back();
+  for (double& x : v) x /= grains;
+  return v;
+}
+
 // One phase's line: best seconds, speed, list builds, balance and the per-step split.
 void report_phase(const char* name, const std::vector<double>& seconds, const PhaseRecord& r,
                   double work, std::int64_t steps, const crater::Communicator& comm) {
   const double contacts = max_over_mean(r.contacts, comm);
   const double forces = max_over_mean(r.times.forces, comm);
   const std::string split = phase_split(r.times, steps, comm);
-  double bytes = static_cast<double>(r.engine_bytes);
-  comm.sum(&bytes, 1);  // every rank's engine state, over the whole bed's grains
+  const std::vector<double> memory = memory_per_grain(r.memory, comm);
   double cpu = r.cpu_seconds;
   comm.sum(&cpu, 1);
   if (!comm.is_root()) return;
@@ -253,8 +274,14 @@ void report_phase(const char* name, const std::vector<double>& seconds, const Ph
   if (r.projectile_speed != 0.0) {
     std::printf("%s projectile: v_y = %.6g m/s after the steps\n", name, r.projectile_speed);
   }
-  std::printf("%s memory: engine state %.0f bytes per grain\n", name,
-              bytes / (work / static_cast<double>(steps)));
+  std::printf("%s memory: engine state %.0f bytes per grain allocated, %.0f in use\n", name,
+              memory[0], memory[1]);
+  std::printf(
+      "%s memory in use by part (bytes per grain): grain arrays %.0f (%.0f B per entry, %.3f "
+      "ghost entries per grain), pair arrays %.0f (%.2f pairs per grain), list bookkeeping %.0f, "
+      "projectile and wall lists %.0f\n",
+      name, memory[2], static_cast<double>(crater::Particles::entry_bytes()), memory[3], memory[4],
+      memory[5], memory[6], memory[7]);
 }
 
 }  // namespace

@@ -304,7 +304,7 @@ bool bed_already_cached(const Arguments& args, const crater::SceneConfig& scene,
   if (!fs::exists(cached) || !crater::cached_bed_usable(*args.bed_cache, hash, comm, announce_bed))
     return false;
   if (!comm.is_root()) return true;
-  std::printf("the bed is already prepared in %s\n", args.bed_cache->string().c_str());
+  std::printf("the bed is already prepared: %s\n", cached.string().c_str());
   // A bed cached before beds were described gets its description now, without a checksum: the
   // file may have been damaged before.
   if (!fs::exists(crater::cached_bed_info_file(*args.bed_cache, hash))) {

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "crater/contact/contact_history.hpp"
+#include "crater/memory_footprint.hpp"
 #include "crater/vec3.hpp"
 
 namespace crater {
@@ -56,11 +57,16 @@ struct Particles {
 
   // A grain at rest with no contacts, awake.
   inline void add(std::int64_t global_id, const Vec3& x, double r, double density);
-  // Appends an entry with every field zero (awake, no histories); returns its index.
+  // Appends an entry with every field zero (awake, no histories); returns its index. The
+  // arrays grow by an eighth at a time, not doubled as a std::vector's would be: at 10⁶ grains
+  // a doubling can leave 350 MB allocated and unused (measured on 2 ranks, docs/performance.md).
   std::size_t append_blank() {
+    if (size() == id.capacity()) reserve(size() + size() / 8 + 64);
     resize(size() + 1);
     return size() - 1;
   }
+  // Room for n entries in every array (exactly n when it grows).
+  inline void reserve(std::size_t n);
   // Every grain awake, with no frozen contacts: the run-state fields (those a bed file does not
   // store) zeroed, for grains whose forces are recomputed from scratch or read from a bed.
   inline void wake_all();
@@ -74,8 +80,10 @@ struct Particles {
   void append_from(const Particles& src, std::size_t from) {
     copy_entry_from(src, from, append_blank());
   }
-  // Bytes held by the field arrays.
-  inline std::size_t memory_bytes() const;
+  // Bytes of the field arrays (used by every entry, ghosts included, and allocated), and the
+  // bytes one entry takes in them.
+  inline MemoryFootprint footprint() const;
+  static inline std::size_t entry_bytes();
 
  private:
   inline void resize(std::size_t n);
@@ -186,13 +194,21 @@ void Particles::permute(const std::vector<std::size_t>& order) {
   *this = std::move(sorted);
 }
 
-std::size_t Particles::memory_bytes() const {
-  std::size_t bytes = 0;
-  for_each_particle_field([&](const auto& f) {
-    using T = typename std::decay_t<decltype(f)>::Value;
-    bytes += (this->*f.member).capacity() * sizeof(T);
-  });
+MemoryFootprint Particles::footprint() const {
+  MemoryFootprint bytes;
+  for_each_particle_field([&](const auto& f) { bytes.add(this->*f.member); });
   return bytes;
+}
+
+std::size_t Particles::entry_bytes() {
+  std::size_t bytes = 0;
+  for_each_particle_field(
+      [&](const auto& f) { bytes += sizeof(typename std::decay_t<decltype(f)>::Value); });
+  return bytes;
+}
+
+void Particles::reserve(std::size_t n) {
+  for_each_particle_field([&](const auto& f) { (this->*f.member).reserve(n); });
 }
 
 void Particles::resize(std::size_t n) {

@@ -31,18 +31,18 @@ GrainStatistics grain_statistics(const Simulation& sim) {
   return st;
 }
 
-namespace {
-template <class T>
-std::size_t bytes_of(const std::vector<T>& v) {
-  return v.capacity() * sizeof(T);
-}
-}  // namespace
-
-std::size_t engine_memory_bytes(const Simulation& sim) {
+EngineMemory engine_memory(const Simulation& sim) {
+  const Particles& g = sim.grains();
   const NeighborList& pairs = sim.neighbors();
-  return sim.grains().memory_bytes() + bytes_of(pairs.offset) + bytes_of(pairs.partner) +
-         bytes_of(pairs.history) + bytes_of(pairs.touching) + pairs.reference_bytes() +
-         bytes_of(sim.projectile_neighbors().grains) + bytes_of(sim.wall_neighbors().grains);
+  EngineMemory m;
+  m.owned = g.owned();
+  m.ghosts = g.ghost_count;
+  m.pairs = pairs.pair_count();
+  m.grain_fields = g.footprint();
+  m.pair_arrays = pairs.pair_footprint();
+  m.list_bookkeeping = pairs.bookkeeping_footprint();
+  m.contact_lists.add(sim.projectile_neighbors().grains).add(sim.wall_neighbors().grains);
+  return m;
 }
 
 double awake_fraction(const Simulation& sim) {

@@ -17,8 +17,21 @@ struct GrainStatistics {
 
 // Collective.
 GrainStatistics grain_statistics(const Simulation& sim);
-// Bytes held by this rank's grain arrays and lists (the engine's own footprint).
-std::size_t engine_memory_bytes(const Simulation& sim);
+// This rank's engine memory by part: the grain arrays (ghosts included), the pair arrays, the
+// bookkeeping of the pair list, the projectile's and walls' lists.
+struct EngineMemory {
+  std::size_t owned = 0, ghosts = 0, pairs = 0;  // entries
+  MemoryFootprint grain_fields, pair_arrays, list_bookkeeping, contact_lists;
+
+  MemoryFootprint total() const {
+    return MemoryFootprint{}
+        .add(grain_fields)
+        .add(pair_arrays)
+        .add(list_bookkeeping)
+        .add(contact_lists);
+  }
+};
+EngineMemory engine_memory(const Simulation& sim);
 // Share of the owned grains' steps that were integrated: 1 without quiescence; collective.
 double awake_fraction(const Simulation& sim);
 

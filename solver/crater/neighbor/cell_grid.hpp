@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "crater/memory_footprint.hpp"
 #include "crater/vec3.hpp"
 
 namespace crater {
@@ -28,6 +29,7 @@ class CellGrid {
   std::size_t cell_begin(std::size_t c) const { return cell_start_[c]; }
   std::size_t cell_end(std::size_t c) const { return cell_start_[c + 1]; }
   const std::vector<std::uint32_t>& sorted_points() const { return sorted_; }
+  MemoryFootprint footprint() const { return MemoryFootprint{}.add(cell_start_).add(sorted_); }
 
   // Calls visit(j) for every point in the 27 cells around x.
   template <class Visit>

@@ -66,6 +66,15 @@ void NeighborList::build_pairs(const Particles& grains) {
   history.assign(partner.size(), ContactHistory{});
   touching.assign(partner.size(), 0);
   compute_constants(grains);
+  last_pair_count_ = partner.size();
+}
+
+// Room for the last build's pairs and a sixteenth more, so that the list, rebuilt into a fresh
+// array, is not grown by doubling (which can leave half of it allocated and unused).
+void NeighborList::start_partners(std::size_t rows) {
+  offset.assign(rows + 1, 0);
+  partner.clear();
+  partner.reserve(last_pair_count_ + last_pair_count_ / 16);
 }
 
 // What the next build compares against: the owned grains' positions and every entry's id.
@@ -178,8 +187,7 @@ void NeighborList::fill_from_records(const Particles& grains,
 void NeighborList::build_cell_list(const Particles& grains) {
   const std::size_t n = grains.owned();
   grid_.build(grains.position, grains.size(), 2.0 * largest_radius(grains) + skin_);
-  offset.assign(n + 1, 0);
-  partner.clear();
+  start_partners(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3& xi = grains.position[i];
     const double ri = grains.radius[i];
@@ -196,8 +204,7 @@ void NeighborList::build_cell_list(const Particles& grains) {
 
 void NeighborList::build_brute_force(const Particles& grains) {
   const std::size_t n = grains.owned();
-  offset.assign(n + 1, 0);
-  partner.clear();
+  start_partners(n);
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < grains.size(); ++j) {
       const double reach = grains.radius[i] + grains.radius[j] + skin_;

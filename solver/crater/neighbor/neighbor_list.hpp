@@ -10,6 +10,7 @@
 
 #include "crater/contact/contact_geometry.hpp"
 #include "crater/contact/contact_history.hpp"
+#include "crater/memory_footprint.hpp"
 #include "crater/neighbor/cell_grid.hpp"
 #include "crater/particles.hpp"
 #include "crater/prepared_bed.hpp"
@@ -72,11 +73,18 @@ class NeighborList {
   std::vector<PairConstants> constants;  // r_c, m_c of each pair (PairConstants)
 
   std::size_t pair_count() const { return partner.size(); }
-  // Bytes beyond offset, partner, history and touching: build references and pair constants.
-  std::size_t reference_bytes() const {
-    return reference_position_.capacity() * sizeof(Vec3) +
-           built_ids_.capacity() * sizeof(std::int64_t) +
-           constants.capacity() * sizeof(PairConstants);
+  // Bytes of the pairs' own arrays (partner, history, touching, constants), and of the
+  // bookkeeping around them (row offsets, the build's positions and ids, the id map, the grid).
+  MemoryFootprint pair_footprint() const {
+    return MemoryFootprint{}.add(partner).add(history).add(touching).add(constants);
+  }
+  MemoryFootprint bookkeeping_footprint() const {
+    return MemoryFootprint{}
+        .add(offset)
+        .add(reference_position_)
+        .add(built_ids_)
+        .add(old_row_of_id_)
+        .add(grid_.footprint());
   }
 
  private:
@@ -107,6 +115,7 @@ class NeighborList {
   ContactHistory history_seen_from_smaller_id(std::int64_t a, std::int64_t b, std::size_t k) const;
   void swap_pairs_into(NeighborList& old);
   void build_pairs(const Particles& grains);
+  void start_partners(std::size_t rows);
   void remember_build(const Particles& grains);
   bool same_owned_order(const Particles& grains) const;
   void compute_constants(const Particles& grains);
@@ -118,6 +127,7 @@ class NeighborList {
   std::vector<std::int64_t> built_ids_;  // ids of owned grains and ghosts at the last build
   std::size_t built_owned_ = 0;
   std::vector<std::int64_t> old_row_of_id_;  // carry_over_by_ids' map, kept between builds
+  std::size_t last_pair_count_ = 0;
 };
 
 // Key of an unordered grain pair by global ids.

@@ -27,8 +27,10 @@ PreparedBed metadata_of(const PreparedBed& bed) {
 Particles sorted_by_id(const Particles& g) {
   std::vector<std::size_t> order(g.owned());
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return g.id[a] < g.id[b]; });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return g.id[a] < g.id[b]; });
   Particles sorted;
+  sorted.reserve(order.size());
   for (std::size_t i : order) sorted.append_from(g, i);
   return sorted;
 }
@@ -69,9 +71,10 @@ PreparedBed gather_bed(const Communicator& comm, const PreparedBed& part) {
   }
   whole.grains = sorted_by_id(all);
   // A pair across a rank boundary is held by both ranks (the same history): keep it once.
-  std::sort(records.begin(), records.end(), [](const PairContactRecord& a, const PairContactRecord& b) {
-    return pair_key(a.id_a, a.id_b) < pair_key(b.id_a, b.id_b);
-  });
+  std::sort(records.begin(), records.end(),
+            [](const PairContactRecord& a, const PairContactRecord& b) {
+              return pair_key(a.id_a, a.id_b) < pair_key(b.id_a, b.id_b);
+            });
   records.erase(std::unique(records.begin(), records.end(),
                             [](const PairContactRecord& a, const PairContactRecord& b) {
                               return a.id_a == b.id_a && a.id_b == b.id_b;
