@@ -40,6 +40,7 @@ void FillSlurmDefaults(crater::server::Config& c, const fs::path& base_dir) {
   if (s.max_time_limit_minutes() == 0) s.set_max_time_limit_minutes(24 * 60);
   if (s.srun_options().empty()) s.add_srun_options("--mpi=pmix");
   if (s.poll_seconds() == 0) s.set_poll_seconds(1);
+  if (s.warning_seconds() == 0) s.set_warning_seconds(300);
   s.set_bin_dir(Resolve(s.bin_dir(), base_dir));
 }
 
@@ -155,6 +156,7 @@ void Check(const crater::server::Config& c) {
   Require(s.particle_steps_per_second() >= 0, "slurm.particle_steps_per_second",
           "must not be negative");
   Require(s.poll_seconds() > 0, "slurm.poll_seconds", "must be positive");
+  Require(s.warning_seconds() > 0, "slurm.warning_seconds", "must be positive");
   const auto& d = c.dashboard();
   Require(d.max_event_streams() > 0, "dashboard.max_event_streams", "must be positive");
   Require(d.events_per_stream() >= 0, "dashboard.events_per_stream", "must not be negative");

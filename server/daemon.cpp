@@ -69,6 +69,8 @@ std::unique_ptr<Launcher> SlurmLauncherFor(const crater::server::Config& c) {
   o.environment.insert(c.solver_environment().begin(), c.solver_environment().end());
   o.bin_dir = s.bin_dir();
   o.poll_interval = std::chrono::milliseconds(static_cast<std::int64_t>(s.poll_seconds() * 1000.0));
+  o.max_resumes = c.max_resumes();
+  o.warning_seconds = s.warning_seconds();
   return std::make_unique<SlurmLauncher>(std::move(o));
 }
 

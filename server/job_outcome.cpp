@@ -1,11 +1,11 @@
 #include "server/job_outcome.hpp"
 
+#include <google/protobuf/util/json_util.h>
+
 #include <cstring>
 #include <fstream>
 #include <regex>
 #include <sstream>
-
-#include <google/protobuf/util/json_util.h>
 
 #include "crater/spec/event_log.hpp"
 
@@ -23,17 +23,20 @@ std::string Trim(const std::string& s) {
 // "signal 9 (SIGKILL)".
 std::string SignalText(int signal) {
   const char* abbreviation = sigabbrev_np(signal);
-  return "signal " + std::to_string(signal) + (abbreviation ? " (SIG" + std::string(abbreviation) + ")" : "");
+  return "signal " + std::to_string(signal) +
+         (abbreviation ? " (SIG" + std::string(abbreviation) + ")" : "");
 }
 
 // mpirun reports a rank that died of a signal in its banner ("mpirun noticed that process rank
 // 1 with PID 4242 on node n exited on signal 9 (Killed).") and exits 128 + the signal.
 std::optional<std::pair<int, int>> RankKilledBySignal(const std::filesystem::path& stderr_path) {
-  static const std::regex kBanner(R"(process rank (\d+) with PID \d+ on node \S+ exited on signal (\d+))");
+  static const std::regex kBanner(
+      R"(process rank (\d+) with PID \d+ on node \S+ exited on signal (\d+))");
   std::ifstream file(stderr_path);
   for (std::string line; std::getline(file, line);) {
     std::smatch match;
-    if (std::regex_search(line, match, kBanner)) return std::pair{std::stoi(match[1]), std::stoi(match[2])};
+    if (std::regex_search(line, match, kBanner))
+      return std::pair{std::stoi(match[1]), std::stoi(match[2])};
   }
   return std::nullopt;
 }
@@ -42,9 +45,12 @@ std::string Describe(const ExitStatus& s) {
   if (!s.known) return "the solver ended while the daemon was down";
   if (s.signal != 0) return "crater-solve was killed by " + SignalText(s.signal);
   switch (s.exit_code) {
-    case 2: return "crater-solve refused the spec (exit code 2)";
-    case 3: return "the run became numerically unstable (exit code 3)";
-    default: return "crater-solve failed (exit code " + std::to_string(s.exit_code) + ")";
+    case 2:
+      return "crater-solve refused the spec (exit code 2)";
+    case 3:
+      return "the run became numerically unstable (exit code 3)";
+    default:
+      return "crater-solve failed (exit code " + std::to_string(s.exit_code) + ")";
   }
 }
 
@@ -56,7 +62,8 @@ std::optional<crater::v1::RunSummary> ReadSummary(const std::filesystem::path& p
   crater::v1::RunSummary summary;
   google::protobuf::util::JsonParseOptions options;
   options.ignore_unknown_fields = true;  // a newer solver may report more
-  if (!google::protobuf::util::JsonStringToMessage(text.str(), &summary, options).ok()) return std::nullopt;
+  if (!google::protobuf::util::JsonStringToMessage(text.str(), &summary, options).ok())
+    return std::nullopt;
   return summary;
 }
 
@@ -84,7 +91,8 @@ std::string FailureReason(const EndedRun& run) {
   const std::string tail = by_signal ? OwnMessage(run.stderr_path) : StderrTail(run.stderr_path);
   std::string reason = Describe(s);
   if (rank && s.signal == 0) {
-    reason = "crater-solve rank " + std::to_string(rank->first) + " was killed by " + SignalText(rank->second);
+    reason = "crater-solve rank " + std::to_string(rank->first) + " was killed by " +
+             SignalText(rank->second);
   }
   return reason + (tail.empty() ? "" : ": " + tail);
 }
@@ -109,7 +117,8 @@ std::string StderrTail(const std::filesystem::path& path, std::size_t max_chars)
   while (std::getline(file, line)) {
     line = Trim(line);
     if (line.empty()) continue;
-    if (line.rfind("crater-solve:", 0) == 0) own = line;
+    // The solver's own words, or the Slurm job script's (slurm_launcher.cpp) when it did not run.
+    if (line.rfind("crater-solve:", 0) == 0 || line.rfind("slurm-job.sh:", 0) == 0) own = line;
     last.push_back(line);
     if (last.size() > 3) last.erase(last.begin());
   }

@@ -49,6 +49,10 @@ class SolverProcess {
   virtual bool Started() = 0;
   // The exit status once it ended; nullopt while it waits or runs. Never blocks.
   virtual std::optional<ExitStatus> Poll() = 0;
+  // Times a batch system started the job again after requeueing it (the job resumed from its
+  // checkpoint), counted once it runs again; -1 while not known yet. A local solver is never
+  // requeued.
+  virtual int Restarts() { return 0; }
   // Asks every process of the job to stop (SIGTERM), or forces it (SIGKILL).
   virtual void Stop(bool force) = 0;
 };

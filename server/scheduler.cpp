@@ -95,6 +95,7 @@ void Scheduler::Recover() {
       if (process) {
         running_[job.id()] = RunningFor(job, std::move(process));
         running_[job.id()].started = state == crater::v1::RUNNING;
+        running_[job.id()].restarts = -1;
       } else if (state != crater::v1::RUNNING || !Resume(job)) {
         Settle(job.id(), RunningFor(job, nullptr), ExitStatus{});
       }
@@ -192,12 +193,25 @@ void Scheduler::ReapEnded() {
       store_.MarkRunning(it->first, run.process->handle());
       run.started = true;
     }
+    NoteRequeues(it->first, run);
     if (const auto status = run.process->Poll()) {
       Settle(it->first, run, *status);
       it = running_.erase(it);
     } else {
       ++it;
     }
+  }
+}
+
+// A job the batch system requeued and starts again resumes from its newest checkpoint (the
+// Slurm job's script passes --resume): the store counts it as a resume, like the daemon's own.
+// The count is Slurm's, so a requeue seen only once the job runs again still counts once.
+void Scheduler::NoteRequeues(const std::string& id, Running& run) {
+  const int restarts = run.process->Restarts();
+  if (restarts < 0) return;
+  if (run.restarts < 0) run.restarts = restarts;
+  for (; run.restarts < restarts; ++run.restarts) {
+    store_.MarkResumed(id, run.process->handle(), ResumedFrom(NewestCheckpoint(layout_.dir(id))));
   }
 }
 

@@ -64,6 +64,9 @@ class Scheduler {
     bool bed_only = false;  // a BED job
     bool started = false;   // RUNNING in the store (false while it waits in a batch queue)
     std::string owner;      // for the fair share between owners
+    // Batch-system restarts (requeues) counted as resumes in the store; -1 for an adopted job
+    // until its launcher knows the count (those before the adoption were counted already).
+    int restarts = 0;
   };
 
   void Run();
@@ -72,6 +75,7 @@ class Scheduler {
   // after max_resumes resumes (true), or neither when it has no checkpoint (false).
   bool Resume(const crater::v1::Job& job);
   void ReapEnded();
+  void NoteRequeues(const std::string& id, Running& run);
   void StartQueued();
   void StartJob(const crater::v1::Job& job);
   // A running job uses job's bed and that bed is not in the cache yet.

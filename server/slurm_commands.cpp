@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <regex>
 #include <sstream>
@@ -141,7 +142,7 @@ std::map<std::string, QueueEntry> ParseSqueue(const std::string& out) {
   std::istringstream lines(out);
   std::string line;
   while (std::getline(lines, line)) {
-    std::array<std::string::size_type, 3> bar{};
+    std::array<std::string::size_type, 4> bar{};
     std::string::size_type from = 0;
     bool complete = true;
     for (auto& b : bar) {
@@ -151,8 +152,12 @@ std::map<std::string, QueueEntry> ParseSqueue(const std::string& out) {
       from = b + 1;
     }
     if (!complete) continue;  // not one of our lines (a warning, say)
-    QueueEntry entry{line.substr(bar[0] + 1, bar[1] - bar[0] - 1),
-                     line.substr(bar[1] + 1, bar[2] - bar[1] - 1), line.substr(bar[2] + 1)};
+    const auto field = [&](std::size_t i) {
+      return line.substr(bar[i - 1] + 1, bar[i] - bar[i - 1] - 1);
+    };
+    std::string name = line.substr(bar[3] + 1);
+    if (!name.empty() && name.back() == '|') name.pop_back();  // the format's last separator
+    QueueEntry entry{field(1), field(2), std::atoi(field(3).c_str()), std::move(name)};
     jobs[Trim(line.substr(0, bar[0]))] = std::move(entry);
   }
   return jobs;

@@ -32,11 +32,13 @@ std::optional<std::string> ParseSbatchJobId(const std::string& out);
 struct QueueEntry {
   std::string state;  // JOB_STATE: PENDING, RUNNING, COMPLETED, TIMEOUT, ...
   std::string reason;
+  int restarts = 0;  // times Slurm started the job again after a requeue
   std::string name;
 };
 
-// "id|state|reason|name": the name last, since only it may hold the separator.
-inline constexpr const char* kSqueueFormat = "%i|%T|%r|%j";
+// squeue -O (the -o letters have no restart count): "id|state|reason|restarts|name|", the name
+// last, since only it may hold the separator.
+inline constexpr const char* kSqueueFormat = "JobID:|,State:|,Reason:|,RestartCnt:|,Name:|";
 std::map<std::string, QueueEntry> ParseSqueue(const std::string& out);
 
 // "scontrol -o show job ID": one line of Key=Value fields. Values may hold spaces (Command=

@@ -1,5 +1,7 @@
 #include "server/slurm_launcher.hpp"
 
+#include <algorithm>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -12,16 +14,55 @@ namespace craterd {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-// The same for every job: its arguments (srun's options, the solver and the solver's arguments)
-// come from sbatch's command line, so no path is ever quoted into shell code.
+// The same for every job: its arguments come from sbatch's command line, so no path is ever
+// quoted into shell code. They are the most times the job may resume after Slurm starts it again
+// (a requeue: preemption, scontrol requeue, or this script at a time limit), scontrol, scancel,
+// then srun's options, the solver and the solver's arguments.
 constexpr const char* kScript = R"(#!/bin/sh
-# Written by craterd: runs the job's solver under srun (the arguments, given to sbatch, are
-# srun's options, the solver and its arguments), then leaves the exit code in the job's
+# Written by craterd: runs the job's solver under srun, then leaves the exit code in the job's
 # directory for a daemon that did not see the job end before Slurm forgot it.
-srun "$@"
+max_resumes=$1
+scontrol=$2
+scancel=$3
+shift 3
+restarts=${SLURM_RESTART_COUNT:-0}
+rm -f exit_code
+ended() {
+  printf '%s\n' "$1" > exit_code.tmp && mv -f exit_code.tmp exit_code
+  exit "$1"
+}
+checkpointed() { ls checkpoint-*.h5 >/dev/null 2>&1 || ls bed-checkpoint-*.h5 >/dev/null 2>&1; }
+# Started again by Slurm: go on from the newest checkpoint, the event log from its last seq.
+# Started over instead, the log would hold a second run.
+if [ "$restarts" -gt 0 ]; then
+  if [ "$restarts" -gt "$max_resumes" ]; then
+    echo "slurm-job.sh: Slurm started the job again $restarts times, more than max_resumes ($max_resumes): not resumed again" >&2
+    ended 1
+  fi
+  if ! checkpointed; then
+    echo "slurm-job.sh: Slurm started the job again before its first checkpoint: not started over" >&2
+    ended 1
+  fi
+  case " $* " in *" --resume "*) ;; *) set -- "$@" --resume "$PWD" ;; esac
+fi
+# Slurm's warning before the time limit (sbatch --signal=B:USR1@...): the solver's tasks get
+# SIGTERM (from scancel: srun itself would kill them at a SIGTERM), checkpoint and exit 4, and the
+# job requeues itself to resume; with no resume left the warning is ignored and the limit ends
+# the job (TIMEOUT).
+warned=0
+trap 'warned=1; [ "$restarts" -lt "$max_resumes" ] && "$scancel" --signal=TERM "$SLURM_JOB_ID"' USR1
+srun "$@" </dev/null &
+pid=$!
+wait "$pid"
 code=$?
-printf '%s\n' "$code" > exit_code.tmp && mv -f exit_code.tmp exit_code
-exit "$code"
+while kill -0 "$pid" 2>/dev/null; do  # the trap interrupted wait: the solver still runs
+  wait "$pid"
+  code=$?
+done
+if [ "$warned" = 1 ] && [ "$code" = 4 ] && [ "$restarts" -lt "$max_resumes" ] && checkpointed; then
+  "$scontrol" requeue "$SLURM_JOB_ID" && exit 0
+fi
+ended "$code"
 )";
 
 // What the launcher knows of its jobs, kept current by one thread: one squeue for all of them
@@ -30,6 +71,7 @@ class SlurmQueue {
  public:
   struct View {
     bool started = false;
+    int restarts = -1;  // times Slurm started it again (requeued); -1 until squeue showed it
     std::optional<ExitStatus> end;
   };
 
@@ -96,12 +138,16 @@ class SlurmQueue {
   void Refresh(std::map<std::string, Job>& watched) const {
     const auto taken_at = Clock::now();
     const CommandResult r =
-        RunCommand({squeue_, "--me", "-h", "-t", "all", "-o", kSqueueFormat}, timeout_);
+        RunCommand({squeue_, "--me", "-h", "-t", "all", "-O", kSqueueFormat}, timeout_);
     if (r.exit_code != 0) return;  // slurmctld busy or restarting: the next round asks again
     const auto queue = ParseSqueue(r.out);
     for (auto& [id, job] : watched) {
       const auto it = queue.find(id);
       if (it != queue.end() && it->second.name == job.name) {
+        // Counted once the job runs again: while it is stopping (COMPLETING) or waiting, its solver
+        // may still write the checkpoint it will resume from.
+        if (it->second.state == "RUNNING" || job.view.restarts < 0)
+          job.view.restarts = it->second.restarts;
         Update(id, job, it->second.state);
       } else if (job.tracked_at < taken_at) {  // absent from a list taken after we knew of it
         Vanished(id, job);
@@ -119,7 +165,13 @@ class SlurmQueue {
       const auto f = fields->find(key);
       return f == fields->end() ? std::string() : f->second;
     };
+    // A job squeue saw end (PREEMPTED, say) that Slurm has requeued since is not over.
+    if (const std::string now = field("JobState");
+        !now.empty() && PhaseOf(now) != SlurmPhase::kEnded)
+      return;
     ExitStatus end = EndOf(state, field("ExitCode"), field("TimeLimit"));
+    if (end.ended_by_batch_system == crater::v1::FAILED && std::atoi(field("Restarts").c_str()) > 0)
+      end.batch_reason += ", after " + field("Restarts") + " requeue(s) resumed from checkpoints";
     if (!end.known) end = WithExitCodeFile(job.dir, end);
     job.view.started = job.view.started || end.ended_by_batch_system != crater::v1::CANCELLED;
     job.view.end = end;
@@ -193,6 +245,7 @@ class SlurmJob : public SolverProcess {
 
   std::string handle() const override { return "slurm:" + id_; }
   bool Started() override { return queue_->Get(id_).started; }
+  int Restarts() override { return queue_->Get(id_).restarts; }
   std::optional<ExitStatus> Poll() override { return queue_->Get(id_).end; }
 
   // scancel sends SIGTERM to every step, and SIGKILL after the cluster's KillWait; forcing
@@ -244,6 +297,12 @@ std::string SlurmLauncher::Tool(const std::string& name) const {
   return options_.bin_dir.empty() ? name : (fs::path(options_.bin_dir) / name).string();
 }
 
+// The warning comes soon enough to checkpoint at the next list rebuild, and at most half the
+// limit before it (Slurm checks limits and warnings only about every 30 s).
+int SlurmLauncher::WarningSeconds(int time_limit_minutes) const {
+  return std::max(1, std::min(options_.warning_seconds, time_limit_minutes * 60 / 2));
+}
+
 std::vector<std::string> SlurmLauncher::SbatchArguments(const LaunchRequest& r,
                                                         int time_limit_minutes) const {
   const SlurmLauncherOptions& o = options_;
@@ -254,14 +313,16 @@ std::vector<std::string> SlurmLauncher::SbatchArguments(const LaunchRequest& r,
       "--chdir=" + r.job_dir.string(),
       "--ntasks=" + std::to_string(o.ranks),
       "--time=" + std::to_string(time_limit_minutes),
-      "--no-requeue",  // a rerun would append a second run to the event log
+      "--requeue",  // started again, the script resumes from the job's checkpoint
+      "--signal=B:USR1@" + std::to_string(WarningSeconds(time_limit_minutes)),
       "--open-mode=append",
       "--output=" + r.stdout_path.string(),
       "--error=" + r.stderr_path.string()};
   if (!o.partition.empty()) args.push_back("--partition=" + o.partition);
   if (!o.account.empty()) args.push_back("--account=" + o.account);
   args.insert(args.end(), o.sbatch_options.begin(), o.sbatch_options.end());
-  args.push_back((r.job_dir / kBatchScript).string());
+  args.insert(args.end(), {(r.job_dir / kBatchScript).string(), std::to_string(o.max_resumes),
+                           Tool("scontrol"), Tool("scancel")});
   args.insert(args.end(), o.srun_options.begin(), o.srun_options.end());
   args.insert(args.end(), {o.solver_path, "--spec", r.spec.string(), "--out", r.job_dir.string(),
                            "--events", r.events.string(), "--bed-cache", r.bed_cache.string()});

@@ -35,6 +35,10 @@ struct SlurmLauncherOptions {
   std::string bin_dir;                             // of sbatch & co; "" = on PATH
   std::chrono::milliseconds poll_interval{1000};
   std::chrono::milliseconds command_timeout{30'000};
+  // A requeued job (preempted, scontrol requeue, or requeued by its script at a time-limit
+  // warning) resumes from its checkpoint at most this many times.
+  int max_resumes = 3;
+  int warning_seconds = 300;  // SIGTERM to the solver this long before the time limit
 };
 
 // A job's files in its directory besides the solver's own.
@@ -62,6 +66,7 @@ class SlurmLauncher : public Launcher {
 
  private:
   std::string Tool(const std::string& name) const;
+  int WarningSeconds(int time_limit_minutes) const;
 
   SlurmLauncherOptions options_;
   std::shared_ptr<SlurmQueue> queue_;

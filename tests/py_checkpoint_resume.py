@@ -1,9 +1,9 @@
 """Checkpoints and crater-solve --resume (issue 28): a tiny impact whose whole process tree is
 SIGKILLed mid-impact, after at least two checkpoints, and resumed from the directory gives the
 uninterrupted run's summary.json and result.h5 to the last bit on the same rank count (1, and 2
-under mpirun), except the fields that measure time. Resumed on 2 ranks after 1, the run differs
-by round-off, which the granular impact amplifies; its observables stay within the bed-to-bed
-spread of tiny (docs/parallel.md). A corrupt newest checkpoint is detected by its checksum and
+under mpirun), except the fields that measure time. Resumed on 2 ranks after 1, and on 1 after 2,
+the run differs by round-off, which the granular impact amplifies; its observables stay within 3
+bed-to-bed standard deviations of tiny (docs/parallel.md) of the uninterrupted run. A corrupt newest checkpoint is detected by its checksum and
 the previous one used (the result is again bit-identical); with both bad the resume fails,
 naming each file and its fault. With --events, the resumed run appends to the job's log,
 continuing its sequence numbers, and streams only what the log lacks: the log holds the
@@ -199,17 +199,20 @@ class CheckpointResumeTest(CraterTestCase):
         self.expect_identical(self.reference(1), out, "stopped by SIGTERM and resumed")
 
     def test_other_rank_count_within_bed_spread(self):
-        out = self.killed_run(1, "killed-1-resumed-on-2")
-        self.resume(2, out)
-        self.expect(untimed_summary(out) != untimed_summary(self.reference(1)),
-                    "1 rank then 2: the run differs by round-off (the grains were shared out anew)")
-        ref = json.loads((self.reference(1) / "summary.json").read_text())
-        new = json.loads((out / "summary.json").read_text())
-        for name, sigma in SPREAD.items():
-            a, b = ref[name], new[name]
-            self.expect(abs(a - b) <= 3 * sigma,
-                        f"1 rank then 2: {name} {b:.5g} within 3 bed-to-bed std. dev. ({3 * sigma:.3g}) "
-                        f"of the 1-rank run's {a:.5g}")
+        for before, after in ((1, 2), (2, 1)):
+            what = f"{before} rank(s) then {after}"
+            out = self.killed_run(before, f"killed-{before}-resumed-on-{after}")
+            self.resume(after, out)
+            reference = self.reference(before)
+            self.expect(untimed_summary(out) != untimed_summary(reference),
+                        f"{what}: the run differs by round-off (the grains were shared out anew)")
+            ref = json.loads((reference / "summary.json").read_text())
+            new = json.loads((out / "summary.json").read_text())
+            for name, sigma in SPREAD.items():
+                a, b = ref[name], new[name]
+                self.expect(abs(a - b) <= 3 * sigma,
+                            f"{what}: {name} {b:.5g} within 3 bed-to-bed std. dev. ({3 * sigma:.3g}) "
+                            f"of the uninterrupted {before}-rank run's {a:.5g}")
 
     def test_corrupt_checkpoints(self):
         out = self.killed_run(1, "corrupt")

@@ -151,7 +151,8 @@ class ServiceTest : public ::testing::Test {
          << "solver_environment { key: \"OMPI_MCA_rmaps_base_oversubscribe\" value: \"1\" }\n"
          << "users { name: \"alice\" token: \"" << kAlice << "\" }\n"
          << "users { name: \"bob\" token: \"" << kBob << "\" max_grains_per_job: 100000 }\n"
-         << "users { name: \"admin\" token: \"" << kAdmin << "\" admin: true }\n";
+         << "users { name: \"admin\" token: \"" << kAdmin << "\" admin: true }\n"
+         << config_extra_;
     return text.str();
   }
 
@@ -262,6 +263,7 @@ class ServiceTest : public ::testing::Test {
 
   std::string launcher_ = "local";
   std::string slurm_config_ = "time_limit_minutes: 10";
+  std::string config_extra_;  // more top-level fields of the daemon's config
   fs::path data_dir_;
   std::unique_ptr<craterd::Daemon> daemon_;
   std::shared_ptr<grpc::Channel> channel_;

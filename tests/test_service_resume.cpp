@@ -5,7 +5,8 @@
 // of seqs, a watcher resuming from its last seq gets every later event once, and the projectile
 // samples and θ slices are streamed once each. The same for a job killed while it prepares its
 // bed (an impact job, which then runs its impact, and a PrepareBed job): it resumes from its bed
-// checkpoint and its bed lands in the cache.
+// checkpoint and its bed lands in the cache. And a study member killed mid-impact with its daemon:
+// it resumes in place and the study completes with every member run once.
 #include <signal.h>
 
 #include <cstdio>
@@ -16,6 +17,7 @@
 
 #include "crater/io/checkpoint_file.hpp"
 #include "crater/spec/event_log.hpp"
+#include "crater/v1/study.grpc.pb.h"
 #include "daemon_process.hpp"
 #include "service_test_support.hpp"
 
@@ -225,6 +227,87 @@ TEST_F(ServiceResumeTest, ABedJobKilledWhilePreparingResumesFromTheBedCheckpoint
   ASSERT_TRUE(PrepareBed(ResumableTiny(), &job).ok());
   ExpectResumedMidBed(config, job, first);
   EXPECT_FALSE(fs::exists(JobDir(job.id()) / "summary.json")) << "a bed job runs no impact";
+}
+
+// A study of 2 members (2 drop heights on one bed), its daemon and the first member's solver
+// SIGKILLed mid-impact after a checkpoint: the next daemon resumes that member from its checkpoint
+// (once, its log contiguous, each projectile sample once), the other runs as usual, and the study
+// ends SUCCEEDED with 2 members, each run once, and no other job.
+TEST_F(ServiceResumeTest, AStudyMemberKilledWithItsDaemonResumesAndTheStudyCompletes) {
+  const fs::path config = data_dir_ / "craterd.conf";
+  std::ofstream(config) << ConfigText(/*ranks=*/1);
+  auto first = StartDaemon(config, "craterd-1.out");
+  auto studies = crater::v1::StudyService::NewStub(channel_);
+  crater::v1::SubmitStudyRequest submit;
+  const auto parsed = google::protobuf::util::JsonStringToMessage(
+      "{\"base\": " + ResumableTiny() +
+          R"(, "name": "resumed member", "axes": [{"path": "projectile.drop_height",
+             "values": [0.02, 0.05]}]})",
+      submit.mutable_study());
+  ASSERT_TRUE(parsed.ok()) << parsed.ToString();
+  crater::v1::Study study;
+  ASSERT_TRUE(studies->SubmitStudy(As(kAlice).get(), submit, &study).ok());
+  const auto get_study = [&] {
+    crater::v1::GetStudyRequest request;
+    request.set_study_id(study.id());
+    crater::v1::Study got;
+    EXPECT_TRUE(studies->GetStudy(As(kAlice).get(), request, &got).ok());
+    return got;
+  };
+  std::string member;  // the member that runs first (one job at a time)
+  for (int i = 0; i < 300 && member.empty(); ++i) {
+    const crater::v1::Study now = get_study();
+    for (const auto& m : now.members()) {
+      Job job;
+      if (!m.job_id().empty() && GetJob(kAlice, m.job_id(), &job).ok() &&
+          job.state() == crater::v1::RUNNING)
+        member = m.job_id();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  ASSERT_FALSE(member.empty()) << "no member started";
+  const std::uint64_t last_seq = KillBothMidImpact(first, member);
+  ASSERT_GT(last_seq, 0u);
+
+  auto second = StartDaemon(config, "craterd-2.out");
+  studies = crater::v1::StudyService::NewStub(channel_);
+  const WatchResult after = Watch(kAlice, member, last_seq);
+  ExpectContiguous(after.events, last_seq + 1);
+  ASSERT_EQ(FinalState(after), crater::v1::SUCCEEDED) << after.events.back().DebugString();
+  for (int i = 0; i < 600 && get_study().state() != crater::v1::SUCCEEDED; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const crater::v1::Study done = get_study();
+  ASSERT_EQ(done.state(), crater::v1::SUCCEEDED) << done.reason();
+  EXPECT_EQ(done.members_succeeded(), 2);
+  std::set<std::string> jobs;
+  for (const auto& m : done.members()) jobs.insert(m.job_id());
+  EXPECT_EQ(jobs.size(), 2u);
+  EXPECT_EQ(jobs.count(member), 1u) << "the killed member kept its job";
+  crater::v1::ListJobsResponse listed;
+  ASSERT_TRUE(stub_->ListJobs(As(kAlice).get(), crater::v1::ListJobsRequest(), &listed).ok());
+  EXPECT_EQ(listed.jobs_size(), 2) << "no retry job";
+  for (const auto& id : jobs) {
+    Job job;
+    ASSERT_TRUE(GetJob(kAlice, id, &job).ok());
+    EXPECT_EQ(job.resumes(), id == member ? 1 : 0) << id;
+    const auto log = crater::read_event_log(JobDir(id) / "events.log");
+    ExpectContiguous(log, 1);
+    int impacts = 0, summaries = 0, announced = 0;
+    std::set<std::int64_t> samples;
+    std::size_t sample_count = 0;
+    for (const auto& e : log) {
+      impacts += e.has_state() && e.state().state() == crater::v1::RUNNING &&
+                 e.state().phase() == "impact";
+      summaries += e.has_summary();
+      announced += e.has_progress() && e.progress().phase() == "resume";
+      for (const auto step : e.kinematics().step()) samples.insert(step), ++sample_count;
+    }
+    EXPECT_EQ(impacts, id == member ? 2 : 1) << "the resumed solver says RUNNING again: " << id;
+    EXPECT_EQ(summaries, 1) << id;
+    EXPECT_EQ(announced, id == member ? 1 : 0) << id;
+    EXPECT_EQ(samples.size(), sample_count) << "each projectile sample once: " << id;
+  }
+  second->Kill(SIGTERM);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // ordinary programs; the time-limit estimate; how a batch system's verdict settles a job.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -18,13 +19,14 @@ namespace {
 namespace fs = std::filesystem;
 using namespace craterd;
 
-// squeue -h -t all -o '%i|%T|%r|%j', twice: while job 3 waited for job 2, and after scancel 2.
-constexpr const char* kSqueue = R"(1|FAILED|NonZeroExitCode|crater-t1
-3|PENDING|Resources|crater-t3
-2|RUNNING|None|crater-t2
-2|CANCELLED|None|crater-t2
-3|COMPLETED|None|crater-t3
-1|FAILED|NonZeroExitCode|crater-t1
+// squeue -h -t all -O kSqueueFormat, twice: while job 3 waited for job 2, and after scancel 2
+// (job 1 had been requeued once).
+constexpr const char* kSqueue = R"(1|FAILED|NonZeroExitCode|1|crater-t1|
+3|PENDING|Resources|0|crater-t3|
+2|RUNNING|None|0|crater-t2|
+2|CANCELLED|None|0|crater-t2|
+3|COMPLETED|None|0|crater-t3|
+1|FAILED|NonZeroExitCode|1|crater-t1|
 )";
 
 // scontrol -o show job ID of a job whose tasks exited 3 (its Command holds spaces, ';' and '$').
@@ -61,10 +63,13 @@ TEST(SlurmParse, SqueueLines) {
   EXPECT_EQ(jobs.at("1").state, "FAILED");
   EXPECT_EQ(jobs.at("1").reason, "NonZeroExitCode");
   EXPECT_EQ(jobs.at("1").name, "crater-t1");
-  const auto waiting = ParseSqueue("3|PENDING|Resources|crater-t3\n");
-  EXPECT_EQ(waiting.at("3").reason, "Resources");
+  EXPECT_EQ(jobs.at("1").restarts, 1);
+  EXPECT_EQ(jobs.at("3").restarts, 0);
+  const auto waiting = ParseSqueue("3|PENDING|BeginTime|2|crater-t3|\n");
+  EXPECT_EQ(waiting.at("3").reason, "BeginTime");
+  EXPECT_EQ(waiting.at("3").restarts, 2);
   // A name is the last field, so it may hold the separator; a stray line is skipped.
-  const auto odd = ParseSqueue("squeue: warning: something\n7|RUNNING|None|a|b\n");
+  const auto odd = ParseSqueue("squeue: warning: something\n7|RUNNING|None|0|a|b|\n");
   ASSERT_EQ(odd.size(), 1u);
   EXPECT_EQ(odd.at("7").name, "a|b");
 }
@@ -76,7 +81,8 @@ TEST(SlurmParse, ScontrolShowJobOneLiner) {
   EXPECT_EQ(Field(failed, "JobState"), "FAILED");
   EXPECT_EQ(Field(failed, "ExitCode"), "3:0");
   EXPECT_EQ(Field(failed, "TimeLimit"), "00:01:00");
-  EXPECT_EQ(Field(failed, "Command"), "/shared/crater/jobs/t/s.sh -- sh -c echo hi $SLURM_PROCID; exit 3");
+  EXPECT_EQ(Field(failed, "Command"),
+            "/shared/crater/jobs/t/s.sh -- sh -c echo hi $SLURM_PROCID; exit 3");
   EXPECT_EQ(Field(failed, "WorkDir"), "/shared/crater/jobs/t");
   EXPECT_EQ(Field(failed, "TRES"), "cpu=2,node=1,billing=2");
   EXPECT_EQ(Field(failed, "AllocNode:Sid"), "localhost:14654");
@@ -200,7 +206,8 @@ TEST(SlurmLauncher, SbatchArgumentsAreOneVector) {
                                           "--chdir=/data/jobs/00000000000000ab",
                                           "--ntasks=2",
                                           "--time=45",
-                                          "--no-requeue",
+                                          "--requeue",
+                                          "--signal=B:USR1@300",
                                           "--open-mode=append",
                                           "--output=/data/jobs/00000000000000ab/solver.log",
                                           "--error=/data/jobs/00000000000000ab/solver.err",
@@ -208,6 +215,9 @@ TEST(SlurmLauncher, SbatchArgumentsAreOneVector) {
                                           "--account=granular",
                                           "--qos=normal",
                                           "/data/jobs/00000000000000ab/slurm-job.sh",
+                                          "3",
+                                          "scontrol",
+                                          "scancel",
                                           "--mpi=pmix",
                                           "/opt/crater/bin/crater-solve",
                                           "--spec",
@@ -219,6 +229,9 @@ TEST(SlurmLauncher, SbatchArgumentsAreOneVector) {
                                           "--bed-cache",
                                           "/data/beds"};
   EXPECT_EQ(args, expected);
+  const auto short_job = launcher.SbatchArguments(r, 1);
+  EXPECT_NE(std::find(short_job.begin(), short_job.end(), "--signal=B:USR1@30"), short_job.end())
+      << "warned at most half its limit before it";
   EXPECT_EQ(launcher.Adopt(r, "12345"), nullptr) << "a local handle is not Slurm's";
   EXPECT_EQ(launcher.Adopt(r, "slurm:"), nullptr);
   EXPECT_EQ(launcher.Adopt(r, "slurm:12345")->handle(), "slurm:12345");
