@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <set>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "crater/io/checkpoint_file.hpp"
 #include "crater/spec/bed_cache.hpp"
@@ -70,39 +72,6 @@ CancelOutcome Scheduler::Cancel(const std::string& job_id, const std::string& by
   return CancelOutcome::kCancelled;
 }
 
-void Scheduler::Run() {
-  std::unique_lock lock(mutex_);
-  while (!stopping_) {
-    try {
-      ReapEnded();
-      StartQueued();
-    } catch (const std::exception&) {
-      // A store or file error must not kill the scheduler; the next round retries.
-    }
-    wake_.wait_for(lock, options_.poll_interval, [&] { return stopping_ || woken_; });
-    woken_ = false;
-  }
-}
-
-// Jobs the store says are RUNNING, and QUEUED ones a launcher already holds (waiting in a batch
-// queue), belong to solvers a previous daemon started.
-void Scheduler::Recover() {
-  for (const JobState state : {crater::v1::RUNNING, crater::v1::QUEUED}) {
-    for (const Job& job : store_.WithState(state)) {
-      const std::string handle = store_.Handle(job.id());
-      if (handle.empty()) continue;  // a QUEUED job not handed to a launcher yet
-      auto process = launcher_.Adopt(RequestFor(job), handle);
-      if (process) {
-        running_[job.id()] = RunningFor(job, std::move(process));
-        running_[job.id()].started = state == crater::v1::RUNNING;
-        running_[job.id()].restarts = -1;
-      } else if (state != crater::v1::RUNNING || !Resume(job)) {
-        Settle(job.id(), RunningFor(job, nullptr), ExitStatus{});
-      }
-    }
-  }
-}
-
 namespace {
 
 constexpr const char* kResumePhase = "resume";  // the daemon's progress event before a resume
@@ -131,6 +100,30 @@ std::string ResumedFrom(const std::string& checkpoint) {
   return checkpoint;
 }
 
+struct SolverResumes {
+  std::vector<std::string> checkpoints;  // oldest first
+  std::uint64_t back_seq;
+};
+
+// The solver's own "resumed from step N (t = … ms) of [the bed's PHASE, ]FILE.h5, taken on …"
+// events (crater_solve.cpp) after a seq, by the checkpoint file each names, and the last one's
+// seq (or after_seq when there is none).
+SolverResumes SolverResumesAfter(const std::filesystem::path& events, std::uint64_t after_seq) {
+  SolverResumes found{{}, after_seq};
+  const std::string prefix = "resumed from step ";
+  crater::for_each_event(events, [&](crater::v1::JobEvent&& e) {
+    const std::string& m = e.progress().message();
+    if (e.seq() <= after_seq || !e.has_progress() || m.compare(0, prefix.size(), prefix) != 0)
+      return;
+    const auto end = m.find(".h5");
+    const auto start = end == std::string::npos ? end : m.rfind(' ', end);
+    found.checkpoints.push_back(start == std::string::npos ? m
+                                                           : m.substr(start + 1, end + 2 - start));
+    found.back_seq = e.seq();
+  });
+  return found;
+}
+
 // The checkpoint crater-solve --resume would start from: the impact's newest, else (the job
 // died while it prepared its bed) the bed preparation's; empty when there is none.
 std::string NewestCheckpoint(const std::filesystem::path& job_dir) {
@@ -142,6 +135,41 @@ std::string NewestCheckpoint(const std::filesystem::path& job_dir) {
 }
 
 }  // namespace
+
+void Scheduler::Run() {
+  std::unique_lock lock(mutex_);
+  while (!stopping_) {
+    try {
+      ReapEnded();
+      StartQueued();
+    } catch (const std::exception&) {
+      // A store or file error must not kill the scheduler; the next round retries.
+    }
+    wake_.wait_for(lock, options_.poll_interval, [&] { return stopping_ || woken_; });
+    woken_ = false;
+  }
+}
+
+// Jobs the store says are RUNNING, and QUEUED ones a launcher already holds (waiting in a batch
+// queue), belong to solvers a previous daemon started.
+void Scheduler::Recover() {
+  for (const JobState state : {crater::v1::RUNNING, crater::v1::QUEUED}) {
+    for (const Job& job : store_.WithState(state)) {
+      const std::string handle = store_.Handle(job.id());
+      if (handle.empty()) continue;  // a QUEUED job not handed to a launcher yet
+      auto process = launcher_.Adopt(RequestFor(job), handle);
+      if (process) {
+        running_[job.id()] = RunningFor(job, std::move(process));
+        running_[job.id()].started = state == crater::v1::RUNNING;
+        running_[job.id()].restarts = -1;
+        running_[job.id()].resume_event_seq =
+            SolverResumesAfter(layout_.events(job.id()), 0).back_seq;
+      } else if (state != crater::v1::RUNNING || !Resume(job)) {
+        Settle(job.id(), RunningFor(job, nullptr), ExitStatus{});
+      }
+    }
+  }
+}
 
 // Relaunched here, before any queued job starts, the job keeps its place ahead of newer work.
 // Each resume is announced in the job's log first, so that a solver that dies at once still
@@ -175,6 +203,8 @@ bool Scheduler::Resume(const Job& job) {
   try {
     Running& run = running_[id] = RunningFor(job, launcher_.Launch(request));
     run.started = run.process->Started();
+    run.resume_event_seq = SolverResumesAfter(layout_.events(id), 0).back_seq;
+    run.own_resume_unlogged = true;
     store_.MarkResumed(id, run.process->handle(), ResumedFrom(checkpoint));
   } catch (const std::exception& e) {
     running_.erase(id);
@@ -204,14 +234,21 @@ void Scheduler::ReapEnded() {
 }
 
 // A job the batch system requeued and starts again resumes from its newest checkpoint (the
-// Slurm job's script passes --resume): the store counts it as a resume, like the daemon's own.
-// The count is Slurm's, so a requeue seen only once the job runs again still counts once.
+// Slurm job's script passes --resume): the store counts it as a resume, like the daemon's own,
+// once the solver has named in its log the checkpoint it resumed from (by the time the daemon
+// sees the job run again, the solver may have written a newer one). The count is Slurm's, so a
+// requeue seen only once the job runs again still counts once.
 void Scheduler::NoteRequeues(const std::string& id, Running& run) {
   const int restarts = run.process->Restarts();
   if (restarts < 0) return;
   if (run.restarts < 0) run.restarts = restarts;
-  for (; run.restarts < restarts; ++run.restarts) {
-    store_.MarkResumed(id, run.process->handle(), ResumedFrom(NewestCheckpoint(layout_.dir(id))));
+  if (run.restarts >= restarts) return;
+  const SolverResumes logged = SolverResumesAfter(layout_.events(id), run.resume_event_seq);
+  run.resume_event_seq = logged.back_seq;
+  for (const std::string& checkpoint : logged.checkpoints) {
+    if (std::exchange(run.own_resume_unlogged, false)) continue;
+    store_.MarkResumed(id, run.process->handle(), ResumedFrom(checkpoint));
+    if (++run.restarts == restarts) break;
   }
 }
 

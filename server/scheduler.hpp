@@ -67,6 +67,10 @@ class Scheduler {
     // Batch-system restarts (requeues) counted as resumes in the store; -1 for an adopted job
     // until its launcher knows the count (those before the adoption were counted already).
     int restarts = 0;
+    // The seq of the last solver "resumed from" event in the job's log already accounted for,
+    // and whether the next one answers the daemon's own resume (Resume) rather than a requeue.
+    std::uint64_t resume_event_seq = 0;
+    bool own_resume_unlogged = false;
   };
 
   void Run();

@@ -48,11 +48,24 @@ fi
 # Slurm's warning before the time limit (sbatch --signal=B:USR1@...): the solver's tasks get
 # SIGTERM (from scancel: srun itself would kill them at a SIGTERM), checkpoint and exit 4, and the
 # job requeues itself to resume; with no resume left the warning is ignored and the limit ends
-# the job (TIMEOUT).
+# the job (TIMEOUT). Slurm may warn up to a minute early, even before srun has started the
+# tasks, so the SIGTERM is sent again every few seconds until the solver has ended.
 warned=0
-trap 'warned=1; [ "$restarts" -lt "$max_resumes" ] && "$scancel" --signal=TERM "$SLURM_JOB_ID"' USR1
+pid=
+stop_solver() {
+  while kill -0 "$pid" 2>/dev/null; do
+    "$scancel" --signal=TERM "$SLURM_JOB_ID" 2>/dev/null
+    sleep 5
+  done
+}
+on_warning() {
+  warned=1
+  if [ "$restarts" -lt "$max_resumes" ] && [ -n "$pid" ]; then stop_solver & fi
+}
+trap on_warning USR1
 srun "$@" </dev/null &
 pid=$!
+if [ "$warned" = 1 ] && [ "$restarts" -lt "$max_resumes" ]; then stop_solver & fi
 wait "$pid"
 code=$?
 while kill -0 "$pid" 2>/dev/null; do  # the trap interrupted wait: the solver still runs
@@ -144,10 +157,8 @@ class SlurmQueue {
     for (auto& [id, job] : watched) {
       const auto it = queue.find(id);
       if (it != queue.end() && it->second.name == job.name) {
-        // Counted once the job runs again: while it is stopping (COMPLETING) or waiting, its solver
-        // may still write the checkpoint it will resume from.
-        if (it->second.state == "RUNNING" || job.view.restarts < 0)
-          job.view.restarts = it->second.restarts;
+        // The scheduler counts a restart once the solver has logged where it resumed from.
+        job.view.restarts = it->second.restarts;
         Update(id, job, it->second.state);
       } else if (job.tracked_at < taken_at) {  // absent from a list taken after we knew of it
         Vanished(id, job);
