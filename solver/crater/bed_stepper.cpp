@@ -14,8 +14,11 @@ namespace crater::bed_steps {
 
 void BedStepper::after_step(const Simulation& sim) {
   const Communicator& comm = sim.comm();
-  if (sim.step_count() % kStopPollSteps == 0 && stop_requested(comm)) stopping_ = true;
-  if (!sim.rebuilt_in_last_step()) return;
+  if (!stopping_ && sim.step_count() % kStopPollSteps == 0 && stop_requested(comm)) {
+    stopping_ = true;
+    stop_step_ = sim.step_count();
+  }
+  if (stopping_ ? !checkpoint_to_stop(sim, stop_step_) : !sim.rebuilt_in_last_step()) return;
   const double waited = seconds_since(last_);
   if (!stopping_ && comm.max(waited >= checkpoints_->sink.interval ? 1.0 : 0.0) == 0.0) return;
   BedRunState c = st_;

@@ -63,6 +63,7 @@ class BedStepper {
   Clock::time_point t0_;
   Clock::time_point last_ = Clock::now();
   bool stopping_ = false;
+  std::int64_t stop_step_ = 0;  // the step the stop signal was seen at
 };
 
 // Runs until the mean kinetic energy per grain drops below ratio × m̄ g d̄ (checked every

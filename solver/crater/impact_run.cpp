@@ -230,8 +230,11 @@ class Checkpointer {
       : sink_(sink), spec_json_(std::move(spec_json)), capture_(std::move(capture)) {}
   void operator()(const Simulation& sim) {
     const Communicator& comm = sim.comm();
-    if (sim.step_count() % kStopPollSteps == 0 && stop_requested(comm)) stopping_ = true;
-    if (!sim.rebuilt_in_last_step()) return;
+    if (!stopping_ && sim.step_count() % kStopPollSteps == 0 && stop_requested(comm)) {
+      stopping_ = true;
+      stop_step_ = sim.step_count();
+    }
+    if (stopping_ ? !checkpoint_to_stop(sim, stop_step_) : !sim.rebuilt_in_last_step()) return;
     const double waited = std::chrono::duration<double>(Clock::now() - last_).count();
     if (!stopping_ && comm.max(waited >= sink_.interval ? 1.0 : 0.0) == 0.0) return;
     const auto gather_start = Clock::now();
@@ -251,6 +254,7 @@ class Checkpointer {
   Capture capture_;
   Clock::time_point last_ = Clock::now();
   bool stopping_ = false;
+  std::int64_t stop_step_ = 0;  // the step the stop signal was seen at
 };
 
 // The impact's observers, restored from `st` when resuming, run until the stop rule holds;
