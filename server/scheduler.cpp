@@ -162,8 +162,9 @@ void Scheduler::Recover() {
         running_[job.id()] = RunningFor(job, std::move(process));
         running_[job.id()].started = state == crater::v1::RUNNING;
         running_[job.id()].restarts = -1;
-        running_[job.id()].resume_event_seq =
-            SolverResumesAfter(layout_.events(job.id()), 0).back_seq;
+        // What the log holds now was counted by a previous daemon (or never will be).
+        if (const auto last = crater::last_event(layout_.events(job.id())))
+          running_[job.id()].resume_event_seq = last->seq();
       } else if (state != crater::v1::RUNNING || !Resume(job)) {
         Settle(job.id(), RunningFor(job, nullptr), ExitStatus{});
       }
@@ -197,13 +198,13 @@ bool Scheduler::Resume(const Job& job) {
   announce.mutable_progress()->set_message(
       "the solver ended while the daemon was down: resumed from " + checkpoint + " (resume " +
       std::to_string(done + 1) + " of at most " + std::to_string(options_.max_resumes) + ")");
-  crater::append_event(layout_.events(id), announce);
+  const std::uint64_t announced = crater::append_event(layout_.events(id), announce);
   LaunchRequest request = RequestFor(job);
   request.resume = true;
   try {
     Running& run = running_[id] = RunningFor(job, launcher_.Launch(request));
     run.started = run.process->Started();
-    run.resume_event_seq = SolverResumesAfter(layout_.events(id), 0).back_seq;
+    run.resume_event_seq = announced;  // the solver's own "resumed from" comes after it
     run.own_resume_unlogged = true;
     store_.MarkResumed(id, run.process->handle(), ResumedFrom(checkpoint));
   } catch (const std::exception& e) {

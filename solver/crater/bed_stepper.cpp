@@ -14,13 +14,11 @@ namespace crater::bed_steps {
 
 void BedStepper::after_step(const Simulation& sim) {
   const Communicator& comm = sim.comm();
-  if (!stopping_ && sim.step_count() % kStopPollSteps == 0 && stop_requested(comm)) {
-    stopping_ = true;
-    stop_step_ = sim.step_count();
-  }
-  if (stopping_ ? !checkpoint_to_stop(sim, stop_step_) : !sim.rebuilt_in_last_step()) return;
+  stop_.poll(sim);
+  if (stop_.requested() ? !stop_.checkpoint_due(sim) : !sim.rebuilt_in_last_step()) return;
   const double waited = seconds_since(last_);
-  if (!stopping_ && comm.max(waited >= checkpoints_->sink.interval ? 1.0 : 0.0) == 0.0) return;
+  if (!stop_.requested() && comm.max(waited >= checkpoints_->sink.interval ? 1.0 : 0.0) == 0.0)
+    return;
   BedRunState c = st_;
   c.counters = sim.counters();
   c.bottom_height = sim.walls().bottom;
@@ -32,7 +30,7 @@ void BedStepper::after_step(const Simulation& sim) {
   const ImpactCheckpoint checkpoint = gather_bed_checkpoint(sim, c, spec_json_);
   if (comm.is_root()) checkpoints_->sink.save(checkpoint, seconds_since(gather_start));
   last_ = Clock::now();
-  if (stopping_) {
+  if (stop_.requested()) {
     throw RunStopped(std::string("stopped by a signal during bed preparation (") +
                      bed_stage_name(st_.stage) + "), checkpoint at step " +
                      std::to_string(sim.step_count()));

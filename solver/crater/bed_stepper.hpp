@@ -8,6 +8,7 @@
 
 #include "crater/bed_checkpoint.hpp"
 #include "crater/bed_preparation.hpp"
+#include "crater/observers/run_guards.hpp"
 #include "crater/simulation.hpp"
 #include "crater/stop_signal.hpp"
 
@@ -62,8 +63,7 @@ class BedStepper {
   BedPreparationReport& rep_;
   Clock::time_point t0_;
   Clock::time_point last_ = Clock::now();
-  bool stopping_ = false;
-  std::int64_t stop_step_ = 0;  // the step the stop signal was seen at
+  StopRequest stop_;
 };
 
 // Runs until the mean kinetic energy per grain drops below ratio × m̄ g d̄ (checked every

@@ -230,19 +230,16 @@ class Checkpointer {
       : sink_(sink), spec_json_(std::move(spec_json)), capture_(std::move(capture)) {}
   void operator()(const Simulation& sim) {
     const Communicator& comm = sim.comm();
-    if (!stopping_ && sim.step_count() % kStopPollSteps == 0 && stop_requested(comm)) {
-      stopping_ = true;
-      stop_step_ = sim.step_count();
-    }
-    if (stopping_ ? !checkpoint_to_stop(sim, stop_step_) : !sim.rebuilt_in_last_step()) return;
+    stop_.poll(sim);
+    if (stop_.requested() ? !stop_.checkpoint_due(sim) : !sim.rebuilt_in_last_step()) return;
     const double waited = std::chrono::duration<double>(Clock::now() - last_).count();
-    if (!stopping_ && comm.max(waited >= sink_.interval ? 1.0 : 0.0) == 0.0) return;
+    if (!stop_.requested() && comm.max(waited >= sink_.interval ? 1.0 : 0.0) == 0.0) return;
     const auto gather_start = Clock::now();
     const ImpactCheckpoint c = gather_checkpoint(sim, capture_(sim), spec_json_);
     const double gathered = std::chrono::duration<double>(Clock::now() - gather_start).count();
     if (comm.is_root()) sink_.save(c, gathered);
     last_ = Clock::now();
-    if (stopping_) {
+    if (stop_.requested()) {
       throw RunStopped("stopped by a signal during impact, checkpoint at step " +
                        std::to_string(sim.step_count()));
     }
@@ -253,8 +250,7 @@ class Checkpointer {
   std::string spec_json_;
   Capture capture_;
   Clock::time_point last_ = Clock::now();
-  bool stopping_ = false;
-  std::int64_t stop_step_ = 0;  // the step the stop signal was seen at
+  StopRequest stop_;
 };
 
 // The impact's observers, restored from `st` when resuming, run until the stop rule holds;

@@ -4,20 +4,36 @@
 #pragma once
 
 #include "crater/simulation.hpp"
+#include "crater/stop_signal.hpp"
 
 namespace crater {
 
 // Steps between polls for a stop signal (each poll is a reduction over the ranks).
 constexpr std::int64_t kStopPollSteps = 100;
-// Steps a stopping run waits for a list rebuild to checkpoint at (a run resumed from there goes
-// on bit-identically); past them it checkpoints at once, since a bed at rest may not rebuild
-// for minutes and a batch system's stop does not wait (the resume then differs by round-off).
-constexpr std::int64_t kStopRebuildWaitSteps = 10 * kStopPollSteps;
+// A stop signal as a checkpointing run sees it: polled by all ranks together every
+// kStopPollSteps; once requested, the run checkpoints at the next list rebuild (a run resumed
+// from there goes on bit-identically) or after kWaitSteps without one, since a bed at rest may
+// not rebuild for minutes and a batch system's stop does not wait (that resume differs by
+// round-off).
+class StopRequest {
+ public:
+  static constexpr std::int64_t kWaitSteps = 10 * kStopPollSteps;
 
-// Whether a stopping run checkpoints after this step: at a rebuild, or when it waited too long.
-inline bool checkpoint_to_stop(const Simulation& sim, std::int64_t stop_step) {
-  return sim.rebuilt_in_last_step() || sim.step_count() - stop_step >= kStopRebuildWaitSteps;
-}
+  void poll(const Simulation& sim) {
+    if (requested_ || sim.step_count() % kStopPollSteps != 0) return;
+    requested_ = stop_requested(sim.comm());
+    step_ = sim.step_count();
+  }
+  bool requested() const { return requested_; }
+  // Whether the stop's checkpoint is due after this step.
+  bool checkpoint_due(const Simulation& sim) const {
+    return requested_ && (sim.rebuilt_in_last_step() || sim.step_count() - step_ >= kWaitSteps);
+  }
+
+ private:
+  bool requested_ = false;
+  std::int64_t step_ = 0;  // the step the stop was seen at
+};
 
 // Throws StopRequested when any rank was signalled; for Trigger::every_steps(kStopPollSteps).
 void poll_stop_signal(const Simulation& sim);
