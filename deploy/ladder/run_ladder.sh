@@ -28,7 +28,7 @@ rungs=("$@")
 echo "== installing dependencies"
 bash deploy/setup.sh
 echo "== building"
-bash deploy/build.sh crater-solve craterd crater crater_scaling
+bash deploy/build.sh crater-solve craterd crater crater_scaling crater_python_client
 /usr/bin/python3 deploy/ladder/make_studies.py --check
 start_local_daemon "$state" ladder 2 1 out/ladder/beds
 

@@ -23,7 +23,7 @@ fi
 echo "== installing dependencies"
 bash deploy/setup.sh
 echo "== building"
-bash deploy/build.sh crater-solve craterd crater crater_scaling
+bash deploy/build.sh crater-solve craterd crater crater_scaling crater_python_client
 
 # Two single-rank members at a time: on 2 cores, two ranks of one job scale at ~93 %.
 start_local_daemon "$state" validation 1 "${CRATER_STUDY_JOBS:-$(nproc)}"
