@@ -10,15 +10,18 @@ namespace crater {
 
 namespace {
 
-// Grains i and j touching (s.touching()), with the pair's r_c and m_c (PairConstants). I_r only
-// when the law has a rolling dashpot (it costs a division per contact).
+// Grains i and j touching (s.touching()). The effective radius and mass of the paper's Appendix
+// (r_c = r_i r_j/(r_i + r_j), m_c = m_i m_j/(m_i + m_j)) are computed here, for touching pairs
+// only, rather than stored for every listed pair (16 bytes of each of the ≈ 3.6 listed pairs per
+// grain, 59 B/grain at 10^6 grains; the A/B is in docs/performance.md, "Where the bytes go"),
+// with the same arithmetic, so the forces are bit-identical. I_r only with a rolling dashpot.
 inline ContactGeometry grain_pair_geometry(const Particles& g, std::size_t i, std::size_t j,
-                                           const SpherePair& s, const PairConstants& c,
-                                           const ContactParameters& p) {
+                                           const SpherePair& s, const ContactParameters& p) {
   const double ri = g.radius[i], rj = g.radius[j];
   const double inertia =
       p.rolling_viscous_damping > 0.0 ? rolling_inertia(g.mass[i], ri, g.mass[j], rj) : 0.0;
-  return sphere_contact_geometry(s, ri, rj, c.r_c, c.m_c, inertia);
+  return sphere_contact_geometry(s, ri, rj, effective_radius(ri, rj),
+                                 effective_mass(g.mass[i], g.mass[j]), inertia);
 }
 
 // A touching pair of the current row, its geometry computed before any force.
@@ -63,7 +66,7 @@ void grain_grain_loop(Particles& grains, NeighborList& list, const ContactParame
         continue;
       }
       list.touching[k] = 1;
-      row.push_back({k, j, grain_pair_geometry(grains, i, j, s, list.constants[k], p)});
+      row.push_back({k, j, grain_pair_geometry(grains, i, j, s, p)});
     }
     const BodyMotion mi{grains.velocity[i], grains.angular_velocity[i]};
     Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
@@ -118,7 +121,7 @@ std::optional<ContactOutcome> evaluate_pair_now(const Particles& grains, std::si
   const SpherePair s =
       sphere_pair(grains.position[i], grains.radius[i], grains.position[j], grains.radius[j]);
   if (!s.touching()) return std::nullopt;
-  return evaluate_contact(grain_pair_geometry(grains, i, j, s, pair_constants(grains, i, j), p),
+  return evaluate_contact(grain_pair_geometry(grains, i, j, s, p),
                           {grains.velocity[i], grains.angular_velocity[i]},
                           {grains.velocity[j], grains.angular_velocity[j]}, p, history, 0.0);
 }

@@ -56,7 +56,7 @@ void NeighborList::rebuild_carrying(const Particles& grains,
   remember_build(grains);
 }
 
-// The pairs of the grains as they stand, with empty histories and their constants.
+// The pairs of the grains as they stand, with empty histories.
 void NeighborList::build_pairs(const Particles& grains) {
   if (search_ == PairSearch::kCellList) {
     build_cell_list(grains);
@@ -65,7 +65,6 @@ void NeighborList::build_pairs(const Particles& grains) {
   }
   history.assign(partner.size(), ContactHistory{});
   touching.assign(partner.size(), 0);
-  compute_constants(grains);
   last_pair_count_ = partner.size();
 }
 
@@ -90,15 +89,6 @@ void NeighborList::swap_pairs_into(NeighborList& old) {
   old.partner.swap(partner);
   old.history.swap(history);
   old.touching.swap(touching);
-}
-
-void NeighborList::compute_constants(const Particles& grains) {
-  constants.resize(partner.size());
-  for (std::size_t i = 0; i + 1 < offset.size(); ++i) {
-    for (std::size_t k = offset[i]; k < offset[i + 1]; ++k) {
-      constants[k] = pair_constants(grains, i, partner[k]);
-    }
-  }
 }
 
 bool NeighborList::same_owned_order(const Particles& grains) const {

@@ -19,20 +19,6 @@ namespace crater {
 
 enum class PairSearch { kCellList, kBruteForce };
 
-// What a pair's contact law needs of the two grains that never changes while they are listed:
-// the effective radius and mass of the paper's Appendix, r_c = r_i r_j/(r_i + r_j) and
-// m_c = m_i m_j/(m_i + m_j). Computed once per list build instead of twice per step and contact
-// (two divisions), with the same arithmetic, so the forces are bit-identical.
-struct PairConstants {
-  double r_c;
-  double m_c;
-};
-
-inline PairConstants pair_constants(const Particles& grains, std::size_t i, std::size_t j) {
-  return {effective_radius(grains.radius[i], grains.radius[j]),
-          effective_mass(grains.mass[i], grains.mass[j])};
-}
-
 class NeighborList {
  public:
   explicit NeighborList(double skin = 0.0, PairSearch search = PairSearch::kCellList)
@@ -69,14 +55,13 @@ class NeighborList {
   std::vector<std::size_t> offset;
   std::vector<std::uint32_t> partner;
   std::vector<ContactHistory> history;
-  std::vector<std::uint8_t> touching;    // pair overlapped at the last force evaluation
-  std::vector<PairConstants> constants;  // r_c, m_c of each pair (PairConstants)
+  std::vector<std::uint8_t> touching;  // pair overlapped at the last force evaluation
 
   std::size_t pair_count() const { return partner.size(); }
-  // Bytes of the pairs' own arrays (partner, history, touching, constants), and of the
+  // Bytes of the pairs' own arrays (partner, history, touching), and of the
   // bookkeeping around them (row offsets, the build's positions and ids, the id map, the grid).
   MemoryFootprint pair_footprint() const {
-    return MemoryFootprint{}.add(partner).add(history).add(touching).add(constants);
+    return MemoryFootprint{}.add(partner).add(history).add(touching);
   }
   MemoryFootprint bookkeeping_footprint() const {
     return MemoryFootprint{}
@@ -118,7 +103,6 @@ class NeighborList {
   void start_partners(std::size_t rows);
   void remember_build(const Particles& grains);
   bool same_owned_order(const Particles& grains) const;
-  void compute_constants(const Particles& grains);
 
   double skin_;
   PairSearch search_;
