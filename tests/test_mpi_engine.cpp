@@ -78,10 +78,13 @@ Simulation serial_run(const PreparedBed& bed, bool with_projectile) {
   return sim;
 }
 
-Simulation parallel_run(const PreparedBed& whole, bool with_projectile) {
+Simulation parallel_run(const PreparedBed& whole, bool with_projectile,
+                        double hot_skin_factor = 1.0) {
   const DomainDecomposition domain = decomposition();
   const PreparedBed part = select_owned(whole, domain);
-  Simulation sim(part.grains, heap_walls(), heap_model(), heap_settings(), *g_comm, domain);
+  SimulationSettings settings = heap_settings();
+  settings.hot_skin_factor = hot_skin_factor;
+  Simulation sim(part.grains, heap_walls(), heap_model(), settings, *g_comm, domain);
   sim.resume(part.contacts);
   if (with_projectile) sim.set_projectile(falling_projectile());
   return sim;
@@ -151,6 +154,64 @@ TEST(ParallelEngine, SameContactsAndForcesAtTheStartAndSameTrajectories) {
   const PreparedBed a = gathered(serial), b = gathered(parallel);
   if (g_comm->is_root()) {
     EXPECT_LT(largest_position_difference(a.grains, b.grains), 1e-9 * 5e-4);
+  }
+}
+
+// Hot skins (factor 4) on every rank count: the ranks flag their ghosts as the owners flag the
+// grains, the ghosts reach as far as the thick skins, so the run is the serial one with one
+// skin, to rounding, over 2 000 steps of the projectile ploughing into the heap.
+TEST(ParallelEngine, HotSkinsKeepTheTrajectory) {
+  const PreparedBed& heap = packed_heap();
+  Simulation serial = serial_run(heap, true);
+  Simulation parallel = parallel_run(heap, true, 4.0);
+  for (int k = 0; k < 2000; ++k) {
+    serial.step();
+    parallel.step();
+  }
+  EXPECT_LT(parallel.list_rebuilds(), serial.list_rebuilds());
+  const Vec3 dx = parallel.projectile().position - serial.projectile().position;
+  EXPECT_LT(dx.norm(), 1e-9 * serial.projectile().position.norm());
+  const PreparedBed a = gathered(serial), b = gathered(parallel);
+  if (g_comm->is_root()) {
+    EXPECT_LT(largest_position_difference(a.grains, b.grains), 1e-9 * 5e-4);
+  }
+}
+
+// A hot grain's contact across the z = 0 cut. Grain 1 (z > 0) moves at grain 0 (z < 0, at
+// rest) at 0.2 m/s; 0's centre is 2.12 mm from the cut: outside the plain ghost layer of 1's rank
+// (2 r + skin = 2.1 mm) but inside the thick one (2 r + 4 skin), and the pair's hot reach
+// (2 r + (skin + 4 skin)/2 = 2.25 mm) spans their 2.13 mm. Grain 1 is hot (the fastest body),
+// so it may move 0.2 mm before a rebuild and touches 0 after 0.13 mm: only the thick ghost layer
+// gives its rank grain 0 and grain 1 its contact force. The parallel run matches the serial one.
+TEST(ParallelEngine, HotSkinsReachAcrossTheCut) {
+  const double r = 1e-3;
+  PreparedBed pair;
+  pair.grains.add(0, Vec3(0.2e-3, 2e-3, -2.12e-3), r, 2600);
+  pair.grains.add(1, Vec3(0.2e-3, 2e-3, 0.01e-3), r, 2600);
+  pair.grains.velocity[1] = Vec3(0.0, 0.0, -0.2);
+  const double dt = 0.05 * rayleigh_time(r, testing::kSand);
+  SimulationSettings s = testing::settings(dt, 0.0, 1e-4);
+  s.hot_skin_factor = 4.0;
+  ProjectileState resting =
+      ProjectileState::make(4e-3, 7865);  // far off: only switches hot skins on
+  resting.position = Vec3(0.0, 0.03, 0.0);
+  auto start = [&](const Communicator& comm, const DomainDecomposition& domain) {
+    const PreparedBed part = select_owned(pair, domain);
+    Simulation sim(part.grains, heap_walls(), heap_model(), s, comm, domain);
+    sim.resume({});
+    sim.set_projectile(resting);
+    return sim;
+  };
+  Simulation serial = start(serial_communicator(), DomainDecomposition());
+  Simulation parallel = start(*g_comm, decomposition());
+  const auto steps = static_cast<std::int64_t>(0.19e-3 / 0.2 / dt);
+  serial.run(steps);
+  parallel.run(steps);
+  EXPECT_EQ(serial.list_rebuilds(), 1);  // the one at the start: the hot skin lasted
+  const PreparedBed a = gathered(serial), b = gathered(parallel);
+  if (g_comm->is_root()) {
+    ASSERT_LT(a.grains.velocity[0].z(), -1e-3) << "grain 1 never struck grain 0";
+    EXPECT_LT(largest_position_difference(a.grains, b.grains), 1e-9 * r);
   }
 }
 

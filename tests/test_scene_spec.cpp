@@ -186,6 +186,11 @@ const BadSpec kBadSpecs[] = {
      "numerics.checkpoint_interval"},
     {"HugeCheckpointInterval", Spec().set("numerics", R"({"checkpoint_interval": 2e6})").json(),
      "numerics.checkpoint_interval"},
+    {"HotSkinThinnerThanTheSkin", Spec().set("numerics", R"({"hot_skin_factor": 0.5})").json(),
+     "numerics.hot_skin_factor"},
+    // At skin_fraction 0.1 the hot skin reaches at most 1 + 1/0.1 = 11 skins.
+    {"HotSkinBeyondTheCells", Spec().set("numerics", R"({"hot_skin_factor": 11.5})").json(),
+     "numerics.hot_skin_factor"},
     {"NegativeGrainDiameter", with_classes(R"([{"diameter": -0.001, "count": 10}])"),
      "size_distribution[0].diameter"},
     {"NegativeProjectileDiameter", Spec().set("projectile", R"({"diameter": -0.01})").json(),
@@ -424,6 +429,13 @@ TEST(SceneSpec, CheckpointIntervalDefaultsAndIsNotPartOfTheBed) {
       scene_from_json(Spec().set("numerics", R"({"checkpoint_interval": 5})").json());
   EXPECT_DOUBLE_EQ(a.numerics.checkpoint_interval, 0.0);
   EXPECT_EQ(bed_spec_hash(a), bed_spec_hash(b));
+}
+
+TEST(SceneSpec, HotSkinFactorDefaultsToOneAndIsNotPartOfTheBed) {
+  EXPECT_DOUBLE_EQ(scene_from_json(Spec().json()).numerics.hot_skin_factor, 1.0);
+  const SceneConfig a = scene_from_json(Spec().set("numerics", R"({"hot_skin_factor": 4})").json());
+  EXPECT_DOUBLE_EQ(a.numerics.hot_skin_factor, 4.0);
+  EXPECT_EQ(bed_spec_hash(a), bed_spec_hash(scene_from_json(Spec().json())));
 }
 
 TEST(SceneSpec, BedHashChangesWithTheBed) {

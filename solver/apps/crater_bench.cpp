@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
@@ -47,6 +48,7 @@ struct Options {
   bool settle = true, impact = true;  // --phase
   int rebalance = crater::kImpactRebalanceEvery;
   crater::SpatialOrder order = crater::SimulationSettings{}.spatial_order;
+  double hot_skin = 0.0;  // --hot-skin (0: the scene's)
 };
 
 constexpr const char* kHelp =
@@ -59,6 +61,8 @@ constexpr const char* kHelp =
     "  --phase P            both, settle or impact (default both)\n"
     "  --rebalance EVERY    the impact's cut rebalancing interval in list builds (0: fixed)\n"
     "  --order rows|morton  the grains' storage order (spatial_order.hpp; default the engine's)\n"
+    "  --hot-skin F         the impact's hot-skin factor (neighbor/hot_grains.hpp; 1: off;\n"
+    "                       default the scene's)\n"
     "  --help, -h           this text;  --version  the version\n"
     "exit codes: 0 done, 1 failure (a bad spec, a missing file), 2 bad arguments\n";
 
@@ -67,9 +71,9 @@ std::optional<int> parse(int argc, char** argv, Options* o) {
   crater::apps::CommandLine cli(
       "crater-bench",
       "[--spec SCENE.json] [--steps N] [--bed BED.h5] [--repeat R] "
-      "[--phase both|settle|impact] [--rebalance EVERY] [--order rows|morton]",
+      "[--phase both|settle|impact] [--rebalance EVERY] [--order rows|morton] [--hot-skin F]",
       kHelp);
-  std::string steps, repeat, phase, rebalance, order;
+  std::string steps, repeat, phase, rebalance, order, hot_skin;
   cli.value("--spec", &o->spec);
   cli.value("--steps", &steps);
   cli.value("--repeat", &repeat);
@@ -77,6 +81,7 @@ std::optional<int> parse(int argc, char** argv, Options* o) {
   cli.value("--phase", &phase);
   cli.value("--rebalance", &rebalance);
   cli.value("--order", &order);
+  cli.value("--hot-skin", &hot_skin);
   cli.set_quiet(!crater::apps::first_rank_of_launch());
   if (const auto code = cli.parse(argc, argv)) return code;
   try {
@@ -85,6 +90,12 @@ std::optional<int> parse(int argc, char** argv, Options* o) {
       o->repeat = static_cast<int>(crater::apps::integer_option("--repeat", repeat, 1));
     if (!rebalance.empty())
       o->rebalance = static_cast<int>(crater::apps::integer_option("--rebalance", rebalance, 0));
+    if (!hot_skin.empty()) {
+      char* end = nullptr;
+      o->hot_skin = std::strtod(hot_skin.c_str(), &end);
+      if (end == hot_skin.c_str() || *end != '\0' || !(o->hot_skin >= 1.0))
+        throw crater::apps::UsageError("--hot-skin takes a factor >= 1, got " + hot_skin);
+    }
     if (order == "rows") o->order = crater::SpatialOrder::kCellRows;
     if (order == "morton") o->order = crater::SpatialOrder::kMorton;
     if (!order.empty() && order != "rows" && order != "morton")
@@ -122,7 +133,8 @@ crater::PreparedBed bench_bed(const Options& o, const crater::SceneConfig& scene
 // rebalance: the impact's interval of cut moves (0: fixed); the settling phase keeps them fixed.
 crater::Simulation make_simulation(const crater::SceneConfig& scene,
                                    const crater::PreparedBed& whole, bool impact, int rebalance,
-                                   crater::SpatialOrder order, const crater::Communicator& comm) {
+                                   crater::SpatialOrder order, double hot_skin,
+                                   const crater::Communicator& comm) {
   crater::DomainDecomposition domain = crater::scene_decomposition(scene, comm);
   if (impact) domain.with_rebalancing(rebalance);
   const crater::PreparedBed bed = crater::select_owned(whole, domain);
@@ -133,6 +145,7 @@ crater::Simulation make_simulation(const crater::SceneConfig& scene,
   crater::ContainerWalls walls{bed.bottom_height, 0.5 * scene.container.diameter, std::nullopt};
   crater::SimulationSettings settings = crater::simulation_settings(scene, dt);
   settings.spatial_order = order;
+  if (hot_skin > 0.0) settings.hot_skin_factor = hot_skin;
   crater::Simulation sim(bed.grains, walls, model, settings, comm, domain);
   sim.resume(bed.contacts);
   if (impact) {
@@ -173,7 +186,8 @@ double process_cpu_seconds() {
 double time_phase(const crater::SceneConfig& scene, const crater::PreparedBed& bed, bool impact,
                   const Options& o, const crater::Communicator& comm, PhaseRecord* record) {
   const std::int64_t steps = o.steps;
-  crater::Simulation sim = make_simulation(scene, bed, impact, o.rebalance, o.order, comm);
+  crater::Simulation sim =
+      make_simulation(scene, bed, impact, o.rebalance, o.order, o.hot_skin, comm);
   double contacts = 0.0;
   const double cpu0 = process_cpu_seconds();
   const auto t0 = std::chrono::steady_clock::now();

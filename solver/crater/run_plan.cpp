@@ -55,6 +55,7 @@ SimulationSettings simulation_settings(const SceneConfig& scene, double time_ste
   s.gravity = Vec3(0.0, -scene.numerics.gravity, 0.0);
   s.skin = scene.numerics.skin_fraction * size_range(scene.size_distribution).d_max;
   s.max_overlap_fraction = scene.numerics.max_overlap_fraction;
+  s.hot_skin_factor = scene.numerics.hot_skin_factor;
   return s;
 }
 

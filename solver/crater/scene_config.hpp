@@ -80,6 +80,9 @@ struct Numerics {
   double max_overlap_fraction = 0.4;
   // Wall seconds between checkpoints (taken at the next list rebuild); 0: none.
   double checkpoint_interval = 600.0;
+  // The impact's thick skin of grains near the projectile or fast, as a multiple of the skin
+  // (SimulationSettings::hot_skin_factor); 1: one skin for all.
+  double hot_skin_factor = 1.0;
 };
 
 struct Outputs {

@@ -187,6 +187,9 @@ void validate_numerics(const SceneConfig& config) {
   check("numerics.max_overlap_fraction", n.max_overlap_fraction, Interval::open(0, 1), "");
   check("numerics.checkpoint_interval", n.checkpoint_interval, Interval::closed(0, 1e6), "s",
         "0: no checkpoints");
+  // The hot grains' pairs are searched two cells out (NeighborList::hot_pairs).
+  check("numerics.hot_skin_factor", n.hot_skin_factor, Interval::closed(1, 1 + 1 / n.skin_fraction),
+        "", "1: one skin for all; at most 1 + 1/skin_fraction");
   // A step as long as the Rayleigh time of the smallest grain is unstable for certain.
   const double smallest = size_range(config.size_distribution).d_min;
   // Against the moduli the run will use (model.stiffness_scale, validated before).

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "crater/diagnostics/energy.hpp"
+#include "crater/neighbor/hot_grains.hpp"
 #include "crater/velocity_verlet.hpp"
 
 namespace crater {
@@ -54,12 +55,14 @@ void Simulation::step() {
     kick_and_drift(grains_, dt);
     kick_and_drift(projectile_, settings_.gravity, dt);
   }
-  double grain_move = neighbors_.max_displacement(grains_);
+  const NeighborList::Motion motion = neighbors_.motion_since_build(grains_);
+  double moved[2] = {motion.max_move, motion.skin_used_up ? 1.0 : 0.0};
   {
     PhaseTimer t(times_.reductions);
-    grain_move = comm_.max(grain_move);
+    comm_.max(moved, 2);
   }
-  rebuilt_in_last_step_ = lists_are_stale(grain_move);
+  const double grain_move = moved[0];
+  rebuilt_in_last_step_ = lists_are_stale(moved[1] > 0.0);
   if (rebuilt_in_last_step_) {
     PhaseTimer t(times_.lists);
     rebuild_lists();
@@ -114,9 +117,9 @@ void Simulation::prepare() {
   ready_ = true;
 }
 
-// A pair the list lacks can touch only after two grains closed a skin between them.
-bool Simulation::lists_are_stale(double grain_move) const {
-  return settings_.rebuild_every_step || 2.0 * grain_move > settings_.skin;
+// A pair the list lacks can touch only after a grain moved more than half its skin.
+bool Simulation::lists_are_stale(bool some_grain_used_its_skin) const {
+  return settings_.rebuild_every_step || some_grain_used_its_skin;
 }
 
 // The projectile's own list has a thicker skin (it is cheap: a few hundred grains), so that a
@@ -173,12 +176,14 @@ std::vector<std::uint8_t> Simulation::leaving_grains() const {
 // projectile's and the walls' lists, then the plug-ins.
 void Simulation::build_lists_after_migration(std::vector<PairContactRecord>* records) {
   exchange_.build_ghosts(grains_, ghost_cutoff());
+  choose_hot_grains();
   neighbors_.rebuild(grains_, records);
   build_other_lists();
 }
 
 void Simulation::build_lists_carrying(const std::vector<PairContactRecord>& arrived) {
   exchange_.build_ghosts(grains_, ghost_cutoff());
+  choose_hot_grains();
   neighbors_.rebuild_carrying(grains_, arrived);
   build_other_lists();
 }
@@ -186,7 +191,7 @@ void Simulation::build_lists_carrying(const std::vector<PairContactRecord>& arri
 // The projectile's and the walls' lists, then the plug-ins (after the pair list).
 void Simulation::build_other_lists() {
   projectile_neighbors_.rebuild(grains_, projectile_, projectile_skin(), 0.0);
-  wall_neighbors_.rebuild(grains_, walls_, settings_.skin);
+  wall_neighbors_.rebuild(grains_, walls_, neighbors_);
   StepState state = hook_state();
   for (auto& h : hooks_) h->lists_rebuilt(state);
 }
@@ -200,11 +205,33 @@ void Simulation::sort_owned_grains() {
                                 settings_.spatial_order));
 }
 
-// Ghosts are needed out to the longest pair reach, 2 r_max + skin, over all ranks' grains.
+// Ghosts are needed out to the longest pair reach, 2 r_max + the widest skin, over all ranks'
+// grains.
 double Simulation::ghost_cutoff() const {
   double r_max = 0.0;
   for (std::size_t i = 0; i < grains_.owned(); ++i) r_max = std::max(r_max, grains_.radius[i]);
-  return 2.0 * comm_.max(r_max) + settings_.skin;
+  const double skin = hot_skins_on() ? settings_.hot_skin_factor * settings_.skin : settings_.skin;
+  return 2.0 * comm_.max(r_max) + skin;
+}
+
+bool Simulation::hot_skins_on() const {
+  return settings_.hot_skin_factor > 1.0 && projectile_.active;
+}
+
+// The flags of the owned grains and ghosts for the build that follows (neighbor/hot_grains.hpp).
+void Simulation::choose_hot_grains() {
+  if (!hot_skins_on()) {
+    neighbors_.set_hot_grains({}, 0.0);
+    return;
+  }
+  double r_max = 0.0;
+  for (double r : grains_.radius) r_max = std::max(r_max, r);
+  double fastest[2] = {fastest_speed(grains_, projectile_), r_max};
+  comm_.max(fastest, 2);
+  const double hot_skin = settings_.hot_skin_factor * settings_.skin;
+  const HotGrainRule rule =
+      hot_grain_rule(projectile_, fastest[0], settings_.hot_skin_factor, hot_skin, fastest[1]);
+  neighbors_.set_hot_grains(hot_grain_flags(grains_, rule), hot_skin);
 }
 
 void Simulation::compute_forces(double history_dt) {

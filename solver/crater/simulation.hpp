@@ -42,6 +42,10 @@ struct SimulationSettings {
   int health_check_interval = 200;        // steps between NaN and energy checks
   double energy_growth_tolerance = 0.05;  // relative growth of mechanical energy that is a blow-up
   QuiescenceSettings quiescence;          // far-field sleeping (off by default; a step plug-in)
+  // During an impact, the grains near the projectile or fast get a skin this many times thicker
+  // (neighbor/hot_grains.hpp), so that they do not rebuild the whole list every few steps.
+  // 1: one skin for all. At most 1 + 2 r_max / skin (the cells' reach).
+  double hot_skin_factor = 1.0;
 };
 
 // Wall seconds this rank spent in each phase of its steps (for load balance and scaling models;
@@ -165,7 +169,9 @@ class Simulation {
 
  private:
   void prepare();
-  bool lists_are_stale(double grain_move) const;
+  bool lists_are_stale(bool some_grain_used_its_skin) const;
+  bool hot_skins_on() const;
+  void choose_hot_grains();
   void rebuild_lists();
   std::vector<std::uint8_t> leaving_grains() const;
   void build_lists_carrying(const std::vector<PairContactRecord>& arrived);

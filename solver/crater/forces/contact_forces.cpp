@@ -126,11 +126,11 @@ std::optional<ContactOutcome> evaluate_pair_now(const Particles& grains, std::si
                           {grains.velocity[j], grains.angular_velocity[j]}, p, history, 0.0);
 }
 
-void WallNeighbors::rebuild(Particles& g, const ContainerWalls& walls, double skin) {
+void WallNeighbors::rebuild(Particles& g, const ContainerWalls& walls, const NeighborList& list) {
   grains.clear();
   for (std::size_t i = 0; i < g.owned(); ++i) {
     const Vec3& x = g.position[i];
-    const double reach = g.radius[i] + skin;
+    const double reach = g.radius[i] + list.skin_of(i);
     const double axial = std::sqrt(x.x() * x.x() + x.z() * x.z());
     const bool near = x.y() - walls.bottom < reach || walls.radius - axial < reach ||
                       (walls.lid && *walls.lid - x.y() < reach);

@@ -54,7 +54,8 @@ struct ProjectileNeighbors {
 struct WallNeighbors {
   std::vector<std::uint32_t> grains;
 
-  void rebuild(Particles& grains, const ContainerWalls& walls, double skin);
+  // Grains within their skin (the pair list's, list.skin_of) of a wall.
+  void rebuild(Particles& grains, const ContainerWalls& walls, const NeighborList& list);
 };
 
 // Far-field quiescence's share of the pair loop (quiescence.hpp). A pair of two sleeping owned

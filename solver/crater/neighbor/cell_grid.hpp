@@ -34,14 +34,20 @@ class CellGrid {
   // Calls visit(j) for every point in the 27 cells around x.
   template <class Visit>
   void for_each_near(const Vec3& x, Visit&& visit) const {
+    for_each_within(x, 1, visit);
+  }
+  // Calls visit(j) for every point in the (2 reach + 1)^3 cells around x: every point closer
+  // to x than reach cell edges.
+  template <class Visit>
+  void for_each_within(const Vec3& x, int reach, Visit&& visit) const {
     const auto c = cell_of(x);
-    for (int dz = -1; dz <= 1; ++dz) {
+    for (int dz = -reach; dz <= reach; ++dz) {
       const int z = c[2] + dz;
       if (z < 0 || z >= dims_[2]) continue;
-      for (int dy = -1; dy <= 1; ++dy) {
+      for (int dy = -reach; dy <= reach; ++dy) {
         const int y = c[1] + dy;
         if (y < 0 || y >= dims_[1]) continue;
-        for (int dx = -1; dx <= 1; ++dx) {
+        for (int dx = -reach; dx <= reach; ++dx) {
           const int xx = c[0] + dx;
           if (xx < 0 || xx >= dims_[0]) continue;
           const std::size_t cell = flat_index(xx, y, z);
@@ -50,6 +56,7 @@ class CellGrid {
       }
     }
   }
+  double cell_size() const { return cell_size_; }
 
  private:
   Vec3 origin_ = Vec3::Zero();

@@ -174,9 +174,13 @@ void NeighborList::fill_from_records(const Particles& grains,
 
 // Rows exist for owned grains only. Ghosts come after the owned grains, so "j > i" takes every
 // owned pair once and every owned–ghost pair once (its reaction is applied by the ghost's owner).
+// The cells fit the plain reach; the few pairs only a hot grain's thick skin reaches are found
+// around the hot grains first (hot_pairs) and merged into their rows.
 void NeighborList::build_cell_list(const Particles& grains) {
   const std::size_t n = grains.owned();
   grid_.build(grains.position, grains.size(), 2.0 * largest_radius(grains) + skin_);
+  const auto hot = hot_pairs(grains);
+  auto next_hot = hot.begin();
   start_partners(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3& xi = grains.position[i];
@@ -186,10 +190,50 @@ void NeighborList::build_cell_list(const Particles& grains) {
       const double reach = ri + grains.radius[j] + skin_;
       if ((xi - grains.position[j]).squaredNorm() < reach * reach) partner.push_back(j);
     });
+    for (; next_hot != hot.end() && next_hot->first == i; ++next_hot) {
+      partner.push_back(next_hot->second);
+    }
     // Sorted partners walk memory forwards in the force loop.
     std::sort(partner.begin() + static_cast<std::ptrdiff_t>(offset[i]), partner.end());
     offset[i + 1] = partner.size();
   }
+}
+
+// Around each hot entry h, the partners j it reaches only with its thick skin:
+// r_h + r_j + skin <= |x_h - x_j| < r_h + r_j + (s_h + s_j)/2. The pair goes in the row
+// build_cell_list gives it (the owned one of the two earlier in storage; none if both are
+// ghosts), a hot–hot pair is taken from its earlier grain only, and the list is sorted by row.
+// The search spans two cells each way, which covers 2 r_max + hot skin while the hot skin is
+// at most 2 r_max + skin wider than the plain one (checked here).
+std::vector<std::pair<std::uint32_t, std::uint32_t>> NeighborList::hot_pairs(
+    const Particles& grains) const {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  if (hot_.empty()) return pairs;
+  if (hot_.size() != grains.size()) {
+    throw std::logic_error("neighbour list: hot-grain flags do not match the grains");
+  }
+  if (2.0 * largest_radius(grains) + hot_skin_ > 2.0 * grid_.cell_size()) {
+    throw std::invalid_argument("neighbour list: the hot skin is wider than 2 r_max + 2 skin");
+  }
+  const std::size_t n = grains.owned();
+  for (std::size_t h = 0; h < hot_.size(); ++h) {
+    if (!hot_[h]) continue;
+    const Vec3& xh = grains.position[h];
+    const double rh = grains.radius[h];
+    grid_.for_each_within(xh, 2, [&](std::uint32_t j) {
+      if (j == h || (hot_[j] && j < h)) return;
+      const std::size_t row = std::min<std::size_t>(h, j), other = std::max<std::size_t>(h, j);
+      if (row >= n) return;  // two ghosts: a pair of another rank
+      const double plain = rh + grains.radius[j] + skin_;
+      const double reach = plain + 0.5 * (hot_skin_ - skin_) * (1.0 + (hot_[j] ? 1.0 : 0.0));
+      const double d2 = (xh - grains.position[j]).squaredNorm();
+      if (d2 >= plain * plain && d2 < reach * reach) {
+        pairs.emplace_back(static_cast<std::uint32_t>(row), static_cast<std::uint32_t>(other));
+      }
+    });
+  }
+  std::sort(pairs.begin(), pairs.end());
+  return pairs;
 }
 
 void NeighborList::build_brute_force(const Particles& grains) {
@@ -197,7 +241,7 @@ void NeighborList::build_brute_force(const Particles& grains) {
   start_partners(n);
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < grains.size(); ++j) {
-      const double reach = grains.radius[i] + grains.radius[j] + skin_;
+      const double reach = grains.radius[i] + grains.radius[j] + 0.5 * (skin_of(i) + skin_of(j));
       if ((grains.position[i] - grains.position[j]).squaredNorm() < reach * reach) {
         partner.push_back(static_cast<std::uint32_t>(j));
       }
@@ -206,13 +250,25 @@ void NeighborList::build_brute_force(const Particles& grains) {
   }
 }
 
-double NeighborList::max_displacement(const Particles& grains) const {
-  if (reference_position_.size() != grains.owned()) return skin_ + 1.0;  // never built
-  double max_sq = 0.0;
-  for (std::size_t i = 0; i < grains.owned(); ++i) {
-    max_sq = std::max(max_sq, (grains.position[i] - reference_position_[i]).squaredNorm());
+void NeighborList::set_hot_grains(std::vector<std::uint8_t> hot, double hot_skin) {
+  if (!hot.empty() && hot_skin < skin_) {
+    throw std::invalid_argument("neighbour list: the hot skin is thinner than the skin");
   }
-  return std::sqrt(max_sq);
+  hot_ = std::move(hot);
+  hot_skin_ = hot_.empty() ? 0.0 : hot_skin;
+}
+
+// Compared as 2 |dx| > skin, separately for the plain and the hot grains.
+NeighborList::Motion NeighborList::motion_since_build(const Particles& grains) const {
+  if (reference_position_.size() != grains.owned()) return {skin_ + 1.0, true};  // never built
+  double plain_sq = 0.0, hot_sq = 0.0;
+  for (std::size_t i = 0; i < grains.owned(); ++i) {
+    const double d2 = (grains.position[i] - reference_position_[i]).squaredNorm();
+    double& largest = i < hot_.size() && hot_[i] ? hot_sq : plain_sq;
+    largest = std::max(largest, d2);
+  }
+  const double plain = std::sqrt(plain_sq), hot = std::sqrt(hot_sq);
+  return {std::max(plain, hot), 2.0 * plain > skin_ || 2.0 * hot > hot_skin_};
 }
 
 ContactHistory NeighborList::history_seen_from_smaller_id(std::int64_t a, std::int64_t b,

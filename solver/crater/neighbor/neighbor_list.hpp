@@ -4,8 +4,10 @@
 // rebuilds, re-sorting of the grains and their migration between domains.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "crater/contact/contact_geometry.hpp"
@@ -38,9 +40,26 @@ class NeighborList {
   // hold (grains that arrived) take theirs from `arrived` (the records migration brought).
   void rebuild_carrying(const Particles& grains, const std::vector<PairContactRecord>& arrived);
 
-  // Largest displacement of an owned grain since the last build. A pair the list lacks can
-  // touch once twice this exceeds the skin.
-  double max_displacement(const Particles& grains) const;
+  // Grains that get a thicker skin, `hot_skin`, at the next builds (one flag per entry, owned
+  // grains and ghosts, in storage order; set before each build). A pair's reach is
+  // r_i + r_j + (s_i + s_j)/2, so it cannot touch unlisted while each grain has moved less than
+  // half its own skin. Fast grains given a thick skin make the list last longer where one fast
+  // grain would otherwise rebuild the whole list (grain_skins.hpp chooses them). Empty flags:
+  // every grain has the list's skin, and the list is the plain Verlet list.
+  void set_hot_grains(std::vector<std::uint8_t> hot, double hot_skin);
+  double skin_of(std::size_t i) const { return i < hot_.size() && hot_[i] ? hot_skin_ : skin_; }
+  double widest_skin() const { return hot_.empty() ? skin_ : std::max(skin_, hot_skin_); }
+
+  // How far the owned grains moved since the last build: the largest displacement, and whether
+  // a grain moved more than half its own skin (then a pair the list lacks may touch).
+  struct Motion {
+    double max_move = 0.0;
+    bool skin_used_up = false;
+  };
+  Motion motion_since_build(const Particles& grains) const;
+  double max_displacement(const Particles& grains) const {
+    return motion_since_build(grains).max_move;
+  }
 
   // Histories of touching pairs, keyed by global ids (for saving a bed or migrating grains).
   std::vector<PairContactRecord> active_contacts(const Particles& grains) const;
@@ -69,11 +88,14 @@ class NeighborList {
         .add(reference_position_)
         .add(built_ids_)
         .add(old_row_of_id_)
+        .add(hot_)
         .add(grid_.footprint());
   }
 
  private:
   void build_cell_list(const Particles& grains);
+  // The pairs a hot grain reaches beyond the plain reach r_i + r_j + skin, as (row, partner).
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> hot_pairs(const Particles& grains) const;
   void build_brute_force(const Particles& grains);
   void carry_over_histories(const NeighborList& old, const std::vector<std::int64_t>& old_ids,
                             const Particles& grains);
@@ -106,6 +128,10 @@ class NeighborList {
 
   double skin_;
   PairSearch search_;
+  // set_hot_grains: the entries with the thick skin, kept until the next build's call (the owned
+  // grains keep their rows between builds, so their flags still say which skin they have).
+  std::vector<std::uint8_t> hot_;
+  double hot_skin_ = 0.0;
   CellGrid grid_;
   std::vector<Vec3> reference_position_;
   std::vector<std::int64_t> built_ids_;  // ids of owned grains and ghosts at the last build

@@ -228,6 +228,7 @@ void read_numerics(const v1::Numerics& in, Numerics& out) {
   take(in.has_gravity(), in.gravity(), out.gravity);
   take(in.has_max_overlap_fraction(), in.max_overlap_fraction(), out.max_overlap_fraction);
   take(in.has_checkpoint_interval(), in.checkpoint_interval(), out.checkpoint_interval);
+  take(in.has_hot_skin_factor(), in.hot_skin_factor(), out.hot_skin_factor);
 }
 
 void read_outputs(const v1::Outputs& in, Outputs& out) {
