@@ -29,6 +29,7 @@ function showState(state, reason) {
 }
 
 function showProgress(p) {
+  if (view.ended) return;  // a finished job's page keeps its final state
   const fraction = crater.num(p.fraction_done);
   const bar = document.getElementById("progress");
   if (fraction >= 0) bar.value = fraction; else bar.removeAttribute("value");
@@ -42,7 +43,7 @@ function showSlice(index) {
   if (!slice) return;
   const range = heatmap.drawTheta(document.getElementById("theta"), slice);
   text("theta-label", `slice ${index + 1} of ${view.slices.length}, t = ${(1000 * crater.num(slice.time_s)).toFixed(2)} ms`);
-  text("theta-scale", `log scale ${range.bottom.toExponential(1)} … ${range.top.toExponential(1)} m²/s²`);
+  text("theta-scale", `square-root scale 0 … ${range.top.toExponential(1)} m²/s²`);
 }
 
 function addSlice(slice) {
@@ -117,6 +118,11 @@ const summaryRows = [
 ];
 
 function showSummary(summary) {
+  // The solver's warnings (soft grains, a physically empty result: δ ≤ 0 or no crater).
+  const list = document.getElementById("warnings");
+  list.replaceChildren(...(summary.warnings || []).map((w) => Object.assign(document.createElement("li"), {textContent: `warning: ${w}`})));
+  list.hidden = list.childElementCount === 0;
+  document.body.dataset.warnings = String(list.childElementCount);
   const tbody = document.querySelector("#summary tbody");
   tbody.replaceChildren();
   for (const [key, label, scale, unit] of summaryRows) {
@@ -140,19 +146,35 @@ async function showResult() {
   showSummary(await crater.getJson(`${base}/summary.json`));
   const map = await crater.getJson(`${base}/crater.json`);
   const extent = heatmap.drawCrater(document.getElementById("crater-map"), map);
-  text("crater-scale", `(blue −${(1000 * extent).toFixed(1)} mm … red +${(1000 * extent).toFixed(1)} mm)`);
+  text("crater-scale", `(blue −${(1000 * extent).toFixed(2)} mm … red +${(1000 * extent).toFixed(2)} mm)`);
   plots.profile(map.profile);
   document.getElementById("finished").hidden = false;
   document.body.dataset.result = "shown";
+}
+
+// The progress line of a job that ended: 100 % and "done" when it SUCCEEDED, else the state
+// where it stopped (the bar keeps the fraction it reached).
+function showEnded(state) {
+  view.ended = true;
+  const bar = document.getElementById("progress");
+  text("eta", "–");
+  if (state === "SUCCEEDED") {
+    bar.value = 1;
+    text("progress-text", "done · 100 %");
+  } else {
+    if (!bar.hasAttribute("value")) bar.value = 0;
+    const at = document.getElementById("progress-text").textContent;
+    text("progress-text", `${state.toLowerCase()}${at && at !== "waiting" ? ` at ${at}` : ""}`);
+  }
+  document.body.dataset.progress = String(bar.value);
 }
 
 async function finish(state) {
   if (source) source.close();
   text("stream-info", `complete: ${view.lastSeq} events`);
   plots.scheduleUpdate(charts);
+  showEnded(state);
   if (state === "SUCCEEDED") {
-    document.getElementById("progress").value = 1;
-    text("eta", "–");
     try {
       await showResult();
     } catch (error) {
@@ -181,6 +203,7 @@ async function start() {
     text("job-owner", job.owner);
     text("job-grains", job.grains.toLocaleString());
     showState(job.state, job.reason);
+    if (job.state === "SUCCEEDED") showEnded(job.state);  // the replayed progress is history
     if (job.resumes > 0) {  // the daemon resumed it from a checkpoint (issue 28)
       text("job-resumed", `resumed ${job.resumes}× from a checkpoint, last from ${job.resumed_from}`);
       document.getElementById("job-resumed").hidden = false;

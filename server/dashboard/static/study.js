@@ -20,7 +20,7 @@ const observables = [
   ["packing_fraction", "φ", 1, ""],
 ];
 const chart = studyChart.create("chart-means");
-const view = {study: null, me: null, table: null, tableSeq: null, timer: null, busy: false};
+const view = {study: null, me: null, table: null, tableSeq: null, timer: null, busy: false, selected: new Set()};
 
 function text(id, value) {
   document.getElementById(id).textContent = value;
@@ -60,12 +60,24 @@ function header(table, names) {
 function showMembers(study) {
   const table = document.getElementById("members");
   const axes = study.axis_names || [];
-  header(table, ["#", "Point", "Replica", ...axes, "Seed", "Impact x, z (mm)", "Job", "State"]);
+  header(table, ["", "#", "Point", "Replica", ...axes, "Seed", "Impact x, z (mm)", "Job", "State"]);
   const tbody = table.tBodies[0];
   tbody.replaceChildren();
   for (const m of study.members || []) {
     const row = tbody.insertRow();
     row.dataset.member = String(m.index);
+    // A tick box to overlay a succeeded member's kinematics (kept across the page's refreshes).
+    const pick = row.insertCell();
+    if (m.state === "SUCCEEDED" && m.job_id) {
+      const box = Object.assign(document.createElement("input"), {type: "checkbox", checked: view.selected.has(m.index)});
+      box.className = "pick";
+      box.dataset.member = String(m.index);
+      box.addEventListener("change", () => {
+        if (box.checked) view.selected.add(m.index); else view.selected.delete(m.index);
+        document.getElementById("overlay").disabled = view.selected.size === 0;
+      });
+      pick.append(box);
+    }
     crater.cell(row, String(m.index), "number");
     crater.cell(row, String(m.point), "number");
     crater.cell(row, String(m.replica), "number");
@@ -133,11 +145,55 @@ function showChart() {
   document.body.dataset.chartPoints = String(studyChart.show(chart, view.table, selectedObservable()));
 }
 
+// The table as CSV in SI units, one row per point, as `crater study table --points --csv`
+// writes it: point, n, the axes' values, then mean, sd and se of every observable; numbers in
+// their shortest exact form, nan where a statistic is undefined (sd and se for n < 2).
+function tableCsv(table) {
+  const axes = table.axis_names || [];
+  const names = table.observable_names || [];
+  const number = (v, defined) => {
+    const x = crater.num(v);
+    return defined && Number.isFinite(x) ? String(x) : "nan";
+  };
+  const lines = [["point", "n", ...axes, ...names.flatMap((n) => [`${n}_mean`, `${n}_sd`, `${n}_se`])].join(",")];
+  for (const p of table.points) {
+    const cells = [String(p.point), String(p.n)];
+    for (const a of axes) cells.push(`"${String((p.parameters || {})[a] || "").replace(/"/g, '""')}"`);
+    for (const name of names) {
+      const st = (p.observables || {})[name] || {n: 0};
+      cells.push(number(st.mean, st.n > 0), number(st.sd, st.n > 1), number(st.se, st.n > 1));
+    }
+    lines.push(cells.join(","));
+  }
+  return lines.join("\n") + "\n";
+}
+
+// Runs that SUCCEEDED but measured nothing (δ ≤ 0 or no crater: the solver's "physically
+// empty" warnings) are counted in the means like any other; say so above the table.
+function showEmptyRuns(table) {
+  const empty = (table.runs || []).filter((r) => ((r.summary && r.summary.warnings) || []).some((w) => w.startsWith("physically empty")));
+  const p = document.getElementById("empty-runs");
+  p.textContent = empty.length === 0 ? "" : `warning: ${empty.length} of ${table.runs.length} runs are physically empty ` +
+      `(δ ≤ 0 or no crater): members ${empty.map((r) => r.member.index).join(", ")}`;
+  p.hidden = empty.length === 0;
+  document.body.dataset.emptyRuns = String(empty.length);
+}
+
+function offerCsv(table) {
+  const link = document.getElementById("download-csv");
+  if (link.href) URL.revokeObjectURL(link.href);
+  link.href = URL.createObjectURL(new Blob([tableCsv(table)], {type: "text/csv"}));
+  link.download = `study-${studyId}-points.csv`;
+  link.hidden = false;
+}
+
 async function showTable(seq) {
   view.table = await crater.getJson(`/api/studies/${studyId}/table`);
   view.tableSeq = seq;
   showPoints(view.table);
   showAllObservables(view.table);
+  showEmptyRuns(view.table);
+  offerCsv(view.table);
   showChart();
   Object.assign(document.body.dataset, {tableSeq: String(seq), tableComplete: String(Boolean(view.table.complete))});
   text("table-info", `${view.table.complete ? "final" : "live"}, as of study event ${seq}`);
@@ -178,6 +234,24 @@ async function start() {
   await refresh();
   if (!document.body.dataset.final) view.timer = setInterval(refresh, 2000);
 }
+
+document.getElementById("overlay").addEventListener("click", async () => {
+  const members = (view.study && view.study.members) || [];
+  const axes = (view.study && view.study.axis_names) || [];
+  const runs = members.filter((m) => view.selected.has(m.index) && m.job_id).map((m) => ({
+    jobId: m.job_id,
+    label: `#${m.index} ${axes.map((a) => `${a}=${(m.parameters || {})[a]}`).join(" ")} r${m.replica}`.trim(),
+  }));
+  document.getElementById("overlay-section").hidden = false;
+  text("overlay-info", `loading ${runs.length} run(s)`);
+  try {
+    const counts = await overlay.show(runs);
+    text("overlay-info", `${runs.length} run(s): ${runs.map((r) => r.jobId).join(", ")}`);
+    Object.assign(document.body.dataset, {overlayRuns: String(runs.length), overlayPoints: counts.join(" ")});
+  } catch (error) {
+    crater.showError(error);
+  }
+});
 
 document.getElementById("cancel").addEventListener("click", async () => {
   try {
