@@ -82,6 +82,7 @@ int get(Session& s, const std::string& job_id, bool json) {
               1e3 * summary.penetration_depth_m(), 1e3 * summary.crater_diameter_m(),
               1e3 * summary.stopping_time_s(), summary.grains(),
               summary.particle_steps_per_second());
+  for (const auto& w : summary.warnings()) std::printf("warning: %s\n", w.c_str());
   return 0;
 }
 

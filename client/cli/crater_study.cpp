@@ -3,6 +3,7 @@
 #include <google/protobuf/util/json_util.h>
 #include <grpcpp/grpcpp.h>
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -24,9 +25,18 @@ int exit_code_of(v1::JobState s) { return s == v1::FAILED ? 8 : s == v1::CANCELL
 
 const char* state_name(v1::JobState s) { return v1::JobState_Name(s).c_str(); }
 
-// The observables the human-readable table shows (all of them go into --csv).
-const char* const kShown[] = {"penetration_depth_m", "crater_diameter_m", "stopping_time_s",
-                              "peak_acceleration_g"};
+// The observables the human-readable table shows, in the units `crater get` shows them (mm, ms;
+// --csv and study.h5 have every observable in SI units, named with their unit).
+struct Shown {
+  const char* field;
+  const char* label;
+  double scale;
+  const char* unit;
+};
+const Shown kShown[] = {{"penetration_depth_m", "delta", 1e3, "mm"},
+                        {"crater_diameter_m", "D_c", 1e3, "mm"},
+                        {"stopping_time_s", "t_c", 1e3, "ms"},
+                        {"peak_acceleration_g", "a_peak/g", 1.0, ""}};
 
 class Studies {
  public:
@@ -79,8 +89,12 @@ double field_of(const v1::RunSummary& s, const std::string& name) {
 
 void print_row(const v1::StudyRunRow& row) {
   std::printf("  row: member %d  %s ", row.member().index(), parameters_text(row.member()).c_str());
-  for (const char* name : kShown) std::printf(" %s %.5g", name, field_of(row.summary(), name));
+  for (const Shown& o : kShown) {
+    std::printf(" %s %.4g%s%s", o.label, o.scale * field_of(row.summary(), o.field),
+                *o.unit ? " " : "", o.unit);
+  }
   std::printf("\n");
+  for (const auto& w : row.summary().warnings()) std::printf("    warning: %s\n", w.c_str());
 }
 
 // The live view's running count of members done, running and queued.
@@ -137,6 +151,15 @@ int watch(Studies& s, const std::string& id) {
   throw StudyCliError{7, "study " + id + ": the server stayed unavailable"};
 }
 
+// A CSV number in its shortest form that reads back exactly (0.015, not %.17g's
+// 0.014999999999999999); nan for NaN.
+std::string csv_number(double x) {
+  if (std::isnan(x)) return "nan";
+  char text[32];
+  const auto end = std::to_chars(text, text + sizeof text, x).ptr;
+  return std::string(text, end);
+}
+
 void print_csv_runs(const v1::StudyTable& t) {
   std::printf("member,point,replica,job_id,state");
   for (const auto& a : t.axis_names()) std::printf(",%s", a.c_str());
@@ -149,9 +172,10 @@ void print_csv_runs(const v1::StudyTable& t) {
                 state_name(m.state()));
     for (const auto& a : t.axis_names())
       std::printf(",\"%s\"", m.parameters().count(a) ? m.parameters().at(a).c_str() : "");
-    std::printf(",%llu,%.17g,%.17g", static_cast<unsigned long long>(m.seed()), m.impact_x_m(),
-                m.impact_z_m());
-    for (const auto& o : t.observable_names()) std::printf(",%.17g", field_of(row.summary(), o));
+    std::printf(",%llu,%s,%s", static_cast<unsigned long long>(m.seed()),
+                csv_number(m.impact_x_m()).c_str(), csv_number(m.impact_z_m()).c_str());
+    for (const auto& o : t.observable_names())
+      std::printf(",%s", csv_number(field_of(row.summary(), o)).c_str());
     std::printf("\n");
   }
 }
@@ -170,8 +194,9 @@ void print_csv_points(const v1::StudyTable& t) {
       const auto& st = p.observables().count(o) ? p.observables().at(o) : v1::Statistic();
       // Undefined statistics as nan (n < 2), as the Python client and study.h5 give them.
       const double nan = std::nan("");
-      std::printf(",%.17g,%.17g,%.17g", st.n() > 0 ? st.mean() : nan, st.n() > 1 ? st.sd() : nan,
-                  st.n() > 1 ? st.se() : nan);
+      std::printf(",%s,%s,%s", csv_number(st.n() > 0 ? st.mean() : nan).c_str(),
+                  csv_number(st.n() > 1 ? st.sd() : nan).c_str(),
+                  csv_number(st.n() > 1 ? st.se() : nan).c_str());
     }
     std::printf("\n");
   }
@@ -187,9 +212,14 @@ void print_table(const v1::StudyTable& t) {
       params += (params.empty() ? "" : ", ") + a + " = " + p.parameters().at(a);
     std::printf("  point %d  %s  n = %d\n", p.point(), params.empty() ? "(base)" : params.c_str(),
                 p.n());
-    for (const char* name : kShown) {
-      const auto& st = p.observables().at(name);
-      std::printf("      %-22s %.5g +- %.2g\n", name, st.mean(), st.se());
+    for (const Shown& o : kShown) {
+      const auto& st = p.observables().at(o.field);
+      if (st.n() > 1) {
+        std::printf("      %-9s %.4g +- %.2g %s\n", o.label, o.scale * st.mean(), o.scale * st.se(),
+                    o.unit);
+      } else {  // one run: no spread
+        std::printf("      %-9s %.4g %s\n", o.label, o.scale * st.mean(), o.unit);
+      }
     }
   }
 }

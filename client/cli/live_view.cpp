@@ -32,6 +32,7 @@ void LiveView::show(const v1::JobEvent& e) {
           "delta = %.2f mm, D_c = %.1f mm (D_0 = %.1f mm), t_c = %.1f ms, a_y,peak = %.1f g\n",
           1e3 * s.penetration_depth_m(), 1e3 * s.crater_diameter_m(),
           1e3 * s.crater_diameter_zero_m(), 1e3 * s.stopping_time_s(), s.peak_acceleration_g());
+      for (const auto& w : s.warnings()) std::printf("warning: %s\n", w.c_str());
       break;
     }
     default:

@@ -8,6 +8,7 @@
 #include "crater/diagnostics/energy.hpp"
 #include "crater/diagnostics/run_accounting.hpp"
 #include "crater/observers/run_guards.hpp"
+#include "crater/observers/stop_estimate.hpp"
 #include "crater/stop_signal.hpp"
 
 namespace crater::bed_steps {
@@ -53,6 +54,8 @@ bool run_until_calm(Simulation& sim, BedStepper& run, const std::string& phase, 
   }
   const double threshold = st.calm_threshold;
   const auto check_every = std::max<std::int64_t>(1, std::llround(1e-3 / sim.time_step()));
+  // The previous report's energy, for the ETA: the decay between two reports (stop_estimate.hpp).
+  double reported_at = -1.0, reported_energy = 0.0;
   for (bool mid_block = resumed;; mid_block = false) {
     if (!mid_block) {
       if (!(sim.time() - st.stage_start < max_time)) return false;
@@ -65,8 +68,14 @@ bool run_until_calm(Simulation& sim, BedStepper& run, const std::string& phase, 
     if (progress && sim.step_count() % (50 * check_every) == 0) {
       std::ostringstream m;
       m << "kinetic energy " << ke << " J (calm below " << threshold << " J)";
-      progress(
-          {phase, sim.step_count(), elapsed, seconds_since(run.t0()), elapsed / max_time, m.str()});
+      const double end = reported_at < 0.0
+                             ? -1.0
+                             : calm_end_estimate(reported_at, reported_energy, elapsed, ke,
+                                                 threshold, min_time, max_time);
+      if (end > 0.0) m << ", expected calm at " << end << " s";
+      progress({phase, sim.step_count(), elapsed, seconds_since(run.t0()),
+                fraction_of(elapsed, end), m.str()});
+      reported_at = elapsed, reported_energy = ke;
     }
     if (elapsed >= min_time && ke < threshold) return true;
   }

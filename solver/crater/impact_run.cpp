@@ -160,6 +160,24 @@ double record_initial_state(RunResult& result, const Simulation& sim, const Scen
   return map_radius;
 }
 
+// A run that ends SUCCEEDED may still have measured nothing: the projectile resting above the
+// surface it struck (δ ≤ 0, e.g. a bed that kept settling under it) or no crater in the profile.
+// Each gets a warning in the summary, which the clients show beside the numbers.
+void warn_if_physically_empty(RunResult& result) {
+  const ImpactObservables& o = result.observables;
+  if (!(o.penetration_depth > 0.0)) {
+    std::ostringstream w;
+    w << "physically empty: the penetration depth is " << 1e3 * o.penetration_depth
+      << " mm (the projectile rests at or above the surface it struck; the bed may have settled "
+         "under it: check bed.settling_friction and the bed's relaxation)";
+    result.warnings.push_back(w.str());
+  }
+  if (!(o.crater_diameter > 0.0)) {
+    result.warnings.push_back(
+        "physically empty: no crater (D_c = 0: the height-change profile has no rim)");
+  }
+}
+
 // The final height map and frame, the projectile's observables and the crater's size.
 void record_final_state(RunResult& result, const Simulation& sim, const SceneConfig& scene,
                         const ProjectileProbe& probe, double v_p, double map_radius,
@@ -180,6 +198,7 @@ void record_final_state(RunResult& result, const Simulation& sim, const SceneCon
   crater_diameters(result.crater_profile, map_radius, result.observables);
   bounded_crater_diameters(result.crater_profile, 0.5 * scene.container.diameter,
                            result.observables);
+  warn_if_physically_empty(result);
 }
 
 // Grains and work per rank: the largest over the mean (1 is perfect balance); collective.
@@ -263,7 +282,8 @@ RunResult observe_impact(const RunPlan& plan, Simulation& sim, ImpactRunState& s
   ProjectileProbe probe(scene.outputs.kinematics_interval, sim.settings().gravity);
   StopCriterion stop(plan.stop);
   TemperatureSampler theta(result.temperature, listener.temperature);
-  ProgressReporter progress(listener.progress, listener.kinematics, probe, scene.stop.max_time, t0);
+  ProgressReporter progress(listener.progress, listener.kinematics, probe, plan.stop,
+                            st.impact_speed, stop, t0);
   const double report_every = scene.outputs.progress_interval;
   ObserverList before, after;
   before.add(Trigger::every_interval(scene.outputs.field_interval, 0.0, 1e-12), std::ref(theta));

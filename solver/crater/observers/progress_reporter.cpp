@@ -2,6 +2,8 @@
 
 #include <sstream>
 
+#include "crater/observers/stop_estimate.hpp"
+
 namespace crater {
 
 void ProgressReporter::operator()(const Simulation& sim) {
@@ -25,7 +27,11 @@ void ProgressReporter::operator()(const Simulation& sim) {
   }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  progress_({"impact", sim.step_count(), sim.time(), wall, sim.time() / max_time_, m.str()});
+  const double end = impact_end_estimate(sim.time(), sim.projectile().velocity.norm(),
+                                         impact_speed_, stop_.below_since(), rule_.rest_speed,
+                                         rule_.rest_duration, rule_.max_time);
+  if (end > 0.0) m << ", expected to stop at t = " << 1e3 * end << " ms";
+  progress_({"impact", sim.step_count(), sim.time(), wall, fraction_of(sim.time(), end), m.str()});
 }
 
 void ProgressReporter::finish(const KinematicsSeries& final) const {

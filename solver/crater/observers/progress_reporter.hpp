@@ -1,6 +1,6 @@
 // Progress of a running impact, every outputs.progress_interval: the projectile samples gathered
 // since the last report and a progress line (depth, V_y, and on several ranks the grains per
-// rank).
+// rank), with the fraction done of the time to the stop rule's estimated end (stop_estimate.hpp).
 #pragma once
 
 #include <chrono>
@@ -8,6 +8,7 @@
 #include <functional>
 
 #include "crater/diagnostics/projectile_probe.hpp"
+#include "crater/observers/stop_criterion.hpp"
 #include "crater/progress.hpp"
 #include "crater/run_result.hpp"
 #include "crater/simulation.hpp"
@@ -18,12 +19,14 @@ class ProgressReporter {
  public:
   using KinematicsCallback = std::function<void(const KinematicsSeries& series, std::size_t first)>;
   ProgressReporter(ProgressCallback progress, KinematicsCallback kinematics,
-                   const ProjectileProbe& probe, double max_time,
-                   std::chrono::steady_clock::time_point start)
+                   const ProjectileProbe& probe, const StopRule& rule, double impact_speed,
+                   const StopCriterion& stop, std::chrono::steady_clock::time_point start)
       : progress_(std::move(progress)),
         kinematics_(std::move(kinematics)),
         probe_(probe),
-        max_time_(max_time),
+        rule_(rule),
+        impact_speed_(impact_speed),
+        stop_(stop),
         start_(start) {}
   void operator()(const Simulation& sim);  // collective on several ranks
   // The samples not reported yet, from the whole series `final`.
@@ -36,7 +39,9 @@ class ProgressReporter {
   ProgressCallback progress_;
   KinematicsCallback kinematics_;
   const ProjectileProbe& probe_;
-  double max_time_;
+  StopRule rule_;
+  double impact_speed_;
+  const StopCriterion& stop_;
   std::chrono::steady_clock::time_point start_;
   std::size_t reported_samples_ = 0;
 };
