@@ -7,7 +7,9 @@ stream after a few events (the browser resumed each with Last-Event-ID). The bed
 the job's bed; the security rules over plain HTTP: no session → 401, another user's job → 403,
 bad ids → 400/404, no state change on GET, cross-origin POST refused, Last-Event-ID resumption
 at the byte level; bob's browser gets no page for alice's job; the owner's cancel button
-cancels a second job.
+cancels a second job. Issue 33: the finished job's page shows 100 % (also opened afresh), its
+maps have axes and colour bars in the plots' palettes, the job list shows the scene's h and D_p,
+the results, and the cancelled job's reason.
 Screenshots go to <binary dir>/tests/dashboard-screenshots/."""
 import http.client
 import json
@@ -125,8 +127,46 @@ class DashboardBrowserTest(CraterTestCase):
                 f"return document.querySelector('#summary-{key} td[data-value]').dataset.value;")
             self.expect(float(shown) == result[key], f"{key} on the page ({shown}) equals GetResult's {result[key]}")
         self.expect(chart_points(driver, "chart-profile") > 3, "the crater profile is drawn")
+        self.check_finished_progress(driver, "the finished page")
+        self.check_maps(driver)
         self.expect(int(body_data(driver, "slices")) == sum(1 for e in events if e.kind == "temperature"),
                     "every theta slice reached the slider")
+
+    def check_finished_progress(self, driver, where):
+        """A SUCCEEDED job's progress line reads 100 %, not the last progress event's fraction."""
+        shown = driver.execute_script("return [document.getElementById('progress').value,"
+                                      " document.getElementById('progress-text').textContent,"
+                                      " document.getElementById('eta').textContent];")
+        self.expect(shown[0] == 1 and shown[1] == "done · 100 %" and shown[2] == "–",
+                    f"{where} shows the job done at 100 % with no ETA: {shown}")
+
+    def check_maps(self, driver):
+        """The θ slice and the crater map have axes in mm and a colour bar, in the Python plots'
+        palettes (inferno for θ from 0, RdBu_r symmetric about zero for the height change)."""
+        theta = driver.execute_script("return Object.assign({}, document.getElementById('theta').dataset);")
+        crater_map = driver.execute_script("return Object.assign({}, document.getElementById('crater-map').dataset);")
+        self.expect(theta.get("palette") == "inferno" and theta.get("xLabel") == "x (mm)" and theta.get("yLabel") == "y (mm)"
+                    and theta.get("barLabel") == "θ (m²/s²)" and float(theta["barMin"]) == 0 < float(theta["barMax"]),
+                    f"the θ map has axes in mm and a colour bar from 0: {theta}")
+        x0, x1 = map(float, crater_map.get("xRange", "0 0").split())
+        self.expect(crater_map.get("palette") == "RdBu_r" and crater_map.get("yLabel") == "z (mm)"
+                    and float(crater_map["barMin"]) == -float(crater_map["barMax"]) < 0 and x1 - x0 > 10,
+                    f"the crater map has axes in mm and a colour bar symmetric about zero: {crater_map}")
+        width = driver.execute_script("return document.getElementById('theta').width;")
+        self.expect(width > 600, f"the θ map is drawn at {width} px with its axes, not one pixel per cell")
+
+    def check_job_list(self, driver, base, job, result, shots):
+        """The list shows the scene's key parameters and the results, so runs can be told apart."""
+        driver.get(base + "/")
+        row = f"document.querySelector('tr[data-job-id=\"{job.id}\"]')"
+        wait_for(driver, f"{row} && {row}.querySelector('td.note').textContent.startsWith('δ')", "the job's results in the list")
+        parameters = driver.execute_script(f"return {row}.querySelector('td.parameters').textContent;")
+        note = driver.execute_script(f"return {row}.querySelector('td.note').textContent;")
+        self.expect(parameters == "h 50.0 mm · D_p 15.0 mm", f"the list shows the drop height and D_p: {parameters!r}")
+        shown = float(note.split()[1]) if note.startswith("δ ") else float("nan")
+        self.expect(abs(shown - 1000 * result["penetration_depth_m"]) <= 0.005 * abs(shown) and " · D_c " in note,
+                    f"the list shows δ as GetResult gives it (3 digits): {note!r}")
+        driver.save_screenshot(str(shots / "job-list-finished.png"))
 
     def check_http_rules(self, port, job_id, last_seq, alice, bob):
         self.expect(request(port, "GET", f"/api/jobs/{job_id}")[0] == 401, "no session: the job's JSON is refused (401)")
@@ -179,6 +219,11 @@ class DashboardBrowserTest(CraterTestCase):
         wait_for(driver, "document.body.dataset.state === 'CANCELLED'", "the page to show CANCELLED")
         driver.save_screenshot(str(shots / "job-cancelled.png"))
         self.expect(job.wait().state == "CANCELLED", "the cancel button cancelled the job (gRPC GetJob says CANCELLED)")
+        driver.get(base + "/")
+        row = f"document.querySelector('tr[data-job-id=\"{job.id}\"]')"
+        wait_for(driver, f"{row} !== null", "the cancelled job in the list")
+        note = driver.execute_script(f"return {row}.querySelector('td.note').textContent;")
+        self.expect(note == job.info.reason and note != "", f"the list shows why the job was cancelled: {note!r}")
 
     def test_dashboard_browser(self):
         sys.path.insert(0, str(pathlib.Path(self.source_dir) / "client" / "python"))
@@ -208,6 +253,10 @@ class DashboardBrowserTest(CraterTestCase):
                 events = list(job.watch())
                 job.refresh()
                 self.check_page_against_api(driver, job, job.result(), events)
+                driver.refresh()  # the finished job's page opened afresh: its log replayed
+                wait_for(driver, "document.body.dataset.result === 'shown'", "the finished job's result after a reload")
+                self.check_finished_progress(driver, "the finished job's page opened afresh")
+                self.check_job_list(driver, base, job, job.result(), shots)
                 self.check_beds_page(driver, base, job.info.bed_hash, shots)
                 bob_session = log_in(self, driver, base, "bob")
                 self.check_http_rules(web_port, job.id, events[-1].seq, alice_session, bob_session)
