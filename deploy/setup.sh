@@ -14,6 +14,7 @@ packages=(
   python3-tqdm
   libcpp-httplib-dev libjs-chart.js            # the web dashboard (HTTP server, charts)
   chromium chromium-driver python3-selenium    # its browser test
+  python3-nbconvert python3-ipykernel python3-sphinx  # the example notebook run in the tests, the API reference
 )
 
 missing=()

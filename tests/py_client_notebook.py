@@ -30,6 +30,31 @@ class ClientNotebookTest(CraterTestCase):
                     or "switch_backend(" in p.read_text()]
         self.expect(choosing == [], f"no module of crater_client chooses a matplotlib backend: {choosing}")
 
+    def check_phase_bars(self, drawn, job_id, events):
+        """One tqdm bar per solver phase, each going up only, and the ETAs from the stop rule:
+        the impact's fraction is of its expected end, not of stop.max_time."""
+        import re
+        phases = []
+        for e in events:
+            if e.kind == "progress" and (not phases or phases[-1] != e.data["phase"]):
+                phases.append(e.data["phase"])
+        bars = {}
+        for piece in re.split(r"[\r\n]+", drawn):
+            m = re.match(rf"job {job_id} (\w+):\s*\d+%.*\| (\d+)/100 %", piece.strip())
+            if m:
+                bars.setdefault(m.group(1), []).append(int(m.group(2)))
+        self.expect(list(bars) == phases, f"a bar for each phase in order: {list(bars)} (events: {phases})")
+        self.expect(all(values == sorted(values) for values in bars.values()),
+                    f"no bar runs backwards: {({k: v[:3] + v[-3:] for k, v in bars.items()})}")
+        self.expect(bars.get("settle", [0])[-1] == 100 and bars.get("impact", [0])[-1] == 100,
+                    "the settling and the impact bars end at 100 %")
+        impact = [e.data for e in events if e.kind == "progress" and e.data["phase"] == "impact"]
+        known = [p for p in impact if p["fraction_done"] >= 0]
+        self.expect(len(known) >= 2 and all(p["fraction_done"] <= 0.99 for p in known)
+                    and any(p["fraction_done"] > p["simulated_time_s"] / 0.03 + 0.05 for p in known),
+                    "the impact's fraction is of its expected end (ahead of time / max_time): "
+                    f"{[(round(p['simulated_time_s'], 4), round(p['fraction_done'], 3)) for p in known[:6]]}")
+
     def check_configuration(self, port, job_id, work):
         """Client() finds the server and token as the CLI does: arguments, then CRATER_SERVER and
         CRATER_TOKEN, then the config file (CRATER_CONFIG or ~/.config/crater/client.json)."""
@@ -103,6 +128,7 @@ class ClientNotebookTest(CraterTestCase):
                     events = list(running.watch(progress=True))
                 self.expect(events[-1].data["state"] == "SUCCEEDED" and "100/100 %" in stderr.getvalue(),
                             "watch(progress=True) draws a tqdm bar to the end")
+                self.check_phase_bars(stderr.getvalue(), running.id, events)
                 summary = running.summary()
                 self.expect(type(summary).__name__ == "RunSummary" and summary.penetration_depth_m > 0,
                             f"summary() is the typed RunSummary: delta = {summary.penetration_depth_m:.4g} m")

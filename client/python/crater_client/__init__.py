@@ -8,7 +8,8 @@
         if event.kind == "kinematics":
             print(event.data["time"][-1], event.data["velocity"][-1, 1])
     print(job.result()["penetration_depth_m"])
-    job.fetch("result.h5")             # then h5py.File("result.h5")
+    job.fetch("result.h5")
+    r = read_result("result.h5")       # numpy/pandas: r.kinematics, r.temperature, r.profile ...
     study = client.submit_study(base, axes=[...], replicas={...})  # crater_client.study
 
     python3 -m crater_client.plots result.h5 --out plots/   # kinematics, θ slices, crater, movie
@@ -23,7 +24,8 @@ all it needs.
 """
 import pathlib as _pathlib
 
-__all__ = ["Client", "CraterError", "Event", "Job", "Study", "__version__"]
+__all__ = ["Client", "CraterError", "EmptyResultWarning", "Event", "Job", "Study", "read_result",
+           "__version__"]
 
 
 def _project_version() -> str:
@@ -40,10 +42,13 @@ __version__ = _project_version()
 
 def __getattr__(name):
     # Loaded on first use, so that crater_client.plots works without the gRPC stubs.
+    if name == "read_result":
+        from . import results
+        return results.read_result
     if name == "Study":
         from . import study
         return study.Study
-    if name in ("Client", "CraterError", "Event", "Job"):
+    if name in ("Client", "CraterError", "EmptyResultWarning", "Event", "Job"):
         from . import client
         return getattr(client, name)
     raise AttributeError(f"module 'crater_client' has no attribute {name!r}")

@@ -5,6 +5,7 @@ import json
 import os
 import pathlib
 import time
+import warnings
 from typing import Any, Iterator, Optional
 
 import grpc
@@ -14,6 +15,11 @@ from google.protobuf import json_format
 from ._stubs import events_pb2, service_pb2, service_pb2_grpc, summary_pb2
 
 TERMINAL_STATES = ("SUCCEEDED", "FAILED", "CANCELLED")
+
+
+class EmptyResultWarning(UserWarning):
+    """A job SUCCEEDED but measured nothing: its projectile rests at or above the surface it
+    struck (δ ≤ 0) or its surface shows no crater. Its numbers are kept; check the bed."""
 
 
 class CraterError(Exception):
@@ -133,13 +139,60 @@ def _message_dict(message) -> dict:
                                          including_default_value_fields=True)
 
 
-def _progress_bar(job_id: str):
-    """A tqdm bar over the fraction done (0-100 %), or None when tqdm is not installed."""
-    try:
-        from tqdm.auto import tqdm
-    except ImportError:
-        return None
-    return tqdm(total=100.0, desc=f"job {job_id}", unit="%", bar_format="{l_bar}{bar}| {n:.0f}/{total:.0f} % {postfix}")
+class _PhaseBars:
+    """tqdm progress bars, one per solver phase (insert, settle, relax, trim, impact, ...): a new
+    phase closes the previous bar at 100 % and opens its own at 0, so no bar runs backwards. A
+    phase whose fraction is unknown shows its step only. Without tqdm installed it does nothing."""
+
+    def __init__(self, job_id: str):
+        try:
+            from tqdm.auto import tqdm
+        except ImportError:
+            tqdm = None
+        self._tqdm, self._job_id, self._bar, self._phase = tqdm, job_id, None, None
+        self.phases = []  # the phases a bar was opened for, in order
+
+    def _open(self, phase: str):
+        self._close(done=True)
+        self._phase = phase
+        self.phases.append(phase)
+        if self._tqdm is None:
+            return
+        options = dict(total=100.0, desc=f"job {self._job_id} {phase}", unit="%",
+                       bar_format="{l_bar}{bar}| {n:.0f}/{total:.0f} % {postfix}")
+        try:
+            self._bar = self._tqdm(**options)
+        except ImportError:  # Jupyter without ipywidgets: tqdm's notebook bar cannot draw
+            from tqdm.std import tqdm
+            self._tqdm = tqdm
+            self._bar = tqdm(**options)
+
+    def _close(self, done: bool):
+        if self._bar is not None:
+            if done:
+                self._bar.n = 100.0
+                self._bar.refresh()
+            self._bar.close()
+        self._bar = None
+
+    def progress(self, p):
+        if p.phase != self._phase:
+            self._open(p.phase)
+        if self._bar is None:
+            return
+        if p.fraction_done >= 0:
+            self._bar.n = max(0.0, min(100.0, 100.0 * p.fraction_done))
+        eta = f", ETA {p.eta_seconds:.0f} s" if p.eta_seconds >= 0 else ""
+        self._bar.set_postfix_str(f"step {p.step}{eta}")
+        self._bar.refresh()
+
+    def state(self, state: str):
+        if self._bar is not None:
+            self._bar.set_postfix_str(state)
+        self._close(done=state == "SUCCEEDED")
+
+    def close(self):
+        self._close(done=False)
 
 
 def _spec_text(spec) -> str:
@@ -215,26 +268,21 @@ class Job:
     def watch(self, after_seq: int = 0, retries: int = 5, progress: bool = False) -> Iterator[Event]:
         """Events after `after_seq` until the job ends. A broken stream is resumed from the last
         sequence number received (up to `retries` times in a row), so no event is seen twice.
-        progress=True shows a tqdm progress bar (in a notebook too) while iterating."""
-        bar = _progress_bar(self.id) if progress else None
+        progress=True shows tqdm progress bars (in a notebook too) while iterating, one per
+        solver phase, each with its ETA once the solver has measured its rate."""
+        bars = _PhaseBars(self.id) if progress else None
         try:
             for event in self._responses(after_seq, retries, None):
                 if event is None:
                     continue
-                if bar is not None and event.kind == "progress":
-                    p = event.message.progress
-                    bar.n = max(0.0, min(100.0, 100.0 * p.fraction_done))
-                    bar.set_postfix_str(p.phase + (f", ETA {p.eta_seconds:.0f} s" if p.eta_seconds >= 0 else ""))
-                    bar.refresh()
-                elif bar is not None and event.kind == "state":
-                    if event.data["state"] == "SUCCEEDED":
-                        bar.n = 100.0
-                    bar.set_postfix_str(event.data["state"])
-                    bar.refresh()
+                if bars is not None and event.kind == "progress":
+                    bars.progress(event.message.progress)
+                elif bars is not None and event.kind == "state" and event.data["state"] in TERMINAL_STATES:
+                    bars.state(event.data["state"])
                 yield event
         finally:
-            if bar is not None:
-                bar.close()
+            if bars is not None:
+                bars.close()
 
     def wait(self, timeout: Optional[float] = None) -> "Job":
         """Blocks until the job has ended; returns it refreshed. Raises TimeoutError after
@@ -246,8 +294,14 @@ class Job:
         return self.refresh()
 
     def summary(self) -> "summary_pb2.RunSummary":
-        """The run's summary as the typed crater.v1.RunSummary message (summary.penetration_depth_m, ...)."""
-        return self._client._rpc("GetResult", service_pb2.GetResultRequest(job_id=self.id))
+        """The run's summary as the typed crater.v1.RunSummary message (summary.penetration_depth_m, ...).
+        A physically empty result (δ ≤ 0 or no crater: the solver's "physically empty" warnings)
+        also raises an EmptyResultWarning (Python's warnings, shown once per place)."""
+        summary = self._client._rpc("GetResult", service_pb2.GetResultRequest(job_id=self.id))
+        for text in summary.warnings:
+            if text.startswith("physically empty"):
+                warnings.warn(f"job {self.id}: {text}", EmptyResultWarning, stacklevel=3)
+        return summary
 
     def result(self) -> dict:
         """The run's summary (crater.v1.RunSummary) as a dict with the summary.json keys."""
