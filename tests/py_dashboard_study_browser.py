@@ -5,7 +5,9 @@ holds points while members still run; at the end the page's table (n, and mean, 
 every observable it shows) equals the gRPC API's GetStudyTable, the chart holds one point per
 point at the API's means with its standard errors, and the members' states are the API's.
 Bob's browser gets no page for alice's study and his list leaves it out; the owner's cancel
-button cancels a second study. (The JSON routes' rules: test_service_dashboard_studies.)
+button cancels a second study. Issue 33: the tables fit 1400 px, the page's CSV download is the
+CLI's `study table --points --csv` to the character, and two ticked members' kinematics are
+overlaid in full. (The JSON routes' rules: test_service_dashboard_studies.)
 Screenshots go to <binary dir>/tests/dashboard-study-screenshots/."""
 import json
 import math
@@ -84,6 +86,57 @@ class DashboardStudyBrowserTest(CraterTestCase):
         api = [events_pb2.JobState.Name(m.state) for m in study.refresh().info.members]
         self.expect(states == api == ["SUCCEEDED"] * 4, f"the page's member states {states} are the API's")
 
+    def check_fits(self, driver, shots):
+        """At 1400 px the table and the member list fit the page (no horizontal scrolling)."""
+        widths = js(driver, "[...document.querySelectorAll('div.wide')].map((d) => [d.scrollWidth, d.clientWidth])"
+                            ".concat([[document.documentElement.scrollWidth, document.documentElement.clientWidth]])")
+        self.expect(all(scroll <= client for scroll, client in widths),
+                    f"the study's tables fit a 1400 px window: (scroll, visible) widths {widths}")
+
+    def check_csv(self, driver, study, port):
+        """The page's CSV download is the table `crater study table --points --csv` prints: the
+        same columns and exactly the same numbers (each side in its shortest exact form)."""
+        import subprocess
+        href = js(driver, "document.getElementById('download-csv').href")
+        name = js(driver, "document.getElementById('download-csv').download")
+        self.expect(href.startswith("blob:") and name == f"study-{study.id}-points.csv",
+                    f"the page offers {name} for download")
+        page_csv = js(driver, "tableCsv(view.table)")
+        cli = subprocess.run([str(pathlib.Path(self.binary_dir) / "client" / "crater"), "--server",
+                              f"127.0.0.1:{port}", "--token", TOKENS["alice"], "study", "table", study.id,
+                              "--points", "--csv"], capture_output=True, text=True, timeout=60)
+        def cells(text):
+            rows = [line.split(",") for line in text.splitlines()]
+            return rows[0], [[v if v.startswith('"') else float(v) for v in row] for row in rows[1:]]
+        page_header, page_rows = cells(page_csv)
+        cli_header, cli_rows = cells(cli.stdout)
+        same = page_header == cli_header and len(page_rows) == len(cli_rows) == 2 and all(
+            len(a) == len(b) and all(x == y or (x != x and y != y) for x, y in zip(a, b)) for a, b in zip(page_rows, cli_rows))
+        self.expect(cli.returncode == 0 and same,
+                    f"the page's CSV has the CLI's columns and exactly its numbers:\n{page_csv[:300]}\n{cli.stdout[:300]}")
+        rows = [line.split(",") for line in cli.stdout.splitlines()[1:]]
+        numbers = [v for row in rows for v in row[2 + len(AXES):] if v != "nan"]
+        longer = [v for v in numbers if len(v) > len(repr(float(v)))]
+        self.expect(numbers and longer == [],
+                    f"the CSV's numbers are no longer than Python's shortest exact repr: {numbers[:3]}, longer: {longer[:3]}")
+
+    def check_overlay(self, driver, study):
+        """Two ticked members' V_y, a_y/g and depth overlaid, every kinematics sample of each."""
+        from selenium.webdriver.common.by import By
+        members = study.refresh().info.members[:2]
+        for m in members:
+            driver.find_element(By.CSS_SELECTOR, f'input.pick[data-member="{m.index}"]').click()
+        driver.find_element(By.ID, "overlay").click()
+        wait_for(driver, "document.body.dataset.overlayRuns === '2'", "the overlay of two runs")
+        counts = [int(c) for c in js(driver, "document.body.dataset.overlayPoints").split()]
+        expected = [sum(len(e.data["time"]) for e in study._client.job(m.job_id).watch() if e.kind == "kinematics")
+                    for m in members]
+        self.expect(counts == expected and min(counts) > 0, f"each overlaid run has all its samples: {counts} = {expected}")
+        for chart in ("overlay-velocity", "overlay-acceleration", "overlay-depth"):
+            lines = js(driver, f"Chart.getChart(document.getElementById('{chart}')).data.datasets.map((d) => [d.data.length, d.borderColor])")
+            self.expect([n for n, _ in lines] == expected and lines[0][1] != lines[1][1],
+                        f"{chart}: one line per run, in distinct colours: {lines}")
+
     def check_other_user(self, driver, base, study, shots):
         log_in(self, driver, base, "bob")
         driver.get(f"{base}/studies/{study.id}")
@@ -134,6 +187,10 @@ class DashboardStudyBrowserTest(CraterTestCase):
                 self.check_table(driver, table)
                 self.check_chart(driver, table)
                 self.check_members(driver, study)
+                self.check_fits(driver, shots)
+                self.check_csv(driver, study, port)
+                self.check_overlay(driver, study)
+                driver.save_screenshot(str(shots / "study-overlay.png"))
                 self.check_other_user(driver, base, study, shots)
                 self.check_cancel_button(driver, base, alice, spec, shots)
             finally:
