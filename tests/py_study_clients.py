@@ -86,6 +86,24 @@ class StudyClientsTest(CraterTestCase):
                 self.expect(np.array_equal(mine, r["observables/projectile/position/value"][:]) and mine.shape[0] > 10,
                             f"member 3's position series ({mine.shape[0]} samples) equals its own result's")
 
+    def check_base_by_path(self, crater, base, tmp):
+        """A study file's base may be a scene file's path (relative to the study file), as
+        Python's submit_study takes one (issue 33): the CLI reads the scene and sends it."""
+        scenes = pathlib.Path(tmp) / "scenes"
+        scenes.mkdir()
+        typo = json.loads(json.dumps(base))
+        typo["projectile"]["drop_heigth"] = typo["projectile"].pop("drop_height")
+        (scenes / "typo.json").write_text(json.dumps(typo))
+        study = pathlib.Path(tmp) / "by_path.json"
+        study.write_text(json.dumps({"base": "scenes/typo.json", "axes": [{"path": "bed.seed", "values": [1]}]}))
+        run = crater("submit", str(study))
+        self.expect(run.returncode == 3 and "drop_heigth" in run.stderr and "drop_height" in run.stderr,
+                    f"the base scene was read from its path and sent (its typo refused): {run.stderr.strip()}")
+        study.write_text(json.dumps({"base": "scenes/missing.json", "axes": []}))
+        run = crater("submit", str(study))
+        self.expect(run.returncode == 3 and "cannot read" in run.stderr and "missing.json" in run.stderr,
+                    f"a base path that does not exist is named: {run.stderr.strip()}")
+
     def check_single_run(self, client, base, crater):
         """A point of one run has no spread: sd and se are NaN (no zero error bar), in Python and
         in the CLI's CSV."""
@@ -118,6 +136,7 @@ class StudyClientsTest(CraterTestCase):
                 run = crater("submit", str(bad))
                 self.expect(run.returncode == 3 and "study.axes[0].path" in run.stderr and "drop_heigth" in run.stderr,
                             f"CLI: an unknown path is refused with exit 3: {run.stderr.strip()}")
+                self.check_base_by_path(crater, base, tmp)
                 with Client(f"127.0.0.1:{port}", token=TOKENS["alice"]) as client:
                     study = self.python_side(client, base, tmp)
                     run = crater("watch", study.id)

@@ -1,11 +1,13 @@
 #include "crater_study.hpp"
 
+#include <google/protobuf/struct.pb.h>
 #include <google/protobuf/util/json_util.h>
 #include <grpcpp/grpcpp.h>
 
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -248,13 +250,37 @@ int fetch(Studies& s, const std::string& id, std::string out) {
   return 0;
 }
 
-v1::StudyDefinition read_definition(const std::string& path) {
+std::string read_text(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw StudyCliError{3, "cannot read " + path};
   std::stringstream text;
   text << in.rdbuf();
+  return text.str();
+}
+
+// A study file; its "base" is the scene itself or, as Python's submit_study takes it, the path
+// of a scene file (relative to the study file's directory).
+v1::StudyDefinition read_definition(const std::string& path) {
+  google::protobuf::Struct file;
+  auto status = google::protobuf::util::JsonStringToMessage(read_text(path), &file);
+  if (!status.ok())
+    throw StudyCliError{3, path + ": not a study file: " + std::string(status.message())};
+  auto& fields = *file.mutable_fields();
+  if (fields.count("base") && fields["base"].has_string_value()) {
+    std::filesystem::path scene = fields["base"].string_value();
+    if (scene.is_relative()) scene = std::filesystem::path(path).parent_path() / scene;
+    google::protobuf::Struct spec;
+    status = google::protobuf::util::JsonStringToMessage(read_text(scene.string()), &spec);
+    if (!status.ok()) {
+      throw StudyCliError{3, path + ": base: " + scene.string() +
+                                 " is not a scene file: " + std::string(status.message())};
+    }
+    *fields["base"].mutable_struct_value() = spec;
+  }
+  std::string json;
+  (void)google::protobuf::util::MessageToJsonString(file, &json);
   v1::StudyDefinition study;
-  const auto status = google::protobuf::util::JsonStringToMessage(text.str(), &study);
+  status = google::protobuf::util::JsonStringToMessage(json, &study);
   if (!status.ok())
     throw StudyCliError{3, path + ": not a study file: " + std::string(status.message())};
   return study;
