@@ -26,6 +26,7 @@ protobuf_generate(TARGET craterd_config_proto LANGUAGE cpp
 target_include_directories(craterd_config_proto SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 add_library(craterd_core STATIC
+  api/call_log_interceptor.cpp common/service_log.cpp
   auth.cpp bed_catalog.cpp config.cpp daemon.cpp event_relay.cpp fair_share.cpp file_stream.cpp impact_service.cpp job_cost.cpp
   job_id.cpp job_outcome.cpp job_store.cpp local_launcher.cpp parse_failure_interceptor.cpp
   request_validation.cpp result_integrity.cpp scheduler.cpp
@@ -34,7 +35,7 @@ add_library(craterd_core STATIC
   dashboard/access.cpp dashboard/api_routes.cpp dashboard/dashboard_server.cpp dashboard/event_stream.cpp
   dashboard/live_status.cpp dashboard/page_routes.cpp dashboard/sessions.cpp dashboard/static_pages.cpp
   dashboard/event_json_cache.cpp dashboard/responses.cpp dashboard/study_routes.cpp
-  dashboard/views.cpp)
+  dashboard/metrics.cpp dashboard/views.cpp)
 target_include_directories(craterd_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(craterd_core PUBLIC
   crater_grpc_proto craterd_config_proto crater_spec crater_engine gRPC::grpc++ gRPC::grpc++_reflection

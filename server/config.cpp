@@ -78,6 +78,11 @@ void FillDefaults(crater::server::Config& c, const fs::path& base_dir, const fs:
   if (c.cancel_grace_seconds() == 0) c.set_cancel_grace_seconds(10);
   c.set_bed_cache_dir(c.bed_cache_dir().empty() ? (fs::path(c.data_dir()) / "beds").string()
                                                 : Resolve(c.bed_cache_dir(), base_dir));
+  if (c.log_file().empty()) {
+    c.set_log_file((fs::path(c.data_dir()) / "craterd.jsonl").string());
+  } else if (c.log_file() != "-") {
+    c.set_log_file(Resolve(c.log_file(), base_dir));
+  }
   if (c.max_spec_bytes() == 0) c.set_max_spec_bytes(256 * 1024);
   if (c.default_max_active_jobs() == 0) c.set_default_max_active_jobs(10);
   if (c.default_max_grains_per_job() == 0) c.set_default_max_grains_per_job(2'000'000);

@@ -51,6 +51,9 @@ int CheckConfig(const std::string& path, const char* argv0) {
     const auto config = craterd::LoadConfigFile(path, ExecutableDir(argv0));
     CheckWritable(config.data_dir(), "data_dir");
     CheckWritable(config.bed_cache_dir(), "bed_cache_dir");
+    if (config.log_file() != "-") {
+      CheckWritable(std::filesystem::path(config.log_file()).parent_path(), "log_file");
+    }
     if (::access(config.solver_path().c_str(), X_OK) != 0) {
       throw craterd::ConfigError("solver_path: " + config.solver_path() +
                                  " is not an executable file");

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "server/api/call_log_interceptor.hpp"
 #include "server/local_launcher.hpp"
 #include "server/parse_failure_interceptor.hpp"
 #include "server/slurm_launcher.hpp"
@@ -116,7 +117,11 @@ Daemon::Daemon(crater::server::Config config)
       study_store_(layout_.study_store()),
       study_monitor_(study_store_, store_, scheduler_, layout_,
                      fs::path(config_.solver_path()).parent_path() / "crater-study-pack"),
-      study_service_(config_, study_store_, study_monitor_, layout_) {}
+      study_service_(config_, study_store_, study_monitor_, layout_) {
+  log_.Open(config_.log_file());
+  store_.SetLog(&log_);
+  study_store_.SetLog(&log_);
+}
 
 Daemon::~Daemon() { Shutdown(); }
 
@@ -127,13 +132,17 @@ void Daemon::Start() {
   builder.AddListeningPort(config_.listen_address(), Credentials(config_), &port_);
   builder.RegisterService(&service_);
   builder.RegisterService(&study_service_);
-  builder.experimental().SetInterceptorCreators(ParseFailureInterceptors());
+  // Interceptors see an answer's status in their order: the call log after the parse-failure
+  // rewording, so it logs what the client gets.
+  auto interceptors = ParseFailureInterceptors();
+  interceptors.push_back(CallLogInterceptor(log_));
+  builder.experimental().SetInterceptorCreators(std::move(interceptors));
   server_ = builder.BuildAndStart();
   if (!server_ || port_ == 0)
     throw std::runtime_error("cannot listen on " + config_.listen_address());
   if (!config_.dashboard().listen_address().empty()) {
     dashboard_ = std::make_unique<dashboard::DashboardServer>(
-        config_, store_, scheduler_, relay_, layout_, study_store_, study_monitor_);
+        config_, store_, scheduler_, relay_, layout_, study_store_, study_monitor_, log_);
     dashboard_port_ = dashboard_->Start();
   }
   scheduler_.Start();

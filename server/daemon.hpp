@@ -1,12 +1,14 @@
 // craterd assembled: job store, launcher (local or Slurm), event relay, scheduler, study store and
-// monitor, and the gRPC server (impact and study services, with the health and reflection services). craterd_main.cpp and the service tests both run this.
+// monitor, and the gRPC server (impact and study services, with the health and reflection
+// services). craterd_main.cpp and the service tests both run this.
 #pragma once
+
+#include <grpcpp/server.h>
 
 #include <filesystem>
 #include <memory>
 
-#include <grpcpp/server.h>
-
+#include "server/common/service_log.hpp"
 #include "server/craterd_config.pb.h"
 #include "server/dashboard/dashboard_server.hpp"
 #include "server/event_relay.hpp"
@@ -40,6 +42,7 @@ class Daemon {
 
  private:
   crater::server::Config config_;
+  ServiceLog log_;  // the structured log and counters (first: the others write to it)
   JobLayout layout_;
   JobStore store_;
   std::unique_ptr<Launcher> launcher_;  // local or Slurm, as the config says

@@ -3,6 +3,7 @@
 // watcher holds no buffer and no lock that the solver or other watchers could wait on.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -47,6 +48,22 @@ class EventRelay {
   // Wakes every watcher for good and stops polling.
   void Shutdown();
 
+  // The watchers' counters for /metrics: events sent to them (gRPC WatchJob and the
+  // dashboard's event streams) and streams open now (a Watcher each).
+  void CountRelayed() { ++relayed_; }
+  std::uint64_t relayed() const { return relayed_; }
+  std::int64_t watchers() const { return watchers_; }
+  class Watcher {
+   public:
+    explicit Watcher(EventRelay& relay) : relay_(relay) { ++relay_.watchers_; }
+    ~Watcher() { --relay_.watchers_; }
+    Watcher(const Watcher&) = delete;
+    Watcher& operator=(const Watcher&) = delete;
+
+   private:
+    EventRelay& relay_;
+  };
+
  private:
   struct Watched {
     std::filesystem::path log;
@@ -63,6 +80,8 @@ class EventRelay {
   bool stopping_ = false;
   std::map<std::string, Watched> watched_;
   std::thread thread_;
+  std::atomic<std::uint64_t> relayed_{0};
+  std::atomic<std::int64_t> watchers_{0};
 };
 
 }  // namespace craterd

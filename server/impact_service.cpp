@@ -284,6 +284,7 @@ Status ImpactServiceImpl::StreamEvents(grpc::ServerContext& context, const Job& 
                                        std::uint64_t after_seq,
                                        grpc::ServerWriter<crater::v1::WatchJobResponse>& writer) {
   const auto signal = relay_.Signal(job.id(), layout_.events(job.id()));
+  const EventRelay::Watcher counted(relay_);
   crater::EventLogReader reader(layout_.events(job.id()));
   bool ended = Ended(job.state());
   std::uint64_t last_sent = after_seq;
@@ -297,6 +298,7 @@ Status ImpactServiceImpl::StreamEvents(grpc::ServerContext& context, const Job& 
         crater::v1::WatchJobResponse response;
         *response.mutable_event() = std::move(event);
         if (!writer.Write(response)) return Status(StatusCode::CANCELLED, "the watcher went away");
+        relay_.CountRelayed();
         last_sent = response.event().seq();
         next_heartbeat = std::chrono::steady_clock::now() + heartbeat_;
         if (crater::is_terminal(response.event())) return Status::OK;

@@ -226,6 +226,10 @@ CreateResult JobStore::Create(const Job& job, int max_active) {
     Execute("COMMIT");
     result.job.set_state(crater::v1::QUEUED);
     SetTime(now, result.job.mutable_create_time());
+    if (log_) {
+      log_->JobTransition(job.id(), job.owner(), crater::v1::JobKind_Name(job.kind()), "", "QUEUED",
+                          "");
+    }
     return result;
   } catch (...) {
     Execute("ROLLBACK");
@@ -284,14 +288,25 @@ bool JobStore::MarkLaunched(const std::string& id, const std::string& handle) {
   return s.Changes() == 1;
 }
 
+void JobStore::LogTransition(const std::optional<Job>& before, JobState to,
+                             const std::string& reason) {
+  if (!log_ || !before) return;
+  log_->JobTransition(before->id(), before->owner(), crater::v1::JobKind_Name(before->kind()),
+                      crater::v1::JobState_Name(before->state()), crater::v1::JobState_Name(to),
+                      reason);
+}
+
 bool JobStore::MarkRunning(const std::string& id, const std::string& handle) {
   std::lock_guard lock(mutex_);
+  const auto before = log_ ? FindOne(db_, "id = ?", id) : std::nullopt;
   Statement s(db_,
               "UPDATE jobs SET state = ?, start_ns = ?, handle = ? WHERE id = ? AND state = ?");
   s.Bind(std::int64_t{crater::v1::RUNNING}).Bind(NowNs()).Bind(handle);
   s.Bind(id).Bind(std::int64_t{crater::v1::QUEUED});
   s.Step();
-  return s.Changes() == 1;
+  if (s.Changes() != 1) return false;
+  LogTransition(before, crater::v1::RUNNING, "");
+  return true;
 }
 
 bool JobStore::MarkResumed(const std::string& id, const std::string& handle,
@@ -302,12 +317,16 @@ bool JobStore::MarkResumed(const std::string& id, const std::string& handle,
               "WHERE id = ? AND state = ?");
   s.Bind(handle).Bind(resumed_from).Bind(id).Bind(std::int64_t{crater::v1::RUNNING});
   s.Step();
-  return s.Changes() == 1;
+  if (s.Changes() != 1) return false;
+  if (log_)
+    LogTransition(FindOne(db_, "id = ?", id), crater::v1::RUNNING, "resumed from " + resumed_from);
+  return true;
 }
 
 bool JobStore::MarkFinished(const std::string& id, JobState state, const std::string& reason,
                             std::uint64_t last_seq, const std::string& result_sha256) {
   std::lock_guard lock(mutex_);
+  const auto before = log_ ? FindOne(db_, "id = ?", id) : std::nullopt;
   Statement s(db_,
               "UPDATE jobs SET state = ?, reason = ?, finish_ns = ?, last_seq = ?, "
               "result_sha256 = ? WHERE id = ? AND state IN (?, ?)");
@@ -315,7 +334,9 @@ bool JobStore::MarkFinished(const std::string& id, JobState state, const std::st
   s.Bind(result_sha256);
   s.Bind(id).Bind(std::int64_t{crater::v1::QUEUED}).Bind(std::int64_t{crater::v1::RUNNING});
   s.Step();
-  return s.Changes() == 1;
+  if (s.Changes() != 1) return false;
+  LogTransition(before, state, reason);
+  return true;
 }
 
 std::string JobStore::Handle(const std::string& id) {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "crater/v1/service.pb.h"
+#include "server/common/service_log.hpp"
 
 struct sqlite3;
 
@@ -75,12 +76,21 @@ class JobStore {
   // The handle recorded by MarkLaunched or MarkRunning ("" when none).
   std::string Handle(const std::string& id);
 
+  // Every transition from now on (created, running, resumed, ended) is also a line of `log`'s
+  // structured log (docs/operations.md); nullptr: none.
+  void SetLog(ServiceLog* log) { log_ = log; }
+
  private:
+  // Logs job `id`'s transition from `from` (read before the change) to `to`; the mutex is held.
+  void LogTransition(const std::optional<crater::v1::Job>& before, crater::v1::JobState to,
+                     const std::string& reason);
+
   void Execute(const char* sql);
   bool HasColumn(const std::string& table, const std::string& column);
 
   std::mutex mutex_;
   sqlite3* db_ = nullptr;
+  ServiceLog* log_ = nullptr;
 };
 
 }  // namespace craterd

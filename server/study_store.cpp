@@ -176,6 +176,7 @@ StudyCreateOutcome StudyStore::Create(const Study& study, const std::vector<Memb
   std::vector<StudyEvent> events{queued};
   AppendLocked(study.id(), events);
   tx.Commit();
+  if (log_) log_->StudyTransition(study.id(), study.owner(), "", "QUEUED", "");
   return StudyCreateOutcome::kCreated;
 }
 
@@ -271,6 +272,7 @@ void StudyStore::SetState(const std::string& study_id, crater::v1::JobState stat
   read.Bind(study_id);
   if (!read.Step()) throw StoreError("studies: no study " + study_id);
   Study study = Parsed<Study>(read.Bytes(0));
+  const crater::v1::JobState before = study.state();
   study.set_state(state);
   study.set_reason(reason);
   if (Ended(state))
@@ -286,6 +288,10 @@ void StudyStore::SetState(const std::string& study_id, crater::v1::JobState stat
   std::vector<StudyEvent> events{event};
   AppendLocked(study_id, events);
   tx.Commit();
+  if (log_) {
+    log_->StudyTransition(study_id, study.owner(), crater::v1::JobState_Name(before),
+                          crater::v1::JobState_Name(state), reason);
+  }
 }
 
 bool StudyStore::RequestCancel(const std::string& study_id, const std::string& by) {

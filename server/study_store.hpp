@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "crater/v1/study.pb.h"
+#include "server/common/service_log.hpp"
 
 struct sqlite3;
 
@@ -66,6 +67,10 @@ class StudyStore {
                                                   std::uint64_t after_seq);
   std::uint64_t LastSeq(const std::string& study_id);
 
+  // Every study's creation and state change from now on is also a line of `log`'s structured
+  // log (docs/operations.md); nullptr: none.
+  void SetLog(ServiceLog* log) { log_ = log; }
+
  private:
   void Execute(const char* sql);
   // Appends events with the next seqs; the caller holds mutex_ inside a transaction.
@@ -73,6 +78,7 @@ class StudyStore {
 
   std::mutex mutex_;
   sqlite3* db_ = nullptr;
+  ServiceLog* log_ = nullptr;
 };
 
 }  // namespace craterd

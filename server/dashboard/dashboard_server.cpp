@@ -1,6 +1,9 @@
 #include "server/dashboard/dashboard_server.hpp"
 
+#include <mutex>
+#include <set>
 #include <stdexcept>
+#include <string>
 #include <thread>
 
 #include "server/dashboard/access.hpp"
@@ -8,6 +11,7 @@
 #include "server/dashboard/event_stream.hpp"
 #include "server/dashboard/http.hpp"
 #include "server/dashboard/live_status.hpp"
+#include "server/dashboard/metrics.hpp"
 #include "server/dashboard/page_routes.hpp"
 #include "server/dashboard/sessions.hpp"
 #include "server/dashboard/static_pages.hpp"
@@ -88,8 +92,11 @@ std::pair<std::string, int> HostAndPort(const std::string& address) {
 
 struct DashboardServer::Parts {
   Parts(const crater::server::Config& c, JobStore& store, Scheduler& scheduler, EventRelay& relay,
-        const JobLayout& layout, StudyStore& studies, StudyMonitor& monitor)
+        const JobLayout& layout, StudyStore& studies, StudyMonitor& monitor, const ServiceLog& log)
       : config(c),
+        job_store(store),
+        event_relay(relay),
+        service_log(log),
         sessions(c, std::chrono::seconds(
                         static_cast<std::int64_t>(c.dashboard().session_hours() * 3600))),
         live(layout),
@@ -98,8 +105,14 @@ struct DashboardServer::Parts {
         api{access, store, scheduler, streams, layout, c.bed_cache_dir(), c.has_tls()},
         study_api{access, studies, monitor} {}
   void Configure(httplib::Server& server);
+  MetricGauges Gauges();
 
   const crater::server::Config& config;
+  JobStore& job_store;
+  EventRelay& event_relay;
+  const ServiceLog& service_log;
+  std::mutex metered_mutex;
+  std::set<std::string> metered;  // the running jobs of the last scrape
   Sessions sessions;
   LiveStatusBoard live;
   Access access;
@@ -113,8 +126,36 @@ struct DashboardServer::Parts {
 
 DashboardServer::DashboardServer(const crater::server::Config& config, JobStore& store,
                                  Scheduler& scheduler, EventRelay& relay, JobLayout layout,
-                                 StudyStore& studies, StudyMonitor& monitor)
-    : parts_(std::make_unique<Parts>(config, store, scheduler, relay, layout, studies, monitor)) {}
+                                 StudyStore& studies, StudyMonitor& monitor, const ServiceLog& log)
+    : parts_(std::make_unique<Parts>(config, store, scheduler, relay, layout, studies, monitor,
+                                     log)) {}
+
+// The queue and the running jobs from the store; each running job's rate from its log's latest
+// progress (grains × steps per second of its phase).
+MetricGauges DashboardServer::Parts::Gauges() {
+  MetricGauges g;
+  g.queued = static_cast<std::int64_t>(job_store.WithState(crater::v1::QUEUED).size());
+  const auto running = job_store.WithState(crater::v1::RUNNING);
+  g.running = static_cast<std::int64_t>(running.size());
+  std::set<std::string> now;
+  for (const auto& job : running) {
+    now.insert(job.id());
+    const LiveStatus status = live.Update(job.id());
+    if (status.progress) {
+      g.particle_steps_per_second +=
+          status.progress->steps_per_second() * static_cast<double>(job.grains());
+    }
+  }
+  // The readers of jobs that ended since the last scrape are not needed any more.
+  std::lock_guard lock(metered_mutex);
+  for (const auto& id : metered) {
+    if (!now.count(id)) live.Forget(id);
+  }
+  metered = std::move(now);
+  g.events_relayed = event_relay.relayed();
+  g.watchers = event_relay.watchers();
+  return g;
+}
 
 DashboardServer::~DashboardServer() { Shutdown(); }
 
@@ -167,6 +208,11 @@ void DashboardServer::Parts::Configure(httplib::Server& s) {
   AddApiRoutes(s, api);
   AddStudyRoutes(s, study_api);
   AddPageRoutes(s, *pages, access);
+  // For Prometheus: public as /healthz, counts only.
+  s.Get("/metrics", [this](const httplib::Request&, httplib::Response& res) {
+    res.set_content(MetricsText(service_log, Gauges()), "text/plain; version=0.0.4; charset=utf-8");
+    res.set_header("Cache-Control", "no-store");
+  });
 }
 
 int DashboardServer::Start() {

@@ -6,6 +6,7 @@
 
 #include <memory>
 
+#include "server/common/service_log.hpp"
 #include "server/craterd_config.pb.h"
 #include "server/event_relay.hpp"
 #include "server/job_layout.hpp"
@@ -20,8 +21,10 @@ namespace craterd::dashboard {
 // the daemon's other headers.
 class DashboardServer {
  public:
+  // `log`: the counters GET /metrics serves (docs/operations.md, "Metrics").
   DashboardServer(const crater::server::Config& config, JobStore& store, Scheduler& scheduler,
-                  EventRelay& relay, JobLayout layout, StudyStore& studies, StudyMonitor& monitor);
+                  EventRelay& relay, JobLayout layout, StudyStore& studies, StudyMonitor& monitor,
+                  const ServiceLog& log);
   ~DashboardServer();
   DashboardServer(const DashboardServer&) = delete;
   DashboardServer& operator=(const DashboardServer&) = delete;

@@ -15,11 +15,18 @@ using Clock = std::chrono::steady_clock;
 // How often a quiet stream checks for shutdown and a vanished browser.
 constexpr std::chrono::milliseconds kSlice{250};
 
-// One open stream: its own reader and position in the log.
+// One open stream: its own reader and position in the log; counted as a watcher while it lives.
 struct Stream {
-  Stream(std::string id, std::shared_ptr<LogSignal> s, const std::filesystem::path& log,
-         std::uint64_t after)
-      : job_id(std::move(id)), signal(std::move(s)), reader(log), last_sent(after) {}
+  Stream(EventRelay& r, std::string id, std::shared_ptr<LogSignal> s,
+         const std::filesystem::path& log, std::uint64_t after)
+      : relay(r),
+        counted(r),
+        job_id(std::move(id)),
+        signal(std::move(s)),
+        reader(log),
+        last_sent(after) {}
+  EventRelay& relay;
+  EventRelay::Watcher counted;
   std::string job_id;
   std::shared_ptr<LogSignal> signal;
   crater::EventLogReader reader;
@@ -51,6 +58,7 @@ bool Pump(Stream& s, const EventStreamOptions& options, const std::atomic<bool>&
     const auto data = json.Json(s.job_id, event);
     if (!Send(sink, "id: " + std::to_string(event.seq()) + "\ndata: " + *data + "\n\n"))
       return false;
+    s.relay.CountRelayed();
     s.last_sent = event.seq();
     s.next_heartbeat = Clock::now() + options.heartbeat;
     const bool limit = options.events_per_stream > 0 && ++s.sent >= options.events_per_stream;
@@ -95,7 +103,8 @@ void EventStreams::Serve(const crater::v1::Job& job, std::uint64_t after_seq,
     res.set_content(ErrorJson("too many open event streams; retry later"), "application/json");
     return;
   }
-  auto stream = std::make_shared<Stream>(job.id(), relay_.Signal(job.id(), log), log, after_seq);
+  auto stream =
+      std::make_shared<Stream>(relay_, job.id(), relay_.Signal(job.id(), log), log, after_seq);
   stream->ended = Ended(job.state());
   stream->next_heartbeat = Clock::now() + options_.heartbeat;
   res.set_header("Cache-Control", "no-store");
