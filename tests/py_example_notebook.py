@@ -41,10 +41,14 @@ class ExampleNotebookTest(CraterTestCase):
                            PYTHONPATH=str(source / "client" / "python"))
                 env.pop("MPLBACKEND", None)  # the kernel's own inline backend
                 executed = work / "executed.ipynb"
+                # The kernel runs where the notebook is: a copy in the work directory, so that
+                # the files it fetches (result.h5) land there and not in the source tree.
+                copy = work / notebook.name
+                copy.write_bytes(notebook.read_bytes())
                 run = subprocess.run(
                     ["/usr/bin/python3", "-m", "nbconvert", "--to", "notebook", "--execute",
                      "--ExecutePreprocessor.timeout=900", "--ExecutePreprocessor.kernel_name=python3",
-                     "--output", str(executed), str(notebook)],
+                     "--output", str(executed), str(copy)],
                     cwd=work, env=env, capture_output=True, text=True, timeout=1200)
                 self.assertEqual(run.returncode, 0, f"nbconvert --execute: {run.stderr[-3000:]}")
                 nb = nbformat.read(executed, as_version=4)
