@@ -1,8 +1,10 @@
 // The event log: contiguous sequence numbers across writers, and a reader that skips a record
 // still being written (the server tails the log while the solver appends).
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <algorithm>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 
@@ -61,6 +63,35 @@ TEST(EventLog, ATruncatedLastRecordIsLeftForLater) {
     EXPECT_EQ(seen[0].seq(), 1u);
   }
   EXPECT_TRUE(read_event_log(fresh_log("missing.log")).empty());
+}
+
+// A writer whose append fails part way (a full disk; here the file-size limit, which fails the
+// write the same way once it is reached) leaves no torn record behind it: once there is room the
+// next record follows the last whole one, and the log reads back whole (issue 32).
+TEST(EventLog, AnAppendThatFailsPartWayLeavesNoTornRecord) {
+  const auto path = fresh_log("full.log");
+  EventLogWriter w(path);
+  w.state(v1::RUNNING, "", "impact");
+  const auto size = std::filesystem::file_size(path);
+  v1::JobEvent big;
+  big.mutable_progress()->set_message(std::string(4000, 'x'));
+  rlimit old{};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old), 0);
+  const auto previous = std::signal(SIGXFSZ, SIG_IGN);  // EFBIG instead of the signal
+  rlimit small = old;
+  small.rlim_cur = size + 1000;  // room for part of the record
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+  EXPECT_THROW(w.append(big), EventLogError);
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &old), 0);
+  std::signal(SIGXFSZ, previous);
+  EXPECT_EQ(std::filesystem::file_size(path), size) << "the partial record was cut off";
+  EXPECT_EQ(w.last_seq(), 1u);
+  w.append(big);
+  w.state(v1::FAILED, "no room");
+  const auto events = read_event_log(path);
+  ASSERT_EQ(events.size(), 3u);
+  for (std::size_t k = 0; k < events.size(); ++k) EXPECT_EQ(events[k].seq(), k + 1);
+  EXPECT_EQ(events[1].progress().message().size(), 4000u);
 }
 
 // A reader returns at most one chunk per call (or the one record there when it is longer), so

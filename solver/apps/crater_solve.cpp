@@ -18,6 +18,7 @@
 // the run ends cleanly at the next poll, writing no result but a checkpoint of the bed or impact
 // when checkpoints are on), 1 other failure.
 #include <google/protobuf/util/json_util.h>
+#include <sys/statvfs.h>
 
 #include <chrono>
 #include <cmath>
@@ -505,10 +506,26 @@ void report(const Arguments& args, const crater::RunResult& result,
   std::printf("results in %s\n", args.out.string().c_str());
 }
 
+fs::path g_out;  // the results' directory, for a failure's disk note
+
+// A failure on a disk with (almost) no room left says so: the error itself may only say that a
+// write failed (HDF5), or name the file but not the disk (issue 32).
+std::string disk_note(const std::string& what) {
+  struct statvfs s {};
+  if (g_out.empty() || ::statvfs(g_out.c_str(), &s) != 0) return what;
+  const auto free = static_cast<double>(s.f_bavail) * static_cast<double>(s.f_frsize);
+  if (free >= 4.0 * 1024 * 1024) return what;
+  char note[160];
+  std::snprintf(note, sizeof note, "; the disk holding %s is full (%.0f kB free)",
+                g_out.string().c_str(), free / 1024.0);
+  return what + note;
+}
+
 // Errors that every rank meets alike (the spec) are reported once; any other error on one
 // rank ends the whole job, since the others would wait for it forever.
 int fail(const crater::Communicator& comm, bool same_on_all_ranks, int code,
-         const std::string& what) {
+         const std::string& reported) {
+  const std::string what = code == 1 ? disk_note(reported) : reported;
   if (!same_on_all_ranks || comm.is_root())
     std::fprintf(stderr, "crater-solve: %s\n", what.c_str());
   std::fflush(stderr);
@@ -531,6 +548,7 @@ int main(int argc, char** argv) {
   crater::MpiSession mpi(&argc, &argv);
   const crater::MpiCommunicator comm;
   g_comm = &comm;
+  g_out = args.out;
   crater::install_stop_signal_handlers();
   try {
     return args.resume ? resume(args, comm) : run(args, comm);

@@ -220,8 +220,16 @@ std::uint64_t EventLogWriter::append(JobEvent event) {
     out.WriteVarint32(static_cast<std::uint32_t>(event.ByteSizeLong()));
     event.SerializeWithCachedSizes(&out);
   }
-  // One write: a reader sees all of the record or a prefix it leaves for later.
-  write_all(fd_, record, path_);
+  // One write: a reader sees all of the record or a prefix it leaves for later. A write that
+  // fails part way (a full disk) is cut off again, so that the next record, once there is room,
+  // follows the last whole one instead of a torn one in the middle of the log.
+  const off_t start = ::lseek(fd_, 0, SEEK_CUR);
+  try {
+    write_all(fd_, record, path_);
+  } catch (const EventLogError&) {
+    if (start >= 0 && ::ftruncate(fd_, start) == 0) ::lseek(fd_, start, SEEK_SET);
+    throw;
+  }
   ::fdatasync(fd_);
   return ++seq_;
 }
