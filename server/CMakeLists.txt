@@ -29,7 +29,7 @@ add_library(craterd_core STATIC
   auth.cpp bed_catalog.cpp config.cpp daemon.cpp event_relay.cpp fair_share.cpp file_stream.cpp impact_service.cpp job_cost.cpp
   job_id.cpp job_outcome.cpp job_store.cpp local_launcher.cpp parse_failure_interceptor.cpp
   request_validation.cpp result_integrity.cpp scheduler.cpp
-  sha256.cpp slurm_commands.cpp slurm_launcher.cpp sqlite_open.cpp submission_rate.cpp
+  sha256.cpp disk_space.cpp slurm_commands.cpp slurm_launcher.cpp sqlite_open.cpp submission_rate.cpp
   study_access.cpp study_admission.cpp study_expansion.cpp study_monitor.cpp study_pack.cpp study_service.cpp study_store.cpp study_table.cpp
   dashboard/access.cpp dashboard/api_routes.cpp dashboard/dashboard_server.cpp dashboard/event_stream.cpp
   dashboard/live_status.cpp dashboard/page_routes.cpp dashboard/sessions.cpp dashboard/static_pages.cpp

@@ -64,6 +64,8 @@ void FillDefaults(crater::server::Config& c, const fs::path& base_dir, const fs:
   if (c.ranks_per_job() == 0) c.set_ranks_per_job(1);
   if (c.max_concurrent_jobs() == 0) c.set_max_concurrent_jobs(1);
   if (c.max_resumes() == 0) c.set_max_resumes(3);
+  if (c.min_free_disk_mb() == 0) c.set_min_free_disk_mb(64);
+  if (c.disk_reserve_mb() == 0) c.set_disk_reserve_mb(8);
   if (c.solver_path().empty()) {
     // The build tree's build/solver/, else beside craterd (an installed bin/), so that the
     // example config works unchanged in both layouts.
@@ -144,6 +146,8 @@ void Check(const crater::server::Config& c) {
   Require(c.ranks_per_job() > 0, "ranks_per_job", "must be positive");
   Require(c.max_concurrent_jobs() > 0, "max_concurrent_jobs", "must be positive");
   Require(c.max_resumes() > 0, "max_resumes", "must be positive");
+  Require(c.min_free_disk_mb() > 0, "min_free_disk_mb", "must be positive");
+  Require(c.disk_reserve_mb() > 0, "disk_reserve_mb", "must be positive");
   Require(c.heartbeat_seconds() > 0, "heartbeat_seconds", "must be positive");
   Require(c.cancel_grace_seconds() > 0, "cancel_grace_seconds", "must be positive");
   Require(c.max_spec_bytes() > 0, "max_spec_bytes", "must be positive");

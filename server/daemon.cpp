@@ -78,8 +78,9 @@ std::unique_ptr<Launcher> LauncherFor(const crater::server::Config& c) {
   return c.launcher() == "slurm" ? SlurmLauncherFor(c) : LocalLauncherFor(c);
 }
 
-SchedulerOptions SchedulerOptionsFor(const crater::server::Config& c) {
+SchedulerOptions SchedulerOptionsFor(const crater::server::Config& c, DiskSpace* disk) {
   SchedulerOptions o;
+  o.disk = disk;
   o.max_concurrent_jobs = c.max_concurrent_jobs();
   o.max_resumes = c.max_resumes();
   o.cancel_grace =
@@ -109,9 +110,11 @@ std::shared_ptr<grpc::ServerCredentials> Credentials(const crater::server::Confi
 Daemon::Daemon(crater::server::Config config)
     : config_(std::move(config)),
       layout_(WithDataDir(config_).data_dir()),
+      disk_(config_.data_dir(), static_cast<std::uint64_t>(config_.min_free_disk_mb()) << 20,
+            static_cast<std::uint64_t>(config_.disk_reserve_mb()) << 20),
       store_(layout_.store()),
       launcher_(LauncherFor(config_)),
-      scheduler_(SchedulerOptionsFor(config_), store_, *launcher_, relay_, layout_),
+      scheduler_(SchedulerOptionsFor(config_, &disk_), store_, *launcher_, relay_, layout_),
       service_(config_, store_, scheduler_, relay_, layout_),
       study_store_(layout_.study_store()),
       study_monitor_(study_store_, store_, scheduler_, layout_,
@@ -121,6 +124,7 @@ Daemon::Daemon(crater::server::Config config)
 Daemon::~Daemon() { Shutdown(); }
 
 void Daemon::Start() {
+  disk_.Replenish();
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;

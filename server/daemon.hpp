@@ -1,14 +1,16 @@
 // craterd assembled: job store, launcher (local or Slurm), event relay, scheduler, study store and
-// monitor, and the gRPC server (impact and study services, with the health and reflection services). craterd_main.cpp and the service tests both run this.
+// monitor, and the gRPC server (impact and study services, with the health and reflection
+// services). craterd_main.cpp and the service tests both run this.
 #pragma once
+
+#include <grpcpp/server.h>
 
 #include <filesystem>
 #include <memory>
 
-#include <grpcpp/server.h>
-
 #include "server/craterd_config.pb.h"
 #include "server/dashboard/dashboard_server.hpp"
+#include "server/disk_space.hpp"
 #include "server/event_relay.hpp"
 #include "server/impact_service.hpp"
 #include "server/job_store.hpp"
@@ -41,6 +43,7 @@ class Daemon {
  private:
   crater::server::Config config_;
   JobLayout layout_;
+  DiskSpace disk_;  // data_dir's (issue 32)
   JobStore store_;
   std::unique_ptr<Launcher> launcher_;  // local or Slurm, as the config says
   EventRelay relay_;

@@ -182,6 +182,10 @@ Status ImpactServiceImpl::CreateJob(grpc::ServerContext& context, crater::v1::Jo
   const User* caller = nullptr;
   if (Status s = Caller(context, &caller); !s.ok()) return s;
   const User& user = *caller;
+  if (const DiskSpace* disk = scheduler_.disk(); disk && disk->Low()) {
+    return Status(StatusCode::RESOURCE_EXHAUSTED,
+                  disk->Describe() + ": no job is accepted until there is room");
+  }
   AdmittedSpec admitted;
   if (Status s = Admit(user, spec_json, request_id, &admitted); !s.ok()) return s;
   Job draft;

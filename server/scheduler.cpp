@@ -1,5 +1,6 @@
 #include "server/scheduler.hpp"
 
+#include <cstdio>
 #include <filesystem>
 #include <set>
 #include <stdexcept>
@@ -142,8 +143,13 @@ void Scheduler::Run() {
     try {
       ReapEnded();
       StartQueued();
-    } catch (const std::exception&) {
-      // A store or file error must not kill the scheduler; the next round retries.
+    } catch (const std::exception& e) {
+      // A store or file error must not kill the scheduler; the next round retries. On a full
+      // disk the reserve is given up first, so that the retry has room (issue 32).
+      if (options_.disk && options_.disk->Low() && options_.disk->Release()) {
+        std::fprintf(stderr, "craterd: %s: %s; the disk reserve is released to record it\n",
+                     options_.disk->Describe().c_str(), e.what());
+      }
     }
     wake_.wait_for(lock, options_.poll_interval, [&] { return stopping_ || woken_; });
     woken_ = false;
@@ -256,6 +262,15 @@ void Scheduler::NoteRequeues(const std::string& id, Running& run) {
 // One job at a time, each in fair-share order (fair_share.hpp) of what is still queued.
 void Scheduler::StartQueued() {
   if (static_cast<int>(running_.size()) >= options_.max_concurrent_jobs) return;
+  if (options_.disk) {
+    options_.disk->Replenish();
+    const bool low = options_.disk->Low();
+    if (low && !disk_low_)
+      std::fprintf(stderr, "craterd: %s: no queued job starts until there is room\n",
+                   options_.disk->Describe().c_str());
+    disk_low_ = low;
+    if (low) return;
+  }
   const std::vector<Job> queued = store_.WithState(crater::v1::QUEUED);
   std::set<std::string> tried;  // a job whose launch failed ended FAILED: never try it twice
   while (static_cast<int>(running_.size()) < options_.max_concurrent_jobs) {
@@ -321,9 +336,15 @@ void Scheduler::Settle(const std::string& id, const Running& run, const ExitStat
       run.bed_only && !run.bed_hash.empty()
           ? crater::cached_bed_info_file(options_.bed_cache, run.bed_hash)
           : "";
-  const Outcome outcome =
+  Outcome outcome =
       DecideOutcome(EndedRun{status, run.cancelled_by, layout_.events(id), layout_.summary(id),
                              bed_json, layout_.solver_stderr(id)});
+  // A solver that failed on a full disk may not have said so (or had no room to).
+  if (options_.disk && outcome.state == crater::v1::FAILED && !outcome.to_append.empty() &&
+      options_.disk->Low()) {
+    outcome.reason += "; " + options_.disk->Describe();
+    outcome.to_append.back().mutable_state()->set_reason(outcome.reason);
+  }
   for (const auto& event : outcome.to_append) crater::append_event(layout_.events(id), event);
   const auto last = crater::last_event(layout_.events(id));
   const bool result = outcome.state == crater::v1::SUCCEEDED && !run.bed_only;

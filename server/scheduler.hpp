@@ -19,6 +19,7 @@
 #include <string>
 #include <thread>
 
+#include "server/disk_space.hpp"
 #include "server/event_relay.hpp"
 #include "server/job_layout.hpp"
 #include "server/job_store.hpp"
@@ -34,6 +35,9 @@ struct SchedulerOptions {
   // Times a job whose solver died while no daemon ran is resumed from its checkpoints before
   // it is failed instead.
   int max_resumes = 3;
+  // The data directory's disk (issue 32): no job starts while it is low, and its reserve makes
+  // room to record a job's end when the disk is full. Null: not watched.
+  DiskSpace* disk = nullptr;
 };
 
 enum class CancelOutcome { kCancelled, kStopping, kAlreadyEnded, kNotFound };
@@ -50,6 +54,7 @@ class Scheduler {
   void Stop();
   // A job was queued: start it now if there is room.
   void Wake();
+  const DiskSpace* disk() const { return options_.disk; }
   // QUEUED and not launched: CANCELLED at once. Launched (running, or waiting in a batch
   // queue): the launcher stops it (SIGTERM to its process group, or scancel), forced after the
   // grace period; CANCELLED when it has ended.
@@ -104,6 +109,7 @@ class Scheduler {
   std::map<std::string, std::uint64_t> last_start_;
   std::uint64_t start_counter_ = 0;
   std::thread thread_;
+  bool disk_low_ = false;  // said so once
 };
 
 }  // namespace craterd
