@@ -32,7 +32,7 @@ add_library(craterd_core STATIC
   sha256.cpp disk_space.cpp slurm_commands.cpp slurm_launcher.cpp sqlite_open.cpp submission_rate.cpp
   study_access.cpp study_admission.cpp study_expansion.cpp study_monitor.cpp study_pack.cpp study_service.cpp study_store.cpp study_table.cpp
   dashboard/access.cpp dashboard/api_routes.cpp dashboard/dashboard_server.cpp dashboard/event_stream.cpp
-  dashboard/live_status.cpp dashboard/page_routes.cpp dashboard/sessions.cpp dashboard/static_pages.cpp
+  dashboard/live_status.cpp dashboard/page_routes.cpp dashboard/sessions.cpp dashboard/elastic_pool.cpp dashboard/static_pages.cpp
   dashboard/event_json_cache.cpp dashboard/responses.cpp dashboard/study_routes.cpp
   dashboard/views.cpp)
 target_include_directories(craterd_core PUBLIC ${PROJECT_SOURCE_DIR})

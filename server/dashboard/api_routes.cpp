@@ -19,13 +19,27 @@ using crater::server::User;
 using httplib::Request;
 using httplib::Response;
 
+// Failed logins a minute from one address before every login from it is refused unchecked (so
+// that a refusal says nothing of the token tried) until the minute has room again (issue 32).
+constexpr int kFailedLoginsPerMinute = 10;
+
 void Login(const ApiContext& c, const Request& req, Response& res) {
+  if (!c.failed_logins.HasRoom(req.remote_addr, kFailedLoginsPerMinute)) {
+    Refuse(res, 429,
+           "login: more than " + std::to_string(kFailedLoginsPerMinute) +
+               " failed logins in a minute from " + req.remote_addr + "; retry in a minute");
+    res.set_header("Retry-After", "60");
+    return;
+  }
   const auto session = c.access.sessions().Login(req.get_param_value("token"));
   if (!session) {
+    c.failed_logins.Allow(req.remote_addr, kFailedLoginsPerMinute);
     res.status = 303;
     res.set_header("Location", "/login?failed=1");
     return;
   }
+  // The session this browser held ends: a login never continues a session it did not make.
+  c.access.sessions().Logout(CookieValue(req, kSessionCookie));
   const auto age = std::to_string(c.access.sessions().lifetime().count());
   res.set_header("Set-Cookie", std::string(kSessionCookie) + "=" + *session +
                                    "; Path=/; Max-Age=" + age + "; HttpOnly; SameSite=Strict" +
@@ -36,8 +50,9 @@ void Login(const ApiContext& c, const Request& req, Response& res) {
 
 void Logout(const ApiContext& c, const Request& req, Response& res) {
   c.access.sessions().Logout(CookieValue(req, kSessionCookie));
-  res.set_header("Set-Cookie",
-                 std::string(kSessionCookie) + "=; Path=/; Max-Age=0; HttpOnly; SameSite=Strict");
+  res.set_header("Set-Cookie", std::string(kSessionCookie) +
+                                   "=; Path=/; Max-Age=0; HttpOnly; SameSite=Strict" +
+                                   (c.secure_cookie ? "; Secure" : ""));
   res.status = 303;
   res.set_header("Location", "/login");
 }

@@ -15,6 +15,7 @@
 #include "server/dashboard/http.hpp"
 #include "server/job_layout.hpp"
 #include "server/scheduler.hpp"
+#include "server/submission_rate.hpp"
 
 namespace craterd::dashboard {
 
@@ -25,7 +26,8 @@ struct ApiContext {
   EventStreams& streams;
   JobLayout layout;
   std::string bed_cache;
-  bool secure_cookie;  // HTTPS: the cookie gets the Secure attribute
+  bool secure_cookie;             // HTTPS: the cookie gets the Secure attribute
+  SubmissionRate& failed_logins;  // by client address
 };
 
 void AddApiRoutes(httplib::Server& server, ApiContext& context);

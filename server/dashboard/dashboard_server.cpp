@@ -5,6 +5,7 @@
 
 #include "server/dashboard/access.hpp"
 #include "server/dashboard/api_routes.hpp"
+#include "server/dashboard/elastic_pool.hpp"
 #include "server/dashboard/event_stream.hpp"
 #include "server/dashboard/http.hpp"
 #include "server/dashboard/live_status.hpp"
@@ -42,13 +43,33 @@ std::unique_ptr<httplib::Server> NewServer(const crater::server::Config& c) {
 }
 
 // A POST from a page of another origin is refused even though the SameSite=Strict cookie would
-// not be sent with it anyway (defence in depth for older browsers).
+// not be sent with it anyway (defence in depth for older browsers): its Origin, else its Referer,
+// names another origin, or the browser's Sec-Fetch-Site says it came from another site or a
+// sibling subdomain (issue 32: a Referer or Sec-Fetch-Site alone was let through).
 bool CrossOrigin(const httplib::Request& req) {
-  if (req.method != "POST" || !req.has_header("Origin")) return false;
-  const std::string origin = req.get_header_value("Origin");
+  if (req.method != "POST") return false;
   const std::string host = req.get_header_value("Host");
-  return origin != "http://" + host && origin != "https://" + host;
+  const auto ours = [&host](const std::string& url) {
+    for (const std::string scheme : {"http://", "https://"}) {
+      const std::string origin = scheme + host;
+      if (url.compare(0, origin.size(), origin) == 0 &&
+          (url.size() == origin.size() || url[origin.size()] == '/'))
+        return true;
+    }
+    return false;
+  };
+  const std::string site = req.get_header_value("Sec-Fetch-Site");
+  if (site == "cross-site" || site == "same-site") return true;
+  if (req.has_header("Origin")) return !ours(req.get_header_value("Origin"));
+  return req.has_header("Referer") && !ours(req.get_header_value("Referer"));
 }
+
+// At most this many header lines in a request (httplib 0.11 has no limit of its own).
+constexpr std::size_t kMaxHeaders = 100;
+// Request bodies: a login form or an empty POST; anything larger is refused unread.
+constexpr std::size_t kMaxBodyBytes = 64 * 1024;
+// Threads for connections beyond the event streams' (ElasticPool).
+constexpr std::size_t kConnectionThreads = 256;
 
 // cpp-httplib reads a body only for POST, PUT, PATCH and DELETE: the body of a GET, HEAD or
 // OPTIONS would be read as the next request on the connection (request smuggling), so such a
@@ -70,8 +91,12 @@ std::string StatusText(int status) {
       return "not found";
     case 405:
       return "method not allowed";
+    case 411:
+      return "length required";
     case 413:
       return "request too large";
+    case 431:
+      return "request header fields too large";
     default:
       return "HTTP status " + std::to_string(status);
   }
@@ -95,7 +120,8 @@ struct DashboardServer::Parts {
         live(layout),
         access(sessions, store, live, studies),
         streams(relay, layout, StreamOptionsFor(c)),
-        api{access, store, scheduler, streams, layout, c.bed_cache_dir(), c.has_tls()},
+        api{access,      store,        scheduler, streams, layout, c.bed_cache_dir(),
+            c.has_tls(), failed_logins},
         study_api{access, studies, monitor} {}
   void Configure(httplib::Server& server);
 
@@ -104,6 +130,7 @@ struct DashboardServer::Parts {
   LiveStatusBoard live;
   Access access;
   EventStreams streams;
+  SubmissionRate failed_logins;
   ApiContext api;
   StudyRoutesContext study_api;
   std::unique_ptr<StaticPages> pages;
@@ -123,15 +150,33 @@ void DashboardServer::Parts::Configure(httplib::Server& s) {
                          {"X-Content-Type-Options", "nosniff"},
                          {"X-Frame-Options", "DENY"},
                          {"Referrer-Policy", "same-origin"}});
-  // Each open event stream holds a thread; these many more keep pages and JSON answering.
-  const auto threads = static_cast<std::size_t>(config.dashboard().max_event_streams() + 8);
-  s.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  // Each open event stream holds a thread; each other connection one while it is served.
+  const auto threads =
+      static_cast<std::size_t>(config.dashboard().max_event_streams()) + kConnectionThreads;
+  s.new_task_queue = [threads] { return new ElasticPool(threads); };
+  s.set_payload_max_length(kMaxBodyBytes);
   // One request per connection. A request refused before httplib read its body (a cross-origin
   // POST, a GET or HEAD with a body) leaves that body in the connection, where it was read as
   // the start of the next request (found by py_spec_fuzz, issue 32); httplib cannot be told
   // to close one connection, so none is kept alive. Event streams are one request each anyway.
   s.set_keep_alive_max_count(1);
   s.set_pre_routing_handler([](const httplib::Request& req, httplib::Response& res) {
+    if (req.headers.size() > kMaxHeaders) {
+      res.status = 431;
+      res.set_header("Connection", "close");
+      res.set_content(ErrorJson("more than " + std::to_string(kMaxHeaders) + " header lines"),
+                      "application/json");
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    // httplib 0.11 reads a chunked body whole whatever its payload limit: only bodies of a
+    // stated length are taken (browsers send one with every form and fetch).
+    if (req.has_header("Transfer-Encoding") && !BodyWithoutContent(req)) {
+      res.status = 411;
+      res.set_header("Connection", "close");
+      res.set_content(ErrorJson("Transfer-Encoding refused: send Content-Length"),
+                      "application/json");
+      return httplib::Server::HandlerResponse::Handled;
+    }
     if (BodyWithoutContent(req)) {
       res.status = 400;
       res.set_header("Connection", "close");
