@@ -36,6 +36,12 @@ class DashboardTlsTest(CraterTestCase):
                 cookie = login.getheader("Set-Cookie", "")
                 self.expect(login.status == 303 and "HttpOnly" in cookie and "SameSite=Strict" in cookie and
                             "Secure" in cookie, "logging in over HTTPS sets a Secure, HttpOnly, SameSite=Strict cookie")
+                https.request("POST", "/api/logout", body="", headers={"Cookie": cookie.split(";", 1)[0]})
+                logout = https.getresponse()
+                logout.read()
+                cleared = logout.getheader("Set-Cookie", "")
+                self.expect("Max-Age=0" in cleared and "Secure" in cleared,
+                            f"logging out over HTTPS clears it with a Secure cookie too: {cleared}")
                 https.close()
                 plain = http.client.HTTPConnection("127.0.0.1", web_port, timeout=10)
                 try:
