@@ -14,6 +14,7 @@ packages=(
   python3-tqdm
   libcpp-httplib-dev libjs-chart.js            # the web dashboard (HTTP server, charts)
   chromium chromium-driver python3-selenium    # its browser test
+  faketime                                     # py_clock_jump (a wall clock that jumps)
 )
 
 missing=()
