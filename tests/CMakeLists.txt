@@ -93,3 +93,11 @@ foreach(source ${CRATER_SERVICE_TESTS})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "*/slurm"
     PROPERTIES TIMEOUT 900 RESOURCE_LOCK slurm_cluster LABELS slurm PROCESSORS 2)
 endforeach()
+
+# craterd under load (issue 32): hundreds of queued jobs and a study across a SIGKILL, 100
+# watchers and 10 stalled ones. Label "load": `ctest -L load` runs them alone, `-LE load` leaves
+# them out; CRATER_LOAD_JOBS, CRATER_LOAD_STUDY_MEMBERS and CRATER_LOAD_WATCHERS size them.
+crater_test_executable(test_load_service craterd_core)
+add_dependencies(test_load_service crater-solve craterd crater-study-pack)
+gtest_discover_tests(test_load_service DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 2400 LABELS load PROCESSORS 2)
