@@ -198,6 +198,9 @@ TEST_F(LoadTest, HundredsOfQueuedJobsAndAStudyAcrossASigkillEachRunOnceInOrder) 
   // once, with its result's checksum the store's.
   const std::vector<Job> all = AllJobs();
   ASSERT_EQ(static_cast<int>(all.size()), total);
+  // The study ends a moment after its last member (the monitor's poll, then its HDF5 file).
+  EXPECT_TRUE(
+      WaitFor([&] { return Ended(GetStudy(study.id()).state()); }, std::chrono::minutes(5)));
   study = GetStudy(study.id());
   EXPECT_EQ(study.state(), crater::v1::SUCCEEDED) << study.reason();
   EXPECT_EQ(study.members_succeeded(), members);
