@@ -193,6 +193,15 @@ TEST_F(LoadTest, HundredsOfQueuedJobsAndAStudyAcrossASigkillEachRunOnceInOrder) 
   StartProcess("craterd-2.log");
   ASSERT_TRUE(WaitFor([&] { return CountEnded() == total; }, std::chrono::minutes(20)))
       << CountEnded() << " of " << total << " ended";
+  // ListJobs shows a job's state from its log, a moment before the scheduler has settled it in
+  // the store (with its result's checksum): wait for the store too.
+  EXPECT_TRUE(WaitFor(
+      [&] {
+        craterd::JobStore store(data_dir_ / "jobs.sqlite");
+        return store.WithState(crater::v1::QUEUED).empty() &&
+               store.WithState(crater::v1::RUNNING).empty();
+      },
+      std::chrono::minutes(5)));
 
   // Nothing lost, nothing extra: the accepted jobs and the study's members, each SUCCEEDED
   // once, with its result's checksum the store's.
