@@ -15,6 +15,7 @@ packages=(
   libcpp-httplib-dev libjs-chart.js            # the web dashboard (HTTP server, charts)
   chromium chromium-driver python3-selenium    # its browser test
   python3-nbconvert python3-ipykernel python3-sphinx  # the example notebook run in the tests, the API reference
+  faketime                                     # py_clock_jump (a wall clock that jumps)
 )
 
 missing=()

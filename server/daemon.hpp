@@ -11,6 +11,7 @@
 #include "server/common/service_log.hpp"
 #include "server/craterd_config.pb.h"
 #include "server/dashboard/dashboard_server.hpp"
+#include "server/disk_space.hpp"
 #include "server/event_relay.hpp"
 #include "server/impact_service.hpp"
 #include "server/job_store.hpp"
@@ -44,6 +45,7 @@ class Daemon {
   crater::server::Config config_;
   ServiceLog log_;  // the structured log and counters (first: the others write to it)
   JobLayout layout_;
+  DiskSpace disk_;  // data_dir's (issue 32)
   JobStore store_;
   std::unique_ptr<Launcher> launcher_;  // local or Slurm, as the config says
   EventRelay relay_;
