@@ -3,6 +3,22 @@
 "use strict";
 
 const crater = {
+  // Chart.js options of a line chart against time since first touch (the job page's plots and
+  // the study page's overlay).
+  timeChartOptions(title, yTitle, legend) {
+    return {
+      animation: false,
+      parsing: false,
+      normalized: true,
+      maintainAspectRatio: false,
+      scales: {
+        x: {type: "linear", title: {display: true, text: "t since first touch (ms)"}},
+        y: {title: {display: true, text: yTitle}},
+      },
+      plugins: {legend, title: {display: true, text: title}},
+    };
+  },
+
   async getJson(url) {
     const response = await fetch(url, {credentials: "same-origin", cache: "no-store"});
     if (response.status === 401) {

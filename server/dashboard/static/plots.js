@@ -7,17 +7,7 @@ const plots = {
     return new Chart(document.getElementById(canvasId), {
       type: "line",
       data: {datasets: [{label, data: [], borderColor: colour, borderWidth: 1.5, pointRadius: 0}]},
-      options: {
-        animation: false,
-        parsing: false,
-        normalized: true,
-        maintainAspectRatio: false,
-        scales: {
-          x: {type: "linear", title: {display: true, text: "t since first touch (ms)"}},
-          y: {title: {display: true, text: yTitle}},
-        },
-        plugins: {legend: {display: false}, title: {display: true, text: label}},
-      },
+      options: crater.timeChartOptions(label, yTitle, {display: false}),
     });
   },
 

@@ -11,17 +11,7 @@ const overlay = {
     return new Chart(document.getElementById(canvasId), {
       type: "line",
       data: {datasets: []},
-      options: {
-        animation: false,
-        parsing: false,
-        normalized: true,
-        maintainAspectRatio: false,
-        scales: {
-          x: {type: "linear", title: {display: true, text: "t since first touch (ms)"}},
-          y: {title: {display: true, text: yTitle}},
-        },
-        plugins: {legend: {display: true, labels: {boxWidth: 12}}, title: {display: true, text: title}},
-      },
+      options: crater.timeChartOptions(title, yTitle, {display: true, labels: {boxWidth: 12}}),
     });
   },
 
