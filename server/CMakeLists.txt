@@ -16,48 +16,29 @@ target_link_libraries(crater_httplib INTERFACE ${HTTPLIB_LIBRARY} OpenSSL::SSL O
 target_compile_definitions(crater_httplib INTERFACE CPPHTTPLIB_OPENSSL_SUPPORT CPPHTTPLIB_ZLIB_SUPPORT
   CPPHTTPLIB_BROTLI_SUPPORT)
 
-# The daemon's own config message (not part of the public crater.v1 API).
-add_library(craterd_config_proto STATIC ${CMAKE_CURRENT_SOURCE_DIR}/craterd_config.proto)
-target_link_libraries(craterd_config_proto PUBLIC protobuf::libprotobuf)
-file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/generated/server)
-# Generated into generated/server/ so that sources include "server/craterd_config.pb.h".
-protobuf_generate(TARGET craterd_config_proto LANGUAGE cpp
-  PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated/server)
-target_include_directories(craterd_config_proto SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# The rooms, lowest first: a room uses only those above it in this list (docs/server.md).
+add_subdirectory(common)
+add_subdirectory(config)
+add_subdirectory(store)
+add_subdirectory(launch)
+add_subdirectory(jobs)
+add_subdirectory(studies)
+add_subdirectory(api)
+add_subdirectory(dashboard)
 
-add_library(craterd_core STATIC
-  auth.cpp bed_catalog.cpp config.cpp daemon.cpp event_relay.cpp fair_share.cpp file_stream.cpp impact_service.cpp job_cost.cpp
-  job_id.cpp job_outcome.cpp job_store.cpp local_launcher.cpp parse_failure_interceptor.cpp
-  request_validation.cpp result_integrity.cpp scheduler.cpp
-  sha256.cpp slurm_commands.cpp slurm_launcher.cpp sqlite_open.cpp submission_rate.cpp
-  study_access.cpp study_admission.cpp study_expansion.cpp study_monitor.cpp study_pack.cpp study_service.cpp study_store.cpp study_table.cpp
-  dashboard/access.cpp dashboard/api_routes.cpp dashboard/dashboard_server.cpp dashboard/event_stream.cpp
-  dashboard/live_status.cpp dashboard/page_routes.cpp dashboard/sessions.cpp dashboard/static_pages.cpp
-  dashboard/event_json_cache.cpp dashboard/responses.cpp dashboard/study_routes.cpp
-  dashboard/views.cpp)
+# The daemon: the rooms put together (daemon.cpp) and started (craterd_main.cpp).
+add_library(craterd_core STATIC daemon.cpp)
 target_include_directories(craterd_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(craterd_core PUBLIC
-  crater_grpc_proto craterd_config_proto crater_spec crater_engine gRPC::grpc++ gRPC::grpc++_reflection
-  SQLite::SQLite3 OpenSSL::Crypto crater_httplib)
+target_link_libraries(craterd_core PUBLIC craterd_api craterd_dashboard craterd_studies
+  craterd_jobs craterd_launch craterd_store craterd_config craterd_common gRPC::grpc++
+  gRPC::grpc++_reflection)
 target_compile_options(craterd_core PRIVATE ${CRATER_WARNINGS})
 
 add_executable(craterd craterd_main.cpp)
 target_link_libraries(craterd PRIVATE craterd_core crater_command_line)
 # DownloadStudy's file is made by crater-study-pack next to crater-solve (study_pack.hpp).
 add_dependencies(craterd crater-study-pack)
+add_dependencies(craterd craterd_dashboard_pages)
 target_compile_options(craterd PRIVATE ${CRATER_WARNINGS})
 
 install(TARGETS craterd RUNTIME DESTINATION bin)
-
-# The dashboard's pages: copied next to the build tree's craterd as they are installed next to
-# the installed one (../share/crater/dashboard from craterd's directory), so both find them
-# without configuration.
-file(GLOB CRATER_DASHBOARD_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/static/*)
-set(CRATER_DASHBOARD_BUILD_DIR ${PROJECT_BINARY_DIR}/share/crater/dashboard)
-add_custom_target(craterd_dashboard_pages ALL
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${CRATER_DASHBOARD_BUILD_DIR}
-  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CRATER_DASHBOARD_FILES} ${CRATER_DASHBOARD_BUILD_DIR}
-  DEPENDS ${CRATER_DASHBOARD_FILES}
-  COMMENT "Copying the dashboard pages")
-add_dependencies(craterd craterd_dashboard_pages)
-install(FILES ${CRATER_DASHBOARD_FILES} DESTINATION share/crater/dashboard)

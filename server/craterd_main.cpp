@@ -10,7 +10,7 @@
 #include <string>
 
 #include "command_line.hpp"
-#include "server/config.hpp"
+#include "server/config/config.hpp"
 #include "server/daemon.hpp"
 
 namespace {

@@ -13,9 +13,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "server/local_launcher.hpp"
-#include "server/parse_failure_interceptor.hpp"
-#include "server/slurm_launcher.hpp"
+#include "server/api/parse_failure_interceptor.hpp"
+#include "server/launch/local_launcher.hpp"
+#include "server/launch/slurm_launcher.hpp"
 
 namespace craterd {
 namespace {

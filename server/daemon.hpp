@@ -2,21 +2,21 @@
 // monitor, and the gRPC server (impact and study services, with the health and reflection services). craterd_main.cpp and the service tests both run this.
 #pragma once
 
+#include <grpcpp/server.h>
+
 #include <filesystem>
 #include <memory>
 
-#include <grpcpp/server.h>
-
-#include "server/craterd_config.pb.h"
+#include "server/api/impact_service.hpp"
+#include "server/api/study_service.hpp"
+#include "server/config/craterd_config.pb.h"
 #include "server/dashboard/dashboard_server.hpp"
-#include "server/event_relay.hpp"
-#include "server/impact_service.hpp"
-#include "server/job_store.hpp"
-#include "server/launcher.hpp"
-#include "server/scheduler.hpp"
-#include "server/study_monitor.hpp"
-#include "server/study_service.hpp"
-#include "server/study_store.hpp"
+#include "server/jobs/event_relay.hpp"
+#include "server/jobs/scheduler.hpp"
+#include "server/launch/launcher.hpp"
+#include "server/store/job_store.hpp"
+#include "server/store/study_store.hpp"
+#include "server/studies/study_monitor.hpp"
 
 namespace craterd {
 

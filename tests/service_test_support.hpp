@@ -28,11 +28,11 @@
 #include "crater/spec/spec_adapter.hpp"
 #include "crater/v1/scene.pb.h"
 #include "crater/v1/service.grpc.pb.h"
-#include "server/config.hpp"
+#include "server/common/sha256.hpp"
+#include "server/config/config.hpp"
 #include "server/daemon.hpp"
-#include "server/job_store.hpp"
-#include "server/sha256.hpp"
-#include "server/slurm_commands.hpp"
+#include "server/launch/slurm_commands.hpp"
+#include "server/store/job_store.hpp"
 
 namespace service_test {
 

@@ -13,8 +13,8 @@
 #include <iostream>
 #include <string>
 
-#include "server/request_validation.hpp"
-#include "server/study_admission.hpp"
+#include "server/jobs/request_validation.hpp"
+#include "server/studies/study_admission.hpp"
 
 namespace {
 

@@ -2,7 +2,7 @@
 // another user's single job waiting behind all of them.
 #include <gtest/gtest.h>
 
-#include "server/fair_share.hpp"
+#include "server/jobs/fair_share.hpp"
 
 namespace craterd {
 namespace {

@@ -9,7 +9,7 @@
 #include <fstream>
 
 #include "crater/spec/crater_map_json.hpp"
-#include "server/config.hpp"
+#include "server/config/config.hpp"
 #include "server/dashboard/access.hpp"
 #include "server/dashboard/event_json_cache.hpp"
 #include "server/dashboard/sessions.hpp"

@@ -9,10 +9,10 @@
 #include <sstream>
 
 #include "crater/spec/event_log.hpp"
-#include "server/job_cost.hpp"
-#include "server/job_outcome.hpp"
-#include "server/slurm_commands.hpp"
-#include "server/slurm_launcher.hpp"
+#include "server/jobs/job_outcome.hpp"
+#include "server/launch/job_cost.hpp"
+#include "server/launch/slurm_commands.hpp"
+#include "server/launch/slurm_launcher.hpp"
 
 namespace {
 

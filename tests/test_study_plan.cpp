@@ -12,8 +12,8 @@
 #include <sstream>
 
 #include "crater/spec/spec_adapter.hpp"
-#include "server/study_admission.hpp"
-#include "server/study_table.hpp"
+#include "server/studies/study_admission.hpp"
+#include "server/studies/study_table.hpp"
 
 namespace craterd {
 namespace {

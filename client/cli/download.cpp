@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "server/sha256.hpp"
+#include "server/common/sha256.hpp"
 
 namespace crater_cli {
 namespace {

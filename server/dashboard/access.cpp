@@ -2,10 +2,10 @@
 
 #include <google/protobuf/util/time_util.h>
 
-#include "server/auth.hpp"
-#include "server/job_state.hpp"
-#include "server/request_validation.hpp"
-#include "server/study_access.hpp"
+#include "server/common/job_state.hpp"
+#include "server/jobs/auth.hpp"
+#include "server/jobs/request_validation.hpp"
+#include "server/studies/study_access.hpp"
 
 namespace craterd::dashboard {
 

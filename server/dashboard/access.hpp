@@ -13,8 +13,8 @@
 #include "server/dashboard/http.hpp"
 #include "server/dashboard/live_status.hpp"
 #include "server/dashboard/sessions.hpp"
-#include "server/job_store.hpp"
-#include "server/study_store.hpp"
+#include "server/store/job_store.hpp"
+#include "server/store/study_store.hpp"
 
 namespace craterd::dashboard {
 

@@ -5,11 +5,11 @@
 #include <memory>
 #include <regex>
 
-#include "server/bed_catalog.hpp"
+#include "server/common/job_state.hpp"
 #include "server/dashboard/responses.hpp"
 #include "server/dashboard/views.hpp"
-#include "server/job_state.hpp"
-#include "server/result_integrity.hpp"
+#include "server/jobs/bed_catalog.hpp"
+#include "server/jobs/result_integrity.hpp"
 
 namespace craterd::dashboard {
 namespace {

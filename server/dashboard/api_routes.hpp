@@ -13,8 +13,8 @@
 #include "server/dashboard/access.hpp"
 #include "server/dashboard/event_stream.hpp"
 #include "server/dashboard/http.hpp"
-#include "server/job_layout.hpp"
-#include "server/scheduler.hpp"
+#include "server/jobs/job_layout.hpp"
+#include "server/jobs/scheduler.hpp"
 
 namespace craterd::dashboard {
 

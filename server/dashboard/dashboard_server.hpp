@@ -6,13 +6,13 @@
 
 #include <memory>
 
-#include "server/craterd_config.pb.h"
-#include "server/event_relay.hpp"
-#include "server/job_layout.hpp"
-#include "server/job_store.hpp"
-#include "server/scheduler.hpp"
-#include "server/study_monitor.hpp"
-#include "server/study_store.hpp"
+#include "server/config/craterd_config.pb.h"
+#include "server/jobs/event_relay.hpp"
+#include "server/jobs/job_layout.hpp"
+#include "server/jobs/scheduler.hpp"
+#include "server/store/job_store.hpp"
+#include "server/store/study_store.hpp"
+#include "server/studies/study_monitor.hpp"
 
 namespace craterd::dashboard {
 

@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "crater/spec/event_log.hpp"
+#include "server/common/job_state.hpp"
 #include "server/dashboard/views.hpp"
-#include "server/job_state.hpp"
 
 namespace craterd::dashboard {
 namespace {

@@ -14,8 +14,8 @@
 #include "crater/v1/service.pb.h"
 #include "server/dashboard/event_json_cache.hpp"
 #include "server/dashboard/http.hpp"
-#include "server/event_relay.hpp"
-#include "server/job_layout.hpp"
+#include "server/jobs/event_relay.hpp"
+#include "server/jobs/job_layout.hpp"
 
 namespace craterd::dashboard {
 

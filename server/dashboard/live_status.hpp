@@ -12,7 +12,7 @@
 
 #include "crater/spec/event_log.hpp"
 #include "crater/v1/events.pb.h"
-#include "server/job_layout.hpp"
+#include "server/jobs/job_layout.hpp"
 
 namespace craterd::dashboard {
 

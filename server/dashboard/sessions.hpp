@@ -10,7 +10,7 @@
 #include <optional>
 #include <string>
 
-#include "server/craterd_config.pb.h"
+#include "server/config/craterd_config.pb.h"
 
 namespace craterd::dashboard {
 

@@ -2,8 +2,8 @@
 
 #include "server/dashboard/responses.hpp"
 #include "server/dashboard/views.hpp"
-#include "server/study_access.hpp"
-#include "server/study_table.hpp"
+#include "server/studies/study_access.hpp"
+#include "server/studies/study_table.hpp"
 
 namespace craterd::dashboard {
 namespace {

@@ -10,8 +10,8 @@
 
 #include "server/dashboard/access.hpp"
 #include "server/dashboard/http.hpp"
-#include "server/study_monitor.hpp"
-#include "server/study_store.hpp"
+#include "server/store/study_store.hpp"
+#include "server/studies/study_monitor.hpp"
 
 namespace craterd::dashboard {
 

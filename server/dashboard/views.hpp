@@ -8,7 +8,7 @@
 
 #include "crater/v1/service.pb.h"
 #include "crater/v1/study.pb.h"
-#include "server/craterd_config.pb.h"
+#include "server/config/craterd_config.pb.h"
 #include "server/dashboard/live_status.hpp"
 
 namespace craterd::dashboard {

@@ -1,0 +1,7 @@
+# The gRPC surface: the impact and study services and the interceptor in front of them.
+add_library(craterd_api STATIC file_stream.cpp impact_service.cpp parse_failure_interceptor.cpp
+  study_service.cpp)
+target_include_directories(craterd_api PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(craterd_api PUBLIC craterd_studies craterd_jobs craterd_store
+  craterd_common craterd_config_proto crater_grpc_proto crater_spec gRPC::grpc++)
+target_compile_options(craterd_api PRIVATE ${CRATER_WARNINGS})

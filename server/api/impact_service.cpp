@@ -1,0 +1,395 @@
+#include "server/api/impact_service.hpp"
+
+#include <google/protobuf/util/json_util.h>
+#include <google/protobuf/util/time_util.h>
+
+#include <fstream>
+#include <functional>
+#include <optional>
+#include <sstream>
+
+#include "crater/spec/event_log.hpp"
+#include "server/api/file_stream.hpp"
+#include "server/common/job_state.hpp"
+#include "server/jobs/bed_catalog.hpp"
+#include "server/jobs/job_id.hpp"
+#include "server/jobs/request_validation.hpp"
+#include "server/jobs/result_integrity.hpp"
+
+namespace craterd {
+namespace {
+
+namespace fs = std::filesystem;
+using crater::server::User;
+using crater::v1::Job;
+using grpc::Status;
+using grpc::StatusCode;
+
+// Watchers check for a cancelled call at least this often while the log is quiet.
+constexpr std::chrono::milliseconds kWatchSlice{250};
+
+// Turns any exception of the layers below into INTERNAL, so a store or file error fails the
+// call, not the daemon.
+Status Guarded(const std::function<Status()>& body) {
+  try {
+    return body();
+  } catch (const std::exception& e) {
+    return Status(StatusCode::INTERNAL, e.what());
+  }
+}
+
+Status NotSucceeded(const Job& job) {
+  return Status(
+      StatusCode::FAILED_PRECONDITION,
+      "job " + job.id() + " is " + crater::v1::JobState_Name(job.state()) + ", not SUCCEEDED");
+}
+
+// Why GetResult/DownloadResult have nothing: only a SUCCEEDED impact has a result.
+Status NoResult(const Job& job) {
+  if (job.kind() == crater::v1::BED) {
+    return Status(StatusCode::FAILED_PRECONDITION,
+                  "job " + job.id() + " is a BED job: it prepares bed " + job.bed_hash() +
+                      " and has no result (see ListBeds)");
+  }
+  return NotSucceeded(job);
+}
+
+void WriteFile(const fs::path& path, const std::string& text) {
+  std::ofstream file(path, std::ios::binary);
+  file << text;
+  if (!file) throw std::runtime_error("cannot write " + path.string());
+}
+
+crater::v1::WatchJobResponse HeartbeatFor(std::uint64_t last_seq, crater::v1::JobState state) {
+  crater::v1::WatchJobResponse response;
+  auto* beat = response.mutable_heartbeat();
+  *beat->mutable_time() = google::protobuf::util::TimeUtil::GetCurrentTime();
+  beat->set_last_seq(last_seq);
+  beat->set_state(state);
+  return response;
+}
+
+}  // namespace
+
+ImpactServiceImpl::ImpactServiceImpl(const crater::server::Config& config, JobStore& store,
+                                     Scheduler& scheduler, EventRelay& relay, JobLayout layout)
+    : config_(config),
+      auth_(config),
+      store_(store),
+      scheduler_(scheduler),
+      relay_(relay),
+      layout_(std::move(layout)),
+      heartbeat_(static_cast<std::int64_t>(config.heartbeat_seconds() * 1000.0)) {}
+
+Status ImpactServiceImpl::Caller(const grpc::ServerContext& context, const User** user) const {
+  *user = auth_.Authenticate(context);
+  if (*user) return Status::OK;
+  return Status(StatusCode::UNAUTHENTICATED,
+                "authorization: expected \"Bearer <token>\" of a known user");
+}
+
+Status ImpactServiceImpl::VisibleJob(const grpc::ServerContext& context, const std::string& job_id,
+                                     const User** user, Job* job) {
+  if (Status s = Caller(context, user); !s.ok()) return s;
+  if (Status s = CheckJobId(job_id); !s.ok()) return s;
+  auto found = store_.Get(job_id);
+  if (!found) return Status(StatusCode::NOT_FOUND, "job_id: no job " + job_id);
+  if (!MayAccess(**user, found->owner())) {
+    return Status(StatusCode::PERMISSION_DENIED,
+                  "job_id: job " + job_id + " belongs to another user");
+  }
+  *job = std::move(*found);
+  FillFromLog(*job);
+  return Status::OK;
+}
+
+void ImpactServiceImpl::FillFromLog(Job& job) const {
+  if (Ended(job.state())) return;
+  std::optional<crater::v1::JobEvent> last;
+  try {
+    last = crater::last_event(layout_.events(job.id()));
+  } catch (const crater::EventLogError&) {
+    return;  // a damaged log: the store's row is all there is (WatchJob says what is damaged)
+  }
+  job.set_last_seq(last ? last->seq() : 0);
+  // The solver's terminal event is the truth even before the scheduler noticed its exit.
+  if (last && crater::is_terminal(*last)) {
+    job.set_state(last->state().state());
+    job.set_reason(last->state().reason());
+    *job.mutable_finish_time() = google::protobuf::util::TimeUtil::NanosecondsToTimestamp(
+        static_cast<std::int64_t>(last->unix_time_s() * 1e9));
+  }
+}
+
+Status ImpactServiceImpl::SubmitImpact(grpc::ServerContext* context,
+                                       const crater::v1::SubmitImpactRequest* request, Job* job) {
+  return Guarded([&] {
+    return CreateJob(*context, crater::v1::IMPACT, request->spec_json(), request->request_id(),
+                     job);
+  });
+}
+
+Status ImpactServiceImpl::PrepareBed(grpc::ServerContext* context,
+                                     const crater::v1::PrepareBedRequest* request, Job* job) {
+  return Guarded([&] {
+    return CreateJob(*context, crater::v1::BED, request->spec_json(), request->request_id(), job);
+  });
+}
+
+Status ImpactServiceImpl::ListBeds(grpc::ServerContext* context, const crater::v1::ListBedsRequest*,
+                                   crater::v1::ListBedsResponse* response) {
+  return Guarded([&] {
+    const User* user = nullptr;
+    if (Status s = Caller(*context, &user); !s.ok()) return s;
+    for (auto& bed : ListPreparedBeds(config_.bed_cache_dir()))
+      *response->add_beds() = std::move(bed);
+    return Status::OK;
+  });
+}
+
+// Accepted and refused submissions are counted apart: refusals cost no solver time and have
+// their own, higher limit, so a user fixing typos is not locked out of submitting.
+Status ImpactServiceImpl::Admit(const User& user, const std::string& spec_json,
+                                const std::string& request_id, AdmittedSpec* admitted) {
+  const int limit = user.max_submissions_per_minute();
+  const int refusal_limit = kRefusalsPerSubmission * limit;
+  if (!refused_.HasRoom(user.name(), refusal_limit)) {
+    return Status(StatusCode::RESOURCE_EXHAUSTED,
+                  "submissions: " + std::to_string(refusal_limit) +
+                      " refused submissions in the last minute for user " + user.name() +
+                      " (at most " + std::to_string(refusal_limit) + " per minute); retry later");
+  }
+  const auto too_many = [&] {
+    return Status(StatusCode::RESOURCE_EXHAUSTED, "submissions: at most " + std::to_string(limit) +
+                                                      " per minute for user " + user.name() +
+                                                      "; retry later");
+  };
+  if (!accepted_.HasRoom(user.name(), limit)) return too_many();
+  Status s = CheckRequestId(request_id);
+  if (s.ok()) s = AdmitSpec(spec_json, user, config_.max_spec_bytes(), admitted);
+  if (!s.ok()) {
+    refused_.Allow(user.name(), refusal_limit);
+    return s;
+  }
+  return accepted_.Allow(user.name(), limit) ? Status::OK : too_many();
+}
+
+// The directory and its QUEUED event exist before the row does, so the scheduler never sees
+// a job without its files; a refused or duplicate submission removes them again.
+Status ImpactServiceImpl::CreateJob(grpc::ServerContext& context, crater::v1::JobKind kind,
+                                    const std::string& spec_json, const std::string& request_id,
+                                    Job* job) {
+  const User* caller = nullptr;
+  if (Status s = Caller(context, &caller); !s.ok()) return s;
+  const User& user = *caller;
+  AdmittedSpec admitted;
+  if (Status s = Admit(user, spec_json, request_id, &admitted); !s.ok()) return s;
+  Job draft;
+  draft.set_id(NewJobId());
+  draft.set_owner(user.name());
+  draft.set_kind(kind);
+  draft.set_request_id(request_id);
+  draft.set_spec_json(spec_json);
+  draft.set_grains(admitted.grains);
+  draft.set_bed_hash(admitted.bed_hash);
+  fs::create_directories(layout_.dir(draft.id()));
+  WriteFile(layout_.spec(draft.id()), draft.spec_json());
+  crater::append_event(layout_.events(draft.id()), crater::state_event(crater::v1::QUEUED, ""));
+
+  CreateResult result = store_.Create(draft, user.max_active_jobs());
+  if (result.outcome != CreateOutcome::kCreated) fs::remove_all(layout_.dir(draft.id()));
+  switch (result.outcome) {
+    case CreateOutcome::kRequestIdConflict:
+      return Status(StatusCode::ALREADY_EXISTS, "request_id: " + request_id + " was used for job " +
+                                                    result.job.id() +
+                                                    " with a different spec or kind");
+    case CreateOutcome::kTooManyActive:
+      return Status(StatusCode::RESOURCE_EXHAUSTED, "user " + user.name() + " already has " +
+                                                        std::to_string(user.max_active_jobs()) +
+                                                        " queued or running jobs");
+    case CreateOutcome::kCreated:
+      scheduler_.Wake();
+      break;
+    case CreateOutcome::kExisting:
+      break;
+  }
+  *job = std::move(result.job);
+  FillFromLog(*job);
+  return Status::OK;
+}
+
+Status ImpactServiceImpl::GetJob(grpc::ServerContext* context,
+                                 const crater::v1::GetJobRequest* request, Job* job) {
+  return Guarded([&] {
+    const User* user = nullptr;
+    return VisibleJob(*context, request->job_id(), &user, job);
+  });
+}
+
+Status ImpactServiceImpl::ListJobs(grpc::ServerContext* context,
+                                   const crater::v1::ListJobsRequest* request,
+                                   crater::v1::ListJobsResponse* response) {
+  return Guarded([&] {
+    const User* user = nullptr;
+    if (Status s = Caller(*context, &user); !s.ok()) return s;
+    ListQuery query;
+    if (Status s = CheckPageSize(request->page_size(), &query.page_size); !s.ok()) return s;
+    if (Status s = ParsePageToken(request->page_token(), &query.before); !s.ok()) return s;
+    if (!crater::v1::JobState_IsValid(request->state())) {
+      return Status(StatusCode::INVALID_ARGUMENT, "state: unknown job state");
+    }
+    query.state = request->state();
+    // A job's end is in its log a moment before the scheduler settles it in the store: ask the
+    // store for the active jobs too, and filter on the state each returned job shows.
+    query.or_active = Ended(request->state());
+    query.owner = request->owner().empty() && !user->admin() ? user->name() : request->owner();
+    if (!MayAccess(*user, query.owner.empty() ? user->name() : query.owner)) {
+      return Status(StatusCode::PERMISSION_DENIED, "owner: only admins list other users' jobs");
+    }
+    ListPage page = store_.List(query);
+    for (auto& job : page.jobs) {
+      FillFromLog(job);
+      if (request->state() != crater::v1::JOB_STATE_UNSPECIFIED && job.state() != request->state())
+        continue;
+      *response->add_jobs() = std::move(job);
+    }
+    if (page.next_before > 0) response->set_next_page_token(std::to_string(page.next_before));
+    return Status::OK;
+  });
+}
+
+Status ImpactServiceImpl::WatchJob(grpc::ServerContext* context,
+                                   const crater::v1::WatchJobRequest* request,
+                                   grpc::ServerWriter<crater::v1::WatchJobResponse>* writer) {
+  return Guarded([&] {
+    const User* user = nullptr;
+    Job job;
+    if (Status s = VisibleJob(*context, request->job_id(), &user, &job); !s.ok()) return s;
+    try {
+      const auto newest = crater::last_event(layout_.events(job.id()));
+      if (Status s = CheckAfterSeq(request->after_seq(), newest ? newest->seq() : 0); !s.ok())
+        return s;
+      return StreamEvents(*context, job, request->after_seq(), *writer);
+    } catch (const crater::EventLogError& e) {
+      // A log damaged on disk: the events before the damage were sent, in order.
+      return Status(StatusCode::DATA_LOSS,
+                    "events.log of job " + job.id() + " is damaged: " + e.what());
+    }
+  });
+}
+
+// Reads the log with this stream's own reader and sends what is new; in between it sleeps on
+// the relay's signal. Nothing here holds a lock while writing to the client.
+Status ImpactServiceImpl::StreamEvents(grpc::ServerContext& context, const Job& job,
+                                       std::uint64_t after_seq,
+                                       grpc::ServerWriter<crater::v1::WatchJobResponse>& writer) {
+  const auto signal = relay_.Signal(job.id(), layout_.events(job.id()));
+  crater::EventLogReader reader(layout_.events(job.id()));
+  bool ended = Ended(job.state());
+  std::uint64_t last_sent = after_seq;
+  auto next_heartbeat = std::chrono::steady_clock::now() + heartbeat_;
+  for (;;) {
+    const std::uint64_t generation = signal->generation();
+    // One bounded chunk of the log at a time: a replay never holds the whole log.
+    for (auto events = reader.read_new(); !events.empty(); events = reader.read_new()) {
+      for (auto& event : events) {
+        if (event.seq() <= last_sent) continue;
+        crater::v1::WatchJobResponse response;
+        *response.mutable_event() = std::move(event);
+        if (!writer.Write(response)) return Status(StatusCode::CANCELLED, "the watcher went away");
+        last_sent = response.event().seq();
+        next_heartbeat = std::chrono::steady_clock::now() + heartbeat_;
+        if (crater::is_terminal(response.event())) return Status::OK;
+      }
+    }
+    // A job that had ended before the call and has nothing newer than after_seq.
+    if (ended) return Status::OK;
+    if (context.IsCancelled()) return Status(StatusCode::CANCELLED, "the watcher went away");
+    if (signal->closed())
+      return Status(StatusCode::UNAVAILABLE, "craterd is shutting down; resume with after_seq");
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= next_heartbeat) {
+      const auto current = store_.Get(job.id());
+      const auto state = current ? current->state() : job.state();
+      if (!writer.Write(HeartbeatFor(last_sent, state)))
+        return Status(StatusCode::CANCELLED, "the watcher went away");
+      next_heartbeat = now + heartbeat_;
+      ended = Ended(state);  // read the log once more, then stop
+      continue;
+    }
+    const auto wait = std::chrono::duration_cast<std::chrono::milliseconds>(next_heartbeat - now);
+    signal->WaitPast(generation, std::min(wait, kWatchSlice));
+  }
+}
+
+Status ImpactServiceImpl::CancelJob(grpc::ServerContext* context,
+                                    const crater::v1::CancelJobRequest* request, Job* job) {
+  return Guarded([&] {
+    const User* user = nullptr;
+    if (Status s = VisibleJob(*context, request->job_id(), &user, job); !s.ok()) return s;
+    switch (scheduler_.Cancel(job->id(), user->name())) {
+      case CancelOutcome::kAlreadyEnded:
+        return Status(StatusCode::FAILED_PRECONDITION, "job " + job->id() + " has already ended (" +
+                                                           crater::v1::JobState_Name(job->state()) +
+                                                           ")");
+      case CancelOutcome::kNotFound:
+        return Status(StatusCode::NOT_FOUND, "job_id: no job " + job->id());
+      case CancelOutcome::kCancelled:
+      case CancelOutcome::kStopping:
+        break;
+    }
+    // RUNNING jobs are still stopping: the caller watches for the CANCELLED event.
+    if (auto current = store_.Get(job->id())) *job = std::move(*current);
+    FillFromLog(*job);
+    return Status::OK;
+  });
+}
+
+Status ImpactServiceImpl::GetResult(grpc::ServerContext* context,
+                                    const crater::v1::GetResultRequest* request,
+                                    crater::v1::RunSummary* summary) {
+  return Guarded([&] {
+    const User* user = nullptr;
+    Job job;
+    if (Status s = VisibleJob(*context, request->job_id(), &user, &job); !s.ok()) return s;
+    if (job.kind() == crater::v1::BED || job.state() != crater::v1::SUCCEEDED) return NoResult(job);
+    std::ifstream file(layout_.summary(job.id()));
+    std::ostringstream text;
+    text << file.rdbuf();
+    google::protobuf::util::JsonParseOptions options;
+    options.ignore_unknown_fields = true;
+    if (!file || !google::protobuf::util::JsonStringToMessage(text.str(), summary, options).ok()) {
+      return Status(StatusCode::DATA_LOSS,
+                    "summary.json of job " + job.id() + " is missing or unreadable");
+    }
+    return Status::OK;
+  });
+}
+
+Status ImpactServiceImpl::DownloadResult(grpc::ServerContext* context,
+                                         const crater::v1::DownloadResultRequest* request,
+                                         grpc::ServerWriter<crater::v1::ResultChunk>* writer) {
+  return Guarded([&] {
+    const User* user = nullptr;
+    Job job;
+    if (Status s = VisibleJob(*context, request->job_id(), &user, &job); !s.ok()) return s;
+    if (!crater::v1::DownloadResultRequest::File_IsValid(request->file())) {
+      return Status(StatusCode::INVALID_ARGUMENT, "file: unknown result file");
+    }
+    if (job.kind() == crater::v1::BED || job.state() != crater::v1::SUCCEEDED) return NoResult(job);
+    if (request->file() == crater::v1::DownloadResultRequest::RESULT_XMF)
+      return StreamFileChunks(*context, layout_.result_xmf(job.id()), request->offset(), *writer);
+    // The stored checksum, as the store has it now (VisibleJob's state may be ahead of it).
+    const auto stored = store_.Get(job.id());
+    const bool settled = stored && Ended(stored->state());
+    if (stored) job.set_result_sha256(stored->result_sha256());
+    return StreamFileChunks(*context, layout_.result_h5(job.id()), request->offset(), *writer,
+                            [&](const std::string& sha256) {
+                              const std::string damage = ResultDamage(job, sha256, settled);
+                              return damage.empty() ? Status::OK
+                                                    : Status(StatusCode::DATA_LOSS, damage);
+                            });
+  });
+}
+
+}  // namespace craterd

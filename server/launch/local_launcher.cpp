@@ -1,0 +1,182 @@
+#include "server/launch/local_launcher.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <charconv>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "server/launch/spawn_arguments.hpp"
+
+namespace craterd {
+namespace {
+
+// The process group of one job; its leader (crater-solve or mpirun) is our child.
+class ChildGroup : public SolverProcess {
+ public:
+  explicit ChildGroup(pid_t pid) : pid_(pid) {}
+  std::string handle() const override { return std::to_string(pid_); }
+  bool Started() override { return true; }
+
+  std::optional<ExitStatus> Poll() override {
+    if (exit_) return exit_;
+    int status = 0;
+    const pid_t r = ::waitpid(pid_, &status, WNOHANG);
+    if (r == 0 || (r < 0 && errno == EINTR)) return std::nullopt;
+    ExitStatus s;
+    s.known = r == pid_;
+    if (s.known && WIFEXITED(status)) s.exit_code = WEXITSTATUS(status);
+    if (s.known && WIFSIGNALED(status)) s.signal = WTERMSIG(status);
+    // Ranks an exited mpirun left behind are of no use to anyone.
+    ::kill(-pid_, SIGKILL);
+    exit_ = s;
+    return exit_;
+  }
+
+  void Stop(bool force) override {
+    if (!exit_) ::kill(-pid_, force ? SIGKILL : SIGTERM);
+  }
+
+ private:
+  pid_t pid_;
+  std::optional<ExitStatus> exit_;
+};
+
+// A job's process group started by an earlier daemon: we can signal it and see it end, but
+// not collect its exit status (the outcome then comes from its event log).
+class AdoptedGroup : public SolverProcess {
+ public:
+  explicit AdoptedGroup(pid_t pgid) : pgid_(pgid) {}
+  std::string handle() const override { return std::to_string(pgid_); }
+  bool Started() override { return true; }
+
+  std::optional<ExitStatus> Poll() override {
+    if (!GroupAlive(pgid_)) return ExitStatus{};
+    return std::nullopt;
+  }
+
+  void Stop(bool force) override { ::kill(-pgid_, force ? SIGKILL : SIGTERM); }
+
+ private:
+  // kill(-pgid, 0) is not enough: the solver is no longer our child, and an ended one stays a
+  // zombie (still in its group) until its new parent reaps it — which an init that does not
+  // reap, as in some containers, never does. So a group lives while a member is not a zombie.
+  static bool GroupAlive(pid_t pgid) {
+    if (::kill(-pgid, 0) != 0 && errno == ESRCH) return false;
+    std::error_code error;
+    for (std::filesystem::directory_iterator it("/proc", error), end; !error && it != end;
+         it.increment(error)) {
+      const std::string name = it->path().filename().string();
+      if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+      std::ifstream file(it->path() / "stat");
+      std::string stat((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+      // "pid (comm) state ppid pgrp ...": comm may hold spaces and parentheses.
+      const auto close = stat.rfind(')');
+      if (close == std::string::npos) continue;
+      std::istringstream fields(stat.substr(close + 1));
+      std::string state;
+      long ppid = 0;
+      long pgrp = 0;
+      if (fields >> state >> ppid >> pgrp && pgrp == pgid && state != "Z" && state != "X")
+        return true;
+    }
+    return false;
+  }
+
+  pid_t pgid_;
+};
+
+std::vector<std::string> Arguments(const LocalLauncherOptions& o, const LaunchRequest& r) {
+  std::vector<std::string> args;
+  if (o.ranks > 1) args = {o.mpirun_path, "-n", std::to_string(o.ranks)};
+  args.insert(args.end(), {o.solver_path, "--spec", r.spec.string(), "--out", r.job_dir.string(),
+                           "--events", r.events.string(), "--bed-cache", r.bed_cache.string()});
+  if (r.bed_only) args.emplace_back("--bed-only");
+  if (r.resume) args.insert(args.end(), {"--resume", r.job_dir.string()});
+  return args;
+}
+
+// Owns the posix_spawn attribute objects for one spawn.
+class SpawnSetup {
+ public:
+  explicit SpawnSetup(const LaunchRequest& r) {
+    posix_spawn_file_actions_init(&actions_);
+    posix_spawnattr_init(&attr_);
+    posix_spawn_file_actions_addopen(&actions_, 0, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&actions_, 1, r.stdout_path.c_str(),
+                                     O_WRONLY | O_CREAT | O_APPEND, 0644);
+    posix_spawn_file_actions_addopen(&actions_, 2, r.stderr_path.c_str(),
+                                     O_WRONLY | O_CREAT | O_APPEND, 0644);
+    // The daemon's sockets and SQLite file are none of the solver's business.
+    posix_spawn_file_actions_addclosefrom_np(&actions_, 3);
+    // Own process group (for group-wide signals); clean signal state, since the daemon blocks
+    // SIGTERM/SIGINT for its signal thread and a blocked SIGTERM would make cancel a no-op.
+    sigset_t empty;
+    sigset_t defaults;
+    sigemptyset(&empty);
+    sigemptyset(&defaults);
+    for (const int sig : {SIGTERM, SIGINT, SIGPIPE, SIGHUP}) sigaddset(&defaults, sig);
+    posix_spawnattr_setflags(
+        &attr_, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+    posix_spawnattr_setpgroup(&attr_, 0);
+    posix_spawnattr_setsigmask(&attr_, &empty);
+    posix_spawnattr_setsigdefault(&attr_, &defaults);
+  }
+  ~SpawnSetup() {
+    posix_spawn_file_actions_destroy(&actions_);
+    posix_spawnattr_destroy(&attr_);
+  }
+  SpawnSetup(const SpawnSetup&) = delete;
+  SpawnSetup& operator=(const SpawnSetup&) = delete;
+
+  const posix_spawn_file_actions_t* actions() const { return &actions_; }
+  const posix_spawnattr_t* attr() const { return &attr_; }
+
+ private:
+  posix_spawn_file_actions_t actions_;
+  posix_spawnattr_t attr_;
+};
+
+// /proc/<pid>/cmdline, to tell our solver from an unrelated process that reused its pid.
+std::string CommandLine(pid_t pid) {
+  std::ifstream file("/proc/" + std::to_string(pid) + "/cmdline", std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+}
+
+}  // namespace
+
+std::unique_ptr<SolverProcess> LocalLauncher::Launch(const LaunchRequest& request) {
+  std::vector<std::string> args = Arguments(options_, request);
+  std::vector<std::string> env = EnvironmentWith(options_.environment);
+  std::vector<char*> argv = Pointers(args);
+  std::vector<char*> envp = Pointers(env);
+  const SpawnSetup setup(request);
+  pid_t pid = 0;
+  // posix_spawnp: mpirun is usually found on PATH; the solver path is absolute.
+  const int rc =
+      ::posix_spawnp(&pid, argv[0], setup.actions(), setup.attr(), argv.data(), envp.data());
+  if (rc != 0) throw std::runtime_error("cannot start " + args[0] + ": " + std::strerror(rc));
+  return std::make_unique<ChildGroup>(pid);
+}
+
+std::unique_ptr<SolverProcess> LocalLauncher::Adopt(const LaunchRequest& request,
+                                                    const std::string& handle) {
+  // Our handles are plain process group numbers; anything else is another backend's.
+  pid_t pgid = 0;
+  const auto [end, error] = std::from_chars(handle.data(), handle.data() + handle.size(), pgid);
+  if (error != std::errc() || end != handle.data() + handle.size() || pgid <= 0) return nullptr;
+  if (CommandLine(pgid).find(request.job_dir.string()) == std::string::npos) return nullptr;
+  return std::make_unique<AdoptedGroup>(pgid);
+}
+
+}  // namespace craterd

@@ -1,0 +1,30 @@
+// Runs crater-solve on this machine: directly for one rank, under mpirun for more. Each job
+// gets its own process group, so that cancelling signals mpirun and all of its ranks at once.
+#pragma once
+
+#include <map>
+#include <string>
+
+#include "server/launch/launcher.hpp"
+
+namespace craterd {
+
+struct LocalLauncherOptions {
+  std::string solver_path;
+  std::string mpirun_path = "mpirun";
+  int ranks = 1;
+  std::map<std::string, std::string> environment;  // added to the daemon's own
+};
+
+class LocalLauncher : public Launcher {
+ public:
+  explicit LocalLauncher(LocalLauncherOptions options) : options_(std::move(options)) {}
+
+  std::unique_ptr<SolverProcess> Launch(const LaunchRequest& request) override;
+  std::unique_ptr<SolverProcess> Adopt(const LaunchRequest& request, const std::string& handle) override;
+
+ private:
+  LocalLauncherOptions options_;
+};
+
+}  // namespace craterd

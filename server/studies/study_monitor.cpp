@@ -1,0 +1,211 @@
+#include "server/studies/study_monitor.hpp"
+
+#include <google/protobuf/util/json_util.h>
+
+#include <climits>
+#include <fstream>
+#include <sstream>
+
+#include "crater/spec/event_log.hpp"
+#include "server/common/job_state.hpp"
+#include "server/jobs/job_id.hpp"
+#include "server/studies/study_pack.hpp"
+#include "server/studies/study_table.hpp"
+
+namespace craterd {
+namespace {
+
+namespace fs = std::filesystem;
+using crater::v1::JobState;
+
+std::optional<crater::v1::RunSummary> ReadRunSummary(const fs::path& path) {
+  std::ifstream file(path);
+  if (!file) return std::nullopt;
+  std::ostringstream text;
+  text << file.rdbuf();
+  crater::v1::RunSummary summary;
+  google::protobuf::util::JsonParseOptions options;
+  options.ignore_unknown_fields = true;
+  if (!google::protobuf::util::JsonStringToMessage(text.str(), &summary, options).ok())
+    return std::nullopt;
+  return summary;
+}
+
+// The study's state from its members': ended when all have; RUNNING once any has started.
+std::pair<JobState, std::string> StudyState(const std::vector<MemberRecord>& members,
+                                            const std::string& cancelled_by) {
+  int ended = 0, failed = 0, cancelled = 0, started = 0;
+  for (const MemberRecord& m : members) {
+    const JobState s = m.member.state();
+    ended += Ended(s);
+    failed += s == crater::v1::FAILED;
+    cancelled += s == crater::v1::CANCELLED;
+    started += s != crater::v1::QUEUED && s != crater::v1::JOB_STATE_UNSPECIFIED;
+  }
+  const std::string of = " of " + std::to_string(members.size()) + " members";
+  if (ended < static_cast<int>(members.size())) {
+    return {started > 0 ? crater::v1::RUNNING : crater::v1::QUEUED, ""};
+  }
+  if (!cancelled_by.empty()) return {crater::v1::CANCELLED, "cancelled by " + cancelled_by};
+  if (failed > 0) return {crater::v1::FAILED, std::to_string(failed) + of + " failed"};
+  if (cancelled > 0)
+    return {crater::v1::CANCELLED, std::to_string(cancelled) + of + " were cancelled"};
+  return {crater::v1::SUCCEEDED, ""};
+}
+
+}  // namespace
+
+StudyMonitor::StudyMonitor(StudyStore& studies, JobStore& jobs, Scheduler& scheduler,
+                           JobLayout layout, std::filesystem::path packer,
+                           std::chrono::milliseconds poll_interval)
+    : studies_(studies),
+      jobs_(jobs),
+      scheduler_(scheduler),
+      layout_(std::move(layout)),
+      packer_(std::move(packer)),
+      poll_interval_(poll_interval) {}
+
+StudyMonitor::~StudyMonitor() { Stop(); }
+
+void StudyMonitor::Start() {
+  thread_ = std::thread([this] { Run(); });
+}
+
+void StudyMonitor::Stop() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+void StudyMonitor::Wake() {
+  {
+    std::lock_guard lock(mutex_);
+    woken_ = true;
+  }
+  wake_.notify_all();
+}
+
+void StudyMonitor::Run() {
+  std::unique_lock lock(mutex_);
+  while (!stopping_) {
+    lock.unlock();
+    try {
+      for (const std::string& id : studies_.Unfinished()) Update(id);
+    } catch (const std::exception&) {
+      // A store or file error must not end the monitor; the next round retries.
+    }
+    lock.lock();
+    wake_.wait_for(lock, poll_interval_, [&] { return stopping_ || woken_; });
+    woken_ = false;
+  }
+}
+
+void StudyMonitor::Update(const std::string& study_id) {
+  std::lock_guard lock(update_mutex_);
+  const auto study = studies_.Get(study_id);
+  if (!study || Ended(study->state())) return;
+  std::vector<MemberRecord> members = studies_.Members(study_id);
+  const std::string cancelled_by = studies_.CancelledBy(study_id);
+  if (cancelled_by.empty()) QueueMissing(study_id, study->owner(), members);
+  if (!cancelled_by.empty()) CancelMembers(study_id, cancelled_by, members);
+  Follow(study_id, members);
+  Settle(*study, members);
+}
+
+void StudyMonitor::QueueMissing(const std::string& study_id, const std::string& owner,
+                                std::vector<MemberRecord>& members) {
+  bool queued = false;
+  for (MemberRecord& m : members) {
+    if (!m.member.job_id().empty()) continue;
+    m.member.set_job_id(QueueMember(study_id, owner, m));
+    studies_.SetMemberJob(study_id, m.member.index(), m.member.job_id());
+    queued = true;
+  }
+  if (queued) scheduler_.Wake();
+}
+
+// As ImpactServiceImpl::CreateJob: the directory and its QUEUED event exist before the row, and
+// a duplicate's files are removed again. The study's admission stands for the per-job limit.
+std::string StudyMonitor::QueueMember(const std::string& study_id, const std::string& owner,
+                                      const MemberRecord& m) {
+  crater::v1::Job draft;
+  draft.set_id(NewJobId());
+  draft.set_owner(owner);
+  draft.set_kind(crater::v1::IMPACT);
+  draft.set_request_id("study-" + study_id + "-" + std::to_string(m.member.index()));
+  draft.set_spec_json(m.spec_json);
+  draft.set_grains(m.grains);
+  draft.set_bed_hash(m.member.bed_hash());
+  fs::create_directories(layout_.dir(draft.id()));
+  std::ofstream(layout_.spec(draft.id()), std::ios::binary) << draft.spec_json();
+  crater::append_event(layout_.events(draft.id()), crater::state_event(crater::v1::QUEUED, ""));
+  const CreateResult result = jobs_.Create(draft, INT_MAX);
+  if (result.outcome != CreateOutcome::kCreated) fs::remove_all(layout_.dir(draft.id()));
+  if (result.outcome == CreateOutcome::kRequestIdConflict ||
+      result.outcome == CreateOutcome::kTooManyActive) {
+    throw StoreError("study " + study_id + ": cannot queue member " +
+                     std::to_string(m.member.index()));
+  }
+  return result.job.id();
+}
+
+// Members with a job are cancelled through the scheduler (Follow then records their end); a
+// member that never got a job (the daemon died before queueing it) ends CANCELLED here.
+void StudyMonitor::CancelMembers(const std::string& study_id, const std::string& by,
+                                 std::vector<MemberRecord>& members) {
+  for (MemberRecord& m : members) {
+    if (Ended(m.member.state())) continue;
+    if (!m.member.job_id().empty()) {
+      scheduler_.Cancel(m.member.job_id(), by);
+      continue;
+    }
+    m.member.set_state(crater::v1::CANCELLED);
+    m.member.set_reason("cancelled by " + by + " before it was queued");
+    std::vector<crater::v1::StudyEvent> events(1);
+    *events[0].mutable_member() = m.member;
+    studies_.RecordMember(study_id, m, std::move(events));
+  }
+}
+
+void StudyMonitor::Follow(const std::string& study_id, std::vector<MemberRecord>& members) {
+  for (MemberRecord& m : members) {
+    if (m.member.job_id().empty() || Ended(m.member.state())) continue;
+    const auto job = jobs_.Get(m.member.job_id());
+    if (!job || job->state() == m.member.state()) continue;
+    m.member.set_state(job->state());
+    m.member.set_reason(job->reason());
+    std::vector<crater::v1::StudyEvent> events(1);
+    *events[0].mutable_member() = m.member;
+    if (job->state() == crater::v1::SUCCEEDED) {
+      m.summary = ReadRunSummary(layout_.summary(job->id()));
+      auto* row = events.emplace_back().mutable_row();
+      *row->mutable_member() = m.member;
+      if (m.summary) *row->mutable_summary() = *m.summary;
+    }
+    studies_.RecordMember(study_id, m, std::move(events));
+  }
+}
+
+void StudyMonitor::Settle(const crater::v1::Study& study,
+                          const std::vector<MemberRecord>& members) {
+  const auto [state, reason] = StudyState(members, studies_.CancelledBy(study.id()));
+  if (state == study.state()) return;
+  // The file first, so that a watcher told the study ended can download it at once; a failed
+  // pack is retried by DownloadStudy.
+  std::string ignored;
+  if (Ended(state)) Pack(study.id(), &ignored);
+  studies_.SetState(study.id(), state, reason);
+}
+
+bool StudyMonitor::Pack(const std::string& study_id, std::string* error) {
+  std::lock_guard lock(pack_mutex_);
+  const auto study = studies_.Get(study_id);
+  if (!study) return false;
+  return PackStudy(packer_, layout_, *study, BuildStudyTable(*study, studies_.Members(study_id)),
+                   error);
+}
+
+}  // namespace craterd
