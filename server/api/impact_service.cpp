@@ -12,7 +12,7 @@
 #include "server/api/file_stream.hpp"
 #include "server/common/job_state.hpp"
 #include "server/jobs/bed_catalog.hpp"
-#include "server/jobs/job_id.hpp"
+#include "server/jobs/job_intake.hpp"
 #include "server/jobs/request_validation.hpp"
 #include "server/jobs/result_integrity.hpp"
 
@@ -52,12 +52,6 @@ Status NoResult(const Job& job) {
                       " and has no result (see ListBeds)");
   }
   return NotSucceeded(job);
-}
-
-void WriteFile(const fs::path& path, const std::string& text) {
-  std::ofstream file(path, std::ios::binary);
-  file << text;
-  if (!file) throw std::runtime_error("cannot write " + path.string());
 }
 
 crater::v1::WatchJobResponse HeartbeatFor(std::uint64_t last_seq, crater::v1::JobState state) {
@@ -174,8 +168,7 @@ Status ImpactServiceImpl::Admit(const User& user, const std::string& spec_json,
   return accepted_.Allow(user.name(), limit) ? Status::OK : too_many();
 }
 
-// The directory and its QUEUED event exist before the row does, so the scheduler never sees
-// a job without its files; a refused or duplicate submission removes them again.
+// The job enters through QueueJob (job_intake.hpp), as a study's members do.
 Status ImpactServiceImpl::CreateJob(grpc::ServerContext& context, crater::v1::JobKind kind,
                                     const std::string& spec_json, const std::string& request_id,
                                     Job* job) {
@@ -185,19 +178,13 @@ Status ImpactServiceImpl::CreateJob(grpc::ServerContext& context, crater::v1::Jo
   AdmittedSpec admitted;
   if (Status s = Admit(user, spec_json, request_id, &admitted); !s.ok()) return s;
   Job draft;
-  draft.set_id(NewJobId());
   draft.set_owner(user.name());
   draft.set_kind(kind);
   draft.set_request_id(request_id);
   draft.set_spec_json(spec_json);
   draft.set_grains(admitted.grains);
   draft.set_bed_hash(admitted.bed_hash);
-  fs::create_directories(layout_.dir(draft.id()));
-  WriteFile(layout_.spec(draft.id()), draft.spec_json());
-  crater::append_event(layout_.events(draft.id()), crater::state_event(crater::v1::QUEUED, ""));
-
-  CreateResult result = store_.Create(draft, user.max_active_jobs());
-  if (result.outcome != CreateOutcome::kCreated) fs::remove_all(layout_.dir(draft.id()));
+  CreateResult result = QueueJob(store_, layout_, std::move(draft), user.max_active_jobs());
   switch (result.outcome) {
     case CreateOutcome::kRequestIdConflict:
       return Status(StatusCode::ALREADY_EXISTS, "request_id: " + request_id + " was used for job " +

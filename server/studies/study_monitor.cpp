@@ -8,7 +8,7 @@
 
 #include "crater/spec/event_log.hpp"
 #include "server/common/job_state.hpp"
-#include "server/jobs/job_id.hpp"
+#include "server/jobs/job_intake.hpp"
 #include "server/studies/study_pack.hpp"
 #include "server/studies/study_table.hpp"
 
@@ -127,23 +127,18 @@ void StudyMonitor::QueueMissing(const std::string& study_id, const std::string& 
   if (queued) scheduler_.Wake();
 }
 
-// As ImpactServiceImpl::CreateJob: the directory and its QUEUED event exist before the row, and
-// a duplicate's files are removed again. The study's admission stands for the per-job limit.
+// Through QueueJob, as SubmitImpact: the files before the row, a duplicate's files removed
+// again. The study's admission stands for the per-job limit.
 std::string StudyMonitor::QueueMember(const std::string& study_id, const std::string& owner,
                                       const MemberRecord& m) {
   crater::v1::Job draft;
-  draft.set_id(NewJobId());
   draft.set_owner(owner);
   draft.set_kind(crater::v1::IMPACT);
   draft.set_request_id("study-" + study_id + "-" + std::to_string(m.member.index()));
   draft.set_spec_json(m.spec_json);
   draft.set_grains(m.grains);
   draft.set_bed_hash(m.member.bed_hash());
-  fs::create_directories(layout_.dir(draft.id()));
-  std::ofstream(layout_.spec(draft.id()), std::ios::binary) << draft.spec_json();
-  crater::append_event(layout_.events(draft.id()), crater::state_event(crater::v1::QUEUED, ""));
-  const CreateResult result = jobs_.Create(draft, INT_MAX);
-  if (result.outcome != CreateOutcome::kCreated) fs::remove_all(layout_.dir(draft.id()));
+  const CreateResult result = QueueJob(jobs_, layout_, std::move(draft), INT_MAX);
   if (result.outcome == CreateOutcome::kRequestIdConflict ||
       result.outcome == CreateOutcome::kTooManyActive) {
     throw StoreError("study " + study_id + ": cannot queue member " +
