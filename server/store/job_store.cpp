@@ -1,11 +1,8 @@
 #include "server/store/job_store.hpp"
 
 #include <google/protobuf/util/time_util.h>
-#include <sqlite3.h>
 
 #include <chrono>
-
-#include "server/store/sqlite_open.hpp"
 
 namespace craterd {
 namespace {
@@ -74,49 +71,6 @@ std::int64_t NowNs() {
       .count();
 }
 
-// A prepared statement with positional binds; finalized on scope exit.
-class Statement {
- public:
-  Statement(sqlite3* db, const std::string& sql) : db_(db) {
-    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &stmt_, nullptr) != SQLITE_OK) Fail();
-  }
-  ~Statement() { sqlite3_finalize(stmt_); }
-  Statement(const Statement&) = delete;
-  Statement& operator=(const Statement&) = delete;
-
-  Statement& Bind(const std::string& v) {
-    sqlite3_bind_text(stmt_, ++bound_, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
-    return *this;
-  }
-  Statement& Bind(std::int64_t v) {
-    sqlite3_bind_int64(stmt_, ++bound_, v);
-    return *this;
-  }
-  // True while there is a row.
-  bool Step() {
-    const int rc = sqlite3_step(stmt_);
-    if (rc == SQLITE_ROW) return true;
-    if (rc != SQLITE_DONE) Fail();
-    return false;
-  }
-  std::int64_t Int(int column) const { return sqlite3_column_int64(stmt_, column); }
-  std::string Text(int column) const {
-    const auto* text = reinterpret_cast<const char*>(sqlite3_column_text(stmt_, column));
-    return text ? std::string(text, static_cast<std::size_t>(sqlite3_column_bytes(stmt_, column)))
-                : "";
-  }
-  int Changes() const { return sqlite3_changes(db_); }
-
- private:
-  [[noreturn]] void Fail() const {
-    throw StoreError(std::string("sqlite: ") + sqlite3_errmsg(db_));
-  }
-
-  sqlite3* db_;
-  sqlite3_stmt* stmt_ = nullptr;
-  int bound_ = 0;
-};
-
 void SetTime(std::int64_t ns, google::protobuf::Timestamp* t) {
   *t = TimeUtil::NanosecondsToTimestamp(ns);
 }
@@ -142,7 +96,7 @@ std::int64_t ReadJob(const Statement& s, Job& job) {
   return s.Int(12);
 }
 
-std::optional<Job> FindOne(sqlite3* db, const std::string& where, const std::string& a,
+std::optional<Job> FindOne(const Database& db, const std::string& where, const std::string& a,
                            const std::string& b = {}) {
   Statement s(db, std::string("SELECT ") + kColumns + " FROM jobs WHERE " + where);
   s.Bind(a);
@@ -155,82 +109,58 @@ std::optional<Job> FindOne(sqlite3* db, const std::string& where, const std::str
 
 }  // namespace
 
-JobStore::JobStore(const std::filesystem::path& path) : db_(OpenStoreDatabase(path)) {
-  // WAL (OpenStoreDatabase): readers do not block the writer; NORMAL sync is durable across
-  // daemon crashes.
-  Execute("PRAGMA synchronous=NORMAL;");
-  Execute(kSchema);
-  if (!HasColumn("jobs", "kind")) Execute(kAddKind);
-  if (!HasColumn("jobs", "handle")) {
-    Execute("BEGIN IMMEDIATE");
-    Execute(kAddHandle);
-    if (HasColumn("jobs", "process_group")) Execute(kHandleFromProcessGroup);
-    Execute("COMMIT");
+// The database's pragmas (sqlite_database.hpp), then the schema and the columns added since.
+JobStore::JobStore(const std::filesystem::path& path) : db_(path, "sqlite: ") {
+  db_.Execute(kSchema);
+  if (!db_.HasColumn("jobs", "kind")) db_.Execute(kAddKind);
+  if (!db_.HasColumn("jobs", "handle")) {
+    Transaction tx(db_);
+    db_.Execute(kAddHandle);
+    if (db_.HasColumn("jobs", "process_group")) db_.Execute(kHandleFromProcessGroup);
+    tx.Commit();
   }
-  if (!HasColumn("jobs", "resumes")) Execute(kAddResumes);
-  if (!HasColumn("jobs", "resumed_from")) Execute(kAddResumedFrom);
-  if (!HasColumn("jobs", "result_sha256")) Execute(kAddResultSha256);
+  if (!db_.HasColumn("jobs", "resumes")) db_.Execute(kAddResumes);
+  if (!db_.HasColumn("jobs", "resumed_from")) db_.Execute(kAddResumedFrom);
+  if (!db_.HasColumn("jobs", "result_sha256")) db_.Execute(kAddResultSha256);
 }
 
-bool JobStore::HasColumn(const std::string& table, const std::string& column) {
-  Statement s(db_, "SELECT COUNT(*) FROM pragma_table_info(?) WHERE name = ?");
-  s.Bind(table).Bind(column);
-  return s.Step() && s.Int(0) > 0;
-}
-
-JobStore::~JobStore() { sqlite3_close(db_); }
-
-void JobStore::Execute(const char* sql) {
-  char* error = nullptr;
-  if (sqlite3_exec(db_, sql, nullptr, nullptr, &error) != SQLITE_OK) {
-    const std::string why = error ? error : "unknown error";
-    sqlite3_free(error);
-    throw StoreError("sqlite: " + why);
-  }
-}
+JobStore::~JobStore() = default;
 
 CreateResult JobStore::Create(const Job& job, int max_active) {
   std::lock_guard lock(mutex_);
-  Execute("BEGIN IMMEDIATE");
-  try {
-    CreateResult result{CreateOutcome::kCreated, job};
-    if (!job.request_id().empty()) {
-      if (auto existing =
-              FindOne(db_, "owner = ? AND request_id = ?", job.owner(), job.request_id())) {
-        const bool same =
-            existing->spec_json() == job.spec_json() && existing->kind() == job.kind();
-        result.outcome = same ? CreateOutcome::kExisting : CreateOutcome::kRequestIdConflict;
-        result.job = std::move(*existing);
-        Execute("COMMIT");
-        return result;
-      }
+  Transaction tx(db_);
+  CreateResult result{CreateOutcome::kCreated, job};
+  if (!job.request_id().empty()) {
+    if (auto existing =
+            FindOne(db_, "owner = ? AND request_id = ?", job.owner(), job.request_id())) {
+      const bool same = existing->spec_json() == job.spec_json() && existing->kind() == job.kind();
+      result.outcome = same ? CreateOutcome::kExisting : CreateOutcome::kRequestIdConflict;
+      result.job = std::move(*existing);
+      tx.Commit();
+      return result;
     }
-    Statement count(db_, "SELECT COUNT(*) FROM jobs WHERE owner = ? AND state IN (?, ?)");
-    count.Bind(job.owner())
-        .Bind(std::int64_t{crater::v1::QUEUED})
-        .Bind(std::int64_t{crater::v1::RUNNING});
-    count.Step();
-    if (count.Int(0) >= max_active) {
-      Execute("COMMIT");
-      return {CreateOutcome::kTooManyActive, job};
-    }
-    const std::int64_t now = NowNs();
-    Statement insert(
-        db_,
-        "INSERT INTO jobs (id, owner, state, create_ns, request_id, spec_json, grains, "
-        "bed_hash, kind) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
-    insert.Bind(job.id()).Bind(job.owner()).Bind(std::int64_t{crater::v1::QUEUED}).Bind(now);
-    insert.Bind(job.request_id()).Bind(job.spec_json()).Bind(job.grains()).Bind(job.bed_hash());
-    insert.Bind(KindName(job.kind()));
-    insert.Step();
-    Execute("COMMIT");
-    result.job.set_state(crater::v1::QUEUED);
-    SetTime(now, result.job.mutable_create_time());
-    return result;
-  } catch (...) {
-    Execute("ROLLBACK");
-    throw;
   }
+  Statement count(db_, "SELECT COUNT(*) FROM jobs WHERE owner = ? AND state IN (?, ?)");
+  count.Bind(job.owner())
+      .Bind(std::int64_t{crater::v1::QUEUED})
+      .Bind(std::int64_t{crater::v1::RUNNING});
+  count.Step();
+  if (count.Int(0) >= max_active) {
+    tx.Commit();
+    return {CreateOutcome::kTooManyActive, job};
+  }
+  const std::int64_t now = NowNs();
+  Statement insert(db_,
+                   "INSERT INTO jobs (id, owner, state, create_ns, request_id, spec_json, grains, "
+                   "bed_hash, kind) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  insert.Bind(job.id()).Bind(job.owner()).Bind(std::int64_t{crater::v1::QUEUED}).Bind(now);
+  insert.Bind(job.request_id()).Bind(job.spec_json()).Bind(job.grains()).Bind(job.bed_hash());
+  insert.Bind(KindName(job.kind()));
+  insert.Step();
+  tx.Commit();
+  result.job.set_state(crater::v1::QUEUED);
+  SetTime(now, result.job.mutable_create_time());
+  return result;
 }
 
 std::optional<Job> JobStore::Get(const std::string& id) {

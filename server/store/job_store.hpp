@@ -8,20 +8,13 @@
 #include <filesystem>
 #include <mutex>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "crater/v1/service.pb.h"
-
-struct sqlite3;
+#include "server/store/sqlite_database.hpp"  // Database, StoreError
 
 namespace craterd {
-
-class StoreError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 struct ListQuery {
   std::string owner;  // "" = every owner
@@ -76,11 +69,8 @@ class JobStore {
   std::string Handle(const std::string& id);
 
  private:
-  void Execute(const char* sql);
-  bool HasColumn(const std::string& table, const std::string& column);
-
   std::mutex mutex_;
-  sqlite3* db_ = nullptr;
+  Database db_;
 };
 
 }  // namespace craterd

@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "server/store/job_store.hpp"
+#include "server/store/sqlite_database.hpp"  // StoreError
 
 namespace craterd {
 namespace {

@@ -11,7 +11,7 @@
 
 namespace craterd {
 
-// The open connection in WAL mode with a 5 s busy timeout; throws StoreError (job_store.hpp).
+// The open connection in WAL mode with a 5 s busy timeout; throws StoreError (sqlite_database.hpp).
 sqlite3* OpenStoreDatabase(const std::filesystem::path& path);
 
 }  // namespace craterd

@@ -1,13 +1,10 @@
 #include "server/store/study_store.hpp"
 
 #include <google/protobuf/util/time_util.h>
-#include <sqlite3.h>
 
 #include <chrono>
 
 #include "server/common/job_state.hpp"
-#include "server/store/job_store.hpp"  // StoreError
-#include "server/store/sqlite_open.hpp"
 
 namespace craterd {
 namespace {
@@ -45,80 +42,6 @@ CREATE TABLE IF NOT EXISTS study_events (
 );
 )sql";
 
-class Statement {
- public:
-  Statement(sqlite3* db, const char* sql) : db_(db) {
-    if (sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr) != SQLITE_OK) Fail();
-  }
-  ~Statement() { sqlite3_finalize(stmt_); }
-  Statement(const Statement&) = delete;
-  Statement& operator=(const Statement&) = delete;
-
-  Statement& Bind(const std::string& v) {
-    sqlite3_bind_text(stmt_, ++bound_, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
-    return *this;
-  }
-  Statement& Bind(std::int64_t v) {
-    sqlite3_bind_int64(stmt_, ++bound_, v);
-    return *this;
-  }
-  Statement& BindBlob(const std::string& v) {
-    sqlite3_bind_blob(stmt_, ++bound_, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
-    return *this;
-  }
-  Statement& BindNull() {
-    sqlite3_bind_null(stmt_, ++bound_);
-    return *this;
-  }
-  bool Step() {
-    const int rc = sqlite3_step(stmt_);
-    if (rc == SQLITE_ROW) return true;
-    if (rc != SQLITE_DONE) Fail();
-    return false;
-  }
-  std::int64_t Int(int column) const { return sqlite3_column_int64(stmt_, column); }
-  bool IsNull(int column) const { return sqlite3_column_type(stmt_, column) == SQLITE_NULL; }
-  std::string Bytes(int column) const {
-    const auto* data = static_cast<const char*>(sqlite3_column_blob(stmt_, column));
-    return data ? std::string(data, static_cast<std::size_t>(sqlite3_column_bytes(stmt_, column)))
-                : "";
-  }
-
- private:
-  [[noreturn]] void Fail() const {
-    throw StoreError(std::string("sqlite (studies): ") + sqlite3_errmsg(db_));
-  }
-
-  sqlite3* db_;
-  sqlite3_stmt* stmt_ = nullptr;
-  int bound_ = 0;
-};
-
-// Rolls back unless committed, so an exception never leaves a half-written change.
-class Transaction {
- public:
-  explicit Transaction(sqlite3* db) : db_(db) { Run("BEGIN IMMEDIATE"); }
-  ~Transaction() {
-    if (!committed_) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
-  }
-  void Commit() {
-    Run("COMMIT");
-    committed_ = true;
-  }
-
- private:
-  void Run(const char* sql) {
-    char* error = nullptr;
-    if (sqlite3_exec(db_, sql, nullptr, nullptr, &error) != SQLITE_OK) {
-      const std::string message = error ? error : "unknown error";
-      sqlite3_free(error);
-      throw StoreError("sqlite (studies): " + message);
-    }
-  }
-  sqlite3* db_;
-  bool committed_ = false;
-};
-
 template <class Message>
 Message Parsed(const std::string& bytes) {
   Message m;
@@ -128,20 +51,11 @@ Message Parsed(const std::string& bytes) {
 
 }  // namespace
 
-StudyStore::StudyStore(const std::filesystem::path& path) : db_(OpenStoreDatabase(path)) {
-  Execute(kSchema);
+StudyStore::StudyStore(const std::filesystem::path& path) : db_(path, "sqlite (studies): ") {
+  db_.Execute(kSchema);
 }
 
-StudyStore::~StudyStore() { sqlite3_close(db_); }
-
-void StudyStore::Execute(const char* sql) {
-  char* error = nullptr;
-  if (sqlite3_exec(db_, sql, nullptr, nullptr, &error) != SQLITE_OK) {
-    const std::string message = error ? error : "unknown error";
-    sqlite3_free(error);
-    throw StoreError("sqlite (studies): " + message);
-  }
-}
+StudyStore::~StudyStore() = default;
 
 StudyCreateOutcome StudyStore::Create(const Study& study, const std::vector<MemberRecord>& members,
                                       Study* existing) {
@@ -293,7 +207,7 @@ bool StudyStore::RequestCancel(const std::string& study_id, const std::string& b
   Statement s(
       db_, "UPDATE studies SET cancelled_by = ? WHERE id = ? AND ended = 0 AND cancelled_by = ''");
   s.Bind(by).Bind(study_id).Step();
-  return sqlite3_changes(db_) > 0;
+  return s.Changes() > 0;
 }
 
 std::string StudyStore::CancelledBy(const std::string& study_id) {

@@ -13,8 +13,7 @@
 #include <vector>
 
 #include "crater/v1/study.pb.h"
-
-struct sqlite3;
+#include "server/store/sqlite_database.hpp"
 
 namespace craterd {
 
@@ -67,12 +66,11 @@ class StudyStore {
   std::uint64_t LastSeq(const std::string& study_id);
 
  private:
-  void Execute(const char* sql);
   // Appends events with the next seqs; the caller holds mutex_ inside a transaction.
   void AppendLocked(const std::string& study_id, std::vector<crater::v1::StudyEvent>& events);
 
   std::mutex mutex_;
-  sqlite3* db_ = nullptr;
+  Database db_;
 };
 
 }  // namespace craterd
