@@ -1,12 +1,9 @@
 #include "server/api/impact_service.hpp"
 
-#include <google/protobuf/util/json_util.h>
 #include <google/protobuf/util/time_util.h>
 
-#include <fstream>
 #include <functional>
 #include <optional>
-#include <sstream>
 
 #include "crater/spec/event_log.hpp"
 #include "server/api/file_stream.hpp"
@@ -15,11 +12,11 @@
 #include "server/jobs/job_intake.hpp"
 #include "server/jobs/request_validation.hpp"
 #include "server/jobs/result_integrity.hpp"
+#include "server/jobs/run_summary.hpp"
 
 namespace craterd {
 namespace {
 
-namespace fs = std::filesystem;
 using crater::server::User;
 using crater::v1::Job;
 using grpc::Status;
@@ -340,15 +337,12 @@ Status ImpactServiceImpl::GetResult(grpc::ServerContext* context,
     Job job;
     if (Status s = VisibleJob(*context, request->job_id(), &user, &job); !s.ok()) return s;
     if (job.kind() == crater::v1::BED || job.state() != crater::v1::SUCCEEDED) return NoResult(job);
-    std::ifstream file(layout_.summary(job.id()));
-    std::ostringstream text;
-    text << file.rdbuf();
-    google::protobuf::util::JsonParseOptions options;
-    options.ignore_unknown_fields = true;
-    if (!file || !google::protobuf::util::JsonStringToMessage(text.str(), summary, options).ok()) {
+    auto read = ReadRunSummary(layout_.summary(job.id()));
+    if (!read) {
       return Status(StatusCode::DATA_LOSS,
                     "summary.json of job " + job.id() + " is missing or unreadable");
     }
+    *summary = std::move(*read);
     return Status::OK;
   });
 }

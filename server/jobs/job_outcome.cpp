@@ -1,13 +1,11 @@
 #include "server/jobs/job_outcome.hpp"
 
-#include <google/protobuf/util/json_util.h>
-
 #include <cstring>
 #include <fstream>
 #include <regex>
-#include <sstream>
 
 #include "crater/spec/event_log.hpp"
+#include "server/jobs/run_summary.hpp"
 
 namespace craterd {
 namespace {
@@ -52,19 +50,6 @@ std::string Describe(const ExitStatus& s) {
     default:
       return "crater-solve failed (exit code " + std::to_string(s.exit_code) + ")";
   }
-}
-
-std::optional<crater::v1::RunSummary> ReadSummary(const std::filesystem::path& path) {
-  std::ifstream file(path);
-  if (!file) return std::nullopt;
-  std::ostringstream text;
-  text << file.rdbuf();
-  crater::v1::RunSummary summary;
-  google::protobuf::util::JsonParseOptions options;
-  options.ignore_unknown_fields = true;  // a newer solver may report more
-  if (!google::protobuf::util::JsonStringToMessage(text.str(), &summary, options).ok())
-    return std::nullopt;
-  return summary;
 }
 
 // What DecideOutcome needs of a log, read in bounded chunks (a log may be hundreds of MB).
@@ -152,7 +137,7 @@ Outcome DecideOutcome(const EndedRun& run) {
       out.reason = "crater-solve exited 0 without writing " + run.bed_json.filename().string();
     }
   } else if (run.status.known && run.status.exit_code == 0) {
-    if (auto summary = ReadSummary(run.summary_json)) {
+    if (auto summary = ReadRunSummary(run.summary_json)) {
       out.state = crater::v1::SUCCEEDED;
       if (!log.has_summary) *out.to_append.emplace_back().mutable_summary() = *summary;
     } else {

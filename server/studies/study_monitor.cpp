@@ -1,35 +1,17 @@
 #include "server/studies/study_monitor.hpp"
 
-#include <google/protobuf/util/json_util.h>
-
 #include <climits>
-#include <fstream>
-#include <sstream>
 
-#include "crater/spec/event_log.hpp"
 #include "server/common/job_state.hpp"
 #include "server/jobs/job_intake.hpp"
+#include "server/jobs/run_summary.hpp"
 #include "server/studies/study_pack.hpp"
 #include "server/studies/study_table.hpp"
 
 namespace craterd {
 namespace {
 
-namespace fs = std::filesystem;
 using crater::v1::JobState;
-
-std::optional<crater::v1::RunSummary> ReadRunSummary(const fs::path& path) {
-  std::ifstream file(path);
-  if (!file) return std::nullopt;
-  std::ostringstream text;
-  text << file.rdbuf();
-  crater::v1::RunSummary summary;
-  google::protobuf::util::JsonParseOptions options;
-  options.ignore_unknown_fields = true;
-  if (!google::protobuf::util::JsonStringToMessage(text.str(), &summary, options).ok())
-    return std::nullopt;
-  return summary;
-}
 
 // The study's state from its members': ended when all have; RUNNING once any has started.
 std::pair<JobState, std::string> StudyState(const std::vector<MemberRecord>& members,
