@@ -2,11 +2,11 @@
 
 #include <google/protobuf/util/time_util.h>
 
-#include <functional>
 #include <optional>
 
 #include "crater/spec/event_log.hpp"
 #include "server/api/file_stream.hpp"
+#include "server/api/guarded.hpp"
 #include "server/common/job_state.hpp"
 #include "server/jobs/bed_catalog.hpp"
 #include "server/jobs/job_intake.hpp"
@@ -24,16 +24,6 @@ using grpc::StatusCode;
 
 // Watchers check for a cancelled call at least this often while the log is quiet.
 constexpr std::chrono::milliseconds kWatchSlice{250};
-
-// Turns any exception of the layers below into INTERNAL, so a store or file error fails the
-// call, not the daemon.
-Status Guarded(const std::function<Status()>& body) {
-  try {
-    return body();
-  } catch (const std::exception& e) {
-    return Status(StatusCode::INTERNAL, e.what());
-  }
-}
 
 Status NotSucceeded(const Job& job) {
   return Status(

@@ -6,10 +6,10 @@
 #include <google/protobuf/util/time_util.h>
 #include <google/protobuf/util/type_resolver_util.h>
 
-#include <functional>
 #include <thread>
 
 #include "server/api/file_stream.hpp"
+#include "server/api/guarded.hpp"
 #include "server/common/job_state.hpp"
 #include "server/jobs/job_id.hpp"
 #include "server/jobs/request_validation.hpp"
@@ -26,14 +26,6 @@ using grpc::Status;
 using grpc::StatusCode;
 
 constexpr std::chrono::milliseconds kWatchPoll{250};
-
-Status Guarded(const std::function<Status()>& body) {
-  try {
-    return body();
-  } catch (const std::exception& e) {
-    return Status(StatusCode::INTERNAL, e.what());
-  }
-}
 
 // The definition as JSON with every map (Struct) in key order: protobuf's own map order is
 // not stable, and idempotent resubmission compares this text. Deterministic binary sorts the
@@ -53,7 +45,8 @@ std::string CanonicalJson(const google::protobuf::Message& m) {
   google::protobuf::util::JsonPrintOptions options;
   options.preserve_proto_field_names = true;
   (void)google::protobuf::util::BinaryToJsonString(
-      resolver.get(), "type.googleapis.com/" + m.GetDescriptor()->full_name(), binary, &text, options);
+      resolver.get(), "type.googleapis.com/" + m.GetDescriptor()->full_name(), binary, &text,
+      options);
   return text;
 }
 
