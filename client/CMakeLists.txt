@@ -31,12 +31,12 @@ add_custom_target(crater_python_client ALL DEPENDS ${CRATER_PY_OUTPUTS})
 file(CONFIGURE OUTPUT ${CRATER_PY_STUBS}/VERSION CONTENT "${PROJECT_VERSION}")
 
 # The command-line client.
-# It checks downloads with the daemon's own SHA-256 wrapper (server/common/sha256.cpp, OpenSSL).
-find_package(OpenSSL REQUIRED)
+# It checks downloads with the daemon's own SHA-256 (server/common, the one room of the server
+# the client uses).
 add_executable(crater cli/command_args.cpp cli/crater_cli.cpp cli/crater_study.cpp cli/download.cpp cli/live_view.cpp
-               cli/session.cpp cli/watch.cpp ${PROJECT_SOURCE_DIR}/server/common/sha256.cpp)
+               cli/session.cpp cli/watch.cpp)
 target_include_directories(crater PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(crater PRIVATE crater_grpc_proto OpenSSL::Crypto)
+target_link_libraries(crater PRIVATE crater_grpc_proto craterd_common)
 # `crater plot` runs the Python plots from the source tree (or, installed, share/crater/python).
 target_compile_definitions(crater PRIVATE CRATER_PYTHON_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python"
                            CRATER_VERSION="${PROJECT_VERSION}")
