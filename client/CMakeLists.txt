@@ -32,7 +32,7 @@ file(CONFIGURE OUTPUT ${CRATER_PY_STUBS}/VERSION CONTENT "${PROJECT_VERSION}")
 
 # The command-line client.
 # It checks downloads with the daemon's own SHA-256 (server/common, the one room of the server
-# the client uses).
+# the client uses); job_state.hpp there says when a study has ended.
 add_executable(crater cli/command_args.cpp cli/crater_cli.cpp cli/crater_study.cpp cli/download.cpp cli/live_view.cpp
                cli/session.cpp cli/watch.cpp)
 target_include_directories(crater PRIVATE ${PROJECT_SOURCE_DIR})

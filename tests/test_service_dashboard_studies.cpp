@@ -8,6 +8,7 @@
 #include <google/protobuf/util/message_differencer.h>
 
 #include "crater/v1/study.grpc.pb.h"
+#include "server/common/job_state.hpp"
 #include "server/dashboard/http.hpp"
 #include "service_test_support.hpp"
 
@@ -17,9 +18,7 @@ using namespace service_test;
 using crater::v1::Study;
 using google::protobuf::util::JsonStringToMessage;
 
-bool Ended(crater::v1::JobState s) {
-  return s == crater::v1::SUCCEEDED || s == crater::v1::FAILED || s == crater::v1::CANCELLED;
-}
+using craterd::Ended;
 
 class DashboardStudyTest : public ServiceTest {
  protected:

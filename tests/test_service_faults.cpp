@@ -9,15 +9,14 @@
 #include <cstdio>
 
 #include "daemon_process.hpp"
+#include "server/common/job_state.hpp"
 #include "service_test_support.hpp"
 
 namespace {
 
 using namespace service_test;
 
-bool Ended(crater::v1::JobState s) {
-  return s == crater::v1::SUCCEEDED || s == crater::v1::FAILED || s == crater::v1::CANCELLED;
-}
+using craterd::Ended;
 
 class ServiceFaultTest : public ServiceTest {
  protected:

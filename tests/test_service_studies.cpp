@@ -11,6 +11,7 @@
 
 #include "crater/v1/study.grpc.pb.h"
 #include "daemon_process.hpp"
+#include "server/common/job_state.hpp"
 #include "service_test_support.hpp"
 
 namespace {
@@ -19,9 +20,7 @@ using namespace service_test;
 using crater::v1::Study;
 using crater::v1::StudyService;
 
-bool Ended(crater::v1::JobState s) {
-  return s == crater::v1::SUCCEEDED || s == crater::v1::FAILED || s == crater::v1::CANCELLED;
-}
+using craterd::Ended;
 
 class StudyServiceTest : public ServiceTest {
  protected:

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "crater/v1/study.grpc.pb.h"
+#include "server/common/job_state.hpp"
 #include "session.hpp"
 
 namespace crater_cli {
@@ -124,8 +125,7 @@ int watch(Studies& s, const std::string& id) {
       }
       std::fflush(stdout);
       const auto state = e.state().state();
-      if (e.has_state() &&
-          (state == v1::SUCCEEDED || state == v1::FAILED || state == v1::CANCELLED)) {
+      if (e.has_state() && craterd::Ended(state)) {
         return exit_code_of(state);
       }
     }

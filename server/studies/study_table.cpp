@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "server/common/job_state.hpp"
+
 namespace craterd {
 namespace {
 
@@ -89,9 +91,7 @@ crater::v1::StudyTable BuildStudyTable(const crater::v1::Study& study,
     auto* row = table.add_runs();
     *row->mutable_member() = m.member;
     if (m.summary) *row->mutable_summary() = *m.summary;
-    const auto s = m.member.state();
-    complete = complete && (s == crater::v1::SUCCEEDED || s == crater::v1::FAILED ||
-                            s == crater::v1::CANCELLED);
+    complete = complete && Ended(m.member.state());
     const auto p = static_cast<std::size_t>(m.member.point());
     if (p < by_point.size()) by_point[p].push_back(&m);
   }
