@@ -9,6 +9,7 @@
 #include "server/api/guarded.hpp"
 #include "server/common/job_state.hpp"
 #include "server/jobs/bed_catalog.hpp"
+#include "server/jobs/job_access.hpp"
 #include "server/jobs/job_intake.hpp"
 #include "server/jobs/request_validation.hpp"
 #include "server/jobs/result_integrity.hpp"
@@ -72,14 +73,7 @@ Status ImpactServiceImpl::Caller(const grpc::ServerContext& context, const User*
 Status ImpactServiceImpl::VisibleJob(const grpc::ServerContext& context, const std::string& job_id,
                                      const User** user, Job* job) {
   if (Status s = Caller(context, user); !s.ok()) return s;
-  if (Status s = CheckJobId(job_id); !s.ok()) return s;
-  auto found = store_.Get(job_id);
-  if (!found) return Status(StatusCode::NOT_FOUND, "job_id: no job " + job_id);
-  if (!MayAccess(**user, found->owner())) {
-    return Status(StatusCode::PERMISSION_DENIED,
-                  "job_id: job " + job_id + " belongs to another user");
-  }
-  *job = std::move(*found);
+  if (Status s = VisibleStoredJob(store_, **user, job_id, job); !s.ok()) return s;
   FillFromLog(*job);
   return Status::OK;
 }

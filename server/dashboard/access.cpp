@@ -3,8 +3,7 @@
 #include <google/protobuf/util/time_util.h>
 
 #include "server/common/job_state.hpp"
-#include "server/jobs/auth.hpp"
-#include "server/jobs/request_validation.hpp"
+#include "server/jobs/job_access.hpp"
 #include "server/studies/study_access.hpp"
 
 namespace craterd::dashboard {
@@ -48,11 +47,7 @@ const crater::server::User* Access::Caller(const httplib::Request& req) const {
 
 Verdict Access::VisibleJob(const crater::server::User& user, const std::string& job_id,
                            crater::v1::Job* job, LiveStatus* live) const {
-  if (const grpc::Status s = CheckJobId(job_id); !s.ok()) return {400, s.error_message()};
-  auto found = store_.Get(job_id);
-  if (!found) return {404, "no job " + job_id};
-  if (!MayAccess(user, found->owner())) return {403, "job " + job_id + " belongs to another user"};
-  *job = std::move(*found);
+  if (Verdict v = VerdictOf(VisibleStoredJob(store_, user, job_id, job)); !v.ok()) return v;
   *live = Refresh(*job);
   return {};
 }

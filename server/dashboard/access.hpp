@@ -1,7 +1,7 @@
 // Who is asking and what they may see, for every dashboard request: the session cookie names
 // the user (Sessions); a user sees and cancels only their own jobs and studies, admins every
-// one (the gRPC API's rule, MayAccess; for studies the gRPC side's own check, study_access).
-// Job ids are checked before they become a path component.
+// one: the gRPC API's own checks (job_access, study_access), so both front ends apply one rule
+// and refuse with the same messages. Job ids are checked before they become a path component.
 #pragma once
 
 #include <grpcpp/support/status.h>
