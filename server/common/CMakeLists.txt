@@ -1,6 +1,6 @@
 # The room every other one may use, and the client too: a SHA-256 of files and what a job's
 # state means (job_state.hpp, header only), nothing of how jobs run.
-add_library(craterd_common STATIC sha256.cpp)
+add_library(craterd_common STATIC periodic_thread.cpp sha256.cpp)
 target_include_directories(craterd_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(craterd_common PUBLIC crater_grpc_proto OpenSSL::Crypto)
 target_compile_options(craterd_common PRIVATE ${CRATER_WARNINGS})

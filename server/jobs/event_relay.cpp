@@ -46,12 +46,14 @@ bool LogSignal::closed() const {
   return closed_;
 }
 
-EventRelay::EventRelay(std::chrono::milliseconds poll_interval)
-    : poll_interval_(poll_interval), thread_([this] { Run(); }) {}
+EventRelay::EventRelay(std::chrono::milliseconds poll_interval) : thread_(poll_interval) {
+  thread_.Start([this] { PollOnce(); });
+}
 
 EventRelay::~EventRelay() { Shutdown(); }
 
-std::shared_ptr<LogSignal> EventRelay::Signal(const std::string& job_id, const std::filesystem::path& log) {
+std::shared_ptr<LogSignal> EventRelay::Signal(const std::string& job_id,
+                                              const std::filesystem::path& log) {
   std::lock_guard lock(mutex_);
   Watched& w = watched_[job_id];
   auto signal = w.signal.lock();
@@ -82,19 +84,7 @@ void EventRelay::Shutdown() {
       if (auto s = w.signal.lock()) s->Close();
     }
   }
-  stop_.notify_all();
-  if (thread_.joinable()) thread_.join();
-}
-
-void EventRelay::Run() {
-  std::unique_lock lock(mutex_);
-  while (!stopping_) {
-    stop_.wait_for(lock, poll_interval_, [&] { return stopping_; });
-    if (stopping_) break;
-    lock.unlock();
-    PollOnce();
-    lock.lock();
-  }
+  thread_.Stop();
 }
 
 // A stat() per watched log per interval: cheap, and it works for logs on NFS, where inotify

@@ -11,7 +11,8 @@
 #include <memory>
 #include <mutex>
 #include <string>
-#include <thread>
+
+#include "server/common/periodic_thread.hpp"
 
 namespace craterd {
 
@@ -54,15 +55,12 @@ class EventRelay {
     std::weak_ptr<LogSignal> signal;
   };
 
-  void Run();
   void PollOnce();
 
-  std::chrono::milliseconds poll_interval_;
-  std::mutex mutex_;
-  std::condition_variable stop_;
+  std::mutex mutex_;  // guards stopping_ and watched_
   bool stopping_ = false;
   std::map<std::string, Watched> watched_;
-  std::thread thread_;
+  PeriodicThread thread_;  // PollOnce every poll interval
 };
 
 }  // namespace craterd

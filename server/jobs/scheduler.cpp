@@ -24,7 +24,8 @@ Scheduler::Scheduler(SchedulerOptions options, JobStore& store, Launcher& launch
       store_(store),
       launcher_(launcher),
       relay_(relay),
-      layout_(std::move(layout)) {}
+      layout_(std::move(layout)),
+      thread_(options_.poll_interval) {}
 
 Scheduler::~Scheduler() { Stop(); }
 
@@ -33,25 +34,12 @@ void Scheduler::Start() {
     std::lock_guard lock(mutex_);
     Recover();
   }
-  thread_ = std::thread([this] { Run(); });
+  thread_.Start([this] { Run(); });
 }
 
-void Scheduler::Stop() {
-  {
-    std::lock_guard lock(mutex_);
-    stopping_ = true;
-  }
-  wake_.notify_all();
-  if (thread_.joinable()) thread_.join();
-}
+void Scheduler::Stop() { thread_.Stop(); }
 
-void Scheduler::Wake() {
-  {
-    std::lock_guard lock(mutex_);
-    woken_ = true;
-  }
-  wake_.notify_all();
-}
+void Scheduler::Wake() { thread_.Wake(); }
 
 CancelOutcome Scheduler::Cancel(const std::string& job_id, const std::string& by) {
   std::lock_guard lock(mutex_);
@@ -62,7 +50,6 @@ CancelOutcome Scheduler::Cancel(const std::string& job_id, const std::string& by
       run.kill_at = std::chrono::steady_clock::now() + options_.cancel_grace;
       run.process->Stop(false);
     }
-    wake_.notify_all();
     return CancelOutcome::kStopping;
   }
   const auto job = store_.Get(job_id);
@@ -136,17 +123,14 @@ std::string NewestCheckpoint(const std::filesystem::path& job_dir) {
 
 }  // namespace
 
+// One round of the thread.
 void Scheduler::Run() {
-  std::unique_lock lock(mutex_);
-  while (!stopping_) {
-    try {
-      ReapEnded();
-      StartQueued();
-    } catch (const std::exception&) {
-      // A store or file error must not kill the scheduler; the next round retries.
-    }
-    wake_.wait_for(lock, options_.poll_interval, [&] { return stopping_ || woken_; });
-    woken_ = false;
+  std::lock_guard lock(mutex_);
+  try {
+    ReapEnded();
+    StartQueued();
+  } catch (const std::exception&) {
+    // A store or file error must not kill the scheduler; the next round retries.
   }
 }
 

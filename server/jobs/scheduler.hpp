@@ -12,13 +12,12 @@
 #pragma once
 
 #include <chrono>
-#include <condition_variable>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <string>
-#include <thread>
 
+#include "server/common/periodic_thread.hpp"
 #include "server/jobs/event_relay.hpp"
 #include "server/jobs/job_layout.hpp"
 #include "server/launch/launcher.hpp"
@@ -95,15 +94,12 @@ class Scheduler {
   EventRelay& relay_;
   JobLayout layout_;
 
-  std::mutex mutex_;  // guards running_, stopping_, and every state transition of a job
-  std::condition_variable wake_;
-  bool stopping_ = false;
-  bool woken_ = false;
+  std::mutex mutex_;  // guards running_ and every state transition of a job
   std::map<std::string, Running> running_;
   // Fair share (fair_share.hpp): when each owner last had a job started, as a counter.
   std::map<std::string, std::uint64_t> last_start_;
   std::uint64_t start_counter_ = 0;
-  std::thread thread_;
+  PeriodicThread thread_;  // rounds of Run, every poll_interval
 };
 
 }  // namespace craterd

@@ -45,43 +45,24 @@ StudyMonitor::StudyMonitor(StudyStore& studies, JobStore& jobs, Scheduler& sched
       scheduler_(scheduler),
       layout_(std::move(layout)),
       packer_(std::move(packer)),
-      poll_interval_(poll_interval) {}
+      thread_(poll_interval) {}
 
 StudyMonitor::~StudyMonitor() { Stop(); }
 
 void StudyMonitor::Start() {
-  thread_ = std::thread([this] { Run(); });
+  thread_.Start([this] { Run(); });
 }
 
-void StudyMonitor::Stop() {
-  {
-    std::lock_guard lock(mutex_);
-    stopping_ = true;
-  }
-  wake_.notify_all();
-  if (thread_.joinable()) thread_.join();
-}
+void StudyMonitor::Stop() { thread_.Stop(); }
 
-void StudyMonitor::Wake() {
-  {
-    std::lock_guard lock(mutex_);
-    woken_ = true;
-  }
-  wake_.notify_all();
-}
+void StudyMonitor::Wake() { thread_.Wake(); }
 
+// One round of the thread.
 void StudyMonitor::Run() {
-  std::unique_lock lock(mutex_);
-  while (!stopping_) {
-    lock.unlock();
-    try {
-      for (const std::string& id : studies_.Unfinished()) Update(id);
-    } catch (const std::exception&) {
-      // A store or file error must not end the monitor; the next round retries.
-    }
-    lock.lock();
-    wake_.wait_for(lock, poll_interval_, [&] { return stopping_ || woken_; });
-    woken_ = false;
+  try {
+    for (const std::string& id : studies_.Unfinished()) Update(id);
+  } catch (const std::exception&) {
+    // A store or file error must not end the monitor; the next round retries.
   }
 }
 

@@ -6,11 +6,10 @@
 // member is never lost and never runs twice, whatever moment the daemon is killed at.
 #pragma once
 
-#include <condition_variable>
 #include <mutex>
 #include <string>
-#include <thread>
 
+#include "server/common/periodic_thread.hpp"
 #include "server/jobs/job_layout.hpp"
 #include "server/jobs/scheduler.hpp"
 #include "server/store/job_store.hpp"
@@ -53,14 +52,9 @@ class StudyMonitor {
   Scheduler& scheduler_;
   JobLayout layout_;
   std::filesystem::path packer_;
-  std::chrono::milliseconds poll_interval_;
   std::mutex update_mutex_;  // one Update at a time (the thread's and a submission's)
   std::mutex pack_mutex_;    // one packer at a time: they would share the temporary files
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  bool stopping_ = false;
-  bool woken_ = false;
-  std::thread thread_;
+  PeriodicThread thread_;    // rounds of Run, every poll_interval
 };
 
 }  // namespace craterd
