@@ -1,6 +1,6 @@
-# craterd: the gRPC impact service. It never links HDF5 (the parallel build is not
-# thread-safe); result files are streamed as bytes. The engine library (no HDF5, no MPI) gives
-# it the solver's own time-step choice for the Slurm backend's time limits.
+# craterd: the gRPC impact service, in rooms (docs/server.md). It calls no HDF5 (the parallel
+# build is not thread-safe); result files are streamed as bytes. It still links HDF5 and MPI:
+# crater_spec (spec adapter, event log, bed cache) links crater_io, which links both.
 find_package(gRPC CONFIG REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(OpenSSL REQUIRED)
