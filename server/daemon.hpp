@@ -1,5 +1,6 @@
 // craterd assembled: job store, launcher (local or Slurm), event relay, scheduler, study store and
-// monitor, and the gRPC server (impact and study services, with the health and reflection services). craterd_main.cpp and the service tests both run this.
+// monitor, and the gRPC server (impact and study services, with the health and reflection
+// services). craterd_main.cpp and the service tests both run this.
 #pragma once
 
 #include <grpcpp/server.h>
