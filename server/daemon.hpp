@@ -8,18 +8,18 @@
 #include <filesystem>
 #include <memory>
 
+#include "server/api/impact_service.hpp"
+#include "server/api/study_service.hpp"
+#include "server/common/disk_space.hpp"
 #include "server/common/service_log.hpp"
-#include "server/craterd_config.pb.h"
+#include "server/config/craterd_config.pb.h"
 #include "server/dashboard/dashboard_server.hpp"
-#include "server/disk_space.hpp"
-#include "server/event_relay.hpp"
-#include "server/impact_service.hpp"
-#include "server/job_store.hpp"
-#include "server/launcher.hpp"
-#include "server/scheduler.hpp"
-#include "server/study_monitor.hpp"
-#include "server/study_service.hpp"
-#include "server/study_store.hpp"
+#include "server/jobs/event_relay.hpp"
+#include "server/jobs/scheduler.hpp"
+#include "server/launch/launcher.hpp"
+#include "server/store/job_store.hpp"
+#include "server/store/study_store.hpp"
+#include "server/studies/study_monitor.hpp"
 
 namespace craterd {
 

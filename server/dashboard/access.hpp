@@ -1,7 +1,7 @@
 // Who is asking and what they may see, for every dashboard request: the session cookie names
 // the user (Sessions); a user sees and cancels only their own jobs and studies, admins every
-// one (the gRPC API's rule, MayAccess; for studies the gRPC side's own check, study_access).
-// Job ids are checked before they become a path component.
+// one: the gRPC API's own checks (job_access, study_access), so both front ends apply one rule
+// and refuse with the same messages. Job ids are checked before they become a path component.
 #pragma once
 
 #include <grpcpp/support/status.h>
@@ -13,8 +13,8 @@
 #include "server/dashboard/http.hpp"
 #include "server/dashboard/live_status.hpp"
 #include "server/dashboard/sessions.hpp"
-#include "server/job_store.hpp"
-#include "server/study_store.hpp"
+#include "server/store/job_store.hpp"
+#include "server/store/study_store.hpp"
 
 namespace craterd::dashboard {
 

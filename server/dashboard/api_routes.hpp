@@ -13,9 +13,9 @@
 #include "server/dashboard/access.hpp"
 #include "server/dashboard/event_stream.hpp"
 #include "server/dashboard/http.hpp"
-#include "server/job_layout.hpp"
-#include "server/scheduler.hpp"
-#include "server/submission_rate.hpp"
+#include "server/jobs/job_layout.hpp"
+#include "server/jobs/scheduler.hpp"
+#include "server/jobs/submission_rate.hpp"
 
 namespace craterd::dashboard {
 
