@@ -113,6 +113,17 @@ double largest_position_difference(const Particles& a, const Particles& b) {
   return worst;
 }
 
+// The projectile and every grain of the heap where the serial run has them, to rounding: 1e-9
+// of the projectile's distance from the origin and of a grain radius (0.5 mm).
+void expect_same_heap_trajectory(const Simulation& serial, const Simulation& parallel) {
+  const Vec3 dx = parallel.projectile().position - serial.projectile().position;
+  EXPECT_LT(dx.norm(), 1e-9 * serial.projectile().position.norm());
+  const PreparedBed a = gathered(serial), b = gathered(parallel);
+  if (g_comm->is_root()) {
+    EXPECT_LT(largest_position_difference(a.grains, b.grains), 1e-9 * 5e-4);
+  }
+}
+
 TEST(ParallelEngine, SameContactsAndForcesAtTheStartAndSameTrajectories) {
   const PreparedBed& heap = packed_heap();
   Simulation serial = serial_run(heap, true);
@@ -149,12 +160,7 @@ TEST(ParallelEngine, SameContactsAndForcesAtTheStartAndSameTrajectories) {
     strongest = std::max(strongest, serial.projectile().contact_force.norm());
   }
   ASSERT_GT(strongest, 0.0);  // it did strike
-  const Vec3 dx = parallel.projectile().position - serial.projectile().position;
-  EXPECT_LT(dx.norm(), 1e-9 * serial.projectile().position.norm());
-  const PreparedBed a = gathered(serial), b = gathered(parallel);
-  if (g_comm->is_root()) {
-    EXPECT_LT(largest_position_difference(a.grains, b.grains), 1e-9 * 5e-4);
-  }
+  expect_same_heap_trajectory(serial, parallel);
 }
 
 // Hot skins (factor 4) on every rank count: the ranks flag their ghosts as the owners flag the
@@ -169,12 +175,7 @@ TEST(ParallelEngine, HotSkinsKeepTheTrajectory) {
     parallel.step();
   }
   EXPECT_LT(parallel.list_rebuilds(), serial.list_rebuilds());
-  const Vec3 dx = parallel.projectile().position - serial.projectile().position;
-  EXPECT_LT(dx.norm(), 1e-9 * serial.projectile().position.norm());
-  const PreparedBed a = gathered(serial), b = gathered(parallel);
-  if (g_comm->is_root()) {
-    EXPECT_LT(largest_position_difference(a.grains, b.grains), 1e-9 * 5e-4);
-  }
+  expect_same_heap_trajectory(serial, parallel);
 }
 
 // A hot grain's contact across the z = 0 cut. Grain 1 (z > 0) moves at grain 0 (z < 0, at

@@ -210,9 +210,10 @@ void Simulation::sort_owned_grains() {
 double Simulation::ghost_cutoff() const {
   double r_max = 0.0;
   for (std::size_t i = 0; i < grains_.owned(); ++i) r_max = std::max(r_max, grains_.radius[i]);
-  const double skin = hot_skins_on() ? settings_.hot_skin_factor * settings_.skin : settings_.skin;
-  return 2.0 * comm_.max(r_max) + skin;
+  return 2.0 * comm_.max(r_max) + (hot_skins_on() ? hot_skin() : settings_.skin);
 }
+
+double Simulation::hot_skin() const { return settings_.hot_skin_factor * settings_.skin; }
 
 bool Simulation::hot_skins_on() const {
   return settings_.hot_skin_factor > 1.0 && projectile_.active;
@@ -228,10 +229,9 @@ void Simulation::choose_hot_grains() {
   for (double r : grains_.radius) r_max = std::max(r_max, r);
   double fastest[2] = {fastest_speed(grains_, projectile_), r_max};
   comm_.max(fastest, 2);
-  const double hot_skin = settings_.hot_skin_factor * settings_.skin;
   const HotGrainRule rule =
-      hot_grain_rule(projectile_, fastest[0], settings_.hot_skin_factor, hot_skin, fastest[1]);
-  neighbors_.set_hot_grains(hot_grain_flags(grains_, rule), hot_skin);
+      hot_grain_rule(projectile_, fastest[0], settings_.hot_skin_factor, hot_skin(), fastest[1]);
+  neighbors_.set_hot_grains(hot_grain_flags(grains_, rule), hot_skin());
 }
 
 void Simulation::compute_forces(double history_dt) {

@@ -170,6 +170,7 @@ class Simulation {
  private:
   void prepare();
   bool lists_are_stale(bool some_grain_used_its_skin) const;
+  double hot_skin() const;  // the thick skin: hot_skin_factor × skin
   bool hot_skins_on() const;
   void choose_hot_grains();
   void rebuild_lists();

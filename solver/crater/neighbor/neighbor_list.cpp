@@ -225,7 +225,7 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> NeighborList::hot_pairs(
       const std::size_t row = std::min<std::size_t>(h, j), other = std::max<std::size_t>(h, j);
       if (row >= n) return;  // two ghosts: a pair of another rank
       const double plain = rh + grains.radius[j] + skin_;
-      const double reach = plain + 0.5 * (hot_skin_ - skin_) * (1.0 + (hot_[j] ? 1.0 : 0.0));
+      const double reach = rh + grains.radius[j] + 0.5 * (hot_skin_ + skin_of(j));
       const double d2 = (xh - grains.position[j]).squaredNorm();
       if (d2 >= plain * plain && d2 < reach * reach) {
         pairs.emplace_back(static_cast<std::uint32_t>(row), static_cast<std::uint32_t>(other));

@@ -44,11 +44,10 @@ class NeighborList {
   // grains and ghosts, in storage order; set before each build). A pair's reach is
   // r_i + r_j + (s_i + s_j)/2, so it cannot touch unlisted while each grain has moved less than
   // half its own skin. Fast grains given a thick skin make the list last longer where one fast
-  // grain would otherwise rebuild the whole list (grain_skins.hpp chooses them). Empty flags:
+  // grain would otherwise rebuild the whole list (hot_grains.hpp chooses them). Empty flags:
   // every grain has the list's skin, and the list is the plain Verlet list.
   void set_hot_grains(std::vector<std::uint8_t> hot, double hot_skin);
   double skin_of(std::size_t i) const { return i < hot_.size() && hot_[i] ? hot_skin_ : skin_; }
-  double widest_skin() const { return hot_.empty() ? skin_ : std::max(skin_, hot_skin_); }
 
   // How far the owned grains moved since the last build: the largest displacement, and whether
   // a grain moved more than half its own skin (then a pair the list lacks may touch).
@@ -57,9 +56,6 @@ class NeighborList {
     bool skin_used_up = false;
   };
   Motion motion_since_build(const Particles& grains) const;
-  double max_displacement(const Particles& grains) const {
-    return motion_since_build(grains).max_move;
-  }
 
   // Histories of touching pairs, keyed by global ids (for saving a bed or migrating grains).
   std::vector<PairContactRecord> active_contacts(const Particles& grains) const;
