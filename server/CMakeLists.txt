@@ -1,6 +1,7 @@
-# craterd: the gRPC impact service, in rooms (docs/server.md). It calls no HDF5 (the parallel
-# build is not thread-safe); result files are streamed as bytes. It still links HDF5 and MPI:
-# crater_spec (spec adapter, event log, bed cache) links crater_io, which links both.
+# craterd: the gRPC impact service, in rooms (docs/server.md). It links no HDF5 and no MPI (the
+# parallel HDF5 build is not thread-safe): result files are streamed as bytes, and what it needs
+# of the solver's files (checksums, run summaries, checkpoint names) is in crater_files. The
+# test py_craterd_links checks the executable's libraries.
 find_package(gRPC CONFIG REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(OpenSSL REQUIRED)

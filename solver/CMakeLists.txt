@@ -23,12 +23,20 @@ add_library(crater_mpi STATIC ${CMAKE_CURRENT_SOURCE_DIR}/crater/parallel/mpi_co
 target_link_libraries(crater_mpi PUBLIC crater_core MPI::MPI_CXX)
 target_compile_options(crater_mpi PRIVATE ${CRATER_WARNINGS})
 
-# HDF5 results (H5MD + XDMF), prepared-bed files and their checksums.
-file(GLOB CRATER_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crater/io/*.cpp)
-add_library(crater_io STATIC ${CRATER_IO_SOURCES})
-# OpenSSL for the SHA-256 of prepared beds (io/file_sha256.hpp).
+# The files that need no HDF5: atomic writes, SHA-256 checksums (OpenSSL), the run summary and
+# checkpoint files' names. craterd links these and not crater_io (server/CMakeLists.txt).
+set(CRATER_FILES_SOURCES crater/io/atomic_output.cpp crater/io/file_sha256.cpp
+    crater/io/run_summary.cpp crater/io/checkpoint_names.cpp)
+add_library(crater_files STATIC ${CRATER_FILES_SOURCES})
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
-target_link_libraries(crater_io PUBLIC crater_core HDF5::HDF5 MPI::MPI_C OpenSSL::Crypto)
+target_link_libraries(crater_files PUBLIC crater_core OpenSSL::Crypto)
+target_compile_options(crater_files PRIVATE ${CRATER_WARNINGS})
+
+# HDF5 results (H5MD + XDMF), prepared-bed files, checkpoints.
+file(GLOB CRATER_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crater/io/*.cpp)
+list(FILTER CRATER_IO_SOURCES EXCLUDE REGEX "/crater/io/(atomic_output|file_sha256|run_summary|checkpoint_names)\\.cpp$")
+add_library(crater_io STATIC ${CRATER_IO_SOURCES})
+target_link_libraries(crater_io PUBLIC crater_core crater_files HDF5::HDF5 MPI::MPI_C)
 target_compile_options(crater_io PRIVATE ${CRATER_WARNINGS})
 
 # The literature's scaling laws (PHYSICS.md, "Correlations from the literature"): one
@@ -63,7 +71,7 @@ target_compile_options(crater_model PRIVATE ${CRATER_WARNINGS})
 # The one adapter between the protobuf spec and the solver's plain types.
 file(GLOB CRATER_SPEC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crater/spec/*.cpp)
 add_library(crater_spec STATIC ${CRATER_SPEC_SOURCES})
-target_link_libraries(crater_spec PUBLIC crater_core crater_proto crater_validation crater_io)
+target_link_libraries(crater_spec PUBLIC crater_core crater_proto crater_validation crater_files)
 target_compile_options(crater_spec PRIVATE ${CRATER_WARNINGS})
 
 # The executables' one command-line parser (--help, --version, unknown options refused); craterd

@@ -2,12 +2,14 @@
 room and the rooms below it, so the arrows run one way and there is no circle. The order is
 the one of server/CMakeLists.txt's add_subdirectory lines; api/ and dashboard/ are two front
 ends on one level and include neither the other. The daemon (the files at the top of server/)
-may include every room. No file in server/ is over 400 lines.
+may include every room. No file in server/ is over 400 lines. craterd links no HDF5 and no MPI
+(the parallel HDF5 build is not thread-safe, and the daemon has no ranks).
 
 usage: py_server_rooms.py --source-dir REPO --binary-dir BUILD
 """
 import pathlib
 import re
+import subprocess
 
 from crater_test_support import CraterTestCase, run_tests
 
@@ -15,6 +17,7 @@ from crater_test_support import CraterTestCase, run_tests
 LEVELS = [("common",), ("config",), ("store",), ("launch",), ("jobs",), ("studies",), ("api", "dashboard")]
 TOP = len(LEVELS)  # the daemon itself
 MAX_FILE_LINES = 400
+SOLVER_ONLY_LIBRARIES = re.compile(r"^\s*(lib(?:hdf5\S*|mpi\S*))\s", re.M)
 INCLUDE = re.compile(r'^#include "server/(?:([a-z_]+)/)?[a-z_0-9.]+"', re.M)
 
 
@@ -75,6 +78,20 @@ class ServerRoomsTest(CraterTestCase):
             count = len(path.read_text().splitlines())
             if count > MAX_FILE_LINES:
                 self.expect(False, f"{path.relative_to(root)}: {count} lines > {MAX_FILE_LINES}")
+
+    def solver_only_libraries(self, executable):
+        """The HDF5 and MPI libraries the dynamic loader resolves for an executable, by ldd."""
+        path = pathlib.Path(self.binary_dir) / executable
+        self.assertTrue(path.exists(), f"{path} was built")
+        listing = subprocess.run(["ldd", str(path)], capture_output=True, text=True, check=True).stdout
+        return sorted(set(SOLVER_ONLY_LIBRARIES.findall(listing)))
+
+    def test_craterd_links_no_hdf5_and_no_mpi(self):
+        # The solver does, through the same ldd reading: the check can see them.
+        solver = self.solver_only_libraries("solver/crater-solve")
+        self.assertTrue(any(name.startswith("libhdf5") for name in solver), solver)
+        self.assertTrue(any(name.startswith("libmpi") for name in solver), solver)
+        self.assertEqual([], self.solver_only_libraries("server/craterd"))
 
 
 if __name__ == "__main__":

@@ -5,5 +5,5 @@ add_library(craterd_jobs STATIC auth.cpp bed_catalog.cpp event_relay.cpp fair_sh
   result_integrity.cpp run_summary.cpp scheduler.cpp submission_rate.cpp)
 target_include_directories(craterd_jobs PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(craterd_jobs PUBLIC craterd_store craterd_launch craterd_common
-  craterd_config_proto crater_grpc_proto crater_spec crater_io crater_engine gRPC::grpc++)
+  craterd_config_proto crater_grpc_proto crater_spec crater_files crater_engine gRPC::grpc++)
 target_compile_options(craterd_jobs PRIVATE ${CRATER_WARNINGS})

@@ -22,8 +22,6 @@ namespace fs = std::filesystem;
 
 constexpr const char* kFormatName = "crater checkpoint";
 constexpr hsize_t kUserBlock = 512;
-constexpr const char* kPrefix = "checkpoint-";
-constexpr const char* kBedPrefix = "bed-checkpoint-";  // a bed preparation's
 constexpr std::size_t kKept = 2;
 
 // FNV-1a 64 of the file's bytes after the user block, and their count.
@@ -161,34 +159,6 @@ ImpactCheckpoint read_file(const fs::path& path) {
 
 bool is_bed(const ImpactCheckpoint& c) { return c.phase != "impact"; }
 
-std::string checkpoint_name(const ImpactCheckpoint& c) {
-  char name[64];
-  std::snprintf(name, sizeof name, "%s%012lld.h5", is_bed(c) ? kBedPrefix : kPrefix,
-                static_cast<long long>(c.step));
-  return name;
-}
-
-std::vector<fs::path> files_named(const fs::path& directory, const std::string& prefix) {
-  std::vector<fs::path> files;
-  std::error_code error;
-  for (const auto& entry : fs::directory_iterator(directory, error)) {
-    const std::string name = entry.path().filename().string();
-    if (name.rfind(prefix, 0) == 0 && entry.path().extension() == ".h5") {
-      files.push_back(entry.path());
-    }
-  }
-  // The step is zero-padded: the names sort as the steps do.
-  std::sort(files.begin(), files.end(), std::greater<>());
-  return files;
-}
-
-void remove_all(const std::vector<fs::path>& files, std::size_t from = 0) {
-  for (std::size_t k = from; k < files.size(); ++k) {
-    std::error_code ignored;  // an old file that cannot go only costs space
-    fs::remove(files[k], ignored);
-  }
-}
-
 LoadedCheckpoint load_newest(const fs::path& directory, const std::vector<fs::path>& files,
                              const char* prefix) {
   LoadedCheckpoint loaded;
@@ -211,7 +181,7 @@ LoadedCheckpoint load_newest(const fs::path& directory, const std::vector<fs::pa
 }  // namespace
 
 fs::path save_checkpoint(const fs::path& directory, const ImpactCheckpoint& checkpoint) {
-  const fs::path path = directory / checkpoint_name(checkpoint);
+  const fs::path path = directory / checkpoint_file_name(checkpoint.step, is_bed(checkpoint));
   try {
     AtomicOutput output(path);
     {
@@ -225,11 +195,11 @@ fs::path save_checkpoint(const fs::path& directory, const ImpactCheckpoint& chec
     throw std::runtime_error("cannot save checkpoint '" + path.string() + "': " + error.what());
   }
   if (is_bed(checkpoint)) {
-    remove_all(bed_checkpoint_files(directory), kKept);
+    remove_files(bed_checkpoint_files(directory), kKept);
   } else {
-    remove_all(checkpoint_files(directory), kKept);
+    remove_files(checkpoint_files(directory), kKept);
     // The impact has a checkpoint of its own: its bed's are done with.
-    remove_all(bed_checkpoint_files(directory));
+    remove_files(bed_checkpoint_files(directory));
   }
   return path;
 }
@@ -244,20 +214,12 @@ ImpactCheckpoint load_checkpoint(const fs::path& path) {
   }
 }
 
-std::vector<fs::path> checkpoint_files(const fs::path& directory) {
-  return files_named(directory, kPrefix);
-}
-
-std::vector<fs::path> bed_checkpoint_files(const fs::path& directory) {
-  return files_named(directory, kBedPrefix);
-}
-
 LoadedCheckpoint load_newest_checkpoint(const fs::path& directory) {
-  return load_newest(directory, checkpoint_files(directory), kPrefix);
+  return load_newest(directory, checkpoint_files(directory), kCheckpointPrefix);
 }
 
 LoadedCheckpoint load_newest_bed_checkpoint(const fs::path& directory) {
-  return load_newest(directory, bed_checkpoint_files(directory), kBedPrefix);
+  return load_newest(directory, bed_checkpoint_files(directory), kBedCheckpointPrefix);
 }
 
 CheckpointSink checkpoint_sink(const fs::path& directory, double interval) {
@@ -279,11 +241,6 @@ CheckpointSink checkpoint_sink(const fs::path& directory, double interval) {
     std::fflush(stdout);
   };
   return sink;
-}
-
-void remove_checkpoints(const fs::path& directory) {
-  remove_all(checkpoint_files(directory));
-  remove_all(bed_checkpoint_files(directory));
 }
 
 }  // namespace crater::io

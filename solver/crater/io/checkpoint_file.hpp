@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "crater/checkpoint.hpp"
+#include "crater/io/checkpoint_names.hpp"  // the files' names, listing and removal
 
 namespace crater::io {
 
@@ -40,11 +41,6 @@ std::filesystem::path save_checkpoint(const std::filesystem::path& directory,
 // file and what is wrong (truncated, checksum mismatch, a bad dataset).
 crater::ImpactCheckpoint load_checkpoint(const std::filesystem::path& path);
 
-// The impact's checkpoint files in `directory`, newest (highest step) first; the bed
-// preparation's.
-std::vector<std::filesystem::path> checkpoint_files(const std::filesystem::path& directory);
-std::vector<std::filesystem::path> bed_checkpoint_files(const std::filesystem::path& directory);
-
 struct LoadedCheckpoint {
   crater::ImpactCheckpoint checkpoint;
   std::filesystem::path path;
@@ -59,8 +55,5 @@ LoadedCheckpoint load_newest_bed_checkpoint(const std::filesystem::path& directo
 
 // A sink (checkpoint.hpp) that saves into `directory` every `interval` wall seconds.
 crater::CheckpointSink checkpoint_sink(const std::filesystem::path& directory, double interval);
-
-// Removes the checkpoint files of both kinds (once the run's results, or its bed, are written).
-void remove_checkpoints(const std::filesystem::path& directory);
 
 }  // namespace crater::io
