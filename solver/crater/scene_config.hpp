@@ -11,22 +11,10 @@
 #include <vector>
 
 #include "crater/contact/contact_sub_models.hpp"
+#include "crater/contact/material.hpp"
 #include "crater/vec3.hpp"
 
 namespace crater {
-
-struct Material {
-  double youngs_modulus = 0.0;  // E (Pa)
-  double poisson_ratio = 0.0;   // ν
-  double density = 0.0;         // ρ (kg/m³)
-};
-
-// Coefficients of one kind of contact (paper's Table III).
-struct PairCoefficients {
-  double restitution = 0.6;       // ε in (0, 1]
-  double friction = 0.5;          // μ (Coulomb)
-  double rolling_friction = 0.0;  // μ_r
-};
 
 // One diameter class of the polydisperse bed (paper's Table I).
 struct SizeClass {

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "crater/contact/contact_sub_models.hpp"
-#include "crater/scene_config.hpp"
+#include "crater/contact/material.hpp"
 
 namespace crater {
 
