@@ -7,6 +7,7 @@
 #include <numbers>
 #include <string_view>
 
+#include "crater/interval.hpp"
 #include "crater/time_step.hpp"
 
 namespace crater {
@@ -18,39 +19,9 @@ constexpr double kMaxSpin = 1e5;             // rad/s
 constexpr double kMaxSimulatedTime = 100.0;  // s; caps runaway settings (1e8 steps at 1 µs)
 constexpr std::size_t kMaxNameLength = 200;
 
-// An interval with open or closed ends, printed in the usual notation: "(0, 1]".
-struct Interval {
-  double lo;
-  double hi;
-  bool lo_closed;
-  bool hi_closed;
-
-  static constexpr Interval open(double lo, double hi) { return {lo, hi, false, false}; }
-  static constexpr Interval closed(double lo, double hi) { return {lo, hi, true, true}; }
-  static constexpr Interval left_open(double lo, double hi) { return {lo, hi, false, true}; }
-  static constexpr Interval right_open(double lo, double hi) { return {lo, hi, true, false}; }
-
-  // NaN fails every comparison; infinities are refused even when a bound is derived and huge.
-  bool contains(double x) const {
-    const bool lo_ok = lo_closed ? x >= lo : x > lo;
-    const bool hi_ok = hi_closed ? x <= hi : x < hi;
-    return lo_ok && hi_ok && std::isfinite(x);
-  }
-};
-
-// Bounds are often derived (a needed height, a Rayleigh time): six digits read better there.
-std::string format_bound(double value) {
-  char buffer[32];
-  const auto result =
-      std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, 6);
-  return std::string(buffer, result.ptr);
-}
-
-// Appends rather than `"literal" + std::string`, which trips GCC 12's false -Wrestrict.
 std::string describe(const Interval& range, std::string_view unit) {
   std::string text("in ");
-  text.append(range.lo_closed ? "[" : "(").append(format_bound(range.lo));
-  text.append(", ").append(format_bound(range.hi)).append(range.hi_closed ? "]" : ")");
+  text.append(interval_text(range));
   if (!unit.empty()) text.append(" ").append(unit);
   return text;
 }
