@@ -1,8 +1,11 @@
-// Each contact sub-model on its own (contact_sub_models.hpp), against what its form says and
-// against rigid-body mechanics: the two Coulomb limits, and every rolling-resistance model.
+// Each contact sub-model on its own (the registered kernels of sub_model_registry.hpp), against
+// what its form says and against rigid-body mechanics: the two Coulomb limits, and every
+// rolling-resistance model.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -44,13 +47,16 @@ TangentialCase tangential_case(TangentialModel model) {
   return c;
 }
 
+// The registered kernel of the case's form.
 Vec3 tangential_force(TangentialCase& c, Vec3& shear, const Vec3& v_t, double dt) {
-  if (c.p.tangential_model == TangentialModel::kLiggghtsHistory) {
-    return liggghts_tangential_force(shear, c.normal, v_t, c.a, c.damping_root, c.normal_force, c.p,
-                                     dt);
-  }
-  return mindlin_tangential_force(shear, c.normal, v_t, c.a, c.damping_root, c.normal_force, c.p,
-                                  dt);
+  NormalForce fn;
+  fn.magnitude = c.normal_force;
+  fn.contact_length = c.a;
+  fn.damping_root = c.damping_root;
+  Vec3 force;
+  with_form(TangentialForms{}, c.p.forms.tangential,
+            [&]<typename T>() { force = T::force(shear, c.normal, v_t, fn, c.p, dt); });
+  return force;
 }
 
 TEST(CoulombLimit, CappedSpringDashpotSlidesAtMuFnAndKeepsTheSpringsShare) {
@@ -80,8 +86,8 @@ TEST(CoulombLimit, LiggghtsSlidesAtMuFnWithoutDashpotAndRescalesTheHistory) {
 // Sticking, the LIGGGHTS form adds the dashpot after the test, so the total may exceed μ|F_n|;
 // the capped form never does.
 TEST(CoulombLimit, OnlyTheSpringIsTestedInLiggghtsForm) {
-  for (TangentialModel model :
-       {TangentialModel::kLiggghtsHistory, TangentialModel::kCappedSpringDashpot}) {
+  for (const ContactForm<TangentialModel>& form : contact_forms<TangentialModel>()) {
+    const TangentialModel model = form.model;
     TangentialCase c = tangential_case(model);
     const double limit = c.p.friction * c.normal_force;
     Vec3 shear(0.9 * limit / c.stiffness, 0.0, 0.0);
@@ -97,8 +103,8 @@ TEST(CoulombLimit, OnlyTheSpringIsTestedInLiggghtsForm) {
 
 // A separating contact's damped F_n is negative: LIGGGHTS caps at μ|F_n|, LAMMPS' form at 0.
 TEST(CoulombLimit, NegativeNormalForceCapsAtItsMagnitudeOnlyInLiggghtsForm) {
-  for (TangentialModel model :
-       {TangentialModel::kLiggghtsHistory, TangentialModel::kCappedSpringDashpot}) {
+  for (const ContactForm<TangentialModel>& form : contact_forms<TangentialModel>()) {
+    const TangentialModel model = form.model;
     TangentialCase c = tangential_case(model);
     c.normal_force = -1e-3;
     Vec3 shear(1.0, 0.0, 0.0);
@@ -109,8 +115,8 @@ TEST(CoulombLimit, NegativeNormalForceCapsAtItsMagnitudeOnlyInLiggghtsForm) {
 
 // After the normal turns, LIGGGHTS projects the history (it shortens); LAMMPS' form rotates it.
 TEST(TangentialHistory, LiggghtsProjectsWhereLammpsRotates) {
-  for (TangentialModel model :
-       {TangentialModel::kLiggghtsHistory, TangentialModel::kCappedSpringDashpot}) {
+  for (const ContactForm<TangentialModel>& form : contact_forms<TangentialModel>()) {
+    const TangentialModel model = form.model;
     TangentialCase c = tangential_case(model);
     c.normal_force = 1e3;  // far from sliding
     c.normal = Vec3(std::sin(0.1), std::cos(0.1), 0.0);
@@ -124,11 +130,38 @@ TEST(TangentialHistory, LiggghtsProjectsWhereLammpsRotates) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Rolling resistance, called directly.
+// Rolling resistance, the registered kernels called directly.
 
+double rolling_stiffness(const RollingContact& c, const ContactParameters& p) {
+  double k_r = 0.0;
+  with_form(RollingForms{}, p.forms.rolling, [&]<typename R>() { k_r = R::stiffness(c, p); });
+  return k_r;
+}
+
+Vec3 rolling_torque(Vec3& history, const Vec3& n, const Vec3& spin, const RollingContact& c,
+                    const ContactParameters& p, double dt) {
+  Vec3 torque;
+  with_form(RollingForms{}, p.forms.rolling, [&]<typename R>() {
+    torque = rolling_resistance_torque<R>(history, n, spin, c, p, dt);
+  });
+  return torque;
+}
+
+// The forms whose rolling history holds `what`.
+std::vector<RollingModel> rolling_forms_keeping(std::initializer_list<HistoryQuantity> what) {
+  std::vector<RollingModel> out;
+  for (const ContactForm<RollingModel>& form : contact_forms<RollingModel>()) {
+    if (std::find(what.begin(), what.end(), form.history) != what.end()) out.push_back(form.model);
+  }
+  return out;
+}
+
+// The EPSD forms: those whose history is the spring torque.
 TEST(RollingTorque, EpsdFormsAccumulateIncrementallyAndCapAtMuRRcFn) {
   const double r_c = 5e-4, overlap = 1e-6, fn = 1e-3, dt = 1e-6;
-  for (RollingModel model : {RollingModel::kEpsd, RollingModel::kEpsd2, RollingModel::kEpsd3}) {
+  const std::vector<RollingModel> epsd = rolling_forms_keeping({HistoryQuantity::kTorque});
+  ASSERT_FALSE(epsd.empty());
+  for (RollingModel model : epsd) {
     ContactSubModels f = forms(TangentialModel::kLiggghtsHistory, model);
     f.rolling_stiffness_factor = 4.0;
     const ContactParameters p = make_contact_parameters(kSand, kSteel, {0.6, 0.5, 0.3}, f);
@@ -143,15 +176,13 @@ TEST(RollingTorque, EpsdFormsAccumulateIncrementallyAndCapAtMuRRcFn) {
     const Vec3 n = Vec3::UnitY(), spin(1e-3, 5.0, 0.0);
     Vec3 history = Vec3::Zero();
     Vec3 torque;
-    for (int k = 0; k < 10; ++k)
-      torque = rolling_resistance_torque(history, n, spin, contact, p, dt);
+    for (int k = 0; k < 10; ++k) torque = rolling_torque(history, n, spin, contact, p, dt);
     const Vec3 expected(-k_r * 1e-3 * 10 * dt, 0.0, 0.0);
     ASSERT_LT(expected.norm(), 0.3 * r_c * fn);  // still below mobilisation
     EXPECT_LT((torque - expected).norm(), 1e-9 * expected.norm()) << rolling_model_name(model);
     // Far beyond mobilisation the torque is μ_r r_c |F_n|.
     const Vec3 fast_spin(1.0, 5.0, 0.0);
-    for (int k = 0; k < 100000; ++k)
-      torque = rolling_resistance_torque(history, n, fast_spin, contact, p, dt);
+    for (int k = 0; k < 100000; ++k) torque = rolling_torque(history, n, fast_spin, contact, p, dt);
     EXPECT_NEAR(torque.norm(), 0.3 * r_c * fn, 1e-12 * r_c * fn) << rolling_model_name(model);
   }
 }
@@ -161,17 +192,19 @@ TEST(RollingTorque, EpsdFormsAccumulateIncrementallyAndCapAtMuRRcFn) {
 TEST(RollingTorque, AngleSpringRescalesWithStiffnessWhereEpsdKeepsItsTorque) {
   const double r_c = 5e-4, fn = 1.0, dt = 1e-6;
   const Vec3 n = Vec3::UnitY(), spin(1e-3, 0.0, 0.0);
-  for (RollingModel model : {RollingModel::kAngleSpring, RollingModel::kEpsd}) {
+  for (RollingModel model :
+       rolling_forms_keeping({HistoryQuantity::kAngle, HistoryQuantity::kTorque})) {
     const ContactParameters p = make_contact_parameters(
         kSand, kSteel, {0.6, 0.5, 0.3}, forms(TangentialModel::kLiggghtsHistory, model));
     RollingContact soft{1e3, 1e-5, r_c, fn, 0.0};
     Vec3 history = Vec3::Zero();
-    const Vec3 before = rolling_resistance_torque(history, n, spin, soft, p, dt);
+    const Vec3 before = rolling_torque(history, n, spin, soft, p, dt);
     RollingContact stiff = soft;
     stiff.normal_stiffness *= 2.0;
-    const Vec3 after = rolling_resistance_torque(history, n, Vec3::Zero(), stiff, p, dt);
+    const Vec3 after = rolling_torque(history, n, Vec3::Zero(), stiff, p, dt);
     const double ratio = after.norm() / before.norm();
-    EXPECT_NEAR(ratio, model == RollingModel::kAngleSpring ? 2.0 : 1.0, 1e-12);
+    const bool angle = rolling_form(model).history == HistoryQuantity::kAngle;
+    EXPECT_NEAR(ratio, angle ? 2.0 : 1.0, 1e-12) << rolling_model_name(model);
   }
 }
 
@@ -183,8 +216,9 @@ TEST(RollingTorque, NoneAndZeroRollingFrictionGiveNoTorque) {
                               forms(TangentialModel::kLiggghtsHistory, RollingModel::kNone));
   const ContactParameters zero = make_contact_parameters(kSand, kSteel, {0.6, 0.5, 0.0});
   Vec3 h1 = Vec3::Zero(), h2 = Vec3::Zero();
-  EXPECT_TRUE(rolling_resistance_torque(h1, n, spin, c, none, 1e-6).isZero(0.0));
-  EXPECT_TRUE(rolling_resistance_torque(h2, n, spin, c, zero, 1e-6).isZero(0.0));
+  EXPECT_TRUE(rolling_torque(h1, n, spin, c, none, 1e-6).isZero(0.0));
+  EXPECT_TRUE(rolling_torque(h2, n, spin, c, zero, 1e-6).isZero(0.0));
+  EXPECT_TRUE(h1.isZero(0.0));
 }
 
 }  // namespace

@@ -19,8 +19,24 @@ using testing::kSteel;
 
 constexpr double kRadius = 5e-4, kG = 9.81, kMuR = 0.3;
 
-const RollingModel kSpringModels[] = {RollingModel::kEpsd, RollingModel::kEpsd2,
-                                      RollingModel::kEpsd3, RollingModel::kAngleSpring};
+// The registered forms with a rolling spring (a history), and those that read η_r (a dashpot).
+std::vector<RollingModel> spring_models() {
+  std::vector<RollingModel> out;
+  for (const ContactForm<RollingModel>& form : contact_forms<RollingModel>()) {
+    if (form.history != HistoryQuantity::kNone) out.push_back(form.model);
+  }
+  return out;
+}
+
+std::vector<RollingModel> dashpot_models() {
+  std::vector<RollingModel> out;
+  for (const ContactForm<RollingModel>& form : contact_forms<RollingModel>()) {
+    for (const ContactLawParameter* q : form.parameters) {
+      if (q == &kRollingViscousDamping) out.push_back(form.model);
+    }
+  }
+  return out;
+}
 
 ContactSubModels rolling(RollingModel model, double damping = 0.0) {
   ContactSubModels f;
@@ -46,7 +62,7 @@ Simulation resting_sphere(const ContactSubModels& forms, double friction, double
 double static_overlap(const Simulation& s) { return kRadius - s.grains().position[0].y(); }
 
 TEST(RollingModels, FullyMobilisedRollingDeceleratesAtFiveSeventhsMuRG) {
-  for (RollingModel m : kSpringModels) {
+  for (RollingModel m : spring_models()) {
     Simulation sim = resting_sphere(rolling(m), 0.5, 0.1);
     const double v0 = 0.05;
     sim.grains().velocity[0] = Vec3(v0, 0, 0);
@@ -74,14 +90,18 @@ double expected_rolling_stiffness(RollingModel m, const Simulation& sim) {
   const double a = std::sqrt(kRadius * static_overlap(sim));
   const double kappa_n = 4.0 / 3.0 * p.effective_youngs * a, kappa_t = 8.0 * p.effective_shear * a;
   const double mu_r_r = kMuR * kRadius;
-  switch (m) {
+  switch (m) {  // no default: a new form is refused by -Wswitch until its k_r is written here
     case RollingModel::kEpsd2:
       return kappa_t * kRadius * kRadius;
     case RollingModel::kEpsd3:
       return 5.0 * mu_r_r * mu_r_r * kappa_n;
-    default:
+    case RollingModel::kEpsd:
+    case RollingModel::kAngleSpring:
       return 2.25 * mu_r_r * mu_r_r * kappa_n;
+    case RollingModel::kNone:
+      break;
   }
+  return 0.0;
 }
 
 // Times at which ω_z changes sign, and |ω_z| at each extremum between them.
@@ -109,7 +129,7 @@ Rocking rock(Simulation& sim, double spin, double duration) {
 }
 
 TEST(RollingModels, BelowMobilisationTheSpringRocksAtItsFrequency) {
-  for (RollingModel m : kSpringModels) {
+  for (RollingModel m : spring_models()) {
     Simulation sim = resting_sphere(rolling(m), 0.0, 0.02);  // frictionless: rotation alone
     const double k_r = expected_rolling_stiffness(m, sim);
     const double inertia = 0.4 * sim.grains().mass[0] * kRadius * kRadius;
@@ -127,7 +147,8 @@ TEST(RollingModels, BelowMobilisationTheSpringRocksAtItsFrequency) {
 
 TEST(RollingModels, EpsdDashpotDampsTheRockingAtItsDampingRatio) {
   const double eta = 0.05, zeta = eta * std::sqrt(3.5);
-  for (RollingModel m : {RollingModel::kEpsd, RollingModel::kEpsd3}) {
+  ASSERT_FALSE(dashpot_models().empty());
+  for (RollingModel m : dashpot_models()) {
     Simulation sim = resting_sphere(rolling(m, eta), 0.0, 0.02);
     const double k_r = expected_rolling_stiffness(m, sim);
     const double omega_r = std::sqrt(k_r / (0.4 * sim.grains().mass[0] * kRadius * kRadius));

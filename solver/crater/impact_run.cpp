@@ -77,14 +77,11 @@ bool moduli_differ(const PreparedBed& bed, const SceneConfig& scene) {
   return bed.grain_youngs_modulus > 0.0 && std::abs(bed.grain_youngs_modulus - e) > 1e-9 * e;
 }
 
-bool same_law(const ContactSubModels& a, const ContactSubModels& b) {
-  return a.rolling == b.rolling && a.tangential == b.tangential &&
-         a.rolling_stiffness_factor == b.rolling_stiffness_factor &&
-         a.rolling_viscous_damping == b.rolling_viscous_damping;
+// What a form keeps in a contact's rolling history (the registry's): the angle spring an angle,
+// the EPSD forms a torque.
+bool rolling_history_is_angle(RollingModel m) {
+  return rolling_form(m).history == HistoryQuantity::kAngle;
 }
-
-// The angle spring keeps an angle in a contact's rolling history, the EPSD forms a torque.
-bool rolling_history_is_angle(RollingModel m) { return m == RollingModel::kAngleSpring; }
 
 // A bed settled with another contact law keeps its structure but not its rolling springs when
 // their kind differs: those restart from zero and the relaxation loads them again.
@@ -102,7 +99,7 @@ PreparedBed with_rolling_histories_released(const PreparedBed& bed, const SceneC
 
 // Relaxed first when it was settled with other moduli or another contact law.
 bool needs_relaxation(const PreparedBed& bed, const SceneConfig& scene) {
-  return moduli_differ(bed, scene) || !same_law(bed.contact_law, scene.contact_law);
+  return moduli_differ(bed, scene) || bed.contact_law != scene.contact_law;
 }
 
 // Touching the surface above the impact point, moving down at V_p with the scene's spin.

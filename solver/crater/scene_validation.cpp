@@ -231,11 +231,13 @@ void validate_stop(const StopCriteria& s) {
   check("stop.bed_energy_ratio", s.bed_energy_ratio, Interval::left_open(0, 1), "");
 }
 
+// Each parameter the forms read, in its registered range (contact/sub_model_registry.hpp),
+// whichever form runs: a value the spec states is checked even where it is not read.
 void validate_contact_law(const ContactSubModels& c) {
-  check("contact_law.rolling_stiffness_factor", c.rolling_stiffness_factor,
-        Interval::left_open(0, 100), "", "epsd3's k_s");
-  check("contact_law.rolling_viscous_damping", c.rolling_viscous_damping, Interval::closed(0, 10),
-        "", "epsd and epsd3's eta_r");
+  for (const ContactLawParameter* parameter : contact_law_parameters()) {
+    check("contact_law." + std::string(parameter->field), c.*parameter->value, parameter->range, "",
+          parameter_note(*parameter));
+  }
 }
 
 void validate_model(const ModelReduction& m) {

@@ -1,7 +1,8 @@
 // The full contact law of one pair: normal Hertz + tangential Mindlin/Coulomb + rolling
 // resistance, for sphere–sphere and sphere–wall alike (a wall is body j with zero velocity,
 // zero lever arm, infinite mass and radius, so r_c = r_i and m_c = m_i).
-// This is the arithmetic only; the loops that find pairs and keep histories live elsewhere.
+// This is the arithmetic only, composed from the forms the registry names
+// (sub_model_registry.hpp); the loops that find pairs and keep histories live elsewhere.
 #pragma once
 
 #include "crater/contact/contact_geometry.hpp"
@@ -9,6 +10,7 @@
 #include "crater/contact/hertz_normal.hpp"
 #include "crater/contact/mindlin_tangential.hpp"
 #include "crater/contact/rolling_resistance.hpp"
+#include "crater/contact/sub_model_registry.hpp"
 #include "crater/vec3.hpp"
 
 namespace crater {
@@ -28,24 +30,40 @@ struct ContactOutcome {
 // Lever arms of the tangential force. LIGGGHTS (surface_model_default.h) puts the contact point
 // in the middle of the overlap, r − δ_n/2 from each centre (from the sphere's only, for a wall);
 // LAMMPS' form uses the radii.
-inline void contact_levers(const ContactGeometry& g, const ContactParameters& p, double& lever_i,
-                           double& lever_j) {
+template <typename Tangential>
+inline void contact_levers(const ContactGeometry& g, double& lever_i, double& lever_j) {
   lever_i = g.lever_i;
   lever_j = g.lever_j;
-  if (p.tangential_model != TangentialModel::kLiggghtsHistory) return;
-  lever_i -= 0.5 * g.overlap;
-  if (lever_j > 0.0) lever_j -= 0.5 * g.overlap;
+  if constexpr (Tangential::kMidOverlapLevers) {
+    lever_i -= 0.5 * g.overlap;
+    if (lever_j > 0.0) lever_j -= 0.5 * g.overlap;
+  }
 }
 
-// Inlined into the pair loops: it is the innermost, hottest code of the engine.
+// The rolling torque on body i (body j receives its opposite); `history` is updated. Without
+// rolling friction there is none, whatever the form.
+template <typename Rolling>
+inline Vec3 rolling_resistance_torque(Vec3& history, const Vec3& normal, const Vec3& relative_spin,
+                                      const RollingContact& c, const ContactParameters& p,
+                                      double dt) {
+  if (p.rolling_friction == 0.0) return Vec3::Zero();
+  return Rolling::torque(history, normal, relative_spin, c, p, dt);
+}
+
+// One contact with the forms `Forms` (a ContactForms<T, R>: the loops pick it once per call with
+// with_contact_forms, sub_model_registry.hpp). Inlined into the pair loops: it is the innermost,
+// hottest code of the engine.
+template <typename Forms>
 [[gnu::always_inline]] inline ContactOutcome evaluate_contact(const ContactGeometry& g,
                                                               const BodyMotion& i,
                                                               const BodyMotion& j,
                                                               const ContactParameters& p,
                                                               ContactHistory& history, double dt) {
+  using Tangential = typename Forms::Tangential;
+  using Rolling = typename Forms::Rolling;
   const Vec3& n = g.normal;
   double lever_i, lever_j;
-  contact_levers(g, p, lever_i, lever_j);
+  contact_levers<Tangential>(g, lever_i, lever_j);
   // Velocity of i's surface relative to j's at the contact point.
   const Vec3 relative_velocity =
       i.velocity - j.velocity -
@@ -54,14 +72,9 @@ inline void contact_levers(const ContactGeometry& g, const ContactParameters& p,
   const NormalForce fn = hertz_normal_force(g.overlap, -normal_speed, g.size, p);
 
   const Vec3 tangential_velocity = relative_velocity - normal_speed * n;
-  const Vec3 ft =
-      p.tangential_model == TangentialModel::kLiggghtsHistory
-          ? liggghts_tangential_force(history.shear, n, tangential_velocity, fn.contact_length,
-                                      fn.damping_root, fn.magnitude, p, dt)
-          : mindlin_tangential_force(history.shear, n, tangential_velocity, fn.contact_length,
-                                     fn.damping_root, fn.magnitude, p, dt);
+  const Vec3 ft = Tangential::force(history.shear, n, tangential_velocity, fn, p, dt);
   const RollingContact rc{fn.stiffness, fn.contact_length, g.r_c, fn.magnitude, g.rolling_inertia};
-  const Vec3 rolling = rolling_resistance_torque(
+  const Vec3 rolling = rolling_resistance_torque<Rolling>(
       history.rolling, n, i.angular_velocity - j.angular_velocity, rc, p, dt);
 
   // The tangential force acts at −lever_i n from i and, reversed, at +lever_j n from j:

@@ -20,11 +20,9 @@ struct ContactParameters {
   // δ_n).
   double normal_damping_scale = 0.0;      // damping_factor √(2 E_c)
   double tangential_damping_scale = 0.0;  // damping_factor √(8 G_c)
-  // The scene's choice of sub-model forms (contact_sub_models.hpp).
-  TangentialModel tangential_model = TangentialModel::kLiggghtsHistory;
-  RollingModel rolling_model = RollingModel::kEpsd2;
-  double rolling_stiffness_factor = 2.25;  // epsd3's k_s
-  double rolling_viscous_damping = 0.0;    // epsd/epsd3's η_r
+  // The scene's forms and their parameters: the force loops dispatch on the forms once per call
+  // (sub_model_registry.hpp), the kernels read the parameters.
+  ContactSubModels forms;
 };
 
 inline double damping_ratio_beta(double restitution) {
@@ -49,10 +47,7 @@ inline ContactParameters make_contact_parameters(const Material& a, const Materi
   p.rolling_friction = coefficients.rolling_friction;
   p.normal_damping_scale = p.damping_factor * std::sqrt(2.0 * p.effective_youngs);
   p.tangential_damping_scale = p.damping_factor * std::sqrt(8.0 * p.effective_shear);
-  p.tangential_model = forms.tangential;
-  p.rolling_model = forms.rolling;
-  p.rolling_stiffness_factor = forms.rolling_stiffness_factor;
-  p.rolling_viscous_damping = forms.rolling_viscous_damping;
+  p.forms = forms;
   return p;
 }
 

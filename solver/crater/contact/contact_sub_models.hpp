@@ -1,11 +1,16 @@
-// Which form of each contact sub-model a scene runs (scene.proto's ContactLaw). The paper ran
+// Which form of each contact sub-model a scene runs (scene.proto's ContactLaw), and what the
+// registry (sub_model_registry.hpp) says of each form, for the code that does not evaluate
+// contacts: the spec adapter, the validation, the results' names, the tests. The paper ran
 // LIGGGHTS, so its forms are offered next to the ones crater used before, for A/B runs
 // (docs/engine.md says which is the default and why; docs/model.md measures the differences).
 #pragma once
 
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
+
+#include "crater/interval.hpp"
 
 namespace crater {
 
@@ -29,6 +34,9 @@ enum class TangentialModel {
   kLiggghtsHistory,
 };
 
+// The scene's choice: one form per sub-model and the parameters the forms read (each declared,
+// with its range, by the forms that read it in sub_model_registry.hpp). The defaults are the
+// first form of each list there.
 struct ContactSubModels {
   RollingModel rolling = RollingModel::kEpsd2;
   TangentialModel tangential = TangentialModel::kLiggghtsHistory;
@@ -38,15 +46,71 @@ struct ContactSubModels {
   // epsd/epsd3's coeffRollVisc η_r: a dashpot 2 η_r √(I_r k_r) on the relative rolling rate
   // while the spring is not fully mobilised. 0: none (the paper omits rolling damping).
   double rolling_viscous_damping = 0.0;
+
+  bool operator==(const ContactSubModels&) const = default;
 };
 
-// The names used in spec JSON and in summaries ("epsd2", "liggghts", ...).
+// A parameter of one or more forms: its field in scene.proto's ContactLaw (a double), where
+// ContactSubModels keeps it, the values allowed and its symbol in the docs and messages.
+struct ContactLawParameter {
+  std::string_view field;
+  double ContactSubModels::*value;
+  Interval range;
+  std::string_view symbol;
+};
+
+// What a form keeps in its slot of the contact's history (ContactHistory: shear for the
+// tangential forms, rolling for the rolling ones).
+enum class HistoryQuantity { kNone, kDisplacement, kAngle, kTorque };
+
+// The doubles of a history slot a form uses (LAMMPS' size_history): a vector, or nothing.
+constexpr int history_size(HistoryQuantity q) { return q == HistoryQuantity::kNone ? 0 : 3; }
+
+// One registered form, as the code outside the force loops sees it.
+template <typename Model>
+struct ContactForm {
+  Model model;
+  std::string_view name;  // in the spec JSON and the summaries ("epsd2", "liggghts", ...)
+  HistoryQuantity history;
+  std::span<const ContactLawParameter* const> parameters;  // those it reads
+};
+
+// The registered forms, in the registry's order (the default first).
+template <typename Model>
+std::span<const ContactForm<Model>> contact_forms();
+template <>
+std::span<const ContactForm<RollingModel>> contact_forms<RollingModel>();
+template <>
+std::span<const ContactForm<TangentialModel>> contact_forms<TangentialModel>();
+
+// Every parameter of any form, once, in the spec's order. Each is validated whichever form runs.
+std::span<const ContactLawParameter* const> contact_law_parameters();
+
+// The form registered under a name, if any.
+template <typename Model>
+std::optional<Model> contact_form_named(std::string_view name) {
+  for (const ContactForm<Model>& form : contact_forms<Model>()) {
+    if (form.name == name) return form.model;
+  }
+  return std::nullopt;
+}
+
+// "epsd2, epsd, epsd3, angle_spring, none": for error messages.
+template <typename Model>
+std::string contact_form_names() {
+  std::string out;
+  for (const ContactForm<Model>& form : contact_forms<Model>()) {
+    if (!out.empty()) out += ", ";
+    out += form.name;
+  }
+  return out;
+}
+
+const ContactForm<RollingModel>& rolling_form(RollingModel m);
+const ContactForm<TangentialModel>& tangential_form(TangentialModel m);
 std::string_view rolling_model_name(RollingModel m);
 std::string_view tangential_model_name(TangentialModel m);
-std::optional<RollingModel> rolling_model_from_name(std::string_view name);
-std::optional<TangentialModel> tangential_model_from_name(std::string_view name);
-// "epsd2, epsd, epsd3, angle_spring, none": for error messages.
-std::string rolling_model_names();
-std::string tangential_model_names();
+// "epsd and epsd3's eta_r": what a parameter is, for its range's message.
+std::string parameter_note(const ContactLawParameter& parameter);
 
 }  // namespace crater

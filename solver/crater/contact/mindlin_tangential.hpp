@@ -1,7 +1,7 @@
 // Mindlin tangential spring–dashpot with a Coulomb limit (paper's Appendix):
 //   F_t = −κ_t δ_t − γ_t v_t,  κ_t = 8 G_c √(r_c δ_n),  γ_t = −2√(5/6) β √(κ_t m_c).
 // δ_t is the contact's history, kept in the current tangent plane so that a rolling pair does
-// not build spurious normal shear. Two forms of the limit (contact_sub_models.hpp):
+// not build spurious normal shear. Two forms of the limit (sub_model_registry.hpp):
 // - capped spring + dashpot (LAMMPS' granular form): |F_t| ≤ μ max(F_n, 0), the whole force
 //   scaled, δ_t truncated so that the spring alone carries the capped force;
 // - LIGGGHTS' tangential_model_history.h: the spring alone is tested against μ|F_n|.

@@ -14,12 +14,15 @@ namespace {
 // (r_c = r_i r_j/(r_i + r_j), m_c = m_i m_j/(m_i + m_j)) are computed here, for touching pairs
 // only, rather than stored for every listed pair (16 bytes of each of the ≈ 3.6 listed pairs per
 // grain, 59 B/grain at 10^6 grains; the A/B is in docs/performance.md, "Where the bytes go"),
-// with the same arithmetic, so the forces are bit-identical. I_r only with a rolling dashpot.
+// with the same arithmetic, so the forces are bit-identical. I_r only for a rolling dashpot
+// (a form that has one, with η_r > 0).
+template <typename Rolling>
 inline ContactGeometry grain_pair_geometry(const Particles& g, std::size_t i, std::size_t j,
                                            const SpherePair& s, const ContactParameters& p) {
   const double ri = g.radius[i], rj = g.radius[j];
-  const double inertia =
-      p.rolling_viscous_damping > 0.0 ? rolling_inertia(g.mass[i], ri, g.mass[j], rj) : 0.0;
+  const double inertia = Rolling::kDashpot && p.forms.rolling_viscous_damping > 0.0
+                             ? rolling_inertia(g.mass[i], ri, g.mass[j], rj)
+                             : 0.0;
   return sphere_contact_geometry(s, ri, rj, effective_radius(ri, rj),
                                  effective_mass(g.mass[i], g.mass[j]), inertia);
 }
@@ -36,8 +39,9 @@ struct TouchingPair {
 // Each row goes in two passes: first the touching test and the geometry of every partner (their
 // square roots and division are independent, so they overlap in the pipeline), then the contact
 // law, pair after pair in list order (so the forces add up in the same order as in one pass).
-// With kSkipSleepers, sleepers is not null (add_grain_grain_forces).
-template <bool kSkipSleepers>
+// With kSkipSleepers, sleepers is not null (add_grain_grain_forces). Forms: the contact law's
+// forms (sub_model_registry.hpp), one instance of the loop per combination.
+template <bool kSkipSleepers, typename Forms>
 void grain_grain_loop(Particles& grains, NeighborList& list, const ContactParameters& p, double dt,
                       ContactStatistics& stats, SleeperWake* sleepers) {
   static thread_local std::vector<TouchingPair> row;
@@ -66,7 +70,7 @@ void grain_grain_loop(Particles& grains, NeighborList& list, const ContactParame
         continue;
       }
       list.touching[k] = 1;
-      row.push_back({k, j, grain_pair_geometry(grains, i, j, s, p)});
+      row.push_back({k, j, grain_pair_geometry<typename Forms::Rolling>(grains, i, j, s, p)});
     }
     const BodyMotion mi{grains.velocity[i], grains.angular_velocity[i]};
     Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
@@ -74,7 +78,7 @@ void grain_grain_loop(Particles& grains, NeighborList& list, const ContactParame
       const std::uint32_t j = pair.j;
       const BodyMotion mj{grains.velocity[j], grains.angular_velocity[j]};
       const ContactOutcome out =
-          evaluate_contact(pair.geometry, mi, mj, p, list.history[pair.k], dt);
+          evaluate_contact<Forms>(pair.geometry, mi, mj, p, list.history[pair.k], dt);
       fi += out.force_on_i;
       ti += out.torque_on_i;
       if (j < n) {
@@ -89,6 +93,7 @@ void grain_grain_loop(Particles& grains, NeighborList& list, const ContactParame
 }
 
 // One grain against one wall: the wall is body j, at rest.
+template <typename Forms>
 inline void apply_wall(Particles& grains, std::size_t i, const std::optional<ContactGeometry>& g,
                        ContactHistory& history, const ContactParameters& p, double dt,
                        ContactStatistics& stats) {
@@ -97,22 +102,73 @@ inline void apply_wall(Particles& grains, std::size_t i, const std::optional<Con
     return;
   }
   static const BodyMotion kWall{Vec3::Zero(), Vec3::Zero()};
-  const ContactOutcome out =
-      evaluate_contact(*g, {grains.velocity[i], grains.angular_velocity[i]}, kWall, p, history, dt);
+  const ContactOutcome out = evaluate_contact<Forms>(
+      *g, {grains.velocity[i], grains.angular_velocity[i]}, kWall, p, history, dt);
   grains.force[i] += out.force_on_i;
   grains.torque[i] += out.torque_on_i;
   stats.record(g->overlap, grains.radius[i]);
+}
+
+// Each grain near the walls against the bottom, the side wall and the lid; Forms as the pairs'.
+template <typename Forms>
+void wall_loop(Particles& grains, const ContainerWalls& walls, const WallNeighbors& near,
+               const ContactParameters& p, double dt, ContactStatistics& stats) {
+  for (const std::uint32_t i : near.grains) {
+    const Vec3& x = grains.position[i];
+    const double r = grains.radius[i], m = grains.mass[i];
+    apply_wall<Forms>(grains, i, walls.bottom_contact(x, r, m), grains.bottom_history[i], p, dt,
+                      stats);
+    apply_wall<Forms>(grains, i, walls.side_contact(x, r, m), grains.side_history[i], p, dt, stats);
+    // The lid only closes test boxes; its history shares the bottom's slot (a grain cannot
+    // touch both in a box taller than a grain).
+    if (walls.lid) {
+      apply_wall<Forms>(grains, i, walls.lid_contact(x, r, m), grains.bottom_history[i], p, dt,
+                        stats);
+    }
+  }
+}
+
+// Each grain near the projectile against it (the projectile is body j); Forms as the pairs'.
+template <typename Forms>
+void projectile_loop(Particles& grains, ProjectileState& projectile,
+                     const ProjectileNeighbors& near, const ContactParameters& p, double dt,
+                     ContactStatistics& stats) {
+  const BodyMotion mp{projectile.velocity, projectile.angular_velocity};
+  for (const std::uint32_t i : near.grains) {
+    ContactHistory& history = grains.projectile_history[i];
+    const double ri = grains.radius[i], mi = grains.mass[i], rp = projectile.radius;
+    const SpherePair s = sphere_pair(grains.position[i], ri, projectile.position, rp);  // grain: i
+    if (!s.touching()) {
+      if (history.is_active()) history.reset();
+      continue;
+    }
+    // d / dist here against the pairs' d * (1 / dist): the two differ in the last bit, and
+    // results are kept bit-identical until that change is made on purpose (docs/decisions.md).
+    const double dist = std::sqrt(s.dist_sq);
+    const ContactGeometry g = contact_geometry(s.d / dist, s.reach - dist, effective_radius(ri, rp),
+                                               effective_mass(mi, projectile.mass), ri, rp,
+                                               rolling_inertia(mi, ri, projectile.mass, rp));
+    const ContactOutcome out = evaluate_contact<Forms>(
+        g, {grains.velocity[i], grains.angular_velocity[i]}, mp, p, history, dt);
+    grains.force[i] += out.force_on_i;
+    grains.torque[i] += out.torque_on_i;
+    projectile.contact_force -= out.force_on_i;
+    projectile.contact_torque += out.torque_on_j;
+    stats.record(g.overlap, ri);
+  }
 }
 
 }  // namespace
 
 void add_grain_grain_forces(Particles& grains, NeighborList& list, const ContactParameters& p,
                             double dt, ContactStatistics& stats, SleeperWake* sleepers) {
-  if (sleepers) {
-    grain_grain_loop<true>(grains, list, p, dt, stats, sleepers);
-  } else {
-    grain_grain_loop<false>(grains, list, p, dt, stats, nullptr);
-  }
+  with_contact_forms(p.forms, [&]<typename Forms>() {
+    if (sleepers) {
+      grain_grain_loop<true, Forms>(grains, list, p, dt, stats, sleepers);
+    } else {
+      grain_grain_loop<false, Forms>(grains, list, p, dt, stats, nullptr);
+    }
+  });
 }
 
 std::optional<ContactOutcome> evaluate_pair_now(const Particles& grains, std::size_t i,
@@ -121,9 +177,14 @@ std::optional<ContactOutcome> evaluate_pair_now(const Particles& grains, std::si
   const SpherePair s =
       sphere_pair(grains.position[i], grains.radius[i], grains.position[j], grains.radius[j]);
   if (!s.touching()) return std::nullopt;
-  return evaluate_contact(grain_pair_geometry(grains, i, j, s, p),
-                          {grains.velocity[i], grains.angular_velocity[i]},
-                          {grains.velocity[j], grains.angular_velocity[j]}, p, history, 0.0);
+  ContactOutcome out;
+  with_contact_forms(p.forms, [&]<typename Forms>() {
+    out =
+        evaluate_contact<Forms>(grain_pair_geometry<typename Forms::Rolling>(grains, i, j, s, p),
+                                {grains.velocity[i], grains.angular_velocity[i]},
+                                {grains.velocity[j], grains.angular_velocity[j]}, p, history, 0.0);
+  });
+  return out;
 }
 
 void WallNeighbors::rebuild(Particles& g, const ContainerWalls& walls, const NeighborList& list) {
@@ -145,17 +206,8 @@ void WallNeighbors::rebuild(Particles& g, const ContainerWalls& walls, const Nei
 
 void add_wall_forces(Particles& grains, const ContainerWalls& walls, const WallNeighbors& near,
                      const ContactParameters& p, double dt, ContactStatistics& stats) {
-  for (const std::uint32_t i : near.grains) {
-    const Vec3& x = grains.position[i];
-    const double r = grains.radius[i], m = grains.mass[i];
-    apply_wall(grains, i, walls.bottom_contact(x, r, m), grains.bottom_history[i], p, dt, stats);
-    apply_wall(grains, i, walls.side_contact(x, r, m), grains.side_history[i], p, dt, stats);
-    // The lid only closes test boxes; its history shares the bottom's slot (a grain cannot
-    // touch both in a box taller than a grain).
-    if (walls.lid) {
-      apply_wall(grains, i, walls.lid_contact(x, r, m), grains.bottom_history[i], p, dt, stats);
-    }
-  }
+  with_contact_forms(
+      p.forms, [&]<typename Forms>() { wall_loop<Forms>(grains, walls, near, p, dt, stats); });
 }
 
 void ProjectileNeighbors::rebuild(Particles& g, const ProjectileState& projectile, double new_skin,
@@ -185,29 +237,9 @@ void add_projectile_forces(Particles& grains, ProjectileState& projectile,
   projectile.contact_force.setZero();
   projectile.contact_torque.setZero();
   if (!projectile.active) return;
-  const BodyMotion mp{projectile.velocity, projectile.angular_velocity};
-  for (const std::uint32_t i : near.grains) {
-    ContactHistory& history = grains.projectile_history[i];
-    const double ri = grains.radius[i], mi = grains.mass[i], rp = projectile.radius;
-    const SpherePair s = sphere_pair(grains.position[i], ri, projectile.position, rp);  // grain: i
-    if (!s.touching()) {
-      if (history.is_active()) history.reset();
-      continue;
-    }
-    // d / dist here against the pairs' d * (1 / dist): the two differ in the last bit, and
-    // results are kept bit-identical until that change is made on purpose (docs/decisions.md).
-    const double dist = std::sqrt(s.dist_sq);
-    const ContactGeometry g = contact_geometry(s.d / dist, s.reach - dist, effective_radius(ri, rp),
-                                               effective_mass(mi, projectile.mass), ri, rp,
-                                               rolling_inertia(mi, ri, projectile.mass, rp));
-    const ContactOutcome out =
-        evaluate_contact(g, {grains.velocity[i], grains.angular_velocity[i]}, mp, p, history, dt);
-    grains.force[i] += out.force_on_i;
-    grains.torque[i] += out.torque_on_i;
-    projectile.contact_force -= out.force_on_i;
-    projectile.contact_torque += out.torque_on_j;
-    stats.record(g.overlap, ri);
-  }
+  with_contact_forms(p.forms, [&]<typename Forms>() {
+    projectile_loop<Forms>(grains, projectile, near, p, dt, stats);
+  });
 }
 
 }  // namespace crater

@@ -11,6 +11,7 @@
 #include <iterator>
 #include <numeric>
 #include <regex>
+#include <stdexcept>
 #include <vector>
 
 #include "crater/spec/spec_json_shape.hpp"
@@ -85,26 +86,38 @@ void read_coefficients(const v1::PairCoefficients& in, PairCoefficients& out) {
   take(in.has_rolling_friction(), in.rolling_friction(), out.rolling_friction);
 }
 
+// A form's name, looked up in the registry (contact/sub_model_registry.hpp).
+// A form's name, looked up in the registry (contact/sub_model_registry.hpp).
+template <typename Model>
+void read_form(bool present, const std::string& name, const char* field, Model& out) {
+  if (!present) return;
+  const std::optional<Model> model = contact_form_named<Model>(name);
+  if (!model) {
+    fail(field,
+         "must be one of " + contact_form_names<Model>() + ", got \"" + printable(name) + "\"");
+  }
+  out = *model;
+}
+
+// ContactLaw's field of a registered parameter (a double, by its name).
+const pb::FieldDescriptor& parameter_field(const ContactLawParameter& parameter) {
+  const pb::FieldDescriptor* field =
+      v1::ContactLaw::descriptor()->FindFieldByName(std::string(parameter.field));
+  if (field == nullptr || field->cpp_type() != pb::FieldDescriptor::CPPTYPE_DOUBLE) {
+    throw std::logic_error("contact_law." + std::string(parameter.field) +
+                           ": registered but not a double field of scene.proto's ContactLaw");
+  }
+  return *field;
+}
+
 void read_contact_law(const v1::ContactLaw& in, ContactSubModels& out) {
-  if (in.has_rolling()) {
-    const auto model = rolling_model_from_name(in.rolling());
-    if (!model) {
-      fail("contact_law.rolling",
-           "must be one of " + rolling_model_names() + ", got \"" + printable(in.rolling()) + "\"");
-    }
-    out.rolling = *model;
+  read_form(in.has_rolling(), in.rolling(), "contact_law.rolling", out.rolling);
+  read_form(in.has_tangential(), in.tangential(), "contact_law.tangential", out.tangential);
+  const pb::Reflection& reflection = *in.GetReflection();
+  for (const ContactLawParameter* parameter : contact_law_parameters()) {
+    const pb::FieldDescriptor& field = parameter_field(*parameter);
+    take(reflection.HasField(in, &field), reflection.GetDouble(in, &field), out.*parameter->value);
   }
-  if (in.has_tangential()) {
-    const auto model = tangential_model_from_name(in.tangential());
-    if (!model) {
-      fail("contact_law.tangential", "must be one of " + tangential_model_names() + ", got \"" +
-                                         printable(in.tangential()) + "\"");
-    }
-    out.tangential = *model;
-  }
-  take(in.has_rolling_stiffness_factor(), in.rolling_stiffness_factor(),
-       out.rolling_stiffness_factor);
-  take(in.has_rolling_viscous_damping(), in.rolling_viscous_damping(), out.rolling_viscous_damping);
 }
 
 std::string class_field(int index, const char* name) {
@@ -328,8 +341,10 @@ void write_coefficients(const PairCoefficients& in, v1::PairCoefficients& out) {
 void write_contact_law(const ContactSubModels& in, v1::ContactLaw& out) {
   out.set_rolling(std::string(rolling_model_name(in.rolling)));
   out.set_tangential(std::string(tangential_model_name(in.tangential)));
-  out.set_rolling_stiffness_factor(in.rolling_stiffness_factor);
-  out.set_rolling_viscous_damping(in.rolling_viscous_damping);
+  const pb::Reflection& reflection = *out.GetReflection();
+  for (const ContactLawParameter* parameter : contact_law_parameters()) {
+    reflection.SetDouble(&out, &parameter_field(*parameter), in.*parameter->value);
+  }
 }
 
 void write_bed(const BedPreparation& in, v1::BedPreparation& out) {
