@@ -3,7 +3,8 @@
 options) runs once per round and rank count, in turn, so that all see the same machine load;
 then per rank count and phase: each variant's fastest round (particle-steps/s/core), its list
 builds, list share of the step and memory, and each round's time ratio against the first
-variant (> 1: faster than it), median [min, max] over the rounds.
+variant (> 1: faster than it), median [min, max] over the rounds, and the same ratio of the
+forces' time per step alone (the contact loops: pairs, walls, projectile).
 
   deploy/bench/bench_ab.py --spec SCENE.json --bed BED.h5 [--steps N] [--rounds R]
       [--ranks 1 2] [--phase impact] --variant NAME=CRATER_BENCH[:OPTIONS] ...
@@ -52,7 +53,8 @@ def figures(log, phase):
     grains = int(re.search(r"^bed: (\d+) grains", text, re.M).group(1))
     parts = [float(x) for x in per_step.groups()]
     return {"seconds": float(seconds.group(1)), "builds": int(seconds.group(2)),
-            "list_share": parts[1] / sum(parts), "grains": grains,
+            "list_share": parts[1] / sum(parts), "forces": parts[3],
+            "force_share": parts[3] / sum(parts), "grains": grains,
             "allocated": int(memory.group(1)), "in_use": int(memory.group(2))}
 
 
@@ -96,11 +98,14 @@ def main():
                 best = min(rounds, key=lambda f: f["seconds"])
                 rate = best["grains"] * args.steps / (best["seconds"] * ranks)
                 ratios = sorted(b["seconds"] / f["seconds"] for b, f in zip(base, rounds))
+                forces = sorted(b["forces"] / f["forces"] for b, f in zip(base, rounds))
                 print(f"{ranks} rank(s) {phase:8s} {name:10s} {rate:.3g} particle-steps/s/core, "
                       f"{best['builds']} list builds, lists {100 * best['list_share']:.1f} % of the step, "
+                      f"forces {100 * best['force_share']:.1f} %, "
                       f"{best['allocated']} B/grain allocated ({best['in_use']} in use); "
                       f"{first}/{name} time {statistics.median(ratios):.3f} "
-                      f"[{ratios[0]:.3f}, {ratios[-1]:.3f}]")
+                      f"[{ratios[0]:.3f}, {ratios[-1]:.3f}], forces' time {statistics.median(forces):.3f} "
+                      f"[{forces[0]:.3f}, {forces[-1]:.3f}]")
     print(f"logs: {work}/")
 
 
