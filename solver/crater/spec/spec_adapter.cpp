@@ -87,7 +87,6 @@ void read_coefficients(const v1::PairCoefficients& in, PairCoefficients& out) {
 }
 
 // A form's name, looked up in the registry (contact/sub_model_registry.hpp).
-// A form's name, looked up in the registry (contact/sub_model_registry.hpp).
 template <typename Model>
 void read_form(bool present, const std::string& name, const char* field, Model& out) {
   if (!present) return;
