@@ -13,7 +13,7 @@ target_compile_options(crater_validation PRIVATE ${CRATER_WARNINGS})
 
 # Physics, neighbour search, integration, bed preparation, impact, diagnostics.
 file(GLOB_RECURSE CRATER_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crater/*.cpp)
-list(FILTER CRATER_ENGINE_SOURCES EXCLUDE REGEX "/crater/(spec/|io/|model/|scene_validation\\.cpp$|time_step\\.cpp$|contact/contact_sub_models\\.cpp$|impact_admission\\.cpp$|parallel/mpi_)")
+list(FILTER CRATER_ENGINE_SOURCES EXCLUDE REGEX "/crater/(spec/|io/|model/|run/|scene_validation\\.cpp$|time_step\\.cpp$|contact/contact_sub_models\\.cpp$|impact_admission\\.cpp$|parallel/mpi_)")
 add_library(crater_engine STATIC ${CRATER_ENGINE_SOURCES})
 target_link_libraries(crater_engine PUBLIC crater_core crater_validation crater_model)
 target_compile_options(crater_engine PRIVATE ${CRATER_WARNINGS})
@@ -74,6 +74,13 @@ add_library(crater_spec STATIC ${CRATER_SPEC_SOURCES})
 target_link_libraries(crater_spec PUBLIC crater_core crater_proto crater_validation crater_files)
 target_compile_options(crater_spec PRIVATE ${CRATER_WARNINGS})
 
+# A solver run's plumbing between the engine and its files: where the bed comes from and goes
+# (the bed cache's policy) and what the run reports on stdout and in its event log.
+file(GLOB CRATER_RUN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crater/run/*.cpp)
+add_library(crater_run STATIC ${CRATER_RUN_SOURCES})
+target_link_libraries(crater_run PUBLIC crater_engine crater_io crater_spec)
+target_compile_options(crater_run PRIVATE ${CRATER_WARNINGS})
+
 # The executables' one command-line parser (--help, --version, unknown options refused); craterd
 # uses it too.
 add_library(crater_command_line STATIC apps/command_line.cpp)
@@ -85,8 +92,8 @@ foreach(app crater-solve crater-bench crater-stability-map crater-study-pack cra
   string(REPLACE "-" "_" app_source ${app})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/${app_source}.cpp)
     add_executable(${app} apps/${app_source}.cpp)
-    target_link_libraries(${app} PRIVATE crater_engine crater_io crater_spec crater_mpi
-                          crater_command_line)
+    target_link_libraries(${app} PRIVATE crater_run crater_engine crater_io crater_spec
+                          crater_mpi crater_command_line)
     target_compile_options(${app} PRIVATE ${CRATER_WARNINGS})
   endif()
 endforeach()

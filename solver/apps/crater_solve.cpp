@@ -45,6 +45,8 @@
 #include "crater/io/h5md_writer.hpp"
 #include "crater/parallel/bed_distribution.hpp"
 #include "crater/parallel/mpi_communicator.hpp"
+#include "crater/run/bed_source.hpp"
+#include "crater/run/run_reporter.hpp"
 #include "crater/run_plan.hpp"
 #include "crater/scene_validation.hpp"
 #include "crater/simulation.hpp"
@@ -117,142 +119,9 @@ std::optional<int> parse_arguments(int argc, char** argv, Arguments* a) {
   return std::nullopt;
 }
 
-const crater::Communicator* g_comm = nullptr;      // for the progress printer
-std::unique_ptr<crater::EventLogWriter> g_events;  // rank 0, with --events
-
-// Rank 0 speaks for the run.
-void print_progress(const crater::Progress& p) {
-  if (!g_comm->is_root()) return;
-  if (g_events) g_events->progress(p);
-  std::printf("[%-6s] step %9lld  t = %8.5f s  wall %7.1f s", p.phase.c_str(),
-              static_cast<long long>(p.step), p.simulated_time, p.wall_seconds);
-  if (p.fraction_done >= 0.0) std::printf("  %5.1f %%", 100.0 * p.fraction_done);
-  std::printf("  %s\n", p.message.c_str());
-  std::fflush(stdout);
-}
-
-// A bed must sit in the spec's container; a bed made from other bed settings is used as given,
-// with a warning (a sweep may reuse one bed on purpose).
-void check_bed_matches(const fs::path& path, const crater::PreparedBed& bed,
-                       const crater::SceneConfig& scene, const crater::Communicator& comm) {
-  const double d = scene.container.diameter;
-  if (std::abs(bed.container.diameter - d) > 1e-9 * d) {
-    throw crater::SpecError("container.diameter",
-                            "container.diameter: the bed " + path.string() + " was prepared in a " +
-                                std::to_string(bed.container.diameter) +
-                                " m container, the spec has " + std::to_string(d) + " m");
-  }
-  if (comm.is_root() && !bed.bed_spec_json.empty() &&
-      bed.bed_spec_json != crater::bed_spec_key(scene)) {
-    std::printf(
-        "warning: the bed %s was prepared from other bed settings than this spec's; using it "
-        "as it is\n",
-        path.string().c_str());
-  }
-}
-
-crater::PreparedBed load_bed_part(const fs::path& path, const crater::SceneConfig& scene,
-                                  const crater::Communicator& comm) {
-  if (comm.is_root()) std::printf("loading bed %s\n", path.string().c_str());
-  crater::PreparedBed whole = crater::io::load_prepared_bed(path);
-  whole.grain_youngs_modulus = crater::bed_grain_youngs_modulus(whole.bed_spec_json);
-  whole.contact_law = crater::bed_contact_law(whole.bed_spec_json);
-  check_bed_matches(path, whole, scene, comm);
-  return crater::select_owned(whole, crater::scene_decomposition(scene, comm));
-}
-
-// The prepared bed gathered on rank 0 and saved at `path` with its description, so that any
-// number of ranks can load it later; then its bed checkpoints are done with.
-void save_bed(const crater::PreparedBed& part, const crater::BedPreparationReport& report,
-              const crater::SceneConfig& scene, const fs::path& path, const Arguments& args,
-              const crater::Communicator& comm) {
-  const crater::PreparedBed whole = crater::gather_bed(comm, part);
-  if (!comm.is_root()) return;
-  std::printf(
-      "bed prepared: %zu grains (%lld inserted, %lld trimmed), phi = %.4f, height %.4f m, "
-      "%.1f s wall\n",
-      whole.grains.size(), static_cast<long long>(whole.inserted_grains),
-      static_cast<long long>(report.trimmed_grains), whole.packing_fraction, -whole.bottom_height,
-      report.wall_seconds);
-  for (const auto& w : report.warnings) std::printf("warning: %s\n", w.c_str());
-  fs::create_directories(path.parent_path());
-  crater::io::save_prepared_bed(path, whole);
-  // After the bed itself: a listed bed exists. Its checksum is of the file as written, so that
-  // the next solver to use it can tell a bed damaged since.
-  crater::write_bed_info(path, whole, scene, crater::io::file_sha256(path));
-  // An impact keeps them until its own first checkpoint: resumed before it, the run prepares
-  // the bed's last stretch again (at most one checkpoint interval) and goes on to the impact.
-  if (args.bed_only) crater::io::remove_checkpoints(args.out);
-}
-
-// Where a prepared bed goes: the cache by bed hash, or DIR/bed.h5.
-fs::path bed_destination(const Arguments& args, const crater::SceneConfig& scene) {
-  return args.bed_cache ? crater::cached_bed_file(*args.bed_cache, crater::bed_spec_hash(scene))
-                        : args.out / "bed.h5";
-}
-
-// The preparation's checkpoints: into DIR, labelled with what --resume needs to go on.
-crater::BedCheckpoints bed_checkpoints(const Arguments& args, const crater::SceneConfig& scene) {
-  crater::BedCheckpoints c;
-  c.sink = crater::io::checkpoint_sink(args.out, scene.numerics.checkpoint_interval);
-  c.label.bed_hash = crater::bed_spec_hash(scene);
-  c.label.bed_file = bed_destination(args, scene).string();
-  c.label.bed_only = args.bed_only;
-  return c;
-}
-
-// Said in the job's log and on stdout: a cached bed found damaged is prepared again.
-void announce_bed(const std::string& message) {
-  crater::Progress warning;
-  warning.phase = "bed";
-  warning.message = message;
-  print_progress(warning);
-}
-
-// A bed without a recorded checksum that cannot be loaded may be damaged or of another build:
-// the job fails, saying how to have it prepared again.
-[[noreturn]] void unloadable_cached_bed(const fs::path& cached, const std::exception& error) {
-  fs::path info = cached;
-  info.replace_extension(".json");
-  throw std::runtime_error(std::string(error.what()) +
-                           "; it has no recorded checksum to tell damage by. Remove it (" +
-                           cached.string() + " and " + info.string() +
-                           ") and the next job with this bed prepares it again");
-}
-
-// A cached bed checked against its recorded checksum, then loaded; nullopt when it was damaged
-// and set aside, for the caller to prepare it again (bed_cache_files.hpp).
-std::optional<crater::PreparedBed> load_cached_bed(const fs::path& cache, const fs::path& cached,
-                                                   const crater::SceneConfig& scene,
-                                                   const crater::Communicator& comm) {
-  const std::string hash = crater::bed_spec_hash(scene);
-  if (!crater::cached_bed_usable(cache, hash, comm, announce_bed)) return std::nullopt;
-  if (comm.is_root()) std::printf("reusing the prepared bed %s\n", cached.string().c_str());
-  try {
-    return load_bed_part(cached, scene, comm);
-  } catch (const crater::SpecError&) {
-    throw;  // a bed that does not fit the spec is the spec's error
-  } catch (const std::exception& error) {
-    unloadable_cached_bed(cached, error);
-  }
-}
-
-// This rank's part of the bed: loaded (every rank reads the file and keeps its grains) or
-// prepared (then saved by save_bed).
-crater::PreparedBed obtain_bed(const Arguments& args, const crater::SceneConfig& scene,
-                               const crater::Communicator& comm) {
-  if (args.bed) return load_bed_part(*args.bed, scene, comm);
-  const fs::path cached = bed_destination(args, scene);
-  if (args.bed_cache && fs::exists(cached)) {
-    if (auto part = load_cached_bed(*args.bed_cache, cached, scene, comm)) return std::move(*part);
-  }
-  crater::BedPreparationReport report;
-  const crater::BedCheckpoints checkpoints = bed_checkpoints(args, scene);
-  crater::PreparedBed part =
-      crater::prepare_bed(scene, print_progress, &report, comm, &checkpoints);
-  part.bed_spec_json = crater::bed_spec_key(scene);
-  save_bed(part, report, scene, cached, args, comm);
-  return part;
+// The bed's source and destination, from the command line (run/bed_source.hpp).
+crater::BedSource bed_source(const Arguments& args) {
+  return {args.bed, args.bed_cache, args.out, args.bed_only};
 }
 
 void write_text_file(const fs::path& path, const std::string& text) {
@@ -265,26 +134,6 @@ void write_text_file(const fs::path& path, const std::string& text) {
   out.commit();
 }
 
-// Streams θ slices and projectile samples to the event log while the impact runs; a resumed
-// run only those beyond what the log already has (`logged`, event_log.hpp).
-crater::ImpactListener impact_listener(const crater::Communicator& comm,
-                                       const crater::StreamedSteps& logged = {}) {
-  crater::ImpactListener listener;
-  listener.progress = [logged](const crater::Progress& p) {
-    if (p.step > logged.progress) print_progress(p);
-  };
-  if (comm.is_root() && g_events) {
-    listener.kinematics = [logged](const crater::KinematicsSeries& s, std::size_t first) {
-      while (first < s.step.size() && s.step[first] <= logged.kinematics) ++first;
-      g_events->kinematics(s, first);
-    };
-    listener.temperature = [logged](const crater::TemperatureSlices& s, std::size_t frame) {
-      if (s.step[frame] > logged.temperature) g_events->temperature(s, frame);
-    };
-  }
-  return listener;
-}
-
 // The spec file resolved (run_plan.hpp); resolve's refusals name the file as the adapter's do.
 crater::RunPlan resolve_scene_file(const fs::path& path) {
   const crater::SceneConfig asked = crater::load_scene_file(path.string());
@@ -295,42 +144,18 @@ crater::RunPlan resolve_scene_file(const fs::path& path) {
   }
 }
 
-// --bed-only with --bed-cache: true when the scene's bed is already in the cache (the root then
-// describes it if it has no description yet).
-bool bed_already_cached(const Arguments& args, const crater::SceneConfig& scene,
-                        const crater::Communicator& comm) {
-  if (!args.bed_cache) return false;  // --bed-only without a cache: the bed is prepared anew
-  const std::string hash = crater::bed_spec_hash(scene);
-  const fs::path cached = crater::cached_bed_file(*args.bed_cache, hash);
-  if (!fs::exists(cached) || !crater::cached_bed_usable(*args.bed_cache, hash, comm, announce_bed))
-    return false;
-  if (!comm.is_root()) return true;
-  std::printf("the bed is already prepared: %s\n", cached.string().c_str());
-  // A bed cached before beds were described gets its description now, without a checksum: the
-  // file may have been damaged before.
-  if (!fs::exists(crater::cached_bed_info_file(*args.bed_cache, hash))) {
-    try {
-      crater::write_bed_info(cached, crater::io::load_prepared_bed(cached), scene, "");
-    } catch (const std::exception& error) {
-      unloadable_cached_bed(cached, error);
-    }
-  }
-  return true;
-}
-
 // result.h5 (+ .xmf), summary.json and crater.json, then the job's final events: the results
 // are in place before the job is declared done.
-void write_results(const fs::path& out, const crater::RunResult& result) {
+void write_results(const fs::path& out, const crater::RunResult& result,
+                   const crater::RunReporter& reporter) {
   crater::io::write_result_h5md(out / "result.h5", result);
   crater::io::remove_checkpoints(out);  // the run is done: nothing to resume
   write_text_file(out / "summary.json", crater::summary_json(result));
   // The crater's shape for the web dashboard, which does not read HDF5.
   write_text_file(out / "crater.json",
                   crater::crater_map_json(result.height_maps, result.crater_profile));
-  if (g_events) {
-    g_events->summary(result);
-    g_events->state(crater::v1::SUCCEEDED);
-  }
+  reporter.summary(result);
+  reporter.state(crater::v1::SUCCEEDED);
 }
 
 // The run's one-paragraph account on stdout (rank 0).
@@ -340,27 +165,29 @@ void report(const Arguments& args, const crater::RunResult& result,
 // The impact on the bed just obtained, unless the run stops at the bed.
 int impact_after_bed(const Arguments& args, const crater::RunPlan& plan,
                      const crater::PreparedBed& bed, double preparation_seconds,
-                     const crater::Communicator& comm) {
+                     const crater::RunReporter& reporter) {
+  const crater::Communicator& comm = reporter.comm();
   if (args.bed_only) {
-    if (g_events) g_events->state(crater::v1::SUCCEEDED);
+    reporter.state(crater::v1::SUCCEEDED);
     if (comm.is_root()) std::printf("bed ready (%.1f s)\n", preparation_seconds);
     return 0;
   }
-  if (g_events) g_events->state(crater::v1::RUNNING, "", "impact");
+  reporter.state(crater::v1::RUNNING, "", "impact");
   crater::RunResult result = crater::run_impact(
-      plan, bed, impact_listener(comm), comm,
+      plan, bed, reporter.impact_listener(), comm,
       crater::io::checkpoint_sink(args.out, plan.scene.numerics.checkpoint_interval));
   if (!comm.is_root()) return 0;
   result.statistics.preparation_wall_seconds = preparation_seconds;
-  write_results(args.out, result);
+  write_results(args.out, result, reporter);
   report(args, result, comm);
   return 0;
 }
 
-int run(const Arguments& args, const crater::Communicator& comm) {
-  if (comm.is_root() && args.events) {
-    g_events = std::make_unique<crater::EventLogWriter>(*args.events);
-    g_events->state(crater::v1::RUNNING, "", "bed");
+int run(const Arguments& args, crater::RunReporter& reporter) {
+  const crater::Communicator& comm = reporter.comm();
+  if (args.events) {
+    reporter.open_event_log(*args.events);
+    reporter.state(crater::v1::RUNNING, "", "bed");
   }
   const crater::RunPlan plan = resolve_scene_file(args.spec);
   const crater::SceneConfig& scene = plan.scene;
@@ -371,15 +198,15 @@ int run(const Arguments& args, const crater::Communicator& comm) {
     }
     fs::create_directories(args.out);
   }
-  if (args.bed_only && bed_already_cached(args, scene, comm)) {
-    if (g_events) g_events->state(crater::v1::SUCCEEDED);
+  if (args.bed_only && crater::bed_already_cached(bed_source(args), scene, reporter)) {
+    reporter.state(crater::v1::SUCCEEDED);
     return 0;
   }
   const auto wall_start = std::chrono::steady_clock::now();
-  const crater::PreparedBed bed = obtain_bed(args, scene, comm);
+  const crater::PreparedBed bed = crater::obtain_bed(bed_source(args), scene, reporter);
   const double preparation_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  return impact_after_bed(args, plan, bed, args.bed ? 0.0 : preparation_seconds, comm);
+  return impact_after_bed(args, plan, bed, args.bed ? 0.0 : preparation_seconds, reporter);
 }
 
 // A bed checkpoint is resumed only as the bed its label names: the one its own spec resolves to
@@ -402,30 +229,15 @@ void check_same_bed(const Arguments& args, const fs::path& checkpoint,
   }
 }
 
-// The progress a resumed preparation reports: not the (phase, step) events the job's log already
-// has, which it repeats after its checkpoint, so that the log holds each once.
-crater::ProgressCallback bed_progress_after(const std::optional<fs::path>& events,
-                                            const crater::Communicator& comm) {
-  using Seen = std::set<std::pair<std::string, std::int64_t>>;
-  auto seen = std::make_shared<Seen>();
-  if (comm.is_root() && events) {
-    crater::for_each_event(*events, [&seen](crater::v1::JobEvent&& e) {
-      if (e.has_progress()) seen->emplace(e.progress().phase(), e.progress().step());
-    });
-  }
-  return [seen](const crater::Progress& p) {
-    if (!seen->count({p.phase, p.step})) print_progress(p);
-  };
-}
-
 // --resume of a run interrupted while it prepared its bed: the preparation goes on from the
 // newest good bed checkpoint, the bed is saved where the run would have saved it, and the impact
 // follows unless the run was --bed-only.
-int resume_bed_preparation(const Arguments& args, const crater::Communicator& comm) {
-  const crater::ProgressCallback progress = bed_progress_after(args.events, comm);
-  if (comm.is_root() && args.events) {
-    g_events = std::make_unique<crater::EventLogWriter>(*args.events);
-    g_events->state(crater::v1::RUNNING, "", "bed");
+int resume_bed_preparation(const Arguments& args, crater::RunReporter& reporter) {
+  const crater::Communicator& comm = reporter.comm();
+  const crater::ProgressCallback progress = reporter.progress_after(args.events);
+  if (args.events) {
+    reporter.open_event_log(*args.events);
+    reporter.state(crater::v1::RUNNING, "", "bed");
   }
   const crater::io::LoadedCheckpoint loaded = crater::io::load_newest_bed_checkpoint(*args.resume);
   const crater::ImpactCheckpoint& c = loaded.checkpoint;
@@ -440,7 +252,7 @@ int resume_bed_preparation(const Arguments& args, const crater::Communicator& co
     m << "resumed from step " << c.step << " (t = " << 1e3 * c.time << " ms) of the bed's "
       << c.phase << ", " << loaded.path.filename().string() << ", taken on " << c.ranks
       << " rank(s)";
-    print_progress({c.phase, c.step, c.time, 0.0, -1.0, m.str()});
+    reporter.progress({c.phase, c.step, c.time, 0.0, -1.0, m.str()});
     if (c.ranks != comm.size()) {
       std::printf(
           "warning: the bed checkpoint was taken on %d rank(s), resumed on %d: the bed differs "
@@ -448,28 +260,29 @@ int resume_bed_preparation(const Arguments& args, const crater::Communicator& co
           c.ranks, comm.size());
     }
   }
-  crater::BedCheckpoints checkpoints = bed_checkpoints(run_args, plan.scene);
+  crater::BedCheckpoints checkpoints = crater::bed_checkpoints(bed_source(run_args), plan.scene);
   checkpoints.label = st.label;
   crater::BedPreparationReport report;
   crater::PreparedBed bed =
       crater::resume_bed(plan.scene, c, progress, &report, comm, &checkpoints);
   bed.bed_spec_json = crater::bed_spec_key(plan.scene);
-  save_bed(bed, report, plan.scene, st.label.bed_file, run_args, comm);
-  return impact_after_bed(run_args, plan, bed, report.wall_seconds, comm);
+  crater::save_bed(bed, report, plan.scene, st.label.bed_file, bed_source(run_args), comm);
+  return impact_after_bed(run_args, plan, bed, report.wall_seconds, reporter);
 }
 
 // --resume: every rank reads the newest good checkpoint and takes its part; with no impact
 // checkpoint yet, the bed preparation's.
-int resume(const Arguments& args, const crater::Communicator& comm) {
+int resume(const Arguments& args, crater::RunReporter& reporter) {
+  const crater::Communicator& comm = reporter.comm();
   if (crater::io::checkpoint_files(*args.resume).empty() &&
       !crater::io::bed_checkpoint_files(*args.resume).empty()) {
-    return resume_bed_preparation(args, comm);
+    return resume_bed_preparation(args, reporter);
   }
   crater::StreamedSteps logged;
-  if (comm.is_root() && args.events) {
-    logged = crater::streamed_impact_steps(*args.events);
-    g_events = std::make_unique<crater::EventLogWriter>(*args.events);
-    g_events->state(crater::v1::RUNNING, "", "impact");
+  if (args.events) {
+    if (comm.is_root()) logged = crater::streamed_impact_steps(*args.events);
+    reporter.open_event_log(*args.events);
+    reporter.state(crater::v1::RUNNING, "", "impact");
   }
   const crater::io::LoadedCheckpoint loaded = crater::io::load_newest_checkpoint(*args.resume);
   const crater::ImpactCheckpoint& c = loaded.checkpoint;
@@ -479,13 +292,13 @@ int resume(const Arguments& args, const crater::Communicator& comm) {
     std::ostringstream m;
     m << "resumed from step " << c.step << " (t = " << 1e3 * c.time << " ms) of "
       << loaded.path.filename().string() << ", taken on " << c.ranks << " rank(s)";
-    print_progress({"impact", c.step, c.time, 0.0, -1.0, m.str()});
+    reporter.progress({"impact", c.step, c.time, 0.0, -1.0, m.str()});
   }
   crater::RunResult result = crater::resume_impact(
-      plan, c, impact_listener(comm, logged), comm,
+      plan, c, reporter.impact_listener(logged), comm,
       crater::io::checkpoint_sink(args.out, plan.scene.numerics.checkpoint_interval));
   if (!comm.is_root()) return 0;
-  write_results(args.out, result);
+  write_results(args.out, result, reporter);
   report(args, result, comm);
   return 0;
 }
@@ -506,34 +319,32 @@ void report(const Arguments& args, const crater::RunResult& result,
   std::printf("results in %s\n", args.out.string().c_str());
 }
 
-fs::path g_out;  // the results' directory, for a failure's disk note
-
 // A failure on a disk with (almost) no room left says so: the error itself may only say that a
-// write failed (HDF5), or name the file but not the disk (issue 32).
-std::string disk_note(const std::string& what) {
+// write failed (HDF5), or name the file but not the disk (issue 32). `out` is the results'
+// directory.
+std::string disk_note(const fs::path& out, const std::string& what) {
   struct statvfs s {};
-  if (g_out.empty() || ::statvfs(g_out.c_str(), &s) != 0) return what;
+  if (out.empty() || ::statvfs(out.c_str(), &s) != 0) return what;
   const auto free = static_cast<double>(s.f_bavail) * static_cast<double>(s.f_frsize);
   if (free >= 4.0 * 1024 * 1024) return what;
   char note[160];
   std::snprintf(note, sizeof note, "; the disk holding %s is full (%.0f kB free)",
-                g_out.string().c_str(), free / 1024.0);
+                out.string().c_str(), free / 1024.0);
   return what + note;
 }
 
 // Errors that every rank meets alike (the spec) are reported once; any other error on one
 // rank ends the whole job, since the others would wait for it forever.
-int fail(const crater::Communicator& comm, bool same_on_all_ranks, int code,
-         const std::string& reported) {
-  const std::string what = code == 1 ? disk_note(reported) : reported;
+int fail(const Arguments& args, const crater::RunReporter& reporter, bool same_on_all_ranks,
+         int code, const std::string& reported) {
+  const crater::Communicator& comm = reporter.comm();
+  const std::string what = code == 1 ? disk_note(args.out, reported) : reported;
   if (!same_on_all_ranks || comm.is_root())
     std::fprintf(stderr, "crater-solve: %s\n", what.c_str());
   std::fflush(stderr);
-  if (g_events) {
-    try {
-      g_events->state(crater::v1::FAILED, what);
-    } catch (const std::exception&) {  // the log itself failed: stderr has the reason
-    }
+  try {
+    reporter.state(crater::v1::FAILED, what);
+  } catch (const std::exception&) {  // the log itself failed: stderr has the reason
   }
   if (!same_on_all_ranks && comm.size() > 1) MPI_Abort(MPI_COMM_WORLD, code);
   return code;
@@ -547,22 +358,21 @@ int main(int argc, char** argv) {
   if (const auto code = parse_arguments(argc, argv, &args)) return *code;
   crater::MpiSession mpi(&argc, &argv);
   const crater::MpiCommunicator comm;
-  g_comm = &comm;
-  g_out = args.out;
+  crater::RunReporter reporter(comm);
   crater::install_stop_signal_handlers();
   try {
-    return args.resume ? resume(args, comm) : run(args, comm);
+    return args.resume ? resume(args, reporter) : run(args, reporter);
   } catch (const crater::SpecError& e) {
-    return fail(comm, true, 2, std::string("invalid spec: ") + e.what());
+    return fail(args, reporter, true, 2, std::string("invalid spec: ") + e.what());
   } catch (const crater::UnstableTimeStep& e) {
-    return fail(comm, true, 2, std::string("invalid spec: ") + e.what());
+    return fail(args, reporter, true, 2, std::string("invalid spec: ") + e.what());
   } catch (const crater::NumericalInstability& e) {
-    return fail(comm, true, 3, e.what());
+    return fail(args, reporter, true, 3, e.what());
   } catch (const crater::RunStopped& e) {
     // Not a failure: whoever sent the signal (the service cancelling the job) records the end.
-    g_events.reset();
-    return fail(comm, true, 4, e.what());
+    reporter.close_event_log();
+    return fail(args, reporter, true, 4, e.what());
   } catch (const std::exception& e) {
-    return fail(comm, false, 1, e.what());
+    return fail(args, reporter, false, 1, e.what());
   }
 }
