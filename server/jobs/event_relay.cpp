@@ -25,12 +25,41 @@ std::uint64_t LogSignal::WaitPast(std::uint64_t seen, std::chrono::milliseconds 
   return generation_;
 }
 
+void LogSignal::Subscribe(const std::shared_ptr<const LogWake>& wake) {
+  std::lock_guard lock(mutex_);
+  // Pruned here too, so that watchers coming and going on a quiet log leave nothing behind.
+  std::erase_if(wakes_, [](const auto& w) { return w.expired(); });
+  wakes_.push_back(wake);
+}
+
+std::vector<std::shared_ptr<const LogWake>> LogSignal::LiveWakes() {
+  std::vector<std::shared_ptr<const LogWake>> live;
+  live.reserve(wakes_.size());
+  for (const auto& w : wakes_) {
+    if (auto wake = w.lock()) live.push_back(std::move(wake));
+  }
+  wakes_.assign(live.begin(), live.end());
+  return live;
+}
+
+// Outside the lock, so that the wakes may take their streams' locks and WaitPast's waiters do not
+// wait for a thousand wakes.
+void LogSignal::RunWakes() {
+  std::vector<std::shared_ptr<const LogWake>> live;
+  {
+    std::lock_guard lock(mutex_);
+    live = LiveWakes();
+  }
+  for (const auto& wake : live) (*wake)();
+}
+
 void LogSignal::Bump() {
   {
     std::lock_guard lock(mutex_);
     ++generation_;
   }
   changed_.notify_all();
+  RunWakes();
 }
 
 void LogSignal::Close() {
@@ -39,6 +68,7 @@ void LogSignal::Close() {
     closed_ = true;
   }
   changed_.notify_all();
+  RunWakes();
 }
 
 bool LogSignal::closed() const {
