@@ -116,11 +116,11 @@ Daemon::Daemon(crater::server::Config config)
       store_(layout_.store()),
       launcher_(LauncherFor(config_)),
       scheduler_(SchedulerOptionsFor(config_, &disk_), store_, *launcher_, relay_, layout_),
-      service_(config_, store_, scheduler_, relay_, layout_),
+      service_(config_, store_, scheduler_, relay_, layout_, watch_pool_),
       study_store_(layout_.study_store()),
       study_monitor_(study_store_, store_, scheduler_, layout_,
                      fs::path(config_.solver_path()).parent_path() / "crater-study-pack"),
-      study_service_(config_, study_store_, study_monitor_, layout_) {
+      study_service_(config_, study_store_, study_monitor_, layout_, watch_pool_) {
   log_.Open(config_.log_file());
   store_.SetLog(&log_);
   study_store_.SetLog(&log_);
@@ -158,9 +158,12 @@ void Daemon::Shutdown(std::chrono::milliseconds grace) {
   study_service_.Shutdown();
   if (dashboard_) dashboard_->Shutdown();
   if (server_) {
+    // Returns once every call is done, the watch streams' OnDone included: their last steps run
+    // on watch_pool_, which is still running.
     server_->Shutdown(std::chrono::system_clock::now() + grace);
     server_.reset();
   }
+  watch_pool_.Stop();
   study_monitor_.Stop();  // before the scheduler it cancels and wakes
   scheduler_.Stop();
 }

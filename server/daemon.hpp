@@ -12,6 +12,7 @@
 #include "server/api/study_service.hpp"
 #include "server/common/disk_space.hpp"
 #include "server/common/service_log.hpp"
+#include "server/common/task_pool.hpp"
 #include "server/config/craterd_config.pb.h"
 #include "server/dashboard/dashboard_server.hpp"
 #include "server/jobs/event_relay.hpp"
@@ -37,8 +38,8 @@ class Daemon {
   // The web dashboard's bound port; 0 when dashboard.listen_address is unset.
   int dashboard_port() const { return dashboard_port_; }
   // Stops accepting calls, ends open watch streams (UNAVAILABLE: clients resume with
-  // after_seq), finishes calls in flight for up to `grace`, and stops scheduling. Running
-  // solvers keep running; the next daemon re-attaches to them.
+  // after_seq), finishes calls in flight for up to `grace` (then cancels them), and stops
+  // scheduling. Running solvers keep running; the next daemon re-attaches to them.
   void Shutdown(std::chrono::milliseconds grace = std::chrono::milliseconds(5000));
 
  private:
@@ -49,6 +50,11 @@ class Daemon {
   JobStore store_;
   std::unique_ptr<Launcher> launcher_;  // local or Slurm, as the config says
   EventRelay relay_;
+  // Every open WatchJob and WatchStudy stream takes its steps here, and no stream holds a thread
+  // while it waits. Two threads: steps are short (a chunk of a log, a row of a store) and the
+  // machines craterd runs on have few cores to spare beside the solvers. Shutdown stops it
+  // after the gRPC server, when every stream has ended.
+  TaskPool watch_pool_{2};
   Scheduler scheduler_;
   ImpactServiceImpl service_;
   StudyStore study_store_;

@@ -23,9 +23,6 @@ using crater::v1::Job;
 using grpc::Status;
 using grpc::StatusCode;
 
-// Watchers check for a cancelled call at least this often while the log is quiet.
-constexpr std::chrono::milliseconds kWatchSlice{250};
-
 Status NotSucceeded(const Job& job) {
   return Status(
       StatusCode::FAILED_PRECONDITION,
@@ -42,36 +39,29 @@ Status NoResult(const Job& job) {
   return NotSucceeded(job);
 }
 
-crater::v1::WatchJobResponse HeartbeatFor(std::uint64_t last_seq, crater::v1::JobState state) {
-  crater::v1::WatchJobResponse response;
-  auto* beat = response.mutable_heartbeat();
-  *beat->mutable_time() = google::protobuf::util::TimeUtil::GetCurrentTime();
-  beat->set_last_seq(last_seq);
-  beat->set_state(state);
-  return response;
-}
-
 }  // namespace
 
 ImpactServiceImpl::ImpactServiceImpl(const crater::server::Config& config, JobStore& store,
-                                     Scheduler& scheduler, EventRelay& relay, JobLayout layout)
+                                     Scheduler& scheduler, EventRelay& relay, JobLayout layout,
+                                     TaskPool& watch_pool)
     : config_(config),
       auth_(config),
       store_(store),
       scheduler_(scheduler),
       relay_(relay),
       layout_(std::move(layout)),
+      watch_pool_(watch_pool),
       heartbeat_(static_cast<std::int64_t>(config.heartbeat_seconds() * 1000.0)) {}
 
-Status ImpactServiceImpl::Caller(const grpc::ServerContext& context, const User** user) const {
+Status ImpactServiceImpl::Caller(const grpc::ServerContextBase& context, const User** user) const {
   *user = auth_.Authenticate(context);
   if (*user) return Status::OK;
   return Status(StatusCode::UNAUTHENTICATED,
                 "authorization: expected \"Bearer <token>\" of a known user");
 }
 
-Status ImpactServiceImpl::VisibleJob(const grpc::ServerContext& context, const std::string& job_id,
-                                     const User** user, Job* job) {
+Status ImpactServiceImpl::VisibleJob(const grpc::ServerContextBase& context,
+                                     const std::string& job_id, const User** user, Job* job) {
   if (Status s = Caller(context, user); !s.ok()) return s;
   if (Status s = VisibleStoredJob(store_, **user, job_id, job); !s.ok()) return s;
   FillFromLog(*job);
@@ -230,70 +220,30 @@ Status ImpactServiceImpl::ListJobs(grpc::ServerContext* context,
   });
 }
 
-Status ImpactServiceImpl::WatchJob(grpc::ServerContext* context,
-                                   const crater::v1::WatchJobRequest* request,
-                                   grpc::ServerWriter<crater::v1::WatchJobResponse>* writer) {
-  return Guarded([&] {
-    const User* user = nullptr;
-    Job job;
-    if (Status s = VisibleJob(*context, request->job_id(), &user, &job); !s.ok()) return s;
-    try {
-      const auto newest = crater::last_event(layout_.events(job.id()));
-      if (Status s = CheckAfterSeq(request->after_seq(), newest ? newest->seq() : 0); !s.ok())
-        return s;
-      return StreamEvents(*context, job, request->after_seq(), *writer);
-    } catch (const crater::EventLogError& e) {
-      // A log damaged on disk: the events before the damage were sent, in order.
-      return Status(StatusCode::DATA_LOSS,
-                    "events.log of job " + job.id() + " is damaged: " + e.what());
-    }
-  });
+grpc::ServerWriteReactor<crater::v1::WatchJobResponse>* ImpactServiceImpl::WatchJob(
+    grpc::CallbackServerContext* context, const crater::v1::WatchJobRequest* request) {
+  std::unique_ptr<JobWatch> watch;
+  const Status opened = Guarded([&] { return OpenWatch(*context, *request, &watch); });
+  if (!opened.ok()) return RefusedWatch<crater::v1::WatchJobResponse>(opened);
+  return WatchStream<crater::v1::WatchJobResponse>::Start(watch_pool_, std::move(watch));
 }
 
-// Reads the log with this stream's own reader and sends what is new; in between it sleeps on
-// the relay's signal. Nothing here holds a lock while writing to the client.
-Status ImpactServiceImpl::StreamEvents(grpc::ServerContext& context, const Job& job,
-                                       std::uint64_t after_seq,
-                                       grpc::ServerWriter<crater::v1::WatchJobResponse>& writer) {
-  const auto signal = relay_.Signal(job.id(), layout_.events(job.id()));
-  const EventRelay::Watcher counted(relay_);
-  crater::EventLogReader reader(layout_.events(job.id()));
-  bool ended = Ended(job.state());
-  std::uint64_t last_sent = after_seq;
-  auto next_heartbeat = std::chrono::steady_clock::now() + heartbeat_;
-  for (;;) {
-    const std::uint64_t generation = signal->generation();
-    // One bounded chunk of the log at a time: a replay never holds the whole log.
-    for (auto events = reader.read_new(); !events.empty(); events = reader.read_new()) {
-      for (auto& event : events) {
-        if (event.seq() <= last_sent) continue;
-        crater::v1::WatchJobResponse response;
-        *response.mutable_event() = std::move(event);
-        if (!writer.Write(response)) return Status(StatusCode::CANCELLED, "the watcher went away");
-        relay_.CountRelayed();
-        last_sent = response.event().seq();
-        next_heartbeat = std::chrono::steady_clock::now() + heartbeat_;
-        if (crater::is_terminal(response.event())) return Status::OK;
-      }
-    }
-    // A job that had ended before the call and has nothing newer than after_seq.
-    if (ended) return Status::OK;
-    if (context.IsCancelled()) return Status(StatusCode::CANCELLED, "the watcher went away");
-    if (signal->closed())
-      return Status(StatusCode::UNAVAILABLE, "craterd is shutting down; resume with after_seq");
-    const auto now = std::chrono::steady_clock::now();
-    if (now >= next_heartbeat) {
-      const auto current = store_.Get(job.id());
-      const auto state = current ? current->state() : job.state();
-      if (!writer.Write(HeartbeatFor(last_sent, state)))
-        return Status(StatusCode::CANCELLED, "the watcher went away");
-      next_heartbeat = now + heartbeat_;
-      ended = Ended(state);  // read the log once more, then stop
-      continue;
-    }
-    const auto wait = std::chrono::duration_cast<std::chrono::milliseconds>(next_heartbeat - now);
-    signal->WaitPast(generation, std::min(wait, kWatchSlice));
+Status ImpactServiceImpl::OpenWatch(const grpc::ServerContextBase& context,
+                                    const crater::v1::WatchJobRequest& request,
+                                    std::unique_ptr<JobWatch>* watch) {
+  const User* user = nullptr;
+  Job job;
+  if (Status s = VisibleJob(context, request.job_id(), &user, &job); !s.ok()) return s;
+  try {
+    const auto newest = crater::last_event(layout_.events(job.id()));
+    if (Status s = CheckAfterSeq(request.after_seq(), newest ? newest->seq() : 0); !s.ok())
+      return s;
+  } catch (const crater::EventLogError& e) {
+    return DamagedLog(job.id(), e);
   }
+  *watch = std::make_unique<JobWatch>(job, request.after_seq(), store_, relay_,
+                                      layout_.events(job.id()), heartbeat_);
+  return Status::OK;
 }
 
 Status ImpactServiceImpl::CancelJob(grpc::ServerContext* context,

@@ -2,19 +2,36 @@
 
 #include <string>
 
+#include "crater/v1/service.grpc.pb.h"
+#include "crater/v1/study.grpc.pb.h"
+
 namespace craterd {
 namespace {
 
 using grpc::experimental::InterceptionHookPoints;
 
+// The methods on gRPC's callback API (ImpactServiceImpl, StudyServiceImpl): registered ones, so
+// an UNIMPLEMENTED without a message there comes from gRPC's handler, not from a missing method.
+bool OnCallbackApi(const std::string& method) {
+  return method ==
+             "/" + std::string(crater::v1::ImpactService::service_full_name()) + "/WatchJob" ||
+         method == "/" + std::string(crater::v1::StudyService::service_full_name()) + "/WatchStudy";
+}
+
+bool ParseFailure(const grpc::Status& status, bool callback_api) {
+  if (!status.error_message().empty()) return false;
+  return status.error_code() == grpc::StatusCode::INTERNAL ||
+         (callback_api && status.error_code() == grpc::StatusCode::UNIMPLEMENTED);
+}
+
 class ParseFailureInterceptor final : public grpc::experimental::Interceptor {
  public:
-  explicit ParseFailureInterceptor(std::string method) : method_(std::move(method)) {}
+  explicit ParseFailureInterceptor(std::string method)
+      : method_(std::move(method)), callback_api_(OnCallbackApi(method_)) {}
 
   void Intercept(grpc::experimental::InterceptorBatchMethods* methods) override {
     if (methods->QueryInterceptionHookPoint(InterceptionHookPoints::PRE_SEND_STATUS)) {
-      const grpc::Status status = methods->GetSendStatus();
-      if (status.error_code() == grpc::StatusCode::INTERNAL && status.error_message().empty()) {
+      if (ParseFailure(methods->GetSendStatus(), callback_api_)) {
         methods->ModifySendStatus(grpc::Status(
             grpc::StatusCode::INVALID_ARGUMENT,
             "request: the " + method_ +
@@ -28,6 +45,7 @@ class ParseFailureInterceptor final : public grpc::experimental::Interceptor {
 
  private:
   std::string method_;
+  bool callback_api_;
 };
 
 class ParseFailureFactory final : public grpc::experimental::ServerInterceptorFactoryInterface {

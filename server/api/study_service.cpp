@@ -6,10 +6,9 @@
 #include <google/protobuf/util/time_util.h>
 #include <google/protobuf/util/type_resolver_util.h>
 
-#include <thread>
-
 #include "server/api/file_stream.hpp"
 #include "server/api/guarded.hpp"
+#include "server/api/study_watch.hpp"
 #include "server/common/job_state.hpp"
 #include "server/jobs/job_id.hpp"
 #include "server/jobs/request_validation.hpp"
@@ -24,8 +23,6 @@ using crater::server::User;
 using crater::v1::Study;
 using grpc::Status;
 using grpc::StatusCode;
-
-constexpr std::chrono::milliseconds kWatchPoll{250};
 
 // The definition as JSON with every map (Struct) in key order: protobuf's own map order is
 // not stable, and idempotent resubmission compares this text. Deterministic binary sorts the
@@ -93,22 +90,23 @@ std::vector<MemberRecord> Records(const AdmittedStudy& admitted) {
 }  // namespace
 
 StudyServiceImpl::StudyServiceImpl(const crater::server::Config& config, StudyStore& studies,
-                                   StudyMonitor& monitor, JobLayout layout)
+                                   StudyMonitor& monitor, JobLayout layout, TaskPool& watch_pool)
     : config_(config),
       auth_(config),
       studies_(studies),
       monitor_(monitor),
       layout_(std::move(layout)),
+      watch_pool_(watch_pool),
       heartbeat_(static_cast<std::int64_t>(config.heartbeat_seconds() * 1000.0)) {}
 
-Status StudyServiceImpl::Caller(const grpc::ServerContext& context, const User** user) const {
+Status StudyServiceImpl::Caller(const grpc::ServerContextBase& context, const User** user) const {
   *user = auth_.Authenticate(context);
   if (*user) return Status::OK;
   return Status(StatusCode::UNAUTHENTICATED,
                 "authorization: expected \"Bearer <token>\" of a known user");
 }
 
-Status StudyServiceImpl::VisibleStudy(const grpc::ServerContext& context,
+Status StudyServiceImpl::VisibleStudy(const grpc::ServerContextBase& context,
                                       const std::string& study_id, const User** user,
                                       Study* study) {
   if (Status s = Caller(context, user); !s.ok()) return s;
@@ -190,45 +188,17 @@ Status StudyServiceImpl::ListStudies(grpc::ServerContext* context,
   });
 }
 
-Status StudyServiceImpl::WatchStudy(grpc::ServerContext* context,
-                                    const crater::v1::WatchStudyRequest* request,
-                                    grpc::ServerWriter<crater::v1::WatchStudyResponse>* writer) {
-  return Guarded([&] {
+grpc::ServerWriteReactor<crater::v1::WatchStudyResponse>* StudyServiceImpl::WatchStudy(
+    grpc::CallbackServerContext* context, const crater::v1::WatchStudyRequest* request) {
+  Study study;
+  const Status opened = Guarded([&] {
     const User* user = nullptr;
-    Study study;
-    if (Status s = VisibleStudy(*context, request->study_id(), &user, &study); !s.ok()) return s;
-    std::uint64_t last_sent = request->after_seq();
-    auto next_heartbeat = std::chrono::steady_clock::now() + heartbeat_;
-    for (;;) {
-      for (const auto& event : studies_.EventsAfter(study.id(), last_sent)) {
-        crater::v1::WatchStudyResponse response;
-        *response.mutable_event() = event;
-        if (!writer->Write(response)) return Status(StatusCode::CANCELLED, "the watcher went away");
-        last_sent = event.seq();
-        next_heartbeat = std::chrono::steady_clock::now() + heartbeat_;
-        if (event.has_state() && Ended(event.state().state())) return Status::OK;
-      }
-      if (context->IsCancelled()) return Status(StatusCode::CANCELLED, "the watcher went away");
-      if (shutting_down_)
-        return Status(StatusCode::UNAVAILABLE, "craterd is shutting down; resume with after_seq");
-      if (std::chrono::steady_clock::now() >= next_heartbeat) {
-        const auto current = studies_.Get(study.id());
-        crater::v1::WatchStudyResponse beat;
-        *beat.mutable_heartbeat()->mutable_time() =
-            google::protobuf::util::TimeUtil::GetCurrentTime();
-        beat.mutable_heartbeat()->set_last_seq(last_sent);
-        beat.mutable_heartbeat()->set_state(current ? current->state() : study.state());
-        if (!writer->Write(beat)) return Status(StatusCode::CANCELLED, "the watcher went away");
-        next_heartbeat = std::chrono::steady_clock::now() + heartbeat_;
-        // A study that had ended before this call, with nothing newer than after_seq.
-        if (current && Ended(current->state()) &&
-            studies_.EventsAfter(study.id(), last_sent).empty()) {
-          return Status::OK;
-        }
-      }
-      std::this_thread::sleep_for(kWatchPoll);
-    }
+    return VisibleStudy(*context, request->study_id(), &user, &study);
   });
+  if (!opened.ok()) return RefusedWatch<crater::v1::WatchStudyResponse>(opened);
+  return WatchStream<crater::v1::WatchStudyResponse>::Start(
+      watch_pool_, std::make_unique<StudyWatch>(study, request->after_seq(), studies_,
+                                                shutting_down_, heartbeat_));
 }
 
 Status StudyServiceImpl::CancelStudy(grpc::ServerContext* context,

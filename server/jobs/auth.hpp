@@ -1,5 +1,6 @@
 // Who is calling: the bearer token of the call's "authorization" metadata ("Bearer <token>",
-// the scheme in any case as RFC 7235 has it), looked up among the config's users. No token, a malformed header or an unknown token are all UNAUTHENTICATED.
+// the scheme in any case as RFC 7235 has it), looked up among the config's users. No token, a
+// malformed header or an unknown token are all UNAUTHENTICATED.
 #pragma once
 
 #include <grpcpp/server_context.h>
@@ -16,7 +17,7 @@ class Authenticator {
   explicit Authenticator(const crater::server::Config& config);
 
   // The calling user, or nullptr.
-  const crater::server::User* Authenticate(const grpc::ServerContext& context) const;
+  const crater::server::User* Authenticate(const grpc::ServerContextBase& context) const;
 
  private:
   std::map<std::string, crater::server::User> users_by_token_;
