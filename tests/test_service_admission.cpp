@@ -4,6 +4,7 @@
 // case. No solver runs in these tests: every submission is refused.
 #include <regex>
 
+#include "crater/v1/study.grpc.pb.h"
 #include "service_test_support.hpp"
 
 namespace {
@@ -102,6 +103,33 @@ TEST_F(ServiceAdmissionTest, BytesThatAreNotUtf8GetAnAnswerThatSaysSo) {
   const grpc::Status status = done.get_future().get();
   EXPECT_EQ(status.error_code(), StatusCode::INVALID_ARGUMENT) << status.error_message();
   EXPECT_NE(status.error_message().find("UTF-8"), std::string::npos) << status.error_message();
+  EXPECT_TRUE(Serving());
+}
+
+// The watches run on gRPC's callback API, whose handler answers such a request UNIMPLEMENTED
+// without a message; they answer it as every other method does.
+TEST_F(ServiceAdmissionTest, WatchesWhoseRequestIsNotUtf8GetTheSameAnswer) {
+  StartDaemon();
+  const auto expect_refused = [](const grpc::Status& s) {
+    EXPECT_EQ(s.error_code(), StatusCode::INVALID_ARGUMENT) << s.error_message();
+    EXPECT_NE(s.error_message().find("UTF-8"), std::string::npos) << s.error_message();
+  };
+  crater::v1::WatchJobRequest watch_job;
+  watch_job.set_job_id("caf\xff");  // the client only logs it; the daemon cannot parse it
+  auto job_context = As(kAlice);
+  auto job_reader = stub_->WatchJob(job_context.get(), watch_job);
+  crater::v1::WatchJobResponse job_response;
+  EXPECT_FALSE(job_reader->Read(&job_response));
+  expect_refused(job_reader->Finish());
+
+  auto studies = crater::v1::StudyService::NewStub(channel_);
+  crater::v1::WatchStudyRequest watch_study;
+  watch_study.set_study_id("caf\xff");
+  auto study_context = As(kAlice);
+  auto study_reader = studies->WatchStudy(study_context.get(), watch_study);
+  crater::v1::WatchStudyResponse study_response;
+  EXPECT_FALSE(study_reader->Read(&study_response));
+  expect_refused(study_reader->Finish());
   EXPECT_TRUE(Serving());
 }
 
