@@ -114,6 +114,7 @@ std::vector<std::uint64_t> OneTo(std::uint64_t last) {
   return seqs;
 }
 
+// A number of /proc/PID/status ("Threads", "VmRSS" in kB); ProcessMemoryKb reads any of them.
 long StatusNumber(pid_t pid, const std::string& field) { return ProcessMemoryKb(pid, field); }
 
 class WatchReactorTest : public ServiceTest {
@@ -208,9 +209,12 @@ class WatchReactorTest : public ServiceTest {
 };
 
 // 300 watchers of one job, through one connection, cost the daemon no thread each: the synchronous
-// API held one gRPC thread per open stream (300 more). The bound, 40 threads more than with one
-// watcher, leaves room for what gRPC itself may start under load (its executor and resolver
-// pools, sized by the cores; its pollers) and is still far below one thread per watcher.
+// API held one gRPC thread per open stream (300 more; 1 015 threads with 1 000, docs/
+// performance.md). The bound is counted from the threads with one watcher, which already include
+// craterd's own (main, scheduler, relay, study monitor, the watch pool's 2) and gRPC's (pollers,
+// event engine, timers, executors: 17 in all here, as many with 300). Its 40 leave room for what
+// gRPC may add under load (its event engine may grow its pool when busy, pollers up to 2 per
+// queue, a thread per unary call in flight) and are still a small fraction of one per watcher.
 TEST_F(WatchReactorTest, ThreeHundredWatchersShareAFewThreads) {
   constexpr int kWatchers = 300, kThreadAllowance = 40;
   std::ofstream(data_dir_ / "craterd.conf") << ConfigText();
