@@ -65,7 +65,9 @@ void TaskPool::Run() {
       if (timed_.empty()) {
         changed_.wait(lock);
       } else {
-        changed_.wait_until(lock, timed_.begin()->first);
+        // A copy: while this thread waits, another may run that task and free its node.
+        const Clock::time_point next = timed_.begin()->first;
+        changed_.wait_until(lock, next);
       }
       continue;
     }
