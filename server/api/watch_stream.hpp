@@ -231,7 +231,8 @@ class WatchStream : public std::enable_shared_from_this<WatchStream<Response>> {
   }
 
   TaskPool& pool_;
-  // Touched by steps only (one at a time, each after the last under mutex_).
+  // Touched by steps only (one at a time, each after the last under mutex_), and out_ by the end
+  // of the write that sends it.
   std::unique_ptr<WatchSource<Response>> source_;
   grpc::ServerWriteReactor<Response>* reactor_ = nullptr;  // until the step that finishes
   Response out_;                                           // the write in flight

@@ -43,7 +43,8 @@ std::vector<std::shared_ptr<const LogWake>> LogSignal::LiveWakes() {
 }
 
 // Outside the lock, so that the wakes may take their streams' locks and WaitPast's waiters do not
-// wait for a thousand wakes.
+// wait for a thousand wakes. `live` keeps each wake alive while it runs, even when it ends the
+// last reference to its subscriber.
 void LogSignal::RunWakes() {
   std::vector<std::shared_ptr<const LogWake>> live;
   {
