@@ -25,7 +25,7 @@ target_compile_options(crater_mpi PRIVATE ${CRATER_WARNINGS})
 
 # The files that need no HDF5: atomic writes, SHA-256 checksums (OpenSSL), the run summary and
 # checkpoint files' names. craterd links these and not crater_io (server/CMakeLists.txt).
-set(CRATER_FILES_SOURCES crater/io/atomic_output.cpp crater/io/file_sha256.cpp
+set(CRATER_FILES_SOURCES crater/io/atomic_output.cpp crater/io/sha256.cpp crater/io/file_sha256.cpp
     crater/io/run_summary.cpp crater/io/checkpoint_names.cpp)
 add_library(crater_files STATIC ${CRATER_FILES_SOURCES})
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)

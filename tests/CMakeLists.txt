@@ -34,6 +34,8 @@ crater_test(test_spec_admission crater_spec crater_engine)
 crater_test(test_model_reduction crater_spec crater_engine)
 # The literature's scaling laws against values worked by hand (issue 17).
 crater_test(test_scaling_laws crater_scaling_laws)
+# The one SHA-256 (beds, results, downloads) against FIPS 180-2's digests.
+crater_test(test_file_checksums crater_files)
 # The job event log.
 crater_test(test_event_log crater_spec)
 # HDF5 results (H5MD file, XDMF sidecar, partial results) and prepared-bed files, sharing

@@ -28,7 +28,7 @@
 #include "crater/spec/spec_adapter.hpp"
 #include "crater/v1/scene.pb.h"
 #include "crater/v1/service.grpc.pb.h"
-#include "server/common/sha256.hpp"
+#include "crater/io/sha256.hpp"
 #include "server/config/config.hpp"
 #include "server/daemon.hpp"
 #include "server/launch/slurm_commands.hpp"

@@ -100,9 +100,9 @@ TEST_P(LauncherServiceTest, SubmitWatchToTheEndAndDownload) {
   EXPECT_EQ(chunk.total_size(), stored.size());
   EXPECT_TRUE(bytes == stored) << "downloaded " << bytes.size() << " bytes, stored "
                                << stored.size();
-  craterd::Sha256 hash;
-  hash.Update(bytes);
-  EXPECT_EQ(sha, hash.HexDigest());
+  crater::io::Sha256 hash;
+  hash.update(bytes);
+  EXPECT_EQ(sha, hash.hex_digest());
   EXPECT_EQ(bytes.substr(0, 8), std::string("\x89HDF\r\n\x1a\n", 8)) << "an HDF5 file";
   std::printf("downloaded result.h5: %zu bytes in %d chunk(s), sha256 %s\n", bytes.size(), chunks,
               sha.c_str());

@@ -111,9 +111,9 @@ class DiskFullTest : public ServiceTest {
     while (reader->Read(&chunk)) bytes += chunk.data();
     const grpc::Status status = reader->Finish();
     EXPECT_TRUE(status.ok()) << status.error_message();
-    craterd::Sha256 sha;
-    sha.Update(bytes);
-    return sha.HexDigest();
+    crater::io::Sha256 sha;
+    sha.update(bytes);
+    return sha.hex_digest();
   }
 
   bool mounted_ = false;

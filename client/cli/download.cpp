@@ -3,24 +3,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 
-#include "server/common/sha256.hpp"
+#include "crater/io/file_sha256.hpp"
 
 namespace crater_cli {
 namespace {
 
 namespace fs = std::filesystem;
 namespace v1 = crater::v1;
-
-std::string HashFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  craterd::Sha256 hash;
-  std::string buffer(1 << 20, '\0');
-  while (in.read(buffer.data(), static_cast<std::streamsize>(buffer.size())) || in.gcount() > 0) {
-    hash.Update(std::string_view(buffer.data(), static_cast<std::size_t>(in.gcount())));
-  }
-  return hash.HexDigest();
-}
 
 // One attempt from `offset`: appends what arrives to `partial`; returns the stream's status.
 grpc::Status Receive(Session& s, v1::DownloadResultRequest request, const fs::path& partial,
@@ -73,7 +64,12 @@ Downloaded download(Session& s, const std::string& job_id, v1::DownloadResultReq
   }
   if (!status.ok()) fs::remove(partial, error);
   check(status);
-  const std::string digest = HashFile(partial);
+  std::string digest;
+  try {
+    digest = crater::io::file_sha256(partial);
+  } catch (const std::runtime_error& unreadable) {
+    throw CliError{1, "download of job " + job_id + ": " + unreadable.what()};
+  }
   if (got.sha256.empty() || digest != got.sha256) {
     fs::remove(partial, error);
     throw CliError{1, "download of job " + job_id + ": SHA-256 mismatch (got " + digest +

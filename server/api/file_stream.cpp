@@ -1,26 +1,16 @@
 #include "server/api/file_stream.hpp"
 
 #include <fstream>
+#include <stdexcept>
 #include <string>
 
-#include "server/common/sha256.hpp"
+#include "crater/io/file_sha256.hpp"
 
 namespace craterd {
 namespace {
 
 namespace fs = std::filesystem;
 constexpr std::size_t kChunkBytes = 1u << 20;
-
-std::string HashOf(const fs::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  Sha256 hash;
-  std::string buffer(kChunkBytes, '\0');
-  while (file.read(buffer.data(), static_cast<std::streamsize>(buffer.size())) ||
-         file.gcount() > 0) {
-    hash.Update(std::string_view(buffer.data(), static_cast<std::size_t>(file.gcount())));
-  }
-  return hash.HexDigest();
-}
 
 }  // namespace
 
@@ -39,7 +29,12 @@ grpc::Status StreamFileChunks(grpc::ServerContext& context, const fs::path& path
   }
   // The file is complete and never rewritten once streamed (a finished result or study file),
   // so hashing first and streaming second see the same bytes.
-  const std::string digest = HashOf(path);
+  std::string digest;
+  try {
+    digest = crater::io::file_sha256(path);
+  } catch (const std::runtime_error& unreadable) {
+    return grpc::Status(grpc::StatusCode::DATA_LOSS, unreadable.what());
+  }
   if (check) {
     if (grpc::Status refused = check(digest); !refused.ok()) return refused;
   }

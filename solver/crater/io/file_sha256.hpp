@@ -1,4 +1,4 @@
-// SHA-256 of a whole file (OpenSSL's EVP), read in 1 MiB pieces: the checksum a prepared bed's
+// SHA-256 of a whole file (sha256.hpp), read in 1 MiB pieces: the checksum a prepared bed's
 // description records when the bed is written, and checks before the bed is used again
 // (spec/bed_cache_check.hpp); craterd takes result.h5's the same way when a job ends.
 #pragma once
