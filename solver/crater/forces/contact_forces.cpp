@@ -40,10 +40,14 @@ struct TouchingPair {
 // square roots and division are independent, so they overlap in the pipeline), then the contact
 // law, pair after pair in list order (so the forces add up in the same order as in one pass).
 // With kSkipSleepers, sleepers is not null (add_grain_grain_forces). Forms: the contact law's
-// forms (sub_model_registry.hpp), one instance of the loop per combination.
+// forms (sub_model_registry.hpp), one instance of the loop per combination. flatten: with ten
+// combinations in this file GCC runs out of its inlining budget for the unit and leaves the
+// kernels (the tangential force, the rolling torque, Eigen's assignments) out of line, which
+// made a step take 7-18 % longer on paper_k3 (docs/performance.md, "The contact-law registry").
 template <bool kSkipSleepers, typename Forms>
-void grain_grain_loop(Particles& grains, NeighborList& list, const ContactParameters& p, double dt,
-                      ContactStatistics& stats, SleeperWake* sleepers) {
+[[gnu::flatten]] void grain_grain_loop(Particles& grains, NeighborList& list,
+                                       const ContactParameters& p, double dt,
+                                       ContactStatistics& stats, SleeperWake* sleepers) {
   static thread_local std::vector<TouchingPair> row;
   const std::size_t n = grains.owned();
   for (std::size_t i = 0; i < n; ++i) {
@@ -111,8 +115,9 @@ inline void apply_wall(Particles& grains, std::size_t i, const std::optional<Con
 
 // Each grain near the walls against the bottom, the side wall and the lid; Forms as the pairs'.
 template <typename Forms>
-void wall_loop(Particles& grains, const ContainerWalls& walls, const WallNeighbors& near,
-               const ContactParameters& p, double dt, ContactStatistics& stats) {
+[[gnu::flatten]] void wall_loop(Particles& grains, const ContainerWalls& walls,
+                                const WallNeighbors& near, const ContactParameters& p, double dt,
+                                ContactStatistics& stats) {
   for (const std::uint32_t i : near.grains) {
     const Vec3& x = grains.position[i];
     const double r = grains.radius[i], m = grains.mass[i];
@@ -130,9 +135,9 @@ void wall_loop(Particles& grains, const ContainerWalls& walls, const WallNeighbo
 
 // Each grain near the projectile against it (the projectile is body j); Forms as the pairs'.
 template <typename Forms>
-void projectile_loop(Particles& grains, ProjectileState& projectile,
-                     const ProjectileNeighbors& near, const ContactParameters& p, double dt,
-                     ContactStatistics& stats) {
+[[gnu::flatten]] void projectile_loop(Particles& grains, ProjectileState& projectile,
+                                      const ProjectileNeighbors& near, const ContactParameters& p,
+                                      double dt, ContactStatistics& stats) {
   const BodyMotion mp{projectile.velocity, projectile.angular_velocity};
   for (const std::uint32_t i : near.grains) {
     ContactHistory& history = grains.projectile_history[i];
