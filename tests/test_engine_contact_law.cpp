@@ -27,7 +27,8 @@ CollisionOutcome head_on_collision(double restitution, double v, double steps_pe
   g.add(1, Vec3(r + 1e-7, 0, 0), r, kSand.density);
   g.velocity[0] = Vec3(0.5 * v, 0, 0);
   g.velocity[1] = Vec3(-0.5 * v, 0, 0);
-  Simulation sim(g, testing::far_walls(), testing::uniform_model(kSand, testing::kSteel, {restitution, 0.0, 0.0}),
+  Simulation sim(g, testing::far_walls(),
+                 testing::uniform_model(kSand, testing::kSteel, {restitution, 0.0, 0.0}),
                  testing::settings(t_hertz / steps_per_hertz_time));
   double touch = -1.0;
   for (int k = 0; k < 100 * static_cast<int>(steps_per_hertz_time); ++k) {
@@ -45,7 +46,8 @@ CollisionOutcome head_on_collision(double restitution, double v, double steps_pe
 
 class RestitutionTest : public ::testing::TestWithParam<std::tuple<double, double>> {};
 
-// PHYSICS.md: with these formulas the rebound restitution equals ε to better than 0.1 % at any speed.
+// PHYSICS.md: with these formulas the rebound restitution equals ε to better than 0.1 % at any
+// speed.
 TEST_P(RestitutionTest, ReboundMatchesEpsilonWithinTenthOfPercent) {
   const auto [epsilon, speed] = GetParam();
   const CollisionOutcome c = head_on_collision(epsilon, speed, 2000.0);
@@ -71,7 +73,8 @@ TEST(HertzForce, StaticForceIsFourThirdsEcSqrtRcDeltaToThreeHalves) {
   const double r_c = 4e-4;
   for (double overlap : {1e-7, 1e-6, 1e-5}) {
     const NormalForce f = hertz_normal_force(overlap, 0.0, r_c, 1e-6, p);
-    const double expected = 4.0 / 3.0 * p.effective_youngs * std::sqrt(r_c) * std::pow(overlap, 1.5);
+    const double expected =
+        4.0 / 3.0 * p.effective_youngs * std::sqrt(r_c) * std::pow(overlap, 1.5);
     EXPECT_NEAR(f.magnitude, expected, 1e-12 * expected);
   }
 }
@@ -82,8 +85,9 @@ TEST(HertzForce, ElasticForceIsMinusTheEnergyDerivative) {
   for (double overlap : {1e-7, 1e-6, 1e-5}) {
     const double h = 1e-4 * overlap;
     // U(δ) decreases as the spheres separate; F = dU/dδ (central difference, error O(h²)).
-    const double derivative = (hertz_elastic_energy(overlap + h, r_c, p) -
-                               hertz_elastic_energy(overlap - h, r_c, p)) / (2 * h);
+    const double derivative =
+        (hertz_elastic_energy(overlap + h, r_c, p) - hertz_elastic_energy(overlap - h, r_c, p)) /
+        (2 * h);
     const double force = hertz_normal_force(overlap, 0.0, r_c, 1e-6, p).magnitude;
     EXPECT_NEAR(derivative, force, 1e-6 * force);
   }
@@ -100,7 +104,8 @@ TEST(EffectiveModuli, MatchThePaperFormulas) {
 }
 
 // A spinning grain strikes a wall obliquely: at every step of the contact |F_t| ≤ μ F_n in the
-// capped spring + dashpot form (LIGGGHTS' form tests only the spring: test_engine_contact_sub_models).
+// capped spring + dashpot form (LIGGGHTS' form tests only the spring:
+// test_engine_contact_sub_models).
 TEST(CoulombCap, TangentialForceNeverExceedsMuTimesNormalForce) {
   const double r = 5e-4, mu = 0.3;
   Particles g;

@@ -13,6 +13,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "crater/contact/contact_forms.hpp"
 #include "crater/contact/sub_model_registry.hpp"
 #include "crater/spec/spec_adapter.hpp"
 

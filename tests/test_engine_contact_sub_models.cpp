@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "crater/contact/contact_forms.hpp"
 #include "crater/contact/contact_law.hpp"
 #include "crater/time_step.hpp"
 #include "engine_test_support.hpp"

@@ -39,16 +39,17 @@ class DenseGasEnergy : public ::testing::TestWithParam<PairSearch> {};
 TEST_P(DenseGasEnergy, DriftsLessThanOneIn10000AtTheDefaultStep) {
   Simulation sim = dense_gas(GetParam(), 0.1, 1 << 30);  // the test measures energy itself
   sim.step();
-  const EnergyBreakdown start = mechanical_energy(sim);
+  const EnergyBreakdown start = mechanical_energy(sim.mechanical_system());
   double worst = 0.0;
   std::int64_t collisions = 0;
   for (int block = 0; block < 40; ++block) {
     sim.run(500);
     collisions += sim.last_contacts().contacts;
-    worst =
-        std::max(worst, std::abs(mechanical_energy(sim).total() - start.total()) / start.total());
+    worst = std::max(worst,
+                     std::abs(mechanical_energy(sim.mechanical_system()).total() - start.total()) /
+                         start.total());
   }
-  EXPECT_GT(collisions, 40);               // grains did collide
+  EXPECT_GT(collisions, 40);                      // grains did collide
   EXPECT_GT(start.kinetic, 0.1 * start.total());  // and kinetic energy is a real part of it
   EXPECT_LT(worst, 1e-4);
 }

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <vector>
 
+#include "crater/contact/contact_forms.hpp"
 #include "crater/time_step.hpp"
 #include "engine_test_support.hpp"
 

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "crater/io/bed_file.hpp"
+#include "crater/neighbor/pair_record_index.hpp"
 #include "crater/parallel/bed_distribution.hpp"
 #include "crater/parallel/mpi_communicator.hpp"
 #include "crater/time_step.hpp"

@@ -14,8 +14,8 @@ namespace fs = std::filesystem;
 namespace v1 = crater::v1;
 
 // One attempt from `offset`: appends what arrives to `partial`; returns the stream's status.
-grpc::Status Receive(Session& s, v1::DownloadResultRequest request, const fs::path& partial,
-                     Downloaded& got) {
+grpc::Status receive_from(Session& s, v1::DownloadResultRequest request, const fs::path& partial,
+                          Downloaded& got) {
   auto context = s.stream_context();
   auto reader = s.stub().DownloadResult(context.get(), request);
   std::ofstream file(partial, std::ios::binary | std::ios::app);
@@ -50,13 +50,13 @@ Downloaded download(Session& s, const std::string& job_id, v1::DownloadResultReq
   request.set_job_id(job_id);
   request.set_file(which);
   request.set_offset(got.resumed);
-  grpc::Status status = Receive(s, request, partial, got);
+  grpc::Status status = receive_from(s, request, partial, got);
   if (status.error_code() ==
       grpc::StatusCode::OUT_OF_RANGE) {  // a stale .part longer than the file
     fs::remove(partial, error);
     got.resumed = 0;
     request.set_offset(0);
-    status = Receive(s, request, partial, got);
+    status = receive_from(s, request, partial, got);
   }
   if (status.error_code() == grpc::StatusCode::UNAVAILABLE) {
     throw CliError{7, "server unreachable during the download (" + unreachable_message(status) +

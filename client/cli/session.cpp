@@ -16,7 +16,7 @@ constexpr const char* kTokenHint =
     "set CRATER_TOKEN, pass --token TOKEN, or put \"token\" in ~/.config/crater/client.json "
     "(the service's operator gives out tokens)";
 
-std::shared_ptr<grpc::ChannelCredentials> CredentialsFor(const Connection& c) {
+std::shared_ptr<grpc::ChannelCredentials> credentials_for(const Connection& c) {
   if (!c.tls && c.ca_file.empty()) return grpc::InsecureChannelCredentials();
   grpc::SslCredentialsOptions options;
   if (!c.ca_file.empty()) {
@@ -93,7 +93,7 @@ std::string to_json(const google::protobuf::Message& message) {
 }
 
 Session::Session(const Connection& connection)
-    : channel_(grpc::CreateChannel(connection.server, CredentialsFor(connection))),
+    : channel_(grpc::CreateChannel(connection.server, credentials_for(connection))),
       stub_(crater::v1::ImpactService::NewStub(channel_)),
       token_(connection.token) {
   g_server = connection.server;

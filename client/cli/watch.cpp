@@ -16,7 +16,7 @@ namespace {
 namespace v1 = crater::v1;
 
 // The projectile's radius and gravity from the job's spec (the scene's defaults when absent).
-LiveView ViewFor(Session& s, const std::string& job_id) {
+LiveView view_for(Session& s, const std::string& job_id) {
   v1::GetJobRequest request;
   request.set_job_id(job_id);
   v1::Job job;
@@ -37,7 +37,7 @@ LiveView ViewFor(Session& s, const std::string& job_id) {
 int watch(Session& s, const std::string& job_id) {
   v1::WatchJobRequest request;
   request.set_job_id(job_id);
-  LiveView view = ViewFor(s, job_id);
+  LiveView view = view_for(s, job_id);
   v1::JobState final_state = v1::JOB_STATE_UNSPECIFIED;
   int failures = 0;
   for (;;) {

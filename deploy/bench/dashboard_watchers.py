@@ -21,38 +21,15 @@ import os
 import pathlib
 import shutil
 import statistics
-import subprocess
 import sys
 import threading
 import time
 import urllib.parse
 
+import bench_daemon
+from bench_daemon import TOKEN
+
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-TOKEN = "bench-token-0123456789"
-
-
-def start_daemon(build, out, watchers):
-    """craterd on loopback ports; returns (process, gRPC port, dashboard port)."""
-    config = out / "craterd.conf"
-    config.write_text("\n".join([
-        'listen_address: "127.0.0.1:0"',
-        f'data_dir: "{out / "data"}"',
-        f'solver_path: "{build / "solver" / "crater-solve"}"',
-        "ranks_per_job: 1",
-        "max_concurrent_jobs: 1",
-        f'users {{ name: "bench" token: "{TOKEN}" }}',
-        f'dashboard {{ listen_address: "127.0.0.1:0" max_event_streams: {watchers + 8} }}',
-    ]) + "\n")
-    daemon = subprocess.Popen([str(build / "server" / "craterd"), "--config", str(config)],
-                              stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
-    grpc_port = web_port = None
-    for line in daemon.stdout:
-        if "listening on port" in line:
-            grpc_port = int(line.rsplit(" ", 1)[1])
-        elif "dashboard" in line and grpc_port:
-            web_port = int(line.rsplit(" ", 1)[1])
-            return daemon, grpc_port, web_port
-    raise SystemExit("craterd did not start (see its config in " + str(config) + ")")
 
 
 def log_in(web_port):
@@ -178,7 +155,10 @@ def main():
     from crater_client import Client
 
     spec = json.loads(pathlib.Path(args.scene).read_text())
-    daemon, grpc_port, web_port = start_daemon(build, out, args.watchers)
+    config = bench_daemon.write_config(out, build / "solver" / "crater-solve", [
+        f'dashboard {{ listen_address: "127.0.0.1:0" max_event_streams: {args.watchers + 8} }}'])
+    daemon, grpc_port, web_port = bench_daemon.start(build / "server" / "craterd", config,
+                                                     out / "craterd.log", dashboard=True)
     try:
         client = Client(f"127.0.0.1:{grpc_port}", TOKEN, timeout=600)
         print("preparing the bed once ...", flush=True)

@@ -28,34 +28,15 @@ import pathlib
 import shutil
 import signal
 import statistics
-import subprocess
 import sys
 import time
 
+import bench_daemon
+from bench_daemon import TOKEN
+
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-TOKEN = "bench-token-0123456789"
 METADATA = (("authorization", f"Bearer {TOKEN}"),)
 TERMINAL = {"SUCCEEDED", "FAILED", "CANCELLED"}
-
-
-def start_daemon(craterd, build, out):
-    """craterd on a loopback port; returns (process, port)."""
-    config = out / "craterd.conf"
-    config.write_text("\n".join([
-        'listen_address: "127.0.0.1:0"',
-        f'data_dir: "{out / "data"}"',
-        f'solver_path: "{build / "solver" / "crater-solve"}"',
-        "ranks_per_job: 1",
-        "max_concurrent_jobs: 1",
-        f'users {{ name: "bench" token: "{TOKEN}" }}',
-    ]) + "\n")
-    log = open(out / "craterd.log", "w")
-    daemon = subprocess.Popen([str(craterd), "--config", str(config)], stdout=subprocess.PIPE,
-                              stderr=log, text=True)
-    for line in daemon.stdout:
-        if "listening on port" in line:
-            return daemon, int(line.rsplit(" ", 1)[1])
-    raise SystemExit(f"craterd did not start: see {out / 'craterd.log'}")
 
 
 def sample(pid):
@@ -212,7 +193,8 @@ def main():
     sys.path.insert(0, str(ROOT / "client" / "python"))
     import crater_client._stubs  # noqa: F401  (puts the generated crater.v1 modules on the path)
 
-    daemon, port = start_daemon(pathlib.Path(args.craterd).resolve(), build, out)
+    config = bench_daemon.write_config(out, build / "solver" / "crater-solve")
+    daemon, port = bench_daemon.start(pathlib.Path(args.craterd).resolve(), config, out / "craterd.log")
     try:
         result = asyncio.run(measure(args, daemon.pid, port))
     finally:

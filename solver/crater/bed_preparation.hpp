@@ -5,6 +5,7 @@
 #pragma once
 
 #include "crater/bed_checkpoint.hpp"
+#include "crater/bed_preparation_report.hpp"
 #include "crater/diagnostics/run_accounting.hpp"
 #include "crater/prepared_bed.hpp"
 #include "crater/progress.hpp"
@@ -13,16 +14,6 @@
 #include "crater/simulation.hpp"
 
 namespace crater {
-
-struct BedPreparationReport {
-  double settle_time = 0.0;  // simulated s until the settle criterion held
-  bool settled = false;      // false if max_settle_time ran out first
-  double trim_height = 0.0;  // y (before the shift) above which grains were deleted
-  std::int64_t trimmed_grains = 0;
-  std::int64_t steps = 0;
-  double wall_seconds = 0.0;
-  std::vector<std::string> warnings;
-};
 
 // Returns this rank's part of the bed (select_owned / gather_bed convert to and from the whole).
 // `scene` is a scene as run (RunPlan::scene: its model reductions already applied).

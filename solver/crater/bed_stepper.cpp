@@ -64,7 +64,7 @@ bool run_until_calm(Simulation& sim, BedStepper& run, const std::string& phase, 
     run.run_to(sim, st.stage_end);
     run.poll(sim.comm(), phase.c_str());
     const double elapsed = sim.time() - st.stage_start;
-    const double ke = grain_kinetic_energy(sim);
+    const double ke = grain_kinetic_energy(sim.grains(), sim.comm());
     if (progress && sim.step_count() % (50 * check_every) == 0) {
       std::ostringstream m;
       m << "kinetic energy " << ke << " J (calm below " << threshold << " J)";

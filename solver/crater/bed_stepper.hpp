@@ -7,8 +7,10 @@
 #include <string>
 
 #include "crater/bed_checkpoint.hpp"
-#include "crater/bed_preparation.hpp"
+#include "crater/bed_preparation_report.hpp"
 #include "crater/observers/run_guards.hpp"
+#include "crater/progress.hpp"
+#include "crater/scene_config.hpp"
 #include "crater/simulation.hpp"
 #include "crater/stop_signal.hpp"
 

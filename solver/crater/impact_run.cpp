@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "crater/bed_preparation.hpp"
+#include "crater/contact/contact_forms.hpp"
 #include "crater/diagnostics/crater_size.hpp"
 #include "crater/diagnostics/granular_temperature.hpp"
 #include "crater/diagnostics/height_map.hpp"

@@ -2,6 +2,7 @@
 
 #include <utility>
 
+#include "crater/contact/contact_forms.hpp"
 #include "crater/impact_admission.hpp"
 #include "crater/model/impact_point_check.hpp"
 #include "crater/projectile.hpp"

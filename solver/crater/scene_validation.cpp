@@ -7,6 +7,7 @@
 #include <numbers>
 #include <string_view>
 
+#include "crater/contact/contact_forms.hpp"
 #include "crater/interval.hpp"
 #include "crater/time_step.hpp"
 

@@ -112,7 +112,8 @@ void Simulation::prepare() {
   }
   if (!forces_current_) compute_forces(0.0);
   forces_current_ = true;
-  energy_reference_ = resumed_energy_reference_.value_or(mechanical_energy(*this).total());
+  energy_reference_ =
+      resumed_energy_reference_.value_or(mechanical_energy(mechanical_system()).total());
   resumed_energy_reference_.reset();
   ready_ = true;
 }
@@ -290,7 +291,7 @@ void Simulation::check_health() {
     throw NumericalInstability(msg.str());
   }
   // Contacts only dissipate and the walls do no work: mechanical energy cannot grow.
-  const double e = mechanical_energy(*this).total();
+  const double e = mechanical_energy(mechanical_system()).total();
   if (e > energy_reference_ * (1.0 + settings_.energy_growth_tolerance)) {
     std::ostringstream msg;
     msg << "numerical blow-up at step " << step_count_ << " (t = " << time_

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "crater/container_walls.hpp"
+#include "crater/diagnostics/energy.hpp"
 #include "crater/forces/contact_forces.hpp"
 #include "crater/forces/contact_model.hpp"
 #include "crater/neighbor/neighbor_list.hpp"
@@ -108,6 +109,10 @@ class Simulation {
   const SimulationSettings& settings() const { return settings_; }
   const ContactStatistics& last_contacts() const { return stats_; }
   const Communicator& comm() const { return comm_; }
+  // The parts the mechanical energy is computed from (diagnostics/energy.hpp).
+  MechanicalSystem mechanical_system() const {
+    return {grains_, projectile_, walls_, neighbors_, model_, -settings_.gravity.y(), comm()};
+  }
   std::int64_t list_rebuilds() const { return list_rebuilds_; }
   // Whether the last step rebuilt the lists (after its drift): a checkpoint may follow it.
   bool rebuilt_in_last_step() const { return rebuilt_in_last_step_; }

@@ -22,7 +22,7 @@ import grpc
 from google.protobuf import json_format
 
 from . import _stubs  # noqa: F401  (puts the generated modules on sys.path)
-from .client import CraterError, TERMINAL_STATES, _call, _error, _message_dict, _spec_text
+from ._rpc import TERMINAL_STATES, CraterError, _call, _error, _message_dict, _spec_text
 from crater.v1 import events_pb2, study_pb2, study_pb2_grpc, summary_pb2  # noqa: E402
 
 # The RunSummary's yes/no fields: not in the study's numeric table (no mean of a flag), but a

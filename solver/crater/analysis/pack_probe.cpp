@@ -69,13 +69,14 @@ PackMeasurement elastic_pack_energy(const SceneConfig& scene, double speed, doub
   const std::int64_t sample = std::max<std::int64_t>(1, steps / 200);
   double contact_steps = 0.0;
   try {
-    const double start = mechanical_energy(sim).total();  // no contacts yet: all kinetic
+    const double start =
+        mechanical_energy(sim.mechanical_system()).total();  // no contacts yet: all kinetic
     double e = start;
     for (std::int64_t k = 0; k < steps; ++k) {
       sim.step();
       contact_steps += static_cast<double>(sim.last_contacts().contacts);
       if ((k + 1) % sample != 0 && k + 1 != steps) continue;
-      e = mechanical_energy(sim).total();
+      e = mechanical_energy(sim.mechanical_system()).total();
       out.energy_drift = std::max(out.energy_drift, std::abs(e - start) / start);
     }
     out.energy_change = (e - start) / start;

@@ -1,7 +1,8 @@
 // Where two bodies touch: the one description of a contact's geometry that every force loop
 // (grain pairs, the projectile, the walls) builds and the contact law reads (the energy
-// diagnostic uses the same sphere test and overlap). The sphere–sphere case is built here once, so the loops differ only in their
-// bookkeeping (which pairs, which histories), as in LAMMPS' granular refactor.
+// diagnostic uses the same sphere test and overlap). The sphere–sphere case is built here once, so
+// the loops differ only in their bookkeeping (which pairs, which histories), as in LAMMPS' granular
+// refactor.
 #pragma once
 
 #include <cmath>
@@ -25,7 +26,13 @@ struct ContactGeometry {
 // The geometry with its size, from the normal, overlap, r_c, m_c, levers and I_r.
 inline ContactGeometry contact_geometry(const Vec3& normal, double overlap, double r_c, double m_c,
                                         double lever_i, double lever_j, double rolling_inertia) {
-  return {normal,  overlap, r_c, m_c, lever_i, lever_j, rolling_inertia,
+  return {normal,
+          overlap,
+          r_c,
+          m_c,
+          lever_i,
+          lever_j,
+          rolling_inertia,
           contact_size(overlap, r_c, m_c)};
 }
 

@@ -136,10 +136,4 @@ class NeighborList {
   std::size_t last_pair_count_ = 0;
 };
 
-// Key of an unordered grain pair by global ids.
-inline std::uint64_t pair_key(std::int64_t a, std::int64_t b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(a) << 32) ^ static_cast<std::uint64_t>(b);
-}
-
 }  // namespace crater

@@ -7,12 +7,18 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
-#include "crater/neighbor/neighbor_list.hpp"
 #include "crater/prepared_bed.hpp"
 
 namespace crater {
+
+// Key of an unordered grain pair by global ids.
+inline std::uint64_t pair_key(std::int64_t a, std::int64_t b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(a) << 32) ^ static_cast<std::uint64_t>(b);
+}
 
 class PairRecordIndex {
  public:

@@ -28,7 +28,7 @@ void StopCriterion::operator()(const Simulation& sim) {
   }
   if (below_since_ < 0.0) below_since_ = t;
   if (t - below_since_ < rule_.rest_duration) return;
-  if (grain_kinetic_energy(sim) > rule_.bed_energy_limit) return;
+  if (grain_kinetic_energy(sim.grains(), sim.comm()) > rule_.bed_energy_limit) return;
   reason_ = StopReason::kAtRest;
 }
 

@@ -4,7 +4,7 @@
 #include <numeric>
 #include <unordered_set>
 
-#include "crater/neighbor/neighbor_list.hpp"
+#include "crater/neighbor/pair_record_index.hpp"
 #include "crater/parallel/grain_packing.hpp"
 
 namespace crater {

@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "crater/contact/contact_forms.hpp"
 #include "crater/spec/spec_json_shape.hpp"
 #include "crater/v1/scene.pb.h"
 

@@ -1,4 +1,4 @@
-#include "crater/contact/contact_sub_models.hpp"
+#include "crater/contact/contact_forms.hpp"
 
 #include <algorithm>
 #include <array>
