@@ -140,7 +140,9 @@ def packing_label(runs, settling_friction):
     """φ of the beds settled at `settling_friction`, as "φ = 0.575 ± 0.002" (mean ± sd over beds)."""
     phi = runs.loc[runs[SETTLING_FRICTION] == settling_friction].groupby("seed")["packing_fraction"].first()
     if len(phi) > 1:
-        return f"φ = {phi.mean():.3f} ± {phi.std(ddof=1):.3f}"
+        sd = phi.std(ddof=1)
+        digits = 3 if sd >= 0.0005 else 4  # so a spread below 0.0005 does not print as ± 0.000
+        return f"φ = {phi.mean():.{digits}f} ± {sd:.{digits}f}"
     return f"φ = {phi.mean():.3f}"
 
 
