@@ -51,6 +51,23 @@ def per_pair(values):
     return " ".join(f"{values[tuple(sorted((i, j)))]:.10g}" for i in (1, 2, 3) for j in (1, 2, 3))
 
 
+def rolling_form_properties(rolling, law):
+    """The properties LIGGGHTS' rolling model reads beyond μ_r (rolling_model_epsd.h,
+    rolling_model_epsd3.h): η_r (coeffRollVisc, one value for every pair as crater's
+    contact_law.rolling_viscous_damping) for epsd and epsd3, and epsd3's k_s
+    (contact_law.rolling_stiffness_factor; LIGGGHTS 3.8 reads it as rollingStiffness, its manual
+    says coeffRollingStiffness); none for epsd2 and none."""
+    lines = []
+    if rolling in ("epsd", "epsd3"):
+        eta = float(field(law, "rolling_viscous_damping", 0.0) or 0.0)
+        lines.append("fix             m6 all property/global coefficientRollingViscousDamping "
+                     f"peratomtypepair 3 {' '.join([f'{eta:.10g}'] * 9)}")
+    if rolling == "epsd3":
+        k_s = float(field(law, "rolling_stiffness_factor", 2.25) or 2.25)
+        lines.append(f"fix             m7 all property/global rollingStiffness scalar {k_s:.10g}")
+    return "".join(line + "\n" for line in lines)
+
+
 def liggghts_input(spec, n, box_note, time_step, steps, skin, neighbor, bin_size, every, bottom,
                    radius, gravity, rolling):
     grain = material(spec, "grain", DEFAULT_GRAIN)
@@ -69,6 +86,7 @@ def liggghts_input(spec, n, box_note, time_step, steps, skin, neighbor, bin_size
     pairs = {(1, 1): gg, (1, 2): gp, (1, 3): gw, (2, 2): gp, (2, 3): gp, (3, 3): gw}
     coeff = {k: {p: c[k] for p, c in pairs.items()} for k in ("restitution", "friction", "rolling_friction")}
     models = "model hertz tangential history" + (f" rolling_friction {rolling}" if rolling != "none" else "")
+    rolling_properties = rolling_form_properties(rolling, field(spec, "contact_law", {}))
     p = n + 1
     binsize = f" binsize {bin_size:.10g}" if bin_size else ""
     return f"""# crater's impact in LIGGGHTS (written by deploy/bench/bed_to_liggghts.py).
@@ -91,7 +109,7 @@ fix             m2 all property/global poissonsRatio peratomtype {grain['poisson
 fix             m3 all property/global coefficientRestitution peratomtypepair 3 {per_pair(coeff['restitution'])}
 fix             m4 all property/global coefficientFriction peratomtypepair 3 {per_pair(coeff['friction'])}
 fix             m5 all property/global coefficientRollingFriction peratomtypepair 3 {per_pair(coeff['rolling_friction'])}
-pair_style      gran {models}
+{rolling_properties}pair_style      gran {models}
 pair_coeff      * *
 fix             bottom all wall/gran {models} primitive type {WALL} zplane {bottom:.17g}
 fix             side all wall/gran {models} primitive type {WALL} zcylinder {radius:.17g} 0 0
