@@ -3,7 +3,7 @@
 // (the arithmetic lives in mindlin_tangential.hpp and rolling_resistance.hpp; a form picks its
 // pieces). As LAMMPS' GRANULAR package has each sub-model declare its name, coefficients and
 // history size once, everything else follows the two lists at the end: the spec's names and
-// their messages (contact_sub_models.cpp), the parameters' reading and ranges
+// their messages (contact_forms.cpp), the parameters' reading and ranges
 // (spec/spec_adapter.cpp, scene_validation.cpp), the docs' tables (checked by
 // tests/test_engine_contact_registry.cpp) and the force loops, which are instantiated per
 // combination of forms, as HOOMD templates its loops on the evaluator, and pick it once per call
@@ -80,54 +80,49 @@ struct CappedSpringDashpotTangential {
 // dt) → T_r on i; kDashpot: the form has the EPSD dashpot, so the loops compute I_r when
 // η_r > 0 (contact_geometry.hpp).
 
+// LIGGGHTS' EPSD family (rolling_model_epsd*.h): one incremental spring torque, capped, with the
+// dashpot where the form has one; each form brings its own k_r (stiffness) and kDashpot.
+template <typename Form>
+struct EpsdFamily {
+  static constexpr HistoryQuantity kHistory = HistoryQuantity::kTorque;
+  [[gnu::always_inline]] static Vec3 torque(Vec3& history, const Vec3& normal,
+                                            const Vec3& relative_spin, const RollingContact& c,
+                                            const ContactParameters& p, double dt) {
+    return epsd_rolling_torque(history, normal, relative_spin, c, p, Form::stiffness(c, p),
+                               Form::kDashpot, dt);
+  }
+};
+
 // LIGGGHTS' rolling_model_epsd2.h: k_r = κ_t r_c², no dashpot (the default: docs/engine.md).
-struct Epsd2Rolling {
+struct Epsd2Rolling : EpsdFamily<Epsd2Rolling> {
   static constexpr RollingModel kModel = RollingModel::kEpsd2;
   static constexpr std::string_view kName = "epsd2";
-  static constexpr HistoryQuantity kHistory = HistoryQuantity::kTorque;
   static constexpr ParameterList<0> kParameters{};
   static constexpr bool kDashpot = false;
   static double stiffness(const RollingContact& c, const ContactParameters& p) {
     return epsd2_rolling_stiffness(c, p);
   }
-  [[gnu::always_inline]] static Vec3 torque(Vec3& history, const Vec3& normal,
-                                            const Vec3& relative_spin, const RollingContact& c,
-                                            const ContactParameters& p, double dt) {
-    return epsd_rolling_torque(history, normal, relative_spin, c, p, stiffness(c, p), kDashpot, dt);
-  }
 };
 
 // LIGGGHTS' rolling_model_epsd.h: k_r = 2.25 μ_r² r_c² κ_n, dashpot η_r.
-struct EpsdRolling {
+struct EpsdRolling : EpsdFamily<EpsdRolling> {
   static constexpr RollingModel kModel = RollingModel::kEpsd;
   static constexpr std::string_view kName = "epsd";
-  static constexpr HistoryQuantity kHistory = HistoryQuantity::kTorque;
   static constexpr ParameterList<1> kParameters{&kRollingViscousDamping};
   static constexpr bool kDashpot = true;
   static double stiffness(const RollingContact& c, const ContactParameters& p) {
     return epsd_rolling_stiffness(c, p);
   }
-  [[gnu::always_inline]] static Vec3 torque(Vec3& history, const Vec3& normal,
-                                            const Vec3& relative_spin, const RollingContact& c,
-                                            const ContactParameters& p, double dt) {
-    return epsd_rolling_torque(history, normal, relative_spin, c, p, stiffness(c, p), kDashpot, dt);
-  }
 };
 
 // LIGGGHTS' rolling_model_epsd3.h: k_r = k_s μ_r² r_c² κ_n, dashpot η_r.
-struct Epsd3Rolling {
+struct Epsd3Rolling : EpsdFamily<Epsd3Rolling> {
   static constexpr RollingModel kModel = RollingModel::kEpsd3;
   static constexpr std::string_view kName = "epsd3";
-  static constexpr HistoryQuantity kHistory = HistoryQuantity::kTorque;
   static constexpr ParameterList<2> kParameters{&kRollingStiffnessFactor, &kRollingViscousDamping};
   static constexpr bool kDashpot = true;
   static double stiffness(const RollingContact& c, const ContactParameters& p) {
     return epsd3_rolling_stiffness(c, p);
-  }
-  [[gnu::always_inline]] static Vec3 torque(Vec3& history, const Vec3& normal,
-                                            const Vec3& relative_spin, const RollingContact& c,
-                                            const ContactParameters& p, double dt) {
-    return epsd_rolling_torque(history, normal, relative_spin, c, p, stiffness(c, p), kDashpot, dt);
   }
 };
 
