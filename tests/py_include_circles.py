@@ -7,13 +7,13 @@ are checked the same way by their imports.
 
 usage: py_include_circles.py --source-dir REPO --binary-dir BUILD
 """
+import ast
 import pathlib
 import re
 
 from crater_test_support import CraterTestCase, run_tests
 
 INCLUDE = re.compile(r'^#include "([^"]+)"', re.M)
-PYTHON_IMPORT = re.compile(r"^\s*(?:from\s+\.?(?:crater_client\.)?([a-z_]+)\s+import|import\s+crater_client\.([a-z_]+))", re.M)
 
 
 def circles(graph):
@@ -73,14 +73,31 @@ def include_graph(root):
     return graph
 
 
+def imported_modules(text):
+    """The names of the crater_client modules a module's code imports, wherever in the code (a
+    function's late import too) and in any form: `from .x import`, `from . import x, y`,
+    `from crater_client import x`, `import crater_client.x`. Docstrings are not code."""
+    names = set()
+    for node in ast.walk(ast.parse(text)):
+        if isinstance(node, ast.ImportFrom):
+            module = node.module or ""
+            if (node.level and not module) or module == "crater_client":
+                names.update(alias.name for alias in node.names)
+            elif node.level:
+                names.add(module.split(".")[0])
+            elif module.startswith("crater_client."):
+                names.add(module.split(".")[1])
+        elif isinstance(node, ast.Import):
+            names.update(alias.name.split(".")[1] for alias in node.names
+                         if alias.name.startswith("crater_client."))
+    return names
+
+
 def import_graph(package):
     graph = {}
     for path in sorted(package.glob("*.py")):
-        targets = graph.setdefault(path.stem, set())
-        for relative, absolute in PYTHON_IMPORT.findall(path.read_text()):
-            name = relative or absolute
-            if name != path.stem and (package / f"{name}.py").exists():
-                targets.add(name)
+        graph[path.stem] = {name for name in imported_modules(path.read_text())
+                            if name != path.stem and (package / f"{name}.py").exists()}
     return graph
 
 
@@ -100,6 +117,16 @@ class IncludeCirclesTest(CraterTestCase):
         graph = include_graph(pathlib.Path(self.source_dir) / "solver")
         for component in circles(graph):
             self.expect(False, "units that include each other: " + ", ".join(component))
+
+    def test_the_python_graph_sees_every_form_of_import(self):
+        self.assertEqual({"a", "b", "c", "d", "e"}, imported_modules(
+            "from . import a, b\n"
+            "def late():\n    from .c import f\n"
+            "from crater_client import d\n"
+            "import crater_client.e\n"
+            '"""from .docstring import nothing"""\n'))
+        graph = import_graph(pathlib.Path(self.source_dir) / "client" / "python" / "crater_client")
+        self.assertIn("study", graph["__init__"], "__init__'s late `from . import study`")
 
     def test_no_circle_among_the_python_client_modules(self):
         package = pathlib.Path(self.source_dir) / "client" / "python" / "crater_client"
