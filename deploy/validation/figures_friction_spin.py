@@ -3,11 +3,13 @@ import math
 
 import h5py
 import matplotlib.colors
+import matplotlib.ticker
 import matplotlib.pyplot as plt
 import matplotlib.transforms
 import numpy as np
 import pandas as pd
 
+import top_view
 from figure_style import errorbar, log_ticks, save
 from validation_data import GRAVITY, HEIGHT, first_replica, point_stats, read_series
 from verdicts import per_bed_power_law
@@ -19,9 +21,10 @@ CASE_COLOURS = ["tab:blue", "tab:red", "tab:olive", "tab:cyan"]
 # Without friction the projectile creeps on (~1 cm/s after 0.1 s) and may never reach V_y = 0,
 # so t_c is then censored; t_90 (90 % of the final depth) is shown beside it.
 FRICTION_TIMES = "stopping_time_90_s"
-TOP_VIEW_CAPTION = ("The final bed from above, each grain coloured by the height of its top on a two-slope scale: "
+TOP_VIEW_CAPTION = ("The final bed from above: the height of the surface a camera looking down would see (each grain's "
+                    "spherical cap, on 0.5 mm cells) on a two-slope scale: "
                     "blue below the initial surface down to the crater's bottom, red above it up to the rim's height "
-                    "(the 99.5th percentile of the grain tops), so the rim and any corona piled to one side show. "
+                    "(the 99.5th percentile of the surface), so the rim and any corona piled to one side show. "
                     "Spin about x, y and z at K_ω/K_v = 1, the first bed struck on the axis.")
 
 
@@ -159,34 +162,27 @@ def spin_by_axis(by_axis, d_col, out):
             "be drawn against K as in the paper.")
 
 
-def _final_bed(path):
-    with h5py.File(path, "r") as f:
-        x = f["particles/bed/position/value"][-1]
-        r = f["particles/bed/radius"][-1] if f["particles/bed/radius"].ndim > 1 else f["particles/bed/radius"][:]
-        centre = f["observables/projectile/position/value"][0]
-    return x, r, centre
-
-
 def crater_top_views(collected, runs, out):
-    """Top views of the final bed for spin about x, y and z at K_w/K_v = 1 (first bed, on the
-    axis), on one two-slope colour scale: crater bottom → 0 → rim height."""
+    """Top views of the final surface for spin about x, y and z at K_w/K_v = 1 (first bed, on the
+    axis; top_view.py), on one two-slope colour scale: crater bottom → 0 → rim height."""
     picks = [first_replica(runs[(runs["ratio"] == 1.0) & (runs["axis"] == a)]) for a in ("x", "y", "z")]
     picks = [(a, collected.result(p["job_id"].iloc[0])) for a, p in zip("xyz", picks) if len(p)]
-    beds = [(a, _final_bed(path)) for a, path in picks if path is not None]
-    if not beds:
+    views = [(a, top_view.read(path)) for a, path in picks if path is not None]
+    views = [(a, v) for a, v in views if v is not None]
+    if not views:
         return
-    tops = np.concatenate([x[:, 1] + r for _, (x, r, _) in beds])
-    rim = max(float(np.percentile(tops, 99.5)), 1e-4)
-    bottom = min(float(tops.min()), -rim)
+    heights = np.concatenate([h[np.isfinite(h)] for _, (h, _, _, _) in views])
+    rim = max(float(np.percentile(heights, 99.5)), 1e-4)
+    # Percentiles, not extremes: a cell at the wall can see a grain deep down between two others.
+    bottom = min(float(np.percentile(heights, 0.05)), -rim)
     norm = matplotlib.colors.TwoSlopeNorm(vmin=1e3 * bottom, vcenter=0.0, vmax=1e3 * rim)
-    fig, axes = plt.subplots(1, len(beds), figsize=(4.5 * len(beds) + 1.2, 4.2), squeeze=False, layout="constrained")
-    for ax, (axis, (x, r, centre)) in zip(axes[0], beds):
-        top = x[:, 1] + r
-        order = np.argsort(top)
-        dots_per_m = ax.figure.dpi * ax.get_position().width * ax.figure.get_figwidth() / np.ptp(x[:, 0])
-        image = ax.scatter(1e3 * x[order, 0], 1e3 * x[order, 2], s=(2 * r[order] * dots_per_m) ** 2 * 0.8,
-                           c=1e3 * top[order], cmap="RdBu_r", norm=norm, linewidths=0)
-        ax.plot(1e3 * centre[0], 1e3 * centre[2], "k+", ms=10)
+    fig, axes = plt.subplots(1, len(views), figsize=(4.5 * len(views) + 1.2, 4.2), squeeze=False, layout="constrained")
+    for ax, (axis, (height, origin, cell, centre)) in zip(axes[0], views):
+        extent = 1e3 * np.array([origin[0], origin[0] + cell * height.shape[1], origin[1], origin[1] + cell * height.shape[0]])
+        image = ax.imshow(1e3 * height, origin="lower", extent=extent, cmap="RdBu_r", norm=norm, interpolation="nearest")
+        ax.plot(1e3 * centre[0], 1e3 * centre[1], "k+", ms=10)
         ax.set(aspect="equal", title=f"spin about {axis}, $K_\\omega/K_v$ = 1", xlabel="x (mm)", ylabel="z (mm)")
-    fig.colorbar(image, ax=list(axes[0]), label="height of the grain tops (mm; initial surface at 0)")
+    bar = fig.colorbar(image, ax=list(axes[0]), label="height of the surface (mm; initial surface at 0)")
+    bar.set_ticks(np.concatenate([np.linspace(1e3 * bottom, 0, 5), np.linspace(0, 1e3 * rim, 4)[1:]]))
+    bar.ax.yaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%.1f"))
     save(fig, out, "crater_top_views.png")

@@ -13,7 +13,8 @@
   the figures need), each fetched once.
 - With --archive DIR (the repository's docs/validation/data), the same layout again with each
   result file cut to what the report reads (the summary, the crater profile and height maps, the
-  projectile's motion and, for runs struck on the axis, the θ slices; never the grains' frames),
+  projectile's motion and, for runs struck on the axis, the θ slices; never the grains' frames,
+  but for spun members struck on the axis a fine map of the final surface drawn from the last),
   compressed: small enough to commit as members finish, so the report can be written from the
   repository alone when the machine that ran the study is gone.
 
@@ -27,6 +28,8 @@ import sys
 import time
 
 from crater_client import Client, CraterError
+
+import top_view
 
 POLL_S = 30.0
 
@@ -135,9 +138,10 @@ def _copy_tree(src, dst, name, seen):
         out.attrs[key] = value
 
 
-def archive_result(source, target, on_axis=True):
+def archive_result(source, target, on_axis=True, with_top_view=False):
     """Copies what the report reads of result file `source` to `target` (ARCHIVED, and with
-    `on_axis` the θ slices); never the grains' frames (/particles, /xdmf: megabytes per run)."""
+    `on_axis` the θ slices); never the grains' frames (/particles, /xdmf: megabytes per run),
+    but with `with_top_view` the final surface drawn from the last one (top_view.py)."""
     import h5py
     tmp = target.with_suffix(".tmp")
     with h5py.File(source, "r") as src, h5py.File(tmp, "w") as dst:
@@ -147,7 +151,15 @@ def archive_result(source, target, on_axis=True):
         for name in ARCHIVED + (ON_AXIS_ONLY if on_axis else ()):
             if name in src:
                 _copy_tree(src, dst, name, seen)
+        if with_top_view:
+            top_view.write(src, dst)
     tmp.replace(target)
+
+
+def _lacks_top_view(target):
+    import h5py
+    with h5py.File(target, "r") as f:
+        return top_view.GROUP not in f
 
 
 def archive(table, stem, collect, archive_dir):
@@ -158,9 +170,13 @@ def archive(table, stem, collect, archive_dir):
     done = table[table["state"] == "SUCCEEDED"]
     for _, row in done.iterrows():
         target = results / f"{row['job_id']}.h5"
-        if not target.exists():
-            on_axis = abs(row["impact_x_m"]) < 1e-9 and abs(row["impact_z_m"]) < 1e-9
-            archive_result(collect / "results" / f"{row['job_id']}.h5", target, on_axis=on_axis)
+        on_axis = abs(row["impact_x_m"]) < 1e-9 and abs(row["impact_z_m"]) < 1e-9
+        # The spin figure's top views (the corona) are drawn from spun members struck on the axis;
+        # members archived before the top view existed gain it while their full result is here.
+        with_top_view = on_axis and "spin" in stem
+        source = collect / "results" / f"{row['job_id']}.h5"
+        if not target.exists() or (with_top_view and source.exists() and _lacks_top_view(target)):
+            archive_result(source, target, on_axis=on_axis, with_top_view=with_top_view)
 
 
 def main():
