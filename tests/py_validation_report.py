@@ -19,6 +19,7 @@ import sys
 import tempfile
 import unittest
 
+import numpy as np
 import pandas as pd
 
 _parser = argparse.ArgumentParser()
@@ -140,6 +141,45 @@ class Definitions(unittest.TestCase):
         served = older.assign(stopping_time_censored=[False, False])
         self.assertEqual(list(D.censored(served)[0]), [False, True])
 
+    def test_runs_near_the_container_bottom(self):
+        # Bed 70 mm deep, D_p 15 mm: a projectile stopped 10 mm above the bottom is within a D_p
+        # of it, one stopped 20 mm above is not.
+        runs = pd.DataFrame({"bed_height_m": [0.07, 0.07], "penetration_depth_m": [0.06, 0.05],
+                             "projectile_diameter_m": [0.015, 0.015]})
+        self.assertEqual(list(D.near_bottom(runs)), [True, False])
+        members = pd.DataFrame({"state": ["FAILED", "FAILED", "SUCCEEDED"],
+                                "reason": [D.BOTTOM_REACHED + ": the bed (0.069 m) is too shallow", "killed", math.nan]})
+        self.assertEqual(list(D.bottom_reached(members).index), [0])
+        self.assertEqual(len(D.bottom_reached(members.drop(columns="reason"))), 0)  # older tables
+
+    def test_top_view_is_the_highest_cap(self):
+        import top_view
+        # Two grains of radius 1 mm, the second 1.5 mm along x and 1 mm higher. Each cell holds
+        # the highest cap over its centre: the second's where it covers the cell, else the first's
+        # (exactly, from the cell centre's distance), NaN outside both discs.
+        position = np.array([[0.0, 0.0, 0.0], [0.0015, 0.001, 0.0]])
+        cell = 0.0001
+        height, origin = top_view.surface_raster(position, np.array([0.001, 0.001]), cell=cell)
+
+        def expected(i, j):
+            x, z = origin[0] + (i + 0.5) * cell, origin[1] + (j + 0.5) * cell
+            caps = [y + math.sqrt(0.001**2 - (x - cx) ** 2 - (z - cz) ** 2)
+                    for cx, y, cz in position if (x - cx) ** 2 + (z - cz) ** 2 < 0.001**2]
+            return max(caps) if caps else math.nan
+
+        for j in range(height.shape[0]):
+            for i in range(height.shape[1]):
+                if math.isnan(expected(i, j)):
+                    self.assertTrue(math.isnan(height[j, i]), (i, j))
+                else:
+                    self.assertAlmostEqual(height[j, i], expected(i, j), delta=1e-12)
+        self.assertAlmostEqual(np.nanmax(height), 0.002, delta=5e-6)  # the top, within (cell/√2)²/2r
+
+    def test_a_physical_failure_is_not_retried(self):
+        import run_studies
+        self.assertTrue(run_studies.is_physical(D.BOTTOM_REACHED + ": the bed (0.069 m) is too shallow"))
+        self.assertFalse(run_studies.is_physical("the solver was killed (signal 9)"))
+
     def test_a_newer_field_all_zero_is_not_in_the_results(self):
         served = pd.DataFrame({"packing_fraction_surface": [0.0, 0.0], "packing_fraction": [0.56, 0.56]})
         self.assertEqual(D.definition(served, "packing_fraction_surface")[0], "packing_fraction")
@@ -254,7 +294,7 @@ class BrokenClauses(unittest.TestCase):
         self.assertEqual(clause(self.text, "rebound suppressed at every K ≥ 0.1"), "fails")
         self.assertEqual(clause(self.text, "δ +40 % at K = 2"), "holds")
         self.assertEqual(self.rows[8][2], "partly")
-        self.assertIn("4 of 5 hold, 1 fails", self.rows[8][1])
+        self.assertIn("5 of 6 hold, 1 fails", self.rows[8][1])
 
     def test_a_censored_stopping_time_is_a_bound_not_a_value(self):
         # t_c without friction cut off at 0.2 s: a ratio ≥ 5.7 to the frictional 35 ms, above

@@ -9,6 +9,8 @@ import h5py
 import numpy as np
 import pandas as pd
 
+import top_view  # deploy/validation, on the path of the test that imports this
+
 G, D_P, RHO_P = 9.81, 0.015, 7865.0
 M_P = RHO_P * math.pi / 6 * D_P ** 3
 D1, KAPPA = 0.0189, 37.6287
@@ -67,6 +69,7 @@ def write_result(path, speed, spin_y=0.0):
         last = first.copy()
         last[:, 1] -= 0.01 * np.exp(-(gx**2 + gz**2) / 0.02**2)
         f["particles/bed/position/value"], f["particles/bed/radius"] = [first, last], np.full(len(gx), 0.0025)
+        top_view.write(f, f)  # what run_studies.py archives for spun members struck on the axis
         hm = f.create_group("observables/height_map")
         hm["initial"], hm["final"] = np.zeros((8, 8)), -np.eye(8) * 0.001
 

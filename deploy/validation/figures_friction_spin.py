@@ -1,7 +1,7 @@
 """The paper's results 7 and 8: the four friction cases, and the projectile's spin."""
+import dataclasses
 import math
 
-import h5py
 import matplotlib.colors
 import matplotlib.ticker
 import matplotlib.pyplot as plt
@@ -28,6 +28,31 @@ TOP_VIEW_CAPTION = ("The final bed from above: the height of the surface a camer
                     "Spin about x, y and z at K_ω/K_v = 1, the first bed struck on the axis.")
 
 
+@dataclasses.dataclass
+class BottomCensored:
+    """Runs the container's bottom decided (validation_data.near_bottom): `near`, a boolean
+    Series over the finished runs (stopped within a D_p of it), and `reached`, the members that
+    FAILED with the projectile at the bottom (their δ is at least the bed's depth, in their reason)."""
+    near: pd.Series
+    reached: pd.DataFrame
+
+    def reached_depths(self):
+        """(h, the bed's depth) of each member that reached the bottom."""
+        depth = self.reached["reason"].str.extract(r"the bed \(([\d.eE+-]+) m\)")[0].astype(float)
+        return self.reached[HEIGHT].to_numpy(), depth.to_numpy()
+
+
+def bottom_marks(ax, runs, bottom, case, colour):
+    """Open downward triangles at the δ of runs that stopped near the bottom and filled ones at the
+    bed's depth for those that reached it: lower bounds of a semi-infinite bed's δ, not data."""
+    near = runs[bottom.near.loc[runs.index]]
+    ax.plot(near[HEIGHT], 1e3 * near["penetration_depth_m"], "v", mfc="none", color=colour, ms=7)
+    reached = bottom.reached[bottom.reached[FRICTION] == case]
+    if len(reached):
+        h, depth = BottomCensored(bottom.near, reached).reached_depths()
+        ax.plot(h, 1e3 * depth, "v", color=colour, ms=7)
+
+
 def missing_marks(ax, x, label):
     """Crosses on the axis's bottom edge at `x`: a point where nothing was found (no crater), not
     a value of 0."""
@@ -36,12 +61,14 @@ def missing_marks(ax, x, label):
         ax.plot(x, np.full(len(x), 0.03), "x", color="k", ms=8, transform=blend, clip_on=False, label=label)
 
 
-def friction_cases(collected, runs, d_col, censored_flag, out):
+def friction_cases(collected, runs, d_col, censored_flag, bottom, out):
     """Result 7: δ, D_c (no crater: a cross on the axis), t_c (censored: open triangles at the
-    bound, not data) with t_90, and Δy_rebound/D_p against h per case; a_y(t) and V_y(t) with and
-    without friction at h = 0.1 m (the first bed, on the axis). Returns the frictionless b of
-    D_c ∝ H^b fitted per bed (an Estimate), or None with fewer than 3 heights."""
-    clean = runs.assign(stopping_time_s=runs["stopping_time_s"].where(~censored_flag))
+    bound, not data) with t_90, and Δy_rebound/D_p against h per case; the runs the bottom
+    decided (`bottom`, a BottomCensored) left out of the means, their δ drawn as lower bounds;
+    a_y(t) and V_y(t) with and without friction at h = 0.1 m (the first bed, on the axis).
+    Returns the frictionless b of D_c ∝ H^b fitted per bed (an Estimate), or None with fewer
+    than 3 heights."""
+    clean = runs.assign(stopping_time_s=runs["stopping_time_s"].where(~censored_flag))[~bottom.near]
     d_p = runs["projectile_diameter_m"].iloc[0]
     observables = ["penetration_depth_m", d_col, "stopping_time_s", FRICTION_TIMES, "rebound_m", "H_m"]
     fig, axes = plt.subplots(2, 3, figsize=(15, 8.4))
@@ -57,7 +84,10 @@ def friction_cases(collected, runs, d_col, censored_flag, out):
         missing_marks(axes[0, 1], stats.loc[stats[f"{d_col}_mean"].isna(), HEIGHT], None)
         cut = runs.loc[group.index][censored_flag.loc[group.index]]
         axes[0, 2].plot(cut[HEIGHT], 1e3 * cut["stopping_time_s"], "^", mfc="none", color=colour)
+        bottom_marks(axes[0, 0], runs[runs[FRICTION] == case], bottom, case, colour)
     axes[0, 1].plot([], [], "kx", label="no crater found")
+    axes[0, 0].plot([], [], "kv", mfc="none", label="within a $D_p$ of the bottom (a lower bound)")
+    axes[0, 0].plot([], [], "kv", label="bottom reached: the bed's depth (a lower bound)")
     off = clean[(clean[FRICTION] == ALL_OFF)].dropna(subset=[d_col])
     fit = per_bed_power_law(off, HEIGHT, "H_m", d_col)[0] if off[HEIGHT].nunique() >= 3 else None
     if fit is not None and fit.n:
@@ -67,6 +97,7 @@ def friction_cases(collected, runs, d_col, censored_flag, out):
                         label=f"no friction, fit: $D_c \\propto H^{{{fit.value:.2f}}}$")
     for ax, _, _, label in panels:
         ax.set(xscale="log", xlabel="h (m)", ylabel=label)
+    axes[0, 2].set_ylim(bottom=0)  # a t_c interval below zero (2 beds, t = 12.7) is cut at 0
     for k, case in enumerate((ALL_ON, ALL_OFF)):
         row = first_replica(runs[(runs[FRICTION] == case) & (runs[HEIGHT] == 0.1)])
         path = collected.result(row["job_id"].iloc[0]) if len(row) else None

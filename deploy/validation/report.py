@@ -25,7 +25,7 @@ import report_series  # noqa: E402
 from crater_client import fits  # noqa: E402
 from figure_style import ERROR_BARS, register_packings  # noqa: E402
 from report_text import Report, pm, readings  # noqa: E402
-from validation_data import HEIGHT, SETTLING_FRICTION, Collected, by_packing, censored, definition, \
+from validation_data import HEIGHT, SETTLING_FRICTION, Collected, by_packing, censored, definition, has_column, \
     loosest, packing_label, peak_column, point_stats, uncensored_times, with_enough_heights  # noqa: E402
 from verdicts import FAILS, PENDING, Clause, Estimate, difference, in_band, over_beds, per_bed, per_bed_power_law, positive, ratio, \
     worst_of  # noqa: E402
@@ -56,6 +56,30 @@ def extremes(runs):
     return (l_label, loose[loose[HEIGHT].isin(common)]), (d_label, dense[dense[HEIGHT].isin(common)])
 
 
+# Result 1's exponent under each crater-diameter definition the results carry (docs/engine.md),
+# over all heights and over h ≥ 5 cm (where the crater is deeper than a grain on every bed).
+DIAMETER_DEFINITIONS = (("crater_diameter_bounded_m", "D_c, bounded crest"),
+                        ("crater_diameter_m", "D_c, crest out to the wall"),
+                        ("crater_diameter_zero_m", "D_0, initial surface"),
+                        ("crater_diameter_zero_far_field_m", "D_0, far-field final surface"))
+
+
+def diameter_sensitivity(runs):
+    """b of D ∝ H^b per packing for each diameter definition, all heights and h ≥ 0.05 m."""
+    parts = []
+    for column, words in DIAMETER_DEFINITIONS:
+        if not has_column(runs, column):
+            continue
+        fits_text = []
+        for label, group in by_packing(runs):
+            valid = group.assign(**{column: group[column].where(group[column] > 0)})
+            every = per_bed_power_law(valid, HEIGHT, "H_m", column)[0]
+            high = per_bed_power_law(valid[valid[HEIGHT] >= 0.05], HEIGHT, "H_m", column)[0]
+            fits_text.append(f"{label}: {pm(every.value, every.half)} (h ≥ 5 cm: {pm(high.value, high.half)})")
+        parts.append(f"{words} (`{column}`): " + ", ".join(fits_text))
+    return parts
+
+
 def morphology(report, runs, mu_rep):
     d_col, d_words = definition(runs, "crater_diameter")
     morph.crater_diameter(runs, d_col, mu_rep, report.figures)
@@ -77,7 +101,9 @@ def morphology(report, runs, mu_rep):
                clauses)
     report.section("1. Crater diameter against the drop distance", "crater_diameter_vs_H.png",
                    f"D_c here: {d_words}. Fits D_c = A H^b, one per bed: {text}. Uehara's line uses μ_rep = {mu_rep:.2f}; "
-                   f"the grey line is H^{{1/4}} through the data's middle. {ERROR_BARS}.\n\n" + report.clause_list(1))
+                   f"the grey line is H^{{1/4}} through the data's middle. {ERROR_BARS}.\n\n"
+                   "Sensitivity of b to the diameter's definition (95 %, 3 beds, one fit each): "
+                   + "; ".join(diameter_sensitivity(runs)) + ".\n\n" + report.clause_list(1))
     morph.depth_and_crater_vs_speed(runs, d_col, report.figures)
     report.section("", "depth_crater_vs_Vp.png", "δ and D_c against V_p on log axes over every drop height; the "
                    "dotted lines are δ ∝ V_p and D_c ∝ V_p^{1/2} (H^{1/4}) through the loosest beds' lowest point, so a "
@@ -274,7 +300,8 @@ def main():
         drag(report, collected, height)
         stopping(report, height)
         temperature(report, collected, height, curves)
-    report_series.friction(report, collected, collected.runs("validation_friction"))
+    report_series.friction(report, collected, collected.runs("validation_friction"),
+                           collected.members("validation_friction"))
     spin_runs = collected.runs("validation_spin")
     if len(spin_runs) and len(height):
         report_series.spin(report, collected, spin_runs, height)

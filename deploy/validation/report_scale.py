@@ -121,9 +121,12 @@ def scale_section(report, runs, projectile_diameter):
     ladder_figure(points, paper_x, report.figures)
     table = extrapolations(points, paper_x)
     rungs = ", ".join(f"k = {k:g}: {n} runs" for k, n in runs.groupby("k").size().sort_index(ascending=False).items())
-    lines = []
+    lines, waiting = [], set()
     for _, r in table.iterrows():
         name, unit, scale = OBSERVABLES[r["observable"]]
+        if r["rungs"] < 2 and math.isnan(r["k1_mean"]):  # nothing to extrapolate or compare yet
+            waiting.add(f"{r['packing']} h = {r[HEIGHT]:g} m")
+            continue
         k1 = f"{pm(scale * r['k1_mean'], scale * r['k1_ci'])} {unit}" if not math.isnan(r["k1_mean"]) else "not run"
         lines.append(f"| {r['packing']} | {r[HEIGHT]:g} | {name} | {r['rungs']} | "
                      f"{pm(scale * r['extrapolated'], 1.96 * scale * r['extrapolated_se'])} {unit} | {k1} |")
@@ -132,6 +135,7 @@ def scale_section(report, runs, projectile_diameter):
                    "The extrapolation is a straight line in d̄/D_p through the rungs coarser than the paper's "
                    "(weights 1/se²; ± 1.96 × the fit's se), to be read against the k = 1 runs, which it does not use.\n\n"
                    "| packing | h (m) | observable | rungs fitted | extrapolated to k = 1 | measured at k = 1 |\n"
-                   "|---|---|---|---|---|---|\n" + "\n".join(lines))
+                   "|---|---|---|---|---|---|\n" + "\n".join(lines)
+                   + ("\n\nOne rung so far, nothing extrapolated: " + ", ".join(sorted(waiting)) + "." if waiting else ""))
     report.table("ladder_points", points)
     report.table("ladder_extrapolation", table)

@@ -9,13 +9,16 @@ import figures_friction_spin as fs
 import figures_projectile as proj
 from figure_style import ERROR_BARS
 from report_text import pm
-from validation_data import HEIGHT, SETTLING_FRICTION, censored, definition, has_column, loosest, point_stats
+from validation_data import (BOTTOM_CLEARANCE_DP, HEIGHT, SETTLING_FRICTION, bottom_reached, censored, definition,
+                             has_column, loosest, near_bottom, point_stats)
 from verdicts import FAILS, PENDING, Clause, difference, in_band, over_beds, pending, positive, ratio, worst_of
 
 STEMS = ("validation_height_packing", "validation_spin", "validation_friction", "validation_scale",
          "validation_projectile")
 # The paper's figures for spin are at K_ω/K_v = 2 (about y), where result 8's changes are read.
 PAPER_TOP_SPIN = 2.0
+# The paper's fit δ = 0.014 + (K_ω/K_v)^0.075 (its spin figure).
+SPIN_EXPONENT = 0.075
 # "No rebound": Δy_rebound at most 0.1 % of D_p (15 µm for D_p = 15 mm), a tenth of what the
 # frictional beds give at h = 0.1 m in the study of 2026-12-16.
 NO_REBOUND = 1e-3
@@ -43,14 +46,17 @@ def no_rebound(paper, estimate, d_p, measured):
                    measured)
 
 
-def friction(report, collected, runs):
-    """Result 7: frictionless against frictional at h = 0.1 m (or the first common height)."""
+def friction(report, collected, runs, members):
+    """Result 7: frictionless against frictional at h = 0.1 m (or the first common height).
+    `members`: every member of the study, the failed too (the bottom reached)."""
     if not len(runs):
         return
     d_col, d_words = definition(runs, "crater_diameter_far_field")
     flag, rule = censored(runs)
     runs = runs.assign(**{d_col: runs[d_col].where(runs[d_col] > 0)})  # D_c = 0: no crater found, not a size
-    fit = fs.friction_cases(collected, runs, d_col, flag, report.figures)
+    bottom = fs.BottomCensored(near_bottom(runs), bottom_reached(members))
+    fit = fs.friction_cases(collected, runs, d_col, flag, bottom, report.figures)
+    all_runs, runs, flag = runs, runs[~bottom.near], flag[~bottom.near]
     on_all, off_all = runs[runs[fs.FRICTION] == fs.ALL_ON], runs[runs[fs.FRICTION] == fs.ALL_OFF]
     heights = sorted(set(on_all[HEIGHT]) & set(off_all[HEIGHT]))
     if not heights:
@@ -91,11 +97,21 @@ def friction(report, collected, runs):
     report.row(7, "frictionless: δ ~4×, D_c ~1.5×, t_c ~4×, no rebound", "~4×, ~1.5×, ~4× (t_c)", text, clauses)
     fit_text = (f" Without friction D_c ∝ H^b with b = {fit.text()} (per-bed fits over {off_all[HEIGHT].nunique()} "
                 "heights; the paper: H^{1/4})." if fit is not None and fit.n else
-                " Too few frictionless heights with a crater for D_c ∝ H^b.")
+                f" D_c ∝ H^b is not fitted without friction: {off_all[HEIGHT].nunique()} heights are clear of the "
+                "bottom, too few for an exponent.")
+    near, reached = all_runs[bottom.near], bottom.reached
+    bottom_text = (f" The bottom: a run whose projectile stopped within {BOTTOM_CLEARANCE_DP:g} D_p of the container's "
+                   f"bottom did not strike a semi-infinite bed; it is a lower bound of δ, not a measurement, and is "
+                   f"left out of every mean and fit ({len(near)} runs: "
+                   + (", ".join(f"{case}, h = {h:g} m" for (case, h), _ in near.groupby([fs.FRICTION, HEIGHT])) or "none")
+                   + f"; open ▿). {len(reached)} members ended when the projectile reached the bottom ("
+                   + (", ".join(f"{case}, h = {h:g} m" for (case, h), _ in reached.groupby([fs.FRICTION, HEIGHT])) or "none")
+                   + "; filled ▾ at the bed's depth): the study's 69–77 mm bed, the paper's, is too shallow for them.")
     report.section("7. Friction cases", "friction_cases.png",
                    f"D_c here: {d_words}; a point without a crater is drawn as a cross on the axis, not as D_c = 0. "
                    f"Censored t_c ({rule}): {int(flag.sum())} of {len(runs)} runs, open triangles at their lower bound, "
-                   f"left out of every mean. {ERROR_BARS}.{fit_text}\n\n" + report.clause_list(7))
+                   f"left out of every mean; t_c's axis is cut at 0 (an interval over 2 beds, t = 12.7, reaches below)."
+                   f"{bottom_text} {ERROR_BARS}.{fit_text}\n\n" + report.clause_list(7))
 
 
 def spin(report, collected, spin_runs, height_runs):
@@ -137,6 +153,9 @@ def spin(report, collected, spin_runs, height_runs):
                    worst_of(paper[2][0], paper[2][1], rebound),
                    in_band(paper[3][0], paper[3][1], r_t, 1.0, 1.3, f"×{r_t.text()}"),
                    worst_of(paper[4][0], paper[4][1], lower)]
+        if n_fit.n:  # the paper's fit to its 5 points gives no uncertainty: the band is a third of n
+            clauses.append(in_band("δ ∝ (K_ω/K_v)^0.075 (about y, K > 0)", "n within 0.05–0.10", n_fit,
+                                   SPIN_EXPONENT * 2 / 3, SPIN_EXPONENT * 4 / 3, f"n = {n_fit.text()}"))
         report.row(8, "spin (ω_y), K_ω/K_v 0 → 2: δ +40 %, D_c +20 %; rebound gone at 0.1; t_c grows slightly",
                    "+40 %, +20 %", f"K = {top_k:g}: δ ×{pm(r_delta.value, r_delta.half)}, D_c ×{pm(r_d.value, r_d.half)}",
                    clauses)

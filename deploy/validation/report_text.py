@@ -64,7 +64,22 @@ triangle at its lower bound, a point without a crater a cross on the axis, never
 axes where the paper's laws are power laws, with the literature's line or a guide of the law's
 exponent (H^{1/4}, V_p², the paper's n = 9/2 beside the fitted n); a_y(t) on a symmetric-log
 axis; Δy_rebound as Δy/D_p; the top views on a colour scale two-sloped about the initial
-surface, up to the rim's height.
+surface, up to the rim's height; a run the container's bottom decided is a lower bound (▿, ▾).
+
+**The figures a referee's reading found wanting (issue 26), and what changed in each.**
+
+| figure | what was wrong | what it shows now |
+|---|---|---|
+| friction_cases | "no crater" drawn as D_c = 0; cut-off t_c as data | no crater: a cross on the axis; censored t_c: open triangles, out of the means; D_c against the far-field final surface; runs at the bottom: lower bounds |
+| crater_top_views | colour range −25…+15 mm hid the rim | the final surface seen from above (0.5 mm cells), two-slope scale up to the rim's height: the corona shows |
+| deceleration | linear axis to 210 g; which replica unsaid | symmetric-log axis (linear within ±2 g) so the stop and the sign change show; the replica named; a_y,peak against V_p² on log axes with a V_p² guide |
+| stopping_time | one φ two colours; t_90 without error bars | one palette keyed by φ in every figure; t_90 with 95 % intervals; censored t_c open |
+| depth_collapse | only the fitted n | δ φ^{9/2} (the paper's n) beside δ φ^n at the fitted n |
+| temperature_slices | no projectile; no a_y/g panel | the projectile drawn; an a_y/g panel marking the slices' instants; the cells stay the run's 9 mm (3–4 grains of k = 3 across: finer cells would hold too few grains for a local mean velocity) |
+| inertial_drag | no fitted line | the fitted V²/d₁ beside Katsuragi's |
+| spin | Δy in mm | Δy_rebound/D_p, as the paper and velocity_rebound |
+| spin_by_axis | K = 1 only | δ and D_c against K_ω/K_v for each axis (x and z at K = 1 and 2) |
+| crater_diameter_vs_H | no H^{1/4} guide; awkward ticks | the H^{1/4} guide beside Uehara's line; log ticks in mm |
 """
 
 

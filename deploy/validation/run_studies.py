@@ -7,7 +7,9 @@
   an edited file is a new study.
 - A member that FAILED (a solver killed when the machine stopped, for one) is run again as a
   single job with request id <its job id>-retry<k>, at most --retries times; its result stands
-  in for the member's.
+  in for the member's. A failure the solver reports about the impact itself (the projectile
+  reached the container bottom) is not retried: it is the member's outcome, and the runs table
+  keeps its `reason`.
 - Collected into --collect: <stem>_runs.csv (one row per member: axes, seed, impact point, job,
   state, every RunSummary number) and results/<job id>.h5 of every finished run (the time series
   the figures need), each fetched once.
@@ -45,13 +47,25 @@ def submit(client, path):
                                request_id=request_id(path))
 
 
+# Failures the solver reports about the impact itself, not the machine: the solver is
+# deterministic for one spec, so a retry ends the same way. Kept as the member's outcome (the
+# runs table's `reason`), not retried.
+PHYSICAL_FAILURES = ("the projectile reached the container bottom",)
+
+
+def is_physical(reason):
+    return any(reason.startswith(text) for text in PHYSICAL_FAILURES)
+
+
 def retry_of(client, job_id, retries):
     """The retry job standing in for the FAILED member job `job_id`: the first of its retries that
     did not fail (submitting it if new: a submit with a known request id returns that job), else
     the last. None while the daemon refuses a new job because the user's queue is full: the next
     poll submits it."""
-    job = None
-    spec = client.job(job_id).info.spec_json
+    job = client.job(job_id)
+    if is_physical(job.info.reason):
+        return job
+    spec = job.info.spec_json
     for k in range(1, retries + 1):
         try:
             job = client.submit(spec, request_id=f"{job_id}-retry{k}")
@@ -77,7 +91,10 @@ def member_rows(client, study, retries):
         if job is None:
             ended = False
             continue
-        table.loc[i, "retry_job_id"] = job.id
+        if job.id != row["job_id"]:
+            table.loc[i, "retry_job_id"] = job.id
+        if job.state == "FAILED":
+            table.loc[i, "reason"] = job.info.reason
         if job.state in ("QUEUED", "RUNNING"):
             ended = False
         elif job.state == "SUCCEEDED":

@@ -109,6 +109,30 @@ def censored(runs):
     return flag, " or ".join(rules) or "censoring not recorded in these results"
 
 
+# A projectile that stops within one of its diameters of the container bottom did not strike a
+# semi-infinite bed: the bottom's reaction (the grains under a penetrating sphere carry its load
+# over about a diameter) sets its δ and its crater, so such a run is censored, not a
+# measurement of the bed. A run whose projectile reached the bottom ends FAILED with that reason
+# (run_studies.py keeps it); its δ is at least the bed's depth.
+BOTTOM_CLEARANCE_DP = 1.0
+BOTTOM_REACHED = "the projectile reached the container bottom"
+
+
+def near_bottom(runs):
+    """A boolean Series: the projectile stopped within BOTTOM_CLEARANCE_DP · D_p of the bottom."""
+    if not has_column(runs, "bed_height_m"):
+        return pd.Series(False, index=runs.index)
+    clearance = runs["bed_height_m"] - runs["penetration_depth_m"]
+    return clearance < BOTTOM_CLEARANCE_DP * runs["projectile_diameter_m"]
+
+
+def bottom_reached(members):
+    """The members (all states) that FAILED because the projectile reached the container bottom."""
+    if not len(members) or "reason" not in members:
+        return members.iloc[0:0]
+    return members[(members["state"] == "FAILED") & members["reason"].fillna("").str.startswith(BOTTOM_REACHED)]
+
+
 def uncensored_times(runs):
     """runs with t_c set to NaN where it is censored (a lower bound is no measurement)."""
     flag, _ = censored(runs)
