@@ -120,6 +120,19 @@ class DashboardStudyBrowserTest(CraterTestCase):
         self.expect(numbers and longer == [],
                     f"the CSV's numbers are no longer than Python's shortest exact repr: {numbers[:3]}, longer: {longer[:3]}")
 
+    def check_study_file(self, driver, study, work):
+        """The ended study's page offers study.h5, and the browser, with its session, gets the
+        HDF5 file DownloadStudy gives (the same bytes)."""
+        href = js(driver, "document.getElementById('download-h5').href")
+        shown = js(driver, "!document.getElementById('download-h5').hidden")
+        self.expect(shown and href.endswith(f"/api/studies/{study.id}/study.h5"), f"the page offers {href}")
+        fetched = driver.execute_async_script(
+            "const done = arguments[arguments.length - 1];"
+            "fetch(arguments[0]).then((r) => r.arrayBuffer()).then((b) => done(Array.from(new Uint8Array(b))));", href)
+        path = study.fetch(pathlib.Path(work) / "study-from-grpc.h5")
+        self.expect(bytes(fetched) == path.read_bytes() and bytes(fetched[:4]) == b"\x89HDF",
+                    f"the page's study.h5 ({len(fetched)} bytes) is DownloadStudy's ({path.stat().st_size} bytes)")
+
     def check_overlay(self, driver, study):
         """Two ticked members' V_y, a_y/g and depth overlaid, every kinematics sample of each."""
         from selenium.webdriver.common.by import By
@@ -189,6 +202,7 @@ class DashboardStudyBrowserTest(CraterTestCase):
                 self.check_members(driver, study)
                 self.check_fits(driver, shots)
                 self.check_csv(driver, study, port)
+                self.check_study_file(driver, study, work)
                 self.check_overlay(driver, study)
                 driver.save_screenshot(str(shots / "study-overlay.png"))
                 self.check_other_user(driver, base, study, shots)

@@ -3,7 +3,8 @@
 // parses back into exactly GetStudyTable's message); a user sees only their own studies and an
 // admin everyone's; no session is 401, another user's study 403, a malformed id 400, an unknown
 // one 404, for the JSON and the pages alike; cancel is POST only, refused to another user and
-// to another origin, and stops the study for its owner (then 409). The page itself, its chart
+// to another origin, and stops the study for its owner (then 409); study.h5 is 409 until the
+// study has ended and then DownloadStudy's bytes. The page itself, its chart
 // and its numbers in a browser: py_dashboard_study_browser.
 #include <google/protobuf/util/message_differencer.h>
 
@@ -152,12 +153,29 @@ TEST_F(DashboardStudyTest, OnlyTheOwnersPostCancelsAndTheTableIsGetStudyTables) 
   EXPECT_EQ(Status("POST", "/api/studies/NOT-AN-ID/cancel", alice), 400);
   EXPECT_FALSE(Ended(GrpcStudy(id).state())) << "nothing above changed the study";
 
+  const std::string h5 = "/api/studies/" + id + "/study.h5";
+  EXPECT_EQ(Status("GET", h5, alice), 409) << "no study file before the study has ended";
+  EXPECT_EQ(Status("GET", h5, bob), 403);
+  EXPECT_EQ(Status("GET", h5, ""), 401);
+
   const auto [status, body] = Http("POST", cancel, alice);
   EXPECT_EQ(status, 200) << body;
   const Study study = WaitUntilEnded(id);
   EXPECT_EQ(study.state(), crater::v1::CANCELLED);
   EXPECT_EQ(study.reason(), "cancelled by alice");
   EXPECT_EQ(Status("POST", cancel, alice), 409) << "cancelling an ended study";
+  // Ended: the dashboard's study.h5 is DownloadStudy's file, byte for byte.
+  const auto [h5_status, h5_bytes] = Http("GET", h5, alice);
+  ASSERT_EQ(h5_status, 200) << h5_bytes;
+  EXPECT_EQ(h5_bytes.substr(0, 8), std::string("\x89HDF\r\n\x1a\n", 8)) << "an HDF5 file";
+  crater::v1::DownloadStudyRequest download;
+  download.set_study_id(id);
+  auto context = As(kAlice);
+  auto reader = studies_->DownloadStudy(context.get(), download);
+  std::string grpc_bytes;
+  for (crater::v1::ResultChunk chunk; reader->Read(&chunk);) grpc_bytes += chunk.data();
+  ASSERT_TRUE(reader->Finish().ok());
+  EXPECT_EQ(h5_bytes, grpc_bytes);
 
   crater::v1::GetStudyTableRequest request;
   request.set_study_id(id);

@@ -1,8 +1,6 @@
 #include "server/dashboard/api_routes.hpp"
 
 #include <filesystem>
-#include <fstream>
-#include <memory>
 #include <regex>
 
 #include "server/common/job_state.hpp"
@@ -147,20 +145,9 @@ void ServeResultFile(const ApiContext& c, const Request& req, Response& res) {
         ResultDamage(job, ResultChecksum(path), stored && Ended(stored->state()));
     if (!damage.empty()) return Refuse(res, 500, damage);
   }
-  // Streamed from the file in pieces: a 1 GB result never sits in memory.
-  auto file = std::make_shared<std::ifstream>(path, std::ios::binary);
   const bool json = name.size() > 5 && name.compare(name.size() - 5, 5, ".json") == 0;
-  if (!json)
-    res.set_header("Content-Disposition", "attachment; filename=\"" + job.id() + "-" + name + "\"");
-  res.set_content_provider(static_cast<std::size_t>(size),
-                           json ? "application/json" : "application/octet-stream",
-                           [file](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
-                             std::string buffer(std::min<std::size_t>(length, 1u << 20), '\0');
-                             file->seekg(static_cast<std::streamoff>(offset));
-                             file->read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-                             const auto n = static_cast<std::size_t>(file->gcount());
-                             return n > 0 && sink.write(buffer.data(), n);
-                           });
+  StreamFile(res, path, size, json ? "application/json" : "application/octet-stream",
+             json ? "" : job.id() + "-" + name);
 }
 
 void CancelJob(const ApiContext& c, const Request& req, Response& res) {

@@ -5,11 +5,13 @@
 //   GET  /api/studies              your studies (admins: everyone's), newest first
 //   GET  /api/studies/ID           one study with its members
 //   GET  /api/studies/ID/table     GetStudyTable's table (runs; per point n, mean, sd, se)
+//   GET  /api/studies/ID/study.h5  DownloadStudy's file (409 before the study has ended)
 //   POST /api/studies/ID/cancel    CancelStudy
 #pragma once
 
 #include "server/dashboard/access.hpp"
 #include "server/dashboard/http.hpp"
+#include "server/jobs/job_layout.hpp"
 #include "server/store/study_store.hpp"
 #include "server/studies/study_monitor.hpp"
 
@@ -19,6 +21,7 @@ struct StudyRoutesContext {
   Access& access;
   StudyStore& studies;
   StudyMonitor& monitor;
+  JobLayout layout;  // a copy: small, and the caller's may not outlive the routes
 };
 
 void AddStudyRoutes(httplib::Server& server, StudyRoutesContext& context);

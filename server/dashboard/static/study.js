@@ -48,6 +48,10 @@ function showStudy(study) {
        `of ${study.members_total}`);
   const mine = view.me && (view.me.admin || view.me.user === study.owner);
   document.getElementById("cancel").hidden = !(mine && !ended(study.state));
+  // The study's HDF5 file (every run's summary and series, as DownloadStudy): once it has ended.
+  const h5 = document.getElementById("download-h5");
+  h5.href = `/api/studies/${studyId}/study.h5`;
+  h5.hidden = !ended(study.state);
   Object.assign(document.body.dataset, {state: study.state, succeeded: study.members_succeeded});
 }
 
