@@ -8,6 +8,10 @@
       (outputs.kinematics_interval), so that both codes' records have the same resolution.
   liggghts_compare.py steps --spec SPEC.json
       crater's time step for that spec and the number of steps of its max_time.
+  liggghts_compare.py check-bed --bed BED.h5 --spec SPEC.json
+      refuses (exit 1) a bed that crater-solve would relax again before striking it, because it
+      was settled with another grain modulus or contact law than the spec's (impact_run.cpp's
+      needs_relaxation): crater would strike the relaxed bed, LIGGGHTS the file's.
   liggghts_compare.py clear-histories --bed BED.h5 --out CLEARED.h5
       a copy of the bed whose contact histories (tangential and rolling springs, grain-grain
       and grain-wall) are zero, as LIGGGHTS starts from its data file.
@@ -16,7 +20,8 @@
       result.h5 and LIGGGHTS' trajectory.txt / final.dump both go through observables() below,
       a transcription of solver/crater/diagnostics/projectile_probe.cpp and height_map.cpp
       (crater's own summary.json values are printed beside its row as the check of the
-      transcription). Prints one row per run and crater − LIGGGHTS per observable.
+      transcription). Prints one row per run and crater − LIGGGHTS per observable. Refuses a
+      crater run that relaxed its bed first (summary.json's model.bed_relaxed_to_model).
 """
 
 import argparse
@@ -82,6 +87,57 @@ def print_steps(args):
     dt = time_step(spec)
     # crater steps until its time reaches max_time: the last step ends at or just past it.
     print(repr(dt), math.ceil(float(field(field(spec, "stop", {}), "max_time")) / dt - 1e-9))
+
+
+# crater's contact law when the spec leaves a field out (contact_sub_models.hpp), and what a bed
+# written before the law was part of the bed spec was settled with (spec_adapter.cpp's
+# bed_contact_law).
+DEFAULT_CONTACT_LAW = {"rolling": "epsd2", "tangential": "liggghts",
+                       "rolling_stiffness_factor": 2.25, "rolling_viscous_damping": 0.0}
+UNRECORDED_CONTACT_LAW = dict(DEFAULT_CONTACT_LAW, rolling="angle_spring", tangential="lammps")
+
+
+def contact_law(spec, absent):
+    """The four fields crater compares (ContactSubModels' ==); `absent` when the spec has no
+    contact_law at all."""
+    law = field(spec, "contact_law")
+    if law is None:
+        return dict(absent)
+    return {k: (v if field(law, k) is None else type(v)(field(law, k)))
+            for k, v in DEFAULT_CONTACT_LAW.items()}
+
+
+def bed_mismatches(bed_spec, spec):
+    """What makes crater-solve relax the bed again before the impact (impact_run.cpp's
+    needs_relaxation: the grain modulus, model.stiffness_scale applied, or the contact law
+    differs from the one the bed was settled with). bed_spec: the bed file's bed_spec_json."""
+    out = []
+    grain = field(field(bed_spec, "materials", {}), "grain", {})
+    bed_e = float(field(grain, "youngs_modulus", 0.0) or 0.0)
+    e = material(spec, "grain", DEFAULT_GRAIN)["youngs_modulus"] * float(
+        field(field(spec, "model", {}), "stiffness_scale", 1.0) or 1.0)
+    if bed_e > 0.0 and abs(bed_e - e) > 1e-9 * e:
+        out.append(f"grain modulus {bed_e:.6g} Pa (the spec's: {e:.6g} Pa)")
+    bed_law = contact_law(bed_spec, UNRECORDED_CONTACT_LAW)
+    law = contact_law(spec, DEFAULT_CONTACT_LAW)
+    for k, v in law.items():
+        if bed_law[k] != v:
+            out.append(f"contact_law.{k} {bed_law[k]} (the spec's: {v})")
+    return out
+
+
+def check_bed(args):
+    with h5py.File(args.bed, "r") as f:
+        raw = f["bed_spec_json"][()]
+    bed_spec = json.loads(raw.decode() if isinstance(raw, bytes) else raw)
+    with open(args.spec) as f:
+        spec = json.load(f)
+    mismatches = bed_mismatches(bed_spec, spec)
+    if mismatches:
+        sys.exit(f"liggghts_compare: the bed {args.bed} was settled with {', '.join(mismatches)}: "
+                 "crater-solve would relax it with the spec's law first and strike that bed, "
+                 "LIGGGHTS the file's unrelaxed one. Leave out --bed (the bed is then prepared "
+                 "with the spec) or give a bed settled with the spec's law and moduli.")
 
 
 def clear_histories(args):
@@ -289,6 +345,10 @@ def report(args):
     rows = []
     for run in args.crater:
         rec, summary, spec = read_crater(run)
+        if summary.get("model", {}).get("bed_relaxed_to_model"):
+            sys.exit(f"liggghts_compare: crater relaxed the bed of {run} with its own law before the "
+                     "impact (the bed was settled with another law or moduli): it struck another "
+                     "bed than LIGGGHTS did, so the two are not compared")
         o = observables(rec, scene_of(spec))
         if abs(summary["time_step_s"] / time_step(spec) - 1.0) > 1e-9:
             sys.exit(f"liggghts_compare: crater ran at dt = {summary['time_step_s']} s, not "
@@ -339,6 +399,9 @@ def main():
     s.add_argument("--max-time", type=float, default=0.04)
     t = sub.add_parser("steps")
     t.add_argument("--spec", required=True)
+    b = sub.add_parser("check-bed")
+    b.add_argument("--bed", required=True)
+    b.add_argument("--spec", required=True)
     c = sub.add_parser("clear-histories")
     c.add_argument("--bed", required=True)
     c.add_argument("--out", required=True)
@@ -348,7 +411,8 @@ def main():
     r.add_argument("--bed", required=True)
     r.add_argument("--json")
     args = parser.parse_args()
-    {"spec": write_spec, "steps": print_steps, "clear-histories": clear_histories, "report": report}[args.command](args)
+    {"spec": write_spec, "steps": print_steps, "check-bed": check_bed,
+     "clear-histories": clear_histories, "report": report}[args.command](args)
 
 
 if __name__ == "__main__":

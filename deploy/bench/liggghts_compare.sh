@@ -6,7 +6,9 @@
 # Defaults: deploy/scenes/paper_k3.json at rayleigh_fraction 0.25 (the validation studies'),
 # the spec's drop height and impact point, runs of T = 0.04 s, `neighbor <skin> bin`. The bed
 # is --bed, or the spec's bed prepared by crater-solve once and kept in --bed-cache (default
-# out/bench/beds; 3-9 min of one core for paper_k3). crater-solve strikes it (histories kept, as
+# out/bench/beds; 3-9 min of one core for paper_k3); a --bed must have been settled with the
+# spec's contact law and grain modulus (refused otherwise: crater-solve would relax it with the
+# spec's law before the impact, LIGGGHTS would not). crater-solve strikes it (histories kept, as
 # every crater run); with --cleared also a copy of the bed with its contact histories zeroed
 # (how LIGGGHTS starts: its data file cannot carry them). LIGGGHTS runs the same steps at
 # crater's time step from the same projectile state (bed_to_liggghts.py). liggghts_compare.py
@@ -45,7 +47,7 @@ while [ $# -gt 0 ]; do
     --jobs) jobs="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
     --solver) SOLVER="$2"; shift 2 ;;
-    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
     *) echo "liggghts_compare: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -96,6 +98,9 @@ if [ -z "$bed" ]; then
 fi
 [ -f "$bed" ] || { echo "liggghts_compare: no bed file $bed" >&2; exit 2; }
 echo "bed: $bed"
+# A --bed settled with another law or grain modulus than the spec's: crater-solve would relax it
+# with the spec's law first (impact_run.cpp) and strike that bed, LIGGGHTS the file's.
+"$PY" deploy/bench/liggghts_compare.py check-bed --bed "$bed" --spec "$work/spec.json"
 
 # ---- the runs ------------------------------------------------------------------------------------------
 # LIGGGHTS runs max_time / dt steps at crater's dt (the spec's Rayleigh fraction, computed as
