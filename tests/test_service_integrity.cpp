@@ -6,6 +6,7 @@
 #include <sqlite3.h>
 
 #include "crater/io/file_sha256.hpp"
+#include "crater/spec/event_log.hpp"
 #include "server/dashboard/http.hpp"
 #include "service_test_support.hpp"
 
@@ -95,6 +96,12 @@ TEST_F(IntegrityTest, AResultDamagedAfterItsJobEndedIsRefusedNamingTheJob) {
   const fs::path result = JobDir(job.id()) / "result.h5";
   ASSERT_EQ(job.result_sha256().size(), 64u) << "a checksum is stored when the job ends";
   EXPECT_EQ(job.result_sha256(), crater::io::file_sha256(result));
+  // The solver's final event carries the same checksum: GetJob shows SUCCEEDED from the log a
+  // moment before the store has settled the job, and must not show it without one.
+  const auto last = crater::last_event(JobDir(job.id()) / "events.log");
+  ASSERT_TRUE(last && last->has_state());
+  EXPECT_EQ(last->state().state(), crater::v1::SUCCEEDED);
+  EXPECT_EQ(last->state().result_sha256(), job.result_sha256());
 
   const Download good = Fetch(job.id());
   ASSERT_TRUE(good.status.ok()) << good.status.error_message();

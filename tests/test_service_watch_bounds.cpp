@@ -130,6 +130,30 @@ TEST_F(WatchBoundsTest, ListJobsFiltersOnTheStateItReturns) {
   KillSolver(JobDir(job.id()), SIGKILL);
 }
 
+// The same window for a SUCCEEDED end: GetJob and ListJobs show it from the log with the
+// result's checksum the log carries (a client that sees SUCCEEDED checks its download against
+// it; found by the 30-minute soak, where two downloads met an empty checksum).
+TEST_F(WatchBoundsTest, ASucceededJobShownFromItsLogCarriesItsChecksum) {
+  StartDaemon();
+  Job job;
+  ASSERT_TRUE(Submit(kAlice, TinySpec(), &job).ok());
+  const WatchResult started =
+      Watch(kAlice, job.id(), 0, [](const JobEvent& e) { return e.has_progress(); });
+  ASSERT_FALSE(started.events.empty());
+  ASSERT_GE(KillSolver(JobDir(job.id()), SIGSTOP), 1);
+  const std::string checksum(64, 'a');
+  crater::EventLogWriter(JobDir(job.id()) / "events.log").succeeded_with_result(checksum);
+
+  Job shown;
+  ASSERT_TRUE(GetJob(kAlice, job.id(), &shown).ok());
+  EXPECT_EQ(shown.state(), crater::v1::SUCCEEDED);
+  EXPECT_EQ(shown.result_sha256(), checksum);
+  const auto listed = Listed(crater::v1::SUCCEEDED);
+  ASSERT_EQ(listed.size(), 1u);
+  EXPECT_EQ(listed[0].result_sha256(), checksum);
+  KillSolver(JobDir(job.id()), SIGKILL);
+}
+
 // 20 replays at once of a 105 MB log (105 temperature slices of 1 MiB) by a separate craterd:
 // its peak resident memory grows by far less than one copy of the log (each replay reads one
 // 1 MiB chunk at a time), and every watcher gets every event once.

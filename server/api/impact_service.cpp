@@ -81,6 +81,9 @@ void ImpactServiceImpl::FillFromLog(Job& job) const {
   if (last && crater::is_terminal(*last)) {
     job.set_state(last->state().state());
     job.set_reason(last->state().reason());
+    // SUCCEEDED in the log carries the result's checksum, as the store will (events.proto).
+    if (!last->state().result_sha256().empty())
+      job.set_result_sha256(last->state().result_sha256());
     *job.mutable_finish_time() = google::protobuf::util::TimeUtil::NanosecondsToTimestamp(
         static_cast<std::int64_t>(last->unix_time_s() * 1e9));
   }

@@ -67,6 +67,8 @@ LiveStatus Access::Refresh(crater::v1::Job& job) const {
   if (live.terminal) {
     job.set_state(live.terminal->state().state());
     job.set_reason(live.terminal->state().reason());
+    if (!live.terminal->state().result_sha256().empty())
+      job.set_result_sha256(live.terminal->state().result_sha256());
     *job.mutable_finish_time() = google::protobuf::util::TimeUtil::NanosecondsToTimestamp(
         static_cast<std::int64_t>(live.terminal->unix_time_s() * 1e9));
   }

@@ -332,8 +332,12 @@ void Scheduler::Settle(const std::string& id, const Running& run, const ExitStat
   for (const auto& event : outcome.to_append) crater::append_event(layout_.events(id), event);
   const auto last = crater::last_event(layout_.events(id));
   const bool result = outcome.state == crater::v1::SUCCEEDED && !run.bed_only;
-  store_.MarkFinished(id, outcome.state, outcome.reason, last ? last->seq() : 0,
-                      result ? ResultChecksum(layout_.result_h5(id)) : "");
+  // The solver's checksum from its final event (GetJob has shown it since), else the file's.
+  const std::string logged =
+      last && last->has_state() ? last->state().result_sha256() : std::string();
+  store_.MarkFinished(
+      id, outcome.state, outcome.reason, last ? last->seq() : 0,
+      result ? (logged.empty() ? ResultChecksum(layout_.result_h5(id)) : logged) : "");
   relay_.Notify(id);
 }
 

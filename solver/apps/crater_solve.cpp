@@ -155,7 +155,10 @@ void write_results(const fs::path& out, const crater::RunResult& result,
   write_text_file(out / "crater.json",
                   crater::crater_map_json(result.height_maps, result.crater_profile));
   reporter.summary(result);
-  reporter.state(crater::v1::SUCCEEDED);
+  // The checksum in the final event: a reader of the log alone (GetJob before the daemon has
+  // settled the job in its store) shows SUCCEEDED with the checksum the store will hold.
+  reporter.succeeded_with_result(
+      reporter.has_event_log() ? crater::io::file_sha256(out / "result.h5") : "");
 }
 
 // The run's one-paragraph account on stdout (rank 0).

@@ -25,6 +25,10 @@ void RunReporter::state(v1::JobState state, const std::string& reason,
   if (events_) events_->state(state, reason, phase);
 }
 
+void RunReporter::succeeded_with_result(const std::string& result_sha256) const {
+  if (events_) events_->succeeded_with_result(result_sha256);
+}
+
 void RunReporter::summary(const RunResult& result) const {
   if (events_) events_->summary(result);
 }

@@ -30,6 +30,8 @@ class RunReporter {
   void state(v1::JobState state, const std::string& reason = "",
              const std::string& phase = "") const;
   void summary(const RunResult& result) const;
+  // The job's SUCCEEDED with its result file's SHA-256 (the impact's end).
+  void succeeded_with_result(const std::string& result_sha256) const;
 
   // The impact's progress, kinematics and θ slices, except those the log already has (`logged`:
   // a resumed run repeats the steps after its checkpoint, event_log.hpp).

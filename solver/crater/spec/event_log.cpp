@@ -239,6 +239,12 @@ void EventLogWriter::state(v1::JobState state, const std::string& reason,
   append(state_event(state, reason, phase));
 }
 
+void EventLogWriter::succeeded_with_result(const std::string& result_sha256) {
+  JobEvent event = state_event(v1::SUCCEEDED);
+  event.mutable_state()->set_result_sha256(result_sha256);
+  append(std::move(event));
+}
+
 void EventLogWriter::progress(const Progress& p) {
   JobEvent e;
   v1::Progress* out = e.mutable_progress();

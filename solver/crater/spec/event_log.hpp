@@ -81,6 +81,8 @@ class EventLogWriter {
   std::uint64_t append(v1::JobEvent event);
 
   void state(v1::JobState state, const std::string& reason = "", const std::string& phase = "");
+  // SUCCEEDED, with the result file's SHA-256 (StateChange.result_sha256).
+  void succeeded_with_result(const std::string& result_sha256);
   void progress(const Progress& p);
   // Projectile samples [first, size) of the series, as one batch.
   void kinematics(const KinematicsSeries& series, std::size_t first);
