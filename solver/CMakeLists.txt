@@ -6,27 +6,26 @@ target_compile_definitions(crater_core INTERFACE CRATER_VERSION="${PROJECT_VERSI
 
 # Scene admission rules (field ranges, time-step and impact limits), shared by the engine, the spec
 # adapter, the model reductions and the server.
-add_library(crater_validation STATIC crater/scene_validation.cpp crater/time_step.cpp
-            crater/contact/contact_forms.cpp crater/impact_admission.cpp)
+add_library(crater_validation STATIC crater/admission/scene_validation.cpp crater/admission/time_step.cpp
+            crater/contact/contact_forms.cpp crater/admission/impact_admission.cpp)
 target_link_libraries(crater_validation PUBLIC crater_core)
 target_compile_options(crater_validation PRIVATE ${CRATER_WARNINGS})
 
 # Physics, neighbour search, integration, bed preparation, impact, diagnostics.
 file(GLOB_RECURSE CRATER_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crater/*.cpp)
-list(FILTER CRATER_ENGINE_SOURCES EXCLUDE REGEX "/crater/(spec/|io/|model/|run/|scene_validation\\.cpp$|time_step\\.cpp$|contact/contact_forms\\.cpp$|impact_admission\\.cpp$|parallel/mpi_)")
+list(FILTER CRATER_ENGINE_SOURCES EXCLUDE REGEX "/crater/(spec/|io/|files/|model/|run/|admission/|mpi/|contact/contact_forms\\.cpp$)")
 add_library(crater_engine STATIC ${CRATER_ENGINE_SOURCES})
 target_link_libraries(crater_engine PUBLIC crater_core crater_validation crater_model)
 target_compile_options(crater_engine PRIVATE ${CRATER_WARNINGS})
 
 # The Open MPI communicator; the engine itself sees only crater/parallel/communicator.hpp.
-add_library(crater_mpi STATIC ${CMAKE_CURRENT_SOURCE_DIR}/crater/parallel/mpi_communicator.cpp)
+add_library(crater_mpi STATIC ${CMAKE_CURRENT_SOURCE_DIR}/crater/mpi/mpi_communicator.cpp)
 target_link_libraries(crater_mpi PUBLIC crater_core MPI::MPI_CXX)
 target_compile_options(crater_mpi PRIVATE ${CRATER_WARNINGS})
 
 # The files that need no HDF5: atomic writes, SHA-256 checksums (OpenSSL), the run summary and
 # checkpoint files' names. craterd links these and not crater_io (server/CMakeLists.txt).
-set(CRATER_FILES_SOURCES crater/io/atomic_output.cpp crater/io/sha256.cpp crater/io/file_sha256.cpp
-    crater/io/run_summary.cpp crater/io/checkpoint_names.cpp)
+file(GLOB CRATER_FILES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crater/files/*.cpp)
 add_library(crater_files STATIC ${CRATER_FILES_SOURCES})
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 target_link_libraries(crater_files PUBLIC crater_core OpenSSL::Crypto)
@@ -34,7 +33,6 @@ target_compile_options(crater_files PRIVATE ${CRATER_WARNINGS})
 
 # HDF5 results (H5MD + XDMF), prepared-bed files, checkpoints.
 file(GLOB CRATER_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crater/io/*.cpp)
-list(FILTER CRATER_IO_SOURCES EXCLUDE REGEX "/crater/io/(atomic_output|sha256|file_sha256|run_summary|checkpoint_names)\\.cpp$")
 add_library(crater_io STATIC ${CRATER_IO_SOURCES})
 target_link_libraries(crater_io PUBLIC crater_core crater_files HDF5::HDF5 MPI::MPI_C)
 target_compile_options(crater_io PRIVATE ${CRATER_WARNINGS})

@@ -7,8 +7,8 @@
 #include <random>
 
 #include "crater/forces/contact_model.hpp"
-#include "crater/scene_config.hpp"
-#include "crater/simulation.hpp"
+#include "crater/simulation/simulation.hpp"
+#include "crater/state/scene_config.hpp"
 
 namespace crater::testing {
 

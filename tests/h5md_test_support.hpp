@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "crater/io/hdf5_handle.hpp"
-#include "crater/run_result.hpp"
+#include "crater/state/run_result.hpp"
 
 namespace crater::io_testing {
 

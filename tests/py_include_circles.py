@@ -109,8 +109,8 @@ class IncludeCirclesTest(CraterTestCase):
     def test_the_graph_sees_a_source_including_a_header_that_includes_its_own(self):
         # the circle the issue found: simulation.cpp includes energy.hpp, which included simulation.hpp
         graph = include_graph(pathlib.Path(self.source_dir) / "solver")
-        self.assertIn("crater/simulation", graph)
-        self.assertIn("crater/diagnostics/energy", graph["crater/simulation"])
+        self.assertIn("crater/simulation/simulation", graph)
+        self.assertIn("crater/diagnostics/energy", graph["crater/simulation/simulation"])
         self.assertGreater(len(graph), 100, "the solver's files were found")
 
     def test_no_circle_among_the_solver_files(self):

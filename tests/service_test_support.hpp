@@ -22,13 +22,13 @@
 #include <sstream>
 #include <thread>
 
+#include "crater/files/sha256.hpp"
 #include "crater/run_plan.hpp"
 #include "crater/spec/bed_cache.hpp"
 #include "crater/spec/event_log.hpp"
 #include "crater/spec/spec_adapter.hpp"
 #include "crater/v1/scene.pb.h"
 #include "crater/v1/service.grpc.pb.h"
-#include "crater/io/sha256.hpp"
 #include "server/config/config.hpp"
 #include "server/daemon.hpp"
 #include "server/launch/slurm_commands.hpp"

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "crater/io/bed_file.hpp"
-#include "crater/prepared_bed.hpp"
+#include "crater/state/prepared_bed.hpp"
 #include "h5md_test_support.hpp"
 
 namespace {

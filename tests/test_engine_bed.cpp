@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <map>
 
+#include "crater/admission/time_step.hpp"
 #include "crater/bed_preparation.hpp"
-#include "crater/time_step.hpp"
 #include "engine_test_support.hpp"
 
 namespace crater {
@@ -15,8 +15,10 @@ namespace {
 
 TEST(BedPreparation, LowerSettlingFrictionGivesADenserRandomPacking) {
   BedPreparationReport frictionless_report, frictional_report;
-  const PreparedBed frictionless = prepare_bed(testing::small_bed_scene(0.0), nullptr, &frictionless_report);
-  const PreparedBed frictional = prepare_bed(testing::small_bed_scene(0.5), nullptr, &frictional_report);
+  const PreparedBed frictionless =
+      prepare_bed(testing::small_bed_scene(0.0), nullptr, &frictionless_report);
+  const PreparedBed frictional =
+      prepare_bed(testing::small_bed_scene(0.5), nullptr, &frictional_report);
   EXPECT_TRUE(frictionless_report.settled);
   EXPECT_TRUE(frictional_report.settled);
   // Random packings of spheres lie between random-loose (≈0.55) and random-close (≈0.64,
@@ -63,7 +65,8 @@ TEST(BedPreparation, BedSettledSofterIsAtRestAtTheTrueModuli) {
   const PreparedBed again = relaxed_with(scene, bed, dt);
   ASSERT_EQ(again.grains.size(), bed.grains.size());
   std::map<std::int64_t, Vec3> before;  // the simulation may reorder grains: match them by id
-  for (std::size_t i = 0; i < bed.grains.size(); ++i) before[bed.grains.id[i]] = bed.grains.position[i];
+  for (std::size_t i = 0; i < bed.grains.size(); ++i)
+    before[bed.grains.id[i]] = bed.grains.position[i];
   double moved = 0.0;
   for (std::size_t i = 0; i < again.grains.size(); ++i) {
     moved += (again.grains.position[i] - before.at(again.grains.id[i])).norm();

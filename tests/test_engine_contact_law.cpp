@@ -4,8 +4,8 @@
 
 #include <cmath>
 
+#include "crater/admission/time_step.hpp"
 #include "crater/contact/contact_law.hpp"
-#include "crater/time_step.hpp"
 #include "engine_test_support.hpp"
 
 namespace crater {

@@ -3,8 +3,8 @@
 
 #include <random>
 
+#include "crater/admission/time_step.hpp"
 #include "crater/diagnostics/energy.hpp"
-#include "crater/time_step.hpp"
 #include "engine_test_support.hpp"
 
 namespace crater {

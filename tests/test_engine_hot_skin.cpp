@@ -9,9 +9,9 @@
 #include <set>
 #include <utility>
 
+#include "crater/admission/time_step.hpp"
 #include "crater/neighbor/hot_grains.hpp"
 #include "crater/neighbor/neighbor_list.hpp"
-#include "crater/time_step.hpp"
 #include "engine_test_support.hpp"
 
 namespace crater {

@@ -9,8 +9,8 @@
 #include <tuple>
 #include <utility>
 
+#include "crater/admission/time_step.hpp"
 #include "crater/neighbor/neighbor_list.hpp"
-#include "crater/time_step.hpp"
 #include "engine_test_support.hpp"
 
 namespace crater {

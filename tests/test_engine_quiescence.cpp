@@ -9,9 +9,9 @@
 #include <map>
 #include <utility>
 
+#include "crater/admission/time_step.hpp"
 #include "crater/bed_preparation.hpp"
 #include "crater/impact_run.hpp"
-#include "crater/time_step.hpp"
 #include "engine_test_support.hpp"
 
 namespace crater {

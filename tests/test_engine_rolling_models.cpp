@@ -8,8 +8,8 @@
 #include <cmath>
 #include <vector>
 
+#include "crater/admission/time_step.hpp"
 #include "crater/contact/contact_forms.hpp"
-#include "crater/time_step.hpp"
 #include "engine_test_support.hpp"
 
 namespace crater {

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "crater/time_step.hpp"
+#include "crater/admission/time_step.hpp"
 #include "engine_test_support.hpp"
 
 namespace crater {
@@ -21,7 +21,8 @@ Simulation sliding_sphere(double rolling_friction) {
   g.add(0, Vec3::Zero(), kRadius, kSand.density);
   // Start at the static Hertz overlap so that the normal force already balances the weight.
   const double weight = g.mass[0] * kG;
-  const double overlap = std::pow(weight / (4.0 / 3.0 * model.grain_wall.effective_youngs * std::sqrt(kRadius)), 2.0 / 3.0);
+  const double overlap = std::pow(
+      weight / (4.0 / 3.0 * model.grain_wall.effective_youngs * std::sqrt(kRadius)), 2.0 / 3.0);
   g.position[0] = Vec3(0, kRadius - overlap, 0);
   g.velocity[0] = Vec3(kSpeed, 0, 0);
   const double dt = 0.1 * rayleigh_time(kRadius, kSand);
@@ -62,9 +63,11 @@ TEST(SlidingSphere, RollingResistanceBringsItToRest) {
   EXPECT_LT(std::abs(sim.grains().velocity[0].x()), 1e-3 * kSpeed);
   EXPECT_LT(std::abs(sim.grains().angular_velocity[0].z()) * kRadius, 1e-3 * kSpeed);
   // It slid, then rolled on before stopping (a rolling distance v²/2a, within 30 %).
-  const double sliding_distance = kSpeed * sliding_time - 0.5 * kMu * kG * sliding_time * sliding_time;
+  const double sliding_distance =
+      kSpeed * sliding_time - 0.5 * kMu * kG * sliding_time * sliding_time;
   const double rolling_distance = rolling_speed * rolling_speed / (2 * rolling_deceleration);
-  EXPECT_NEAR(sim.grains().position[0].x(), sliding_distance + rolling_distance, 0.3 * rolling_distance);
+  EXPECT_NEAR(sim.grains().position[0].x(), sliding_distance + rolling_distance,
+              0.3 * rolling_distance);
 }
 
 }  // namespace

@@ -8,12 +8,12 @@
 #include <cmath>
 #include <string>
 
-#include "crater/analysis/hertz_estimates.hpp"
+#include "crater/admission/time_step.hpp"
 #include "crater/analysis/stability_probe.hpp"
+#include "crater/contact/hertz_estimates.hpp"
 #include "crater/random_insertion.hpp"
 #include "crater/run_plan.hpp"
 #include "crater/spec/spec_adapter.hpp"
-#include "crater/time_step.hpp"
 
 namespace crater {
 namespace {
@@ -165,13 +165,15 @@ TEST(BedTimeStep, TheSoftPourIsCheckedAgainstItsOwnCollisionsNotTheProjectiles) 
 
   const double r = 0.5 * size_range(soft.size_distribution).d_min;
   const double m = soft.grain_material.density * (4.0 / 3.0) * M_PI * r * r * r;
-  const double e_c = make_contact_parameters(soft.grain_material, soft.grain_material,
-                                             soft.grain_grain).effective_youngs;
-  EXPECT_DOUBLE_EQ(as_pour.hertz_time_grains, hertz_contact_time(0.5 * m, 0.5 * r, e_c, pour_speed));
+  const double e_c =
+      make_contact_parameters(soft.grain_material, soft.grain_material, soft.grain_grain)
+          .effective_youngs;
+  EXPECT_DOUBLE_EQ(as_pour.hertz_time_grains,
+                   hertz_contact_time(0.5 * m, 0.5 * r, e_c, pour_speed));
   EXPECT_GT(as_pour.hertz_time_grains, as_impact.hertz_time_impact);
   for (const std::string& w : as_pour.warnings) {
-    EXPECT_TRUE(contains(w, "grain collision at the pour's speed") ||
-                contains(w, "Rayleigh time")) << w;
+    EXPECT_TRUE(contains(w, "grain collision at the pour's speed") || contains(w, "Rayleigh time"))
+        << w;
   }
 }
 
@@ -180,7 +182,8 @@ TEST(BedTimeStep, TheSoftPourIsCheckedAgainstItsOwnCollisionsNotTheProjectiles) 
 // the bed's field.
 TEST(BedTimeStep, TheBedsOwnFractionSetsItsStepAndNotTheImpacts) {
   SceneConfig scene =
-      resolve(load_scene_file(std::string(CRATER_SOURCE_DIR) + "/deploy/scenes/paper_3x.json")).scene;
+      resolve(load_scene_file(std::string(CRATER_SOURCE_DIR) + "/deploy/scenes/paper_3x.json"))
+          .scene;
   scene.bed.rayleigh_fraction = 0.25;
   const double pour_speed = std::sqrt(2.0 * scene.numerics.gravity * insertion_height(scene));
   const TimeStepChoice bed = choose_bed_time_step(scene, pour_speed);

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "crater/diagnostics/run_accounting.hpp"
+#include "crater/simulation/run_accounting.hpp"
 #include "engine_test_support.hpp"
 
 namespace crater {

@@ -1,4 +1,4 @@
-// The one SHA-256 the project has (crater/io/sha256.hpp) against FIPS 180-2's published digests,
+// The one SHA-256 the project has (crater/files/sha256.hpp) against FIPS 180-2's published digests,
 // fed whole and in uneven pieces, and file_sha256 on a file longer than its 1 MiB read buffer.
 #include <gtest/gtest.h>
 
@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "crater/io/file_sha256.hpp"
-#include "crater/io/sha256.hpp"
+#include "crater/files/file_sha256.hpp"
+#include "crater/files/sha256.hpp"
 
 namespace {
 

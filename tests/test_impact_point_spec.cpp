@@ -4,9 +4,9 @@
 
 #include <string>
 
+#include "crater/admission/scene_validation.hpp"
 #include "crater/model/auto_sizing.hpp"
 #include "crater/run_plan.hpp"
-#include "crater/scene_validation.hpp"
 #include "crater/spec/spec_adapter.hpp"
 
 namespace crater {

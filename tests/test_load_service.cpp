@@ -14,7 +14,7 @@
 #include <map>
 #include <set>
 
-#include "crater/io/file_sha256.hpp"
+#include "crater/files/file_sha256.hpp"
 #include "crater/v1/study.grpc.pb.h"
 #include "daemon_process.hpp"
 #include "service_test_support.hpp"

@@ -6,13 +6,13 @@
 #include <cmath>
 #include <string>
 
+#include "crater/admission/scene_validation.hpp"
+#include "crater/admission/time_step.hpp"
 #include "crater/model/auto_sizing.hpp"
 #include "crater/model/model_catalogue.hpp"
 #include "crater/model/scaling/expected_crater.hpp"
 #include "crater/run_plan.hpp"
-#include "crater/scene_validation.hpp"
 #include "crater/spec/spec_adapter.hpp"
-#include "crater/time_step.hpp"
 
 namespace crater {
 namespace {

@@ -7,11 +7,11 @@
 #include <map>
 #include <random>
 
+#include "crater/admission/time_step.hpp"
 #include "crater/io/bed_file.hpp"
+#include "crater/mpi/mpi_communicator.hpp"
 #include "crater/neighbor/pair_record_index.hpp"
 #include "crater/parallel/bed_distribution.hpp"
-#include "crater/parallel/mpi_communicator.hpp"
-#include "crater/time_step.hpp"
 #include "engine_test_support.hpp"
 
 namespace crater {

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "crater/io/run_summary.hpp"
+#include "crater/admission/scene_validation.hpp"
+#include "crater/files/run_summary.hpp"
 #include "crater/run_plan.hpp"
-#include "crater/scene_validation.hpp"
 #include "crater/spec/spec_adapter.hpp"
 #include "crater/spec/summary_json.hpp"
 #include "crater/v1/summary.pb.h"

@@ -12,7 +12,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "crater/io/file_sha256.hpp"
+#include "crater/files/file_sha256.hpp"
 #include "service_test_support.hpp"
 
 namespace {

@@ -5,7 +5,7 @@
 // longer match its recorded checksum is set aside and prepared again, not used.
 #include <sqlite3.h>
 
-#include "crater/io/file_sha256.hpp"
+#include "crater/files/file_sha256.hpp"
 #include "server/dashboard/http.hpp"
 #include "service_test_support.hpp"
 

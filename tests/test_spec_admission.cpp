@@ -7,9 +7,9 @@
 #include <regex>
 #include <string>
 
-#include "crater/impact_admission.hpp"
+#include "crater/admission/impact_admission.hpp"
+#include "crater/admission/scene_validation.hpp"
 #include "crater/run_plan.hpp"
-#include "crater/scene_validation.hpp"
 #include "crater/spec/spec_adapter.hpp"
 
 namespace crater {

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "crater/io/file_sha256.hpp"
+#include "crater/files/file_sha256.hpp"
 
 namespace crater_cli {
 namespace {

@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "crater/io/file_sha256.hpp"
+#include "crater/files/file_sha256.hpp"
 
 namespace craterd {
 namespace {

@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <exception>
 
-#include "crater/io/file_sha256.hpp"
+#include "crater/files/file_sha256.hpp"
 
 namespace craterd {
 

@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "crater/io/checkpoint_names.hpp"
+#include "crater/files/checkpoint_names.hpp"
 #include "crater/spec/bed_cache.hpp"
 #include "crater/spec/event_log.hpp"
 #include "server/jobs/fair_share.hpp"

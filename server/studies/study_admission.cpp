@@ -2,7 +2,7 @@
 
 #include <set>
 
-#include "crater/scene_validation.hpp"
+#include "crater/admission/scene_validation.hpp"
 #include "crater/spec/spec_adapter.hpp"
 #include "server/launch/job_cost.hpp"
 

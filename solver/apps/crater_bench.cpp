@@ -25,16 +25,16 @@
 #include <vector>
 
 #include "command_line.hpp"
+#include "crater/admission/time_step.hpp"
 #include "crater/bed_preparation.hpp"
-#include "crater/diagnostics/run_accounting.hpp"
 #include "crater/impact_run.hpp"
 #include "crater/io/bed_file.hpp"
+#include "crater/mpi/mpi_communicator.hpp"
 #include "crater/parallel/bed_distribution.hpp"
-#include "crater/parallel/mpi_communicator.hpp"
 #include "crater/run_plan.hpp"
-#include "crater/simulation.hpp"
+#include "crater/simulation/run_accounting.hpp"
+#include "crater/simulation/simulation.hpp"
 #include "crater/spec/spec_adapter.hpp"
-#include "crater/time_step.hpp"
 
 namespace fs = std::filesystem;
 

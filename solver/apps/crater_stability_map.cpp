@@ -17,8 +17,8 @@
 #include <vector>
 
 #include "command_line.hpp"
+#include "crater/admission/time_step.hpp"
 #include "crater/analysis/stability_probe.hpp"
-#include "crater/time_step.hpp"
 
 namespace {
 

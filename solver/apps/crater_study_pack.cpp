@@ -26,7 +26,7 @@
 #include <vector>
 
 #include "command_line.hpp"
-#include "crater/io/atomic_output.hpp"
+#include "crater/files/atomic_output.hpp"
 #include "crater/io/hdf5_error.hpp"
 #include "crater/io/hdf5_file.hpp"
 #include "crater/io/hdf5_read.hpp"

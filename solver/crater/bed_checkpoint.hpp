@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "crater/checkpoint.hpp"
-#include "crater/simulation.hpp"
+#include "crater/simulation/simulation.hpp"
+#include "crater/state/checkpoint.hpp"
 
 namespace crater {
 

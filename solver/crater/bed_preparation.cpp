@@ -5,15 +5,15 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "crater/admission/time_step.hpp"
 #include "crater/bed_checkpoint.hpp"
 #include "crater/bed_stepper.hpp"
 #include "crater/diagnostics/height_map.hpp"
-#include "crater/diagnostics/run_accounting.hpp"
 #include "crater/diagnostics/solid_fraction.hpp"
 #include "crater/impact_checkpoint.hpp"
+#include "crater/observers/stop_signal.hpp"
 #include "crater/random_insertion.hpp"
-#include "crater/stop_signal.hpp"
-#include "crater/time_step.hpp"
+#include "crater/simulation/run_accounting.hpp"
 
 namespace crater {
 

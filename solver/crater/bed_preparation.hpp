@@ -6,12 +6,12 @@
 
 #include "crater/bed_checkpoint.hpp"
 #include "crater/bed_preparation_report.hpp"
-#include "crater/diagnostics/run_accounting.hpp"
-#include "crater/prepared_bed.hpp"
-#include "crater/progress.hpp"
 #include "crater/run_plan.hpp"
-#include "crater/scene_config.hpp"
-#include "crater/simulation.hpp"
+#include "crater/simulation/run_accounting.hpp"
+#include "crater/simulation/simulation.hpp"
+#include "crater/state/prepared_bed.hpp"
+#include "crater/state/progress.hpp"
+#include "crater/state/scene_config.hpp"
 
 namespace crater {
 

@@ -6,10 +6,10 @@
 #include <stdexcept>
 
 #include "crater/diagnostics/energy.hpp"
-#include "crater/diagnostics/run_accounting.hpp"
 #include "crater/observers/run_guards.hpp"
 #include "crater/observers/stop_estimate.hpp"
-#include "crater/stop_signal.hpp"
+#include "crater/observers/stop_signal.hpp"
+#include "crater/simulation/run_accounting.hpp"
 
 namespace crater::bed_steps {
 

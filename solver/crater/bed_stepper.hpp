@@ -9,10 +9,10 @@
 #include "crater/bed_checkpoint.hpp"
 #include "crater/bed_preparation_report.hpp"
 #include "crater/observers/run_guards.hpp"
-#include "crater/progress.hpp"
-#include "crater/scene_config.hpp"
-#include "crater/simulation.hpp"
-#include "crater/stop_signal.hpp"
+#include "crater/observers/stop_signal.hpp"
+#include "crater/simulation/simulation.hpp"
+#include "crater/state/progress.hpp"
+#include "crater/state/scene_config.hpp"
 
 namespace crater::bed_steps {
 

@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "crater/checkpoint.hpp"
 #include "crater/diagnostics/projectile_probe.hpp"
 #include "crater/parallel/domain_decomposition.hpp"
-#include "crater/run_result.hpp"
-#include "crater/simulation.hpp"
+#include "crater/simulation/simulation.hpp"
+#include "crater/state/checkpoint.hpp"
+#include "crater/state/run_result.hpp"
 
 namespace crater {
 

@@ -16,7 +16,6 @@
 #include "crater/diagnostics/granular_temperature.hpp"
 #include "crater/diagnostics/height_map.hpp"
 #include "crater/diagnostics/projectile_probe.hpp"
-#include "crater/diagnostics/run_accounting.hpp"
 #include "crater/diagnostics/solid_fraction.hpp"
 #include "crater/impact_checkpoint.hpp"
 #include "crater/observers/observer_list.hpp"
@@ -24,11 +23,12 @@
 #include "crater/observers/progress_reporter.hpp"
 #include "crater/observers/run_guards.hpp"
 #include "crater/observers/stop_criterion.hpp"
+#include "crater/observers/stop_signal.hpp"
 #include "crater/observers/temperature_sampler.hpp"
 #include "crater/parallel/bed_distribution.hpp"
 #include "crater/run_plan.hpp"
-#include "crater/simulation.hpp"
-#include "crater/stop_signal.hpp"
+#include "crater/simulation/run_accounting.hpp"
+#include "crater/simulation/simulation.hpp"
 
 namespace crater {
 

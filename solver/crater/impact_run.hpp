@@ -7,12 +7,12 @@
 #include <cstddef>
 #include <functional>
 
-#include "crater/checkpoint.hpp"
 #include "crater/parallel/communicator.hpp"
-#include "crater/prepared_bed.hpp"
-#include "crater/progress.hpp"
 #include "crater/run_plan.hpp"
-#include "crater/run_result.hpp"
+#include "crater/state/checkpoint.hpp"
+#include "crater/state/prepared_bed.hpp"
+#include "crater/state/progress.hpp"
+#include "crater/state/run_result.hpp"
 
 namespace crater {
 

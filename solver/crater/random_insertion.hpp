@@ -6,8 +6,8 @@
 
 #include <cstdint>
 
-#include "crater/particles.hpp"
-#include "crater/scene_config.hpp"
+#include "crater/state/particles.hpp"
+#include "crater/state/scene_config.hpp"
 
 namespace crater {
 

@@ -2,11 +2,11 @@
 
 #include <utility>
 
+#include "crater/admission/impact_admission.hpp"
+#include "crater/admission/scene_validation.hpp"
 #include "crater/contact/contact_forms.hpp"
-#include "crater/impact_admission.hpp"
 #include "crater/model/impact_point_check.hpp"
-#include "crater/projectile.hpp"
-#include "crater/scene_validation.hpp"
+#include "crater/state/projectile.hpp"
 
 namespace crater {
 namespace {

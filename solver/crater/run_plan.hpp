@@ -9,12 +9,12 @@
 #include <string>
 #include <vector>
 
+#include "crater/admission/time_step.hpp"
 #include "crater/model/model_reduction.hpp"
 #include "crater/observers/stop_criterion.hpp"
-#include "crater/run_result.hpp"
-#include "crater/scene_config.hpp"
-#include "crater/simulation.hpp"
-#include "crater/time_step.hpp"
+#include "crater/simulation/simulation.hpp"
+#include "crater/state/run_result.hpp"
+#include "crater/state/scene_config.hpp"
 
 namespace crater {
 

@@ -11,7 +11,7 @@
 
 #include "crater/parallel/byte_buffer.hpp"
 #include "crater/parallel/grain_packing.hpp"
-#include "crater/run_result.hpp"
+#include "crater/state/run_result.hpp"
 
 namespace crater::state_packing {
 

@@ -3,10 +3,10 @@
 #include <cmath>
 #include <optional>
 
+#include "crater/admission/time_step.hpp"
 #include "crater/bed_preparation.hpp"
 #include "crater/forces/contact_model.hpp"
-#include "crater/simulation.hpp"
-#include "crater/time_step.hpp"
+#include "crater/simulation/simulation.hpp"
 
 namespace crater {
 

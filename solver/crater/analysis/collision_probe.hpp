@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "crater/scene_config.hpp"
+#include "crater/state/scene_config.hpp"
 
 namespace crater {
 

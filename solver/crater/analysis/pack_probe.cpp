@@ -4,12 +4,12 @@
 #include <cmath>
 #include <random>
 
-#include "crater/analysis/hertz_estimates.hpp"
+#include "crater/admission/time_step.hpp"
 #include "crater/bed_preparation.hpp"
+#include "crater/contact/hertz_estimates.hpp"
 #include "crater/diagnostics/energy.hpp"
 #include "crater/forces/contact_model.hpp"
-#include "crater/simulation.hpp"
-#include "crater/time_step.hpp"
+#include "crater/simulation/simulation.hpp"
 
 namespace crater {
 

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "crater/scene_config.hpp"
+#include "crater/state/scene_config.hpp"
 
 namespace crater {
 

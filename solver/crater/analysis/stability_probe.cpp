@@ -4,10 +4,10 @@
 #include <cmath>
 #include <sstream>
 
-#include "crater/analysis/hertz_estimates.hpp"
+#include "crater/admission/time_step.hpp"
 #include "crater/bed_preparation.hpp"
 #include "crater/contact/contact_parameters.hpp"
-#include "crater/time_step.hpp"
+#include "crater/contact/hertz_estimates.hpp"
 
 namespace crater {
 

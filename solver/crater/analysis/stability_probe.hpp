@@ -21,7 +21,7 @@
 
 #include "crater/analysis/collision_probe.hpp"
 #include "crater/analysis/pack_probe.hpp"
-#include "crater/scene_config.hpp"
+#include "crater/state/scene_config.hpp"
 
 namespace crater {
 

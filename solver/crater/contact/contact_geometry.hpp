@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "crater/contact/hertz_normal.hpp"
-#include "crater/vec3.hpp"
+#include "crater/core/vec3.hpp"
 
 namespace crater {
 

@@ -2,7 +2,7 @@
 // It must live as long as the contact, survive neighbour-list rebuilds and move with grains.
 #pragma once
 
-#include "crater/vec3.hpp"
+#include "crater/core/vec3.hpp"
 
 namespace crater {
 

@@ -11,7 +11,7 @@
 #include "crater/contact/mindlin_tangential.hpp"
 #include "crater/contact/rolling_resistance.hpp"
 #include "crater/contact/sub_model_registry.hpp"
-#include "crater/vec3.hpp"
+#include "crater/core/vec3.hpp"
 
 namespace crater {
 

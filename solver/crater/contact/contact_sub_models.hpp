@@ -7,7 +7,7 @@
 
 #include <string_view>
 
-#include "crater/interval.hpp"
+#include "crater/core/interval.hpp"
 
 namespace crater {
 

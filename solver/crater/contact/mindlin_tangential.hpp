@@ -11,7 +11,7 @@
 #include <cmath>
 
 #include "crater/contact/contact_parameters.hpp"
-#include "crater/vec3.hpp"
+#include "crater/core/vec3.hpp"
 
 namespace crater {
 

@@ -11,7 +11,7 @@
 
 #include "crater/contact/contact_parameters.hpp"
 #include "crater/contact/mindlin_tangential.hpp"
-#include "crater/vec3.hpp"
+#include "crater/core/vec3.hpp"
 
 namespace crater {
 

@@ -19,7 +19,7 @@
 #include "crater/contact/hertz_normal.hpp"
 #include "crater/contact/mindlin_tangential.hpp"
 #include "crater/contact/rolling_resistance.hpp"
-#include "crater/vec3.hpp"
+#include "crater/core/vec3.hpp"
 
 namespace crater {
 

@@ -5,7 +5,7 @@
 // whole surface sinks during the impact still shows its crater.
 #pragma once
 
-#include "crater/run_result.hpp"
+#include "crater/state/run_result.hpp"
 
 namespace crater {
 

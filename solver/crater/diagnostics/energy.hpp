@@ -2,12 +2,12 @@
 // contacts only dissipate and the walls do no work) and for the bed's settling criterion.
 #pragma once
 
-#include "crater/container_walls.hpp"
 #include "crater/forces/contact_model.hpp"
 #include "crater/neighbor/neighbor_list.hpp"
 #include "crater/parallel/communicator.hpp"
-#include "crater/particles.hpp"
-#include "crater/projectile.hpp"
+#include "crater/state/container_walls.hpp"
+#include "crater/state/particles.hpp"
+#include "crater/state/projectile.hpp"
 
 namespace crater {
 

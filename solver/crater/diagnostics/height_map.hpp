@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "crater/parallel/communicator.hpp"
-#include "crater/particles.hpp"
-#include "crater/run_result.hpp"
+#include "crater/state/particles.hpp"
+#include "crater/state/run_result.hpp"
 
 namespace crater {
 

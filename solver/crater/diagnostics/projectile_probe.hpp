@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "crater/projectile.hpp"
-#include "crater/run_result.hpp"
+#include "crater/state/projectile.hpp"
+#include "crater/state/run_result.hpp"
 
 namespace crater {
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "crater/parallel/communicator.hpp"
-#include "crater/particles.hpp"
+#include "crater/state/particles.hpp"
 
 namespace crater {
 

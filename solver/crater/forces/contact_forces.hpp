@@ -8,10 +8,10 @@
 
 #include "crater/contact/contact_law.hpp"
 #include "crater/contact/contact_parameters.hpp"
-#include "crater/container_walls.hpp"
 #include "crater/neighbor/neighbor_list.hpp"
-#include "crater/particles.hpp"
-#include "crater/projectile.hpp"
+#include "crater/state/container_walls.hpp"
+#include "crater/state/particles.hpp"
+#include "crater/state/projectile.hpp"
 
 namespace crater {
 

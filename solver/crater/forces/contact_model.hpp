@@ -2,7 +2,7 @@
 #pragma once
 
 #include "crater/contact/contact_parameters.hpp"
-#include "crater/scene_config.hpp"
+#include "crater/state/scene_config.hpp"
 
 namespace crater {
 

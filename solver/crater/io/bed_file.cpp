@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "crater/io/atomic_output.hpp"
+#include "crater/files/atomic_output.hpp"
 #include "crater/io/hdf5_error.hpp"
 #include "crater/io/hdf5_file.hpp"
 #include "crater/io/hdf5_read.hpp"

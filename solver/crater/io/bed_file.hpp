@@ -18,7 +18,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "crater/prepared_bed.hpp"
+#include "crater/state/prepared_bed.hpp"
 
 namespace crater::io {
 

@@ -8,7 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "crater/io/atomic_output.hpp"
+#include "crater/files/atomic_output.hpp"
 #include "crater/io/bed_file.hpp"
 #include "crater/io/hdf5_error.hpp"
 #include "crater/io/hdf5_file.hpp"

@@ -24,8 +24,8 @@
 #include <string>
 #include <vector>
 
-#include "crater/checkpoint.hpp"
-#include "crater/io/checkpoint_names.hpp"  // the files' names, listing and removal
+#include "crater/files/checkpoint_names.hpp"  // the files' names, listing and removal
+#include "crater/state/checkpoint.hpp"
 
 namespace crater::io {
 

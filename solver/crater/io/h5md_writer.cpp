@@ -8,14 +8,14 @@
 #include <variant>
 #include <vector>
 
-#include "crater/io/atomic_output.hpp"
+#include "crater/files/atomic_output.hpp"
+#include "crater/files/h5md_units.hpp"
+#include "crater/files/run_summary.hpp"
 #include "crater/io/h5md_element.hpp"
-#include "crater/io/h5md_units.hpp"
 #include "crater/io/hdf5_error.hpp"
 #include "crater/io/hdf5_file.hpp"
 #include "crater/io/hdf5_write.hpp"
 #include "crater/io/result_layout.hpp"
-#include "crater/io/run_summary.hpp"
 #include "crater/io/xdmf_views.hpp"
 
 namespace crater::io {
@@ -197,7 +197,7 @@ void write_number(hid_t group, const char* name, double value, const char* unit)
   if (unit != nullptr) set_unit(dataset.get(), unit);
 }
 
-// /observables/summary: the entries of summary_entries (io/run_summary.hpp), named as the
+// /observables/summary: the entries of summary_entries (files/run_summary.hpp), named as the
 // proto's fields, so summary.json and this group carry the same names; ModelUsed's in a
 // subgroup model/.
 void write_summary_entry(hid_t group, const std::string& name, const SummaryEntry& entry) {

@@ -9,7 +9,7 @@
 //                               {step,time,value[frames][ny][nx]}, grain_count (same shape)
 //   /observables/height_map     initial, final [nz][nx]
 //   /observables/crater_profile radius, height_change
-//   /observables/summary        the run summary (io/run_summary.hpp): one dataset per field of
+//   /observables/summary        the run summary (files/run_summary.hpp): one dataset per field of
 //                               crater.v1.RunSummary, named as the proto; model/ for ModelUsed
 //   /parameters                 spec_json, engine_version, warnings, bed and projectile sizes
 //   /xdmf                       per-frame views for the XDMF sidecar (see xdmf_views.hpp)
@@ -21,7 +21,7 @@
 #include <filesystem>
 
 #include "crater/io/xdmf_writer.hpp"
-#include "crater/run_result.hpp"
+#include "crater/state/run_result.hpp"
 
 namespace crater::io {
 

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "crater/core/vec3.hpp"
 #include "crater/io/hdf5_handle.hpp"
-#include "crater/vec3.hpp"
 
 namespace crater::io {
 

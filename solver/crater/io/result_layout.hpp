@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "crater/run_result.hpp"
+#include "crater/state/run_result.hpp"
 
 namespace crater::io {
 

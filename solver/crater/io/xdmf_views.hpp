@@ -15,7 +15,7 @@
 #include <string>
 
 #include "crater/io/result_layout.hpp"
-#include "crater/run_result.hpp"
+#include "crater/state/run_result.hpp"
 
 namespace crater::io {
 

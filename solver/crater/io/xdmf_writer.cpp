@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "crater/io/atomic_output.hpp"
+#include "crater/files/atomic_output.hpp"
 #include "crater/io/result_layout.hpp"
 #include "crater/io/xdmf_views.hpp"
 

@@ -8,7 +8,7 @@
 
 #include <filesystem>
 
-#include "crater/run_result.hpp"
+#include "crater/state/run_result.hpp"
 
 namespace crater::io {
 

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "crater/scene_validation.hpp"
+#include "crater/admission/scene_validation.hpp"
 
 namespace crater {
 

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "crater/model/scaling/expected_crater.hpp"
-#include "crater/scene_config.hpp"
+#include "crater/state/scene_config.hpp"
 
 namespace crater {
 

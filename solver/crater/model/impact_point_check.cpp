@@ -4,8 +4,8 @@
 #include <cmath>
 #include <string>
 
+#include "crater/admission/scene_validation.hpp"
 #include "crater/model/auto_sizing.hpp"
-#include "crater/scene_validation.hpp"
 
 namespace crater {
 

@@ -2,7 +2,7 @@
 // measures the wall, not the impact, so such a point is refused at submission.
 #pragma once
 
-#include "crater/scene_config.hpp"
+#include "crater/state/scene_config.hpp"
 
 namespace crater {
 

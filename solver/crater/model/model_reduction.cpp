@@ -4,9 +4,9 @@
 #include <string>
 #include <vector>
 
+#include "crater/admission/time_step.hpp"
 #include "crater/model/auto_sizing.hpp"
 #include "crater/model/model_catalogue.hpp"
-#include "crater/time_step.hpp"
 
 namespace crater {
 

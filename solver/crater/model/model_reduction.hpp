@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "crater/scene_config.hpp"
+#include "crater/state/scene_config.hpp"
 
 namespace crater {
 

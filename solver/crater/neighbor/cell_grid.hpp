@@ -8,8 +8,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "crater/memory_footprint.hpp"
-#include "crater/vec3.hpp"
+#include "crater/core/memory_footprint.hpp"
+#include "crater/core/vec3.hpp"
 
 namespace crater {
 

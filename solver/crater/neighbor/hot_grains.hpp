@@ -15,8 +15,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "crater/particles.hpp"
-#include "crater/projectile.hpp"
+#include "crater/state/particles.hpp"
+#include "crater/state/projectile.hpp"
 
 namespace crater {
 

@@ -12,10 +12,10 @@
 
 #include "crater/contact/contact_geometry.hpp"
 #include "crater/contact/contact_history.hpp"
-#include "crater/memory_footprint.hpp"
+#include "crater/core/memory_footprint.hpp"
 #include "crater/neighbor/cell_grid.hpp"
-#include "crater/particles.hpp"
-#include "crater/prepared_bed.hpp"
+#include "crater/state/particles.hpp"
+#include "crater/state/prepared_bed.hpp"
 
 namespace crater {
 

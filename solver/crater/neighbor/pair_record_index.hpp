@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "crater/prepared_bed.hpp"
+#include "crater/state/prepared_bed.hpp"
 
 namespace crater {
 

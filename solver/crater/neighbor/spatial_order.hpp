@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "crater/vec3.hpp"
+#include "crater/core/vec3.hpp"
 
 namespace crater {
 

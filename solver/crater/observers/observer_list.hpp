@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "crater/observers/trigger.hpp"
-#include "crater/simulation.hpp"
+#include "crater/simulation/simulation.hpp"
 
 namespace crater {
 

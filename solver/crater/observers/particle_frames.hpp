@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "crater/observers/observer_list.hpp"
-#include "crater/run_result.hpp"
+#include "crater/state/run_result.hpp"
 
 namespace crater {
 

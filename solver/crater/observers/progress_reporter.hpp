@@ -9,9 +9,9 @@
 
 #include "crater/diagnostics/projectile_probe.hpp"
 #include "crater/observers/stop_criterion.hpp"
-#include "crater/progress.hpp"
-#include "crater/run_result.hpp"
-#include "crater/simulation.hpp"
+#include "crater/simulation/simulation.hpp"
+#include "crater/state/progress.hpp"
+#include "crater/state/run_result.hpp"
 
 namespace crater {
 

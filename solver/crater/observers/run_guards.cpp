@@ -3,7 +3,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "crater/stop_signal.hpp"
+#include "crater/observers/stop_signal.hpp"
 
 namespace crater {
 

@@ -3,8 +3,8 @@
 // docs/engine.md "Known limits").
 #pragma once
 
-#include "crater/simulation.hpp"
-#include "crater/stop_signal.hpp"
+#include "crater/observers/stop_signal.hpp"
+#include "crater/simulation/simulation.hpp"
 
 namespace crater {
 

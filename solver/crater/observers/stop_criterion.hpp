@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "crater/simulation.hpp"
+#include "crater/simulation/simulation.hpp"
 
 namespace crater {
 

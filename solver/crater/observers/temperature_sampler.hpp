@@ -5,8 +5,8 @@
 #include <cstddef>
 #include <functional>
 
-#include "crater/run_result.hpp"
-#include "crater/simulation.hpp"
+#include "crater/simulation/simulation.hpp"
+#include "crater/state/run_result.hpp"
 
 namespace crater {
 

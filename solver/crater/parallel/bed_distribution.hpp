@@ -4,8 +4,8 @@
 
 #include "crater/parallel/communicator.hpp"
 #include "crater/parallel/domain_decomposition.hpp"
-#include "crater/prepared_bed.hpp"
-#include "crater/run_result.hpp"
+#include "crater/state/prepared_bed.hpp"
+#include "crater/state/run_result.hpp"
 
 namespace crater {
 

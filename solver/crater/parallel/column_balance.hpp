@@ -12,7 +12,7 @@
 #include "crater/neighbor/neighbor_list.hpp"
 #include "crater/parallel/communicator.hpp"
 #include "crater/parallel/domain_decomposition.hpp"
-#include "crater/particles.hpp"
+#include "crater/state/particles.hpp"
 
 namespace crater {
 

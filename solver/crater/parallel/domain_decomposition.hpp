@@ -10,7 +10,7 @@
 #include <limits>
 #include <vector>
 
-#include "crater/vec3.hpp"
+#include "crater/core/vec3.hpp"
 
 namespace crater {
 

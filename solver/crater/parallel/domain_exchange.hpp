@@ -10,8 +10,8 @@
 #include "crater/neighbor/neighbor_list.hpp"
 #include "crater/parallel/communicator.hpp"
 #include "crater/parallel/domain_decomposition.hpp"
-#include "crater/particles.hpp"
-#include "crater/prepared_bed.hpp"
+#include "crater/state/particles.hpp"
+#include "crater/state/prepared_bed.hpp"
 
 namespace crater {
 

@@ -6,8 +6,8 @@
 #include <type_traits>
 
 #include "crater/parallel/byte_buffer.hpp"
-#include "crater/particles.hpp"
-#include "crater/prepared_bed.hpp"
+#include "crater/state/particles.hpp"
+#include "crater/state/prepared_bed.hpp"
 
 namespace crater {
 

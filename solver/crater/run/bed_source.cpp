@@ -7,9 +7,9 @@
 #include <string>
 #include <utility>
 
+#include "crater/files/file_sha256.hpp"
 #include "crater/io/bed_file.hpp"
 #include "crater/io/checkpoint_file.hpp"
-#include "crater/io/file_sha256.hpp"
 #include "crater/parallel/bed_distribution.hpp"
 #include "crater/spec/bed_cache.hpp"
 #include "crater/spec/bed_cache_files.hpp"

@@ -13,7 +13,7 @@
 #include "crater/bed_preparation.hpp"
 #include "crater/parallel/communicator.hpp"
 #include "crater/run/run_reporter.hpp"
-#include "crater/scene_config.hpp"
+#include "crater/state/scene_config.hpp"
 
 namespace crater {
 

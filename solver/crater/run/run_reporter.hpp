@@ -11,8 +11,8 @@
 
 #include "crater/impact_run.hpp"
 #include "crater/parallel/communicator.hpp"
-#include "crater/progress.hpp"
 #include "crater/spec/event_log.hpp"
+#include "crater/state/progress.hpp"
 
 namespace crater {
 

@@ -8,8 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "crater/io/atomic_output.hpp"
-#include "crater/io/file_sha256.hpp"
+#include "crater/files/atomic_output.hpp"
+#include "crater/files/file_sha256.hpp"
 #include "crater/spec/bed_cache.hpp"
 #include "crater/spec/spec_adapter.hpp"
 #include "crater/v1/summary.pb.h"

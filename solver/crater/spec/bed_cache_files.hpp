@@ -9,8 +9,8 @@
 #include <string>
 
 #include "crater/parallel/communicator.hpp"
-#include "crater/prepared_bed.hpp"
-#include "crater/scene_config.hpp"
+#include "crater/state/prepared_bed.hpp"
+#include "crater/state/scene_config.hpp"
 
 namespace crater {
 

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "crater/run_result.hpp"
+#include "crater/state/run_result.hpp"
 
 namespace crater {
 

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "crater/progress.hpp"
-#include "crater/run_result.hpp"
+#include "crater/state/progress.hpp"
+#include "crater/state/run_result.hpp"
 #include "crater/v1/events.pb.h"
 
 namespace crater {

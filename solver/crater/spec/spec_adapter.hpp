@@ -5,8 +5,8 @@
 
 #include <string>
 
-#include "crater/scene_config.hpp"
-#include "crater/scene_validation.hpp"
+#include "crater/admission/scene_validation.hpp"
+#include "crater/state/scene_config.hpp"
 
 namespace crater {
 

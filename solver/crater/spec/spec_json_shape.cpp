@@ -9,7 +9,7 @@
 #include <map>
 #include <string_view>
 
-#include "crater/scene_validation.hpp"
+#include "crater/admission/scene_validation.hpp"
 #include "crater/spec/field_suggestion.hpp"
 
 namespace crater {

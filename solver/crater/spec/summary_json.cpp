@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <type_traits>
 
-#include "crater/io/run_summary.hpp"
+#include "crater/files/run_summary.hpp"
 
 namespace crater {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "crater/run_result.hpp"
+#include "crater/state/run_result.hpp"
 #include "crater/v1/summary.pb.h"
 
 namespace crater {
@@ -14,7 +14,7 @@ namespace crater {
 std::string summary_json(const RunResult& result);
 
 // The same numbers as a message (the event log's final summary event), filled from
-// summary_entries (io/run_summary.hpp), the one list the result file's summary group is written
+// summary_entries (files/run_summary.hpp), the one list the result file's summary group is written
 // from too.
 v1::RunSummary summary_message(const RunResult& result);
 

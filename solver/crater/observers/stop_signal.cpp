@@ -1,0 +1,29 @@
+#include "crater/observers/stop_signal.hpp"
+
+#include <csignal>
+#include <string>
+
+namespace crater {
+
+namespace {
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void record_stop_signal(int signal_number) { g_stop_signal = signal_number; }
+
+}  // namespace
+
+void install_stop_signal_handlers() {
+  std::signal(SIGTERM, record_stop_signal);
+  std::signal(SIGINT, record_stop_signal);
+}
+
+bool stop_requested(const Communicator& comm) {
+  return comm.max(g_stop_signal != 0 ? 1.0 : 0.0) > 0.0;
+}
+
+void throw_if_stop_requested(const Communicator& comm, const char* where) {
+  if (stop_requested(comm)) throw RunStopped(std::string("stopped by a signal during ") + where);
+}
+
+}  // namespace crater
