@@ -1,45 +1,40 @@
-# The DEM engine as small libraries on plain C++ types, the spec adapter, and the executables.
+# The DEM engine, the spec adapter and the executables: one library per folder of crater/
+# (docs/engine.md, "Where things live"), each linking exactly the folders its files include, so
+# that the arrows between folders run one way, lowest first below (tests/py_include_circles.py
+# checks both). Header-only folders are INTERFACE libraries; a static library linked in a circle
+# would not link.
+
+# crater_folder(<target> <folder>): the STATIC library of the .cpp files in crater/<folder>/
+# (not its subfolders: a subfolder is a library of its own).
+function(crater_folder target folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crater/${folder}/*.cpp)
+  add_library(${target} STATIC ${sources})
+  target_compile_options(${target} PRIVATE ${CRATER_WARNINGS})
+endfunction()
+
+# core/: the vector type, intervals, memory footprints; the include root and the version.
 add_library(crater_core INTERFACE)
 target_include_directories(crater_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(crater_core INTERFACE Eigen3::Eigen)
 target_compile_definitions(crater_core INTERFACE CRATER_VERSION="${PROJECT_VERSION}")
 
-# Scene admission rules (field ranges, time-step and impact limits), shared by the engine, the spec
-# adapter, the model reductions and the server.
-add_library(crater_validation STATIC crater/admission/scene_validation.cpp crater/admission/time_step.cpp
-            crater/contact/contact_forms.cpp crater/admission/impact_admission.cpp)
-target_link_libraries(crater_validation PUBLIC crater_core)
-target_compile_options(crater_validation PRIVATE ${CRATER_WARNINGS})
+# contact/: the contact law, its sub-model registry and the pair coefficients.
+crater_folder(crater_contact contact)
+target_link_libraries(crater_contact PUBLIC crater_core)
 
-# Physics, neighbour search, integration, bed preparation, impact, diagnostics.
-file(GLOB_RECURSE CRATER_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crater/*.cpp)
-list(FILTER CRATER_ENGINE_SOURCES EXCLUDE REGEX "/crater/(spec/|io/|files/|model/|run/|admission/|mpi/|contact/contact_forms\\.cpp$)")
-add_library(crater_engine STATIC ${CRATER_ENGINE_SOURCES})
-target_link_libraries(crater_engine PUBLIC crater_core crater_validation crater_model)
-target_compile_options(crater_engine PRIVATE ${CRATER_WARNINGS})
+# state/: the plain types every layer above passes: the scene, the bodies, a prepared bed and a
+# checkpoint, a run's results and progress.
+add_library(crater_state INTERFACE)
+target_link_libraries(crater_state INTERFACE crater_core crater_contact)
 
-# The Open MPI communicator; the engine itself sees only crater/parallel/communicator.hpp.
-add_library(crater_mpi STATIC ${CMAKE_CURRENT_SOURCE_DIR}/crater/mpi/mpi_communicator.cpp)
-target_link_libraries(crater_mpi PUBLIC crater_core MPI::MPI_CXX)
-target_compile_options(crater_mpi PRIVATE ${CRATER_WARNINGS})
+# admission/: a scene's admission rules (field ranges, the time step, the impact's limits),
+# shared by the engine, the spec adapter, the model reductions and the server.
+crater_folder(crater_admission admission)
+target_link_libraries(crater_admission PUBLIC crater_core crater_contact crater_state)
 
-# The files that need no HDF5: atomic writes, SHA-256 checksums (OpenSSL), the run summary and
-# checkpoint files' names. craterd links these and not crater_io (server/CMakeLists.txt).
-file(GLOB CRATER_FILES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crater/files/*.cpp)
-add_library(crater_files STATIC ${CRATER_FILES_SOURCES})
-find_package(OpenSSL REQUIRED COMPONENTS Crypto)
-target_link_libraries(crater_files PUBLIC crater_core OpenSSL::Crypto)
-target_compile_options(crater_files PRIVATE ${CRATER_WARNINGS})
-
-# HDF5 results (H5MD + XDMF), prepared-bed files, checkpoints.
-file(GLOB CRATER_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crater/io/*.cpp)
-add_library(crater_io STATIC ${CRATER_IO_SOURCES})
-target_link_libraries(crater_io PUBLIC crater_core crater_files HDF5::HDF5 MPI::MPI_C)
-target_compile_options(crater_io PRIVATE ${CRATER_WARNINGS})
-
-# The literature's scaling laws (PHYSICS.md, "Correlations from the literature"): one
-# implementation, linked into the model reductions (the auto-sizing) and exported through a C ABI
-# as the shared library crater_scaling, which the Python analysis loads (crater_client.scaling).
+# model/scaling/: the literature's scaling laws (PHYSICS.md, "Correlations from the literature"):
+# one implementation, linked into the model reductions (the auto-sizing) and exported through a C
+# ABI as the shared library crater_scaling, which the Python analysis loads (crater_client.scaling).
 add_library(crater_scaling_laws STATIC crater/model/scaling/lambert_w.cpp
             crater/model/scaling/impact_scales.cpp crater/model/scaling/crater_size_laws.cpp
             crater/model/scaling/katsuragi_durian.cpp crater/model/scaling/expected_crater.cpp)
@@ -54,30 +49,82 @@ set_target_properties(crater_scaling PROPERTIES CXX_VISIBILITY_PRESET hidden
                       VISIBILITY_INLINES_HIDDEN ON)
 target_compile_options(crater_scaling PRIVATE ${CRATER_WARNINGS})
 
-# Model reductions applied to a scene before it runs, and the measured catalogue they are chosen
-# from (docs/model/model_catalogue.csv, compiled in so that solver and server agree).
+# model/: model reductions applied to a scene before it runs, and the measured catalogue they are
+# chosen from (docs/model/model_catalogue.csv, compiled in so that solver and server agree).
 set(CRATER_MODEL_CATALOGUE ${PROJECT_SOURCE_DIR}/docs/model/model_catalogue.csv)
 file(READ ${CRATER_MODEL_CATALOGUE} CRATER_MODEL_CATALOGUE_CSV)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CRATER_MODEL_CATALOGUE})
 configure_file(crater/model/model_catalogue_data.cpp.in
                ${CMAKE_CURRENT_BINARY_DIR}/model_catalogue_data.cpp @ONLY)
-file(GLOB CRATER_MODEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crater/model/*.cpp)
-add_library(crater_model STATIC ${CRATER_MODEL_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/model_catalogue_data.cpp)
-target_link_libraries(crater_model PUBLIC crater_core crater_validation crater_scaling_laws)
-target_compile_options(crater_model PRIVATE ${CRATER_WARNINGS})
+crater_folder(crater_model model)
+target_sources(crater_model PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/model_catalogue_data.cpp)
+target_link_libraries(crater_model PUBLIC crater_admission crater_state crater_scaling_laws)
 
-# The one adapter between the protobuf spec and the solver's plain types.
-file(GLOB CRATER_SPEC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crater/spec/*.cpp)
-add_library(crater_spec STATIC ${CRATER_SPEC_SOURCES})
-target_link_libraries(crater_spec PUBLIC crater_core crater_proto crater_validation crater_files)
-target_compile_options(crater_spec PRIVATE ${CRATER_WARNINGS})
+# files/: the files that need no HDF5: atomic writes, SHA-256 checksums (OpenSSL), the run
+# summary's entries, checkpoint files' names. craterd links these and not crater_io
+# (server/CMakeLists.txt).
+crater_folder(crater_files files)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+target_link_libraries(crater_files PUBLIC crater_state OpenSSL::Crypto)
 
-# A solver run's plumbing between the engine and its files: where the bed comes from and goes
-# (the bed cache's policy) and what the run reports on stdout and in its event log.
-file(GLOB CRATER_RUN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/crater/run/*.cpp)
-add_library(crater_run STATIC ${CRATER_RUN_SOURCES})
-target_link_libraries(crater_run PUBLIC crater_engine crater_io crater_spec)
-target_compile_options(crater_run PRIVATE ${CRATER_WARNINGS})
+# io/: HDF5 results (H5MD + XDMF), prepared-bed files, checkpoints.
+crater_folder(crater_io io)
+target_link_libraries(crater_io PUBLIC crater_core crater_files crater_state HDF5::HDF5 MPI::MPI_C)
+
+# neighbor/: cells, the pair list, hot skins, the storage order.
+crater_folder(crater_neighbor neighbor)
+target_link_libraries(crater_neighbor PUBLIC crater_core crater_contact crater_state)
+
+# forces/: the force loops over pairs, walls and the projectile.
+crater_folder(crater_forces forces)
+target_link_libraries(crater_forces PUBLIC crater_contact crater_neighbor crater_state)
+
+# parallel/: ranks: decomposition, ghosts, migration, gathering, behind the Communicator
+# interface.
+crater_folder(crater_parallel parallel)
+target_link_libraries(crater_parallel PUBLIC crater_core crater_neighbor crater_state)
+
+# mpi/: the Open MPI communicator; the engine itself sees only crater/parallel/communicator.hpp.
+crater_folder(crater_mpi mpi)
+target_link_libraries(crater_mpi PUBLIC crater_parallel MPI::MPI_CXX)
+
+# diagnostics/: measurements on a state (energy, θ, height maps, φ(y), the projectile probe).
+crater_folder(crater_diagnostics diagnostics)
+target_link_libraries(crater_diagnostics PUBLIC crater_contact crater_forces crater_neighbor
+                      crater_parallel crater_state)
+
+# simulation/: the Simulation and its step, the step's plug-ins (quiescence), the run's own
+# accounting.
+crater_folder(crater_simulation simulation)
+target_link_libraries(crater_simulation PUBLIC crater_core crater_contact crater_diagnostics
+                      crater_forces crater_neighbor crater_parallel crater_state)
+
+# observers/: what watches the impact's steps, and the stop signal.
+crater_folder(crater_observers observers)
+target_link_libraries(crater_observers PUBLIC crater_diagnostics crater_parallel crater_simulation
+                      crater_state)
+
+# spec/: the one adapter between the protobuf spec and the solver's plain types.
+crater_folder(crater_spec spec)
+target_link_libraries(crater_spec PUBLIC crater_admission crater_contact crater_files
+                      crater_parallel crater_state crater_proto)
+
+# The files at the top of crater/, the assembly: the run plan, bed preparation, the impact run and
+# their checkpoints.
+crater_folder(crater_engine .)
+target_link_libraries(crater_engine PUBLIC crater_admission crater_contact crater_diagnostics
+                      crater_model crater_observers crater_parallel crater_simulation crater_state)
+
+# analysis/: probes that run small simulations (the stability map, packings).
+crater_folder(crater_analysis analysis)
+target_link_libraries(crater_analysis PUBLIC crater_engine crater_admission crater_contact
+                      crater_diagnostics crater_forces crater_simulation crater_state)
+
+# run/: a solver run's plumbing between the engine and its files: where the bed comes from and
+# goes (the bed cache's policy) and what the run reports on stdout and in its event log.
+crater_folder(crater_run run)
+target_link_libraries(crater_run PUBLIC crater_engine crater_files crater_io crater_parallel
+                      crater_spec crater_state)
 
 # The executables' one command-line parser (--help, --version, unknown options refused); craterd
 # uses it too.
@@ -95,6 +142,7 @@ foreach(app crater-solve crater-bench crater-stability-map crater-study-pack cra
     target_compile_options(${app} PRIVATE ${CRATER_WARNINGS})
   endif()
 endforeach()
+target_link_libraries(crater-stability-map PRIVATE crater_analysis)
 
 install(TARGETS crater-solve crater-bench crater-stability-map crater-study-pack crater-insert RUNTIME DESTINATION bin)
 # Beside bin/, where crater_client.scaling looks for it (<prefix>/lib).

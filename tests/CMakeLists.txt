@@ -49,6 +49,8 @@ foreach(source ${CRATER_ENGINE_TESTS})
   get_filename_component(name ${source} NAME_WE)
   crater_test(${name} crater_engine crater_io crater_spec)
 endforeach()
+# The stability map's probes (analysis/) run on top of the engine.
+target_link_libraries(test_engine_stability PRIVATE crater_analysis)
 # MPI tests: one test body on 1, 2 and 4 ranks (4 oversubscribed on 2 cores), each compared
 # with the serial engine in the same process.
 add_executable(test_mpi_engine test_mpi_engine.cpp)
