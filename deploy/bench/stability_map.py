@@ -25,7 +25,7 @@ CLASSES = ["stable", "inaccurate", "unstable", "too_soft"]
 COLOURS = ["#4caf50", "#ffc107", "#d32f2f", "#9e9e9e"]
 LABELS = ["stable", "inaccurate (ε error > 1 % or energy drift > 1e-3)",
           "unstable (blow-up)", "too soft (overlap limit at any dt)"]
-# choose_time_step's limits (solver/crater/time_step.hpp).
+# choose_time_step's limits (solver/crater/admission/time_step.hpp).
 WARN_TR, REFUSE_TR = 0.2, 0.5
 WARN_STEPS, REFUSE_STEPS = 25.0, 5.0  # time_step.hpp
 BOUND = 0.01  # kRestitutionErrorBound
