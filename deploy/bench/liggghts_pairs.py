@@ -67,7 +67,7 @@ def rows(args):
 
 def markdown(table):
     from scipy import stats
-    lines = ["| h (m) | crater | beds × points | " + " | ".join(label for _, label in OBSERVABLES) + " |",
+    lines = ["| h (m) | crater | sample | " + " | ".join(label for _, label in OBSERVABLES) + " |",
              "|---|---|---|" + "---|" * len(OBSERVABLES)]
     for (height, crater), group in table.groupby(["height_m", "crater"]):
         per_bed = group.groupby("bed")[[k for k, _ in OBSERVABLES]].mean()
@@ -77,8 +77,7 @@ def markdown(table):
             mean, sd = per_bed[key].mean(), per_bed[key].std(ddof=1)
             half = stats.t.ppf(0.975, n - 1) * sd / math.sqrt(n) if n > 1 else math.nan
             cells.append(f"{mean:+.3g} ± {half:.2g}" if n > 1 else f"{mean:+.3g}")
-        points = group.groupby("bed").size().max()
-        lines.append(f"| {height:g} | {crater} − LIGGGHTS | {n} × {points} | " + " | ".join(cells) + " |")
+        lines.append(f"| {height:g} | {crater} − LIGGGHTS | {n} beds, {len(group)} pairs | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
