@@ -18,6 +18,20 @@ using namespace service_test;
 
 class WatchBoundsTest : public ServiceTest {
  protected:
+  // A tiny job whose solver is frozen (SIGSTOP) while it runs: whatever the test appends to its
+  // log then is the log's end, with the scheduler not yet settling anything.
+  Job FrozenRunningJob() {
+    Job job;
+    EXPECT_TRUE(Submit(kAlice, TinySpec(), &job).ok());
+    const WatchResult started =
+        Watch(kAlice, job.id(), 0, [](const JobEvent& e) { return e.has_progress(); });
+    EXPECT_FALSE(started.events.empty());
+    EXPECT_TRUE(!started.events.empty() && started.events.back().has_progress())
+        << "the solver is running";
+    EXPECT_GE(KillSolver(JobDir(job.id()), SIGSTOP), 1);
+    return job;
+  }
+
   void TearDown() override {
     for (int i = 0; i < 50 && SolverProcesses(data_dir_ / "jobs") > 0; ++i) {
       KillSolver(data_dir_ / "jobs", SIGKILL);
@@ -107,13 +121,7 @@ TEST_F(WatchBoundsTest, AnAfterSeqPastTheLogIsOutOfRange) {
 // (SIGSTOP) right there, the job must be listed under the state it is returned with.
 TEST_F(WatchBoundsTest, ListJobsFiltersOnTheStateItReturns) {
   StartDaemon();
-  Job job;
-  ASSERT_TRUE(Submit(kAlice, TinySpec(), &job).ok());
-  const WatchResult started =
-      Watch(kAlice, job.id(), 0, [](const JobEvent& e) { return e.has_progress(); });
-  ASSERT_FALSE(started.events.empty());
-  ASSERT_TRUE(started.events.back().has_progress()) << "the solver is running";
-  ASSERT_GE(KillSolver(JobDir(job.id()), SIGSTOP), 1);
+  const Job job = FrozenRunningJob();
   crater::append_event(JobDir(job.id()) / "events.log",
                        crater::state_event(crater::v1::FAILED, "frozen by the test"));
 
@@ -135,12 +143,7 @@ TEST_F(WatchBoundsTest, ListJobsFiltersOnTheStateItReturns) {
 // it; found by the 30-minute soak, where two downloads met an empty checksum).
 TEST_F(WatchBoundsTest, ASucceededJobShownFromItsLogCarriesItsChecksum) {
   StartDaemon();
-  Job job;
-  ASSERT_TRUE(Submit(kAlice, TinySpec(), &job).ok());
-  const WatchResult started =
-      Watch(kAlice, job.id(), 0, [](const JobEvent& e) { return e.has_progress(); });
-  ASSERT_FALSE(started.events.empty());
-  ASSERT_GE(KillSolver(JobDir(job.id()), SIGSTOP), 1);
+  const Job job = FrozenRunningJob();
   const std::string checksum(64, 'a');
   crater::EventLogWriter(JobDir(job.id()) / "events.log").succeeded_with_result(checksum);
 
