@@ -120,7 +120,7 @@ Daemon::Daemon(crater::server::Config config)
       study_store_(layout_.study_store()),
       study_monitor_(study_store_, store_, scheduler_, layout_,
                      fs::path(config_.solver_path()).parent_path() / "crater-study-pack"),
-      study_service_(config_, study_store_, study_monitor_, layout_, watch_pool_) {
+      study_service_(config_, study_store_, study_monitor_, watch_pool_) {
   log_.Open(config_.log_file());
   store_.SetLog(&log_);
   study_store_.SetLog(&log_);

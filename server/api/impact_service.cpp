@@ -1,7 +1,5 @@
 #include "server/api/impact_service.hpp"
 
-#include <google/protobuf/util/time_util.h>
-
 #include <optional>
 
 #include "crater/spec/event_log.hpp"
@@ -11,6 +9,7 @@
 #include "server/jobs/bed_catalog.hpp"
 #include "server/jobs/job_access.hpp"
 #include "server/jobs/job_intake.hpp"
+#include "server/jobs/log_state.hpp"
 #include "server/jobs/request_validation.hpp"
 #include "server/jobs/result_integrity.hpp"
 #include "server/jobs/run_summary.hpp"
@@ -78,15 +77,7 @@ void ImpactServiceImpl::FillFromLog(Job& job) const {
   }
   job.set_last_seq(last ? last->seq() : 0);
   // The solver's terminal event is the truth even before the scheduler noticed its exit.
-  if (last && crater::is_terminal(*last)) {
-    job.set_state(last->state().state());
-    job.set_reason(last->state().reason());
-    // SUCCEEDED in the log carries the result's checksum, as the store will (events.proto).
-    if (!last->state().result_sha256().empty())
-      job.set_result_sha256(last->state().result_sha256());
-    *job.mutable_finish_time() = google::protobuf::util::TimeUtil::NanosecondsToTimestamp(
-        static_cast<std::int64_t>(last->unix_time_s() * 1e9));
-  }
+  if (last && crater::is_terminal(*last)) ShowTerminalEvent(*last, job);
 }
 
 Status ImpactServiceImpl::SubmitImpact(grpc::ServerContext* context,

@@ -9,7 +9,6 @@
 #include "server/api/file_stream.hpp"
 #include "server/api/guarded.hpp"
 #include "server/api/study_watch.hpp"
-#include "server/common/job_state.hpp"
 #include "server/jobs/job_id.hpp"
 #include "server/jobs/request_validation.hpp"
 #include "server/studies/study_access.hpp"
@@ -90,12 +89,11 @@ std::vector<MemberRecord> Records(const AdmittedStudy& admitted) {
 }  // namespace
 
 StudyServiceImpl::StudyServiceImpl(const crater::server::Config& config, StudyStore& studies,
-                                   StudyMonitor& monitor, JobLayout layout, TaskPool& watch_pool)
+                                   StudyMonitor& monitor, TaskPool& watch_pool)
     : config_(config),
       auth_(config),
       studies_(studies),
       monitor_(monitor),
-      layout_(std::move(layout)),
       watch_pool_(watch_pool),
       heartbeat_(static_cast<std::int64_t>(config.heartbeat_seconds() * 1000.0)) {}
 
@@ -231,18 +229,12 @@ Status StudyServiceImpl::DownloadStudy(grpc::ServerContext* context,
     const User* user = nullptr;
     Study study;
     if (Status s = VisibleStudy(*context, request->study_id(), &user, &study); !s.ok()) return s;
-    if (!Ended(study.state())) {
-      return Status(StatusCode::FAILED_PRECONDITION, "study " + study.id() + " is " +
-                                                         crater::v1::JobState_Name(study.state()) +
-                                                         "; its file is made when it has ended");
-    }
-    std::string error;
-    if (!std::filesystem::exists(layout_.study_h5(study.id())) &&
-        !monitor_.Pack(study.id(), &error)) {
-      return Status(StatusCode::INTERNAL,
-                    "study " + study.id() + ": crater-study-pack failed: " + error);
-    }
-    return StreamFileChunks(*context, layout_.study_h5(study.id()), request->offset(), *writer);
+    using Outcome = StudyMonitor::StudyFile::Outcome;
+    const StudyMonitor::StudyFile file = monitor_.FileToServe(study);
+    if (file.outcome == Outcome::kNotEnded)
+      return Status(StatusCode::FAILED_PRECONDITION, file.message);
+    if (file.outcome == Outcome::kPackFailed) return Status(StatusCode::INTERNAL, file.message);
+    return StreamFileChunks(*context, file.path, request->offset(), *writer);
   });
 }
 

@@ -11,7 +11,6 @@
 #include "server/common/task_pool.hpp"
 #include "server/config/craterd_config.pb.h"
 #include "server/jobs/auth.hpp"
-#include "server/jobs/job_layout.hpp"
 #include "server/store/study_store.hpp"
 #include "server/studies/study_monitor.hpp"
 
@@ -22,7 +21,7 @@ class StudyServiceImpl final : public crater::v1::StudyService::WithCallbackMeth
  public:
   // watch_pool runs the watch streams' steps; it must outlive the gRPC server.
   StudyServiceImpl(const crater::server::Config& config, StudyStore& studies, StudyMonitor& monitor,
-                   JobLayout layout, TaskPool& watch_pool);
+                   TaskPool& watch_pool);
 
   // Open watch streams return UNAVAILABLE (clients resume with after_seq).
   void Shutdown() { shutting_down_ = true; }
@@ -61,7 +60,6 @@ class StudyServiceImpl final : public crater::v1::StudyService::WithCallbackMeth
   Authenticator auth_;
   StudyStore& studies_;
   StudyMonitor& monitor_;
-  JobLayout layout_;
   TaskPool& watch_pool_;
   std::chrono::milliseconds heartbeat_;
   std::atomic<bool> shutting_down_{false};

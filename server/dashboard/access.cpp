@@ -1,9 +1,8 @@
 #include "server/dashboard/access.hpp"
 
-#include <google/protobuf/util/time_util.h>
-
 #include "server/common/job_state.hpp"
 #include "server/jobs/job_access.hpp"
+#include "server/jobs/log_state.hpp"
 #include "server/studies/study_access.hpp"
 
 namespace craterd::dashboard {
@@ -64,14 +63,7 @@ LiveStatus Access::Refresh(crater::v1::Job& job) const {
   }
   LiveStatus live = live_.Update(job.id());
   job.set_last_seq(live.last_seq);
-  if (live.terminal) {
-    job.set_state(live.terminal->state().state());
-    job.set_reason(live.terminal->state().reason());
-    if (!live.terminal->state().result_sha256().empty())
-      job.set_result_sha256(live.terminal->state().result_sha256());
-    *job.mutable_finish_time() = google::protobuf::util::TimeUtil::NanosecondsToTimestamp(
-        static_cast<std::int64_t>(live.terminal->unix_time_s() * 1e9));
-  }
+  if (live.terminal) ShowTerminalEvent(*live.terminal, job);
   return live;
 }
 

@@ -129,7 +129,7 @@ struct DashboardServer::Parts {
         streams(relay, layout, StreamOptionsFor(c)),
         api{access,      store,        scheduler, streams, layout, c.bed_cache_dir(),
             c.has_tls(), failed_logins},
-        study_api{access, studies, monitor, layout} {}
+        study_api{access, studies, monitor} {}
   void Configure(httplib::Server& server);
   MetricGauges Gauges();
 

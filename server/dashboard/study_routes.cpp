@@ -2,7 +2,6 @@
 
 #include <filesystem>
 
-#include "server/common/job_state.hpp"
 #include "server/dashboard/responses.hpp"
 #include "server/dashboard/views.hpp"
 #include "server/studies/study_access.hpp"
@@ -52,25 +51,19 @@ void GetStudyTable(const StudyRoutesContext& c, const Request& req, Response& re
   Json(res, StudyTableJson(BuildStudyTable(study, c.studies.Members(study.id()))));
 }
 
-// The study's HDF5 file as DownloadStudy gives it: made by crater-study-pack when the study
-// ended, or now if it is missing (a daemon stopped before packing, a file deleted).
+// The study's HDF5 file as DownloadStudy gives it (StudyMonitor::FileToServe).
 void DownloadStudyFile(const StudyRoutesContext& c, const Request& req, Response& res) {
   const User* user = nullptr;
   Study study;
   if (!StudyOfUrl(c, req, res, &user, &study)) return;
-  if (!Ended(study.state())) {
-    return Refuse(res, 409,
-                  "study " + study.id() + " is " + crater::v1::JobState_Name(study.state()) +
-                      "; its file is made when it has ended");
-  }
-  const std::filesystem::path path = c.layout.study_h5(study.id());
-  std::string error;
-  if (!std::filesystem::exists(path) && !c.monitor.Pack(study.id(), &error))
-    return Refuse(res, 500, "study " + study.id() + ": crater-study-pack failed: " + error);
+  using Outcome = StudyMonitor::StudyFile::Outcome;
+  const StudyMonitor::StudyFile file = c.monitor.FileToServe(study);
+  if (file.outcome != Outcome::kReady)
+    return Refuse(res, file.outcome == Outcome::kNotEnded ? 409 : 500, file.message);
   std::error_code size_error;
-  const auto size = std::filesystem::file_size(path, size_error);
+  const auto size = std::filesystem::file_size(file.path, size_error);
   if (size_error) return Refuse(res, 500, "study " + study.id() + ": its file is missing");
-  StreamFile(res, path, size, "application/octet-stream", "study-" + study.id() + ".h5");
+  StreamFile(res, file.path, size, "application/octet-stream", "study-" + study.id() + ".h5");
 }
 
 void CancelStudy(const StudyRoutesContext& c, const Request& req, Response& res) {

@@ -11,7 +11,6 @@
 
 #include "server/dashboard/access.hpp"
 #include "server/dashboard/http.hpp"
-#include "server/jobs/job_layout.hpp"
 #include "server/store/study_store.hpp"
 #include "server/studies/study_monitor.hpp"
 
@@ -21,7 +20,6 @@ struct StudyRoutesContext {
   Access& access;
   StudyStore& studies;
   StudyMonitor& monitor;
-  JobLayout layout;  // a copy: small, and the caller's may not outlive the routes
 };
 
 void AddStudyRoutes(httplib::Server& server, StudyRoutesContext& context);

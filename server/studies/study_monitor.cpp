@@ -158,6 +158,22 @@ void StudyMonitor::Settle(const crater::v1::Study& study,
   studies_.SetState(study.id(), state, reason);
 }
 
+StudyMonitor::StudyFile StudyMonitor::FileToServe(const crater::v1::Study& study) {
+  if (!Ended(study.state())) {
+    return {StudyFile::Outcome::kNotEnded,
+            {},
+            "study " + study.id() + " is " + crater::v1::JobState_Name(study.state()) +
+                "; its file is made when it has ended"};
+  }
+  std::filesystem::path path = layout_.study_h5(study.id());
+  std::string error;
+  if (!std::filesystem::exists(path) && !Pack(study.id(), &error))
+    return {StudyFile::Outcome::kPackFailed,
+            {},
+            "study " + study.id() + ": crater-study-pack failed: " + error};
+  return {StudyFile::Outcome::kReady, std::move(path), ""};
+}
+
 bool StudyMonitor::Pack(const std::string& study_id, std::string* error) {
   std::lock_guard lock(pack_mutex_);
   const auto study = studies_.Get(study_id);

@@ -36,6 +36,17 @@ class StudyMonitor {
   // Makes the study's HDF5 file (DownloadStudy); false with *error when the packer failed.
   bool Pack(const std::string& study_id, std::string* error);
 
+  // The study's HDF5 file for a download (DownloadStudy, the dashboard's study.h5): there once
+  // the study has ended, packed now if it is missing (a daemon stopped before packing, a file
+  // deleted); else why not, in words for the caller's refusal.
+  struct StudyFile {
+    enum class Outcome { kReady, kNotEnded, kPackFailed };
+    Outcome outcome = Outcome::kReady;
+    std::filesystem::path path;  // kReady
+    std::string message;         // otherwise
+  };
+  StudyFile FileToServe(const crater::v1::Study& study);
+
  private:
   void Run();
   void QueueMissing(const std::string& study_id, const std::string& owner,
