@@ -2,6 +2,7 @@
 // friction (the paper's way of setting φ), a flat surface at y = 0 and its contact histories.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -46,6 +47,58 @@ TEST(BedPreparation, TrimmedBedIsFlatAtZeroAndKeepsItsContacts) {
   // A resting bed has about half its grains' coordination as active contacts (z ≈ 4–6 each).
   EXPECT_GT(bed.contacts.size(), bed.grains.size());
   EXPECT_LT(bed.contacts.size(), 4 * bed.grains.size());
+}
+
+// The highest grain centre and top of a prepared bed in the preparation's frame (before the
+// bed was shifted to put its surface at y = 0; the container's bottom was at y = 0 there).
+struct Heights {
+  double centre = -INFINITY, top = -INFINITY;
+};
+Heights highest_before_the_shift(const PreparedBed& bed) {
+  Heights h;
+  for (std::size_t i = 0; i < bed.grains.size(); ++i) {
+    const double y = bed.grains.position[i].y() - bed.bottom_height;
+    h.centre = std::max(h.centre, y);
+    h.top = std::max(h.top, y + bed.grains.radius[i]);
+  }
+  return h;
+}
+
+// The trim rules on one pour (the same seed, so the same settled bed until the trim). The
+// relaxation after the trim moves a resting bed's grains by about a Hertz overlap (µm, see the
+// next test), so the planes are checked to 2 % of a mean diameter (50 µm).
+TEST(BedPreparation, TrimRulesCutTheSamePourAtTheirPlanes) {
+  const SceneConfig centres_scene = testing::small_bed_scene(0.3);
+  SceneConfig whole_scene = centres_scene, deeper_scene = centres_scene;
+  whole_scene.bed.trim_rule = TrimRule::kWholeGrains;
+  deeper_scene.bed.trim_depth = 1.0;
+  BedPreparationReport centres_report, whole_report, deeper_report;
+  const PreparedBed centres = prepare_bed(centres_scene, nullptr, &centres_report);
+  const PreparedBed whole = prepare_bed(whole_scene, nullptr, &whole_report);
+  const PreparedBed deeper = prepare_bed(deeper_scene, nullptr, &deeper_report);
+  double d_sum = 0.0, n = 0.0;
+  for (const SizeClass& c : centres_scene.size_distribution) {
+    d_sum += c.diameter * static_cast<double>(c.count);
+    n += static_cast<double>(c.count);
+  }
+  const double d_mean = d_sum / n, tolerance = 0.02 * d_mean;
+  // One pour: the lowest column top is the same; the deeper plane is one mean diameter below.
+  EXPECT_DOUBLE_EQ(whole_report.trim_height, centres_report.trim_height);
+  EXPECT_NEAR(centres_report.trim_height - deeper_report.trim_height, d_mean, 1e-12);
+  EXPECT_GT(whole_report.trimmed_grains, centres_report.trimmed_grains);
+  EXPECT_GT(deeper_report.trimmed_grains, centres_report.trimmed_grains);
+  const Heights c = highest_before_the_shift(centres), w = highest_before_the_shift(whole),
+                d = highest_before_the_shift(deeper);
+  // Centres: none above the plane, but grains stand out of it by up to a radius.
+  EXPECT_LT(c.centre, centres_report.trim_height + tolerance);
+  EXPECT_GT(c.top, centres_report.trim_height + 0.5 * 0.0015 - tolerance);
+  EXPECT_LT(d.centre, deeper_report.trim_height + tolerance);
+  // Whole grains: nothing reaches above the plane.
+  EXPECT_LT(w.top, whole_report.trim_height + tolerance);
+  std::printf("trimmed: centres %lld, whole grains %lld, 1 d deeper %lld\n",
+              static_cast<long long>(centres_report.trimmed_grains),
+              static_cast<long long>(whole_report.trimmed_grains),
+              static_cast<long long>(deeper_report.trimmed_grains));
 }
 
 // A bed settled at 0.1 × the moduli is brought to the true ones in stages and relaxed until calm:

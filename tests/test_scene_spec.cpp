@@ -272,6 +272,9 @@ const BadSpec kBadSpecs[] = {
      "bed.rayleigh_fraction"},
     {"SettleEnergyRatioOne", Spec().set("bed", R"({"settle_energy_ratio": 1})").json(),
      "bed.settle_energy_ratio"},
+    {"UnknownTrimRule", Spec().set("bed", R"({"trim_rule": "tops"})").json(), "bed.trim_rule"},
+    {"TrimPlaneTooDeep", Spec().set("bed", R"({"trim_depth": 6})").json(), "bed.trim_depth"},
+    {"TrimPlaneAboveTheTop", Spec().set("bed", R"({"trim_depth": -1})").json(), "bed.trim_depth"},
     {"ZeroInterval", Spec().set("outputs", R"({"field_interval": 0})").json(),
      "outputs.field_interval"},
     {"NegativeCellSize", Spec().set("outputs", R"({"height_map_cell_size": -1})").json(),
@@ -456,6 +459,35 @@ TEST(SceneSpec, BedHashChangesWithTheInsertionColumnOnly) {
   EXPECT_NE(bed_spec_hash(a), bed_spec_hash(b));
   EXPECT_EQ(bed_spec_hash(a), bed_spec_hash(c));
   EXPECT_EQ(bed_spec_key(a).find("insertion_diameter"), std::string::npos) << bed_spec_key(a);
+}
+
+TEST(SceneSpec, TrimRuleMessageNamesTheChoices) {
+  EXPECT_EQ(refusal_message(Spec().set("bed", R"({"trim_rule": "tops"})").json()),
+            "bed.trim_rule: must be one of \"centres\", \"whole_grains\", got \"tops\"");
+  EXPECT_EQ(refusal_message(Spec().set("bed", R"({"trim_depth": 6})").json()),
+            "bed.trim_depth: must be in [0, 5] mean grain diameters (0: the lowest column top), "
+            "got 6");
+  EXPECT_EQ(scene_from_json(Spec().json()).bed.trim_rule, TrimRule::kCentres);
+  const SceneConfig c = scene_from_json(
+      Spec().set("bed", R"({"trim_rule": "whole_grains", "trim_depth": 1})").json());
+  EXPECT_EQ(c.bed.trim_rule, TrimRule::kWholeGrains);
+  EXPECT_DOUBLE_EQ(c.bed.trim_depth, 1.0);
+}
+
+// Another trim is another bed; the defaults (every bed trimmed before the fields existed) are
+// left out of the key, so those beds keep their hash.
+TEST(SceneSpec, BedHashChangesWithTheTrimRuleAndDepthOnly) {
+  const SceneConfig a = scene_from_json(Spec().json());
+  const SceneConfig centres =
+      scene_from_json(Spec().set("bed", R"({"trim_rule": "centres", "trim_depth": 0})").json());
+  const SceneConfig whole =
+      scene_from_json(Spec().set("bed", R"({"trim_rule": "whole_grains"})").json());
+  const SceneConfig deeper = scene_from_json(Spec().set("bed", R"({"trim_depth": 1})").json());
+  EXPECT_EQ(bed_spec_hash(a), bed_spec_hash(centres));
+  EXPECT_NE(bed_spec_hash(a), bed_spec_hash(whole));
+  EXPECT_NE(bed_spec_hash(a), bed_spec_hash(deeper));
+  EXPECT_NE(bed_spec_hash(whole), bed_spec_hash(deeper));
+  EXPECT_EQ(bed_spec_key(a).find("trim_"), std::string::npos) << bed_spec_key(a);
 }
 
 // A bed prepared at another step is another bed (a coarser step packs denser,

@@ -182,7 +182,9 @@ TEST(StudyPlan, EveryDeployedStudyIsAdmitted) {
       {"ladder_k1.5_h0.1.json", {12, 6}},
       {"ladder_k1.5_h0.01_1.json", {24, 6}},
       {"ladder_k1_h0.1.json", {4, 4}},
-      {"ladder_k1_h0.01_1.json", {8, 4}}};
+      {"ladder_k1_h0.01_1.json", {8, 4}},
+      // The trim-rule A/B (issue 27): 6 pours, each trimmed 3 ways, one impact each.
+      {"trim_rule_ab.json", {18, 18}}};
   for (const auto& entry : fs::directory_iterator(fs::path(CRATER_SOURCE_DIR) / "deploy/studies")) {
     std::ifstream file(entry.path());
     std::ostringstream text;

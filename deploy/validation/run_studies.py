@@ -19,6 +19,10 @@
   but for spun members struck on the axis a fine map of the final surface drawn from the last),
   compressed: small enough to commit as members finish, so the report can be written from the
   repository alone when the machine that ran the study is gone.
+- A study carried to a new machine (its daemon's store gone, the archive committed): the members
+  the archive holds as finished are not run again. The study is submitted whole (the same member
+  numbering), each such member's job is cancelled as soon as it is seen queued or running, and its
+  row is the archive's (its job id names its archived result).
 
 usage: run_studies.py --server HOST:PORT --token T --collect DIR [--archive DIR] [--no-wait] STUDY.json ...
 """
@@ -78,9 +82,36 @@ def retry_of(client, job_id, retries):
     return job
 
 
-def member_rows(client, study, retries):
-    """(rows, all ended?) of one study: the table's runs, a FAILED member replaced by its retry."""
-    table = study.table()
+def carried_over(archive_dir, stem):
+    """The members of study `stem` the archive holds as finished, by member number: its runs
+    table's SUCCEEDED rows whose cut result is archived too."""
+    import pandas as pd
+    path = archive_dir / f"{stem}_runs.csv" if archive_dir else None
+    if path is None or not path.exists():
+        return {}
+    old = pd.read_csv(path)
+    return {int(row["member"]): row for _, row in old[old["state"] == "SUCCEEDED"].iterrows()
+            if (archive_dir / "results" / f"{row['job_id']}.h5").exists()}
+
+
+def take_carried_over(client, table, carried):
+    """Puts the archive's row in place of each carried-over member's, cancelling the job this
+    daemon made for it while that job has not ended (it would only run the member again)."""
+    for i, row in table.iterrows():
+        old = carried.get(int(row["member"]))
+        if old is None or row["job_id"] == old["job_id"]:
+            continue
+        if row["state"] in ("QUEUED", "RUNNING"):
+            client.job(row["job_id"]).cancel()
+        for name in table.columns.intersection(old.index):
+            table.loc[i, name] = old[name]
+    return table
+
+
+def member_rows(client, study, retries, carried=None):
+    """(rows, all ended?) of one study: the table's runs, a FAILED member replaced by its retry,
+    a member finished on an earlier machine by its archived row (`carried`)."""
+    table = take_carried_over(client, study.table(), carried or {})
     ended = True
     for i, row in table.iterrows():
         if row["state"] in ("QUEUED", "RUNNING"):
@@ -106,11 +137,12 @@ def member_rows(client, study, retries):
     return table, ended
 
 
-def fetch_results(client, table, results):
+def fetch_results(client, table, results, carried=None):
     results.mkdir(parents=True, exist_ok=True)
+    archived = {row["job_id"] for row in (carried or {}).values()}
     for job_id in table.loc[table["state"] == "SUCCEEDED", "job_id"]:
         target = results / f"{job_id}.h5"
-        if not target.exists():
+        if not target.exists() and job_id not in archived:  # an earlier machine's job
             client.job(job_id).fetch(target)
 
 
@@ -212,13 +244,17 @@ def main():
     except CraterError as e:
         sys.exit(f"run_studies: a study was refused: {e}")
     args.collect.mkdir(parents=True, exist_ok=True)
+    carried = {stem: carried_over(args.archive, stem) for stem in studies}
+    for stem, members in carried.items():
+        if members:
+            print(f"{stem}: {len(members)} members carried over from the archive", flush=True)
     while True:
         all_ended = True
         for stem, study in studies.items():
-            table, ended = member_rows(client, study, args.retries)
+            table, ended = member_rows(client, study, args.retries, carried[stem])
             all_ended = all_ended and ended
             table.to_csv(args.collect / f"{stem}_runs.csv", index=False)
-            fetch_results(client, table, args.collect / "results")
+            fetch_results(client, table, args.collect / "results", carried[stem])
             if args.archive:
                 archive(table, stem, args.collect, args.archive)
             done = int((table["state"] == "SUCCEEDED").sum())

@@ -74,7 +74,11 @@ def packing_name(scene):
     (the relaxation after the trim runs with it; the frictionless study's beds have 0)."""
     settling = scene.get("bed", {}).get("settling_friction")
     grain = scene.get("coefficients", {}).get("grain_grain", {}).get("friction")
-    return f"μ_settling = {settling}, μ = {grain}"
+    bed = scene.get("bed", {})
+    trim = bed.get("trim_rule", "centres") + (f", {bed['trim_depth']:g} d̄ deeper" if bed.get("trim_depth") else "")
+    # The trim (docs/model.md, "The trim rule") only when it is not the default, which every bed
+    # prepared before the fields existed has.
+    return f"μ_settling = {settling}, μ = {grain}" + ("" if trim == "centres" else f", trim {trim}")
 
 
 def main():

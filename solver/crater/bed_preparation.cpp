@@ -74,15 +74,26 @@ Simulation inserted_bed(const SceneConfig& scene, double dt, const Communicator&
   return Simulation(std::move(grains), walls, model, simulation_settings(scene, dt), comm, domain);
 }
 
-// Step 3: trim above the lowest flat height (the relaxation after it is the caller's).
+// Whether the trim keeps a grain at height y of radius r, the plane at `plane`
+// (scene.proto, BedPreparation.trim_rule).
+bool kept_by_trim(TrimRule rule, double y, double r, double plane) {
+  return rule == TrimRule::kWholeGrains ? y + r <= plane : y <= plane;
+}
+
+// Step 3: trim above the lowest flat height, the paper's "minimum height necessary for having
+// a horizontal surface" (less bed.trim_depth; the relaxation after it is the caller's).
 void trim(Simulation& sim, const SceneConfig& scene, const ProgressCallback& progress,
           Clock::time_point t0, BedPreparationReport& rep) {
   const GrainStatistics s = grain_statistics(sim);
   rep.trim_height = lowest_column_top(sim.grains(), 0.5 * scene.container.diameter, 2.0 * s.d_mean,
-                                      s.d_max, sim.comm());
-  std::vector<bool> keep(sim.grains().owned());
-  for (std::size_t i = 0; i < keep.size(); ++i)
-    keep[i] = sim.grains().position[i].y() <= rep.trim_height;
+                                      s.d_max, sim.comm()) -
+                    scene.bed.trim_depth * s.d_mean;
+  const Particles& grains = sim.grains();
+  std::vector<bool> keep(grains.owned());
+  for (std::size_t i = 0; i < keep.size(); ++i) {
+    keep[i] = kept_by_trim(scene.bed.trim_rule, grains.position[i].y(), grains.radius[i],
+                           rep.trim_height);
+  }
   rep.trimmed_grains =
       sim.comm().sum(static_cast<std::int64_t>(std::count(keep.begin(), keep.end(), false)));
   sim.keep_grains(keep);

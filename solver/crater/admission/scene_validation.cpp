@@ -112,6 +112,8 @@ void validate_bed(const BedPreparation& bed) {
     check("bed.rayleigh_fraction", bed.rayleigh_fraction,
           Interval::left_open(0, kMaxRayleighFraction), "", "absent: numerics' step");
   }
+  check("bed.trim_depth", bed.trim_depth, Interval::closed(0, 5), "mean grain diameters",
+        "0: the lowest column top");
   if (bed.settling_stiffness_scale < 1.0 && bed.relax_time <= 0.0) {
     fail("bed.relax_time",
          "must be > 0 when bed.settling_stiffness_scale < 1 (the bed relaxes at "

@@ -209,6 +209,14 @@ void read_container(const v1::Container& in, Container& out) {
   take(in.has_height(), in.height(), out.height);
 }
 
+// The trim rule's spec name: "centres" or "whole_grains" (scene.proto, BedPreparation).
+TrimRule trim_rule_named(const std::string& name) {
+  if (name == "centres") return TrimRule::kCentres;
+  if (name == "whole_grains") return TrimRule::kWholeGrains;
+  fail("bed.trim_rule",
+       "must be one of \"centres\", \"whole_grains\", got \"" + printable(name) + "\"");
+}
+
 void read_bed(const v1::BedPreparation& in, BedPreparation& out) {
   take(in.has_seed(), in.seed(), out.seed);
   take(in.has_insertion_packing_fraction(), in.insertion_packing_fraction(),
@@ -223,6 +231,8 @@ void read_bed(const v1::BedPreparation& in, BedPreparation& out) {
        out.settling_stiffness_scale);
   take(in.has_insertion_diameter(), in.insertion_diameter(), out.insertion_diameter);
   take(in.has_rayleigh_fraction(), in.rayleigh_fraction(), out.rayleigh_fraction);
+  if (in.has_trim_rule()) out.trim_rule = trim_rule_named(in.trim_rule());
+  take(in.has_trim_depth(), in.trim_depth(), out.trim_depth);
 }
 
 void read_projectile(const v1::Projectile& in, Projectile& out) {
@@ -361,6 +371,9 @@ void write_bed(const BedPreparation& in, v1::BedPreparation& out) {
   // leaving it out keeps the hashes of every bed prepared before the field existed.
   if (in.insertion_diameter > 0.0) out.set_insertion_diameter(in.insertion_diameter);
   if (in.rayleigh_fraction > 0.0) out.set_rayleigh_fraction(in.rayleigh_fraction);
+  // The same for the trim's rule and depth: their defaults are every earlier bed's trim.
+  if (in.trim_rule == TrimRule::kWholeGrains) out.set_trim_rule("whole_grains");
+  if (in.trim_depth > 0.0) out.set_trim_depth(in.trim_depth);
 }
 
 v1::SceneSpec bed_spec(const SceneConfig& config) {

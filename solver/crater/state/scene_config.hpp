@@ -27,6 +27,12 @@ struct Container {
   double height = 0.2;      // wall height; grains are inserted below it (m)
 };
 
+// Which grains the trim deletes above its plane (bed_preparation.cpp, trim).
+enum class TrimRule {
+  kCentres,      // whose centre lies above the plane: the paper's text, LIGGGHTS' delete_atoms
+  kWholeGrains,  // any part of which reaches above the plane
+};
+
 struct BedPreparation {
   std::uint64_t seed = 1;
   double insertion_packing_fraction = 0.3;  // solid fraction of the random cloud before it falls
@@ -45,6 +51,9 @@ struct BedPreparation {
   // The pour's, settle's, trim's and relaxations' step over the smallest grain's Rayleigh time;
   // 0: the scene's numerics (the impact's step).
   double rayleigh_fraction = 0.0;
+  TrimRule trim_rule = TrimRule::kCentres;
+  // The trim's plane this many mean grain diameters below the lowest column top.
+  double trim_depth = 0.0;
 };
 
 struct Projectile {
