@@ -76,5 +76,39 @@ class StudyCarryOverTest(CraterTestCase):
                         "member 1's result archived")
 
 
+class SameMemberTest(CraterTestCase):
+    """An archived row is carried only onto the member it describes: an edited study file
+    renumbers its members, so the number alone does not tell."""
+
+    def test_identity_columns(self):
+        sys.path.insert(0, str(pathlib.Path(self.source_dir) / "deploy" / "validation"))
+        sys.path.insert(0, str(pathlib.Path(self.source_dir) / "client" / "python"))
+        import run_studies
+        live = pd.Series({"member": 3, "point": 1, "replica": 1, "job_id": "a1", "state": "QUEUED",
+                          "trim": "whole_grains", "projectile.drop_height": 0.1, "seed": 2,
+                          "impact_x_m": 0.006, "impact_z_m": 0.0, "penetration_depth_m": float("nan")})
+        archived = live.copy()
+        archived[["job_id", "state", "penetration_depth_m"]] = ["0123", "SUCCEEDED", 0.0112]
+        self.assertTrue(run_studies.same_member(live, archived))
+        for column, other in (("seed", 3), ("trim", "centres"), ("projectile.drop_height", 1.0),
+                              ("impact_x_m", 0.0), ("point", 2)):
+            changed = archived.copy()
+            changed[column] = other
+            self.assertFalse(run_studies.same_member(live, changed), column)
+
+    def test_a_job_id_of_digits_stays_text(self):
+        sys.path.insert(0, str(pathlib.Path(self.source_dir) / "deploy" / "validation"))
+        sys.path.insert(0, str(pathlib.Path(self.source_dir) / "client" / "python"))
+        import run_studies
+        with tempfile.TemporaryDirectory() as tmp:
+            archive = pathlib.Path(tmp)
+            (archive / "results").mkdir()
+            (archive / "results" / "0123456789012345.h5").write_bytes(b"")
+            pd.DataFrame({"member": [0], "job_id": ["0123456789012345"], "state": ["SUCCEEDED"]}).to_csv(
+                archive / "s_runs.csv", index=False)
+            carried = run_studies.carried_over(archive, "s")
+            self.assertEqual(carried[0]["job_id"], "0123456789012345")
+
+
 if __name__ == "__main__":
     run_tests()

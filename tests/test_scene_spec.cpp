@@ -488,6 +488,11 @@ TEST(SceneSpec, BedHashChangesWithTheTrimRuleAndDepthOnly) {
   EXPECT_NE(bed_spec_hash(a), bed_spec_hash(deeper));
   EXPECT_NE(bed_spec_hash(whole), bed_spec_hash(deeper));
   EXPECT_EQ(bed_spec_key(a).find("trim_"), std::string::npos) << bed_spec_key(a);
+  // Untrimmed, the rule and depth do not make another bed.
+  const SceneConfig untrimmed = scene_from_json(Spec().set("bed", R"({"trim": false})").json());
+  const SceneConfig untrimmed_whole = scene_from_json(
+      Spec().set("bed", R"({"trim": false, "trim_rule": "whole_grains", "trim_depth": 2})").json());
+  EXPECT_EQ(bed_spec_hash(untrimmed), bed_spec_hash(untrimmed_whole));
 }
 
 // A bed prepared at another step is another bed (a coarser step packs denser,

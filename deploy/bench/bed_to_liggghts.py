@@ -3,7 +3,7 @@
 paper's engine), whose granular law crater's default follows term by term.
 
   bed_to_liggghts.py --bed BED.h5 --spec SCENE.json --out DIR --time-step DT --steps N
-                     [--neighbor bin|multi] [--bin-size B] [--trajectory-every K]
+                     [--neighbor bin|multi] [--bin-size B] [--trajectory-every K] [--bench-start]
       writes DIR/impact.data (atom_style granular: the grains as atom type 1, the projectile
       as type 2; type 3 is the walls' material), DIR/in.impact and DIR/liggghts.json (what was
       written, for liggghts_compare.py). The projectile touches the bed above the spec's impact
@@ -146,7 +146,11 @@ def convert(args):
     point = field(proj, "impact_point", {})
     cx, cz = float(field(point, "x", 0.0)), float(field(point, "z", 0.0))
     r = bed["radius"]
-    centre = np.array([[cx, touch_height(bed["position"], r, r_p, cx, cz), cz]])
+    # crater-bench (and bed_to_lammps.py) start it a radius above the bed's highest grain top
+    # anywhere: --bench-start, for speed runs beside crater-bench.
+    start = float(np.max(bed["position"][:, 1] + r)) + r_p if args.bench_start else \
+        touch_height(bed["position"], r, r_p, cx, cz)
+    centre = np.array([[cx, start, cz]])
     v_p = impact_speed(spec, gravity)
     projectile = {"centre": to_lammps(centre)[0], "radius": r_p, "density": proj_mat["density"],
                   "speed": v_p}
@@ -191,6 +195,8 @@ def main():
     parser.add_argument("--neighbor", choices=("bin", "multi"), default="bin")
     parser.add_argument("--bin-size", type=float, default=0.0, help="neigh_modify binsize (m)")
     parser.add_argument("--trajectory-every", type=int, default=1)
+    parser.add_argument("--bench-start", action="store_true",
+                        help="the projectile above the highest grain top anywhere, as crater-bench starts it")
     convert(parser.parse_args())
 
 

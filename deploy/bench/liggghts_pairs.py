@@ -11,8 +11,9 @@ validation report does.
 
 usage: deploy/bench/liggghts_pairs.py --beds BED.h5 [BED.h5 ...] [--heights 0.1 1.0]
            [--points 0,0 0.006,0] [--spec deploy/scenes/paper_k3.json] [--out out/bench/liggghts_pairs]
-           [--table-only]
-Writes pairs.csv (one row per case and crater run) and prints the table as Markdown.
+           [--table-only] [--csv docs/model/liggghts_pairs.csv]
+Writes pairs.csv (one row per case and crater run; with --csv a copy there too) and prints the
+table as Markdown.
 """
 import argparse
 import json
@@ -89,6 +90,7 @@ def main():
     parser.add_argument("--spec", type=pathlib.Path, default=ROOT / "deploy/scenes/paper_k3.json")
     parser.add_argument("--out", type=pathlib.Path, default=ROOT / "out/bench/liggghts_pairs")
     parser.add_argument("--table-only", action="store_true", help="tabulate what has finished, run nothing")
+    parser.add_argument("--csv", type=pathlib.Path, help="also write the pairs' rows here (small: to commit)")
     args = parser.parse_args()
     args.points = [tuple(float(v) for v in p.split(",")) for p in args.points]
     args.out.mkdir(parents=True, exist_ok=True)
@@ -101,6 +103,9 @@ def main():
     if not len(table):
         sys.exit("liggghts_pairs: no case has finished yet")
     table.to_csv(args.out / "pairs.csv", index=False, float_format="%.6g")
+    if args.csv:
+        args.csv.parent.mkdir(parents=True, exist_ok=True)
+        table.to_csv(args.csv, index=False, float_format="%.6g")
     print(markdown(table))
 
 

@@ -4,8 +4,9 @@ same prepared bed struck by the same projectile (bed_to_liggghts.py, the law of
 deploy/bench/liggghts_compare.sh), the same number of steps at crater's time step, on 1 and 2
 ranks, the two codes alternating round by round so that both see the same machine.
 
-- crater: `crater-bench --phase impact --steps N` (the projectile placed touching the bed at V_p,
-  as crater-solve places it), its impact phase's wall seconds (no set-up, no output).
+- crater: `crater-bench --phase impact --steps N` (the projectile above the impact point a radius
+  over the bed's highest grain top, moving down at V_p; LIGGGHTS' input starts it there too,
+  bed_to_liggghts.py --bench-start), its impact phase's wall seconds (no set-up, no output).
 - LIGGGHTS: `liggghts -in in.impact` on the same ranks, its "Loop time" (no set-up: reading the
   data file and the first neighbour build are outside it), the projectile's state written only
   once at the end and thermo every N/10 steps.
@@ -81,8 +82,10 @@ def main():
     work = args.out / f"{args.bed.stem}-{args.steps}"
     run([sys.executable, str(ROOT / "deploy" / "bench" / "bed_to_liggghts.py"), "--bed", str(args.bed), "--spec",
          str(args.spec), "--out", str(work), "--time-step", repr(dt), "--steps", str(args.steps),
-         "--trajectory-every", str(args.steps)])
-    version = re.search(r"LIGGGHTS \(Version ([^,]*)", run([args.liggghts, "-log", "none", "-h"]))
+         "--trajectory-every", str(args.steps), "--bench-start"])
+    # LIGGGHTS answers -h and then exits 1 (Error::done): read its banner, not its exit code.
+    banner = subprocess.run([args.liggghts, "-log", "none", "-h"], capture_output=True, text=True).stdout
+    version = re.search(r"LIGGGHTS \(Version ([^,]*)", banner)
     print(f"{grains} grains, {args.steps} impact steps at dt = {dt:.4g} s; LIGGGHTS "
           f"{version.group(1) if version else '?'}; {args.rounds} rounds alternating", flush=True)
     rows = []

@@ -89,29 +89,54 @@ def carried_over(archive_dir, stem):
     path = archive_dir / f"{stem}_runs.csv" if archive_dir else None
     if path is None or not path.exists():
         return {}
-    old = pd.read_csv(path)
+    # Job ids are hex: read as text, or an id of digits alone would become a number.
+    old = pd.read_csv(path, dtype={"job_id": str, "retry_job_id": str})
     return {int(row["member"]): row for _, row in old[old["state"] == "SUCCEEDED"].iterrows()
             if (archive_dir / "results" / f"{row['job_id']}.h5").exists()}
 
 
+def _same_value(a, b):
+    try:
+        return float(a) == float(b) or (a != a and b != b)  # NaN == NaN: an absent axis value
+    except (TypeError, ValueError):
+        return str(a) == str(b)
+
+
+def same_member(row, old):
+    """Whether the archive's row `old` is the live table's member `row`: the same point, replica,
+    axis values, seed and impact point (an edited study file renumbers its members)."""
+    columns = list(row.index)
+    identity = [c for c in columns[:columns.index("impact_z_m") + 1] if c not in ("job_id", "state")]
+    return all(c in old.index and _same_value(row[c], old[c]) for c in identity)
+
+
 def take_carried_over(client, table, carried):
     """Puts the archive's row in place of each carried-over member's, cancelling the job this
-    daemon made for it while that job has not ended (it would only run the member again)."""
+    daemon made for it while that job has not ended (it would only run the member again).
+    Returns the table and the archived job ids put in (results no daemon here holds)."""
+    from crater_client import CraterError
+    put_in = set()
     for i, row in table.iterrows():
         old = carried.get(int(row["member"]))
-        if old is None or row["job_id"] == old["job_id"]:
+        if old is None or row["job_id"] == old["job_id"] or not same_member(row, old):
             continue
         if row["state"] in ("QUEUED", "RUNNING"):
-            client.job(row["job_id"]).cancel()
+            try:
+                client.job(row["job_id"]).cancel()
+            except CraterError as e:  # it ended meanwhile: nothing left to stop
+                if e.code not in ("FAILED_PRECONDITION", "NOT_FOUND"):
+                    raise
         for name in table.columns.intersection(old.index):
             table.loc[i, name] = old[name]
-    return table
+        put_in.add(old["job_id"])
+    return table, put_in
 
 
 def member_rows(client, study, retries, carried=None):
-    """(rows, all ended?) of one study: the table's runs, a FAILED member replaced by its retry,
-    a member finished on an earlier machine by its archived row (`carried`)."""
-    table = take_carried_over(client, study.table(), carried or {})
+    """(rows, all ended?, archived job ids) of one study: the table's runs, a FAILED member
+    replaced by its retry, a member finished on an earlier machine by its archived row
+    (`carried`; the ids of those rows' jobs are returned)."""
+    table, put_in = take_carried_over(client, study.table(), carried or {})
     ended = True
     for i, row in table.iterrows():
         if row["state"] in ("QUEUED", "RUNNING"):
@@ -134,15 +159,16 @@ def member_rows(client, study, retries, carried=None):
                 if hasattr(summary, name):
                     table.loc[i, name] = getattr(summary, name)
             table.loc[i, ["job_id", "state"]] = [job.id, "SUCCEEDED"]
-    return table, ended
+    return table, ended, put_in
 
 
-def fetch_results(client, table, results, carried=None):
+def fetch_results(client, table, results, elsewhere=()):
+    """Fetches every finished member's result once, but those of `elsewhere` (an earlier
+    machine's jobs, whose results only the archive holds)."""
     results.mkdir(parents=True, exist_ok=True)
-    archived = {row["job_id"] for row in (carried or {}).values()}
     for job_id in table.loc[table["state"] == "SUCCEEDED", "job_id"]:
         target = results / f"{job_id}.h5"
-        if not target.exists() and job_id not in archived:  # an earlier machine's job
+        if not target.exists() and job_id not in elsewhere:
             client.job(job_id).fetch(target)
 
 
@@ -251,10 +277,10 @@ def main():
     while True:
         all_ended = True
         for stem, study in studies.items():
-            table, ended = member_rows(client, study, args.retries, carried[stem])
+            table, ended, elsewhere = member_rows(client, study, args.retries, carried[stem])
             all_ended = all_ended and ended
             table.to_csv(args.collect / f"{stem}_runs.csv", index=False)
-            fetch_results(client, table, args.collect / "results", carried[stem])
+            fetch_results(client, table, args.collect / "results", elsewhere)
             if args.archive:
                 archive(table, stem, args.collect, args.archive)
             done = int((table["state"] == "SUCCEEDED").sum())

@@ -96,6 +96,12 @@ void trim(Simulation& sim, const SceneConfig& scene, const ProgressCallback& pro
   }
   rep.trimmed_grains =
       sim.comm().sum(static_cast<std::int64_t>(std::count(keep.begin(), keep.end(), false)));
+  if (rep.trimmed_grains == sim.comm().sum(static_cast<std::int64_t>(keep.size()))) {
+    std::ostringstream m;
+    m << "bed.trim_depth: the trim's plane (y = " << rep.trim_height
+      << " m) lies below every grain: a shallower trim_depth leaves a bed";
+    throw std::runtime_error(m.str());
+  }
   sim.keep_grains(keep);
   if (progress) {
     std::ostringstream m;

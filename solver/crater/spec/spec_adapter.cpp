@@ -371,9 +371,10 @@ void write_bed(const BedPreparation& in, v1::BedPreparation& out) {
   // leaving it out keeps the hashes of every bed prepared before the field existed.
   if (in.insertion_diameter > 0.0) out.set_insertion_diameter(in.insertion_diameter);
   if (in.rayleigh_fraction > 0.0) out.set_rayleigh_fraction(in.rayleigh_fraction);
-  // The same for the trim's rule and depth: their defaults are every earlier bed's trim.
-  if (in.trim_rule == TrimRule::kWholeGrains) out.set_trim_rule("whole_grains");
-  if (in.trim_depth > 0.0) out.set_trim_depth(in.trim_depth);
+  // The same for the trim's rule and depth: their defaults are every earlier bed's trim, and
+  // an untrimmed bed is the same bed whatever they say.
+  if (in.trim && in.trim_rule == TrimRule::kWholeGrains) out.set_trim_rule("whole_grains");
+  if (in.trim && in.trim_depth > 0.0) out.set_trim_depth(in.trim_depth);
 }
 
 v1::SceneSpec bed_spec(const SceneConfig& config) {
