@@ -86,7 +86,7 @@ def main():
     # LIGGGHTS answers -h and then exits 1 (Error::done): read its banner, not its exit code.
     banner = subprocess.run([args.liggghts, "-log", "none", "-h"], capture_output=True, text=True).stdout
     version = re.search(r"LIGGGHTS \(Version ([^,]*)", banner)
-    print(f"{grains} grains, {args.steps} impact steps at dt = {dt:.4g} s; LIGGGHTS "
+    print(f"{grains} grains, {args.steps} impact steps at dt = {dt:.4g} s; "
           f"{version.group(1) if version else '?'}; {args.rounds} rounds alternating", flush=True)
     rows = []
     for ranks in args.ranks:
