@@ -59,7 +59,8 @@ def liggghts_round(args, ranks, work):
     log = (work / "log.liggghts").read_text()
     if re.search(r"^Ave neighs/atom = 0$", log, re.M):
         sys.exit("liggghts_speed: LIGGGHTS' neighbour list is empty: no contacts")
-    return number(r"^Loop time of ([0-9.eE+-]+) on", log, "Loop time")
+    neighbour = re.search(r"^Neigh\s+time \(%\) = [0-9.eE+-]+ \(([0-9.]+)\)", log, re.M)  # share of the loop
+    return number(r"^Loop time of ([0-9.eE+-]+) on", log, "Loop time"), float(neighbour.group(1)) if neighbour else None
 
 
 def main():
@@ -71,6 +72,8 @@ def main():
     parser.add_argument("--ranks", type=int, nargs="+", default=[1, 2])
     parser.add_argument("--bench", type=pathlib.Path, default=ROOT / "build" / "solver" / "crater-bench")
     parser.add_argument("--liggghts", default="liggghts")
+    parser.add_argument("--bin-size", type=float, default=0.0,
+                        help="LIGGGHTS' neigh_modify binsize (m); 0: its default, half the projectile's cutoff")
     parser.add_argument("--out", type=pathlib.Path, default=ROOT / "out" / "bench" / "liggghts_speed")
     parser.add_argument("--csv", type=pathlib.Path)
     args = parser.parse_args()
@@ -79,10 +82,10 @@ def main():
                  "--phase", "impact"])
     dt = number(r"^time step: ([0-9.eE+-]+) s", probe, "time step")
     grains = int(number(r"^bed: ([0-9]+) grains", probe, "grain count"))
-    work = args.out / f"{args.bed.stem}-{args.steps}"
+    work = args.out / f"{args.bed.stem}-{args.steps}-bin{args.bin_size:g}"
     run([sys.executable, str(ROOT / "deploy" / "bench" / "bed_to_liggghts.py"), "--bed", str(args.bed), "--spec",
          str(args.spec), "--out", str(work), "--time-step", repr(dt), "--steps", str(args.steps),
-         "--trajectory-every", str(args.steps), "--bench-start"])
+         "--trajectory-every", str(args.steps), "--bench-start", "--bin-size", repr(args.bin_size)])
     # LIGGGHTS answers -h and then exits 1 (Error::done): read its banner, not its exit code.
     banner = subprocess.run([args.liggghts, "-log", "none", "-h"], capture_output=True, text=True).stdout
     version = re.search(r"LIGGGHTS \(Version ([^,]*)", banner)
@@ -93,13 +96,13 @@ def main():
         rounds = []
         for r in range(args.rounds):
             crater_s, _ = crater_round(args, ranks)
-            liggghts_s = liggghts_round(args, ranks, work)
+            liggghts_s, neighbour_share = liggghts_round(args, ranks, work)
             rounds.append((crater_s, liggghts_s))
-            print(f"  {ranks} rank(s), round {r + 1}: crater {crater_s:.3f} s, LIGGGHTS {liggghts_s:.3f} s, "
-                  f"ratio {liggghts_s / crater_s:.3f}", flush=True)
+            print(f"  {ranks} rank(s), round {r + 1}: crater {crater_s:.3f} s, LIGGGHTS {liggghts_s:.3f} s "
+                  f"(neighbour lists {neighbour_share} % of its loop), ratio {liggghts_s / crater_s:.3f}", flush=True)
         ratios = [l / c for c, l in rounds]
         speed = lambda s: grains * args.steps / (s * ranks)  # noqa: E731
-        rows.append({"grains": grains, "ranks": ranks, "steps": args.steps,
+        rows.append({"grains": grains, "ranks": ranks, "steps": args.steps, "liggghts_bin_size_m": args.bin_size,
                      "crater_speed": speed(min(c for c, _ in rounds)),
                      "liggghts_speed": speed(min(l for _, l in rounds)),
                      "ratio_median": statistics.median(ratios), "ratio_min": min(ratios),

@@ -120,7 +120,7 @@ def scale_section(report, runs, projectile_diameter):
     points = rung_points(runs)
     ladder_figure(points, paper_x, report.figures)
     table = extrapolations(points, paper_x)
-    rungs = ", ".join(f"k = {k:g}: {n} runs" for k, n in runs.groupby("k").size().sort_index(ascending=False).items())
+    rungs = ", ".join(f"k = {k:g}: {n} run{'' if n == 1 else 's'}" for k, n in runs.groupby("k").size().sort_index(ascending=False).items())
     lines, waiting = [], set()
     for _, r in table.iterrows():
         name, unit, scale = OBSERVABLES[r["observable"]]
