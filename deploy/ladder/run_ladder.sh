@@ -16,10 +16,7 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 state="out/ladder/service"
 source deploy/validation/local_daemon.sh
-if [ "${1:-}" = "--stop" ]; then
-  stop_local_daemon "$state"
-  exit 0
-fi
+stop_if_asked "$state" "$@"
 wait_flag=()
 if [ "${1:-}" = "--no-wait" ]; then wait_flag=(--no-wait); shift; fi
 rungs=("$@")

@@ -19,6 +19,15 @@ stop_local_daemon() {
   if local_daemon_alive "$1"; then kill -TERM "$(cat "$1/craterd.pid")" && echo "craterd stopped"; fi
 }
 
+# A campaign script's --stop: `stop_if_asked STATE "$@"` stops its daemon and ends the script
+# when the first argument is --stop.
+stop_if_asked() {
+  if [ "${2:-}" = "--stop" ]; then
+    stop_local_daemon "$1"
+    exit 0
+  fi
+}
+
 start_local_daemon() {
   local state=$1 user=$2 ranks=$3 jobs=$4 beds=${5:-}
   mkdir -p "$state"

@@ -15,10 +15,7 @@ cd "$(dirname "$0")/../.."
 state="out/validation"
 mkdir -p "$state"
 source deploy/validation/local_daemon.sh
-if [ "${1:-}" = "--stop" ]; then
-  stop_local_daemon "$state"
-  exit 0
-fi
+stop_if_asked "$state" "$@"
 
 echo "== installing dependencies"
 bash deploy/setup.sh
