@@ -8,7 +8,7 @@
 #include "crater/admission/time_step.hpp"
 #include "crater/bed_checkpoint.hpp"
 #include "crater/bed_stepper.hpp"
-#include "crater/diagnostics/height_map.hpp"
+#include "crater/bed_trim.hpp"
 #include "crater/diagnostics/solid_fraction.hpp"
 #include "crater/impact_checkpoint.hpp"
 #include "crater/observers/stop_signal.hpp"
@@ -74,42 +74,6 @@ Simulation inserted_bed(const SceneConfig& scene, double dt, const Communicator&
   return Simulation(std::move(grains), walls, model, simulation_settings(scene, dt), comm, domain);
 }
 
-// Whether the trim keeps a grain at height y of radius r, the plane at `plane`
-// (scene.proto, BedPreparation.trim_rule).
-bool kept_by_trim(TrimRule rule, double y, double r, double plane) {
-  return rule == TrimRule::kWholeGrains ? y + r <= plane : y <= plane;
-}
-
-// Step 3: trim above the lowest flat height, the paper's "minimum height necessary for having
-// a horizontal surface" (less bed.trim_depth; the relaxation after it is the caller's).
-void trim(Simulation& sim, const SceneConfig& scene, const ProgressCallback& progress,
-          Clock::time_point t0, BedPreparationReport& rep) {
-  const GrainStatistics s = grain_statistics(sim);
-  rep.trim_height = lowest_column_top(sim.grains(), 0.5 * scene.container.diameter, 2.0 * s.d_mean,
-                                      s.d_max, sim.comm()) -
-                    scene.bed.trim_depth * s.d_mean;
-  const Particles& grains = sim.grains();
-  std::vector<bool> keep(grains.owned());
-  for (std::size_t i = 0; i < keep.size(); ++i) {
-    keep[i] = kept_by_trim(scene.bed.trim_rule, grains.position[i].y(), grains.radius[i],
-                           rep.trim_height);
-  }
-  rep.trimmed_grains =
-      sim.comm().sum(static_cast<std::int64_t>(std::count(keep.begin(), keep.end(), false)));
-  if (rep.trimmed_grains == sim.comm().sum(static_cast<std::int64_t>(keep.size()))) {
-    std::ostringstream m;
-    m << "bed.trim_depth: the trim's plane (y = " << rep.trim_height
-      << " m) lies below every grain: a shallower trim_depth leaves a bed";
-    throw std::runtime_error(m.str());
-  }
-  sim.keep_grains(keep);
-  if (progress) {
-    std::ostringstream m;
-    m << "trimmed " << rep.trimmed_grains << " grains above y = " << rep.trim_height << " m";
-    progress({"trim", sim.step_count(), sim.time(), seconds_since(t0), -1.0, m.str()});
-  }
-}
-
 // The bed as it stands, with its levels measured and its surface already at y = 0.
 PreparedBed bed_as_prepared(const Simulation& sim, const SceneConfig& scene,
                             const BedLevels& levels, std::int64_t inserted) {
@@ -164,7 +128,7 @@ PreparedBed settle_trim_relax(const SceneConfig& scene, Simulation& sim, double 
     run.run_to(sim, st.stage_end);
     run.poll(sim.comm(), "relax");
     if (scene.bed.trim) {
-      trim(sim, scene, progress, run.t0(), rep);
+      trim_to_flat(sim, scene, progress, run.t0(), rep);
       st.stage = BedStage::trim_relax;
       st.stage_end = sim.step_count() + relax_steps;
     }
