@@ -126,6 +126,12 @@ def rayleigh_time(radius, m):  # time_step.cpp
 # ---- the bed -------------------------------------------------------------------------------------
 
 
+def bench_start_height(bed, r_p):
+    """The projectile centre's height where crater-bench starts an impact (crater_bench.cpp): r_p
+    above the bed's highest grain top anywhere, not only over the impact point."""
+    return float(np.max(bed["position"][:, 1] + bed["radius"])) + r_p
+
+
 def load_bed(path):
     with h5py.File(path, "r") as f:
         if f.attrs.get("format", b"") not in (b"crater prepared bed", "crater prepared bed"):
@@ -279,8 +285,7 @@ def convert(args):
     if v_p <= 0.0:
         v_p = math.sqrt(2.0 * gravity * float(field(proj, "drop_height", 0.1)))
     point = field(proj, "impact_point", {})
-    crater_centre = np.array([[float(field(point, "x", 0.0)),
-                               float(np.max(bed["position"][:, 1] + r)) + r_p,
+    crater_centre = np.array([[float(field(point, "x", 0.0)), bench_start_height(bed, r_p),
                                float(field(point, "z", 0.0))]])
     centre = to_lammps(crater_centre)[0]
     projectile = {"centre": centre, "radius": r_p, "density": proj_mat["density"], "speed": v_p}

@@ -25,7 +25,8 @@ import os
 import numpy as np
 
 from bed_to_lammps import (DEFAULT_GG, DEFAULT_GP, DEFAULT_GRAIN, DEFAULT_GW, DEFAULT_PROJECTILE,
-                           DEFAULT_WALL, coefficients, field, load_bed, material, to_lammps)
+                           DEFAULT_WALL, bench_start_height, coefficients, field, load_bed, material,
+                           to_lammps)
 from lammps_impact import write_data
 
 GRAIN, PROJECTILE, WALL = 1, 2, 3  # atom types; WALL is only a material type of the walls
@@ -146,10 +147,8 @@ def convert(args):
     point = field(proj, "impact_point", {})
     cx, cz = float(field(point, "x", 0.0)), float(field(point, "z", 0.0))
     r = bed["radius"]
-    # crater-bench (and bed_to_lammps.py) start it a radius above the bed's highest grain top
-    # anywhere: --bench-start, for speed runs beside crater-bench.
-    start = float(np.max(bed["position"][:, 1] + r)) + r_p if args.bench_start else \
-        touch_height(bed["position"], r, r_p, cx, cz)
+    # --bench-start: where crater-bench starts it, for speed runs beside crater-bench.
+    start = bench_start_height(bed, r_p) if args.bench_start else touch_height(bed["position"], r, r_p, cx, cz)
     centre = np.array([[cx, start, cz]])
     v_p = impact_speed(spec, gravity)
     projectile = {"centre": to_lammps(centre)[0], "radius": r_p, "density": proj_mat["density"],

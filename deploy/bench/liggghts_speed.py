@@ -50,7 +50,7 @@ def number(pattern, text, what):
 def crater_round(args, ranks):
     out = run(MPIRUN + [str(ranks), str(args.bench), "--spec", str(args.spec), "--bed", str(args.bed),
                         "--steps", str(args.steps), "--repeat", "1", "--phase", "impact"])
-    return number(r"^impact phase: *([0-9.]+) s", out, "impact phase time"), out
+    return number(r"^impact phase: *([0-9.]+) s", out, "impact phase time")
 
 
 def liggghts_round(args, ranks, work):
@@ -95,7 +95,7 @@ def main():
     for ranks in args.ranks:
         rounds = []
         for r in range(args.rounds):
-            crater_s, _ = crater_round(args, ranks)
+            crater_s = crater_round(args, ranks)
             liggghts_s, neighbour_share = liggghts_round(args, ranks, work)
             rounds.append((crater_s, liggghts_s))
             print(f"  {ranks} rank(s), round {r + 1}: crater {crater_s:.3f} s, LIGGGHTS {liggghts_s:.3f} s "

@@ -72,9 +72,9 @@ def profile(path):
 def packing_name(scene):
     """The preparation that sets the packing: the settling friction, and the grains' own friction
     (the relaxation after the trim runs with it; the frictionless study's beds have 0)."""
-    settling = scene.get("bed", {}).get("settling_friction")
-    grain = scene.get("coefficients", {}).get("grain_grain", {}).get("friction")
     bed = scene.get("bed", {})
+    settling = bed.get("settling_friction")
+    grain = scene.get("coefficients", {}).get("grain_grain", {}).get("friction")
     trim = bed.get("trim_rule", "centres") + (f", {bed['trim_depth']:g} d̄ deeper" if bed.get("trim_depth") else "")
     # The trim (docs/model.md, "The trim rule") only when it is not the default, which every bed
     # prepared before the fields existed has.

@@ -29,6 +29,7 @@ import pandas as pd
 HERE = pathlib.Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 from validation_data import read_series  # noqa: E402
+from verdicts import t_factor  # noqa: E402
 
 STUDY = "trim_rule_ab"
 DEFAULT = "centres"
@@ -36,23 +37,16 @@ PROBES_S = (1e-3, 2.5e-3, 5e-3)
 OBSERVABLES = [("V_y_1ms_m_s", "V_y(1 ms) (m/s)", 1.0), ("V_y_2.5ms_m_s", "V_y(2.5 ms) (m/s)", 1.0),
                ("V_y_5ms_m_s", "V_y(5 ms) (m/s)", 1.0), ("peak_acceleration_g", "a_y,peak (g)", 1.0),
                ("penetration_depth_m", "δ (mm)", 1e3), ("crater_diameter_m", "D_c (mm)", 1e3),
-               ("trimmed_or_kept", "grains", 1.0), ("packing_fraction", "φ", 1.0)]
+               ("grains", "grains", 1.0), ("packing_fraction", "φ", 1.0)]
 
 
 def members(archive):
     runs = pd.read_csv(archive / f"{STUDY}_runs.csv")
     runs = runs[runs["state"] == "SUCCEEDED"].copy()
+    series = [read_series(archive / "results" / f"{job}.h5") for job in runs["job_id"]]
     for probe in PROBES_S:
-        runs[f"V_y_{probe * 1e3:g}ms_m_s"] = [
-            float(np.interp(probe, s.t, s.v)) for s in
-            (read_series(archive / "results" / f"{job}.h5") for job in runs["job_id"])]
-    runs["trimmed_or_kept"] = runs["grains"]
+        runs[f"V_y_{probe * 1e3:g}ms_m_s"] = [float(np.interp(probe, s.t, s.v)) for s in series]
     return runs
-
-
-def t_quantile(n):
-    from scipy import stats
-    return float(stats.t.ppf(0.975, n - 1)) if n > 1 else float("nan")
 
 
 def table(runs):
@@ -66,7 +60,7 @@ def table(runs):
         cells = []
         for column, _, scale in OBSERVABLES:
             d = (wide[column][rule] * scale - base[column]).dropna()
-            half = t_quantile(len(d)) * d.std(ddof=1) / np.sqrt(len(d))
+            half = t_factor(len(d)) * d.std(ddof=1) / np.sqrt(len(d))
             cells.append(f"{d.mean():+.3g} ± {half:.2g}")
         lines.append(f"| {rule} − {DEFAULT} | {len(d)} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
@@ -81,7 +75,7 @@ def main():
     runs = members(args.archive)
     args.out.mkdir(parents=True, exist_ok=True)
     keep = ["trim", "seed", "job_id", "grains", "packing_fraction", "bed_height_m"] + \
-        [c for c, _, _ in OBSERVABLES if c not in ("trimmed_or_kept", "packing_fraction")]
+        [c for c, _, _ in OBSERVABLES if c not in ("grains", "packing_fraction")]
     runs[keep].sort_values(["trim", "seed"]).to_csv(args.out / "trim_ab.csv", index=False, float_format="%.6g")
     print(table(runs))
     if args.beds:

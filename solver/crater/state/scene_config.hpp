@@ -27,7 +27,7 @@ struct Container {
   double height = 0.2;      // wall height; grains are inserted below it (m)
 };
 
-// Which grains the trim deletes above its plane (bed_preparation.cpp, trim).
+// Which grains the trim deletes above its plane (bed_trim.hpp, trim_to_flat).
 enum class TrimRule {
   kCentres,      // whose centre lies above the plane: the paper's text, LIGGGHTS' delete_atoms
   kWholeGrains,  // any part of which reaches above the plane
