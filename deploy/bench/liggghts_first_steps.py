@@ -1,0 +1,107 @@
+#!/usr/bin/python3
+"""crater and LIGGGHTS grain by grain over the first steps of a cleared impact (issue 27): where
+the two codes' states part. Takes a liggghts_compare.sh --cleared case directory (its spec.json,
+bed-cleared.h5 and liggghts/ input), runs LIGGGHTS for 0 and N steps with every grain's position,
+velocity, force and torque dumped at full precision, and crater-solve for N steps on the cleared
+bed, then compares each grain's position and velocity after N steps.
+
+With --liggghts-forces the cleared bed's stored forces and torques (which crater's first half
+kick uses, as a prepared bed's forces belong to its state) are replaced by LIGGGHTS' own at
+step 0: a bed whose histories were zeroed by `liggghts_compare.py clear-histories` still holds
+the forces of its uncleared state, so crater's first half kick then differs from LIGGGHTS'.
+
+  deploy/bench/liggghts_first_steps.py CASE_DIR [--steps 1 10] [--liggghts-forces] [--out DIR]
+"""
+import argparse
+import json
+import pathlib
+import re
+import shutil
+import subprocess
+
+import h5py
+import numpy as np
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+FULL = "%.17g"
+
+
+def liggghts(case, steps, out):
+    """LIGGGHTS' input of the case, stopped after `steps` with a full-precision dump."""
+    work = out / f"liggghts-{steps}"
+    shutil.rmtree(work, ignore_errors=True)
+    shutil.copytree(case / "liggghts", work)
+    text = (work / "in.impact").read_text()
+    columns = "id type x y z vx vy vz fx fy fz tqx tqy tqz"
+    dump = f'write_dump      all custom final.dump {columns} modify format "%d %d {" ".join([FULL] * 12)}"'
+    text = re.sub(r"^run\s+\d+$", f"run             {steps}", text, flags=re.M)
+    text = re.sub(r"^write_dump .*$", dump, text, flags=re.M)
+    (work / "in.impact").write_text(text)
+    subprocess.run(["liggghts", "-in", "in.impact", "-log", "log.liggghts", "-screen", "none", "-echo", "none"],
+                   cwd=work, check=True)
+    return read_dump(work / "final.dump")
+
+
+def read_dump(path):
+    """The grains' columns (LIGGGHTS id order), in crater's axes: LIGGGHTS (x, y, z) is (x, −z, y)."""
+    head, body = path.read_text().split("ITEM: ATOMS")
+    lines = body.strip().split("\n")
+    names = lines[0].split()
+    data = np.array([[float(v) for v in line.split()] for line in lines[1:]])
+    data = data[np.argsort(data[:, names.index("id")])]
+    pick = lambda a, b, c: np.stack([data[:, names.index(a)], data[:, names.index(c)], -data[:, names.index(b)]], 1)
+    return {"x": pick("x", "y", "z"), "v": pick("vx", "vy", "vz"), "f": pick("fx", "fy", "fz"),
+            "t": pick("tqx", "tqy", "tqz")}
+
+
+def crater(case, steps, bed, out):
+    spec = json.loads((case / "spec.json").read_text())
+    dt = json.loads((case / "liggghts" / "liggghts.json").read_text())["time_step"]
+    spec["stop"].update(max_time=(steps - 0.5) * dt, rest_duration=(steps - 0.5) * dt)
+    run = out / f"crater-{steps}"
+    (out / f"crater-{steps}.json").write_text(json.dumps(spec, indent=1))
+    shutil.rmtree(run, ignore_errors=True)
+    with open(out / f"crater-{steps}.log", "w") as log:
+        subprocess.run([str(ROOT / "build/solver/crater-solve"), "--spec", str(out / f"crater-{steps}.json"),
+                        "--bed", str(bed), "--out", str(run)], stdout=log, stderr=subprocess.STDOUT, check=True)
+    with h5py.File(run / "result.h5", "r") as f:
+        return (f["particles/bed/id"][:], f["particles/bed/position/value"][-1],
+                f["particles/bed/velocity/value"][-1], int(f["particles/bed/position/step"][-1]))
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("case", type=pathlib.Path)
+    parser.add_argument("--steps", type=int, nargs="+", default=[1, 10])
+    parser.add_argument("--liggghts-forces", action="store_true")
+    parser.add_argument("--out", type=pathlib.Path)
+    args = parser.parse_args()
+    out = args.out or args.case / "first_steps"
+    out.mkdir(parents=True, exist_ok=True)
+    bed = args.case / "bed-cleared.h5"
+    with h5py.File(bed, "r") as f:
+        bed_ids = f["grains/id"][:]
+    n = len(bed_ids)  # LIGGGHTS id k + 1 is the bed's grain k; the projectile comes last
+    if args.liggghts_forces:
+        start = liggghts(args.case, 0, out)
+        bed = out / "bed-cleared-liggghts-forces.h5"
+        shutil.copyfile(args.case / "bed-cleared.h5", bed)
+        with h5py.File(bed, "r+") as f:
+            f["grains/force"][...] = start["f"][:n]
+            f["grains/torque"][...] = start["t"][:n]
+    row_of = {g: k for k, g in enumerate(bed_ids)}
+    for steps in args.steps:
+        theirs = liggghts(args.case, steps, out)
+        ids, x, v, step = crater(args.case, steps, bed, out)
+        rows = np.array([row_of[g] for g in ids])
+        dx = np.linalg.norm(x - theirs["x"][rows], axis=1)
+        dv = np.linalg.norm(v - theirs["v"][rows], axis=1)
+        speed = np.linalg.norm(v, axis=1)
+        print(f"{args.case.name}, {'LIGGGHTS forces at step 0' if args.liggghts_forces else 'the bed as cleared'}, "
+              f"after {steps} step(s) (crater's frame at step {step}): |Δx| median {np.median(dx):.2e} max "
+              f"{dx.max():.2e} m; |Δv| median {np.median(dv):.2e} max {dv.max():.2e} m/s "
+              f"(|v| median {np.median(speed):.2e})")
+
+
+if __name__ == "__main__":
+    main()
