@@ -10,7 +10,8 @@
 # spec's contact law and grain modulus (refused otherwise: crater-solve would relax it with the
 # spec's law before the impact, LIGGGHTS would not). crater-solve strikes it (histories kept, as
 # every crater run); with --cleared also a copy of the bed with its contact histories zeroed
-# (how LIGGGHTS starts: its data file cannot carry them). LIGGGHTS runs the same steps at
+# (how LIGGGHTS starts: its data file cannot carry them), with LIGGGHTS' step-0 forces for crater's
+# first half kick. LIGGGHTS runs the same steps at
 # crater's time step from the same projectile state (bed_to_liggghts.py). liggghts_compare.py
 # then reports δ, D_c, D_0, t_c, t_90, a_y,peak, V_y(t), a_y(t), wall and CPU seconds of every
 # run, computed by the same code from both codes' records, and crater − LIGGGHTS. --jobs N runs
@@ -143,6 +144,11 @@ echo "crater-solve on the bed (histories kept); LIGGGHTS: $steps steps of $dt s"
 launch run_crater "$bed" "$work/crater-kept"
 if [ "$cleared" -eq 1 ]; then
   "$PY" deploy/bench/liggghts_compare.py clear-histories --bed "$bed" --out "$work/bed-cleared.h5"
+  # crater's first half kick takes a bed's stored forces as its state's; the cleared copy still
+  # holds the uncleared bed's, so it gets the cleared state's, as LIGGGHTS computes them at step 0
+  # (docs/model.md, "Where the states part").
+  "$PY" deploy/bench/liggghts_first_steps.py "$work" --inject-into "$work/bed-cleared.h5" \
+    --out "$work/start_forces"
   echo "crater-solve on the bed with its contact histories zeroed"
   launch run_crater "$work/bed-cleared.h5" "$work/crater-cleared"
   crater_runs+=(--crater "$work/crater-cleared")

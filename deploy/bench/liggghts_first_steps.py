@@ -11,6 +11,9 @@ step 0: a bed whose histories were zeroed by `liggghts_compare.py clear-historie
 the forces of its uncleared state, so crater's first half kick then differs from LIGGGHTS'.
 
   deploy/bench/liggghts_first_steps.py CASE_DIR [--steps 1 10] [--liggghts-forces] [--out DIR]
+  deploy/bench/liggghts_first_steps.py CASE_DIR --inject-into BED.h5
+The second form only writes LIGGGHTS' step-0 forces and torques into BED.h5 (a cleared copy of
+the case's bed, in place): what liggghts_compare.sh --cleared gives crater-cleared.
 """
 import argparse
 import json
@@ -69,27 +72,36 @@ def crater(case, steps, bed, out):
                 f["particles/bed/velocity/value"][-1], int(f["particles/bed/position/step"][-1]))
 
 
+def inject_start_forces(case, bed, out):
+    """LIGGGHTS' forces and torques at step 0 into the bed's stored ones (its grains come first,
+    in the bed's order, then the projectile)."""
+    start = liggghts(case, 0, out)
+    with h5py.File(bed, "r+") as f:
+        n = f["grains/id"].shape[0]
+        f["grains/force"][...] = start["f"][:n]
+        f["grains/torque"][...] = start["t"][:n]
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("case", type=pathlib.Path)
     parser.add_argument("--steps", type=int, nargs="+", default=[1, 10])
     parser.add_argument("--liggghts-forces", action="store_true")
+    parser.add_argument("--inject-into", type=pathlib.Path, help="only write LIGGGHTS' step-0 forces into this bed")
     parser.add_argument("--out", type=pathlib.Path)
     args = parser.parse_args()
     out = args.out or args.case / "first_steps"
     out.mkdir(parents=True, exist_ok=True)
     bed = args.case / "bed-cleared.h5"
-    with h5py.File(bed, "r") as f:
-        bed_ids = f["grains/id"][:]
-    n = len(bed_ids)  # LIGGGHTS id k + 1 is the bed's grain k; the projectile comes last
+    if args.inject_into:
+        inject_start_forces(args.case, args.inject_into, out)
+        return
     if args.liggghts_forces:
-        start = liggghts(args.case, 0, out)
         bed = out / "bed-cleared-liggghts-forces.h5"
         shutil.copyfile(args.case / "bed-cleared.h5", bed)
-        with h5py.File(bed, "r+") as f:
-            f["grains/force"][...] = start["f"][:n]
-            f["grains/torque"][...] = start["t"][:n]
-    row_of = {g: k for k, g in enumerate(bed_ids)}
+        inject_start_forces(args.case, bed, out)
+    with h5py.File(bed, "r") as f:  # LIGGGHTS id k + 1 is the bed's grain k
+        row_of = {g: k for k, g in enumerate(f["grains/id"][:])}
     for steps in args.steps:
         theirs = liggghts(args.case, steps, out)
         ids, x, v, step = crater(args.case, steps, bed, out)
