@@ -138,5 +138,6 @@ def main():
     if args.by_function and by_function:
         write_csv(args.by_function, by_function)
 
+
 if __name__ == "__main__":
     main()

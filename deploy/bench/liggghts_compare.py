@@ -28,7 +28,9 @@ import argparse
 import json
 import math
 import os
+import pathlib
 import shutil
+import subprocess
 import sys
 
 import h5py
@@ -284,6 +286,20 @@ def scene_of(spec):
     return {"gravity": gravity, "v_p": v_p, "r_p": 0.5 * float(field(proj, "diameter", 0.015)),
             "container_radius": 0.5 * float(field(field(spec, "container", {}), "diameter")),
             "acceleration_window": float(field(field(spec, "outputs", {}), "acceleration_window", 1e-4))}
+
+
+def run_crater(solver, spec, bed, run, launch=()):
+    """crater-solve with the scene `spec` (a dict, written to <run>.json) on `bed` into the
+    directory `run` (replaced), its output in <run>.log; `launch` prefixes the command (mpirun)."""
+    run = pathlib.Path(run)
+    shutil.rmtree(run, ignore_errors=True)
+    run.parent.mkdir(parents=True, exist_ok=True)
+    spec_path = run.with_name(run.name + ".json")
+    spec_path.write_text(json.dumps(spec, indent=1))
+    with open(run.with_name(run.name + ".log"), "w") as log:
+        subprocess.run([*launch, str(solver), "--spec", str(spec_path), "--out", str(run), "--bed", str(bed)],
+                       stdout=log, stderr=subprocess.STDOUT, check=True,
+                       env={**os.environ, "OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1"})
 
 
 def read_crater(run):

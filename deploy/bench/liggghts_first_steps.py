@@ -8,7 +8,9 @@ bed, then compares each grain's position and velocity after N steps.
 With --liggghts-forces the cleared bed's stored forces and torques (which crater's first half
 kick uses, as a prepared bed's forces belong to its state) are replaced by LIGGGHTS' own at
 step 0: a bed whose histories were zeroed by `liggghts_compare.py clear-histories` still holds
-the forces of its uncleared state, so crater's first half kick then differs from LIGGGHTS'.
+the forces of its uncleared state, so crater's first half kick then differs from LIGGGHTS'
+(liggghts_compare.sh --cleared has given crater-cleared those forces since session 19; the
+cases made before keep the uncleared bed's).
 
   deploy/bench/liggghts_first_steps.py CASE_DIR [--steps 1 10] [--liggghts-forces] [--out DIR]
   deploy/bench/liggghts_first_steps.py CASE_DIR --inject-into BED.h5
@@ -21,11 +23,14 @@ import pathlib
 import re
 import shutil
 import subprocess
+import sys
 
 import h5py
 import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "deploy" / "bench"))
+import liggghts_compare  # noqa: E402  (run_crater)
 FULL = "%.17g"
 
 
@@ -62,11 +67,7 @@ def crater(case, steps, bed, out):
     dt = json.loads((case / "liggghts" / "liggghts.json").read_text())["time_step"]
     spec["stop"].update(max_time=(steps - 0.5) * dt, rest_duration=(steps - 0.5) * dt)
     run = out / f"crater-{steps}"
-    (out / f"crater-{steps}.json").write_text(json.dumps(spec, indent=1))
-    shutil.rmtree(run, ignore_errors=True)
-    with open(out / f"crater-{steps}.log", "w") as log:
-        subprocess.run([str(ROOT / "build/solver/crater-solve"), "--spec", str(out / f"crater-{steps}.json"),
-                        "--bed", str(bed), "--out", str(run)], stdout=log, stderr=subprocess.STDOUT, check=True)
+    liggghts_compare.run_crater(ROOT / "build/solver/crater-solve", spec, bed, run)
     with h5py.File(run / "result.h5", "r") as f:
         return (f["particles/bed/id"][:], f["particles/bed/position/value"][-1],
                 f["particles/bed/velocity/value"][-1], int(f["particles/bed/position/step"][-1]))
@@ -102,6 +103,7 @@ def main():
         inject_start_forces(args.case, bed, out)
     with h5py.File(bed, "r") as f:  # LIGGGHTS id k + 1 is the bed's grain k
         row_of = {g: k for k, g in enumerate(f["grains/id"][:])}
+    start = "LIGGGHTS' forces at step 0" if args.liggghts_forces else "the case's cleared bed"
     for steps in args.steps:
         theirs = liggghts(args.case, steps, out)
         ids, x, v, step = crater(args.case, steps, bed, out)
@@ -109,7 +111,7 @@ def main():
         dx = np.linalg.norm(x - theirs["x"][rows], axis=1)
         dv = np.linalg.norm(v - theirs["v"][rows], axis=1)
         speed = np.linalg.norm(v, axis=1)
-        print(f"{args.case.name}, {'LIGGGHTS forces at step 0' if args.liggghts_forces else 'the bed as cleared'}, "
+        print(f"{args.case.name}, {start}, "
               f"after {steps} step(s) (crater's frame at step {step}): |Δx| median {np.median(dx):.2e} max "
               f"{dx.max():.2e} m; |Δv| median {np.median(dv):.2e} max {dv.max():.2e} m/s "
               f"(|v| median {np.median(speed):.2e})")

@@ -19,9 +19,7 @@ import argparse
 import copy
 import csv
 import json
-import os
 import pathlib
-import subprocess
 import sys
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -37,23 +35,15 @@ MPIRUN = ["mpirun", "--oversubscribe", "-np", "2"]
 def shifted_run(case, name, step, solver):
     """crater-solve on the case's cleared bed with the point moved by `step` along `name`
     (SHIFTS), or at the case's point on 2 ranks (TWO_RANKS)."""
-    tag = name.replace(" ", "_")
-    target = case / "roundoff" / tag
+    target = case / "roundoff" / name.replace(" ", "_")
     if not (target / "summary.json").exists():
         shifted = copy.deepcopy(json.loads((case / "spec.json").read_text()))
         point = shifted["projectile"].setdefault("impact_point", {"x": 0.0, "z": 0.0})
         dx, dz = SHIFTS.get(name, (0.0, 0.0))
         point["x"] = float(point.get("x", 0.0)) + dx * step
         point["z"] = float(point.get("z", 0.0)) + dz * step
-        target.parent.mkdir(parents=True, exist_ok=True)
-        spec_path = case / "roundoff" / f"{tag}.json"
-        spec_path.write_text(json.dumps(shifted, indent=1))
-        launch = MPIRUN if name == TWO_RANKS else []
-        with open(case / "roundoff" / f"{tag}.log", "w") as log:
-            subprocess.run(launch + [str(solver), "--spec", str(spec_path), "--out", str(target), "--bed",
-                                     str(case / "bed-cleared.h5")], stdout=log, stderr=subprocess.STDOUT,
-                           check=True, env={**os.environ, "OMPI_ALLOW_RUN_AS_ROOT": "1",
-                                            "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1"})
+        liggghts_compare.run_crater(solver, shifted, case / "bed-cleared.h5", target,
+                                    MPIRUN if name == TWO_RANKS else ())
     return observables_of(target)
 
 
