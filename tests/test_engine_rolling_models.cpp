@@ -10,6 +10,9 @@
 
 #include "crater/admission/time_step.hpp"
 #include "crater/contact/contact_forms.hpp"
+#include "crater/contact/contact_law.hpp"
+#include "crater/contact/sub_model_registry.hpp"
+#include "crater/state/container_walls.hpp"
 #include "engine_test_support.hpp"
 
 namespace crater {
@@ -160,6 +163,45 @@ TEST(RollingModels, EpsdDashpotDampsTheRockingAtItsDampingRatio) {
     const double expected = std::exp(-M_PI * zeta / std::sqrt(1 - zeta * zeta));
     const double measured = std::pow(r.peaks[5] / r.peaks[1], 1.0 / 4.0);
     EXPECT_NEAR(measured, expected, 0.01) << rolling_model_name(m);
+  }
+}
+
+// The spin a form's rolling spring sees against a wall, relative to the pairs' ω_i − ω_j:
+// LIGGGHTS' forms read its surface model's ω (r − δ_n/2)/(r − δ_n) (rolling_relative_spin).
+double expected_wall_spin_scale(RollingModel m, double overlap) {
+  switch (m) {
+    case RollingModel::kEpsd:
+    case RollingModel::kEpsd2:
+    case RollingModel::kEpsd3:
+      return (kRadius - 0.5 * overlap) / (kRadius - overlap);
+    case RollingModel::kAngleSpring:
+    case RollingModel::kNone:
+      break;
+  }
+  return 1.0;
+}
+
+// One step from a zero history at δ_n = r/10 (LIGGGHTS' scale 19/18), frictionless so that the
+// torque is the rolling spring's first increment k_r ω dt, once as a wall's contact and once as a
+// sphere's with the same geometry (the reference: ω_i − ω_j).
+TEST(RollingModels, AgainstAWallLiggghtsFormsSeeTheirSurfaceModelsScaledSpin) {
+  const double overlap = 0.1 * kRadius, mass = 1e-6, dt = 1e-9;
+  for (RollingModel m : spring_models()) {
+    const ContactParameters p =
+        testing::uniform_model(kSand, kSteel, {0.6, 0.0, kMuR}, rolling(m)).grain_wall;
+    const ContactGeometry g = ContainerWalls::wall_geometry(Vec3::UnitY(), overlap, kRadius, mass);
+    const BodyMotion grain{Vec3::Zero(), Vec3(0, 0, 1.0)}, wall{Vec3::Zero(), Vec3::Zero()};
+    ContactHistory as_wall, as_sphere;
+    Vec3 wall_torque, sphere_torque;
+    with_contact_forms(p.forms, [&]<typename Forms>() {
+      wall_torque =
+          evaluate_contact<Forms, Partner::kWall>(g, grain, wall, p, as_wall, dt).torque_on_i;
+      sphere_torque =
+          evaluate_contact<Forms, Partner::kSphere>(g, grain, wall, p, as_sphere, dt).torque_on_i;
+    });
+    ASSERT_NE(sphere_torque.z(), 0.0) << rolling_model_name(m);
+    EXPECT_NEAR(wall_torque.z() / sphere_torque.z(), expected_wall_spin_scale(m, overlap), 1e-12)
+        << rolling_model_name(m);
   }
 }
 

@@ -40,6 +40,28 @@ inline void contact_levers(const ContactGeometry& g, double& lever_i, double& le
   }
 }
 
+// What body j is: a sphere (a grain or the projectile) or a wall (at rest, lever 0).
+enum class Partner { kSphere, kWall };
+
+// The relative spin a rolling form sees: ω_i − ω_j. LIGGGHTS' rolling forms read a wall
+// contact's spin as its surface model scaled it for the tangential velocity, ω_i (r − δ_n/2) /
+// (r − δ_n) (surface_model_default.h's wr, which the wall branch of rolling_model_epsd*.h reads
+// where a pair's reads ω_i − ω_j): 1 + δ_n/2r to first order, 2e-3 for a grain resting on the
+// bottom. The forms marked kWallSpinAsLiggghts do the same, in LIGGGHTS' order of operations, so
+// that a grain on a wall rolls as in LIGGGHTS to the last bit (docs/model.md, "Where the states
+// part").
+template <typename Rolling, Partner kPartner>
+inline Vec3 rolling_relative_spin(const ContactGeometry& g, const BodyMotion& i,
+                                  const BodyMotion& j) {
+  if constexpr (kPartner == Partner::kWall && Rolling::kWallSpinAsLiggghts) {
+    const double contact_radius = g.lever_i - 0.5 * g.overlap;
+    const double inverse_distance = 1.0 / (g.lever_i - g.overlap);
+    return (contact_radius * i.angular_velocity) * inverse_distance;
+  } else {
+    return i.angular_velocity - j.angular_velocity;
+  }
+}
+
 // The rolling torque on body i (body j receives its opposite); `history` is updated. Without
 // rolling friction there is none, whatever the form.
 template <typename Rolling>
@@ -53,7 +75,7 @@ inline Vec3 rolling_resistance_torque(Vec3& history, const Vec3& normal, const V
 // One contact with the forms `Forms` (a ContactForms<T, R>: the loops pick it once per call with
 // with_contact_forms, sub_model_registry.hpp). Inlined into the pair loops: it is the innermost,
 // hottest code of the engine.
-template <typename Forms>
+template <typename Forms, Partner kPartner = Partner::kSphere>
 [[gnu::always_inline]] inline ContactOutcome evaluate_contact(const ContactGeometry& g,
                                                               const BodyMotion& i,
                                                               const BodyMotion& j,
@@ -75,7 +97,7 @@ template <typename Forms>
   const Vec3 ft = Tangential::force(history.shear, n, tangential_velocity, fn, p, dt);
   const RollingContact rc{fn.stiffness, fn.contact_length, g.r_c, fn.magnitude, g.rolling_inertia};
   const Vec3 rolling = rolling_resistance_torque<Rolling>(
-      history.rolling, n, i.angular_velocity - j.angular_velocity, rc, p, dt);
+      history.rolling, n, rolling_relative_spin<Rolling, kPartner>(g, i, j), rc, p, dt);
 
   // The tangential force acts at −lever_i n from i and, reversed, at +lever_j n from j:
   // both torques are −lever n × F_t.

@@ -78,13 +78,15 @@ struct CappedSpringDashpotTangential {
 // ---------------------------------------------------------------------------------------------
 // Rolling forms: stiffness(contact, p) → k_r, torque(rolling history, n, ω_i − ω_j, contact, p,
 // dt) → T_r on i; kDashpot: the form has the EPSD dashpot, so the loops compute I_r when
-// η_r > 0 (contact_geometry.hpp).
+// η_r > 0 (contact_geometry.hpp); kWallSpinAsLiggghts: against a wall the form sees LIGGGHTS'
+// scaled spin (rolling_relative_spin, contact_law.hpp).
 
 // LIGGGHTS' EPSD family (rolling_model_epsd*.h): one incremental spring torque, capped, with the
 // dashpot where the form has one; each form brings its own k_r (stiffness) and kDashpot.
 template <typename Form>
 struct EpsdFamily {
   static constexpr HistoryQuantity kHistory = HistoryQuantity::kTorque;
+  static constexpr bool kWallSpinAsLiggghts = true;
   [[gnu::always_inline]] static Vec3 torque(Vec3& history, const Vec3& normal,
                                             const Vec3& relative_spin, const RollingContact& c,
                                             const ContactParameters& p, double dt) {
@@ -133,6 +135,7 @@ struct AngleSpringRolling {
   static constexpr HistoryQuantity kHistory = HistoryQuantity::kAngle;  // Δθ_r
   static constexpr ParameterList<0> kParameters{};
   static constexpr bool kDashpot = false;
+  static constexpr bool kWallSpinAsLiggghts = false;
   static double stiffness(const RollingContact& c, const ContactParameters& p) {
     return epsd_rolling_stiffness(c, p);
   }
@@ -150,6 +153,7 @@ struct NoRolling {
   static constexpr HistoryQuantity kHistory = HistoryQuantity::kNone;
   static constexpr ParameterList<0> kParameters{};
   static constexpr bool kDashpot = false;
+  static constexpr bool kWallSpinAsLiggghts = false;
   static double stiffness(const RollingContact&, const ContactParameters&) { return 0.0; }
   static Vec3 torque(Vec3&, const Vec3&, const Vec3&, const RollingContact&,
                      const ContactParameters&, double) {

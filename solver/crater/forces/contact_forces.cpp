@@ -106,7 +106,7 @@ inline void apply_wall(Particles& grains, std::size_t i, const std::optional<Con
     return;
   }
   static const BodyMotion kWall{Vec3::Zero(), Vec3::Zero()};
-  const ContactOutcome out = evaluate_contact<Forms>(
+  const ContactOutcome out = evaluate_contact<Forms, Partner::kWall>(
       *g, {grains.velocity[i], grains.angular_velocity[i]}, kWall, p, history, dt);
   grains.force[i] += out.force_on_i;
   grains.torque[i] += out.torque_on_i;
