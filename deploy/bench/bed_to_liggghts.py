@@ -70,7 +70,7 @@ def rolling_form_properties(rolling, law):
 
 
 def liggghts_input(spec, n, box_note, time_step, steps, skin, neighbor, bin_size, every, bottom,
-                   radius, gravity, rolling):
+                   radius, gravity, rolling, every_step=False):
     grain = material(spec, "grain", DEFAULT_GRAIN)
     proj = material(spec, "projectile", DEFAULT_PROJECTILE)
     wall = material(spec, "wall", DEFAULT_WALL)
@@ -90,6 +90,10 @@ def liggghts_input(spec, n, box_note, time_step, steps, skin, neighbor, bin_size
     rolling_properties = rolling_form_properties(rolling, field(spec, "contact_law", {}))
     p = n + 1
     binsize = f" binsize {bin_size:.10g}" if bin_size else ""
+    # LIGGGHTS 3.8 keeps a parted pair's springs until its next list build (docs/model.md, "Where
+    # the states part"); built at every step, it releases them at once, as crater does.
+    check, check_note = ("no", "Lists built at every step: a parted pair's springs released at once.") \
+        if every_step else ("yes", "A parted pair keeps its springs until the next list build.")
     return f"""# crater's impact in LIGGGHTS (written by deploy/bench/bed_to_liggghts.py).
 # {box_note}
 # Run: liggghts -in in.impact
@@ -103,8 +107,9 @@ units           si
 hard_particles  yes
 read_data       impact.data
 # crater: skin = skin_fraction x largest grain diameter, rebuild when a grain moved half a skin.
+# {check_note}
 neighbor        {skin:.10g} {neighbor}
-neigh_modify    delay 0 every 1 check yes{binsize}
+neigh_modify    delay 0 every 1 check {check}{binsize}
 fix             m1 all property/global youngsModulus peratomtype {grain['youngs_modulus']:.10g} {proj['youngs_modulus']:.10g} {wall['youngs_modulus']:.10g}
 fix             m2 all property/global poissonsRatio peratomtype {grain['poisson_ratio']:.10g} {proj['poisson_ratio']:.10g} {wall['poisson_ratio']:.10g}
 fix             m3 all property/global coefficientRestitution peratomtypepair 3 {per_pair(coeff['restitution'])}
@@ -173,7 +178,7 @@ def convert(args):
     with open(os.path.join(args.out, "in.impact"), "w") as f:
         f.write(liggghts_input(spec, n, note, args.time_step, args.steps, skin, args.neighbor,
                                args.bin_size, args.trajectory_every, bed["bottom"], radius,
-                               gravity, rolling))
+                               gravity, rolling, args.rebuild_every_step))
     with open(os.path.join(args.out, "liggghts.json"), "w") as f:
         json.dump({"grains": n, "projectile_atom": n + 1, "time_step": args.time_step,
                    "steps": args.steps, "impact_speed": v_p, "projectile_radius": r_p,
@@ -194,6 +199,8 @@ def main():
     parser.add_argument("--neighbor", choices=("bin", "multi"), default="bin")
     parser.add_argument("--bin-size", type=float, default=0.0, help="neigh_modify binsize (m)")
     parser.add_argument("--trajectory-every", type=int, default=1)
+    parser.add_argument("--rebuild-every-step", action="store_true",
+                        help="build the lists at every step (neigh_modify check no)")
     parser.add_argument("--bench-start", action="store_true",
                         help="the projectile above the highest grain top anywhere, as crater-bench starts it")
     convert(parser.parse_args())

@@ -15,7 +15,9 @@
   liggghts_compare.py clear-histories --bed BED.h5 --out CLEARED.h5
       a copy of the bed whose contact histories (tangential and rolling springs, grain-grain
       and grain-wall) are zero, as LIGGGHTS starts from its data file.
-  liggghts_compare.py report --crater DIR [--crater DIR ...] --liggghts DIR [--json OUT]
+  liggghts_compare.py crater-diff RUN_A RUN_B [--json OUT]   (two crater runs of one case)
+  liggghts_compare.py report --crater DIR [--crater DIR ...] --liggghts DIR
+      [--liggghts-every-step DIR] [--json OUT]
       the observables of each run on the same definitions and from the same code: crater's
       result.h5 and LIGGGHTS' trajectory.txt / final.dump both go through observables() below,
       a transcription of solver/crater/diagnostics/projectile_probe.cpp and height_map.cpp
@@ -357,6 +359,20 @@ def summary_value(summary, key):
     return float(summary.get(name, float("nan"))) * scale
 
 
+def liggghts_row(run, bed):
+    """The observables of one LIGGGHTS run, with its timing."""
+    rec, _ = read_liggghts(run, bed)
+    with open(os.path.join(run, "..", "spec.json")) as f:
+        spec = json.load(f)
+    o = observables(rec, scene_of(spec))
+    timing = os.path.join(run, "time.json")
+    if os.path.exists(timing):
+        with open(timing) as f:
+            o.update(json.load(f))
+    o["steps"] = len(rec["t"])
+    return o
+
+
 def report(args):
     rows = []
     for run in args.crater:
@@ -373,16 +389,10 @@ def report(args):
         o["cpu_s"] = float(summary["cpu_seconds"])
         o["steps"] = len(rec["t"])
         rows.append((f"crater {os.path.basename(os.path.normpath(run))}", o, summary))
-    rec, meta = read_liggghts(args.liggghts, args.bed)
-    with open(os.path.join(args.liggghts, "..", "spec.json")) as f:
-        spec = json.load(f)
-    o = observables(rec, scene_of(spec))
-    timing = os.path.join(args.liggghts, "time.json")
-    if os.path.exists(timing):
-        with open(timing) as f:
-            o.update(json.load(f))
-    o["steps"] = len(rec["t"])
-    rows.append(("LIGGGHTS 3.8", o, None))
+    if args.liggghts_every_step:
+        rows.append(("LIGGGHTS every-step", liggghts_row(args.liggghts_every_step, args.bed), None))
+    o = liggghts_row(args.liggghts, args.bed)
+    rows.append(("LIGGGHTS 3.8", o, None))  # the reference: last
 
     keys = ["delta_mm", "D_c_mm", "D_0_mm", "t_c_ms", "t_90_ms", "a_peak_g", "rebound_mm"]
     keys += [k for k in o if k.startswith("V_y_")] + [k for k in o if k.startswith("a_y_")]
@@ -396,11 +406,27 @@ def report(args):
         line += "".join(f"{v - vals[-1]:>{width}.4g}" for v in vals[:-1])  # crater − LIGGGHTS
         print(line)
     print("check of the transcription, crater's own summary.json (C++):")
-    for name, _, summary in rows[:-1]:
+    for name, _, summary in (r for r in rows if r[2] is not None):
         print(f"  {name}: " + ", ".join(f"{k} {summary_value(summary, k):.4g}" for k in SUMMARY_KEYS))
     if args.json:
         with open(args.json, "w") as f:
             json.dump({name: o for name, o, _ in rows}, f, indent=1)
+
+
+def crater_diff(args):
+    """Two crater runs of one case (e.g. two engine versions on the same bed): each observable of
+    both and b − a, through the same code as report."""
+    values = []
+    for run in (args.a, args.b):
+        rec, _, spec = read_crater(run)
+        values.append(observables(rec, scene_of(spec)))
+    keys = [k for k in values[0] if k in values[1]]
+    print("observable".ljust(16) + "a".rjust(14) + "b".rjust(14) + "b − a".rjust(14))
+    for k in keys:
+        print(k.ljust(16) + f"{values[0][k]:>14.6g}{values[1][k]:>14.6g}{values[1][k] - values[0][k]:>14.4g}")
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump({"a": values[0], "b": values[1]}, f, indent=1)
 
 
 def main():
@@ -424,11 +450,16 @@ def main():
     r = sub.add_parser("report")
     r.add_argument("--crater", action="append", required=True)
     r.add_argument("--liggghts", required=True)
+    r.add_argument("--liggghts-every-step", help="a LIGGGHTS run whose lists were built at every step")
     r.add_argument("--bed", required=True)
     r.add_argument("--json")
+    d = sub.add_parser("crater-diff")
+    d.add_argument("a")
+    d.add_argument("b")
+    d.add_argument("--json")
     args = parser.parse_args()
-    {"spec": write_spec, "steps": print_steps, "check-bed": check_bed,
-     "clear-histories": clear_histories, "report": report}[args.command](args)
+    {"spec": write_spec, "steps": print_steps, "check-bed": check_bed, "clear-histories": clear_histories,
+     "report": report, "crater-diff": crater_diff}[args.command](args)
 
 
 if __name__ == "__main__":

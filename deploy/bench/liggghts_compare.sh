@@ -2,7 +2,8 @@
 # crater beside LIGGGHTS 3.8 (the paper's engine) on the same prepared bed, the same impact:
 #   deploy/bench/liggghts_compare.sh [--spec SCENE.json] [--rayleigh-fraction F] [--bed BED.h5]
 #       [--bed-cache DIR] [--height H] [--impact-point X,Z] [--max-time T] [--cleared]
-#       [--neighbor bin|multi] [--bin-size B] [--jobs N] [--out DIR] [--solver CRATER_SOLVE]
+#       [--neighbor bin|multi] [--bin-size B] [--liggghts-every-step] [--jobs N] [--out DIR]
+#       [--solver CRATER_SOLVE]
 # Defaults: deploy/scenes/paper_k3.json at rayleigh_fraction 0.25 (the validation studies'),
 # the spec's drop height and impact point, runs of T = 0.04 s, `neighbor <skin> bin`. The bed
 # is --bed, or the spec's bed prepared by crater-solve once and kept in --bed-cache (default
@@ -12,7 +13,10 @@
 # every crater run); with --cleared also a copy of the bed with its contact histories zeroed
 # (how LIGGGHTS starts: its data file cannot carry them), with LIGGGHTS' step-0 forces for crater's
 # first half kick. LIGGGHTS runs the same steps at
-# crater's time step from the same projectile state (bed_to_liggghts.py). liggghts_compare.py
+# crater's time step from the same projectile state (bed_to_liggghts.py); with
+# --liggghts-every-step a second LIGGGHTS run builds its lists at every step, so that a parted
+# pair's springs are released at once as crater's are (LIGGGHTS keeps them until its next build:
+# docs/model.md, "Where the states part"; ≈ 8× LIGGGHTS' time). liggghts_compare.py
 # then reports δ, D_c, D_0, t_c, t_90, a_y,peak, V_y(t), a_y(t), wall and CPU seconds of every
 # run, computed by the same code from both codes' records, and crater − LIGGGHTS. --jobs N runs
 # up to N of the runs side by side. Output in --out (default out/bench/liggghts-<hash>).
@@ -29,6 +33,7 @@ point=""
 neighbor=bin
 bin_size=0
 cleared=0
+every_step=0
 max_time=0.04
 jobs=1
 out=""
@@ -44,11 +49,12 @@ while [ $# -gt 0 ]; do
     --neighbor) neighbor="$2"; shift 2 ;;
     --bin-size) bin_size="$2"; shift 2 ;;
     --cleared) cleared=1; shift ;;
+    --liggghts-every-step) every_step=1; shift ;;
     --max-time) max_time="$2"; shift 2 ;;
     --jobs) jobs="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
     --solver) SOLVER="$2"; shift 2 ;;
-    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,22p' "$0"; exit 0 ;;
     *) echo "liggghts_compare: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -110,25 +116,31 @@ echo "bed: $bed"
 read -r dt steps < <("$PY" deploy/bench/liggghts_compare.py steps --spec "$work/spec.json")
 "$PY" deploy/bench/bed_to_liggghts.py --bed "$bed" --spec "$work/spec.json" --out "$work/liggghts" \
   --time-step "$dt" --steps "$steps" --neighbor "$neighbor" --bin-size "$bin_size"
+if [ "$every_step" -eq 1 ]; then
+  "$PY" deploy/bench/bed_to_liggghts.py --bed "$bed" --spec "$work/spec.json" \
+    --out "$work/liggghts-every-step" --time-step "$dt" --steps "$steps" --neighbor "$neighbor" \
+    --bin-size "$bin_size" --rebuild-every-step
+fi
 run_crater() {  # $1: bed file, $2: run directory
   /usr/bin/time -f "cpu %U %S wall %e" -o "$2.time" \
     "$SOLVER" --spec "$work/spec.json" --out "$2" --bed "$1" > "$2.log" 2>&1 ||
     { echo "liggghts_compare: crater-solve failed, see $2.log" >&2; return 1; }
 }
-run_liggghts() {
-  (cd "$work/liggghts" && /usr/bin/time -f "cpu %U %S wall %e" -o time.txt \
+run_liggghts() {  # $1: the LIGGGHTS run's directory (default $work/liggghts)
+  local dir=${1:-$work/liggghts}
+  (cd "$dir" && /usr/bin/time -f "cpu %U %S wall %e" -o time.txt \
      "$LIGGGHTS" -in in.impact -log log.liggghts -screen none -echo none) ||
-    { echo "liggghts_compare: LIGGGHTS failed, see $work/liggghts/log.liggghts" >&2; return 1; }
+    { echo "liggghts_compare: LIGGGHTS failed, see $dir/log.liggghts" >&2; return 1; }
   # `neighbor multi` (LAMMPS' answer to mixed sizes) builds empty granular lists in 3.8: the
   # projectile then falls through the bed without a word from LIGGGHTS.
-  if grep -q "^Ave neighs/atom = 0$" "$work/liggghts/log.liggghts"; then
+  if grep -q "^Ave neighs/atom = 0$" "$dir/log.liggghts"; then
     echo "liggghts_compare: LIGGGHTS' neighbour list is empty (neighbor $neighbor): no contacts" >&2
     return 1
   fi
   # LIGGGHTS' own timing is its Loop time (no set-up); the process's CPU includes reading the data.
   awk '/^Loop time of/ { loop = $4 } /^cpu/ { cpu = $2 + $3; wall = $5 }
        END { printf "{\"wall_s\": %s, \"cpu_s\": %s, \"process_wall_s\": %s}\n", loop, cpu, wall }' \
-    "$work/liggghts/log.liggghts" "$work/liggghts/time.txt" > "$work/liggghts/time.json"
+    "$dir/log.liggghts" "$dir/time.txt" > "$dir/time.json"
 }
 jobs_run=()
 launch() {  # run "$@" now, or in the background when --jobs allows; wait for a slot
@@ -154,12 +166,17 @@ if [ "$cleared" -eq 1 ]; then
   crater_runs+=(--crater "$work/crater-cleared")
 fi
 launch run_liggghts
+liggghts_runs=(--liggghts "$work/liggghts")
+if [ "$every_step" -eq 1 ]; then
+  launch run_liggghts "$work/liggghts-every-step"
+  liggghts_runs+=(--liggghts-every-step "$work/liggghts-every-step")
+fi
 for pid in "${jobs_run[@]}"; do wait "$pid" || exit 1; done
 
 echo
 echo "machine: $(getconf _NPROCESSORS_ONLN) cores, $(lscpu | sed -n 's/^Model name:\s*//p' | head -1), load $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "$liggghts_version ($LIGGGHTS), neighbor $neighbor${bin_size:+ binsize $bin_size}; crater $SOLVER; dt = $dt s, $steps steps"
-"$PY" deploy/bench/liggghts_compare.py report "${crater_runs[@]}" --liggghts "$work/liggghts" \
+"$PY" deploy/bench/liggghts_compare.py report "${crater_runs[@]}" "${liggghts_runs[@]}" \
   --bed "$bed" --json "$work/report.json"
 for r in "$work"/crater-*.time; do echo "$(basename "$r" .time) process: $(cat "$r")"; done
 echo "LIGGGHTS process: $(cat "$work/liggghts/time.txt")"

@@ -34,12 +34,15 @@ import liggghts_compare  # noqa: E402  (run_crater)
 FULL = "%.17g"
 
 
-def liggghts(case, steps, out):
-    """LIGGGHTS' input of the case, stopped after `steps` with a full-precision dump."""
+def liggghts(case, steps, out, every_step=False):
+    """LIGGGHTS' input of the case, stopped after `steps` with a full-precision dump; with
+    every_step its neighbour lists are built at every step (neigh_modify check no)."""
     work = out / f"liggghts-{steps}"
     shutil.rmtree(work, ignore_errors=True)
     shutil.copytree(case / "liggghts", work)
     text = (work / "in.impact").read_text()
+    if every_step:
+        text = text.replace("every 1 check yes", "every 1 check no")
     columns = "id type x y z vx vy vz fx fy fz tqx tqy tqz"
     dump = f'write_dump      all custom final.dump {columns} modify format "%d %d {" ".join([FULL] * 12)}"'
     text = re.sub(r"^run\s+\d+$", f"run             {steps}", text, flags=re.M)
@@ -62,11 +65,11 @@ def read_dump(path):
             "t": pick("tqx", "tqy", "tqz")}
 
 
-def crater(case, steps, bed, out):
+def crater(case, steps, bed, out, name="crater"):
     spec = json.loads((case / "spec.json").read_text())
     dt = json.loads((case / "liggghts" / "liggghts.json").read_text())["time_step"]
     spec["stop"].update(max_time=(steps - 0.5) * dt, rest_duration=(steps - 0.5) * dt)
-    run = out / f"crater-{steps}"
+    run = out / f"{name}-{steps}"
     liggghts_compare.run_crater(ROOT / "build/solver/crater-solve", spec, bed, run)
     with h5py.File(run / "result.h5", "r") as f:
         return (f["particles/bed/id"][:], f["particles/bed/position/value"][-1],
@@ -83,6 +86,46 @@ def inject_start_forces(case, bed, out):
         f["grains/torque"][...] = start["t"][:n]
 
 
+def list_worst(case, bed, rows, dv, count, projectile):
+    """The grains that part most, with how far each is from the bottom, the side wall and the
+    projectile's surface (in its radii: below 1 it touches)."""
+    spec = json.loads((case / "spec.json").read_text())
+    with h5py.File(bed, "r") as f:
+        x, r = f["grains/position"][:][rows], f["grains/radius"][:][rows]
+        bottom = f["bottom_height"][()]
+    radius = spec["container"]["diameter"] / 2
+    projectile_radius = spec["projectile"]["diameter"] / 2
+    for k in np.argsort(dv)[::-1][:count]:
+        gap_bottom = (x[k, 1] - bottom) / r[k]
+        gap_side = (radius - np.hypot(x[k, 0], x[k, 2])) / r[k]
+        gap_projectile = (np.linalg.norm(x[k] - projectile) - projectile_radius) / r[k]
+        print(f"  row {rows[k]}: |Δv| {dv[k]:.2e} m/s, gaps in r: bottom {gap_bottom:.6f}, side "
+              f"{gap_side:.6f}, projectile {gap_projectile:.3f}")
+
+
+def ulp_twin(bed, out):
+    """A copy of the bed with every grain's velocity moved by one unit in the last place: crater
+    against it shows how far rounding alone carries in as many steps."""
+    twin = out / "bed-ulp-twin.h5"
+    shutil.copyfile(bed, twin)
+    with h5py.File(twin, "r+") as f:
+        v = f["grains/velocity"][...]
+        f["grains/velocity"][...] = np.nextafter(v, np.inf)
+    return twin
+
+
+def their_state(args, steps, out, twin):
+    """The state crater is compared with: LIGGGHTS', or crater's own from the one-ulp twin."""
+    if twin is None:
+        return liggghts(args.case, steps, out, args.liggghts_every_step)
+    ids, x, v, _ = crater(args.case, steps, twin, out, "twin")
+    with h5py.File(twin, "r") as f:
+        row_of = {g: k for k, g in enumerate(f["grains/id"][:])}
+    order = np.argsort([row_of[g] for g in ids])
+    projectile = liggghts(args.case, steps, out)["x"][-1]
+    return {"x": np.vstack([x[order], projectile]), "v": v[order]}
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("case", type=pathlib.Path)
@@ -90,6 +133,12 @@ def main():
     parser.add_argument("--liggghts-forces", action="store_true")
     parser.add_argument("--inject-into", type=pathlib.Path, help="only write LIGGGHTS' step-0 forces into this bed")
     parser.add_argument("--out", type=pathlib.Path)
+    parser.add_argument("--worst", type=int, default=0, help="list the N grains that part most, with their walls")
+    parser.add_argument("--liggghts-every-step", action="store_true",
+                        help="LIGGGHTS builds its lists at every step: a parted pair's springs are "
+                             "then released at once, as crater's are (otherwise at its next build)")
+    parser.add_argument("--ulp-twin", action="store_true",
+                        help="compare crater with itself on the bed with every velocity moved by one ulp")
     args = parser.parse_args()
     out = args.out or args.case / "first_steps"
     out.mkdir(parents=True, exist_ok=True)
@@ -104,8 +153,11 @@ def main():
     with h5py.File(bed, "r") as f:  # LIGGGHTS id k + 1 is the bed's grain k
         row_of = {g: k for k, g in enumerate(f["grains/id"][:])}
     start = "LIGGGHTS' forces at step 0" if args.liggghts_forces else "the case's cleared bed"
+    twin = ulp_twin(bed, out) if args.ulp_twin else None
+    if twin:
+        start += ", crater against its one-ulp twin"
     for steps in args.steps:
-        theirs = liggghts(args.case, steps, out)
+        theirs = their_state(args, steps, out, twin)
         ids, x, v, step = crater(args.case, steps, bed, out)
         rows = np.array([row_of[g] for g in ids])
         dx = np.linalg.norm(x - theirs["x"][rows], axis=1)
@@ -115,6 +167,7 @@ def main():
               f"after {steps} step(s) (crater's frame at step {step}): |Δx| median {np.median(dx):.2e} max "
               f"{dx.max():.2e} m; |Δv| median {np.median(dv):.2e} max {dv.max():.2e} m/s "
               f"(|v| median {np.median(speed):.2e})")
+        list_worst(args.case, bed, rows, dv, args.worst, theirs["x"][-1])
 
 
 if __name__ == "__main__":

@@ -3,7 +3,11 @@
 deploy/bench/liggghts_compare.sh --cleared once per (bed, height, point), each into a directory
 of its own under --out (a case whose report.json exists is not run again, so the sweep resumes
 where it stopped), then tabulates each observable's paired difference crater − LIGGGHTS (crater
-with the bed's contact histories kept, and cleared as LIGGGHTS starts) per height.
+with the bed's contact histories kept, and cleared as LIGGGHTS starts) per height. With
+--liggghts-every-step each case also runs LIGGGHTS with its lists built at every step (a parted
+pair's springs released at once, as crater's are; ≈ 8× LIGGGHTS' time), and the table gains
+crater cleared − that run (the law alone) and that run − LIGGGHTS (what LIGGGHTS' keeping a parted
+pair's springs until its next list build does).
 
 The pairs are matched on the same bed and point; the two points of one bed share that bed, so
 they are averaged first and the mean ± 95 % interval (Student's t) is taken over the beds, as the
@@ -11,7 +15,7 @@ validation report does.
 
 usage: deploy/bench/liggghts_pairs.py --beds BED.h5 [BED.h5 ...] [--heights 0.1 1.0]
            [--points 0,0 0.006,0] [--spec deploy/scenes/paper_k3.json] [--out out/bench/liggghts_pairs]
-           [--table-only] [--csv docs/model/liggghts_pairs.csv]
+           [--liggghts-every-step] [--table-only] [--csv docs/model/liggghts_pairs.csv]
 Writes pairs.csv (one row per case and crater run; with --csv a copy there too) and prints the
 table as Markdown.
 """
@@ -38,9 +42,16 @@ def run_case(args, bed, height, point):
         return
     command = ["bash", str(ROOT / "deploy/bench/liggghts_compare.sh"), "--spec", str(args.spec), "--bed", str(bed),
                "--height", f"{height:g}", "--impact-point", f"{point[0]:g},{point[1]:g}", "--cleared",
-               "--out", str(target)]
+               "--out", str(target)] + (["--liggghts-every-step"] if args.liggghts_every_step else [])
     print("==", " ".join(command), flush=True)
     subprocess.run(command, check=True)
+
+
+# (run, reference, label) of each paired difference, where a case has both runs.
+COMPARISONS = [("crater crater-kept", "LIGGGHTS 3.8", "kept − LIGGGHTS"),
+               ("crater crater-cleared", "LIGGGHTS 3.8", "cleared − LIGGGHTS"),
+               ("crater crater-cleared", "LIGGGHTS every-step", "cleared − LIGGGHTS every-step"),
+               ("LIGGGHTS every-step", "LIGGGHTS 3.8", "LIGGGHTS every-step − LIGGGHTS")]
 
 
 def rows(args):
@@ -53,24 +64,26 @@ def rows(args):
                 if not path.exists():
                     continue
                 report = json.loads(path.read_text())
-                liggghts = report["LIGGGHTS 3.8"]
-                for name, values in report.items():
-                    if name == "LIGGGHTS 3.8":
+                for run, reference, label in COMPARISONS:
+                    if run not in report or reference not in report:
                         continue
                     row = {"bed": bed.stem, "height_m": height, "x_m": point[0], "z_m": point[1],
-                           "crater": "cleared" if "cleared" in name else "kept"}
+                           "comparison": label}
                     for key, _ in OBSERVABLES:
-                        row[key] = values.get(key, math.nan) - liggghts.get(key, math.nan)
-                        row[f"liggghts_{key}"] = liggghts.get(key, math.nan)
+                        row[key] = report[run].get(key, math.nan) - report[reference].get(key, math.nan)
+                        row[f"reference_{key}"] = report[reference].get(key, math.nan)
                     table.append(row)
     return pd.DataFrame(table)
 
 
 def markdown(table):
     from scipy import stats
-    lines = ["| h (m) | crater | sample | " + " | ".join(label for _, label in OBSERVABLES) + " |",
+    lines = ["| h (m) | difference | sample | " + " | ".join(label for _, label in OBSERVABLES) + " |",
              "|---|---|---|" + "---|" * len(OBSERVABLES)]
-    for (height, crater), group in table.groupby(["height_m", "crater"]):
+    labels = [label for _, _, label in COMPARISONS]
+    groups = table.groupby(["height_m", "comparison"])
+    for height, label in sorted(groups.groups, key=lambda g: (g[0], labels.index(g[1]))):
+        group = groups.get_group((height, label))
         per_bed = group.groupby("bed")[[k for k, _ in OBSERVABLES]].mean()
         n = len(per_bed)
         cells = []
@@ -78,7 +91,7 @@ def markdown(table):
             mean, sd = per_bed[key].mean(), per_bed[key].std(ddof=1)
             half = stats.t.ppf(0.975, n - 1) * sd / math.sqrt(n) if n > 1 else math.nan
             cells.append(f"{mean:+.3g} ± {half:.2g}" if n > 1 else f"{mean:+.3g}")
-        lines.append(f"| {height:g} | {crater} − LIGGGHTS | {n} beds, {len(group)} pairs | " + " | ".join(cells) + " |")
+        lines.append(f"| {height:g} | {label} | {n} beds, {len(group)} pairs | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
@@ -90,6 +103,8 @@ def main():
     parser.add_argument("--spec", type=pathlib.Path, default=ROOT / "deploy/scenes/paper_k3.json")
     parser.add_argument("--out", type=pathlib.Path, default=ROOT / "out/bench/liggghts_pairs")
     parser.add_argument("--table-only", action="store_true", help="tabulate what has finished, run nothing")
+    parser.add_argument("--liggghts-every-step", action="store_true",
+                        help="also run LIGGGHTS with its lists built at every step")
     parser.add_argument("--csv", type=pathlib.Path, help="also write the pairs' rows here (small: to commit)")
     args = parser.parse_args()
     args.points = [tuple(float(v) for v in p.split(",")) for p in args.points]
