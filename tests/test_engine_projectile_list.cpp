@@ -4,6 +4,8 @@
 // and back after it has moved twice as far as the grain list knows.
 #include <gtest/gtest.h>
 
+#include <utility>
+
 #include "engine_test_support.hpp"
 
 namespace crater {
@@ -60,6 +62,32 @@ TEST(ProjectileList, CatchesAGrainThatMovedAwayAndBackBetweenItsBuilds) {
   }
   EXPECT_EQ(overlapping_steps, 20);
   EXPECT_EQ(sim.list_rebuilds(), grain_list_builds);  // the grain list never saw the grain move
+}
+
+// A projectile placed touching a resumed bed (whose stored forces are its state) starts with its
+// contact forces in its first half kick, as on a bed whose forces are computed: one grain at
+// rest without gravity (its stored force, zero, is its state's), the projectile overlapping it
+// by 1 µm and moving into it. After one step both hold the same projectile and grain velocity.
+TEST(ProjectileList, ANewProjectileOnAResumedBedKicksWithItsContactForce) {
+  const auto one_step = [](bool resumed) {
+    Particles g;
+    g.add(0, Vec3::Zero(), kGrainRadius, kSand.density);
+    Simulation sim(g, testing::far_walls(),
+                   testing::uniform_model(kSand, testing::kSteel, {0.6, 0.5, 0.0}),
+                   testing::settings(kDt, 0.0, kSkin));
+    if (resumed) sim.resume({});
+    ProjectileState p = ProjectileState::make(2 * kProjectileRadius, 7865.0);
+    p.position = Vec3(-(kProjectileRadius + kGrainRadius - 1e-6), 0, 0);
+    p.velocity = Vec3(kSpeed, 0, 0);
+    sim.set_projectile(p);
+    sim.step();
+    return std::pair{sim.projectile().velocity, sim.grains().velocity[0]};
+  };
+  const auto [computed, computed_grain] = one_step(false);
+  const auto [resumed, resumed_grain] = one_step(true);
+  ASSERT_LT(computed.x(), kSpeed);  // the contact slowed it within the step
+  EXPECT_EQ(resumed.x(), computed.x());
+  EXPECT_EQ(resumed_grain.x(), computed_grain.x());
 }
 
 }  // namespace

@@ -380,7 +380,7 @@ RunResult resume_impact(const RunPlan& plan, const ImpactCheckpoint& checkpoint,
                  domain);
   st.counters.grain_steps = part.grain_steps;
   st.counters.awake_grain_steps = part.awake_grain_steps;
-  sim.set_projectile(st.projectile);
+  sim.set_projectile(st.projectile, Simulation::ProjectileContacts::kInState);
   sim.resume_at_rebuild(part.contacts, st.counters, checkpoint.ranks == comm.size());
   return observe_impact(plan, sim, st, true, listener, checkpoints, t0, cpu0);
 }

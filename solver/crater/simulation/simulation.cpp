@@ -110,7 +110,12 @@ void Simulation::prepare() {
   } else {
     rebuild_lists();
   }
-  if (!forces_current_) compute_forces(0.0);
+  if (!forces_current_) {
+    compute_forces(0.0);
+  } else if (projectile_forces_pending_ && projectile_.active) {
+    add_starting_projectile_forces();
+  }
+  projectile_forces_pending_ = false;
   forces_current_ = true;
   energy_reference_ =
       resumed_energy_reference_.value_or(mechanical_energy(mechanical_system()).total());
@@ -253,6 +258,19 @@ void Simulation::compute_forces(double history_dt) {
     add_projectile_forces(grains_, projectile_, projectile_neighbors_, model_.grain_projectile,
                           history_dt, stats_);
   }
+  reduce_projectile_forces();
+}
+
+// A projectile placed on a resumed bed: its contact forces at the current state join the stored
+// forces for its first half kick. It is placed touching the bed, where a vanishing overlap's
+// Hertz damping is not small (3e-3 of its weight in a LIGGGHTS bench case at 1.4 m/s).
+void Simulation::add_starting_projectile_forces() {
+  add_projectile_forces(grains_, projectile_, projectile_neighbors_, model_.grain_projectile, 0.0,
+                        stats_);
+  reduce_projectile_forces();
+}
+
+void Simulation::reduce_projectile_forces() {
   if (projectile_.active && comm_.size() > 1) {
     // One small all-reduce: every rank then advances the same projectile.
     PhaseTimer timer(times_.reductions);
@@ -301,8 +319,9 @@ void Simulation::check_health() {
   }
 }
 
-void Simulation::set_projectile(const ProjectileState& p) {
+void Simulation::set_projectile(const ProjectileState& p, ProjectileContacts contacts) {
   projectile_ = p;
+  projectile_forces_pending_ = contacts == ProjectileContacts::kNew;
   ready_ = false;
 }
 

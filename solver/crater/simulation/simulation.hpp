@@ -145,8 +145,14 @@ class Simulation {
   std::int64_t step_count() const { return step_count_; }
   double time_step() const { return settings_.time_step; }
 
-  // Places the projectile; forces and the energy reference are recomputed.
-  void set_projectile(const ProjectileState& p);
+  // Whether a projectile's contact forces at the current state are among the stored forces a
+  // resumed state starts its first half kick with.
+  enum class ProjectileContacts { kNew, kInState };
+  // Places the projectile; forces and the energy reference are recomputed. A new projectile
+  // placed on a resumed bed (kNew) adds its contact forces at the current state to the stored
+  // ones before the first half kick; a checkpoint's projectile (kInState) has them there.
+  void set_projectile(const ProjectileState& p,
+                      ProjectileContacts contacts = ProjectileContacts::kNew);
   // Removes the owned grains whose flag is false (flags for owned grains only), keeping the
   // others' contact histories.
   void keep_grains(const std::vector<bool>& keep);
@@ -185,6 +191,8 @@ class Simulation {
   void build_lists_after_migration(std::vector<PairContactRecord>* records);
   double projectile_skin() const;
   void compute_forces(double history_dt);
+  void add_starting_projectile_forces();
+  void reduce_projectile_forces();
   void check_overlaps();
   void sort_owned_grains();
   double ghost_cutoff() const;
@@ -210,7 +218,8 @@ class Simulation {
   std::int64_t list_rebuilds_ = 0;
   bool ready_ = false;  // lists built for the current state
   bool rebuilt_in_last_step_ = false;
-  bool forces_current_ = false;  // grain forces belong to the current state
+  bool forces_current_ = false;             // grain forces belong to the current state
+  bool projectile_forces_pending_ = false;  // a new projectile's, not yet in the stored forces
   double energy_reference_ = 0.0;
   double largest_overlap_ratio_ = 0.0;
   StepTimes times_;
