@@ -34,15 +34,21 @@ import liggghts_compare  # noqa: E402  (run_crater)
 FULL = "%.17g"
 
 
-def liggghts(case, steps, out, every_step=False):
+def liggghts(case, steps, out, every_step=False, bed_alone=False):
     """LIGGGHTS' input of the case, stopped after `steps` with a full-precision dump; with
-    every_step its neighbour lists are built at every step (neigh_modify check no)."""
-    work = out / f"liggghts-{steps}"
+    every_step its neighbour lists are built at every step (neigh_modify check no); with
+    bed_alone the projectile is first lifted clear of the bed (to the box's top)."""
+    work = out / f"liggghts-{steps}{'-bed' if bed_alone else ''}"
     shutil.rmtree(work, ignore_errors=True)
     shutil.copytree(case / "liggghts", work)
     text = (work / "in.impact").read_text()
     if every_step:
         text = text.replace("every 1 check yes", "every 1 check no")
+    if bed_alone:
+        meta = json.loads((work / "liggghts.json").read_text())
+        top = float(re.search(r"^\S+ (\S+) zlo zhi$", (work / "impact.data").read_text(), re.M).group(1))
+        lift = f"set             atom {meta['projectile_atom']} z {top - 1.01 * meta['projectile_radius']:.17g}"
+        text = re.sub(r"^(run\s+\d+)$", lift + "\n\\1", text, count=1, flags=re.M)
     columns = "id type x y z vx vy vz fx fy fz tqx tqy tqz"
     dump = f'write_dump      all custom final.dump {columns} modify format "%d %d {" ".join([FULL] * 12)}"'
     text = re.sub(r"^run\s+\d+$", f"run             {steps}", text, flags=re.M)
@@ -72,14 +78,18 @@ def crater(case, steps, bed, out, name="crater"):
     run = out / f"{name}-{steps}"
     liggghts_compare.run_crater(ROOT / "build/solver/crater-solve", spec, bed, run)
     with h5py.File(run / "result.h5", "r") as f:
+        step = int(f["particles/bed/position/step"][-1])
+        projectile = f["observables/projectile/velocity"]
+        at = list(projectile["step"][:]).index(step)
         return (f["particles/bed/id"][:], f["particles/bed/position/value"][-1],
-                f["particles/bed/velocity/value"][-1], int(f["particles/bed/position/step"][-1]))
+                f["particles/bed/velocity/value"][-1], step, projectile["value"][at])
 
 
 def inject_start_forces(case, bed, out):
     """LIGGGHTS' forces and torques at step 0 into the bed's stored ones (its grains come first,
-    in the bed's order, then the projectile)."""
-    start = liggghts(case, 0, out)
+    in the bed's order, then the projectile): the bed's alone, the projectile lifted clear, as a
+    prepared bed's are (crater adds a new projectile's contact forces itself)."""
+    start = liggghts(case, 0, out, bed_alone=True)
     with h5py.File(bed, "r+") as f:
         n = f["grains/id"].shape[0]
         f["grains/force"][...] = start["f"][:n]
@@ -118,12 +128,12 @@ def their_state(args, steps, out, twin):
     """The state crater is compared with: LIGGGHTS', or crater's own from the one-ulp twin."""
     if twin is None:
         return liggghts(args.case, steps, out, args.liggghts_every_step)
-    ids, x, v, _ = crater(args.case, steps, twin, out, "twin")
+    ids, x, v, _, v_projectile = crater(args.case, steps, twin, out, "twin")
     with h5py.File(twin, "r") as f:
         row_of = {g: k for k, g in enumerate(f["grains/id"][:])}
     order = np.argsort([row_of[g] for g in ids])
     projectile = liggghts(args.case, steps, out)["x"][-1]
-    return {"x": np.vstack([x[order], projectile]), "v": v[order]}
+    return {"x": np.vstack([x[order], projectile]), "v": np.vstack([v[order], v_projectile])}
 
 
 def main():
@@ -158,7 +168,7 @@ def main():
         start += ", crater against its one-ulp twin"
     for steps in args.steps:
         theirs = their_state(args, steps, out, twin)
-        ids, x, v, step = crater(args.case, steps, bed, out)
+        ids, x, v, step, v_projectile = crater(args.case, steps, bed, out)
         rows = np.array([row_of[g] for g in ids])
         dx = np.linalg.norm(x - theirs["x"][rows], axis=1)
         dv = np.linalg.norm(v - theirs["v"][rows], axis=1)
@@ -166,7 +176,8 @@ def main():
         print(f"{args.case.name}, {start}, "
               f"after {steps} step(s) (crater's frame at step {step}): |Δx| median {np.median(dx):.2e} max "
               f"{dx.max():.2e} m; |Δv| median {np.median(dv):.2e} max {dv.max():.2e} m/s "
-              f"(|v| median {np.median(speed):.2e})")
+              f"(|v| median {np.median(speed):.2e}); projectile |Δv| "
+              f"{np.linalg.norm(v_projectile - theirs['v'][-1]):.2e} m/s")
         list_worst(args.case, bed, rows, dv, args.worst, theirs["x"][-1])
 
 
