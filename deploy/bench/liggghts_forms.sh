@@ -6,10 +6,15 @@
 # 6 mm off it at h = 0.1 and 1 m, crater with the histories kept and cleared against LIGGGHTS),
 # its rows into docs/model/liggghts_pairs_<form>.csv. Resumes: a prepared bed and a finished case
 # are not run again. About 45 min of the 2 cores per form.
-#   deploy/bench/liggghts_forms.sh [FORM ...]   FORM: epsd or none (default: both)
+#   deploy/bench/liggghts_forms.sh [FORM ...] [-- PAIRS_OPTION ...]
+# FORM: epsd or none (default: both); options after -- go to liggghts_pairs.py (e.g.
+# --liggghts-every-step --points 0,0, or --rerun-crater).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-forms=("$@")
+forms=()
+while [ $# -gt 0 ] && [ "$1" != "--" ]; do forms+=("$1"); shift; done
+[ $# -gt 0 ] && shift  # the --
+pairs_options=("$@")
 [ ${#forms[@]} -gt 0 ] || forms=(epsd none)
 work=out/bench/liggghts_forms
 mkdir -p "$work"
@@ -40,5 +45,6 @@ PY
     beds+=("$work/${form}_seed${seed}.h5")
   done
   /usr/bin/python3 deploy/bench/liggghts_pairs.py --spec "$work/loose_${form}_seed1.json" \
-    --beds "${beds[@]}" --out "$work/pairs_$form" --csv "docs/model/liggghts_pairs_$form.csv"
+    --beds "${beds[@]}" --out "$work/pairs_$form" --csv "docs/model/liggghts_pairs_$form.csv" \
+    ${pairs_options[@]+"${pairs_options[@]}"}
 done

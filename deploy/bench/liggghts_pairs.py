@@ -5,9 +5,10 @@ of its own under --out (a case whose report.json exists is not run again, so the
 where it stopped), then tabulates each observable's paired difference crater − LIGGGHTS (crater
 with the bed's contact histories kept, and cleared as LIGGGHTS starts) per height. With
 --liggghts-every-step each case also runs LIGGGHTS with its lists built at every step (a parted
-pair's springs released at once, as crater's are; ≈ 8× LIGGGHTS' time), and the table gains
-crater cleared − that run (the law alone) and that run − LIGGGHTS (what LIGGGHTS' keeping a parted
-pair's springs until its next list build does).
+pair's springs released at once, as crater's are; ≈ 14× LIGGGHTS' CPU time on paper_k3), and the
+table gains crater cleared − that run (the law alone) and that run − LIGGGHTS (what LIGGGHTS'
+keeping a parted pair's springs until its next list build does). --rerun-crater runs crater
+again in finished cases, keeping their LIGGGHTS runs.
 
 The pairs are matched on the same bed and point; the two points of one bed share that bed, so
 they are averaged first and the mean ± 95 % interval (Student's t) is taken over the beds, as the
@@ -15,7 +16,7 @@ validation report does.
 
 usage: deploy/bench/liggghts_pairs.py --beds BED.h5 [BED.h5 ...] [--heights 0.1 1.0]
            [--points 0,0 0.006,0] [--spec deploy/scenes/paper_k3.json] [--out out/bench/liggghts_pairs]
-           [--liggghts-every-step] [--table-only] [--csv docs/model/liggghts_pairs.csv]
+           [--liggghts-every-step] [--rerun-crater] [--table-only] [--csv docs/model/liggghts_pairs.csv]
 Writes pairs.csv (one row per case and crater run; with --csv a copy there too) and prints the
 table as Markdown.
 """
@@ -23,6 +24,7 @@ import argparse
 import json
 import math
 import pathlib
+import shutil
 import subprocess
 import sys
 
@@ -38,6 +40,11 @@ def case_dir(out, bed, height, point):
 
 def run_case(args, bed, height, point):
     target = case_dir(args.out, bed, height, point)
+    if args.rerun_crater and (target / "report.json").exists() and not (target / "crater-rerun").exists():
+        # crater's runs again (another engine); liggghts_compare.sh keeps LIGGGHTS' (same input).
+        for old in [target / "report.json", *target.glob("crater-kept*"), *target.glob("crater-cleared*")]:
+            shutil.rmtree(old) if old.is_dir() else old.unlink()
+        (target / "crater-rerun").touch()
     if (target / "report.json").exists():
         return
     command = ["bash", str(ROOT / "deploy/bench/liggghts_compare.sh"), "--spec", str(args.spec), "--bed", str(bed),
@@ -105,6 +112,9 @@ def main():
     parser.add_argument("--table-only", action="store_true", help="tabulate what has finished, run nothing")
     parser.add_argument("--liggghts-every-step", action="store_true",
                         help="also run LIGGGHTS with its lists built at every step")
+    parser.add_argument("--rerun-crater", action="store_true",
+                        help="run crater again in every finished case (once: a crater-rerun mark), "
+                             "keeping its LIGGGHTS runs")
     parser.add_argument("--csv", type=pathlib.Path, help="also write the pairs' rows here (small: to commit)")
     args = parser.parse_args()
     args.points = [tuple(float(v) for v in p.split(",")) for p in args.points]
