@@ -16,7 +16,7 @@
 # crater's time step from the same projectile state (bed_to_liggghts.py); with
 # --liggghts-every-step a second LIGGGHTS run builds its lists at every step, so that a parted
 # pair's springs are released at once as crater's are (LIGGGHTS keeps them until its next build:
-# docs/model.md, "Where the states part"; ≈ 8× LIGGGHTS' time). liggghts_compare.py
+# docs/model.md, "Where the states part"; ≈ 14× LIGGGHTS' CPU time on paper_k3). liggghts_compare.py
 # then reports δ, D_c, D_0, t_c, t_90, a_y,peak, V_y(t), a_y(t), wall and CPU seconds of every
 # run, computed by the same code from both codes' records, and crater − LIGGGHTS. --jobs N runs
 # up to N of the runs side by side. Output in --out (default out/bench/liggghts-<hash>).
@@ -128,6 +128,14 @@ run_crater() {  # $1: bed file, $2: run directory
 }
 run_liggghts() {  # $1: the LIGGGHTS run's directory (default $work/liggghts)
   local dir=${1:-$work/liggghts}
+  # A run already made from this very input (its copy in.impact.ran) is kept: LIGGGHTS' runs do
+  # not depend on crater's, so a case can be run again for crater alone.
+  if [ -f "$dir/time.json" ] && cmp -s "$dir/in.impact" "$dir/in.impact.ran" &&
+     cmp -s "$dir/impact.data" "$dir/impact.data.ran"; then
+    echo "liggghts_compare: keeping the LIGGGHTS run in $dir (same input)"
+    return 0
+  fi
+  rm -f "$dir/time.json" "$dir/in.impact.ran" "$dir/impact.data.ran"
   (cd "$dir" && /usr/bin/time -f "cpu %U %S wall %e" -o time.txt \
      "$LIGGGHTS" -in in.impact -log log.liggghts -screen none -echo none) ||
     { echo "liggghts_compare: LIGGGHTS failed, see $dir/log.liggghts" >&2; return 1; }
@@ -141,6 +149,8 @@ run_liggghts() {  # $1: the LIGGGHTS run's directory (default $work/liggghts)
   awk '/^Loop time of/ { loop = $4 } /^cpu/ { cpu = $2 + $3; wall = $5 }
        END { printf "{\"wall_s\": %s, \"cpu_s\": %s, \"process_wall_s\": %s}\n", loop, cpu, wall }' \
     "$dir/log.liggghts" "$dir/time.txt" > "$dir/time.json"
+  cp "$dir/in.impact" "$dir/in.impact.ran"
+  cp "$dir/impact.data" "$dir/impact.data.ran"
 }
 jobs_run=()
 launch() {  # run "$@" now, or in the background when --jobs allows; wait for a slot
