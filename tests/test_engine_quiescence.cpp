@@ -133,10 +133,14 @@ TEST(Quiescence, AMovingGrainWakesExactlyItsListPartners) {
   std::printf("one moving grain woke %zu of %zu sleepers\n", woken, sleepers(before));
 }
 
-// The tolerance is the spread between random beds measured on tiny.json (5 beds: δ ± 5.6 %, D_0
-// ± 7.7 %): a reduction must not be visible next to the randomness of the bed.
+// The spread between random beds measured on tiny.json (5 beds: δ ± 5.6 %, D_0 ± 7.7 %, one
+// standard deviation): a reduction must not be visible next to the randomness of the bed. One
+// run against one run on the same bed differs by chance as much as two beds do (a rounding-level
+// change of an impact moves δ and D_c by a bed's spread: docs/model.md, "The round-off spread"),
+// so the difference of the two has √2 σ and its 95 % bound is 2√2 σ.
 constexpr double kDepthSpread = 0.056;
 constexpr double kCraterSpread = 0.077;
+const double kPairBound = 2.0 * std::sqrt(2.0);
 
 void expect_within_bed_spread(const RunResult& full, const RunResult& reduced, const char* label) {
   const ImpactObservables& a = full.observables;
@@ -147,10 +151,11 @@ void expect_within_bed_spread(const RunResult& full, const RunResult& reduced, c
       label, b.penetration_depth, a.penetration_depth, b.crater_diameter_zero,
       a.crater_diameter_zero, b.peak_acceleration_g, a.peak_acceleration_g,
       reduced.model.awake_fraction);
-  EXPECT_NEAR(b.penetration_depth, a.penetration_depth, kDepthSpread * a.penetration_depth)
+  EXPECT_NEAR(b.penetration_depth, a.penetration_depth,
+              kPairBound * kDepthSpread * a.penetration_depth)
       << label;
   EXPECT_NEAR(b.crater_diameter_zero, a.crater_diameter_zero,
-              kCraterSpread * a.crater_diameter_zero)
+              kPairBound * kCraterSpread * a.crater_diameter_zero)
       << label;
 }
 
