@@ -343,7 +343,8 @@ TEST(ParallelEngine, RestartOnAnotherRankCountContinuesTheSameRun) {
   const PreparedBed loaded = io::load_prepared_bed(path);
   Simulation resumed(loaded.grains, heap_walls(), heap_model(), heap_settings());
   resumed.resume(loaded.contacts);
-  resumed.set_projectile(projectile);
+  resumed.set_projectile(projectile,
+                         Simulation::ProjectileContacts::kInState);  // its forces are saved
   resumed.run(200);
   EXPECT_LT((resumed.projectile().position - parallel.projectile().position).norm(),
             1e-9 * parallel.projectile().position.norm());
