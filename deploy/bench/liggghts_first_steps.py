@@ -79,10 +79,11 @@ def crater(case, steps, bed, out, name="crater"):
     liggghts_compare.run_crater(ROOT / "build/solver/crater-solve", spec, bed, run)
     with h5py.File(run / "result.h5", "r") as f:
         step = int(f["particles/bed/position/step"][-1])
-        projectile = f["observables/projectile/velocity"]
-        at = list(projectile["step"][:]).index(step)
-        return (f["particles/bed/id"][:], f["particles/bed/position/value"][-1],
-                f["particles/bed/velocity/value"][-1], step, projectile["value"][at])
+        projectile = f["observables/projectile"]
+        at = list(projectile["velocity/step"][:]).index(step)
+        return {"ids": f["particles/bed/id"][:], "x": f["particles/bed/position/value"][-1],
+                "v": f["particles/bed/velocity/value"][-1], "step": step,
+                "x_projectile": projectile["position/value"][at], "v_projectile": projectile["velocity/value"][at]}
 
 
 def inject_start_forces(case, bed, out):
@@ -128,12 +129,11 @@ def their_state(args, steps, out, twin):
     """The state crater is compared with: LIGGGHTS', or crater's own from the one-ulp twin."""
     if twin is None:
         return liggghts(args.case, steps, out, args.liggghts_every_step)
-    ids, x, v, _, v_projectile = crater(args.case, steps, twin, out, "twin")
+    run = crater(args.case, steps, twin, out, "twin")
     with h5py.File(twin, "r") as f:
         row_of = {g: k for k, g in enumerate(f["grains/id"][:])}
-    order = np.argsort([row_of[g] for g in ids])
-    projectile = liggghts(args.case, steps, out)["x"][-1]
-    return {"x": np.vstack([x[order], projectile]), "v": np.vstack([v[order], v_projectile])}
+    order = np.argsort([row_of[g] for g in run["ids"]])
+    return {"x": run["x"][order], "v": np.vstack([run["v"][order], run["v_projectile"]])}
 
 
 def main():
@@ -168,17 +168,17 @@ def main():
         start += ", crater against its one-ulp twin"
     for steps in args.steps:
         theirs = their_state(args, steps, out, twin)
-        ids, x, v, step, v_projectile = crater(args.case, steps, bed, out)
-        rows = np.array([row_of[g] for g in ids])
-        dx = np.linalg.norm(x - theirs["x"][rows], axis=1)
-        dv = np.linalg.norm(v - theirs["v"][rows], axis=1)
-        speed = np.linalg.norm(v, axis=1)
+        ours = crater(args.case, steps, bed, out)
+        rows = np.array([row_of[g] for g in ours["ids"]])
+        dx = np.linalg.norm(ours["x"] - theirs["x"][rows], axis=1)
+        dv = np.linalg.norm(ours["v"] - theirs["v"][rows], axis=1)
+        speed = np.linalg.norm(ours["v"], axis=1)
         print(f"{args.case.name}, {start}, "
-              f"after {steps} step(s) (crater's frame at step {step}): |Δx| median {np.median(dx):.2e} max "
+              f"after {steps} step(s) (crater's frame at step {ours['step']}): |Δx| median {np.median(dx):.2e} max "
               f"{dx.max():.2e} m; |Δv| median {np.median(dv):.2e} max {dv.max():.2e} m/s "
               f"(|v| median {np.median(speed):.2e}); projectile |Δv| "
-              f"{np.linalg.norm(v_projectile - theirs['v'][-1]):.2e} m/s")
-        list_worst(args.case, bed, rows, dv, args.worst, theirs["x"][-1])
+              f"{np.linalg.norm(ours['v_projectile'] - theirs['v'][-1]):.2e} m/s")
+        list_worst(args.case, bed, rows, dv, args.worst, ours["x_projectile"])
 
 
 if __name__ == "__main__":
