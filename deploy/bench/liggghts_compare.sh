@@ -128,14 +128,13 @@ run_crater() {  # $1: bed file, $2: run directory
 }
 run_liggghts() {  # $1: the LIGGGHTS run's directory (default $work/liggghts)
   local dir=${1:-$work/liggghts}
-  # A run already made from this very input (its copy in.impact.ran) is kept: LIGGGHTS' runs do
-  # not depend on crater's, so a case can be run again for crater alone.
-  if [ -f "$dir/time.json" ] && cmp -s "$dir/in.impact" "$dir/in.impact.ran" &&
-     cmp -s "$dir/impact.data" "$dir/impact.data.ran"; then
+  # A run already made from this very input (its checksums in input.sha256) is kept: LIGGGHTS'
+  # runs do not depend on crater's, so a case can be run again for crater alone.
+  if [ -f "$dir/time.json" ] && (cd "$dir" && sha256sum --quiet -c input.sha256 > /dev/null 2>&1); then
     echo "liggghts_compare: keeping the LIGGGHTS run in $dir (same input)"
     return 0
   fi
-  rm -f "$dir/time.json" "$dir/in.impact.ran" "$dir/impact.data.ran"
+  rm -f "$dir/time.json" "$dir/input.sha256"
   (cd "$dir" && /usr/bin/time -f "cpu %U %S wall %e" -o time.txt \
      "$LIGGGHTS" -in in.impact -log log.liggghts -screen none -echo none) ||
     { echo "liggghts_compare: LIGGGHTS failed, see $dir/log.liggghts" >&2; return 1; }
@@ -149,8 +148,7 @@ run_liggghts() {  # $1: the LIGGGHTS run's directory (default $work/liggghts)
   awk '/^Loop time of/ { loop = $4 } /^cpu/ { cpu = $2 + $3; wall = $5 }
        END { printf "{\"wall_s\": %s, \"cpu_s\": %s, \"process_wall_s\": %s}\n", loop, cpu, wall }' \
     "$dir/log.liggghts" "$dir/time.txt" > "$dir/time.json"
-  cp "$dir/in.impact" "$dir/in.impact.ran"
-  cp "$dir/impact.data" "$dir/impact.data.ran"
+  (cd "$dir" && sha256sum in.impact impact.data > input.sha256)
 }
 jobs_run=()
 launch() {  # run "$@" now, or in the background when --jobs allows; wait for a slot
