@@ -12,6 +12,7 @@
 #include "crater/admission/time_step.hpp"
 #include "crater/neighbor/hot_grains.hpp"
 #include "crater/neighbor/neighbor_list.hpp"
+#include "crater/simulation/velocity_verlet.hpp"
 #include "engine_test_support.hpp"
 
 namespace crater {
@@ -102,6 +103,41 @@ TEST(HotSkin, NoPairTouchesUnlistedWhileEveryGrainMovedLessThanHalfItsSkin) {
   }
   g.position[10] += Vec3(0.51 * kHotSkin, 0, 0);
   EXPECT_TRUE(list.motion_since_build(g).skin_used_up);
+}
+
+// The first half kick with the motion check and the forces' restart fused into it: the motion
+// it gauges is motion_since_build's after the drift (one hot grain moved past half the hot skin
+// uses it up), and every owned grain leaves with its weight alone, ghosts untouched.
+TEST(HotSkin, FusedKickGaugesTheMotionAndRestartsTheForces) {
+  Particles g = cloud(2000, 200, 11);
+  NeighborList list(kSkin, PairSearch::kCellList);
+  list.set_hot_grains(every_tenth_hot(g.size()), kHotSkin);
+  list.rebuild(g);
+  const double dt = 1e-3;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    g.velocity[i] = Vec3(0.3 * kSkin / dt, 0, 0);  // a drift of 0.3 skins
+    g.force[i] = Vec3(1e-6, 2e-6, 3e-6);
+    g.torque[i] = Vec3(1e-9, 0, 0);
+  }
+  g.velocity[20] = Vec3(0, 0.51 * kHotSkin / dt, 0);  // hot (every tenth)
+  const Vec3 gravity(0, -9.81, 0);
+  MotionGauge gauge = list.motion_gauge(g.owned());
+  kick_drift_and_restart_forces(g, dt, gravity, gauge);
+  const ListMotion fused = gauge.motion(), after = list.motion_since_build(g);
+  EXPECT_EQ(fused.max_move, after.max_move);
+  EXPECT_TRUE(fused.skin_used_up);
+  EXPECT_TRUE(after.skin_used_up);
+  for (std::size_t i = 0; i < g.owned(); ++i) {
+    ASSERT_EQ(g.force[i], g.mass[i] * gravity) << "grain " << i;
+    ASSERT_EQ(g.torque[i], Vec3::Zero()) << "grain " << i;
+  }
+  EXPECT_EQ(g.force[g.owned()], Vec3(1e-6, 2e-6, 3e-6));  // a ghost
+  // The plain grains alone moved 0.3 skins: within their half skin.
+  g.velocity[20].setZero();
+  list.rebuild(g);
+  MotionGauge plain = list.motion_gauge(g.owned());
+  kick_drift_and_restart_forces(g, dt, gravity, plain);
+  EXPECT_FALSE(plain.motion().skin_used_up);
 }
 
 TEST(HotSkin, RuleFlagsTheFastAndThoseNearTheProjectile) {

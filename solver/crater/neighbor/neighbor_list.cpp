@@ -258,17 +258,10 @@ void NeighborList::set_hot_grains(std::vector<std::uint8_t> hot, double hot_skin
   hot_skin_ = hot_.empty() ? 0.0 : hot_skin;
 }
 
-// Compared as 2 |dx| > skin, separately for the plain and the hot grains.
 NeighborList::Motion NeighborList::motion_since_build(const Particles& grains) const {
-  if (reference_position_.size() != grains.owned()) return {skin_ + 1.0, true};  // never built
-  double plain_sq = 0.0, hot_sq = 0.0;
-  for (std::size_t i = 0; i < grains.owned(); ++i) {
-    const double d2 = (grains.position[i] - reference_position_[i]).squaredNorm();
-    double& largest = i < hot_.size() && hot_[i] ? hot_sq : plain_sq;
-    largest = std::max(largest, d2);
-  }
-  const double plain = std::sqrt(plain_sq), hot = std::sqrt(hot_sq);
-  return {std::max(plain, hot), 2.0 * plain > skin_ || 2.0 * hot > hot_skin_};
+  MotionGauge gauge = motion_gauge(grains.owned());
+  for (std::size_t i = 0; i < grains.owned(); ++i) gauge.see(i, grains.position[i]);
+  return gauge.motion();
 }
 
 ContactHistory NeighborList::history_seen_from_smaller_id(std::int64_t a, std::int64_t b,

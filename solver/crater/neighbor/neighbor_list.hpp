@@ -14,6 +14,7 @@
 #include "crater/contact/contact_history.hpp"
 #include "crater/core/memory_footprint.hpp"
 #include "crater/neighbor/cell_grid.hpp"
+#include "crater/neighbor/motion_gauge.hpp"
 #include "crater/state/particles.hpp"
 #include "crater/state/prepared_bed.hpp"
 
@@ -50,12 +51,13 @@ class NeighborList {
   double skin_of(std::size_t i) const { return i < hot_.size() && hot_[i] ? hot_skin_ : skin_; }
 
   // How far the owned grains moved since the last build: the largest displacement, and whether
-  // a grain moved more than half its own skin (then a pair the list lacks may touch).
-  struct Motion {
-    double max_move = 0.0;
-    bool skin_used_up = false;
-  };
+  // a grain moved more than half its own skin (then a pair the list lacks may touch). The gauge
+  // does the same one grain at a time, inside another sweep over the owned grains.
+  using Motion = ListMotion;
   Motion motion_since_build(const Particles& grains) const;
+  MotionGauge motion_gauge(std::size_t owned) const {
+    return MotionGauge(reference_position_, hot_, skin_, hot_skin_, owned);
+  }
 
   // Histories of touching pairs, keyed by global ids (for saving a bed or migrating grains).
   std::vector<PairContactRecord> active_contacts(const Particles& grains) const;

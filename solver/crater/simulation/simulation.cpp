@@ -50,12 +50,13 @@ class PhaseTimer {
 void Simulation::step() {
   if (!ready_) prepare();
   const double dt = settings_.time_step;
+  MotionGauge gauge = neighbors_.motion_gauge(grains_.owned());
   {
     PhaseTimer t(times_.integrate);
-    kick_and_drift(grains_, dt);
+    kick_drift_and_restart_forces(grains_, dt, settings_.gravity, gauge);
     kick_and_drift(projectile_, settings_.gravity, dt);
   }
-  const NeighborList::Motion motion = neighbors_.motion_since_build(grains_);
+  const ListMotion motion = gauge.motion();
   double moved[2] = {motion.max_move, motion.skin_used_up ? 1.0 : 0.0};
   {
     PhaseTimer t(times_.reductions);
@@ -73,7 +74,8 @@ void Simulation::step() {
       projectile_neighbors_.rebuild(grains_, projectile_, projectile_skin(), grain_move);
     }
   }
-  compute_forces(dt);
+  // A rebuild may have moved grains between rows and ranks: their forces start again.
+  compute_forces(dt, rebuilt_in_last_step_ ? ForceStart::kRestart : ForceStart::kRestarted);
   {
     PhaseTimer t(times_.integrate);
     StepState state = hook_state();
@@ -111,7 +113,7 @@ void Simulation::prepare() {
     rebuild_lists();
   }
   if (!forces_current_) {
-    compute_forces(0.0);
+    compute_forces(0.0, ForceStart::kRestart);
   } else if (projectile_forces_pending_ && projectile_.active) {
     add_starting_projectile_forces();
   }
@@ -240,12 +242,12 @@ void Simulation::choose_hot_grains() {
   neighbors_.set_hot_grains(hot_grain_flags(grains_, rule), hot_skin());
 }
 
-void Simulation::compute_forces(double history_dt) {
+void Simulation::compute_forces(double history_dt, ForceStart start) {
   {
     PhaseTimer timer(times_.forces);
-    for (std::size_t i = 0; i < grains_.owned(); ++i) {
-      grains_.force[i] = grains_.mass[i] * settings_.gravity;
-      grains_.torque[i].setZero();
+    if (start == ForceStart::kRestart) {
+      for (std::size_t i = 0; i < grains_.owned(); ++i)
+        restart_force(grains_, i, settings_.gravity);
     }
     stats_ = ContactStatistics{};
     std::optional<SleeperWake> sleepers;

@@ -190,7 +190,10 @@ class Simulation {
   void build_other_lists();
   void build_lists_after_migration(std::vector<PairContactRecord>* records);
   double projectile_skin() const;
-  void compute_forces(double history_dt);
+  // kRestarted: the first half kick already set every owned grain's force to its weight
+  // (kick_drift_and_restart_forces) and nothing has moved grains between rows since.
+  enum class ForceStart { kRestart, kRestarted };
+  void compute_forces(double history_dt, ForceStart start);
   void add_starting_projectile_forces();
   void reduce_projectile_forces();
   void check_overlaps();
