@@ -141,11 +141,11 @@ TEST(NeighborList, RebuildCarryingKeepsEveryHistoryAcrossAShuffle) {
   ASSERT_GT(list.pair_count(), 1000u);
   for (std::size_t k = 0; k < list.pair_count(); ++k) {
     const double tag = static_cast<double>(k);
-    list.history[k].shear = Vec3(1.0 + tag, -2.0 * tag, 0.5);
-    list.history[k].rolling = Vec3(0.0, 3.0 + tag, -1.0);
-    list.touching[k] = k % 3 != 0;  // inactive-looking ones still carry (their history is set)
+    if (k % 3 == 0) continue;  // listed, not touching: no springs, no record
+    list.start_contact(k, {Vec3(1.0 + tag, -2.0 * tag, 0.5), Vec3(0.0, 3.0 + tag, -1.0)});
   }
   const auto before = list.active_contacts(g);
+  ASSERT_EQ(before.size(), list.pair_count() - (list.pair_count() + 2) / 3);
   std::vector<std::size_t> order(g.size());
   std::iota(order.begin(), order.end(), 0);
   std::shuffle(order.begin(), order.end(), std::mt19937_64(9));
@@ -165,6 +165,43 @@ TEST(NeighborList, RebuildCarryingKeepsEveryHistoryAcrossAShuffle) {
     EXPECT_EQ(after[r].history.shear, expected[r].history.shear) << r;
     EXPECT_EQ(after[r].history.rolling, expected[r].history.rolling) << r;
   }
+}
+
+// Springs are held for touching pairs only: a contact that ends gives its slot to the next that
+// starts (with springs at zero, whatever the slot held), and a build lays the remaining ones out
+// in row order, one per touching pair, each with its own springs.
+TEST(NeighborList, SpringsAreHeldForTouchingPairsOnly) {
+  Particles g = random_polydisperse_cloud(800, 5);
+  NeighborList list(1e-4);
+  list.rebuild(g);
+  ASSERT_GT(list.pair_count(), 100u);
+  EXPECT_TRUE(list.springs.empty());
+  for (std::size_t k = 0; k < list.pair_count(); k += 2) {
+    list.start_contact(k, {Vec3(static_cast<double>(k), 0, 0), Vec3(0, 1, 0)});
+  }
+  const std::size_t held = list.springs.size();
+  list.end_contact(0);
+  EXPECT_FALSE(list.touching(0));
+  list.start_contact(1);
+  EXPECT_EQ(list.springs.size(), held);  // the ended contact's slot
+  EXPECT_EQ(list.history(1).shear, Vec3::Zero());
+  EXPECT_EQ(list.history(1).rolling, Vec3::Zero());
+  list.rebuild(g);  // the same grains in the same order: histories carried row by row
+  std::size_t touching = 0;
+  std::uint32_t previous = 0;
+  for (std::size_t k = 0; k < list.pair_count(); ++k) {
+    if (!list.touching(k)) continue;
+    if (touching > 0) {
+      EXPECT_GT(list.spring_of[k], previous) << k;
+    }
+    previous = list.spring_of[k];
+    ++touching;
+    const Vec3 shear = k % 2 == 1 ? Vec3::Zero() : Vec3(static_cast<double>(k), 0, 0);
+    EXPECT_EQ(list.history(k).shear, shear) << k;
+  }
+  EXPECT_EQ(list.springs.size(), touching);
+  EXPECT_FALSE(list.touching(0));
+  EXPECT_TRUE(list.touching(1));
 }
 
 // Dropping the histories changes the trajectory by far more: the comparison above can fail.

@@ -67,13 +67,10 @@ template <bool kSkipSleepers, typename Forms>
       }
       const SpherePair s = sphere_pair(xi, ri, grains.position[j], grains.radius[j]);
       if (!s.touching()) {
-        if (list.touching[k]) {  // the contact ended: its springs are released
-          list.history[k].reset();
-          list.touching[k] = 0;
-        }
+        if (list.touching(k)) list.end_contact(k);  // the contact ended: its springs go
         continue;
       }
-      list.touching[k] = 1;
+      if (!list.touching(k)) list.start_contact(k);
       row.push_back({k, j, grain_pair_geometry<typename Forms::Rolling>(grains, i, j, s, p)});
     }
     const BodyMotion mi{grains.velocity[i], grains.angular_velocity[i]};
@@ -82,7 +79,7 @@ template <bool kSkipSleepers, typename Forms>
       const std::uint32_t j = pair.j;
       const BodyMotion mj{grains.velocity[j], grains.angular_velocity[j]};
       const ContactOutcome out =
-          evaluate_contact<Forms>(pair.geometry, mi, mj, p, list.history[pair.k], dt);
+          evaluate_contact<Forms>(pair.geometry, mi, mj, p, list.history(pair.k), dt);
       fi += out.force_on_i;
       ti += out.torque_on_i;
       if (j < n) {

@@ -27,8 +27,7 @@ ContactHistory as_seen_from(bool smaller_id_is_i, const ContactHistory& h) {
 void NeighborList::rebuild(const Particles& grains,
                            const std::vector<PairContactRecord>* handed_over) {
   const bool carry_rows = handed_over == nullptr && same_owned_order(grains);
-  if (handed_over == nullptr && !carry_rows &&
-      std::any_of(touching.begin(), touching.end(), [](std::uint8_t t) { return t != 0; })) {
+  if (handed_over == nullptr && !carry_rows && springs.size() > free_springs_.size()) {
     throw std::logic_error("neighbour list: grains were reordered; hand their histories over");
   }
   NeighborList old(skin_, search_);
@@ -63,8 +62,9 @@ void NeighborList::build_pairs(const Particles& grains) {
   } else {
     build_brute_force(grains);
   }
-  history.assign(partner.size(), ContactHistory{});
-  touching.assign(partner.size(), 0);
+  spring_of.assign(partner.size(), kNoSpring);
+  free_springs_.clear();
+  springs.clear();
   last_pair_count_ = partner.size();
 }
 
@@ -87,8 +87,17 @@ void NeighborList::remember_build(const Particles& grains) {
 void NeighborList::swap_pairs_into(NeighborList& old) {
   old.offset.swap(offset);
   old.partner.swap(partner);
-  old.history.swap(history);
-  old.touching.swap(touching);
+  old.spring_of.swap(spring_of);
+  old.springs.swap(springs);
+  old.free_springs_.swap(free_springs_);
+  // The contacts come back in about the same number: room for a sixteenth more.
+  springs.reserve(old.springs.size() + old.springs.size() / 16);
+}
+
+void NeighborList::end_all_contacts() {
+  std::fill(spring_of.begin(), spring_of.end(), kNoSpring);
+  springs.clear();
+  free_springs_.clear();
 }
 
 bool NeighborList::same_owned_order(const Particles& grains) const {
@@ -105,12 +114,11 @@ void NeighborList::carry_over_histories(const NeighborList& old,
                                         const Particles& grains) {
   for (std::size_t i = 0; i + 1 < offset.size(); ++i) {
     for (std::size_t o = old.offset[i]; o < old.offset[i + 1]; ++o) {
-      if (!old.touching[o] && !old.history[o].is_active()) continue;
+      if (!old.touching(o)) continue;
       const std::int64_t partner_id = old_ids[old.partner[o]];
       for (std::size_t k = offset[i]; k < offset[i + 1]; ++k) {
         if (grains.id[partner[k]] != partner_id) continue;
-        history[k] = old.history[o];
-        touching[k] = old.touching[o];
+        start_contact(k, old.history(o));
         break;
       }
     }
@@ -159,9 +167,8 @@ void NeighborList::carry_over_by_ids(const NeighborList& old,
         if (row_b >= 0) o = find_partner(old, old_ids, static_cast<std::size_t>(row_b), a);
         flipped = true;
       }
-      if (o == SIZE_MAX || (!old.touching[o] && !old.history[o].is_active())) continue;
-      history[k] = flipped ? as_seen_from(false, old.history[o]) : old.history[o];
-      touching[k] = 1;
+      if (o == SIZE_MAX || !old.touching(o)) continue;
+      start_contact(k, flipped ? as_seen_from(false, old.history(o)) : old.history(o));
     }
   }
 }
@@ -266,7 +273,7 @@ NeighborList::Motion NeighborList::motion_since_build(const Particles& grains) c
 
 ContactHistory NeighborList::history_seen_from_smaller_id(std::int64_t a, std::int64_t b,
                                                           std::size_t k) const {
-  return as_seen_from(a <= b, history[k]);
+  return as_seen_from(a <= b, history(k));
 }
 
 std::vector<PairContactRecord> NeighborList::active_contacts(const Particles& grains) const {
@@ -294,11 +301,10 @@ void NeighborList::apply_records(const Particles& grains,
   const PairRecordIndex by_pair(records);
   for (std::size_t i = 0; i + 1 < offset.size(); ++i) {
     for (std::size_t k = offset[i]; k < offset[i + 1]; ++k) {
-      if (only_empty && (touching[k] || history[k].is_active())) continue;
+      if (only_empty && touching(k)) continue;
       const PairContactRecord* found = by_pair.find(grains.id[i], grains.id[partner[k]]);
       if (found == nullptr) continue;
-      history[k] = as_seen_from(grains.id[i] <= grains.id[partner[k]], found->history);
-      touching[k] = 1;
+      start_contact(k, as_seen_from(grains.id[i] <= grains.id[partner[k]], found->history));
     }
   }
 }

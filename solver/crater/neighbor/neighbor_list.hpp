@@ -71,14 +71,49 @@ class NeighborList {
   // Pair storage (compressed rows): partners of grain i are partner[offset[i] .. offset[i+1]).
   std::vector<std::size_t> offset;
   std::vector<std::uint32_t> partner;
-  std::vector<ContactHistory> history;
-  std::vector<std::uint8_t> touching;  // pair overlapped at the last force evaluation
+
+  // A pair's contact history (its tangential and rolling springs) is held only while it touches:
+  // spring_of[k] indexes `springs`, or is kNoSpring. About 2 of a grain's 3.6 listed pairs touch
+  // in a bed, and the force loop streams the springs every step: 48 B for each listed pair had
+  // been most of its memory traffic (issue 29; docs/performance.md, "Springs for touching pairs
+  // only"). Each build lays the springs out in row order; a contact that starts between builds
+  // takes the slot of one that ended.
+  static constexpr std::uint32_t kNoSpring = UINT32_MAX;
+  std::vector<std::uint32_t> spring_of;
+  std::vector<ContactHistory> springs;
+  bool touching(std::size_t k) const { return spring_of[k] != kNoSpring; }  // at the last forces
+  ContactHistory& history(std::size_t k) { return springs[spring_of[k]]; }  // touching(k) only
+  const ContactHistory& history(std::size_t k) const { return springs[spring_of[k]]; }
+  ContactHistory history_or_none(std::size_t k) const {
+    return touching(k) ? history(k) : ContactHistory{};
+  }
+  // Pair k touches from now on, with springs h (or keeps touching, its springs set to h).
+  void start_contact(std::size_t k, ContactHistory h = {}) {
+    if (touching(k)) {
+      history(k) = h;
+      return;
+    }
+    if (free_springs_.empty()) {
+      spring_of[k] = static_cast<std::uint32_t>(springs.size());
+      springs.push_back(h);
+    } else {
+      spring_of[k] = free_springs_.back();
+      free_springs_.pop_back();
+      springs[spring_of[k]] = h;
+    }
+  }
+  // Pair k parted: its springs are released.
+  void end_contact(std::size_t k) {
+    free_springs_.push_back(spring_of[k]);
+    spring_of[k] = kNoSpring;
+  }
+  void end_all_contacts();
 
   std::size_t pair_count() const { return partner.size(); }
-  // Bytes of the pairs' own arrays (partner, history, touching), and of the
+  // Bytes of the pairs' own arrays (partner, spring index, springs), and of the
   // bookkeeping around them (row offsets, the build's positions and ids, the id map, the grid).
   MemoryFootprint pair_footprint() const {
-    return MemoryFootprint{}.add(partner).add(history).add(touching);
+    return MemoryFootprint{}.add(partner).add(spring_of).add(springs).add(free_springs_);
   }
   MemoryFootprint bookkeeping_footprint() const {
     return MemoryFootprint{}
@@ -109,7 +144,7 @@ class NeighborList {
     if (offset.size() != grains.owned() + 1) return records;
     for (std::size_t i = 0; i < grains.owned(); ++i) {
       for (std::size_t k = offset[i]; k < offset[i + 1]; ++k) {
-        if (!touching[k] && !history[k].is_active()) continue;
+        if (!touching(k)) continue;
         if (!keep(i, partner[k])) continue;
         const std::int64_t a = grains.id[i], b = grains.id[partner[k]];
         records.push_back({std::min(a, b), std::max(a, b), history_seen_from_smaller_id(a, b, k)});
@@ -136,6 +171,7 @@ class NeighborList {
   std::size_t built_owned_ = 0;
   std::vector<std::int64_t> old_row_of_id_;  // carry_over_by_ids' map, kept between builds
   std::size_t last_pair_count_ = 0;
+  std::vector<std::uint32_t> free_springs_;  // slots of `springs` whose contact ended
 };
 
 }  // namespace crater

@@ -13,7 +13,7 @@ std::vector<std::int64_t> grain_work(const Particles& grains, const NeighborList
   if (list.offset.size() != n + 1) return work;
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
-      work[i] += list.touching[k] ? costs.contact : costs.entry;
+      work[i] += list.touching(k) ? costs.contact : costs.entry;
     }
   }
   return work;

@@ -60,7 +60,7 @@ void QuiescenceTracker::transfer_frozen_pairs(Particles& g, NeighborList& list,
       const bool j_counts =
           g.asleep[j] && (sign > 0 ? g.asleep[i] != 0 : changed_[i] && !changed_[j]);
       if (!i_counts && !j_counts) return;
-      const auto out = evaluate_pair_now(g, i, j, p, list.history[k]);
+      const auto out = evaluate_pair_now(g, i, j, p, list.history_or_none(k));
       if (!out) return;
       if (i_counts) {
         g.frozen_force[i] += sign * out->force_on_i;

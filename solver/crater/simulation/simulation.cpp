@@ -388,8 +388,7 @@ void Simulation::reset_hooks() {
 
 void Simulation::clear_contact_histories() {
   reset_hooks();  // e.g. quiescence's frozen shares belonged to the released springs
-  for (auto& h : neighbors_.history) h.reset();
-  std::fill(neighbors_.touching.begin(), neighbors_.touching.end(), 0);
+  neighbors_.end_all_contacts();
   for (std::size_t i = 0; i < grains_.size(); ++i) {
     grains_.bottom_history[i].reset();
     grains_.side_history[i].reset();
