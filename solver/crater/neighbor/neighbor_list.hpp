@@ -75,9 +75,9 @@ class NeighborList {
   // A pair's contact history (its tangential and rolling springs) is held only while it touches:
   // spring_of[k] indexes `springs`, or is kNoSpring. About 2 of a grain's 3.6 listed pairs touch
   // in a bed, and the force loop streams the springs every step: 48 B for each listed pair had
-  // been most of its memory traffic (issue 29; docs/performance.md, "Springs for touching pairs
-  // only"). Each build lays the springs out in row order; a contact that starts between builds
-  // takes the slot of one that ended.
+  // been most of its memory traffic (issue 29; docs/performance.md, "Two traffic cuts"). Each
+  // build lays the springs out in row order; a contact that starts between builds takes the slot
+  // of one that ended.
   static constexpr std::uint32_t kNoSpring = UINT32_MAX;
   std::vector<std::uint32_t> spring_of;
   std::vector<ContactHistory> springs;
