@@ -62,9 +62,8 @@ void NeighborList::build_pairs(const Particles& grains) {
   } else {
     build_brute_force(grains);
   }
-  spring_of.assign(partner.size(), kNoSpring);
-  free_springs_.clear();
-  springs.clear();
+  spring_of.resize(partner.size());
+  end_all_contacts();
   last_pair_count_ = partner.size();
 }
 
