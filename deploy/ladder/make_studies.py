@@ -56,11 +56,33 @@ def study(k, heights, part):
             "replicas": {"seeds": SEEDS[k], "impact_points": IMPACT_POINTS[k]}}
 
 
+# The slow way (issue 29): the k = 3 recipe's own bed numerics (deploy/scenes/paper_k3_phi554.json:
+# the studies' 0.25 T_R, calm at 10⁻⁴, relaxed 0.01 s), which make_scenes.py's three speed-ups
+# replace on the ladder's rungs.
+SLOW_BED = {"rayleigh_fraction": 0.25, "settle_energy_ratio": 1e-4, "relax_time": 0.01}
+
+
+def slow_twin(k):
+    """The first member of ladder_k<k>_h0.1 (the loose bed of seed 1, struck on the axis at
+    0.1 m), its bed made the slow way: the pair shows whether the ladder's faster bed is the same
+    bed (φ within ± 0.003) and gives the same impact at the paper's scale, as k = 3's four seeds
+    did (docs/performance.md, "The ladder's recipe, struck"). Run by deploy/ladder/run_bed_twin.sh."""
+    base = json.loads((SCENES / f"paper_k{label(k)}_phi554.json").read_text())
+    base["bed"].update(SLOW_BED)
+    return {"name": f"ladder k = {label(k)}, its first member's bed made the slow way (0.25 T_R, "
+                    "calm at 1e-4, relaxed 0.01 s)",
+            "base": base,
+            "axes": [{"path": "projectile.drop_height", "values": FIRST_HEIGHTS},
+                     {"path": "bed.settling_friction", "values": [SETTLING_FRICTIONS[k][0]]}],
+            "replicas": {"seeds": SEEDS[k][:1], "impact_points": [ON_AXIS]}}
+
+
 def studies():
     out = {}
     for k in SETTLING_FRICTIONS:
         out[f"ladder_k{label(k)}_h0.1"] = study(k, FIRST_HEIGHTS, "0.1")
         out[f"ladder_k{label(k)}_h0.01_1"] = study(k, LATER_HEIGHTS, "0.01 and 1")
+    out["ladder_k1_slow_bed_twin"] = slow_twin(1)
     return out
 
 

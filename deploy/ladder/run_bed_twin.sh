@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# The k = 1 rung's first bed made the slow way (issue 29), through its own local craterd, as a
+# user would: deploy/studies/ladder_k1_slow_bed_twin.json (deploy/ladder/make_studies.py) is
+# the ladder's first k = 1 member (loose, seed 1, struck on the axis at 0.1 m) with the k = 3
+# recipe's bed numerics (0.25 T_R, calm at 10⁻⁴, relaxed 0.01 s) in place of the rungs' faster
+# ones. Its own campaign, beside the ladder's (deploy/ladder/run_ladder.sh), so that it need not
+# wait behind the ladder's queue; one of the two runs at a time on this 2-core machine. ≈ 2–3 h of
+# bed and ≈ 40 min of impact on 2 ranks: stop it at any point and run it again, the member
+# resumes from its checkpoints. Its summary and cut result are archived in
+# docs/performance/bed_twin/ (committed when it finishes); the fast twin is the ladder's member.
+#   deploy/ladder/run_bed_twin.sh [--no-wait]   start (or reattach to) the campaign
+#   deploy/ladder/run_bed_twin.sh --stop        stop its background daemon
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+state="out/ladder/twin_service"
+source deploy/validation/local_daemon.sh
+stop_if_asked "$state" "$@"
+wait_flag=()
+if [ "${1:-}" = "--no-wait" ]; then wait_flag=(--no-wait); shift; fi
+
+echo "== installing dependencies"
+bash deploy/setup.sh
+echo "== building"
+bash deploy/build.sh crater-solve craterd crater crater_python_client
+/usr/bin/python3 deploy/ladder/make_studies.py --check
+start_local_daemon "$state" twin 2 1 out/ladder/beds
+
+export PYTHONPATH="client/python${PYTHONPATH:+:$PYTHONPATH}"
+/usr/bin/python3 deploy/validation/run_studies.py --server "127.0.0.1:$DAEMON_PORT" \
+  --token "$DAEMON_TOKEN" --collect "$state/collected" --archive docs/performance/bed_twin \
+  "${wait_flag[@]}" deploy/studies/ladder_k1_slow_bed_twin.json
