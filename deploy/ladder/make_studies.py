@@ -69,6 +69,8 @@ def slow_twin(k):
     did (docs/performance.md, "The ladder's recipe, struck"). Run by deploy/ladder/run_bed_twin.sh."""
     base = json.loads((SCENES / f"paper_k{label(k)}_phi554.json").read_text())
     base["bed"].update(SLOW_BED)
+    base["name"] = (f"paper_k{label(k)} at phi = 0.554, the ladder rung's scene with its bed made the slow "
+                    "way: 0.25 T_R, calm at 1e-4, relaxed 0.01 s")
     return {"name": f"ladder k = {label(k)}, its first member's bed made the slow way (0.25 T_R, "
                     "calm at 1e-4, relaxed 0.01 s)",
             "base": base,

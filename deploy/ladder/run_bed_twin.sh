@@ -4,7 +4,7 @@
 # the ladder's first k = 1 member (loose, seed 1, struck on the axis at 0.1 m) with the k = 3
 # recipe's bed numerics (0.25 T_R, calm at 10⁻⁴, relaxed 0.01 s) in place of the rungs' faster
 # ones. Its own campaign, beside the ladder's (deploy/ladder/run_ladder.sh), so that it need not
-# wait behind the ladder's queue; one of the two runs at a time on this 2-core machine. ≈ 2–3 h of
+# wait behind the ladder's queue; it refuses to start while the ladder's daemon runs. ≈ 2–3 h of
 # bed and ≈ 40 min of impact on 2 ranks: stop it at any point and run it again, the member
 # resumes from its checkpoints. Its summary and cut result are archived in
 # docs/performance/bed_twin/ (committed when it finishes); the fast twin is the ladder's member.
@@ -23,6 +23,11 @@ bash deploy/setup.sh
 echo "== building"
 bash deploy/build.sh crater-solve craterd crater crater_python_client
 /usr/bin/python3 deploy/ladder/make_studies.py --check
+# Two campaigns at once would put 4 ranks on the 2 cores (and into each member's wall time).
+if local_daemon_alive out/ladder/service; then
+  echo "run_bed_twin: the ladder's craterd is running; stop it first: deploy/ladder/run_ladder.sh --stop" >&2
+  exit 1
+fi
 start_local_daemon "$state" twin 2 1 out/ladder/beds
 
 export PYTHONPATH="client/python${PYTHONPATH:+:$PYTHONPATH}"

@@ -27,6 +27,11 @@ bash deploy/setup.sh
 echo "== building"
 bash deploy/build.sh crater-solve craterd crater crater_scaling crater_python_client
 /usr/bin/python3 deploy/ladder/make_studies.py --check
+# One campaign at a time on this machine (deploy/ladder/run_bed_twin.sh has its own daemon).
+if local_daemon_alive out/ladder/twin_service; then
+  echo "run_ladder: the bed twin's craterd is running; stop it first: deploy/ladder/run_bed_twin.sh --stop" >&2
+  exit 1
+fi
 start_local_daemon "$state" ladder 2 1 out/ladder/beds
 
 studies=()
