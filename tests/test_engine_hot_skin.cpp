@@ -1,7 +1,8 @@
 // Hot skins (NeighborList::set_hot_grains, neighbor/hot_grains.hpp): grains given a thicker skin
 // get exactly the pairs an O(N²) search with each pair's reach r_i + r_j + (s_i + s_j)/2 finds,
 // no pair can touch unlisted while every grain has moved less than half its own skin, and an
-// impact run with hot skins follows the trajectory of one whose lists are rebuilt every step.
+// impact run with hot skins follows the trajectory of one whose lists are rebuilt every step,
+// and a checkpoint's resume keeps the skins the run chose.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -195,6 +196,68 @@ TEST(HotSkin, AnImpactFollowsTheRunThatRebuildsEveryStep) {
     EXPECT_LT((plain.grains().position[i] - exact.grains().position[i]).norm(), tolerance) << i;
   }
   EXPECT_LT((hot.projectile().position - exact.projectile().position).norm(), tolerance);
+}
+
+// A checkpoint is taken right after a list build (checkpoint.hpp); its resume builds the lists
+// again from the same positions, and must give every grain the skin the run gave it, though the
+// run chose from the half-step velocities and the checkpoint holds the end-of-step ones. Two
+// resumes of one checkpoint, taken mid-impact: one, whose stored flags were all set (a choice the
+// rule would not make, and a safe one), must keep them, not choose again; the other, as stored,
+// must follow the uninterrupted run to the last bit.
+TEST(HotSkin, AResumeKeepsTheSkinsOfTheRunItContinues) {
+  SimulationSettings s = testing::settings(0.1 * rayleigh_time(0.3e-3, kSand), 500.0, kSkin);
+  s.hot_skin_factor = 4.0;
+  const ContactModel model = testing::uniform_model(kSand, testing::kSteel, {0.6, 0.5, 0.3});
+  const ContainerWalls walls{0.0, 6e-3, std::nullopt};
+  Simulation packed(testing::loose_lattice_heap(), walls, model, s);
+  packed.run(10000);
+  double top = 0.0;
+  for (std::size_t i = 0; i < packed.grains().size(); ++i) {
+    top = std::max(top, packed.grains().position[i].y() + packed.grains().radius[i]);
+  }
+  ProjectileState p = ProjectileState::make(4e-3, 7865.0);
+  p.position = Vec3(0, top + 2.05e-3, 0);
+  p.velocity = Vec3(0, -3.0, 0);
+  Simulation run(packed.grains(), walls, model, s);
+  run.resume(packed.active_contacts());
+  run.set_projectile(p);
+  run.run(1500);
+  const std::int64_t before = run.list_rebuilds();
+  while (run.list_rebuilds() == before) run.run(1);
+  Particles stored = run.grains();
+  stored.drop_ghosts();
+  const std::vector<PairContactRecord> records = run.active_contacts();
+  const SimulationCounters counters = run.counters();
+  std::size_t hot = 0;
+  for (std::uint8_t h : stored.hot_skin) hot += h;
+  ASSERT_GT(hot, 0u) << "no grain is hot mid-impact";
+  ASSERT_LT(hot, stored.size()) << "every grain is hot: the altered flags would change nothing";
+
+  const auto resume = [&](const Particles& grains) {
+    Simulation sim(grains, walls, model, s);
+    sim.set_projectile(run.projectile(), Simulation::ProjectileContacts::kInState);
+    sim.resume_at_rebuild(records, counters, true);
+    return sim;
+  };
+  Particles all_hot = stored;
+  all_hot.hot_skin.assign(all_hot.size(), 1);
+  Simulation altered = resume(all_hot);
+  altered.run(1);
+  ASSERT_EQ(altered.list_rebuilds(), counters.list_rebuilds) << "a second build in one step";
+  for (std::size_t i = 0; i < altered.grains().owned(); ++i) {
+    ASSERT_DOUBLE_EQ(altered.neighbors().skin_of(i), kHotSkin) << "grain " << i << " chosen again";
+  }
+
+  Simulation resumed = resume(stored);
+  run.run(2000);
+  resumed.run(2000);
+  ASSERT_GT(resumed.list_rebuilds(), counters.list_rebuilds + 1);
+  ASSERT_EQ(resumed.list_rebuilds(), run.list_rebuilds());
+  for (std::size_t i = 0; i < run.grains().owned(); ++i) {
+    ASSERT_EQ(resumed.grains().id[i], run.grains().id[i]);
+    EXPECT_EQ(resumed.grains().position[i], run.grains().position[i]) << "grain " << i;
+  }
+  EXPECT_EQ(resumed.projectile().position, run.projectile().position);
 }
 
 }  // namespace

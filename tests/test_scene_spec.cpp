@@ -434,11 +434,20 @@ TEST(SceneSpec, CheckpointIntervalDefaultsAndIsNotPartOfTheBed) {
   EXPECT_EQ(bed_spec_hash(a), bed_spec_hash(b));
 }
 
-TEST(SceneSpec, HotSkinFactorDefaultsToOneAndIsNotPartOfTheBed) {
-  EXPECT_DOUBLE_EQ(scene_from_json(Spec().json()).numerics.hot_skin_factor, 1.0);
-  const SceneConfig a = scene_from_json(Spec().set("numerics", R"({"hot_skin_factor": 4})").json());
-  EXPECT_DOUBLE_EQ(a.numerics.hot_skin_factor, 4.0);
+TEST(SceneSpec, HotSkinFactorDefaultsToFourAndIsNotPartOfTheBed) {
+  EXPECT_DOUBLE_EQ(scene_from_json(Spec().json()).numerics.hot_skin_factor, 4.0);
+  const SceneConfig a = scene_from_json(Spec().set("numerics", R"({"hot_skin_factor": 1})").json());
+  EXPECT_DOUBLE_EQ(a.numerics.hot_skin_factor, 1.0);
   EXPECT_EQ(bed_spec_hash(a), bed_spec_hash(scene_from_json(Spec().json())));
+}
+
+// The cells reach 1 + 1/skin_fraction skins (validate_numerics): at skin_fraction 0.5 that is 3,
+// so the unset default must be 3 there, and the spec valid, not refused for a field it lacks.
+TEST(SceneSpec, HotSkinFactorDefaultIsCappedByAThickSkin) {
+  const SceneConfig a = scene_from_json(Spec().set("numerics", R"({"skin_fraction": 0.5})").json());
+  EXPECT_DOUBLE_EQ(a.numerics.hot_skin_factor, 3.0);
+  const SceneConfig b = scene_from_json(Spec().set("numerics", R"({"skin_fraction": 0.2})").json());
+  EXPECT_DOUBLE_EQ(b.numerics.hot_skin_factor, 4.0);
 }
 
 TEST(SceneSpec, BedHashChangesWithTheBed) {

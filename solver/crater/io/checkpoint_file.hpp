@@ -6,7 +6,8 @@
 //
 //   user block (512 B)   "crater checkpoint fnv1a64 <16 hex digits> <bytes>\n": the FNV-1a 64
 //                        checksum and length of everything after the user block
-//   /                    format = "crater checkpoint", format_version = 1
+//   /                    format = "crater checkpoint", format_version = 2 (1 before
+//                        0.4.0: no /grains/hot_skin)
 //   /grains/, /contacts/ as in a prepared-bed file (io/bed_file.hpp), the grains with their
 //                        run-state fields too, rank 0's first, each rank's in its own order
 //   /layout/             rank_grains, rank_contacts, rank_grain_steps, rank_awake_steps [ranks]
@@ -29,7 +30,7 @@
 
 namespace crater::io {
 
-inline constexpr int kCheckpointFormatVersion = 1;
+inline constexpr int kCheckpointFormatVersion = 2;
 
 // Writes the checkpoint into `directory` and removes all but the two newest checkpoint files of
 // its kind there (and, for an impact's, every bed checkpoint). Throws std::runtime_error naming the

@@ -141,6 +141,7 @@ void DomainExchange::build_ghosts(Particles& grains, double cutoff) {
         put_vec(w, grains.angular_velocity[i]);
         w.put(grains.radius[i]);
         w.put(grains.mass[i]);
+        w.put(grains.hot_skin[i]);  // the owner's choice (Simulation::choose_hot_grains)
       }
       const std::vector<char> received = comm_.send_receive(w.bytes(), leg.to, leg.from);
       leg.receive_begin = grains.size();
@@ -149,10 +150,12 @@ void DomainExchange::build_ghosts(Particles& grains, double cutoff) {
         const auto id = r.get<std::int64_t>();
         const Vec3 x = get_vec(r), v = get_vec(r), om = get_vec(r);
         const double radius = r.get<double>(), mass = r.get<double>();
+        const auto hot = r.get<std::uint8_t>();
         grains.add(id, x, radius, 1.0);
         grains.velocity.back() = v;
         grains.angular_velocity.back() = om;
         grains.mass.back() = mass;
+        grains.hot_skin.back() = hot;
         ++grains.ghost_count;
       }
       leg.receive_count = grains.size() - leg.receive_begin;

@@ -108,7 +108,7 @@ void Simulation::prepare() {
     handed_over_.clear();
     grains_.drop_ghosts();
     exchange_.migrate(grains_, records);  // on another rank count grains may change owner
-    build_lists_after_migration(&records);
+    build_lists_after_migration(&records, HotFlags::kKeep);  // the checkpoint's skins
   } else {
     rebuild_lists();
   }
@@ -180,18 +180,22 @@ std::vector<std::uint8_t> Simulation::leaving_grains() const {
   return leaving;
 }
 
-// Ghosts, the pair list (histories handed over as records, or carried row by row), the
-// projectile's and the walls' lists, then the plug-ins.
-void Simulation::build_lists_after_migration(std::vector<PairContactRecord>* records) {
+// The owned grains' skins (chosen now, or kept as a checkpoint stored them), ghosts (which bring
+// their owners' skins), the pair list (histories handed over as records, or carried row by row),
+// the projectile's and the walls' lists, then the plug-ins.
+void Simulation::build_lists_after_migration(std::vector<PairContactRecord>* records,
+                                             HotFlags hot) {
+  if (hot == HotFlags::kChoose) choose_hot_grains();
   exchange_.build_ghosts(grains_, ghost_cutoff());
-  choose_hot_grains();
+  apply_hot_grains();
   neighbors_.rebuild(grains_, records);
   build_other_lists();
 }
 
 void Simulation::build_lists_carrying(const std::vector<PairContactRecord>& arrived) {
-  exchange_.build_ghosts(grains_, ghost_cutoff());
   choose_hot_grains();
+  exchange_.build_ghosts(grains_, ghost_cutoff());
+  apply_hot_grains();
   neighbors_.rebuild_carrying(grains_, arrived);
   build_other_lists();
 }
@@ -227,10 +231,12 @@ bool Simulation::hot_skins_on() const {
   return settings_.hot_skin_factor > 1.0 && projectile_.active;
 }
 
-// The flags of the owned grains and ghosts for the build that follows (neighbor/hot_grains.hpp).
+// The owned grains' flags for the build that follows (neighbor/hot_grains.hpp), kept in the
+// grains' hot_skin field: the ghosts built next carry them to the other ranks, and a checkpoint
+// keeps them for its resume. Called with the ghosts dropped.
 void Simulation::choose_hot_grains() {
   if (!hot_skins_on()) {
-    neighbors_.set_hot_grains({}, 0.0);
+    grains_.hot_skin.assign(grains_.size(), 0);
     return;
   }
   double r_max = 0.0;
@@ -239,7 +245,16 @@ void Simulation::choose_hot_grains() {
   comm_.max(fastest, 2);
   const HotGrainRule rule =
       hot_grain_rule(projectile_, fastest[0], settings_.hot_skin_factor, hot_skin(), fastest[1]);
-  neighbors_.set_hot_grains(hot_grain_flags(grains_, rule), hot_skin());
+  grains_.hot_skin = hot_grain_flags(grains_, rule);
+}
+
+// The pair list's skins from the flags of the owned grains and ghosts.
+void Simulation::apply_hot_grains() {
+  if (hot_skins_on()) {
+    neighbors_.set_hot_grains(grains_.hot_skin, hot_skin());
+  } else {
+    neighbors_.set_hot_grains({}, 0.0);
+  }
 }
 
 void Simulation::compute_forces(double history_dt, ForceStart start) {

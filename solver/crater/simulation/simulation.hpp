@@ -184,11 +184,16 @@ class Simulation {
   double hot_skin() const;  // the thick skin: hot_skin_factor × skin
   bool hot_skins_on() const;
   void choose_hot_grains();
+  void apply_hot_grains();
+  // At a list build the hot grains are chosen again, except at a checkpoint's resume, which
+  // keeps the stored choice.
+  enum class HotFlags { kChoose, kKeep };
   void rebuild_lists();
   std::vector<std::uint8_t> leaving_grains() const;
   void build_lists_carrying(const std::vector<PairContactRecord>& arrived);
   void build_other_lists();
-  void build_lists_after_migration(std::vector<PairContactRecord>* records);
+  void build_lists_after_migration(std::vector<PairContactRecord>* records,
+                                   HotFlags hot = HotFlags::kChoose);
   double projectile_skin() const;
   // kRestarted: the first half kick already set every owned grain's force to its weight
   // (kick_drift_and_restart_forces) and nothing has moved grains between rows since.

@@ -251,7 +251,13 @@ void read_numerics(const v1::Numerics& in, Numerics& out) {
   take(in.has_gravity(), in.gravity(), out.gravity);
   take(in.has_max_overlap_fraction(), in.max_overlap_fraction(), out.max_overlap_fraction);
   take(in.has_checkpoint_interval(), in.checkpoint_interval(), out.checkpoint_interval);
-  take(in.has_hot_skin_factor(), in.hot_skin_factor(), out.hot_skin_factor);
+  // Unset, the default is capped at the cells' reach (validate_numerics), so that a thick skin
+  // alone does not make a spec invalid through a field its author never wrote.
+  if (in.has_hot_skin_factor()) {
+    out.hot_skin_factor = in.hot_skin_factor();
+  } else {
+    out.hot_skin_factor = std::min(Numerics::kDefaultHotSkinFactor, 1.0 + 1.0 / out.skin_fraction);
+  }
 }
 
 void read_outputs(const v1::Outputs& in, Outputs& out) {

@@ -47,6 +47,11 @@ struct Particles {
   // grains, which are not evaluated while both sleep (they cannot change).
   std::vector<Vec3> frozen_force;
   std::vector<Vec3> frozen_torque;
+  // Whether the grain got the impact's thick skin at the last list build (neighbor/
+  // hot_grains.hpp), kept with the grain so that a checkpoint's resume builds the very lists of
+  // the run it continues: chosen again from the stored end-of-step velocities, where the run chose
+  // them from the half-step ones, a grain at the speed threshold could get the other skin.
+  std::vector<std::uint8_t> hot_skin;
 
   std::size_t size() const { return id.size(); }
   std::size_t owned() const { return id.size() - ghost_count; }
@@ -93,7 +98,8 @@ struct Particles {
 // Whether a field is part of the state a prepared bed stores.
 enum class FieldLife {
   kSaved,     // in bed.h5 (format version 1) under /grains/<name>
-  kRunState,  // quiescence bookkeeping of one run: a bed starts awake, wake_all() zeroes it
+  kRunState,  // bookkeeping of one run (quiescence, skins): a bed starts awake, wake_all() zeroes
+              // it
 };
 
 template <class T, FieldLife Life>
@@ -133,7 +139,8 @@ constexpr auto particle_fields() {
       saved_field("projectile_history", &P::projectile_history),
       run_state_field("asleep", &P::asleep), run_state_field("quiet_steps", &P::quiet_steps),
       run_state_field("frozen_force", &P::frozen_force, "N"),
-      run_state_field("frozen_torque", &P::frozen_torque, "N m"));
+      run_state_field("frozen_torque", &P::frozen_torque, "N m"),
+      run_state_field("hot_skin", &P::hot_skin));
 }
 
 // Calls visit(field) for every entry of particle_fields(), in order.

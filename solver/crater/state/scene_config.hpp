@@ -78,8 +78,11 @@ struct Numerics {
   // Wall seconds between checkpoints (taken at the next list rebuild); 0: none.
   double checkpoint_interval = 600.0;
   // The impact's thick skin of grains near the projectile or fast, as a multiple of the skin
-  // (SimulationSettings::hot_skin_factor); 1: one skin for all.
-  double hot_skin_factor = 1.0;
+  // (SimulationSettings::hot_skin_factor); 1: one skin for all. The default 4 (0.4.0) is
+  // docs/performance.md's "The choice of f"; a spec that leaves it unset on a skin too thick for 4
+  // gets the cells' limit, 1 + 1/skin_fraction (spec_adapter.cpp).
+  double hot_skin_factor = kDefaultHotSkinFactor;
+  static constexpr double kDefaultHotSkinFactor = 4.0;
 };
 
 struct Outputs {
