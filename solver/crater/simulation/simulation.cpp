@@ -8,7 +8,6 @@
 #include <sstream>
 
 #include "crater/diagnostics/energy.hpp"
-#include "crater/neighbor/hot_grains.hpp"
 #include "crater/simulation/velocity_verlet.hpp"
 
 namespace crater {
@@ -223,38 +222,6 @@ double Simulation::ghost_cutoff() const {
   double r_max = 0.0;
   for (std::size_t i = 0; i < grains_.owned(); ++i) r_max = std::max(r_max, grains_.radius[i]);
   return 2.0 * comm_.max(r_max) + (hot_skins_on() ? hot_skin() : settings_.skin);
-}
-
-double Simulation::hot_skin() const { return settings_.hot_skin_factor * settings_.skin; }
-
-bool Simulation::hot_skins_on() const {
-  return settings_.hot_skin_factor > 1.0 && projectile_.active;
-}
-
-// The owned grains' flags for the build that follows (neighbor/hot_grains.hpp), kept in the
-// grains' hot_skin field: the ghosts built next carry them to the other ranks, and a checkpoint
-// keeps them for its resume. Called with the ghosts dropped.
-void Simulation::choose_hot_grains() {
-  if (!hot_skins_on()) {
-    grains_.hot_skin.assign(grains_.size(), 0);
-    return;
-  }
-  double r_max = 0.0;
-  for (double r : grains_.radius) r_max = std::max(r_max, r);
-  double fastest[2] = {fastest_speed(grains_, projectile_), r_max};
-  comm_.max(fastest, 2);
-  const HotGrainRule rule =
-      hot_grain_rule(projectile_, fastest[0], settings_.hot_skin_factor, hot_skin(), fastest[1]);
-  grains_.hot_skin = hot_grain_flags(grains_, rule);
-}
-
-// The pair list's skins from the flags of the owned grains and ghosts.
-void Simulation::apply_hot_grains() {
-  if (hot_skins_on()) {
-    neighbors_.set_hot_grains(grains_.hot_skin, hot_skin());
-  } else {
-    neighbors_.set_hot_grains({}, 0.0);
-  }
 }
 
 void Simulation::compute_forces(double history_dt, ForceStart start) {
