@@ -157,6 +157,30 @@ TEST(HotSkin, RuleFlagsTheFastAndThoseNearTheProjectile) {
   EXPECT_EQ(hot_grain_flags(g, rule), (std::vector<std::uint8_t>{1, 1, 0}));
 }
 
+// A 400-grain heap packed in a 6 mm cylinder, and a 4 mm steel sphere 2 mm above it at 3 m/s.
+struct StruckHeap {
+  ContactModel model = testing::uniform_model(kSand, testing::kSteel, {0.6, 0.5, 0.3});
+  ContainerWalls walls{0.0, 6e-3, std::nullopt};
+  Particles grains;
+  std::vector<PairContactRecord> contacts;
+  ProjectileState projectile = ProjectileState::make(4e-3, 7865.0);
+};
+
+StruckHeap struck_heap(const SimulationSettings& s) {
+  StruckHeap heap;
+  Simulation packed(testing::loose_lattice_heap(), heap.walls, heap.model, s);
+  packed.run(10000);
+  double top = 0.0;
+  for (std::size_t i = 0; i < packed.grains().size(); ++i) {
+    top = std::max(top, packed.grains().position[i].y() + packed.grains().radius[i]);
+  }
+  heap.grains = packed.grains();
+  heap.contacts = packed.active_contacts();
+  heap.projectile.position = Vec3(0, top + 2.05e-3, 0);
+  heap.projectile.velocity = Vec3(0, -3.0, 0);
+  return heap;
+}
+
 // A 400-grain heap packed, then struck at 3 m/s by a 4 mm sphere: with hot skins (factor 4) the
 // list is rebuilt far less often than with one skin, and the grains follow the trajectory of a
 // run whose lists are rebuilt every step (no list can miss a contact there), to rounding. The
@@ -165,23 +189,14 @@ TEST(HotSkin, RuleFlagsTheFastAndThoseNearTheProjectile) {
 TEST(HotSkin, AnImpactFollowsTheRunThatRebuildsEveryStep) {
   SimulationSettings s = testing::settings(0.1 * rayleigh_time(0.3e-3, kSand), 500.0, kSkin);
   s.sort_every_rebuilds = 0;
-  const ContactModel model = testing::uniform_model(kSand, testing::kSteel, {0.6, 0.5, 0.3});
-  Simulation packed(testing::loose_lattice_heap(), ContainerWalls{0.0, 6e-3, std::nullopt}, model,
-                    s);
-  packed.run(10000);
-  double top = 0.0;
-  for (std::size_t i = 0; i < packed.grains().size(); ++i) {
-    top = std::max(top, packed.grains().position[i].y() + packed.grains().radius[i]);
-  }
-  ProjectileState p = ProjectileState::make(4e-3, 7865.0);
-  p.position = Vec3(0, top + 2.05e-3, 0);
-  p.velocity = Vec3(0, -3.0, 0);
+  const StruckHeap heap = struck_heap(s);
+  const ProjectileState& p = heap.projectile;
   const auto strike = [&](double hot_factor, bool every_step) {
     SimulationSettings t = s;
     t.hot_skin_factor = hot_factor;
     t.rebuild_every_step = every_step;
-    Simulation sim(packed.grains(), packed.walls(), packed.model(), t);
-    sim.resume(packed.active_contacts());
+    Simulation sim(heap.grains, heap.walls, heap.model, t);
+    sim.resume(heap.contacts);
     sim.set_projectile(p);
     sim.run(4000);
     return sim;
@@ -207,20 +222,12 @@ TEST(HotSkin, AnImpactFollowsTheRunThatRebuildsEveryStep) {
 TEST(HotSkin, AResumeKeepsTheSkinsOfTheRunItContinues) {
   SimulationSettings s = testing::settings(0.1 * rayleigh_time(0.3e-3, kSand), 500.0, kSkin);
   s.hot_skin_factor = 4.0;
-  const ContactModel model = testing::uniform_model(kSand, testing::kSteel, {0.6, 0.5, 0.3});
-  const ContainerWalls walls{0.0, 6e-3, std::nullopt};
-  Simulation packed(testing::loose_lattice_heap(), walls, model, s);
-  packed.run(10000);
-  double top = 0.0;
-  for (std::size_t i = 0; i < packed.grains().size(); ++i) {
-    top = std::max(top, packed.grains().position[i].y() + packed.grains().radius[i]);
-  }
-  ProjectileState p = ProjectileState::make(4e-3, 7865.0);
-  p.position = Vec3(0, top + 2.05e-3, 0);
-  p.velocity = Vec3(0, -3.0, 0);
-  Simulation run(packed.grains(), walls, model, s);
-  run.resume(packed.active_contacts());
-  run.set_projectile(p);
+  const StruckHeap heap = struck_heap(s);
+  const ContactModel& model = heap.model;
+  const ContainerWalls& walls = heap.walls;
+  Simulation run(heap.grains, walls, model, s);
+  run.resume(heap.contacts);
+  run.set_projectile(heap.projectile);
   run.run(1500);
   const std::int64_t before = run.list_rebuilds();
   while (run.list_rebuilds() == before) run.run(1);
