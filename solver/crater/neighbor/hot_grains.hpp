@@ -8,8 +8,9 @@
 //     no sooner than the fastest body uses up a hot grain's, factor times thicker), or
 //   - its centre within R_p + r_i + shell of the projectile's (shell: the hot skin plus two of the
 //     largest grains, the layers the projectile reaches and pushes before the next build).
-// Every rank flags its owned grains and ghosts from the same positions and velocities, so a pair
-// that two ranks list has the same reach on both.
+// Every rank flags its owned grains (Simulation::choose_hot_grains) and its ghosts arrive with
+// their owners' flags (Particles::hot_skin), so a pair that two ranks list has the same reach on
+// both.
 #pragma once
 
 #include <cstdint>
@@ -31,7 +32,7 @@ struct HotGrainRule {
 HotGrainRule hot_grain_rule(const ProjectileState& projectile, double fastest, double factor,
                             double hot_skin, double largest_radius);
 
-// One flag per entry (owned grains and ghosts).
+// One flag per entry of `grains` (the Simulation calls it with the ghosts dropped).
 std::vector<std::uint8_t> hot_grain_flags(const Particles& grains, const HotGrainRule& rule);
 
 // The fastest owned grain's speed, or the projectile's if faster.

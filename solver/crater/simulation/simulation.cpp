@@ -184,19 +184,22 @@ std::vector<std::uint8_t> Simulation::leaving_grains() const {
 // the projectile's and the walls' lists, then the plug-ins.
 void Simulation::build_lists_after_migration(std::vector<PairContactRecord>* records,
                                              HotFlags hot) {
-  if (hot == HotFlags::kChoose) choose_hot_grains();
-  exchange_.build_ghosts(grains_, ghost_cutoff());
-  apply_hot_grains();
+  build_skins_and_ghosts(hot);
   neighbors_.rebuild(grains_, records);
   build_other_lists();
 }
 
 void Simulation::build_lists_carrying(const std::vector<PairContactRecord>& arrived) {
-  choose_hot_grains();
-  exchange_.build_ghosts(grains_, ghost_cutoff());
-  apply_hot_grains();
+  build_skins_and_ghosts(HotFlags::kChoose);
   neighbors_.rebuild_carrying(grains_, arrived);
   build_other_lists();
+}
+
+// The owned grains' skins first, so that the ghosts carry them, then the list's skins.
+void Simulation::build_skins_and_ghosts(HotFlags hot) {
+  if (hot == HotFlags::kChoose) choose_hot_grains();
+  exchange_.build_ghosts(grains_, ghost_cutoff());
+  apply_hot_grains();
 }
 
 // The projectile's and the walls' lists, then the plug-ins (after the pair list).

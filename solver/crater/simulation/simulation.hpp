@@ -194,6 +194,7 @@ class Simulation {
   void build_other_lists();
   void build_lists_after_migration(std::vector<PairContactRecord>* records,
                                    HotFlags hot = HotFlags::kChoose);
+  void build_skins_and_ghosts(HotFlags hot);
   double projectile_skin() const;
   // kRestarted: the first half kick already set every owned grain's force to its weight
   // (kick_drift_and_restart_forces) and nothing has moved grains between rows since.

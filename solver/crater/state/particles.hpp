@@ -98,8 +98,7 @@ struct Particles {
 // Whether a field is part of the state a prepared bed stores.
 enum class FieldLife {
   kSaved,     // in bed.h5 (format version 1) under /grains/<name>
-  kRunState,  // bookkeeping of one run (quiescence, skins): a bed starts awake, wake_all() zeroes
-              // it
+  kRunState,  // one run's bookkeeping (quiescence, skins): a bed starts blank, as wake_all() sets
 };
 
 template <class T, FieldLife Life>
