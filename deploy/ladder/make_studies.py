@@ -79,12 +79,24 @@ def slow_twin(k):
             "replicas": {"seeds": SEEDS[k][:1], "impact_points": [ON_AXIS]}}
 
 
+def fast_twin(k):
+    """The same first member of ladder_k<k>_h0.1 on the rung's own (fast) bed, as a study of its
+    own: slow_twin's pair, run by the same campaign (deploy/ladder/run_bed_twin.sh) and on the
+    same solver. Its spec is the ladder member's, so its bed is the rung's cached one."""
+    definition = study(k, FIRST_HEIGHTS, "0.1")
+    definition["name"] = f"ladder k = {label(k)}, its first member on the rung's own bed (the slow bed's twin)"
+    definition["axes"][1]["values"] = [SETTLING_FRICTIONS[k][0]]
+    definition["replicas"] = {"seeds": SEEDS[k][:1], "impact_points": [ON_AXIS]}
+    return definition
+
+
 def studies():
     out = {}
     for k in SETTLING_FRICTIONS:
         out[f"ladder_k{label(k)}_h0.1"] = study(k, FIRST_HEIGHTS, "0.1")
         out[f"ladder_k{label(k)}_h0.01_1"] = study(k, LATER_HEIGHTS, "0.01 and 1")
     out["ladder_k1_slow_bed_twin"] = slow_twin(1)
+    out["ladder_k1_fast_bed_twin"] = fast_twin(1)
     return out
 
 

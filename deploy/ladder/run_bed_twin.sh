@@ -1,13 +1,17 @@
 #!/usr/bin/env bash
-# The k = 1 rung's first bed made the slow way (issue 29), through its own local craterd, as a
-# user would: deploy/studies/ladder_k1_slow_bed_twin.json (deploy/ladder/make_studies.py) is
-# the ladder's first k = 1 member (loose, seed 1, struck on the axis at 0.1 m) with the k = 3
-# recipe's bed numerics (0.25 T_R, calm at 10⁻⁴, relaxed 0.01 s) in place of the rungs' faster
-# ones. Its own campaign, beside the ladder's (deploy/ladder/run_ladder.sh), so that it need not
-# wait behind the ladder's queue; it refuses to start while the ladder's daemon runs. ≈ 2–3 h of
-# bed and ≈ 40 min of impact on 2 ranks: stop it at any point and run it again, the member
-# resumes from its checkpoints. Its summary and cut result are archived in
-# docs/performance/bed_twin/ (committed when it finishes); the fast twin is the ladder's member.
+# The k = 1 rung's first bed made the slow way (issue 29), beside the same member on the rung's own
+# fast bed, through their own local craterd, as a user would (deploy/ladder/make_studies.py):
+#   deploy/studies/ladder_k1_slow_bed_twin.json  the ladder's first k = 1 member (loose, seed 1,
+#     struck on the axis at 0.1 m) with the k = 3 recipe's bed numerics (0.25 T_R, calm at 10⁻⁴,
+#     relaxed 0.01 s) in place of the rungs' faster ones;
+#   deploy/studies/ladder_k1_fast_bed_twin.json  that member as the ladder has it (its bed is the
+#     rung's, shared through out/ladder/beds).
+# Its own campaign, beside the ladder's (deploy/ladder/run_ladder.sh), so that both twins run on
+# one solver and need not wait behind the ladder's queue; it refuses to start while the ladder's
+# daemon runs. ≈ 2–3 h of slow bed, then two impacts of ≈ 40 min (and ≈ 1 h of fast bed when
+# out/ladder/beds lacks it) on 2 ranks: stop it at any point and run it again, the members resume
+# from their checkpoints. Their summaries and cut results are archived in docs/performance/bed_twin/
+# (committed as they finish).
 #   deploy/ladder/run_bed_twin.sh [--no-wait]   start (or reattach to) the campaign
 #   deploy/ladder/run_bed_twin.sh --stop        stop its background daemon
 set -euo pipefail
@@ -33,4 +37,5 @@ start_local_daemon "$state" twin 2 1 out/ladder/beds
 export PYTHONPATH="client/python${PYTHONPATH:+:$PYTHONPATH}"
 /usr/bin/python3 deploy/validation/run_studies.py --server "127.0.0.1:$DAEMON_PORT" \
   --token "$DAEMON_TOKEN" --collect "$state/collected" --archive docs/performance/bed_twin \
-  "${wait_flag[@]}" deploy/studies/ladder_k1_slow_bed_twin.json
+  "${wait_flag[@]}" deploy/studies/ladder_k1_slow_bed_twin.json \
+  deploy/studies/ladder_k1_fast_bed_twin.json
