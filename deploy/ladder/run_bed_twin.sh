@@ -11,7 +11,7 @@
 # daemon runs. ≈ 2–3 h of slow bed, then two impacts of ≈ 40 min (and ≈ 1 h of fast bed when
 # out/ladder/beds lacks it) on 2 ranks: stop it at any point and run it again, the members resume
 # from their checkpoints. Their summaries and cut results are archived in docs/performance/bed_twin/
-# (committed as they finish).
+# (committed as they finish); deploy/ladder/bed_twin.py then prints the pair and its verdicts.
 #   deploy/ladder/run_bed_twin.sh [--no-wait]   start (or reattach to) the campaign
 #   deploy/ladder/run_bed_twin.sh --stop        stop its background daemon
 set -euo pipefail
@@ -39,3 +39,4 @@ export PYTHONPATH="client/python${PYTHONPATH:+:$PYTHONPATH}"
   --token "$DAEMON_TOKEN" --collect "$state/collected" --archive docs/performance/bed_twin \
   "${wait_flag[@]}" deploy/studies/ladder_k1_slow_bed_twin.json \
   deploy/studies/ladder_k1_fast_bed_twin.json
+/usr/bin/python3 deploy/ladder/bed_twin.py
