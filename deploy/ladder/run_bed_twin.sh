@@ -18,14 +18,8 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 state="out/ladder/twin_service"
 source deploy/validation/local_daemon.sh
-stop_if_asked "$state" "$@"
-wait_flag=()
-if [ "${1:-}" = "--no-wait" ]; then wait_flag=(--no-wait); shift; fi
-
-echo "== installing dependencies"
-bash deploy/setup.sh
-echo "== building"
-bash deploy/build.sh crater-solve craterd crater crater_python_client
+campaign_args "$state" "$@"
+install_and_build crater-solve craterd crater crater_python_client
 /usr/bin/python3 deploy/ladder/make_studies.py --check
 # Two campaigns at once would put 4 ranks on the 2 cores (and into each member's wall time).
 if local_daemon_alive out/ladder/service; then
@@ -37,6 +31,6 @@ start_local_daemon "$state" twin 2 1 out/ladder/beds
 export PYTHONPATH="client/python${PYTHONPATH:+:$PYTHONPATH}"
 /usr/bin/python3 deploy/validation/run_studies.py --server "127.0.0.1:$DAEMON_PORT" \
   --token "$DAEMON_TOKEN" --collect "$state/collected" --archive docs/performance/bed_twin \
-  "${wait_flag[@]}" deploy/studies/ladder_k1_slow_bed_twin.json \
+  "${WAIT_FLAG[@]}" deploy/studies/ladder_k1_slow_bed_twin.json \
   deploy/studies/ladder_k1_fast_bed_twin.json
 /usr/bin/python3 deploy/ladder/bed_twin.py

@@ -16,16 +16,10 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 state="out/ladder/service"
 source deploy/validation/local_daemon.sh
-stop_if_asked "$state" "$@"
-wait_flag=()
-if [ "${1:-}" = "--no-wait" ]; then wait_flag=(--no-wait); shift; fi
-rungs=("$@")
+campaign_args "$state" "$@"
+rungs=("${CAMPAIGN_ARGS[@]}")
 [ ${#rungs[@]} -gt 0 ] || rungs=(2 1.5 1)
-
-echo "== installing dependencies"
-bash deploy/setup.sh
-echo "== building"
-bash deploy/build.sh crater-solve craterd crater crater_scaling crater_python_client
+install_and_build crater-solve craterd crater crater_scaling crater_python_client
 /usr/bin/python3 deploy/ladder/make_studies.py --check
 # One campaign at a time on this machine (deploy/ladder/run_bed_twin.sh has its own daemon).
 if local_daemon_alive out/ladder/twin_service; then
@@ -40,7 +34,7 @@ for k in "${rungs[@]}"; do studies+=("deploy/studies/ladder_k${k}_h0.01_1.json")
 export PYTHONPATH="client/python${PYTHONPATH:+:$PYTHONPATH}"
 /usr/bin/python3 deploy/validation/run_studies.py --server "127.0.0.1:$DAEMON_PORT" \
   --token "$DAEMON_TOKEN" --collect "$state/collected" --archive docs/validation/ladder/data \
-  "${wait_flag[@]}" "${studies[@]}"
+  "${WAIT_FLAG[@]}" "${studies[@]}"
 # The report's "Scale" section, from what the ladder and the k = 3 studies have archived.
 export CRATER_SCALING_LIB="${CRATER_SCALING_LIB:-$(pwd)/build/solver/libcrater_scaling.so}"
 /usr/bin/python3 deploy/validation/report.py --collected docs/validation/data --docs docs \

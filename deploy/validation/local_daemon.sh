@@ -1,13 +1,15 @@
+# shellcheck shell=bash
 # Sourced, not run: a long-lived local craterd for a campaign of studies (deploy/validation/
-# reproduce.sh, deploy/ladder/run_ladder.sh). The daemon outlives the script that started it and
-# keeps working through its queue; its state (job store, prepared beds, finished members) stays
-# in the campaign's directory, so a later call finds the same daemon, or starts it again on the
-# same data after an interruption.
+# reproduce.sh and trim_ab.sh, deploy/ladder/run_ladder.sh and run_bed_twin.sh). The daemon outlives
+# the script that started it and keeps working through its queue; its state (job store, prepared
+# beds, finished members) stays in the campaign's directory, so a later call finds the same
+# daemon, or starts it again on the same data after an interruption.
 #
 #   start_local_daemon STATE USER RANKS_PER_JOB CONCURRENT_JOBS [BED_CACHE]
 #     sets DAEMON_PORT and DAEMON_TOKEN; BED_CACHE (default STATE/data/beds) may be shared with
 #     `crater-solve --bed-cache` runs, whose beds the daemon's jobs then use.
 #   stop_local_daemon STATE
+#   campaign_args STATE "$@", install_and_build TARGET... (below)
 #
 # Every job of a campaign runs the same solver: the first start copies the build's into STATE,
 # later builds (a change in summation order moves t_c, PHYSICS.md) do not reach a campaign under
@@ -19,13 +21,31 @@ stop_local_daemon() {
   if local_daemon_alive "$1"; then kill -TERM "$(cat "$1/craterd.pid")" && echo "craterd stopped"; fi
 }
 
-# A campaign script's --stop: `stop_if_asked STATE "$@"` stops its daemon and ends the script
-# when the first argument is --stop.
-stop_if_asked() {
-  if [ "${2:-}" = "--stop" ]; then
-    stop_local_daemon "$1"
+# A campaign script's arguments: `campaign_args STATE "$@"` stops its daemon and ends the script
+# when the first argument is --stop; otherwise sets WAIT_FLAG (--no-wait when it comes first, else
+# empty; an array, for run_studies.py) and CAMPAIGN_ARGS (the arguments after it).
+# shellcheck disable=SC2034  # WAIT_FLAG and CAMPAIGN_ARGS are the caller's
+campaign_args() {
+  local state=$1
+  shift
+  if [ "${1:-}" = "--stop" ]; then
+    stop_local_daemon "$state"
     exit 0
   fi
+  WAIT_FLAG=()
+  if [ "${1:-}" = "--no-wait" ]; then
+    WAIT_FLAG=(--no-wait)
+    shift
+  fi
+  CAMPAIGN_ARGS=("$@")
+}
+
+# `install_and_build TARGET...`: Debian's packages (deploy/setup.sh), then the campaign's targets.
+install_and_build() {
+  echo "== installing dependencies"
+  bash deploy/setup.sh
+  echo "== building"
+  bash deploy/build.sh "$@"
 }
 
 start_local_daemon() {

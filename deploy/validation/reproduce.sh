@@ -15,12 +15,8 @@ cd "$(dirname "$0")/../.."
 state="out/validation"
 mkdir -p "$state"
 source deploy/validation/local_daemon.sh
-stop_if_asked "$state" "$@"
-
-echo "== installing dependencies"
-bash deploy/setup.sh
-echo "== building"
-bash deploy/build.sh crater-solve craterd crater crater_scaling crater_python_client
+campaign_args "$state" "$@"
+install_and_build crater-solve craterd crater crater_scaling crater_python_client
 
 # Two single-rank members at a time: on 2 cores, two ranks of one job scale at ~93 %.
 start_local_daemon "$state" validation 1 "${CRATER_STUDY_JOBS:-$(nproc)}"
@@ -32,7 +28,7 @@ export CRATER_SCALING_LIB="${CRATER_SCALING_LIB:-$(pwd)/build/solver/libcrater_s
 # finished member's summary and cut result file go to docs/validation/data (small, committed), and
 # the report is written from there, so it can be regenerated from the repository alone.
 /usr/bin/python3 deploy/validation/run_studies.py --server "127.0.0.1:$port" --token "$token" \
-  --collect "$state/collected" --archive docs/validation/data "$@" \
+  --collect "$state/collected" --archive docs/validation/data "${WAIT_FLAG[@]}" \
   deploy/studies/validation_{height_packing,friction,spin,projectile,scale}.json
 /usr/bin/python3 deploy/validation/report.py --collected docs/validation/data --docs docs \
   --ladder docs/validation/ladder/data

@@ -12,20 +12,14 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 state="out/trim_ab/service"
 source deploy/validation/local_daemon.sh
-stop_if_asked "$state" "$@"
-wait_flag=()
-if [ "${1:-}" = "--no-wait" ]; then wait_flag=(--no-wait); fi
-
-echo "== installing dependencies"
-bash deploy/setup.sh
-echo "== building"
-bash deploy/build.sh crater-solve craterd crater crater_python_client
+campaign_args "$state" "$@"
+install_and_build crater-solve craterd crater crater_python_client
 start_local_daemon "$state" trim 1 2 out/trim_ab/beds
 
 export PYTHONPATH="client/python${PYTHONPATH:+:$PYTHONPATH}"
 /usr/bin/python3 deploy/validation/run_studies.py --server "127.0.0.1:$DAEMON_PORT" \
   --token "$DAEMON_TOKEN" --collect "$state/collected" --archive docs/validation/trim_ab/data \
-  "${wait_flag[@]}" deploy/studies/trim_rule_ab.json
-[ ${#wait_flag[@]} -gt 0 ] && exit 0
+  "${WAIT_FLAG[@]}" deploy/studies/trim_rule_ab.json
+[ ${#WAIT_FLAG[@]} -gt 0 ] && exit 0
 /usr/bin/python3 deploy/validation/trim_ab.py --archive docs/validation/trim_ab/data \
   --beds out/trim_ab/beds --out docs/validation/trim_ab
