@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """The bed twins' verdict (deploy/ladder/bed_twin.py) on synthetic members whose answer is known:
 a reference rung of three loose beds with a chosen bed-to-bed sd (and members that must not count:
-off the axis, another height, the dense packing), and twin pairs just inside and just outside
-that spread and the φ tolerance.
+off the axis, another height, the dense packing), twin pairs just inside and just outside that
+spread and the φ tolerance, and the fast twin found among the rung's other members.
 
 usage: py_bed_twin.py --source-dir REPO --binary-dir BUILD
 """
@@ -91,12 +91,16 @@ class Script(unittest.TestCase):
             tmp = pathlib.Path(tmp)
             (tmp / "ladder/data").mkdir(parents=True)
             reference_rung().to_csv(tmp / "ladder/data/ladder_k2_h0.1_runs.csv", index=False)
-            self.assertIn("not finished yet: the fast and the slow twin", self.run_script(tmp, tmp))
-            slow = member(1, 0.0160)
-            fast = member(1, 0.0160 * (1 + 2 * RELATIVE_SD), packing_fraction=slow["packing_fraction"] + 0.001,
-                          preparation_wall_seconds=1500.0)
+            self.assertIn("not finished yet: the slow twin", self.run_script(tmp, tmp))
+            slow = member(1, 0.0160, friction=0.68)
             pd.DataFrame([slow]).to_csv(tmp / "ladder_k1_slow_bed_twin_runs.csv", index=False)
-            pd.DataFrame([fast]).to_csv(tmp / "ladder_k1_fast_bed_twin_runs.csv", index=False)
+            self.assertIn("not finished yet: the fast twin", self.run_script(tmp, tmp))
+            fast = member(1, 0.0160 * (1 + 2 * RELATIVE_SD), friction=0.68,
+                          packing_fraction=slow["packing_fraction"] + 0.001, preparation_wall_seconds=1500.0)
+            # The rung's other members (another bed, the dense packing, another height) are not the pair.
+            others = [member(2, 0.03, friction=0.68), member(1, 0.03, friction=0.03),
+                      member(1, 0.03, friction=0.68, height=1.0), member(1, 0.03, friction=0.68, state="FAILED")]
+            pd.DataFrame(others + [fast]).to_csv(tmp / "ladder/data/ladder_k1_h0.1_runs.csv", index=False)
             rows = {line.split("|")[1].strip(): line for line in self.run_script(tmp, tmp).splitlines()
                     if line.startswith("| ")}
             self.assertTrue(rows["φ"].rstrip(" |").endswith("yes"), rows["φ"])

@@ -183,10 +183,8 @@ TEST(StudyPlan, EveryDeployedStudyIsAdmitted) {
       {"ladder_k1.5_h0.01_1.json", {24, 6}},
       {"ladder_k1_h0.1.json", {4, 4}},
       {"ladder_k1_h0.01_1.json", {8, 4}},
-      // The k = 1 rung's first member with its bed made the slow way (issue 29), and the same
-      // member on the rung's own bed: 1 member, 1 bed each.
+      // The k = 1 rung's first member with its bed made the slow way (issue 29): 1 member, 1 bed.
       {"ladder_k1_slow_bed_twin.json", {1, 1}},
-      {"ladder_k1_fast_bed_twin.json", {1, 1}},
       // The trim-rule A/B (issue 27): 6 pours, each trimmed 3 ways, one impact each.
       {"trim_rule_ab.json", {18, 18}}};
   for (const auto& entry : fs::directory_iterator(fs::path(CRATER_SOURCE_DIR) / "deploy/studies")) {

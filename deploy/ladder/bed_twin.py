@@ -2,9 +2,11 @@
 """The bed twins' verdict (issue 29): is the ladder's fast k = 1 bed (0.4 T_R, calm at 10⁻³,
 relaxed 0.005 s) the bed the k = 3 recipe's slow numerics (0.25 T_R, calm at 10⁻⁴, relaxed
 0.01 s) make from the same pour, and does it give the same impact? Reads the two members that
-deploy/ladder/run_bed_twin.sh archives (same seed, same settling friction, struck on the axis
-at h = 0.1 m) and prints, as a markdown table, each observable on both beds and their difference,
-beside the bed-to-bed spread of one such impact at the coarser rungs.
+`deploy/ladder/run_ladder.sh 1` archives, the slow twin (deploy/studies/ladder_k1_slow_bed_twin.json,
+in docs/performance/bed_twin) and its pair, the rung's own member with the same seed and settling
+friction, struck on the axis at h = 0.1 m (in docs/validation/ladder/data), and prints, as a
+markdown table, each observable on both beds and their difference, beside the bed-to-bed spread of
+one such impact at the coarser rungs.
 
 The verdict rules (the issue's): φ within ± 0.003 of the slow bed's; each impact observable
 within the bed-to-bed spread, i.e. |fast − slow| / slow at most the relative sd over beds of one
@@ -14,6 +16,7 @@ relative to the mean because the observables themselves move with k). The two be
 pour (seed), so their difference should sit well inside the spread of independent beds.
 
   deploy/ladder/bed_twin.py [--twins DIR] [--validation DIR]
+      (defaults: docs/performance/bed_twin and docs/validation)
 """
 import argparse
 import math
@@ -47,11 +50,16 @@ def finished(path):
     return table[table["state"] == "SUCCEEDED"]
 
 
-def twin(path):
-    """The one finished member of a twin study, or None while it runs."""
+def twin(path, like=None):
+    """The one finished member of a runs table, or None while it runs; with `like` (a member) the
+    one with its seed and settling friction, struck on the axis at the twins' height."""
     done = finished(path)
+    if like is not None and not done.empty:
+        done = done[(done["seed"] == like["seed"]) & (done["bed.settling_friction"] == like["bed.settling_friction"])
+                    & (done["projectile.drop_height"] == TWIN_HEIGHT) & (done["impact_x_m"] == 0.0)
+                    & (done["impact_z_m"] == 0.0)]
     if len(done) > 1:
-        raise SystemExit(f"bed_twin: {path} has {len(done)} finished members, expected one")
+        raise SystemExit(f"bed_twin: {path} has {len(done)} such finished members, expected one")
     return None if done.empty else done.iloc[0]
 
 
@@ -123,11 +131,13 @@ def main():
     parser.add_argument("--twins", type=pathlib.Path, default=ROOT / "docs/performance/bed_twin")
     parser.add_argument("--validation", type=pathlib.Path, default=ROOT / "docs/validation")
     args = parser.parse_args()
-    fast = twin(args.twins / "ladder_k1_fast_bed_twin_runs.csv")
     slow = twin(args.twins / "ladder_k1_slow_bed_twin_runs.csv")
-    missing = [name for name, row in (("fast", fast), ("slow", slow)) if row is None]
-    if missing:
-        print(f"bed_twin: not finished yet: the {' and the '.join(missing)} twin")
+    if slow is None:
+        print("bed_twin: not finished yet: the slow twin")
+        return
+    fast = twin(args.validation / "ladder/data/ladder_k1_h0.1_runs.csv", like=slow)
+    if fast is None:
+        print("bed_twin: not finished yet: the fast twin (the rung's own member)")
         return
     print(table(fast, slow, reference_spreads(args.validation)), end="")
 

@@ -66,7 +66,7 @@ def slow_twin(k):
     """The first member of ladder_k<k>_h0.1 (the loose bed of seed 1, struck on the axis at
     0.1 m), its bed made the slow way: the pair shows whether the ladder's faster bed is the same
     bed (φ within ± 0.003) and gives the same impact at the paper's scale, as k = 3's four seeds
-    did (docs/performance.md, "The ladder's recipe, struck"). Run by deploy/ladder/run_bed_twin.sh."""
+    did (docs/performance.md, "The ladder's recipe, struck"). Run first by `deploy/ladder/run_ladder.sh 1`."""
     base = json.loads((SCENES / f"paper_k{label(k)}_phi554.json").read_text())
     base["bed"].update(SLOW_BED)
     base["name"] = (f"paper_k{label(k)} at phi = 0.554, the ladder rung's scene with its bed made the slow "
@@ -79,24 +79,12 @@ def slow_twin(k):
             "replicas": {"seeds": SEEDS[k][:1], "impact_points": [ON_AXIS]}}
 
 
-def fast_twin(k):
-    """The same first member of ladder_k<k>_h0.1 on the rung's own (fast) bed, as a study of its
-    own: slow_twin's pair, run by the same campaign (deploy/ladder/run_bed_twin.sh) and on the
-    same solver. Its spec is the ladder member's, so its bed is the rung's cached one."""
-    definition = study(k, FIRST_HEIGHTS, "0.1")
-    definition["name"] = f"ladder k = {label(k)}, its first member on the rung's own bed (the slow bed's twin)"
-    definition["axes"][1]["values"] = [SETTLING_FRICTIONS[k][0]]
-    definition["replicas"] = {"seeds": SEEDS[k][:1], "impact_points": [ON_AXIS]}
-    return definition
-
-
 def studies():
     out = {}
     for k in SETTLING_FRICTIONS:
         out[f"ladder_k{label(k)}_h0.1"] = study(k, FIRST_HEIGHTS, "0.1")
         out[f"ladder_k{label(k)}_h0.01_1"] = study(k, LATER_HEIGHTS, "0.01 and 1")
     out["ladder_k1_slow_bed_twin"] = slow_twin(1)
-    out["ladder_k1_fast_bed_twin"] = fast_twin(1)
     return out
 
 

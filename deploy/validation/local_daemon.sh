@@ -1,13 +1,14 @@
 # shellcheck shell=bash
 # Sourced, not run: a long-lived local craterd for a campaign of studies (deploy/validation/
-# reproduce.sh and trim_ab.sh, deploy/ladder/run_ladder.sh and run_bed_twin.sh). The daemon outlives
+# reproduce.sh and trim_ab.sh, deploy/ladder/run_ladder.sh). The daemon outlives
 # the script that started it and keeps working through its queue; its state (job store, prepared
 # beds, finished members) stays in the campaign's directory, so a later call finds the same
 # daemon, or starts it again on the same data after an interruption.
 #
 #   start_local_daemon STATE USER RANKS_PER_JOB CONCURRENT_JOBS [BED_CACHE]
-#     sets DAEMON_PORT and DAEMON_TOKEN; BED_CACHE (default STATE/data/beds) may be shared with
-#     `crater-solve --bed-cache` runs, whose beds the daemon's jobs then use.
+#     sets DAEMON_PORT and DAEMON_TOKEN. USER names a new STATE's user (an existing STATE keeps
+#     its own); BED_CACHE (default STATE/data/beds) may be shared with `crater-solve --bed-cache`
+#     runs, whose beds the daemon's jobs then use.
 #   stop_local_daemon STATE
 #   campaign_args STATE "$@", install_and_build TARGET... (below)
 #
@@ -53,6 +54,9 @@ start_local_daemon() {
   mkdir -p "$state"
   [ -x "$state/crater-solve" ] || cp build/solver/crater-solve "$state/crater-solve"
   [ -f "$state/token" ] || od -An -N12 -tx1 /dev/urandom | tr -d ' \n' > "$state/token"
+  # The campaign keeps the user it started with (its jobs are that user's), whatever it is called now.
+  [ -f "$state/user" ] || echo "$user" > "$state/user"
+  user=$(cat "$state/user")
   DAEMON_TOKEN="$user-$(cat "$state/token")"
   if ! local_daemon_alive "$state"; then
     cat > "$state/craterd.conf" <<CONF
