@@ -5,7 +5,9 @@ under mpirun), except the fields that measure time. Resumed on 2 ranks after 1, 
 the run differs by round-off, which the granular impact amplifies; its observables stay within 3
 bed-to-bed standard deviations of tiny (docs/parallel.md) of the uninterrupted run. A corrupt newest checkpoint is detected by its checksum and
 the previous one used (the result is again bit-identical); with both bad the resume fails,
-naming each file and its fault. With --events, the resumed run appends to the job's log,
+naming each file and its fault. A stop signal (SIGTERM to the solver, SIGUSR1 to mpirun on 2
+ranks) writes a checkpoint at the step it stops, exits 4, and resumes to the same bits. With
+--events, the resumed run appends to the job's log,
 continuing its sequence numbers, and streams only what the log lacks: the log holds the
 uninterrupted run's projectile samples, θ slices and progress steps, each once.
 
@@ -179,24 +181,37 @@ class CheckpointResumeTest(CraterTestCase):
         self.expect(slices(events) == slices(reference), f"so are the θ slices ({len(slices(events))})")
         self.expect(impact_progress(events) == impact_progress(reference), "and the progress steps")
 
-    def test_sigterm_checkpoints_then_stops(self):
-        out = self.work / "terminated"
+    def stopped_by_signal(self, ranks, sig, name):
+        """A run sent `sig` (to crater-solve, or to mpirun) once it has a checkpoint: it writes one
+        more, at the step it stops, and exits 4 with no result; resumed, it is the uninterrupted run."""
+        out = self.work / name
         out.mkdir()
-        process = subprocess.Popen([self.solver, "--spec", str(self.spec), "--out", str(out), "--bed", str(self.bed)],
-                                   stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        process = subprocess.Popen(self.command(ranks, ["--spec", str(self.spec), "--out", str(out),
+                                                        "--bed", str(self.bed)]),
+                                   stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                   env={**os.environ, **MPI_ENV})
         while not list(out.glob("checkpoint-*.h5")) and process.poll() is None:
             time.sleep(0.05)
-        process.send_signal(signal.SIGTERM)
+        process.send_signal(sig)
         _, stderr = process.communicate(timeout=600)
-        self.expect(process.returncode == 4, f"SIGTERM: exit code 4 (stopped), got {process.returncode}")
+        what = f"{sig.name} on {ranks} rank(s)"
+        self.expect(process.returncode == 4, f"{what}: exit code 4 (stopped), got {process.returncode}")
         self.assertIn("checkpoint at step ", stderr)
         step = int(stderr.split("checkpoint at step ")[1].split()[0])
         newest = sorted(out.glob("checkpoint-*.h5"))[-1]
         self.expect(newest.name == f"checkpoint-{step:012d}.h5",
-                    f"SIGTERM: the newest checkpoint {newest.name} is the one taken on the signal (step {step})")
-        self.expect(not (out / "summary.json").exists(), "SIGTERM: no result")
-        self.resume(1, out)
-        self.expect_identical(self.reference(1), out, "stopped by SIGTERM and resumed")
+                    f"{what}: the newest checkpoint {newest.name} is the one taken on the signal (step {step})")
+        self.expect(not (out / "summary.json").exists(), f"{what}: no result")
+        self.resume(ranks, out)
+        self.expect_identical(self.reference(ranks), out, f"stopped by {what} and resumed")
+
+    def test_sigterm_checkpoints_then_stops(self):
+        self.stopped_by_signal(1, signal.SIGTERM, "terminated")
+
+    def test_sigusr1_to_mpirun_checkpoints_then_stops(self):
+        # The signal a multi-rank job is stopped with (craterd's local launcher sends it): mpirun
+        # forwards it to every rank at once.
+        self.stopped_by_signal(2, signal.SIGUSR1, "usr1-through-mpirun")
 
     def test_other_rank_count_within_bed_spread(self):
         for before, after in ((1, 2), (2, 1)):

@@ -17,14 +17,16 @@
 # run again). The prepared beds live in out/ladder/beds, shared by the rungs' daemons and with
 # `crater-solve --bed-cache out/ladder/beds` runs of the same scenes (deploy/bench/cost_vs_n.py's).
 #   deploy/ladder/run_ladder.sh [--no-wait] RUNG   RUNG: 2, 1.5 or 1
-#   deploy/ladder/run_ladder.sh --stop RUNG        stop that rung's background daemon
+#   deploy/ladder/run_ladder.sh --stop RUNG        stop that rung's background daemon (its job runs on)
+#   deploy/ladder/run_ladder.sh --pause RUNG       stop it and its job, with a checkpoint, to free the
+#                                                  machine; the next run resumes the job
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 rung="${*: -1}"
 case "$rung" in
   2 | 1.5 | 1) ;;
   *)
-    echo "usage: deploy/ladder/run_ladder.sh [--no-wait | --stop] RUNG   (RUNG: 2, 1.5 or 1)" >&2
+    echo "usage: deploy/ladder/run_ladder.sh [--no-wait | --stop | --pause] RUNG   (RUNG: 2, 1.5 or 1)" >&2
     exit 2
     ;;
 esac

@@ -9,7 +9,7 @@
 #     sets DAEMON_PORT and DAEMON_TOKEN. USER names a new STATE's user (an existing STATE keeps
 #     its own); BED_CACHE (default STATE/data/beds) may be shared with `crater-solve --bed-cache`
 #     runs, whose beds the daemon's jobs then use.
-#   stop_local_daemon STATE
+#   stop_local_daemon STATE, pause_local_daemon STATE
 #   campaign_args STATE "$@", install_and_build TARGET... (below)
 #
 # Every job of a campaign runs the same solver: the first start copies the build's into STATE,
@@ -18,21 +18,63 @@
 
 local_daemon_alive() { [ -f "$1/craterd.pid" ] && kill -0 "$(cat "$1/craterd.pid")" 2>/dev/null; }
 
+# Stops the daemon and waits for it to exit; its running solvers go on (a later start adopts them).
 stop_local_daemon() {
-  if local_daemon_alive "$1"; then kill -TERM "$(cat "$1/craterd.pid")" && echo "craterd stopped"; fi
+  local_daemon_alive "$1" || return 0
+  local pid
+  pid=$(cat "$1/craterd.pid")
+  kill -TERM "$pid"
+  while kill -0 "$pid" 2>/dev/null && [ "$(ps -o stat= -p "$pid")" != Z ]; do sleep 0.2; done
+  echo "craterd stopped"
 }
 
-# A campaign script's arguments: `campaign_args STATE "$@"` stops its daemon and ends the script
-# when the first argument is --stop; otherwise sets WAIT_FLAG (--no-wait when it comes first, else
-# empty; an array, for run_studies.py) and CAMPAIGN_ARGS (the arguments after it).
+# `pause_local_daemon STATE` frees the machine (for a benchmark, say) and loses no work: it stops
+# the daemon, then asks each running solver of the campaign to stop with a checkpoint (SIGTERM to
+# a lone crater-solve, SIGUSR1 to the mpirun of a multi-rank one, which passes it on to its ranks
+# at once) and waits until they have. The campaign's next start resumes them from those
+# checkpoints, before any queued job (docs/operations.md, "Checkpoints").
+pause_local_daemon() {
+  local state=$1 solver pid leaders=()
+  [ -f "$state/craterd.conf" ] || return 0
+  stop_local_daemon "$state"
+  solver=$(sed -n 's/^solver_path: "\(.*\)"$/\1/p' "$state/craterd.conf")
+  local running
+  running=$(pgrep -f -- "$solver" || true)
+  for pid in $running; do
+    # A rank's parent is the job's mpirun, itself on the list; a job's leader's is not.
+    grep -qx "$(ps -o ppid= -p "$pid" | tr -d ' ')" <<< "$running" || leaders+=("$pid")
+  done
+  for pid in "${leaders[@]}"; do
+    case "$(ps -o comm= -p "$pid")" in
+      mpirun | mpiexec | orterun | prterun) kill -USR1 "$pid" ;;
+      *) kill -TERM "$pid" ;;
+    esac
+    echo "asked job solver $pid to checkpoint and stop"
+  done
+  for pid in "${leaders[@]}"; do
+    while kill -0 "$pid" 2>/dev/null && [ "$(ps -o stat= -p "$pid")" != Z ]; do sleep 1; done
+  done
+  echo "paused: $state resumes at its next start"
+}
+
+# A campaign script's arguments: `campaign_args STATE "$@"` stops its daemon (--stop) or pauses
+# the campaign (--pause) and ends the script when the first argument is one of those; otherwise
+# sets WAIT_FLAG (--no-wait when it comes first, else empty; an array, for run_studies.py) and
+# CAMPAIGN_ARGS (the arguments after it).
 # shellcheck disable=SC2034  # WAIT_FLAG and CAMPAIGN_ARGS are the caller's
 campaign_args() {
   local state=$1
   shift
-  if [ "${1:-}" = "--stop" ]; then
-    stop_local_daemon "$state"
-    exit 0
-  fi
+  case "${1:-}" in
+    --stop)
+      stop_local_daemon "$state"
+      exit
+      ;;
+    --pause)
+      pause_local_daemon "$state"
+      exit
+      ;;
+  esac
   WAIT_FLAG=()
   if [ "${1:-}" = "--no-wait" ]; then
     WAIT_FLAG=(--no-wait)
@@ -66,6 +108,10 @@ ${beds:+bed_cache_dir: \"$(realpath -m "$beds")\"}
 solver_path: "$(pwd)/$state/crater-solve"
 ranks_per_job: $ranks
 max_concurrent_jobs: $jobs
+# A stop's checkpoint at 10⁶ grains may wait up to 1 100 steps for its list build (≈ 100 s), and
+# a paused campaign's jobs resume once per pause.
+cancel_grace_seconds: 300
+max_resumes: 50
 solver_environment { key: "OMPI_ALLOW_RUN_AS_ROOT" value: "1" }
 solver_environment { key: "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM" value: "1" }
 users { name: "$user" token: "$DAEMON_TOKEN" max_active_jobs: 400 max_study_members: 400 max_study_grain_steps: 1e15 }

@@ -53,7 +53,8 @@ class SolverProcess {
   // checkpoint), counted once it runs again; -1 while not known yet. A local solver is never
   // requeued.
   virtual int Restarts() { return 0; }
-  // Asks every process of the job to stop (SIGTERM), or forces it (SIGKILL).
+  // Asks every process of the job to stop with a checkpoint (SIGTERM, or SIGUSR1 through mpirun),
+  // or forces it (SIGKILL).
   virtual void Stop(bool force) = 0;
 };
 

@@ -21,10 +21,16 @@
 namespace craterd {
 namespace {
 
+// The signal that asks a job to stop with a checkpoint. crater-solve takes SIGTERM; mpirun must
+// get SIGUSR1 (which crater-solve takes too), the one signal Open MPI 4.1 forwards to every rank
+// at once: a SIGTERM to mpirun reaches the ranks 1 s late and is followed by SIGKILL 1 s later,
+// too soon for a large bed's checkpoint (solver/crater/observers/stop_signal.hpp).
+int StopSignal(bool under_mpirun) { return under_mpirun ? SIGUSR1 : SIGTERM; }
+
 // The process group of one job; its leader (crater-solve or mpirun) is our child.
 class ChildGroup : public SolverProcess {
  public:
-  explicit ChildGroup(pid_t pid) : pid_(pid) {}
+  ChildGroup(pid_t pid, int stop_signal) : pid_(pid), stop_signal_(stop_signal) {}
   std::string handle() const override { return std::to_string(pid_); }
   bool Started() override { return true; }
 
@@ -44,11 +50,12 @@ class ChildGroup : public SolverProcess {
   }
 
   void Stop(bool force) override {
-    if (!exit_) ::kill(-pid_, force ? SIGKILL : SIGTERM);
+    if (!exit_) ::kill(-pid_, force ? SIGKILL : stop_signal_);
   }
 
  private:
   pid_t pid_;
+  int stop_signal_;
   std::optional<ExitStatus> exit_;
 };
 
@@ -56,7 +63,7 @@ class ChildGroup : public SolverProcess {
 // not collect its exit status (the outcome then comes from its event log).
 class AdoptedGroup : public SolverProcess {
  public:
-  explicit AdoptedGroup(pid_t pgid) : pgid_(pgid) {}
+  AdoptedGroup(pid_t pgid, int stop_signal) : pgid_(pgid), stop_signal_(stop_signal) {}
   std::string handle() const override { return std::to_string(pgid_); }
   bool Started() override { return true; }
 
@@ -65,7 +72,7 @@ class AdoptedGroup : public SolverProcess {
     return std::nullopt;
   }
 
-  void Stop(bool force) override { ::kill(-pgid_, force ? SIGKILL : SIGTERM); }
+  void Stop(bool force) override { ::kill(-pgid_, force ? SIGKILL : stop_signal_); }
 
  private:
   // kill(-pgid, 0) is not enough: the solver is no longer our child, and an ended one stays a
@@ -94,6 +101,7 @@ class AdoptedGroup : public SolverProcess {
   }
 
   pid_t pgid_;
+  int stop_signal_;
 };
 
 std::vector<std::string> Arguments(const LocalLauncherOptions& o, const LaunchRequest& r) {
@@ -166,7 +174,7 @@ std::unique_ptr<SolverProcess> LocalLauncher::Launch(const LaunchRequest& reques
   const int rc =
       ::posix_spawnp(&pid, argv[0], setup.actions(), setup.attr(), argv.data(), envp.data());
   if (rc != 0) throw std::runtime_error("cannot start " + args[0] + ": " + std::strerror(rc));
-  return std::make_unique<ChildGroup>(pid);
+  return std::make_unique<ChildGroup>(pid, StopSignal(options_.ranks > 1));
 }
 
 std::unique_ptr<SolverProcess> LocalLauncher::Adopt(const LaunchRequest& request,
@@ -175,8 +183,14 @@ std::unique_ptr<SolverProcess> LocalLauncher::Adopt(const LaunchRequest& request
   pid_t pgid = 0;
   const auto [end, error] = std::from_chars(handle.data(), handle.data() + handle.size(), pgid);
   if (error != std::errc() || end != handle.data() + handle.size() || pgid <= 0) return nullptr;
-  if (CommandLine(pgid).find(request.job_dir.string()) == std::string::npos) return nullptr;
-  return std::make_unique<AdoptedGroup>(pgid);
+  const std::string command = CommandLine(pgid);
+  if (command.find(request.job_dir.string()) == std::string::npos) return nullptr;
+  // The leader's argv[0] (up to the first NUL) tells mpirun from a single-rank solver, whatever
+  // the ranks of today's config.
+  const std::filesystem::path leader = command.substr(0, command.find('\0'));
+  const std::filesystem::path mpirun = options_.mpirun_path;
+  const bool under_mpirun = leader == mpirun || leader.filename() == mpirun.filename();
+  return std::make_unique<AdoptedGroup>(pgid, StopSignal(under_mpirun));
 }
 
 }  // namespace craterd

@@ -1,5 +1,7 @@
 // Runs crater-solve on this machine: directly for one rank, under mpirun for more. Each job
-// gets its own process group, so that cancelling signals mpirun and all of its ranks at once.
+// gets its own process group, whose leader (the solver, or mpirun) a cancel signals: SIGTERM to
+// the solver, SIGUSR1 to mpirun, which forwards it to the ranks (Open MPI puts each rank in a
+// group of its own).
 #pragma once
 
 #include <map>
@@ -21,7 +23,8 @@ class LocalLauncher : public Launcher {
   explicit LocalLauncher(LocalLauncherOptions options) : options_(std::move(options)) {}
 
   std::unique_ptr<SolverProcess> Launch(const LaunchRequest& request) override;
-  std::unique_ptr<SolverProcess> Adopt(const LaunchRequest& request, const std::string& handle) override;
+  std::unique_ptr<SolverProcess> Adopt(const LaunchRequest& request,
+                                       const std::string& handle) override;
 
  private:
   LocalLauncherOptions options_;

@@ -9,12 +9,13 @@
 // <bed hash>.json beside it describing the bed (crater.v1.BedInfo). --bed-only stops once the
 // bed is prepared (or found in the cache). While the bed is prepared and while the impact runs,
 // checkpoints go to DIR/bed-checkpoint-<step>.h5 and DIR/checkpoint-<step>.h5 every
-// numerics.checkpoint_interval of wall time and on SIGTERM or SIGINT; --resume DIR continues
+// numerics.checkpoint_interval of wall time and on SIGTERM, SIGINT or SIGUSR1 (the one to send
+// mpirun: observers/stop_signal.hpp); --resume DIR continues
 // from the newest good one there (the impact's, else the bed's), with the spec it holds
 // (docs/engine.md, "Checkpoints"), and they are removed once the results are written. With
 // --events, rank 0 appends the run's events (state, progress, kinematics, θ slices, summary) to LOG
 // in the format of proto/crater/v1/events.proto, for the server to stream. Exit codes: 0 done, 2
-// bad arguments or spec, 3 numerical instability, 4 stopped by SIGTERM or SIGINT (a cancelled job:
+// bad arguments or spec, 3 numerical instability, 4 stopped by a signal (a cancelled job:
 // the run ends cleanly at the next poll, writing no result but a checkpoint of the bed or impact
 // when checkpoints are on), 1 other failure.
 #include <google/protobuf/util/json_util.h>
@@ -86,7 +87,7 @@ constexpr const char* kHelp =
     "  --resume DIR        continue the run whose checkpoints are in DIR (results go there too)\n"
     "  --help, -h          this text;  --version  the version\n"
     "exit codes: 0 done, 1 other failure, 2 bad arguments or spec, 3 numerical instability,\n"
-    "4 stopped by SIGTERM or SIGINT (a cancelled job)\n";
+    "4 stopped by SIGTERM, SIGINT or SIGUSR1 (a cancelled job; under mpirun send SIGUSR1)\n";
 
 // Returns the exit code when there is nothing to run (help, version, a usage mistake); only the
 // first rank of a launch speaks, as MPI is not started yet.

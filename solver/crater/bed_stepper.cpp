@@ -32,9 +32,9 @@ void BedStepper::after_step(const Simulation& sim) {
   if (comm.is_root()) checkpoints_->sink.save(checkpoint, seconds_since(gather_start));
   last_ = Clock::now();
   if (stop_.requested()) {
-    throw RunStopped(std::string("stopped by a signal during bed preparation (") +
-                     bed_stage_name(st_.stage) + "), checkpoint at step " +
-                     std::to_string(sim.step_count()));
+    stop_after_checkpoint(comm, std::string("stopped by a signal during bed preparation (") +
+                                    bed_stage_name(st_.stage) + "), checkpoint at step " +
+                                    std::to_string(sim.step_count()));
   }
 }
 

@@ -257,8 +257,8 @@ class Checkpointer {
     if (comm.is_root()) sink_.save(c, gathered);
     last_ = Clock::now();
     if (stop_.requested()) {
-      throw RunStopped("stopped by a signal during impact, checkpoint at step " +
-                       std::to_string(sim.step_count()));
+      stop_after_checkpoint(comm, "stopped by a signal during impact, checkpoint at step " +
+                                      std::to_string(sim.step_count()));
     }
   }
 
