@@ -6,23 +6,18 @@ spread and the φ tolerance, and the fast twin found among the rung's other memb
 
 usage: py_bed_twin.py --source-dir REPO --binary-dir BUILD
 """
-import argparse
 import pathlib
 import subprocess
 import sys
 import tempfile
-import unittest
 
 import numpy as np
 import pandas as pd
 
-_parser = argparse.ArgumentParser()
-_parser.add_argument("--source-dir", default=".")
-_parser.add_argument("--binary-dir", default="build")
-_ARGS, _rest = _parser.parse_known_args()
-sys.argv[1:] = _rest
-ROOT = pathlib.Path(_ARGS.source_dir).resolve()
-sys.path[:0] = [str(ROOT / "deploy" / "ladder")]
+from crater_test_support import CraterTestCase, run_tests
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]  # the checkout this test is part of
+sys.path.insert(0, str(ROOT / "deploy" / "ladder"))
 import bed_twin as B  # noqa: E402 (under test)
 
 DEPTHS = [0.0100, 0.0110, 0.0120]  # sd 0.001 over a mean of 0.011: 9.09 %
@@ -50,7 +45,7 @@ def reference_rung():
     return pd.DataFrame(rows)
 
 
-class ReferenceSpread(unittest.TestCase):
+class ReferenceSpread(CraterTestCase):
     def test_only_the_loose_on_axis_members_at_the_twins_height_count(self):
         n, spread = B.relative_spread(reference_rung())
         self.assertEqual(n, 3)
@@ -63,7 +58,7 @@ class ReferenceSpread(unittest.TestCase):
         self.assertIsNone(B.judged_spread([("k = 1.5", 2, {"x": 0.01})]))
 
 
-class Verdicts(unittest.TestCase):
+class Verdicts(CraterTestCase):
     reference = ("k = 2", 3, {c: RELATIVE_SD for c in B.OBSERVABLES})
 
     def test_a_shift_inside_the_spread_passes_and_one_outside_fails(self):
@@ -80,7 +75,7 @@ class Verdicts(unittest.TestCase):
         self.assertEqual(B.verdict("penetration_depth_m", 0.015, 0.015, None), "no spread yet")
 
 
-class Script(unittest.TestCase):
+class Script(CraterTestCase):
     def run_script(self, twins, validation):
         return subprocess.run([sys.executable, str(ROOT / "deploy/ladder/bed_twin.py"), "--twins", str(twins),
                                "--validation", str(validation)], check=True, capture_output=True,
@@ -111,4 +106,4 @@ class Script(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    unittest.main()
+    run_tests()
