@@ -4,6 +4,7 @@
 // crater-solve stops on), run directly on 1 rank and under a real mpirun on 2; the same test body
 // runs on both, launched and adopted (as after a daemon restart). With SIGTERM sent to mpirun,
 // Open MPI 4.1 passes it on 1 s late and SIGKILLs the ranks 1 s later: the 2-rank cases fail.
+// A stand-in whose --help does not name SIGUSR1 (a solver before 0.4.1) must get SIGTERM.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -30,11 +31,13 @@ using craterd::SolverProcess;
 constexpr auto kPatience = std::chrono::seconds(60);
 
 // Marks each rank ready, then on a stop signal spends 3 s before its "checkpoint" and exit 4.
+// Its --help names the signals it stops on, as crater-solve's does.
 constexpr const char* kStandIn = R"(#!/bin/bash
+[ "$1" = --help ] && { echo "exit codes: 4 stopped by SIGTERM, SIGINT or SIGUSR1"; exit 0; }
 out=
 while [ $# -gt 0 ]; do [ "$1" = --out ] && out=$2; shift; done
 rank=${OMPI_COMM_WORLD_RANK:-0}
-stop() { sleep 3; touch "$out/checkpoint-$rank"; exit 4; }
+stop() { sleep 3; : > "$out/checkpoint-$rank"; exit 4; }
 trap stop TERM USR1
 touch "$out/ready-$rank"
 while true; do sleep 0.1 & wait $!; done
@@ -89,6 +92,12 @@ class LocalLauncherStop : public ::testing::TestWithParam<StopCase> {
     return true;
   }
 
+  bool AnyRank(const std::string& prefix) const {
+    for (int rank = 0; rank < GetParam().ranks; ++rank)
+      if (fs::exists(request_.job_dir / (prefix + std::to_string(rank)))) return true;
+    return false;
+  }
+
   fs::path dir_;
   LocalLauncherOptions options_;
   LaunchRequest request_;
@@ -115,6 +124,33 @@ TEST_P(LocalLauncherStop, EveryRankGetsTheStopAndTheTimeToCheckpoint) {
   EXPECT_TRUE(AllRanks("checkpoint-")) << "a rank was killed before its checkpoint";
   EXPECT_EQ(status->exit_code, 4);
   EXPECT_EQ(status->signal, 0);
+}
+
+// A solver from before 0.4.1 (a campaign keeps the one it started with) is killed by SIGUSR1:
+// it must get SIGTERM, which mpirun passes on after 1 s, enough for a small run's checkpoint.
+constexpr const char* kOldStandIn = R"(#!/bin/bash
+[ "$1" = --help ] && { echo "exit codes: 4 stopped by SIGTERM or SIGINT"; exit 0; }
+out=
+while [ $# -gt 0 ]; do [ "$1" = --out ] && out=$2; shift; done
+rank=${OMPI_COMM_WORLD_RANK:-0}
+trap ': > "$out/checkpoint-$rank"; exit 4' TERM
+touch "$out/ready-$rank"
+while true; do sleep 0.1 & wait $!; done
+)";
+
+TEST_P(LocalLauncherStop, ASolverThatDoesNotStopOnUsr1GetsSigterm) {
+  if (GetParam().adopted) GTEST_SKIP() << "an adopted job's signal is chosen as a launched one's";
+  std::ofstream(options_.solver_path) << kOldStandIn;
+  LocalLauncher launcher(options_);
+  launched_ = launcher.Launch(request_);
+  ASSERT_TRUE(WaitFor([&] { return AllRanks("ready-"); })) << "the stand-in ranks did not start";
+  launched_->Stop(/*force=*/false);
+  std::optional<ExitStatus> status;
+  ASSERT_TRUE(WaitFor([&] { return (status = launched_->Poll()).has_value(); }));
+  // SIGUSR1 would end every rank at once, with nothing written. After a SIGTERM mpirun ends the
+  // job at the first rank's exit, so not every rank need get as far (0.4.1's ranks wait for
+  // each other; this one does not), and mpirun itself exits 1; the daemon records the cancel.
+  EXPECT_TRUE(AnyRank("checkpoint-")) << "every rank was ended by a signal it does not stop on";
 }
 
 INSTANTIATE_TEST_SUITE_P(RanksAndRestart, LocalLauncherStop,

@@ -18,43 +18,53 @@
 
 local_daemon_alive() { [ -f "$1/craterd.pid" ] && kill -0 "$(cat "$1/craterd.pid")" 2>/dev/null; }
 
+# Whether process $1 has ended: gone, or a zombie no one has reaped yet (ps stat Z, Zs, ...).
+process_ended() {
+  case "$(ps -o stat= -p "$1" 2>/dev/null)" in
+    Z* | '') return 0 ;;
+    *) return 1 ;;
+  esac
+}
+
 # Stops the daemon and waits for it to exit; its running solvers go on (a later start adopts them).
 stop_local_daemon() {
   local_daemon_alive "$1" || return 0
   local pid
   pid=$(cat "$1/craterd.pid")
-  kill -TERM "$pid"
-  while kill -0 "$pid" 2>/dev/null && [ "$(ps -o stat= -p "$pid")" != Z ]; do sleep 0.2; done
+  kill -TERM "$pid" 2>/dev/null || true
+  until process_ended "$pid"; do sleep 0.2; done
   echo "craterd stopped"
 }
 
-# `pause_local_daemon STATE` frees the machine (for a benchmark, say) and loses no work: it stops
-# the daemon, then asks each running solver of the campaign to stop with a checkpoint (SIGTERM to
-# a lone crater-solve, SIGUSR1 to the mpirun of a multi-rank one, which passes it on to its ranks
-# at once) and waits until they have. The campaign's next start resumes them from those
-# checkpoints, before any queued job (docs/operations.md, "Checkpoints").
+# `pause_local_daemon STATE` frees the machine (for a benchmark, say): it stops the daemon, then
+# sends SIGTERM to each running process of the campaign's solver (every rank: Open MPI gives
+# each a process group of its own, and a solver of any version stops on SIGTERM), each writes
+# its checkpoint and exits, and it waits until they and their mpirun have ended. The campaign's
+# next start resumes them from those checkpoints, before any queued job (docs/operations.md,
+# "Checkpoints"). A job stopped before its first checkpoint (the first seconds of a run, or
+# checkpoints off) has none to resume from and ends FAILED at that start.
 pause_local_daemon() {
-  local state=$1 solver pid leaders=()
+  local state=$1 solver proc pid parent ended=() waited=()
   [ -f "$state/craterd.conf" ] || return 0
   stop_local_daemon "$state"
   solver=$(sed -n 's/^solver_path: "\(.*\)"$/\1/p' "$state/craterd.conf")
-  local running
-  running=$(pgrep -f -- "$solver" || true)
-  for pid in $running; do
-    # A rank's parent is the job's mpirun, itself on the list; a job's leader's is not.
-    grep -qx "$(ps -o ppid= -p "$pid" | tr -d ' ')" <<< "$running" || leaders+=("$pid")
-  done
-  for pid in "${leaders[@]}"; do
-    case "$(ps -o comm= -p "$pid")" in
-      mpirun | mpiexec | orterun | prterun) kill -USR1 "$pid" ;;
-      *) kill -TERM "$pid" ;;
+  [ -n "$solver" ] || { echo "pause: no solver_path in $state/craterd.conf" >&2; return 1; }
+  solver=$(realpath -m "$solver")
+  # The solver's processes, by the file they run (links resolved), not by a pattern.
+  for proc in /proc/[0-9]*; do
+    pid=${proc#/proc/}
+    [ "$(readlink -f "$proc/exe" 2>/dev/null)" = "$solver" ] || continue
+    process_ended "$pid" && continue
+    kill -TERM "$pid" 2>/dev/null && ended+=("$pid")
+    parent=$(ps -o ppid= -p "$pid" 2>/dev/null | tr -d ' ')
+    case "$(ps -o comm= -p "${parent:-0}" 2>/dev/null)" in
+      mpirun* | mpiexec* | orterun* | prterun*) waited+=("$parent") ;;
     esac
-    echo "asked job solver $pid to checkpoint and stop"
   done
-  for pid in "${leaders[@]}"; do
-    while kill -0 "$pid" 2>/dev/null && [ "$(ps -o stat= -p "$pid")" != Z ]; do sleep 1; done
+  for pid in "${ended[@]}" "${waited[@]}"; do
+    until process_ended "$pid"; do sleep 1; done
   done
-  echo "paused: $state resumes at its next start"
+  echo "paused: ${#ended[@]} solver process(es) signalled; $state resumes at its next start"
 }
 
 # A campaign script's arguments: `campaign_args STATE "$@"` stops its daemon (--stop) or pauses
@@ -105,7 +115,7 @@ start_local_daemon() {
 listen_address: "127.0.0.1:0"
 data_dir: "data"
 ${beds:+bed_cache_dir: \"$(realpath -m "$beds")\"}
-solver_path: "$(pwd)/$state/crater-solve"
+solver_path: "$(realpath -m "$state")/crater-solve"
 ranks_per_job: $ranks
 max_concurrent_jobs: $jobs
 # A stop's checkpoint at 10⁶ grains may wait up to 1 100 steps for its list build (≈ 100 s), and
@@ -117,7 +127,9 @@ solver_environment { key: "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM" value: "1" }
 users { name: "$user" token: "$DAEMON_TOKEN" max_active_jobs: 400 max_study_members: 400 max_study_grain_steps: 1e15 }
 CONF
     echo "== starting craterd (log: $state/craterd.log)"
-    nohup ./build/server/craterd --config "$state/craterd.conf" > "$state/craterd.log" 2>&1 &
+    # The state's real path, so that every job's paths are spelled one way (adoption after a
+    # restart finds a job's solver by its --out directory).
+    nohup ./build/server/craterd --config "$(realpath -m "$state")/craterd.conf" > "$state/craterd.log" 2>&1 &
     echo $! > "$state/craterd.pid"
     for _ in $(seq 100); do
       grep -q "^craterd: listening on port" "$state/craterd.log" && break

@@ -7,7 +7,8 @@
 # run again. The daemon outlives this script and keeps working through the queue.
 #   deploy/validation/reproduce.sh              submit, wait, write the report
 #   deploy/validation/reproduce.sh --no-wait    submit, write the report from what has finished
-#   deploy/validation/reproduce.sh --stop       stop the background daemon
+#   deploy/validation/reproduce.sh --stop       stop the background daemon (its jobs run on)
+#   deploy/validation/reproduce.sh --pause      stop it and its jobs with their checkpoints
 # CRATER_STUDY_JOBS=1 runs one member at a time (default: one per core), e.g. to leave a core
 # for other work; it takes effect when the daemon (re)starts.
 set -euo pipefail
@@ -16,6 +17,7 @@ state="out/validation"
 mkdir -p "$state"
 source deploy/validation/local_daemon.sh
 campaign_args "$state" "$@"
+[ ${#CAMPAIGN_ARGS[@]} -eq 0 ] || { echo "reproduce: unknown arguments: ${CAMPAIGN_ARGS[*]}" >&2; exit 2; }
 install_and_build crater-solve craterd crater crater_scaling crater_python_client
 
 # Two single-rank members at a time: on 2 cores, two ranks of one job scale at ~93 %.

@@ -7,12 +7,14 @@
 # (deploy/validation/trim_ab.py). Safe to stop and run again: the study is submitted once and
 # members lost to an interruption run again. Two jobs at a time on 1 rank each.
 #   deploy/validation/trim_ab.sh [--no-wait]   run (or resume), then tabulate
-#   deploy/validation/trim_ab.sh --stop        stop the background daemon
+#   deploy/validation/trim_ab.sh --stop        stop the background daemon (its jobs run on)
+#   deploy/validation/trim_ab.sh --pause       stop it and its jobs with their checkpoints
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 state="out/trim_ab/service"
 source deploy/validation/local_daemon.sh
 campaign_args "$state" "$@"
+[ ${#CAMPAIGN_ARGS[@]} -eq 0 ] || { echo "trim_ab: unknown arguments: ${CAMPAIGN_ARGS[*]}" >&2; exit 2; }
 install_and_build crater-solve craterd crater crater_python_client
 start_local_daemon "$state" trim 1 2 out/trim_ab/beds
 

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cstring>
@@ -16,16 +17,42 @@
 #include <stdexcept>
 #include <vector>
 
+#include "server/launch/slurm_commands.hpp"
 #include "server/launch/spawn_arguments.hpp"
 
 namespace craterd {
 namespace {
 
 // The signal that asks a job to stop with a checkpoint. crater-solve takes SIGTERM; mpirun must
-// get SIGUSR1 (which crater-solve takes too), the one signal Open MPI 4.1 forwards to every rank
-// at once: a SIGTERM to mpirun reaches the ranks 1 s late and is followed by SIGKILL 1 s later,
-// too soon for a large bed's checkpoint (solver/crater/observers/stop_signal.hpp).
-int StopSignal(bool under_mpirun) { return under_mpirun ? SIGUSR1 : SIGTERM; }
+// get SIGUSR1, the one signal Open MPI 4.1 forwards to every rank at once (a SIGTERM to mpirun
+// reaches the ranks 1 s late and is followed by SIGKILL 1 s later, too soon for a large bed's
+// checkpoint: solver/crater/observers/stop_signal.hpp), if the solver stops on it: solvers before
+// 0.4.1 (a campaign keeps the one it started with) are killed by it, so they get SIGTERM, which
+// lets a small run checkpoint inside mpirun's 1 s. The solver's --help says which it takes.
+int StopSignal(bool under_mpirun, bool solver_stops_on_usr1) {
+  return under_mpirun && solver_stops_on_usr1 ? SIGUSR1 : SIGTERM;
+}
+
+bool StopsOnUsr1(const std::string& solver_path) {
+  const CommandResult help = RunCommand({solver_path, "--help"}, std::chrono::seconds(30));
+  return help.exit_code == 0 && help.out.find("SIGUSR1") != std::string::npos;
+}
+
+// The directory after "--out" in a NUL-separated command line, as an absolute path without
+// links, or empty: the job a process runs, however the path was spelled when it was started.
+std::filesystem::path OutDirectory(const std::string& command) {
+  std::vector<std::string> args;
+  for (std::size_t start = 0; start < command.size();) {
+    const std::size_t end = std::min(command.find('\0', start), command.size());
+    args.push_back(command.substr(start, end - start));
+    start = end + 1;
+  }
+  for (std::size_t i = 0; i + 1 < args.size(); ++i) {
+    std::error_code error;
+    if (args[i] == "--out") return std::filesystem::weakly_canonical(args[i + 1], error);
+  }
+  return {};
+}
 
 // The process group of one job; its leader (crater-solve or mpirun) is our child.
 class ChildGroup : public SolverProcess {
@@ -43,7 +70,8 @@ class ChildGroup : public SolverProcess {
     s.known = r == pid_;
     if (s.known && WIFEXITED(status)) s.exit_code = WEXITSTATUS(status);
     if (s.known && WIFSIGNALED(status)) s.signal = WTERMSIG(status);
-    // Ranks an exited mpirun left behind are of no use to anyone.
+    // What an exited mpirun left in its group is of no use to anyone (its ranks have groups of
+    // their own, and end when mpirun does).
     ::kill(-pid_, SIGKILL);
     exit_ = s;
     return exit_;
@@ -174,7 +202,7 @@ std::unique_ptr<SolverProcess> LocalLauncher::Launch(const LaunchRequest& reques
   const int rc =
       ::posix_spawnp(&pid, argv[0], setup.actions(), setup.attr(), argv.data(), envp.data());
   if (rc != 0) throw std::runtime_error("cannot start " + args[0] + ": " + std::strerror(rc));
-  return std::make_unique<ChildGroup>(pid, StopSignal(options_.ranks > 1));
+  return std::make_unique<ChildGroup>(pid, StopSignal(options_.ranks > 1, SolverStopsOnUsr1()));
 }
 
 std::unique_ptr<SolverProcess> LocalLauncher::Adopt(const LaunchRequest& request,
@@ -184,13 +212,21 @@ std::unique_ptr<SolverProcess> LocalLauncher::Adopt(const LaunchRequest& request
   const auto [end, error] = std::from_chars(handle.data(), handle.data() + handle.size(), pgid);
   if (error != std::errc() || end != handle.data() + handle.size() || pgid <= 0) return nullptr;
   const std::string command = CommandLine(pgid);
-  if (command.find(request.job_dir.string()) == std::string::npos) return nullptr;
+  std::error_code error_code;
+  const std::filesystem::path job_dir =
+      std::filesystem::weakly_canonical(request.job_dir, error_code);
+  if (OutDirectory(command).empty() || OutDirectory(command) != job_dir) return nullptr;
   // The leader's argv[0] (up to the first NUL) tells mpirun from a single-rank solver, whatever
   // the ranks of today's config.
   const std::filesystem::path leader = command.substr(0, command.find('\0'));
   const std::filesystem::path mpirun = options_.mpirun_path;
   const bool under_mpirun = leader == mpirun || leader.filename() == mpirun.filename();
-  return std::make_unique<AdoptedGroup>(pgid, StopSignal(under_mpirun));
+  return std::make_unique<AdoptedGroup>(pgid, StopSignal(under_mpirun, SolverStopsOnUsr1()));
+}
+
+bool LocalLauncher::SolverStopsOnUsr1() {
+  std::call_once(probed_, [this] { solver_stops_on_usr1_ = StopsOnUsr1(options_.solver_path); });
+  return solver_stops_on_usr1_;
 }
 
 }  // namespace craterd

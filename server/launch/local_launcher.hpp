@@ -5,6 +5,7 @@
 #pragma once
 
 #include <map>
+#include <mutex>
 #include <string>
 
 #include "server/launch/launcher.hpp"
@@ -27,7 +28,12 @@ class LocalLauncher : public Launcher {
                                        const std::string& handle) override;
 
  private:
+  // Whether the solver stops on SIGUSR1 (0.4.1 on), asked once, at the first launch or adoption.
+  bool SolverStopsOnUsr1();
+
   LocalLauncherOptions options_;
+  std::once_flag probed_;
+  bool solver_stops_on_usr1_ = false;
 };
 
 }  // namespace craterd

@@ -1,5 +1,5 @@
-// Observers that end an impact with an error: a stop signal (SIGTERM/SIGINT, polled by all
-// ranks together) and a projectile that reached the container bottom (it has no wall contacts,
+// Observers that end an impact with an error: a stop signal (SIGTERM, SIGINT, SIGUSR1, polled by
+// all ranks together) and a projectile that reached the container bottom (it has no wall contacts,
 // docs/engine.md "Known limits").
 #pragma once
 

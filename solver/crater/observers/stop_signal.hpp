@@ -4,7 +4,7 @@
 // SIGUSR1 is how a job under mpirun is stopped: Open MPI 4.1's mpirun forwards it to every rank
 // at once, whereas a SIGTERM sent to mpirun reaches the ranks only after its
 // odls_base_sigkill_timeout (1 s), with SIGKILL 1 s later, too soon for a checkpoint of a large
-// bed (≈ 6 s at 10⁶ grains; measured, docs/engine.md "Running it").
+// bed (6–9 s at 10⁶ grains; measured, docs/engine.md "Running it").
 #pragma once
 
 #include <stdexcept>
