@@ -21,10 +21,13 @@ pour (seed), so their difference should sit well inside the spread of independen
 import argparse
 import math
 import pathlib
+import sys
 
 import pandas as pd
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
+sys.path[:0] = [str(ROOT / "client" / "python"), str(ROOT / "deploy" / "validation")]
+from validation_data import HEIGHT, SETTLING_FRICTION, point_stats  # noqa: E402 (the report's statistics)
 PHI_TOLERANCE = 0.003
 MIN_REFERENCE_BEDS = 3
 TWIN_HEIGHT = 0.1
@@ -50,14 +53,18 @@ def finished(path):
     return table[table["state"] == "SUCCEEDED"]
 
 
+def on_axis_at_twin_height(runs):
+    """The members struck on the container's axis from the twins' drop height."""
+    return runs[(runs[HEIGHT] == TWIN_HEIGHT) & (runs["impact_x_m"] == 0.0) & (runs["impact_z_m"] == 0.0)]
+
+
 def twin(path, like=None):
     """The one finished member of a runs table, or None while it runs; with `like` (a member) the
     one with its seed and settling friction, struck on the axis at the twins' height."""
     done = finished(path)
     if like is not None and not done.empty:
-        done = done[(done["seed"] == like["seed"]) & (done["bed.settling_friction"] == like["bed.settling_friction"])
-                    & (done["projectile.drop_height"] == TWIN_HEIGHT) & (done["impact_x_m"] == 0.0)
-                    & (done["impact_z_m"] == 0.0)]
+        done = on_axis_at_twin_height(
+            done[(done["seed"] == like["seed"]) & (done[SETTLING_FRICTION] == like[SETTLING_FRICTION])])
     if len(done) > 1:
         raise SystemExit(f"bed_twin: {path} has {len(done)} such finished members, expected one")
     return None if done.empty else done.iloc[0]
@@ -67,13 +74,11 @@ def relative_spread(runs):
     """(n beds, {column: sd over beds / mean}) of one on-axis impact on the loose beds at h = 0.1 m
     (the highest settling friction of the table is its loose packing), finished members only."""
     runs = runs[runs["state"] == "SUCCEEDED"]
-    loose = runs[runs["bed.settling_friction"] == runs["bed.settling_friction"].max()]
-    axis = loose[(loose["projectile.drop_height"] == TWIN_HEIGHT) & (loose["impact_x_m"] == 0.0)
-                 & (loose["impact_z_m"] == 0.0)]
-    per_bed = axis.groupby("seed")[list(OBSERVABLES)].mean()
-    n = len(per_bed)
-    spread = {c: float(per_bed[c].std(ddof=1) / per_bed[c].mean()) if n > 1 else math.nan for c in OBSERVABLES}
-    return n, spread
+    axis = on_axis_at_twin_height(runs[runs[SETTLING_FRICTION] == runs[SETTLING_FRICTION].max()])
+    if axis.empty:
+        return 0, {c: math.nan for c in OBSERVABLES}
+    stats = point_stats(axis, [HEIGHT], list(OBSERVABLES)).iloc[0]
+    return int(stats["n"]), {c: stats[f"{c}_sd"] / stats[f"{c}_mean"] for c in OBSERVABLES}
 
 
 def reference_spreads(validation_dir):

@@ -215,7 +215,8 @@ std::unique_ptr<SolverProcess> LocalLauncher::Adopt(const LaunchRequest& request
   std::error_code error_code;
   const std::filesystem::path job_dir =
       std::filesystem::weakly_canonical(request.job_dir, error_code);
-  if (OutDirectory(command).empty() || OutDirectory(command) != job_dir) return nullptr;
+  const std::filesystem::path out = OutDirectory(command);
+  if (out.empty() || out != job_dir) return nullptr;
   // The leader's argv[0] (up to the first NUL) tells mpirun from a single-rank solver, whatever
   // the ranks of today's config.
   const std::filesystem::path leader = command.substr(0, command.find('\0'));
